@@ -1,0 +1,410 @@
+#include "core/newton_raphson_learner.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "core/errors.hpp"
+#include "core/thread_pool.hpp"
+
+namespace mloco::core {
+
+const char* toString(TrialKind kind) {
+  switch (kind) {
+    case TrialKind::Base: return "base";
+    case TrialKind::Perturbation: return "perturbation";
+    case TrialKind::Broyden: return "broyden";
+  }
+  return "unknown";
+}
+
+const char* toString(LearningStatus status) {
+  switch (status) {
+    case LearningStatus::Converged: return "converged";
+    case LearningStatus::MaxSteps: return "max-steps";
+    case LearningStatus::BaseTrialFailed: return "base-trial-failed";
+    case LearningStatus::PerturbationFailed: return "perturbation-failed";
+    case LearningStatus::NoSensitivity: return "no-sensitivity";
+    case LearningStatus::SingularExploration: return "singular-exploration";
+    case LearningStatus::Stalled: return "stalled";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+constexpr const char* kField = "learner";
+
+/// One learn() call: the trial runner, the model and the history.
+class Run {
+ public:
+  Run(const LearnerOptions& o, const Eigen::VectorXd& target, const TrialFunction& trial,
+      const TrialProgress& progress)
+      : o_(o), target_(target), trial_(trial), progress_(progress), pool_(o.jobs) {
+    scales_ = o.error_scales.size() ? o.error_scales : Eigen::VectorXd::Ones(target.size());
+  }
+
+  LearningResult learn(const Eigen::VectorXd& r0);
+
+ private:
+  /// Runs the given trials (r and context filled in) and stores p / failure by index.
+  void runTrials(std::vector<TrialRecord>& trials);
+  TrialRecord makeTrial(int step, TrialKind kind, int perturbed, const Eigen::VectorXd& r) {
+    TrialRecord t;
+    t.context = {step, next_trial_++, kind, perturbed};
+    t.r = r;
+    return t;
+  }
+  /// Perturbed coefficient vectors around r: +alpha, or -alpha where +alpha leaves the bounds.
+  std::vector<TrialRecord> perturbations(int step, const Eigen::VectorXd& r);
+  double perturbationSign(const Eigen::VectorXd& r, int j) const;
+  /// Runs the exploration around base (r, p) and builds the gradient; false with a status on
+  /// failure.
+  bool explore(StepRecord& rec, std::vector<TrialRecord> trials, LearningResult& result);
+  bool buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert, LearningResult& result);
+  void broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p);
+  /// Delta r from the (scaled) gradient; false with a status if there is no usable direction.
+  bool solveStep(StepRecord& rec, LearningResult& result);
+  void finish(LearningResult& result, LearningStatus status, std::string message);
+  /// finish() for the step helpers, which report "no step" by returning false.
+  bool fail(LearningResult& result, LearningStatus status, std::string message) {
+    finish(result, status, std::move(message));
+    return false;
+  }
+
+  const LearnerOptions& o_;
+  const Eigen::VectorXd& target_;
+  const TrialFunction& trial_;
+  const TrialProgress& progress_;
+  ThreadPool pool_;
+  std::mutex progress_mutex_;
+  Eigen::VectorXd scales_;
+  int next_trial_ = 0;
+  Eigen::MatrixXd model_;  ///< W or J
+  bool have_model_ = false;
+  Eigen::VectorXd model_r_, model_p_;  ///< the point the Affine model is anchored at
+  std::vector<StepRecord> history_;
+};
+
+void Run::runTrials(std::vector<TrialRecord>& trials) {
+  const auto m = target_.size();
+  pool_.run(trials.size(), [&](std::size_t i) {
+    TrialRecord& t = trials[i];
+    try {
+      Eigen::VectorXd p = trial_(t.r, t.context);
+      if (p.size() != m)
+        throw InputError("", "performance",
+                         "trial returned " + std::to_string(p.size()) +
+                             " indices, the target has " + std::to_string(m));
+      if (!p.allFinite()) {
+        t.failed = true;
+        t.failure = "non-finite performance";
+      } else {
+        t.p = std::move(p);
+      }
+    } catch (const TrialFailed& e) {
+      t.failed = true;
+      t.failure = e.what();
+    }
+    if (progress_) {
+      std::lock_guard<std::mutex> lock(progress_mutex_);
+      progress_(t);
+    }
+  });
+}
+
+double Run::perturbationSign(const Eigen::VectorXd& r, int j) const {
+  if (o_.upper.size() && r[j] + o_.alpha > o_.upper[j]) return -1.0;
+  return 1.0;
+}
+
+std::vector<TrialRecord> Run::perturbations(int step, const Eigen::VectorXd& r) {
+  const int n = static_cast<int>(r.size());
+  const int count = o_.model == GradientModel::Paper ? n - 1 : n;  // eq. 14-18 skip the last
+  std::vector<TrialRecord> out;
+  for (int j = 0; j < count; ++j) {
+    Eigen::VectorXd rj = r;
+    rj[j] += perturbationSign(r, j) * o_.alpha;
+    out.push_back(makeTrial(step, TrialKind::Perturbation, j, rj));
+  }
+  return out;
+}
+
+bool Run::explore(StepRecord& rec, std::vector<TrialRecord> pert, LearningResult& result) {
+  // A failed perturbation is retried once in the opposite direction, if the bounds allow it.
+  std::vector<TrialRecord> retries;
+  for (const auto& t : pert) {
+    if (!t.failed) continue;
+    const int j = t.context.perturbed;
+    Eigen::VectorXd rj = rec.r;
+    rj[j] -= (t.r[j] - rec.r[j]);
+    const bool inside =
+        !(o_.lower.size() && rj[j] < o_.lower[j]) && !(o_.upper.size() && rj[j] > o_.upper[j]);
+    rec.messages.push_back("perturbation of coefficient " + std::to_string(j) + " failed (" +
+                           t.failure + ")" + (inside ? ": retrying the other direction" : ""));
+    if (!inside) return fail(result, LearningStatus::PerturbationFailed, rec.messages.back());
+    retries.push_back(makeTrial(rec.step, TrialKind::Perturbation, j, rj));
+  }
+  if (!retries.empty()) {
+    runTrials(retries);
+    rec.trials.insert(rec.trials.end(), retries.begin(), retries.end());
+    for (const auto& t : retries) {
+      if (!t.failed) {
+        for (auto& orig : pert)
+          if (orig.context.perturbed == t.context.perturbed) orig = t;
+        continue;
+      }
+      return fail(result, LearningStatus::PerturbationFailed,
+                  "perturbation of coefficient " + std::to_string(t.context.perturbed) +
+                      " failed in both directions (" + t.failure + ")");
+    }
+  }
+  rec.explored = true;
+  return buildModel(rec, pert, result);
+}
+
+bool Run::buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert,
+                     LearningResult& result) {
+  const auto n = rec.r.size(), m = rec.p.size();
+  if (o_.model == GradientModel::Paper) {
+    // Eq. (7)-(9): columns are the trials; W = P R^-1.
+    Eigen::MatrixXd R(n, n), P(m, n);
+    R.col(0) = rec.r;
+    P.col(0) = rec.p;
+    for (std::size_t k = 0; k < pert.size(); ++k) {
+      R.col(k + 1) = pert[k].r;
+      P.col(k + 1) = pert[k].p;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(R);
+    if (!lu.isInvertible())
+      return fail(result, LearningStatus::SingularExploration,
+                  "R(s) is singular: the paper model needs the last coefficient non-zero; use "
+                  "the affine model");
+    model_ = P * lu.inverse();
+  } else {
+    model_.resize(m, n);
+    for (const auto& t : pert) {
+      const int j = t.context.perturbed;
+      model_.col(j) = (t.p - rec.p) / (t.r[j] - rec.r[j]);
+    }
+  }
+  have_model_ = true;
+  model_r_ = rec.r;
+  model_p_ = rec.p;
+  return true;
+}
+
+void Run::broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p) {
+  // Smallest change of the model that reproduces the new trial (the secant condition).
+  // A zero direction carries no secant information: keep the model.
+  if (o_.model == GradientModel::Paper) {
+    if (r.squaredNorm() > 0.0) model_ += (p - model_ * r) * r.transpose() / r.squaredNorm();
+  } else {
+    const Eigen::VectorXd dr = r - model_r_;
+    if (dr.squaredNorm() > 0.0)
+      model_ += ((p - model_p_) - model_ * dr) * dr.transpose() / dr.squaredNorm();
+  }
+  model_r_ = r;
+  model_p_ = p;
+}
+
+bool Run::solveStep(StepRecord& rec, LearningResult& result) {
+  // Work in scaled indices (e_i / scale_i) so m and rad weigh alike in the SVD and the damping.
+  const Eigen::MatrixXd Ws = scales_.cwiseInverse().asDiagonal() * model_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ws, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& sigma = svd.singularValues();
+  rec.gradient = model_;
+  const double smax = sigma.size() ? sigma[0] : 0.0;
+  if (!(smax > 0.0) || !std::isfinite(smax))
+    return fail(result, LearningStatus::NoSensitivity,
+                "the performance does not respond to the coefficients (gradient matrix is zero)");
+  const double smin = sigma[sigma.size() - 1];
+  // Fewer indices than coefficients: min-norm step, the condition is over the rows' rank.
+  rec.condition = smin > 0.0 ? smax / smin : std::numeric_limits<double>::infinity();
+  Eigen::VectorXd gain(sigma.size());
+  if (rec.condition > o_.max_condition || !std::isfinite(rec.condition)) {
+    const double lambda = smax * smax / o_.max_condition;
+    for (int i = 0; i < sigma.size(); ++i) gain[i] = sigma[i] / (sigma[i] * sigma[i] + lambda);
+    rec.damped = true;
+    rec.messages.push_back(format(
+        "gradient matrix ill-conditioned (condition %.3g > %.3g): damped least-squares step, "
+        "lambda %.3g",
+        rec.condition, o_.max_condition, lambda));
+  } else {
+    gain = sigma.cwiseInverse();  // eq. (10): Delta r = W^-1 e
+  }
+  Eigen::VectorXd dr =
+      svd.matrixV() * (gain.asDiagonal() * (svd.matrixU().transpose() * rec.scaled_error));
+  const double largest = dr.cwiseAbs().maxCoeff();
+  if (o_.max_step > 0.0 && largest > o_.max_step) {
+    dr *= o_.max_step / largest;
+    rec.clipped = true;
+    rec.messages.push_back(
+        format("step shortened to the trust region (largest component %.3g > %.3g)", largest,
+               o_.max_step));
+  }
+  Eigen::VectorXd next = rec.r + dr;  // eq. (11)
+  for (int j = 0; j < next.size(); ++j) {
+    const double lo = o_.lower.size() ? o_.lower[j] : -INFINITY;
+    const double hi = o_.upper.size() ? o_.upper[j] : INFINITY;
+    if (next[j] < lo || next[j] > hi) {
+      next[j] = std::min(std::max(next[j], lo), hi);
+      rec.bounded = true;
+      rec.messages.push_back("coefficient " + std::to_string(j) + " held at its bound");
+    }
+  }
+  rec.delta_r = next - rec.r;
+  if (!(rec.delta_r.cwiseAbs().maxCoeff() > 0.0))
+    return fail(result, LearningStatus::Stalled,
+                "the bounds on the coefficients leave no room for the step");
+  return true;
+}
+
+void Run::finish(LearningResult& result, LearningStatus status, std::string message) {
+  result.status = status;
+  result.message = std::move(message);
+}
+
+LearningResult Run::learn(const Eigen::VectorXd& r0) {
+  LearningResult result;
+  Eigen::VectorXd r = r0;
+  Eigen::VectorXd last_r, last_dr;
+  double last_error = std::numeric_limits<double>::infinity();
+  int backtracks = 0;
+  StepRecord rec;
+  for (int step = 0;;) {
+    rec.step = step;
+    const bool explore_now = !o_.broyden || !have_model_;
+    // The base trial runs alone: if it already meets the target, no exploration is spent.
+    std::vector<TrialRecord> batch;
+    batch.push_back(makeTrial(step, explore_now ? TrialKind::Base : TrialKind::Broyden, -1, r));
+    runTrials(batch);
+    rec.trials.push_back(batch.front());
+    result.trials = next_trial_;
+    const TrialRecord& base = batch.front();
+    if (base.failed) {
+      if (step == 0 || backtracks >= o_.max_backtracks) {
+        rec.messages.push_back("trial at the current coefficients failed: " + base.failure);
+        rec.r = r;
+        rec.trials_so_far = next_trial_;
+        history_.push_back(rec);
+        finish(result, LearningStatus::BaseTrialFailed, rec.messages.back());
+        break;
+      }
+      ++backtracks;
+      last_dr *= 0.5;
+      r = last_r + last_dr;
+      history_.back().delta_r = last_dr;
+      rec.messages.push_back("trial failed (" + base.failure + "): halving the previous step");
+      continue;
+    }
+    rec.r = r;
+    rec.p = base.p;
+    rec.e = target_ - base.p;  // eq. (6)
+    rec.scaled_error = rec.e.cwiseQuotient(scales_);
+    rec.error_norm = rec.scaled_error.norm();
+    result.r = r;
+    result.p = base.p;
+    result.error_norm = rec.error_norm;
+    result.steps = step;
+    auto close = [&] {
+      rec.trials_so_far = next_trial_;
+      result.trials = next_trial_;
+      history_.push_back(rec);
+    };
+    if (rec.error_norm < o_.tolerance) {
+      close();
+      finish(result, LearningStatus::Converged,
+             format("converged after %.0f steps, %.0f trials (error %.3g)", step, next_trial_,
+                    rec.error_norm));
+      break;
+    }
+    if (step >= o_.max_steps) {
+      close();
+      finish(result, LearningStatus::MaxSteps,
+             format("not converged within %.0f steps (error %.3g)", step, rec.error_norm));
+      break;
+    }
+    bool ok = true;
+    if (explore_now || rec.error_norm >= last_error) {
+      if (!explore_now)
+        rec.messages.push_back(format("error did not decrease (%.3g -> %.3g): re-exploring",
+                                      last_error, rec.error_norm));
+      std::vector<TrialRecord> pert = perturbations(step, r);  // independent: in parallel
+      runTrials(pert);
+      rec.trials.insert(rec.trials.end(), pert.begin(), pert.end());
+      ok = explore(rec, pert, result);
+    } else {
+      broydenUpdate(r, base.p);
+      rec.broyden_update = true;
+    }
+    ok = ok && solveStep(rec, result);
+    close();
+    if (!ok) break;
+    last_r = r;
+    last_dr = rec.delta_r;
+    last_error = rec.error_norm;
+    r = r + rec.delta_r;
+    backtracks = 0;
+    rec = StepRecord();
+    ++step;
+  }
+  result.trials = next_trial_;
+  result.history = std::move(history_);
+  return result;
+}
+
+}  // namespace
+
+NewtonRaphsonLearner::NewtonRaphsonLearner(LearnerOptions options) : options_(std::move(options)) {
+  const auto& o = options_;
+  auto bad = [](const std::string& field, const std::string& reason) {
+    throw InputError("", std::string(kField) + "." + field, reason);
+  };
+  if (!(o.alpha > 0.0) || !std::isfinite(o.alpha)) bad("alpha", "must be positive");
+  if (o.max_steps < 0) bad("max_steps", "must not be negative");
+  if (!(o.tolerance > 0.0)) bad("tolerance", "must be positive");
+  if (!(o.max_condition > 1.0)) bad("max_condition", "must exceed 1");
+  if (o.jobs < 1) bad("jobs", "must be at least 1");
+  if (o.max_backtracks < 0) bad("max_backtracks", "must not be negative");
+  for (int i = 0; i < o.error_scales.size(); ++i)
+    if (!(o.error_scales[i] > 0.0) || !std::isfinite(o.error_scales[i]))
+      bad("error_scales", "entry " + std::to_string(i) + " must be positive and finite");
+}
+
+LearningResult NewtonRaphsonLearner::learn(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
+                                           const TrialFunction& trial,
+                                           const TrialProgress& progress) const {
+  const auto& o = options_;
+  auto bad = [](const std::string& field, const std::string& reason) {
+    throw InputError("", std::string(kField) + "." + field, reason);
+  };
+  const auto n = r0.size();
+  if (n < 1) bad("initial coefficients", "empty");
+  if (!r0.allFinite()) bad("initial coefficients", "not finite");
+  if (target.size() < 1 || !target.allFinite()) bad("target", "empty or not finite");
+  if (o.error_scales.size() && o.error_scales.size() != target.size())
+    bad("error_scales", "has " + std::to_string(o.error_scales.size()) + " entries for " +
+                            std::to_string(target.size()) + " performance indices");
+  for (const auto* b : {&o.lower, &o.upper})
+    if (b->size() && b->size() != n) bad("bounds", "size differs from the coefficient count");
+  for (int j = 0; j < n; ++j) {
+    if (o.lower.size() && r0[j] < o.lower[j]) bad("bounds", "initial coefficient below its bound");
+    if (o.upper.size() && r0[j] > o.upper[j]) bad("bounds", "initial coefficient above its bound");
+    if (o.lower.size() && o.upper.size() && o.upper[j] - o.lower[j] < o.alpha)
+      bad("bounds", "coefficient " + std::to_string(j) + " range is narrower than alpha");
+  }
+  if (!trial) bad("trial", "no trial function");
+  Run run(o, target, trial, progress);
+  return run.learn(r0);
+}
+
+}  // namespace mloco::core

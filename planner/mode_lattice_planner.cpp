@@ -1,0 +1,364 @@
+#include "planner/mode_lattice_planner.hpp"
+
+#include <ompl/base/goals/GoalState.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "planner/ompl_space.hpp"
+
+namespace mloco::planner {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+constexpr int kMaxRepairs = 64;
+
+double headingOf(const Eigen::Vector2d& d, double fallback) {
+  return d.norm() > 1e-12 ? std::atan2(d.y(), d.x()) : fallback;
+}
+
+int dirOf(double yaw) {
+  const int d = int(std::lround(yaw / (M_PI / 4)));
+  return ((d % 8) + 8) % 8;
+}
+
+bool sameYaw(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)) < 1e-9; }
+
+}  // namespace
+
+ModeLattice::ModeLattice(const ValidityChecker& checker) : checker_(checker), map_(checker.map()) {
+  const auto& modes = checker.modes().modes;
+  for (int i = 0; i < int(modes.size()); ++i)
+    (modes[i].kind == ModeModel::Kind::Ground ? ground_modes_ : branch_modes_).push_back(i);
+  cells_ = map_.cellCount();
+  node_count_ = int(ground_modes_.size()) * cells_;
+  grasp_by_cell_.assign(cells_, {});
+  for (int bi = 0; bi < int(branch_modes_.size()); ++bi) {
+    branch_base_.push_back(node_count_);
+    const auto& net = checker.network(branch_modes_[bi]);
+    for (int k = 0; k < int(net.points.size()); ++k)
+      if (net.points[k].from_ground)
+        if (auto cell = map_.cellAt(net.points[k].position.head<2>()))
+          grasp_by_cell_[map_.linear(cell->x(), cell->y())].emplace_back(bi, k);
+    node_count_ += int(net.points.size());
+  }
+  dir_cache_.assign(std::size_t(ground_modes_.size()) * cells_, 0);
+  forbidden_.assign(node_count_, 0);
+  inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
+  for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
+    for (int iy = 0; iy < map_.sizeY(); ++iy)
+      for (int ix = 0; ix < map_.sizeX(); ++ix) {
+        const double v = checker.speedAt(ground_modes_[gi], ix, iy);
+        inv_speed_[std::size_t(gi) * cells_ + map_.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
+      }
+}
+
+bool ModeLattice::dirFree(int node, int dir) {
+  std::uint16_t& c = dir_cache_[node];
+  if (!(c & (1u << dir))) {
+    const int gi = node / cells_;
+    const int cell = node % cells_;
+    const Eigen::Vector2d p = map_.cellCenter(cell % map_.sizeX(), cell / map_.sizeX());
+    const bool free = !checker_.footprintCollides(ground_modes_[gi], p.x(), p.y(), dir * M_PI / 4);
+    c |= std::uint16_t((1u << dir) | (free ? (1u << (8 + dir)) : 0u));
+  }
+  return c & (1u << (8 + dir));
+}
+
+Eigen::Vector2d ModeLattice::nodePosition(int node) const {
+  if (node < int(ground_modes_.size()) * cells_) {
+    const int cell = node % cells_;
+    return map_.cellCenter(cell % map_.sizeX(), cell / map_.sizeX());
+  }
+  for (int bi = int(branch_base_.size()) - 1; bi >= 0; --bi)
+    if (node >= branch_base_[bi])
+      return checker_.network(branch_modes_[bi]).points[node - branch_base_[bi]].position.head<2>();
+  return Eigen::Vector2d::Zero();
+}
+
+int ModeLattice::nodeMode(int node) const {
+  if (node < int(ground_modes_.size()) * cells_) return ground_modes_[node / cells_];
+  for (int bi = int(branch_base_.size()) - 1; bi >= 0; --bi)
+    if (node >= branch_base_[bi]) return branch_modes_[bi];
+  return 0;
+}
+
+ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                         const std::function<bool()>& stop, std::vector<int>& nodes) {
+  Result result;
+  const int goal_node = node_count_;
+  g_.assign(node_count_ + 1, kInf);
+  parent_.assign(node_count_ + 1, -1);
+  closed_.assign(node_count_ + 1, 0);
+  in_dir_.assign(node_count_ + 1, 0);
+  const double inv_top = 1.0 / checker_.modes().topSpeed();
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  auto relax = [&](int v, double cost, int u, int dir) {
+    if (forbidden_[v] && v != goal_node) return;
+    if (cost < g_[v]) {
+      g_[v] = cost;
+      parent_[v] = u;
+      in_dir_[v] = std::uint8_t(dir);
+      const double h = v == goal_node ? 0.0 : (nodePosition(v) - to).norm() * inv_top;
+      open.emplace(cost + h, v);
+    }
+  };
+
+  const auto cs = map_.cellAt(from);
+  const auto cg = map_.cellAt(to);
+  if (!cs || !cg) return result;
+  const int start_cell = map_.linear(cs->x(), cs->y());
+  const int goal_cell = map_.linear(cg->x(), cg->y());
+  const Eigen::Vector2d start_centre = map_.cellCenter(cs->x(), cs->y());
+  const Eigen::Vector2d goal_centre = map_.cellCenter(cg->x(), cg->y());
+  std::vector<double> goal_link(ground_modes_.size(), kInf);
+  for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
+    const int m = ground_modes_[gi];
+    const double yaw = headingOf(start_centre - from, 0.0);
+    const PlanState s{from.x(), from.y(), yaw, m};
+    const PlanState c{start_centre.x(), start_centre.y(), yaw, m};
+    if (checker_.isValid(s) && checker_.motionValid(s, c)) relax(gi * cells_ + start_cell, checker_.motionCost(s, c), -1, dirOf(yaw));
+    const double gyaw = headingOf(to - goal_centre, 0.0);
+    const PlanState a{goal_centre.x(), goal_centre.y(), gyaw, m};
+    const PlanState b{to.x(), to.y(), gyaw, m};
+    if (checker_.motionValid(a, b)) goal_link[gi] = checker_.motionCost(a, b);
+  }
+  const auto& elevation = map_.layer(world::layers::kElevation);
+  const double r = map_.resolution();
+  double best_distance = kInf;
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (closed_[u]) continue;
+    closed_[u] = 1;
+    if (u == goal_node) break;
+    if ((++result.expansions & 1023u) == 0 && stop()) {
+      result.status = Status::Timeout;
+      return result;
+    }
+    const Eigen::Vector2d pu = nodePosition(u);
+    const double du = (pu - to).norm();
+    if (du < best_distance) {
+      best_distance = du;
+      result.closest = pu;
+    }
+    if (u < int(ground_modes_.size()) * cells_) {
+      const int gi = u / cells_;
+      const int cell = u % cells_;
+      const int ix = cell % map_.sizeX();
+      const int iy = cell / map_.sizeX();
+      const int m = ground_modes_[gi];
+      const ModeModel& mm = checker_.modes().modes[m];
+      const std::size_t base = std::size_t(gi) * cells_;
+      if (cell == goal_cell && goal_link[gi] < kInf) relax(goal_node, g_[u] + goal_link[gi], u, in_dir_[u]);
+      for (int d = 0; d < 8; ++d) {
+        const int nx = ix + kDx[d];
+        const int ny = iy + kDy[d];
+        if (!map_.inside(nx, ny) || !checker_.cellPassable(m, nx, ny)) continue;
+        const int nc = map_.linear(nx, ny);
+        const int v = int(base) + nc;
+        if (closed_[v] || forbidden_[v]) continue;
+        if (std::abs(elevation[nc] - elevation[cell]) > mm.max_step) continue;
+        const bool diagonal = (d & 1) != 0;
+        if (diagonal && (!checker_.cellPassable(m, nx, iy) || !checker_.cellPassable(m, ix, ny))) continue;
+        if (!dirFree(u, d) || !dirFree(v, d)) continue;
+        const Eigen::Vector2d mid = pu + 0.5 * r * Eigen::Vector2d(kDx[d], kDy[d]);
+        if (checker_.footprintCollides(m, mid.x(), mid.y(), d * M_PI / 4)) continue;
+        const double len = diagonal ? r * M_SQRT2 : r;
+        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d);
+      }
+      bool known = true;
+      const world::TerrainClass cls = map_.terrainClass(ix, iy, &known);
+      for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
+        if (gj == gi) continue;
+        const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
+        const int v = gj * cells_ + cell;
+        if (!t || !known || !t->on[int(cls)] || closed_[v] || !checker_.cellPassable(ground_modes_[gj], ix, iy)) continue;
+        if (!dirFree(v, in_dir_[u])) continue;
+        relax(v, g_[u] + t->time, u, in_dir_[u]);
+      }
+      for (const auto& [bi, k] : grasp_by_cell_[cell]) {
+        const int bm = branch_modes_[bi];
+        const int v = branch_base_[bi] + k;
+        if (closed_[v]) continue;
+        const Eigen::Vector2d p = checker_.network(bm).points[k].position.head<2>();
+        const double yaw = headingOf(p - pu, in_dir_[u] * M_PI / 4);
+        const PlanState c{pu.x(), pu.y(), yaw, m};
+        const PlanState sg{p.x(), p.y(), yaw, m};
+        const PlanState sb{p.x(), p.y(), yaw, bm};
+        if (!checker_.motionValid(c, sg) || !checker_.motionValid(sg, sb)) continue;
+        relax(v, g_[u] + checker_.motionCost(c, sg) + checker_.motionCost(sg, sb), u, dirOf(yaw));
+      }
+    } else {
+      int bi = int(branch_base_.size()) - 1;
+      while (u < branch_base_[bi]) --bi;
+      const int bm = branch_modes_[bi];
+      const int k = u - branch_base_[bi];
+      const auto& net = checker_.network(bm);
+      for (int li : net.links_from[k]) {
+        const int q = net.links[li].to;
+        const int v = branch_base_[bi] + q;
+        if (closed_[v]) continue;
+        const Eigen::Vector2d pq = net.points[q].position.head<2>();
+        const double yaw = headingOf(pq - pu, 0.0);
+        const PlanState a{pu.x(), pu.y(), yaw, bm};
+        const PlanState b{pq.x(), pq.y(), yaw, bm};
+        if (!checker_.motionValid(a, b)) continue;
+        relax(v, g_[u] + checker_.motionCost(a, b), u, dirOf(yaw));
+      }
+      if (net.points[k].from_ground) {
+        const auto cell = map_.cellAt(pu);
+        if (!cell) continue;
+        const int c = map_.linear(cell->x(), cell->y());
+        const Eigen::Vector2d centre = map_.cellCenter(cell->x(), cell->y());
+        for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
+          const int m = ground_modes_[gi];
+          const int v = gi * cells_ + c;
+          if (closed_[v] || !checker_.modes().transition(bm, m)) continue;
+          const double yaw = headingOf(centre - pu, in_dir_[u] * M_PI / 4);
+          const PlanState sb{pu.x(), pu.y(), yaw, bm};
+          const PlanState sg{pu.x(), pu.y(), yaw, m};
+          const PlanState sc{centre.x(), centre.y(), yaw, m};
+          if (!checker_.motionValid(sb, sg) || !checker_.motionValid(sg, sc)) continue;
+          relax(v, g_[u] + checker_.motionCost(sb, sg) + checker_.motionCost(sg, sc), u, dirOf(yaw));
+        }
+      }
+    }
+  }
+  result.closest_distance = best_distance;
+  if (!closed_[goal_node]) {
+    result.status = Status::Unreachable;
+    return result;
+  }
+  result.status = Status::Found;
+  result.cost = g_[goal_node];
+  nodes.clear();
+  for (int v = parent_[goal_node]; v >= 0; v = parent_[v]) nodes.push_back(v);
+  std::reverse(nodes.begin(), nodes.end());
+  result.closest = to;
+  result.closest_distance = 0.0;
+  return result;
+}
+
+std::vector<PlanState> ModeLattice::statesOf(const std::vector<int>& nodes, const Eigen::Vector2d& from,
+                                             const Eigen::Vector2d& to, std::vector<int>& state_node) const {
+  std::vector<PlanState> states;
+  state_node.clear();
+  auto push = [&](PlanState s, int node) {
+    if (!states.empty()) {
+      const PlanState last = states.back();
+      const bool same_pos = (last.position() - s.position()).norm() < 1e-12;
+      if (same_pos && last.mode == s.mode && sameYaw(last.yaw, s.yaw)) return;
+      if (same_pos && last.mode != s.mode) s.yaw = last.yaw;
+      if (!same_pos && last.mode == s.mode && !sameYaw(last.yaw, s.yaw)) {
+        states.push_back({last.x, last.y, s.yaw, last.mode});  // turn on the spot, then move
+        state_node.push_back(state_node.back());
+      }
+    }
+    states.push_back(s);
+    state_node.push_back(node);
+  };
+  auto moveTo = [&](const Eigen::Vector2d& p, int mode, int node) {
+    const PlanState& last = states.back();
+    push({p.x(), p.y(), headingOf(p - last.position(), last.yaw), mode}, node);
+  };
+  const Eigen::Vector2d c0 = nodePosition(nodes.front());
+  push({from.x(), from.y(), headingOf(c0 - from, 0.0), nodeMode(nodes.front())}, nodes.front());
+  moveTo(c0, nodeMode(nodes.front()), nodes.front());
+  const int ground_nodes = int(ground_modes_.size()) * cells_;
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    const int a = nodes[i - 1];
+    const int b = nodes[i];
+    const int ma = nodeMode(a);
+    const int mb = nodeMode(b);
+    const Eigen::Vector2d pb = nodePosition(b);
+    if (a < ground_nodes && b < ground_nodes) {
+      if (ma == mb) moveTo(pb, mb, b);
+      else push({states.back().x, states.back().y, states.back().yaw, mb}, b);
+    } else if (a < ground_nodes) {
+      moveTo(pb, ma, a);
+      push({pb.x(), pb.y(), states.back().yaw, mb}, b);
+    } else if (b < ground_nodes) {
+      push({states.back().x, states.back().y, states.back().yaw, mb}, b);
+      moveTo(pb, mb, b);
+    } else {
+      moveTo(pb, mb, b);
+    }
+  }
+  moveTo(to, nodeMode(nodes.back()), nodes.back());
+  return states;
+}
+
+ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                        const std::function<bool()>& stop) {
+  std::vector<int> nodes;
+  std::size_t expansions = 0;
+  std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query starts from the same lattice
+  for (int round = 0; round < kMaxRepairs; ++round) {
+    Result r = runOnce(from, to, stop, nodes);
+    expansions += r.expansions;
+    r.expansions = expansions;
+    if (r.status != Status::Found) return r;
+    std::vector<int> state_node;
+    r.states = statesOf(nodes, from, to, state_node);
+    bool ok = true;
+    double cost = 0.0;
+    for (std::size_t i = 0; i + 1 < r.states.size(); ++i) {
+      if (!checker_.motionValid(r.states[i], r.states[i + 1])) {
+        // The lattice's edge tests missed this motion (a turn on the spot, or a sample between cell
+        // centres): drop the node it happens at and search again.
+        const bool in_place = (r.states[i].position() - r.states[i + 1].position()).norm() < 1e-12;
+        int bad = in_place ? state_node[i] : state_node[i + 1];
+        if (i + 2 == r.states.size()) bad = state_node[i];
+        forbidden_[bad] = 1;
+        ok = false;
+        break;
+      }
+      cost += checker_.motionCost(r.states[i], r.states[i + 1]);
+    }
+    if (ok) {
+      r.cost = cost;
+      return r;
+    }
+  }
+  Result r;
+  r.status = Status::Timeout;
+  r.expansions = expansions;
+  return r;
+}
+
+ModeLatticePlanner::ModeLatticePlanner(const ompl::base::SpaceInformationPtr& si, ModeLattice& lattice)
+    : ompl::base::Planner(si, "ModeLattice"), lattice_(lattice) {
+  specs_.optimizingPaths = true;
+  specs_.approximateSolutions = false;
+}
+
+ompl::base::PlannerStatus ModeLatticePlanner::solve(const ompl::base::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const ompl::base::State* start = pdef_->getStartState(0);
+  const auto* goal = pdef_->getGoal()->as<ompl::base::GoalState>();
+  const PlanState s = fromOmpl(start);
+  const PlanState g = fromOmpl(goal->getState());
+  last_ = lattice_.search(s.position(), g.position(), [&ptc] { return ptc(); });
+  switch (last_.status) {
+    case ModeLattice::Status::Found: {
+      auto path = std::make_shared<ompl::geometric::PathGeometric>(toOmplPath(si_, last_.states));
+      pdef_->addSolutionPath(path, false, 0.0, getName());
+      return ompl::base::PlannerStatus::EXACT_SOLUTION;
+    }
+    case ModeLattice::Status::Unreachable:
+      // OMPL 1.5 has no "infeasible" status; ABORT plus lastResult() carries the proof.
+      return ompl::base::PlannerStatus::ABORT;
+    case ModeLattice::Status::Timeout:
+      break;
+  }
+  return ompl::base::PlannerStatus::TIMEOUT;
+}
+
+}  // namespace mloco::planner

@@ -1,0 +1,76 @@
+#pragma once
+// An OMPL planner over a mode-layered lattice: one layer of the map's grid cells (8-connected, no
+// corner cutting) per ground mode, one node per grasp point for each branch mode, and explicit edges
+// for the mode changes the mode models allow where they allow them. A* with the admissible heuristic
+// distance / top speed finds the fastest lattice route or proves that none exists; every edge is
+// checked with the ValidityChecker, and the extracted path is re-validated motion by motion (lattice
+// nodes on a rejected motion are dropped and the search repeats). See docs/planner.md.
+#include <ompl/base/Planner.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "planner/validity_checker.hpp"
+
+namespace mloco::planner {
+
+/// The lattice search itself, reusable across queries on one map (it caches footprint tests).
+class ModeLattice {
+ public:
+  enum class Status { Found, Unreachable, Timeout };
+  struct Result {
+    Status status = Status::Unreachable;
+    std::vector<PlanState> states;  ///< start .. goal, every motion valid, when Found
+    double cost = 0.0;              ///< [s]
+    Eigen::Vector2d closest{0.0, 0.0};  ///< reached point nearest to the goal [m]
+    double closest_distance = 0.0;      ///< [m]
+    std::size_t expansions = 0;
+  };
+
+  explicit ModeLattice(const ValidityChecker& checker);
+  /// Fastest route from `from` to `to` (any mode at either end); `stop` is polled during the search.
+  Result search(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop);
+
+ private:
+  bool dirFree(int node, int dir);
+  Eigen::Vector2d nodePosition(int node) const;
+  int nodeMode(int node) const;
+  Result runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
+                 std::vector<int>& nodes);
+  std::vector<PlanState> statesOf(const std::vector<int>& nodes, const Eigen::Vector2d& from,
+                                  const Eigen::Vector2d& to, std::vector<int>& state_node) const;
+
+  const ValidityChecker& checker_;
+  const world::EnvironmentMap& map_;
+  std::vector<int> ground_modes_;
+  std::vector<int> branch_modes_;
+  std::vector<int> branch_base_;  ///< first node of each branch mode
+  int cells_ = 0;
+  int node_count_ = 0;
+  std::vector<std::uint16_t> dir_cache_;  ///< per ground node: bit d = tested, bit 8 + d = free
+  std::vector<std::uint8_t> forbidden_;
+  std::vector<std::vector<std::pair<int, int>>> grasp_by_cell_;  ///< cell -> (branch mode slot, point)
+  std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
+  // Search state, kept between queries to avoid reallocation.
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<std::uint8_t> closed_;
+  std::vector<std::uint8_t> in_dir_;
+};
+
+/// OMPL face of ModeLattice: reads start and goal from the problem definition, adds an exact solution
+/// path, or reports ABORT (proved unreachable: lastResult().status) or TIMEOUT.
+class ModeLatticePlanner : public ompl::base::Planner {
+ public:
+  ModeLatticePlanner(const ompl::base::SpaceInformationPtr& si, ModeLattice& lattice);
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  const ModeLattice::Result& lastResult() const { return last_; }
+
+ private:
+  ModeLattice& lattice_;
+  ModeLattice::Result last_;
+};
+
+}  // namespace mloco::planner

@@ -1,0 +1,181 @@
+#include "planner/mode_models.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/yaml_node.hpp"
+
+namespace mloco::embedded {
+extern const char default_modes[];
+extern const std::size_t default_modes_size;
+}  // namespace mloco::embedded
+
+namespace mloco::planner {
+
+namespace {
+
+using world::TerrainClass;
+
+Footprint parseFootprint(const core::YamlNode& node) {
+  node.allowKeys({"shape", "length", "width", "radius", "height"});
+  Footprint f;
+  const std::string shape = node.at("shape").asString();
+  if (shape == "box") {
+    f.shape = Footprint::Shape::Box;
+    f.length = node.at("length").asPositive();
+    f.width = node.at("width").asPositive();
+    if (node.has("radius")) node.at("radius").fail("a box has length and width, not a radius");
+  } else if (shape == "cylinder") {
+    f.shape = Footprint::Shape::Cylinder;
+    f.radius = node.at("radius").asPositive();
+    if (node.has("length") || node.has("width")) node.fail("a cylinder has a radius, not length/width");
+  } else {
+    node.at("shape").fail("expected 'box' or 'cylinder', found '" + shape + "'");
+  }
+  f.height = node.positive("height", 1.0);
+  return f;
+}
+
+ModeModel parseMode(const core::YamlNode& node) {
+  node.allowKeys({"name", "kind", "footprint", "speed", "max_slope", "max_step", "branch_speed", "reach",
+                  "grasp_height", "grasp_spacing"});
+  ModeModel m;
+  m.name = node.at("name").asString();
+  const std::string kind = node.at("kind").asString();
+  if (kind == "ground") m.kind = ModeModel::Kind::Ground;
+  else if (kind == "branch") m.kind = ModeModel::Kind::Branch;
+  else node.at("kind").fail("expected 'ground' or 'branch', found '" + kind + "'");
+  m.footprint = parseFootprint(node.at("footprint"));
+  if (m.kind == ModeModel::Kind::Ground) {
+    for (const char* key : {"branch_speed", "reach", "grasp_height", "grasp_spacing"})
+      if (node.has(key)) node.at(key).fail("only a branch mode has this field");
+    const core::YamlNode speed = node.at("speed");
+    speed.allowKeys({"ground", "rough", "water"});
+    m.speed[int(TerrainClass::Ground)] = speed.nonNegative("ground", 0.0);
+    m.speed[int(TerrainClass::Rough)] = speed.nonNegative("rough", 0.0);
+    m.speed[int(TerrainClass::Water)] = speed.nonNegative("water", 0.0);
+    if (m.topSpeed() <= 0.0) speed.fail("a ground mode needs a speed > 0 on some terrain class");
+    m.max_slope = node.positive("max_slope", 0.5);
+    if (m.max_slope >= M_PI / 2) node.at("max_slope").fail("must be below pi/2 [rad]");
+    m.max_step = node.positive("max_step", 0.1);
+  } else {
+    for (const char* key : {"speed", "max_slope", "max_step"})
+      if (node.has(key)) node.at(key).fail("a branch mode has branch_speed and reach instead");
+    m.branch_speed = node.at("branch_speed").asPositive();
+    m.reach = node.at("reach").asPositive();
+    const core::YamlNode range = node.at("grasp_height");
+    const Eigen::Vector2d g = range.asVec2();
+    if (!(g.x() >= 0.0 && g.x() <= g.y())) range.fail("expected [min, max] with 0 <= min <= max [m]");
+    m.grasp_min = g.x();
+    m.grasp_max = g.y();
+    m.grasp_spacing = node.positive("grasp_spacing", 0.25);
+  }
+  return m;
+}
+
+}  // namespace
+
+double Footprint::circumRadius() const {
+  return shape == Shape::Box ? 0.5 * std::hypot(length, width) : radius;
+}
+
+double ModeModel::topSpeed() const {
+  if (kind == Kind::Branch) return branch_speed;
+  return *std::max_element(speed.begin(), speed.end());
+}
+
+int ModeSet::index(const std::string& name) const {
+  for (int i = 0; i < int(modes.size()); ++i)
+    if (modes[i].name == name) return i;
+  return -1;
+}
+
+const TransitionModel* ModeSet::transition(int from, int to) const {
+  for (const auto& t : transitions)
+    if (t.from == from && t.to == to) return &t;
+  return nullptr;
+}
+
+double ModeSet::topSpeed() const {
+  double v = 0.0;
+  for (const auto& m : modes) v = std::max(v, m.topSpeed());
+  return v;
+}
+
+ModeSet ModeSet::fromYaml(const core::YamlNode& root) {
+  root.allowKeys({"modes", "transitions"});
+  ModeSet set;
+  const core::YamlNode modes = root.at("modes");
+  if (!modes.isSequence() || modes.size() == 0) modes.fail("expected a non-empty list of modes");
+  for (const auto& item : modes.items()) {
+    ModeModel m = parseMode(item);
+    if (set.index(m.name) >= 0) item.at("name").fail("mode '" + m.name + "' is defined twice");
+    set.modes.push_back(m);
+  }
+  bool any_ground = false;
+  for (const auto& m : set.modes) any_ground |= m.kind == ModeModel::Kind::Ground;
+  if (!any_ground) modes.fail("needs at least one ground mode");
+  if (auto transitions = root.find("transitions")) {
+    if (!transitions->isSequence() && !transitions->isNull()) transitions->fail("expected a list");
+    if (transitions->isSequence())
+      for (const auto& item : transitions->items()) {
+        item.allowKeys({"from", "to", "time", "on"});
+        TransitionModel t;
+        const std::string from = item.at("from").asString();
+        const std::string to = item.at("to").asString();
+        t.from = set.index(from);
+        t.to = set.index(to);
+        if (t.from < 0) item.at("from").fail("no mode named '" + from + "'");
+        if (t.to < 0) item.at("to").fail("no mode named '" + to + "'");
+        if (t.from == t.to) item.fail("a transition needs two different modes");
+        if (set.transition(t.from, t.to)) item.fail("transition " + from + " -> " + to + " is defined twice");
+        t.time = item.at("time").asNonNegative();
+        const core::YamlNode on = item.at("on");
+        if (!on.isSequence() || on.size() == 0) on.fail("expected a non-empty list of terrain classes");
+        for (const auto& c : on.items()) {
+          const auto cls = world::terrainClassFromName(c.asString());
+          if (!cls || *cls == TerrainClass::Obstacle || *cls == TerrainClass::OutOfBounds)
+            c.fail("expected a terrain class the robot can stand on: ground, rough or water");
+          t.on[int(*cls)] = true;
+        }
+        set.transitions.push_back(t);
+      }
+  }
+  return set;
+}
+
+ModeSet ModeSet::parse(const std::string& yaml_text, const std::string& source) {
+  return fromYaml(core::YamlNode::parse(yaml_text, source));
+}
+
+ModeSet ModeSet::loadFile(const std::string& path) { return fromYaml(core::YamlNode::loadFile(path)); }
+
+ModeSet ModeSet::defaults() { return parse(defaultModesText(), "<default modes>"); }
+
+ModeSet ModeSet::subset(const std::vector<std::string>& names) const {
+  ModeSet out;
+  std::vector<int> old_index;
+  for (const auto& n : names) {
+    const int i = index(n);
+    if (i < 0) throw core::InputError("<modes>", n, "no mode with this name");
+    old_index.push_back(i);
+    out.modes.push_back(modes[i]);
+  }
+  for (const auto& t : transitions) {
+    const auto f = std::find(old_index.begin(), old_index.end(), t.from);
+    const auto to = std::find(old_index.begin(), old_index.end(), t.to);
+    if (f == old_index.end() || to == old_index.end()) continue;
+    TransitionModel c = t;
+    c.from = int(f - old_index.begin());
+    c.to = int(to - old_index.begin());
+    out.transitions.push_back(c);
+  }
+  return out;
+}
+
+std::string defaultModesText() {
+  return std::string(embedded::default_modes, embedded::default_modes_size);
+}
+
+}  // namespace mloco::planner

@@ -1,0 +1,69 @@
+#pragma once
+// Mode-aware route planning on an environment map: OMPL's planning problem over SE(2) x {modes},
+// solved by the mode lattice (exact, proves unreachability), then shortened by cost-aware string
+// pulling and OMPL's shortcutting within the time budget, every motion re-checked. Deterministic for a
+// given seed (single thread; OMPL's simplifier gets the seed as its local seed).
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/mode_models.hpp"
+#include "planner/route.hpp"
+#include "planner/validity_checker.hpp"
+
+namespace mloco::planner {
+
+struct PlanRequest {
+  Eigen::Vector2d from{0.0, 0.0};  ///< [m] in W
+  Eigen::Vector2d to{0.0, 0.0};    ///< [m] in W
+  double time_budget = 1.0;        ///< wall-clock limit for search plus refinement [s]
+  std::uint32_t seed = 1;
+  bool refine = true;              ///< shorten the lattice route (string pulling, OMPL shortcutting)
+};
+
+struct PlanResult {
+  enum class Status { Found, Unreachable, Timeout };
+  Status status = Status::Unreachable;
+  Route route;                      ///< when Found
+  std::vector<PlanState> states;    ///< the route as OMPL states (every motion valid), when Found
+  double cost = 0.0;                ///< objective value of `states` [s]
+  double lattice_cost = 0.0;        ///< objective value of the unrefined lattice route [s]
+  Eigen::Vector2d closest{0.0, 0.0};  ///< reached point nearest to the goal [m] (Unreachable)
+  double closest_distance = 0.0;    ///< [m]
+  double planning_time = 0.0;       ///< wall clock [s]
+  std::size_t expansions = 0;
+};
+
+const char* statusName(PlanResult::Status s);
+
+class RoutePlanner {
+ public:
+  /// Precomputes the per-mode layers, the FCL obstacle geometry and the lattice for `map` (which
+  /// must outlive the planner).
+  RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes);
+  ~RoutePlanner();
+
+  /// Throws core::InputError (field "from"/"to") for a start or goal outside the map, in an obstacle,
+  /// or where no ground mode can stand; otherwise returns Found, Unreachable (proved, with the closest
+  /// reachable point) or Timeout (budget spent before a route or a proof).
+  PlanResult plan(const PlanRequest& request);
+
+  const ValidityChecker& checker() const { return *checker_; }
+  /// The motion-by-motion check the planner guarantees for returned routes.
+  bool pathValid(const std::vector<PlanState>& states) const;
+  double pathCost(const std::vector<PlanState>& states) const;
+  /// Splits states into mode segments and transitions.
+  Route toRoute(const std::vector<PlanState>& states) const;
+
+ private:
+  struct Impl;
+  void checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const;
+  std::vector<PlanState> pullStrings(const std::vector<PlanState>& states) const;
+
+  std::unique_ptr<ValidityChecker> checker_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mloco::planner

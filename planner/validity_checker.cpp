@@ -1,0 +1,308 @@
+#include "planner/validity_checker.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/broadphase/default_broadphase_callbacks.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mloco::planner {
+
+namespace {
+
+using world::TerrainClass;
+constexpr double kHalfDiagonal = 0.70710678118654752;
+constexpr double kColumnHeight = 1000.0;  // obstacle cells and the map frame are solid columns [m]
+constexpr double kFootLift = 0.02;        // ground footprints float this far above the ground [m]
+
+fcl::Transform3d pose(double x, double y, double z, double yaw) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.translation() = fcl::Vector3d(x, y, z);
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> shapeOf(const Footprint& f) {
+  if (f.shape == Footprint::Shape::Box) return std::make_shared<fcl::Boxd>(f.length, f.width, f.height);
+  return std::make_shared<fcl::Cylinderd>(f.radius, f.height);
+}
+
+}  // namespace
+
+struct ValidityChecker::Geometry {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> footprints;  // per mode, moved for each query
+  std::vector<float> clearance;  // lower bound of the distance from a cell centre to obstacles [m]
+
+  void add(double cx, double cy, double cz, double yaw, double lx, double ly, double lz) {
+    auto box = std::make_shared<fcl::Boxd>(lx, ly, lz);
+    obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(box, pose(cx, cy, cz, yaw)));
+    obstacles.back()->computeAABB();
+  }
+};
+
+ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes)
+    : map_(map), modes_(modes), geometry_(std::make_unique<Geometry>()) {
+  const int n = map.cellCount();
+  const double r = map.resolution();
+  const auto& elevation = map.layer(world::layers::kElevation);
+
+  // Slope over about a footprint's scale (0.2 m each side), so that sensor-scale bumps count as roughness.
+  const int k = std::max(1, int(std::lround(0.2 / r)));
+  slope_.assign(n, std::numeric_limits<float>::quiet_NaN());
+  auto e = [&](int ix, int iy) {
+    return map.inside(ix, iy) ? elevation[map.linear(ix, iy)] : std::numeric_limits<float>::quiet_NaN();
+  };
+  for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int ix = 0; ix < map.sizeX(); ++ix) {
+      const float c = e(ix, iy);
+      if (std::isnan(c)) continue;
+      auto diff = [&](int dx, int dy) {
+        const float a = e(ix + dx * k, iy + dy * k);
+        const float b = e(ix - dx * k, iy - dy * k);
+        if (!std::isnan(a) && !std::isnan(b)) return double(a - b) / (2.0 * k * r);
+        if (!std::isnan(a)) return double(a - c) / (k * r);
+        if (!std::isnan(b)) return double(c - b) / (k * r);
+        return 0.0;
+      };
+      slope_[map.linear(ix, iy)] = float(std::atan(std::hypot(diff(1, 0), diff(0, 1))));
+    }
+
+  // Terrain per cell, once.
+  std::vector<std::int8_t> cls(n);
+  std::vector<bool> blocked(n, false);
+  for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int ix = 0; ix < map.sizeX(); ++ix) {
+      bool known = true;
+      const TerrainClass c = map.terrainClass(ix, iy, &known);
+      cls[map.linear(ix, iy)] = known ? std::int8_t(c) : std::int8_t(-1);
+      blocked[map.linear(ix, iy)] = !known || c == TerrainClass::Obstacle || c == TerrainClass::OutOfBounds;
+    }
+  geometry_->clearance = world::distanceTransform(blocked, map.sizeX(), map.sizeY(), true);
+  for (auto& v : geometry_->clearance) v = float(std::max(0.0, (v - kHalfDiagonal) * r));
+
+  passable_.resize(modes_.modes.size());
+  networks_.resize(modes_.modes.size());
+  for (int mi = 0; mi < int(modes_.modes.size()); ++mi) {
+    const ModeModel& m = modes_.modes[mi];
+    geometry_->footprints.push_back(std::make_unique<fcl::CollisionObjectd>(shapeOf(m.footprint)));
+    if (m.kind == ModeModel::Kind::Branch) {
+      networks_[mi] = world::BranchNetwork::build(map, m.reach, m.grasp_min, m.grasp_max, m.grasp_spacing);
+      continue;
+    }
+    // Ground the mode cannot stand on, apart from solid obstacles (those are FCL geometry).
+    std::vector<bool> unsupported(n, false);
+    for (int i = 0; i < n; ++i)
+      unsupported[i] = cls[i] < 0 || (!blocked[i] && m.speed[cls[i]] <= 0.0);
+    std::vector<float> support = world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false);
+    auto& pass = passable_[mi];
+    pass.assign(n, 0);
+    const double need = m.footprint.halfWidth();
+    for (int i = 0; i < n; ++i) {
+      if (blocked[i] || m.speed[cls[i]] <= 0.0) continue;
+      if (!(slope_[i] <= m.max_slope)) continue;
+      if ((double(support[i]) - kHalfDiagonal) * r < need) continue;
+      pass[i] = 1;
+    }
+  }
+
+  // Obstacle geometry: walls as boxes, runs of obstacle cells not explained by a wall, the map frame.
+  const double ground = 0.0;
+  for (const auto& w : map.walls()) {
+    const Eigen::Vector2d d = w.to - w.from;
+    const Eigen::Vector2d c = 0.5 * (w.from + w.to);
+    double base = ground;
+    if (auto cell = map.cellAt(c)) {
+      const float ec = elevation[map.linear(cell->x(), cell->y())];
+      if (!std::isnan(ec)) base = ec;
+    }
+    geometry_->add(c.x(), c.y(), base + 0.5 * w.height, std::atan2(d.y(), d.x()), std::max(d.norm(), 1e-3),
+                   w.thickness, w.height);
+  }
+  auto fromWall = [&](const Eigen::Vector2d& p) {
+    for (const auto& w : map.walls()) {
+      const Eigen::Vector2d ab = w.to - w.from;
+      const double l2 = ab.squaredNorm();
+      const double t = l2 > 0.0 ? std::clamp((p - w.from).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      if ((w.from + t * ab - p).norm() <= 0.5 * w.thickness + kHalfDiagonal * r + 1e-9) return true;
+    }
+    return false;
+  };
+  for (int iy = 0; iy < map.sizeY(); ++iy) {
+    int ix = 0;
+    while (ix < map.sizeX()) {
+      const int i = map.linear(ix, iy);
+      const bool solid = cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
+      if (!solid || fromWall(map.cellCenter(ix, iy))) {
+        ++ix;
+        continue;
+      }
+      int end = ix + 1;
+      while (end < map.sizeX()) {
+        const int j = map.linear(end, iy);
+        const bool s = cls[j] == int(TerrainClass::Obstacle) || cls[j] == int(TerrainClass::OutOfBounds);
+        if (!s || fromWall(map.cellCenter(end, iy))) break;
+        ++end;
+      }
+      const Eigen::Vector2d lo = map.cellCenter(ix, iy) - Eigen::Vector2d(0.5 * r, 0.5 * r);
+      const double len = (end - ix) * r;
+      geometry_->add(lo.x() + 0.5 * len, lo.y() + 0.5 * r, 0.0, 0.0, len, r, kColumnHeight);
+      ix = end;
+    }
+  }
+  const world::Rect b = map.bounds();
+  const Eigen::Vector2d size = b.max - b.min;
+  const double t = 1.0;  // frame thickness [m]
+  geometry_->add(b.min.x() - 0.5 * t, b.min.y() + 0.5 * size.y(), 0.0, 0.0, t, size.y() + 2 * t, kColumnHeight);
+  geometry_->add(b.max.x() + 0.5 * t, b.min.y() + 0.5 * size.y(), 0.0, 0.0, t, size.y() + 2 * t, kColumnHeight);
+  geometry_->add(b.min.x() + 0.5 * size.x(), b.min.y() - 0.5 * t, 0.0, 0.0, size.x(), t, kColumnHeight);
+  geometry_->add(b.min.x() + 0.5 * size.x(), b.max.y() + 0.5 * t, 0.0, 0.0, size.x(), t, kColumnHeight);
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (auto& o : geometry_->obstacles) raw.push_back(o.get());
+  geometry_->manager.registerObjects(raw);
+  geometry_->manager.setup();
+}
+
+ValidityChecker::~ValidityChecker() = default;
+
+double ValidityChecker::speedAt(int mode, int ix, int iy) const {
+  bool known = true;
+  const TerrainClass c = map_.terrainClass(ix, iy, &known);
+  if (!known) return 0.0;
+  const ModeModel& m = modes_.modes[mode];
+  return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speedOn(c);
+}
+
+bool ValidityChecker::fclCollides(int mode, double x, double y, double yaw) const {
+  ++fcl_checks_;
+  const ModeModel& m = modes_.modes[mode];
+  double z = 0.5 * m.footprint.height + kFootLift;
+  if (m.kind == ModeModel::Kind::Branch) {
+    double best = std::numeric_limits<double>::infinity();
+    double bz = 0.0;
+    for (const auto& br : map_.branches()) {
+      const double d = world::horizontalDistanceToBranch(br, {x, y});
+      if (d < best) {
+        best = d;
+        bz = br.center.z();
+      }
+    }
+    z = bz - 0.5 * m.footprint.height;
+  } else if (auto cell = map_.cellAt({x, y})) {
+    const float e = map_.at(world::layers::kElevation, cell->x(), cell->y());
+    if (!std::isnan(e)) z += e;
+  }
+  fcl::CollisionObjectd& fp = *geometry_->footprints[mode];
+  fp.setTransform(pose(x, y, z, yaw));
+  fp.computeAABB();
+  fcl::DefaultCollisionData<double> data;
+  geometry_->manager.collide(&fp, &data, fcl::DefaultCollisionFunction<double>);
+  return data.result.isCollision();
+}
+
+bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw) const {
+  const auto cell = map_.cellAt({x, y});
+  if (!cell) return true;
+  const double free = geometry_->clearance[map_.linear(cell->x(), cell->y())] - kHalfDiagonal * map_.resolution();
+  if (free >= modes_.modes[mode].footprint.circumRadius()) return false;
+  return fclCollides(mode, x, y, yaw);
+}
+
+bool ValidityChecker::groundValid(const ModeModel&, int mode, const PlanState& s) const {
+  const auto cell = map_.cellAt(s.position());
+  if (!cell || !passable_[mode][map_.linear(cell->x(), cell->y())]) return false;
+  return !footprintCollides(mode, s.x, s.y, s.yaw);
+}
+
+bool ValidityChecker::branchValid(const ModeModel& m, int mode, const PlanState& s, double*) const {
+  if (!map_.cellAt(s.position())) return false;
+  bool near = false;
+  for (const auto& br : map_.branches())
+    if (world::horizontalDistanceToBranch(br, s.position()) <= 0.5 * m.reach + 1e-9) {
+      near = true;
+      break;
+    }
+  return near && !footprintCollides(mode, s.x, s.y, s.yaw);
+}
+
+bool ValidityChecker::isValid(const PlanState& s) const {
+  if (s.mode < 0 || s.mode >= int(modes_.modes.size()) || !std::isfinite(s.x) || !std::isfinite(s.y))
+    return false;
+  const ModeModel& m = modes_.modes[s.mode];
+  return m.kind == ModeModel::Kind::Branch ? branchValid(m, s.mode, s, nullptr) : groundValid(m, s.mode, s);
+}
+
+bool ValidityChecker::transitionAllowedAt(int from, int to, const Eigen::Vector2d& p) const {
+  const TransitionModel* t = modes_.transition(from, to);
+  if (!t) return false;
+  const auto cell = map_.cellAt(p);
+  if (!cell) return false;
+  bool known = true;
+  const TerrainClass c = map_.terrainClass(cell->x(), cell->y(), &known);
+  if (!known || !t->on[int(c)]) return false;
+  for (int mode : {from, to})
+    if (modes_.modes[mode].kind == ModeModel::Kind::Branch) {
+      bool under = false;
+      for (const auto& g : networks_[mode].points)
+        if (g.from_ground && (g.position.head<2>() - p).norm() <= 1e-6) {
+          under = true;
+          break;
+        }
+      if (!under) return false;
+    }
+  return true;
+}
+
+bool ValidityChecker::motionValid(const PlanState& a, const PlanState& b) const {
+  if (a.mode != b.mode) {
+    if ((a.position() - b.position()).norm() > 1e-9) return false;
+    return transitionAllowedAt(a.mode, b.mode, a.position()) && isValid(a) && isValid(b);
+  }
+  const ModeModel& m = modes_.modes[a.mode];
+  const double len = (b.position() - a.position()).norm();
+  double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
+  const int n = std::max(1, int(std::ceil(std::max(len / (0.25 * map_.resolution()), std::abs(dyaw) / 0.1))));
+  const auto& elevation = map_.layer(world::layers::kElevation);
+  int last_cell = -1;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const PlanState s{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.yaw + t * dyaw, a.mode};
+    if (!isValid(s)) return false;
+    if (m.kind == ModeModel::Kind::Ground) {
+      const auto cell = map_.cellAt(s.position());
+      const int c = map_.linear(cell->x(), cell->y());
+      if (last_cell >= 0 && c != last_cell && std::abs(elevation[c] - elevation[last_cell]) > m.max_step)
+        return false;
+      last_cell = c;
+    }
+  }
+  return true;
+}
+
+double ValidityChecker::motionCost(const PlanState& a, const PlanState& b) const {
+  if (a.mode != b.mode) {
+    const TransitionModel* t = modes_.transition(a.mode, b.mode);
+    return t ? t->time : std::numeric_limits<double>::infinity();
+  }
+  const double len = (b.position() - a.position()).norm();
+  if (len <= 0.0) return 0.0;
+  const ModeModel& m = modes_.modes[a.mode];
+  if (m.kind == ModeModel::Kind::Branch) return len / m.branch_speed;
+  const int n = std::max(1, int(std::ceil(len / (0.25 * map_.resolution()))));
+  double time = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double t = (i + 0.5) / n;
+    const auto cell = map_.cellAt(a.position() + t * (b.position() - a.position()));
+    const double v = cell ? speedAt(a.mode, cell->x(), cell->y()) : 0.0;
+    if (v <= 0.0) return std::numeric_limits<double>::infinity();
+    time += (len / n) / v;
+  }
+  return time;
+}
+
+}  // namespace mloco::planner

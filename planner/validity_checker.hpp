@@ -1,0 +1,80 @@
+#pragma once
+// Which states (x, y, heading, mode) a route may pass through, which motions between them are
+// allowed, and what they cost in time. The single authority for validity: the lattice search, the
+// path simplification and the tests all ask it. Rules (docs/planner.md):
+//  ground mode: the cell under the centre is known and has speed > 0 for the mode, its slope is within
+//    max_slope, the cell is at least half the footprint width from ground the mode cannot stand on
+//    (water, unknown), and the mode's FCL footprint at the heading does not touch the obstacle geometry
+//    (walls as boxes, obstacle and out-of-bounds cells as boxes, a frame around the map);
+//  branch mode: within reach/2 (horizontally) of a branch, and the hanging footprint touches nothing.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "planner/mode_models.hpp"
+#include "world/environment_map.hpp"
+
+namespace mloco::planner {
+
+/// A point of a route: position [m] in W, heading [rad] (yaw about +z), mode index into ModeSet.
+struct PlanState {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  int mode = 0;
+  Eigen::Vector2d position() const { return {x, y}; }
+};
+
+class ValidityChecker {
+ public:
+  ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes);
+  ~ValidityChecker();
+  ValidityChecker(const ValidityChecker&) = delete;
+  ValidityChecker& operator=(const ValidityChecker&) = delete;
+
+  const world::EnvironmentMap& map() const { return map_; }
+  const ModeSet& modes() const { return modes_; }
+  /// Grasp network of branch mode `mode` (empty for ground modes).
+  const world::BranchNetwork& network(int mode) const { return networks_[mode]; }
+
+  bool isValid(const PlanState& s) const;
+  /// Ground mode: every condition except the FCL footprint test, at cell (ix, iy)'s centre.
+  bool cellPassable(int mode, int ix, int iy) const { return passable_[mode][map_.linear(ix, iy)] != 0; }
+  /// Whether the FCL footprint of `mode` at (x, y, yaw) touches obstacle geometry (skipped, with the
+  /// same answer, where the clearance layer proves the footprint is free).
+  bool footprintCollides(int mode, double x, double y, double yaw) const;
+  /// The FCL test itself, always run (for benchmarks).
+  bool fclCollides(int mode, double x, double y, double yaw) const;
+  std::uint64_t fclChecks() const { return fcl_checks_; }
+
+  /// a -> b: same mode: every state along the straight interpolation valid (steps <= resolution/4,
+  /// heading steps <= 0.1 rad) and no step between cells above max_step; different modes: same
+  /// position, a transition listed for the pair, allowed on the terrain there (and below a grasp
+  /// point reachable from the ground for a branch mode), both states valid.
+  bool motionValid(const PlanState& a, const PlanState& b) const;
+  /// Time [s] of a -> b: travel at the terrain speed (integrated along the segment) or the transition
+  /// time. Turning on the spot costs nothing.
+  double motionCost(const PlanState& a, const PlanState& b) const;
+  /// Whether `from` -> `to` may happen at p (ignores the validity of the two states).
+  bool transitionAllowedAt(int from, int to, const Eigen::Vector2d& p) const;
+
+  double speedAt(int mode, int ix, int iy) const;
+  /// Slope [rad] of the elevation at a cell (NaN when unknown).
+  float slope(int ix, int iy) const { return slope_[map_.linear(ix, iy)]; }
+
+ private:
+  struct Geometry;
+  bool groundValid(const ModeModel& m, int mode, const PlanState& s) const;
+  bool branchValid(const ModeModel& m, int mode, const PlanState& s, double* branch_z) const;
+
+  const world::EnvironmentMap& map_;
+  ModeSet modes_;
+  std::vector<std::vector<std::uint8_t>> passable_;  ///< per mode, per cell
+  std::vector<float> slope_;
+  std::vector<world::BranchNetwork> networks_;
+  std::unique_ptr<Geometry> geometry_;
+  mutable std::uint64_t fcl_checks_ = 0;
+};
+
+}  // namespace mloco::planner

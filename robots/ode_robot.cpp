@@ -1,0 +1,276 @@
+#include "robots/ode_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "robots/pd_controller.hpp"
+
+namespace mloco::robots {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStopStiffness = 3000.0;  // [N m/rad] of a mechanical end stop
+constexpr double kStopDamping = 20.0;      // [N m s/rad]
+
+double wrapAngle(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+void setBodyPose(dBodyID body, const Eigen::Isometry3d& X_WB) {
+  const Eigen::Vector3d p = X_WB.translation();
+  const Eigen::Quaterniond q(X_WB.rotation());
+  dBodySetPosition(body, p.x(), p.y(), p.z());
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(body, dq);
+}
+
+dGeomID createGeom(const Shape& s) {
+  switch (s.kind) {
+    case Shape::Box:
+      return dCreateBox(nullptr, s.size.x(), s.size.y(), s.size.z());
+    case Shape::Cylinder:
+      return dCreateCylinder(nullptr, s.size.x(), s.size.y());
+    case Shape::Sphere:
+      return dCreateSphere(nullptr, s.size.x());
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Isometry3d& X_WRoot,
+                   const Eigen::VectorXd& q0, bool fixed_base)
+    : model_(model), world_(world) {
+  if (q0.size() != model.dof())
+    throw core::Error(core::ExitCode::Internal, "initial joint vector has the wrong size");
+  const auto link_poses = model.linkPoses(X_WRoot, q0);
+  const auto body_poses = model.bodyPoses(link_poses);
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
+    const Body& body = model.bodies()[b];
+    const Inertial& in = body.inertial;
+    if (!(in.mass > 0.0) || !std::isfinite(in.mass))
+      throw core::InputError(model.source(), "link " + body.name,
+                             "body mass must be positive to simulate, got " +
+                                 std::to_string(in.mass));
+    dBodyID id = dBodyCreate(world.ode());
+    // ODE puts a body's origin at its COM: the ODE frame C is the model body frame B shifted to
+    // the COM (same axes); geoms and poses carry that offset.
+    dMass m;
+    dMassSetParameters(&m, in.mass, 0, 0, 0, in.inertia(0, 0), in.inertia(1, 1), in.inertia(2, 2),
+                       in.inertia(0, 1), in.inertia(0, 2), in.inertia(1, 2));
+    if (!dMassCheck(&m))
+      throw core::InputError(model.source(), "link " + body.name, "inertia rejected by ODE");
+    dBodySetMass(id, &m);
+    Eigen::Isometry3d X_WC = body_poses[b];
+    X_WC.translation() += body_poses[b].rotation() * in.com;
+    setBodyPose(id, X_WC);
+    const int index = world.addBody(id, body.name);
+    world_bodies_.push_back(index);
+    for (const Shape& s : body.collisions) {
+      dGeomID g = createGeom(s);
+      world.addRobotGeom(g, index, s.link);
+      Eigen::Isometry3d X_CS = s.pose;
+      X_CS.translation() -= in.com;
+      const Eigen::Quaterniond qs(X_CS.rotation());
+      dGeomSetOffsetPosition(g, X_CS.translation().x(), X_CS.translation().y(),
+                             X_CS.translation().z());
+      const dQuaternion dq = {qs.w(), qs.x(), qs.y(), qs.z()};
+      dGeomSetOffsetQuaternion(g, dq);
+    }
+  }
+  if (fixed_base) {
+    weld_ = dJointCreateFixed(world.ode(), nullptr);
+    dJointAttach(weld_, world.body(world_bodies_[0]), nullptr);
+    dJointSetFixed(weld_);
+  }
+  const auto& movable = model.movableJoints();
+  joints_.resize(movable.size());
+  q0_.resize(movable.size());
+  for (std::size_t k = 0; k < movable.size(); ++k) {
+    const Joint& j = model.joints()[movable[k]];
+    dBodyID child = world.body(world_bodies_[j.child_body]);
+    dBodyID parent = world.body(world_bodies_[j.parent_body]);
+    const Eigen::Isometry3d X_WJ = link_poses[j.child_link];
+    const Eigen::Vector3d axis_W = X_WJ.rotation() * j.axis;
+    const Eigen::Vector3d anchor_W = X_WJ.translation();
+    dJointID id;
+    // Attached child-first so that ODE's positive angle and torque turn the child about +axis
+    // relative to the parent, as URDF defines q.
+    if (j.type == JointType::Prismatic) {
+      id = dJointCreateSlider(world.ode(), nullptr);
+      dJointAttach(id, child, parent);
+      dJointSetSliderAxis(id, axis_W.x(), axis_W.y(), axis_W.z());
+    } else {
+      id = dJointCreateHinge(world.ode(), nullptr);
+      dJointAttach(id, child, parent);
+      dJointSetHingeAnchor(id, anchor_W.x(), anchor_W.y(), anchor_W.z());
+      dJointSetHingeAxis(id, axis_W.x(), axis_W.y(), axis_W.z());
+    }
+    joints_[k] = id;
+    q0_[k] = q0[k];
+    // End stops: ODE's implicit ones where the range (relative to the creation angle, which is
+    // ODE's zero) fits inside (-pi, pi); an explicit spring sized to the distal inertia elsewhere.
+    const double lo = j.lower - q0[k], hi = j.upper - q0[k];
+    const bool ode_stops = j.type == JointType::Prismatic || (lo > -kPi + 0.05 && hi < kPi - 0.05);
+    if (ode_stops && std::isfinite(lo) && std::isfinite(hi)) {
+      if (j.type == JointType::Prismatic) {
+        dJointSetSliderParam(id, dParamLoStop, lo);
+        dJointSetSliderParam(id, dParamHiStop, hi);
+      } else {
+        dJointSetHingeParam(id, dParamLoStop, lo);
+        dJointSetHingeParam(id, dParamHiStop, hi);
+      }
+    }
+    explicit_stops_.push_back(!ode_stops);
+    const double inertia = std::max(distalInertia(model, movable[k]), 1e-6);
+    stop_stiffness_.push_back(std::min(kStopStiffness, inertia * std::pow(0.2 / world.timestep(), 2)));
+    stop_damping_.push_back(std::min(kStopDamping, 0.3 * inertia / world.timestep()));
+  }
+  q_ = q0;
+  raw_prev_.assign(movable.size(), 0.0);
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "l" : "r";
+    const int link = model.linkIndex(prefix + "_gripper");
+    if (link < 0) continue;
+    const int body = model.bodyOfLink(link);
+    const Eigen::Vector3d grip_B =
+        model.linkInBody(link).translation() - model.bodies()[body].inertial.com;
+    const int g = world.addGripper(prefix + "_gripper", world_bodies_[body], grip_B);
+    (side == 0 ? left_gripper_ : right_gripper_) = g;
+  }
+  left_hand_links_ = linksUnder("l_forearm");
+  right_hand_links_ = linksUnder("r_forearm");
+  left_foot_links_ = linksUnder("l_ankle_link");
+  right_foot_links_ = linksUnder("r_ankle_link");
+}
+
+OdeRobot::~OdeRobot() {
+  for (dJointID j : joints_) dJointDestroy(j);
+  if (weld_) dJointDestroy(weld_);
+}
+
+std::vector<int> OdeRobot::linksUnder(const std::string& root_name) const {
+  std::vector<int> out;
+  const int root = model_.linkIndex(root_name);
+  if (root < 0) return out;
+  std::vector<int> stack{root};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    out.push_back(l);
+    for (int j : model_.links()[l].child_joints) stack.push_back(model_.joints()[j].child_link);
+  }
+  return out;
+}
+
+double OdeRobot::rawPosition(int k) const {
+  if (model_.joints()[model_.movableJoints()[k]].type == JointType::Prismatic)
+    return dJointGetSliderPosition(joints_[k]);
+  return dJointGetHingeAngle(joints_[k]);
+}
+
+void OdeRobot::sense() {
+  for (int k = 0; k < dof(); ++k) {
+    const double raw = rawPosition(k);
+    const bool prismatic = model_.joints()[model_.movableJoints()[k]].type == JointType::Prismatic;
+    const double delta = prismatic ? raw - raw_prev_[k] : wrapAngle(raw - raw_prev_[k]);
+    q_[k] += delta;
+    raw_prev_[k] = raw;
+  }
+}
+
+Eigen::VectorXd OdeRobot::velocities() const {
+  Eigen::VectorXd qd(dof());
+  for (int k = 0; k < dof(); ++k) {
+    const bool prismatic = model_.joints()[model_.movableJoints()[k]].type == JointType::Prismatic;
+    qd[k] = prismatic ? dJointGetSliderPositionRate(joints_[k]) : dJointGetHingeAngleRate(joints_[k]);
+  }
+  return qd;
+}
+
+Eigen::VectorXd OdeRobot::applyTorques(const Eigen::VectorXd& tau) {
+  Eigen::VectorXd applied(dof());
+  const Eigen::VectorXd qd = velocities();
+  for (int k = 0; k < dof(); ++k) {
+    const Joint& j = model_.joints()[model_.movableJoints()[k]];
+    const double motor = std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort);
+    applied[k] = motor;
+    double passive = -j.damping * qd[k];
+    if (explicit_stops_[k]) {
+      if (q_[k] > j.upper) passive += -stop_stiffness_[k] * (q_[k] - j.upper) - stop_damping_[k] * qd[k];
+      if (q_[k] < j.lower) passive += -stop_stiffness_[k] * (q_[k] - j.lower) - stop_damping_[k] * qd[k];
+    }
+    if (j.type == JointType::Prismatic)
+      dJointAddSliderForce(joints_[k], motor + passive);
+    else
+      dJointAddHingeTorque(joints_[k], motor + passive);
+  }
+  return applied;
+}
+
+Eigen::Isometry3d OdeRobot::linkPose(int link) const {
+  const int body = model_.bodyOfLink(link);
+  dBodyID id = world_.body(world_bodies_[body]);
+  const dReal* p = dBodyGetPosition(id);
+  const dReal* q = dBodyGetQuaternion(id);
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  X_WC.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  // ODE's body frame sits at the COM; the model's body frame at the root link.
+  Eigen::Isometry3d X_WB = X_WC;
+  X_WB.translation() -= X_WC.rotation() * model_.bodies()[body].inertial.com;
+  return X_WB * model_.linkInBody(link);
+}
+
+std::vector<Eigen::Isometry3d> OdeRobot::linkPoses() const {
+  std::vector<Eigen::Isometry3d> out;
+  out.reserve(model_.links().size());
+  for (std::size_t l = 0; l < model_.links().size(); ++l) out.push_back(linkPose(static_cast<int>(l)));
+  return out;
+}
+
+Eigen::Vector3d OdeRobot::centreOfMass() const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t b = 0; b < world_bodies_.size(); ++b) {
+    const dReal* p = dBodyGetPosition(world_.body(world_bodies_[b]));
+    sum += model_.bodies()[b].inertial.mass * Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  return sum / model_.totalMass();
+}
+
+Eigen::Vector3d OdeRobot::centreOfMassVelocity() const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t b = 0; b < world_bodies_.size(); ++b) {
+    const dReal* v = dBodyGetLinearVel(world_.body(world_bodies_[b]));
+    sum += model_.bodies()[b].inertial.mass * Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  return sum / model_.totalMass();
+}
+
+int OdeRobot::gripper(const std::string& side) const {
+  return side == "l" ? left_gripper_ : side == "r" ? right_gripper_ : -1;
+}
+
+Eigen::Vector3d OdeRobot::wristForce(const std::string& side) const {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  const int g = gripper(side);
+  if (g >= 0) f += world_.graspForce(g);
+  for (int l : side == "l" ? left_hand_links_ : right_hand_links_) f += world_.linkContactForce(l);
+  return f;
+}
+
+Eigen::Vector3d OdeRobot::ankleForce(const std::string& side) const {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (int l : side == "l" ? left_foot_links_ : right_foot_links_) f += world_.linkContactForce(l);
+  return f;
+}
+
+void OdeRobot::restore(const RobotSnapshot& snapshot) {
+  q_ = snapshot.q;
+  for (int k = 0; k < dof(); ++k) raw_prev_[k] = rawPosition(k);
+}
+
+}  // namespace mloco::robots

@@ -1,0 +1,527 @@
+#include "robots/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+
+namespace mloco::embedded {
+extern const char gorilla2_urdf[];
+extern const std::size_t gorilla2_urdf_size;
+}  // namespace mloco::embedded
+
+namespace mloco::robots {
+namespace {
+
+using core::InputError;
+
+std::string num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
+std::string linkField(const std::string& link, const std::string& what) {
+  return "link '" + link + "' " + what;
+}
+
+std::string jointField(const std::string& joint, const std::string& what) {
+  return "joint '" + joint + "' " + what;
+}
+
+// Collects what urdfdom logs while it parses. console_bridge has one global handler, so parsing is
+// serialised; the previous handler is restored afterwards.
+class LogCapture : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+  }
+  std::vector<std::string> errors;
+};
+
+std::mutex& parseMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// urdfdom names the element in brackets ("... for Link [arm]", "Joint [j] ..."); use it as the field.
+std::string fieldFromMessages(const std::vector<std::string>& messages) {
+  static const std::regex named(R"(\b(link|joint)\b[^\[]*\[([^\]]*)\])", std::regex::icase);
+  for (const auto& message : messages) {
+    std::smatch match;
+    if (std::regex_search(message, match, named)) {
+      std::string kind = match[1].str();
+      std::transform(kind.begin(), kind.end(), kind.begin(), ::tolower);
+      return kind + " '" + match[2].str() + "'";
+    }
+  }
+  return "xml";
+}
+
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
+  std::lock_guard<std::mutex> lock(parseMutex());
+  LogCapture capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  std::string thrown;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    thrown = e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!thrown.empty()) capture.errors.push_back(thrown);
+  if (!capture.errors.empty() || !model) {
+    std::string reason;
+    for (const auto& message : capture.errors) reason += (reason.empty() ? "" : "; ") + message;
+    if (reason.empty()) reason = "not a valid URDF document";
+    throw InputError(source, fieldFromMessages(capture.errors), reason);
+  }
+  return model;
+}
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  Eigen::Quaterniond rotation(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  X.linear() = rotation.normalized().toRotationMatrix();
+  return X;
+}
+
+bool finitePose(const urdf::Pose& pose) {
+  return std::isfinite(pose.position.x) && std::isfinite(pose.position.y) &&
+         std::isfinite(pose.position.z) && std::isfinite(pose.rotation.x) &&
+         std::isfinite(pose.rotation.y) && std::isfinite(pose.rotation.z) &&
+         std::isfinite(pose.rotation.w);
+}
+
+// Principal moments must be positive and obey I1 <= I2 + I3 (any real mass distribution does).
+void checkInertia(const Eigen::Matrix3d& inertia, const std::string& source, const std::string& field) {
+  if (!inertia.allFinite()) throw InputError(source, field, "inertia has non-finite entries");
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia);
+  const Eigen::Vector3d moments = solver.eigenvalues();
+  const double scale = std::max(moments.cwiseAbs().maxCoeff(), 1e-300);
+  if (moments.minCoeff() <= 1e-12 * scale)
+    throw InputError(source, field,
+                     "inertia must be positive definite (principal moments " + vec(moments) + ")");
+  // Lenient enough for third-party values rounded to a few digits (a thin plate sits on the bound).
+  const double tolerance = 1e-3 * scale;
+  for (int i = 0; i < 3; ++i) {
+    const double others = moments.sum() - moments[i];
+    if (moments[i] > others + tolerance)
+      throw InputError(source, field,
+                       "inertia breaks the triangle inequality (principal moments " + vec(moments) +
+                           ": each must not exceed the sum of the other two)");
+  }
+}
+
+Eigen::Isometry3d jointMotion(const Joint& joint, double q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  switch (joint.type) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      X.linear() = Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
+      break;
+    case JointType::Prismatic:
+      X.translation() = q * joint.axis;
+      break;
+    case JointType::Fixed:
+      break;
+  }
+  return X;
+}
+
+// Mass properties of `part` (in frame P) added to `sum` (in frame B), with X_BP the pose of P in B.
+Inertial combine(const Inertial& sum, const Inertial& part, const Eigen::Isometry3d& X_BP) {
+  if (part.mass <= 0.0) return sum;
+  Inertial out;
+  out.mass = sum.mass + part.mass;
+  const Eigen::Vector3d com_part = X_BP * part.com;
+  out.com = (sum.mass * sum.com + part.mass * com_part) / out.mass;
+  auto shifted = [&](const Inertial& in, const Eigen::Vector3d& com_B, const Eigen::Matrix3d& I_B) {
+    const Eigen::Vector3d r = com_B - out.com;
+    return Eigen::Matrix3d(I_B + in.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
+  };
+  const Eigen::Matrix3d R = X_BP.linear();
+  out.inertia = shifted(sum, sum.com, sum.inertia) +
+                shifted(part, com_part, R * part.inertia * R.transpose());
+  return out;
+}
+
+}  // namespace
+
+const char* jointTypeName(JointType type) {
+  switch (type) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed: return "fixed";
+  }
+  return "fixed";
+}
+
+// Turns urdfdom's tree into a validated RobotModel.
+class RobotModelBuilder {
+ public:
+  RobotModelBuilder(const urdf::ModelInterface& urdf, const std::string& source)
+      : urdf_(urdf), source_(source) {}
+
+  RobotModel build() {
+    model_.name_ = urdf_.getName();
+    model_.source_ = source_;
+    if (!urdf_.getRoot()) throw InputError(source_, "robot", "has no root link");
+    addLink(*urdf_.getRoot(), -1);
+    buildBodies();
+    return std::move(model_);
+  }
+
+ private:
+  void addLink(const urdf::Link& in, int parent_joint) {
+    const int index = static_cast<int>(model_.links_.size());
+    Link link;
+    link.name = in.name;
+    link.parent_joint = parent_joint;
+    link.inertial = readInertial(in);
+    for (const auto& collision : in.collision_array) {
+      if (!collision) continue;
+      link.collisions.push_back(readShape(in.name, "collision", collision->geometry, collision->origin, index));
+    }
+    for (const auto& visual : in.visual_array) {
+      if (!visual || !visual->geometry) continue;
+      // Visual meshes only affect drawing, so they are skipped instead of rejected.
+      if (visual->geometry->type == urdf::Geometry::MESH) continue;
+      link.visuals.push_back(readShape(in.name, "visual", visual->geometry, visual->origin, index));
+    }
+    if (!link.collisions.empty() && link.inertial.mass <= 0.0)
+      throw InputError(source_, linkField(in.name, "mass"),
+                       "mass must be positive for a link with collision geometry (got " +
+                           num(link.inertial.mass) + " kg" + (in.inertial ? "" : ", no <inertial>") + ")");
+    model_.links_.push_back(link);
+
+    std::vector<urdf::JointSharedPtr> children(in.child_joints.begin(), in.child_joints.end());
+    std::sort(children.begin(), children.end(),
+              [](const auto& a, const auto& b) { return a->name < b->name; });
+    for (const auto& child : children) {
+      const int joint_index = addJoint(*child, index);
+      model_.links_[index].child_joints.push_back(joint_index);
+      const auto child_link = urdf_.getLink(child->child_link_name);
+      if (!child_link)
+        throw InputError(source_, jointField(child->name, "child"),
+                         "link '" + child->child_link_name + "' does not exist");
+      model_.joints_[joint_index].child_link = static_cast<int>(model_.links_.size());
+      addLink(*child_link, joint_index);
+    }
+  }
+
+  Inertial readInertial(const urdf::Link& in) {
+    Inertial out;
+    if (!in.inertial) return out;
+    const urdf::Inertial& src = *in.inertial;
+    const std::string field = linkField(in.name, "mass");
+    if (!std::isfinite(src.mass)) throw InputError(source_, field, "mass must be finite (got " + num(src.mass) + ")");
+    if (src.mass < 0.0) throw InputError(source_, field, "mass must be positive (got " + num(src.mass) + " kg)");
+    if (!finitePose(src.origin))
+      throw InputError(source_, linkField(in.name, "inertial origin"), "origin must be finite");
+    Eigen::Matrix3d I;
+    I << src.ixx, src.ixy, src.ixz, src.ixy, src.iyy, src.iyz, src.ixz, src.iyz, src.izz;
+    out.mass = src.mass;
+    if (out.mass > 0.0) {
+      const Eigen::Isometry3d X_LI = toIsometry(src.origin);
+      checkInertia(I, source_, linkField(in.name, "inertia"));
+      out.com = X_LI.translation();
+      out.inertia = X_LI.linear() * I * X_LI.linear().transpose();
+    } else if (!I.allFinite()) {
+      throw InputError(source_, linkField(in.name, "inertia"), "inertia has non-finite entries");
+    }
+    return out;
+  }
+
+  Shape readShape(const std::string& link, const std::string& what, const urdf::GeometrySharedPtr& geometry,
+                  const urdf::Pose& origin, int link_index) {
+    if (!geometry) throw InputError(source_, linkField(link, what), "has no geometry");
+    if (!finitePose(origin)) throw InputError(source_, linkField(link, what + " origin"), "origin must be finite");
+    Shape shape;
+    shape.pose = toIsometry(origin);
+    shape.link = link_index;
+    auto positive = [&](double v, const std::string& name) {
+      if (!std::isfinite(v) || v <= 0.0)
+        throw InputError(source_, linkField(link, what + " " + name), name + " must be positive (got " + num(v) + ")");
+    };
+    switch (geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*geometry);
+        shape.kind = Shape::Box;
+        shape.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+        for (int i = 0; i < 3; ++i) positive(shape.size[i], "box size");
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
+        shape.kind = Shape::Cylinder;
+        shape.size = Eigen::Vector3d(cylinder.radius, cylinder.length, 0.0);
+        positive(cylinder.radius, "cylinder radius");
+        positive(cylinder.length, "cylinder length");
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        const auto& sphere = static_cast<const urdf::Sphere&>(*geometry);
+        shape.kind = Shape::Sphere;
+        shape.size = Eigen::Vector3d(sphere.radius, 0.0, 0.0);
+        positive(sphere.radius, "sphere radius");
+        break;
+      }
+      case urdf::Geometry::MESH:
+        throw InputError(source_, linkField(link, what),
+                         "mesh geometry not supported; use box/cylinder/sphere");
+    }
+    return shape;
+  }
+
+  int addJoint(const urdf::Joint& in, int parent_link) {
+    Joint joint;
+    joint.name = in.name;
+    joint.parent_link = parent_link;
+    switch (in.type) {
+      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+      default:
+        throw InputError(source_, jointField(in.name, "type"),
+                         std::string("joint type '") +
+                             (in.type == urdf::Joint::FLOATING ? "floating" : in.type == urdf::Joint::PLANAR ? "planar" : "unknown") +
+                             "' not supported; use revolute, continuous, prismatic or fixed");
+    }
+    if (!finitePose(in.parent_to_joint_origin_transform))
+      throw InputError(source_, jointField(in.name, "origin"), "origin must be finite");
+    joint.X_PJ = toIsometry(in.parent_to_joint_origin_transform);
+    const double inf = std::numeric_limits<double>::infinity();
+    joint.lower = -inf;
+    joint.upper = inf;
+    if (joint.type != JointType::Fixed) {
+      const Eigen::Vector3d axis(in.axis.x, in.axis.y, in.axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-9)
+        throw InputError(source_, jointField(in.name, "axis"), "axis must be a nonzero vector (got " + vec(axis) + ")");
+      joint.axis = axis.normalized();
+      if (!in.limits)
+        throw InputError(source_, jointField(in.name, "limit"),
+                         "a movable joint needs <limit effort=... velocity=...> (the PD layer clamps at the effort limit)");
+      const urdf::JointLimits& limits = *in.limits;
+      if (joint.type != JointType::Continuous) {
+        if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper))
+          throw InputError(source_, jointField(in.name, "limit"), "lower and upper must be finite");
+        if (!(limits.lower < limits.upper))
+          throw InputError(source_, jointField(in.name, "limit"),
+                           "lower must be less than upper (got lower " + num(limits.lower) + ", upper " +
+                               num(limits.upper) + ")");
+        joint.lower = limits.lower;
+        joint.upper = limits.upper;
+      }
+      if (!std::isfinite(limits.effort) || limits.effort <= 0.0)
+        throw InputError(source_, jointField(in.name, "limit effort"),
+                         "effort must be positive (got " + num(limits.effort) + "); passive joints too, as the PD layer clamps at it");
+      if (!std::isfinite(limits.velocity) || limits.velocity <= 0.0)
+        throw InputError(source_, jointField(in.name, "limit velocity"),
+                         "velocity must be positive (got " + num(limits.velocity) + ")");
+      joint.effort = limits.effort;
+      joint.velocity = limits.velocity;
+      if (in.dynamics) {
+        if (!std::isfinite(in.dynamics->damping) || in.dynamics->damping < 0.0)
+          throw InputError(source_, jointField(in.name, "dynamics damping"),
+                           "damping must be finite and >= 0 (got " + num(in.dynamics->damping) + ")");
+        if (!std::isfinite(in.dynamics->friction) || in.dynamics->friction < 0.0)
+          throw InputError(source_, jointField(in.name, "dynamics friction"),
+                           "friction must be finite and >= 0 (got " + num(in.dynamics->friction) + ")");
+        joint.damping = in.dynamics->damping;
+        joint.friction = in.dynamics->friction;
+      }
+      joint.q_index = static_cast<int>(model_.movable_.size());
+      model_.movable_.push_back(static_cast<int>(model_.joints_.size()));
+    }
+    model_.joints_.push_back(joint);
+    return static_cast<int>(model_.joints_.size()) - 1;
+  }
+
+  void buildBodies() {
+    const int n = static_cast<int>(model_.links_.size());
+    model_.link_body_.assign(n, -1);
+    model_.X_BL_.assign(n, Eigen::Isometry3d::Identity());
+    auto startBody = [&](int link, int parent_joint, int parent_body) {
+      Body body;
+      body.name = model_.links_[link].name;
+      body.root_link = link;
+      body.parent_joint = parent_joint;
+      body.parent_body = parent_body;
+      model_.bodies_.push_back(body);
+      model_.link_body_[link] = static_cast<int>(model_.bodies_.size()) - 1;
+    };
+    startBody(0, -1, -1);
+    // Links are in depth-first order, so a parent link always has its body before its children.
+    for (int link = 1; link < n; ++link) {
+      Joint& joint = model_.joints_[model_.links_[link].parent_joint];
+      joint.parent_body = model_.link_body_[joint.parent_link];
+      if (joint.type == JointType::Fixed) {
+        model_.link_body_[link] = joint.parent_body;
+        model_.X_BL_[link] = model_.X_BL_[joint.parent_link] * joint.X_PJ;
+      } else {
+        startBody(link, model_.links_[link].parent_joint, joint.parent_body);
+      }
+      joint.child_body = model_.link_body_[link];
+    }
+    for (int link = 0; link < n; ++link) {
+      Body& body = model_.bodies_[model_.link_body_[link]];
+      const Eigen::Isometry3d& X_BL = model_.X_BL_[link];
+      const Link& source = model_.links_[link];
+      body.links.push_back(link);
+      body.link_frames.emplace_back(link, X_BL);
+      body.inertial = combine(body.inertial, source.inertial, X_BL);
+      for (Shape shape : source.collisions) {
+        shape.pose = X_BL * shape.pose;
+        body.collisions.push_back(shape);
+      }
+      for (Shape shape : source.visuals) {
+        shape.pose = X_BL * shape.pose;
+        body.visuals.push_back(shape);
+      }
+      model_.total_mass_ += source.inertial.mass;
+    }
+    for (std::size_t b = 1; b < model_.bodies_.size(); ++b) {
+      const Body& body = model_.bodies_[b];
+      if (body.inertial.mass <= 0.0)
+        throw InputError(source_, linkField(body.name, "mass"),
+                         "joint '" + model_.joints_[body.parent_joint].name +
+                             "' moves links without mass: a moving body needs positive mass");
+    }
+    if (model_.bodies_[0].inertial.mass <= 0.0 && !model_.bodies_[0].collisions.empty())
+      throw InputError(source_, linkField(model_.bodies_[0].name, "mass"), "root body has collision geometry but no mass");
+  }
+
+  const urdf::ModelInterface& urdf_;
+  std::string source_;
+  RobotModel model_;
+};
+
+RobotModel RobotModel::parse(const std::string& xml, const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = parseWithUrdfdom(xml, source);
+  return RobotModelBuilder(*urdf, source).build();
+}
+
+RobotModel RobotModel::loadFile(const std::string& path) {
+  core::requireReadableFile(path);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw InputError(path, "", "cannot be read", core::ExitCode::MissingFile);
+  return parse(text.str(), path);
+}
+
+int RobotModel::linkIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::jointIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    if (joints_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::bodyIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (bodies_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::qIndex(const std::string& joint_name) const {
+  const int joint = jointIndex(joint_name);
+  if (joint < 0 || joints_[joint].q_index < 0)
+    throw core::Error(core::ExitCode::Internal,
+                      "robot '" + name_ + "' has no movable joint '" + joint_name + "'");
+  return joints_[joint].q_index;
+}
+
+Eigen::Isometry3d RobotModel::jointFrameInParentBody(int joint) const {
+  const Joint& j = joints_.at(joint);
+  return X_BL_[j.parent_link] * j.X_PJ;
+}
+
+std::vector<Eigen::Isometry3d> RobotModel::linkPoses(const Eigen::Isometry3d& X_WRoot,
+                                                     const Eigen::VectorXd& q) const {
+  if (q.size() != dof())
+    throw std::invalid_argument("linkPoses: q has " + std::to_string(q.size()) + " entries, robot has " +
+                                std::to_string(dof()) + " movable joints");
+  std::vector<Eigen::Isometry3d> X_WL(links_.size(), X_WRoot);
+  for (const Joint& joint : joints_) {
+    const double qj = joint.q_index >= 0 ? q[joint.q_index] : 0.0;
+    X_WL[joint.child_link] = X_WL[joint.parent_link] * joint.X_PJ * jointMotion(joint, qj);
+  }
+  return X_WL;
+}
+
+std::vector<Eigen::Isometry3d> RobotModel::bodyPoses(const std::vector<Eigen::Isometry3d>& link_poses) const {
+  std::vector<Eigen::Isometry3d> X_WB;
+  X_WB.reserve(bodies_.size());
+  for (const Body& body : bodies_) X_WB.push_back(link_poses.at(body.root_link));
+  return X_WB;
+}
+
+Eigen::AlignedBox3d shapeBounds(const Shape& shape, const Eigen::Isometry3d& X_WS) {
+  const Eigen::Matrix3d R = X_WS.linear();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  switch (shape.kind) {
+    case Shape::Box:
+      half = R.cwiseAbs() * (0.5 * shape.size);
+      break;
+    case Shape::Cylinder: {
+      const Eigen::Vector3d a = R.col(2);
+      for (int i = 0; i < 3; ++i)
+        half[i] = shape.size[0] * std::sqrt(std::max(0.0, 1.0 - a[i] * a[i])) + 0.5 * shape.size[1] * std::abs(a[i]);
+      break;
+    }
+    case Shape::Sphere:
+      half = Eigen::Vector3d::Constant(shape.size[0]);
+      break;
+  }
+  return Eigen::AlignedBox3d(X_WS.translation() - half, X_WS.translation() + half);
+}
+
+Eigen::AlignedBox3d RobotModel::collisionBounds(const std::vector<Eigen::Isometry3d>& link_poses) const {
+  Eigen::AlignedBox3d bounds;  // default-constructed: empty
+  for (std::size_t l = 0; l < links_.size(); ++l)
+    for (const Shape& shape : links_[l].collisions)
+      bounds.extend(shapeBounds(shape, link_poses.at(l) * shape.pose));
+  return bounds;
+}
+
+double RobotModel::standingHeight() const {
+  const Eigen::AlignedBox3d bounds =
+      collisionBounds(linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(dof())));
+  return bounds.isEmpty() ? 0.0 : bounds.sizes().z();
+}
+
+Eigen::Vector3d RobotModel::centreOfMass(const std::vector<Eigen::Isometry3d>& link_poses) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t l = 0; l < links_.size(); ++l)
+    sum += links_[l].inertial.mass * (link_poses.at(l) * links_[l].inertial.com);
+  return total_mass_ > 0.0 ? Eigen::Vector3d(sum / total_mass_) : Eigen::Vector3d(link_poses.at(0).translation());
+}
+
+RobotModel defaultRobot() {
+  return RobotModel::parse(std::string(embedded::gorilla2_urdf, embedded::gorilla2_urdf_size), "<gorilla2>");
+}
+
+}  // namespace mloco::robots

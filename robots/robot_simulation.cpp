@@ -1,0 +1,159 @@
+#include "robots/robot_simulation.hpp"
+
+#include <cmath>
+
+#include "core/errors.hpp"
+
+namespace mloco::robots {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Rotates X_WRoot about the line through `pivot` along `axis` by `angle`.
+Eigen::Isometry3d rotateAbout(const Eigen::Isometry3d& X, const Eigen::Vector3d& pivot,
+                              const Eigen::Vector3d& axis, double angle) {
+  Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+  R.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = pivot;
+  return T * R * T.inverse() * X;
+}
+
+double groundHeightAt(const world::WorldSpec& w, const Eigen::Vector2d& p) {
+  double h = w.ground.height;
+  for (const auto& patch : w.patches)
+    if (patch.area.contains(p)) h = std::max(h, patch.top);
+  return h;
+}
+
+}  // namespace
+
+StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
+                       const world::StartSpec& start) {
+  StartPose pose;
+  pose.q = Eigen::VectorXd::Zero(model.dof());
+  if (start.mode == world::StartSpec::Mode::Stand) {
+    pose.X_WRoot.linear() =
+        Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const auto links = model.linkPoses(pose.X_WRoot, pose.q);
+    const double lowest = model.collisionBounds(links).min().z();
+    const double ground = groundHeightAt(w, start.position);
+    pose.X_WRoot.translation() =
+        Eigen::Vector3d(start.position.x(), start.position.y(), ground - lowest + 0.001);
+    return pose;
+  }
+  const world::BranchSpec* branch = w.findBranch(start.branch);
+  if (!branch)
+    throw core::InputError(w.source, "start.branch", "no branch named '" + start.branch + "'");
+  const world::BranchSpec* second = branch;
+  if (!start.second_branch.empty()) {
+    second = w.findBranch(start.second_branch);
+    if (!second)
+      throw core::InputError(w.source, "start.second_branch",
+                             "no branch named '" + start.second_branch + "'");
+  }
+  std::vector<std::string> sides;
+  for (auto h : start.hands) sides.push_back(h == world::Hand::Left ? "l" : "r");
+  for (const auto& side : sides) pose.q[model.qIndex(side + "_shoulder_pitch_joint")] = -kPi;
+  pose.holding = sides;
+  const int grip0 = model.linkIndex(sides[0] + "_gripper");
+  if (grip0 < 0)
+    throw core::InputError(model.source(), sides[0] + "_gripper",
+                           "the robot has no gripper link to hang from");
+  // Put the grip point(s) at the branch centre, then turn the robot about them so its COM hangs
+  // straight below (no start swing, no roll torque on the wrist).
+  auto gripOf = [&](const std::vector<Eigen::Isometry3d>& links) {
+    Eigen::Vector3d grip = links[grip0].translation();
+    if (sides.size() > 1) grip = 0.5 * (grip + links[model.linkIndex(sides[1] + "_gripper")].translation());
+    return grip;
+  };
+  auto links = model.linkPoses(pose.X_WRoot, pose.q);
+  pose.X_WRoot.translation() += branch->center - gripOf(links);
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    links = model.linkPoses(pose.X_WRoot, pose.q);
+    const Eigen::Vector3d grip = gripOf(links);
+    const Eigen::Vector3d d = model.centreOfMass(links) - grip;
+    pose.X_WRoot = rotateAbout(pose.X_WRoot, grip, Eigen::Vector3d::UnitY(), std::atan2(d.x(), -d.z()));
+    if (sides.size() == 1)
+      pose.X_WRoot = rotateAbout(pose.X_WRoot, grip, Eigen::Vector3d::UnitX(), -std::atan2(d.y(), -d.z()));
+  }
+  // Re-centre the grip point(s) on the branch axis after the turns.
+  links = model.linkPoses(pose.X_WRoot, pose.q);
+  Eigen::Vector3d grip = links[grip0].translation();
+  Eigen::Vector3d on_axis = branch->center + (grip - branch->center).dot(branch->direction) * branch->direction;
+  if (sides.size() > 1 && second != branch) {
+    const Eigen::Vector3d g1 = links[model.linkIndex(sides[1] + "_gripper")].translation();
+    const Eigen::Vector3d a1 = second->center + (g1 - second->center).dot(second->direction) * second->direction;
+    grip = 0.5 * (grip + g1);
+    on_axis = 0.5 * (on_axis + a1);
+  }
+  pose.X_WRoot.translation() += on_axis - grip;
+  return pose;
+}
+
+std::vector<world::Marker> defaultMarkers(const RobotModel& model, const OdeRobot& robot) {
+  const std::pair<const char*, const char*> points[] = {
+      {"l_hand", "l_gripper"},      {"r_hand", "r_gripper"},       {"l_elbow", "l_forearm"},
+      {"r_elbow", "r_forearm"},     {"l_shoulder", "l_shoulder_link"}, {"r_shoulder", "r_shoulder_link"},
+      {"neck", "head"},             {"pelvis", "base_link"},       {"l_ankle", "l_ankle_link"},
+      {"r_ankle", "r_ankle_link"}};
+  std::vector<world::Marker> markers;
+  for (const auto& [name, link_name] : points) {
+    const int link = model.linkIndex(link_name);
+    if (link < 0) continue;
+    const int body = model.bodyOfLink(link);
+    world::Marker m;
+    m.name = name;
+    m.body = robot.worldBody(body);
+    m.point_B = model.linkInBody(link).translation() - model.bodies()[body].inertial.com;
+    markers.push_back(m);
+  }
+  return markers;
+}
+
+RobotSimulation::RobotSimulation(const world::WorldSpec& spec, const RobotModel& model,
+                                 const StartPose& start, const SimulationOptions& options)
+    : model_(model),
+      world_(std::make_unique<world::World>(spec, options.seed)),
+      pd_(PdController::fromModel(model, spec.timestep)) {
+  robot_ = std::make_unique<OdeRobot>(model, *world_, start.X_WRoot, start.q, options.fixed_base);
+  for (const auto& side : start.holding) {
+    const int g = robot_->gripper(side);
+    if (g < 0 || !world_->closeGripper(g))
+      throw core::Error(core::ExitCode::BadInput,
+                        "the " + side + " gripper does not reach a branch at the start pose");
+  }
+  mocap_ = std::make_unique<world::MotionCapture>(defaultMarkers(model, *robot_), options.mocap_rate,
+                                                  options.mocap_noise, options.seed);
+  last_tau_ = Eigen::VectorXd::Zero(model.dof());
+  mocap_->update(*world_);
+}
+
+world::StepResult RobotSimulation::step(const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) {
+  return stepTorques(pd_.torques(robot_->positions(), robot_->velocities(), q_des, qd_des));
+}
+
+world::StepResult RobotSimulation::stepTorques(const Eigen::VectorXd& tau) {
+  last_tau_ = robot_->applyTorques(tau);
+  for (int k = 0; k < model_.dof(); ++k) {
+    const Joint& j = model_.joints()[model_.movableJoints()[k]];
+    const double ratio = std::abs(last_tau_[k]) / j.effort;
+    if (ratio > max_effort_ratio_) {
+      max_effort_ratio_ = ratio;
+      max_effort_joint_ = j.name;
+    }
+  }
+  const world::StepResult result = world_->step();
+  robot_->sense();
+  mocap_->update(*world_);
+  if (observer_) observer_(*this);
+  return result;
+}
+
+void RobotSimulation::restore(const SimulationSnapshot& s) {
+  world_->restore(s.world);
+  robot_->restore(s.robot);
+  mocap_->reset(world_->time());
+}
+
+}  // namespace mloco::robots

@@ -1,0 +1,201 @@
+#include "planner/route_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "planner/route_picture.hpp"
+#include "test_course.hpp"
+
+namespace mloco::planner {
+namespace {
+
+using world::EnvironmentMap;
+using world::TerrainClass;
+
+struct Course {
+  EnvironmentMap map = EnvironmentMap::fromWorld(testing::testCourse(), 0.1);
+  ModeSet modes = ModeSet::defaults();
+  RoutePlanner planner{map, modes};
+};
+
+Course& course() {
+  static Course c;
+  return c;
+}
+
+TerrainClass classAt(const EnvironmentMap& map, const Eigen::Vector2d& p) {
+  const auto cell = map.cellAt(p);
+  return map.terrainClass(cell->x(), cell->y());
+}
+
+// States sampled densely along the route (motions are straight lines).
+template <class F>
+void forEachSample(const std::vector<PlanState>& states, F&& f) {
+  for (std::size_t i = 0; i + 1 < states.size(); ++i) {
+    const Eigen::Vector2d a = states[i].position();
+    const Eigen::Vector2d b = states[i + 1].position();
+    const int n = std::max(1, int(std::ceil((b - a).norm() / 0.02)));
+    for (int k = 0; k < n; ++k) f(a + (b - a) * (double(k) / n), states[i].mode, states[i + 1].mode);
+  }
+}
+
+TEST(RoutePlanner, CourseUsesEachModeWhereItFits) {
+  Course& c = course();
+  PlanRequest req;
+  req.from = {1.0, 0.0};
+  req.to = {19.0, 0.0};
+  req.time_budget = 10.0;
+  const PlanResult r = c.planner.plan(req);
+  ASSERT_EQ(r.status, PlanResult::Status::Found);
+  EXPECT_TRUE(c.planner.pathValid(r.states));
+  const int biped = c.modes.index("biped");
+  const int quad = c.modes.index("quadruped");
+  const int brach = c.modes.index("brachiation");
+  double rough_quad = 0.0, rough_total = 0.0;
+  int passage_samples = 0;
+  forEachSample(r.states, [&](const Eigen::Vector2d& p, int ma, int mb) {
+    if (ma != mb) return;  // an in-place transition
+    if (p.x() > 5.0 && p.x() < 7.0) {
+      ++passage_samples;
+      EXPECT_EQ(ma, biped) << "in the passage at x=" << p.x();
+      EXPECT_LT(std::abs(p.y()), 0.33);
+    }
+    const TerrainClass cls = classAt(c.map, p);
+    if (cls == TerrainClass::Rough) {
+      rough_total += 1.0;
+      if (ma == quad) rough_quad += 1.0;
+    }
+    if (cls == TerrainClass::Water) {
+      EXPECT_EQ(ma, brach) << "over water at x=" << p.x();
+    }
+  });
+  EXPECT_GT(passage_samples, 50);
+  ASSERT_GT(rough_total, 0.0);
+  EXPECT_GT(rough_quad / rough_total, 0.95);
+  EXPECT_GT(r.route.lengthIn("brachiation"), 1.8);
+  // Every mode change where the models allow it.
+  ASSERT_EQ(r.route.transitions.size() + 1, r.route.segments.size());
+  ASSERT_GE(r.route.transitions.size(), 3u);
+  for (const auto& t : r.route.transitions)
+    EXPECT_TRUE(c.planner.checker().transitionAllowedAt(c.modes.index(t.from), c.modes.index(t.to), t.where))
+        << t.from << " -> " << t.to << " at " << t.where.transpose();
+  // The objective is travel time plus transition time, and refinement never makes it worse.
+  EXPECT_NEAR(r.route.totalTime(), r.cost, 1e-6);
+  EXPECT_LE(r.cost, r.lattice_cost + 1e-9);
+}
+
+TEST(RoutePlanner, SameSeedSameRoute) {
+  Course& c = course();
+  PlanRequest req;
+  req.from = {1.0, -2.0};
+  req.to = {13.0, 2.0};
+  req.seed = 7;
+  const PlanResult a = c.planner.plan(req);
+  const PlanResult b = c.planner.plan(req);
+  ASSERT_EQ(a.status, PlanResult::Status::Found);
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t i = 0; i < a.states.size(); ++i) {
+    EXPECT_EQ(a.states[i].x, b.states[i].x);
+    EXPECT_EQ(a.states[i].y, b.states[i].y);
+    EXPECT_EQ(a.states[i].mode, b.states[i].mode);
+  }
+}
+
+TEST(RoutePlanner, GoalBehindAWallIsUnreachable) {
+  world::WorldSpec w = testing::testCourse();
+  w.walls.push_back({"dam", {8.0, -3.5}, {8.0, 3.5}, 0.2, 2.0});
+  const EnvironmentMap map = EnvironmentMap::fromWorld(w, 0.1);
+  RoutePlanner planner(map, ModeSet::defaults());
+  PlanRequest req;
+  req.from = {1.0, 0.0};
+  req.to = {12.0, 0.0};
+  req.time_budget = 10.0;
+  const PlanResult r = planner.plan(req);
+  EXPECT_EQ(r.status, PlanResult::Status::Unreachable);
+  EXPECT_TRUE(r.states.empty());
+  EXPECT_LT(r.closest.x(), 8.0);
+  EXPECT_GT(r.closest.x(), 7.0);  // the passage leads right up to the dam
+  EXPECT_NEAR(r.closest_distance, (r.closest - req.to).norm(), 1e-9);
+}
+
+TEST(RoutePlanner, WaterWithoutBranchesIsUnreachable) {
+  world::WorldSpec w = testing::testCourse();
+  w.branches.clear();
+  const EnvironmentMap map = EnvironmentMap::fromWorld(w, 0.1);
+  RoutePlanner planner(map, ModeSet::defaults());
+  PlanRequest req;
+  req.from = {14.0, 0.0};
+  req.to = {19.0, 0.0};
+  const PlanResult r = planner.plan(req);
+  EXPECT_EQ(r.status, PlanResult::Status::Unreachable);
+  EXPECT_LT(r.closest.x(), 15.3);
+}
+
+TEST(RoutePlanner, BadEndpointsAreInputErrors) {
+  Course& c = course();
+  auto expectError = [&](Eigen::Vector2d from, Eigen::Vector2d to, const std::string& field,
+                         const std::string& words) {
+    PlanRequest req;
+    req.from = from;
+    req.to = to;
+    try {
+      c.planner.plan(req);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  expectError({-1.0, 0.0}, {19.0, 0.0}, "from", "outside the map");
+  expectError({1.0, 0.0}, {19.0, 30.0}, "to", "outside the map");
+  expectError({1.0, 0.0}, {5.0, 1.0}, "to", "obstacle");
+  expectError({16.0, 0.0}, {19.0, 0.0}, "from", "no ground mode can stand");
+}
+
+TEST(RoutePlanner, OnlyExactSolutionsAreRoutes) {
+  Course& c = course();
+  PlanRequest req;
+  req.from = {1.0, 0.0};
+  req.to = {19.0, 0.0};
+  req.time_budget = 0.0;  // the search stops at its first poll
+  const PlanResult r = c.planner.plan(req);
+  EXPECT_NE(r.status, PlanResult::Status::Found);
+  EXPECT_TRUE(r.states.empty());
+  EXPECT_TRUE(r.route.segments.empty());
+}
+
+TEST(Route, JsonAndPicture) {
+  Course& c = course();
+  PlanRequest req;
+  req.from = {1.0, 0.0};
+  req.to = {19.0, 0.0};
+  const PlanResult r = c.planner.plan(req);
+  ASSERT_EQ(r.status, PlanResult::Status::Found);
+  const nlohmann::json j = routeToJson(r.route);
+  EXPECT_NEAR(j["total_time"].get<double>(), r.route.totalTime(), 1e-9);
+  ASSERT_EQ(j["segments"].size(), r.route.segments.size());
+  EXPECT_EQ(j["segments"][0]["mode"], r.route.segments[0].mode);
+  EXPECT_EQ(j["transitions"].size(), r.route.transitions.size());
+  EXPECT_EQ(j["segments"][0]["waypoints"][0].size(), 3u);
+
+  const std::string dir = ::testing::TempDir();
+  const std::string png = dir + "/mloco_course.png";
+  const std::string svg = dir + "/mloco_course.svg";
+  std::vector<std::string> names;
+  for (const auto& m : c.modes.modes) names.push_back(m.name);
+  writeRoutePicture(c.map, &r.route, names, png);
+  writeRoutePicture(c.map, &r.route, names, svg);
+  std::ifstream in(png, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_GT(std::filesystem::file_size(svg), 1000u);
+  EXPECT_THROW(writeRoutePicture(c.map, &r.route, names, dir + "/x.bmp"), core::InputError);
+}
+
+}  // namespace
+}  // namespace mloco::planner

@@ -1,0 +1,149 @@
+// Builds the three.js scene of a replay: static world geometry, the robot's bodies (one group per
+// body holding its shapes) and the marker points with their faint paths. W is z-up (REP-103).
+import * as THREE from 'three';
+
+export const PALETTE = [0x0072b2, 0xd55e00, 0x009e73, 0xcc79a7, 0x56b4e9, 0xe69f00, 0x595959, 0x991a1a];
+
+const vec3 = (a) => new THREE.Vector3(a[0], a[1], a[2]);
+
+export function buildWorld(data) {
+  const group = new THREE.Group();
+  group.name = 'world';
+  const scene = data.scene;
+  if (scene.ground.enabled) {
+    const ground = new THREE.Mesh(
+      new THREE.PlaneGeometry(200, 200),
+      new THREE.MeshStandardMaterial({ color: 0xd9ccb0, roughness: 1 }),
+    );
+    ground.position.z = scene.ground.height;
+    group.add(ground);
+    const grid = new THREE.GridHelper(20, 40, 0x9a8c70, 0xb8aa8c);
+    grid.rotation.x = Math.PI / 2;
+    grid.position.z = scene.ground.height + 0.001;
+    group.add(grid);
+  }
+  for (const w of scene.water) {
+    const sx = w.max[0] - w.min[0];
+    const sy = w.max[1] - w.min[1];
+    const isWater = w.kind === 'water';
+    const mesh = new THREE.Mesh(
+      new THREE.BoxGeometry(sx, sy, 0.01),
+      new THREE.MeshStandardMaterial({ color: isWater ? 0x4a90d9 : 0x222222, transparent: true, opacity: 0.85 }),
+    );
+    mesh.position.set(w.min[0] + sx / 2, w.min[1] + sy / 2, scene.ground.height + 0.004);
+    mesh.name = w.name;
+    group.add(mesh);
+  }
+  for (const b of scene.boxes) {
+    const colour = b.kind === 'wall' ? 0x9e9ea8 : 0xc7b899;
+    const mesh = new THREE.Mesh(new THREE.BoxGeometry(...b.size), new THREE.MeshStandardMaterial({ color: colour }));
+    mesh.position.copy(vec3(b.center));
+    mesh.rotation.z = b.yaw;
+    mesh.name = b.name;
+    group.add(mesh);
+  }
+  for (const h of scene.heightfields) group.add(heightfieldMesh(h));
+  for (const b of scene.branches) {
+    const mesh = new THREE.Mesh(
+      new THREE.CylinderGeometry(b.radius, b.radius, b.length, 20),
+      new THREE.MeshStandardMaterial({ color: 0x7a4f26, roughness: 0.9 }),
+    );
+    mesh.position.copy(vec3(b.center));
+    mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), vec3(b.direction).normalize());
+    mesh.name = b.name;
+    group.add(mesh);
+  }
+  return group;
+}
+
+function heightfieldMesh(h) {
+  const positions = [];
+  for (let iy = 0; iy < h.ny; iy++) {
+    for (let ix = 0; ix < h.nx; ix++) {
+      positions.push(h.origin[0] + ix * h.cell, h.origin[1] + iy * h.cell, h.heights[iy * h.nx + ix]);
+    }
+  }
+  const index = [];
+  for (let iy = 0; iy + 1 < h.ny; iy++) {
+    for (let ix = 0; ix + 1 < h.nx; ix++) {
+      const a = iy * h.nx + ix;
+      index.push(a, a + 1, a + h.nx, a + 1, a + h.nx + 1, a + h.nx);
+    }
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  geometry.setIndex(index);
+  geometry.computeVertexNormals();
+  const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xb5a27e, flatShading: true, side: THREE.DoubleSide }));
+  mesh.name = h.name;
+  return mesh;
+}
+
+export function buildRobot(data) {
+  const robot = new THREE.Group();
+  robot.name = 'robot';
+  const bodies = data.bodies.map((body) => {
+    const g = new THREE.Group();
+    g.name = body.name;
+    for (const s of body.shapes) {
+      let geometry;
+      if (s.kind === 'box') geometry = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
+      else if (s.kind === 'cylinder') {
+        // three.js cylinders run along y; recorded ones along the shape's z.
+        geometry = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[1], 18);
+        geometry.rotateX(Math.PI / 2);
+      } else geometry = new THREE.SphereGeometry(s.size[0], 20, 14);
+      const colour = new THREE.Color(s.colour[0], s.colour[1], s.colour[2]);
+      const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: colour, roughness: 0.7 }));
+      mesh.position.copy(vec3(s.position));
+      mesh.quaternion.set(s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
+      g.add(mesh);
+    }
+    robot.add(g);
+    return g;
+  });
+  return { robot, bodies };
+}
+
+export function buildMarkers(data) {
+  const group = new THREE.Group();
+  group.name = 'markers';
+  const points = data.markers.map((name, m) => {
+    const mesh = new THREE.Mesh(
+      new THREE.SphereGeometry(0.025, 12, 8),
+      new THREE.MeshBasicMaterial({ color: PALETTE[m % PALETTE.length] }),
+    );
+    mesh.name = name;
+    group.add(mesh);
+    // The marker's path over the whole episode.
+    const path = [];
+    const base = data.bodies.length * 7 + 3 * m;
+    for (let f = 0; f < data.times.length; f++) {
+      const o = f * data.perFrame + base;
+      path.push(data.frameValues[o], data.frameValues[o + 1], data.frameValues[o + 2]);
+    }
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(path, 3));
+    const line = new THREE.Line(
+      geometry,
+      new THREE.LineBasicMaterial({ color: PALETTE[m % PALETTE.length], transparent: true, opacity: 0.45 }),
+    );
+    group.add(line);
+    return mesh;
+  });
+  return { group, points };
+}
+
+// Bounding box of every body origin over the episode.
+export function motionBounds(data) {
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  for (let f = 0; f < data.times.length; f++) {
+    for (let b = 0; b < data.bodies.length; b++) {
+      const o = f * data.perFrame + 7 * b;
+      box.expandByPoint(v.set(data.frameValues[o], data.frameValues[o + 1], data.frameValues[o + 2]));
+    }
+  }
+  if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 1));
+  return box;
+}

@@ -1,0 +1,347 @@
+#include "world/environment_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/errors.hpp"
+#include "world/rough_terrain.hpp"
+
+namespace mloco::world {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// 1D squared distance transform of f (lower envelope of parabolas), Felzenszwalb & Huttenlocher 2012.
+void transform1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v,
+                 std::vector<float>& z) {
+  const int n = static_cast<int>(f.size());
+  int k = 0;
+  int first = 0;
+  while (first < n && !std::isfinite(f[first])) ++first;
+  if (first == n) {
+    std::fill(d.begin(), d.end(), kInf);
+    return;
+  }
+  v[0] = first;
+  z[0] = -kInf;
+  z[1] = kInf;
+  for (int q = first + 1; q < n; ++q) {
+    if (!std::isfinite(f[q])) continue;
+    float s = 0.0f;
+    while (true) {
+      const int p = v[k];
+      s = ((f[q] + float(q) * q) - (f[p] + float(p) * p)) / (2.0f * (q - p));
+      if (s <= z[k] && k > 0) {
+        --k;
+        continue;
+      }
+      break;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const float diff = float(q - v[k]);
+    d[q] = diff * diff + f[v[k]];
+  }
+}
+
+// Marks every cell the oriented wall box overlaps (a conservative raster).
+void rasteriseWall(EnvironmentMap& map, const WallSpec& wall, std::vector<float>& cls) {
+  const Eigen::Vector2d axis = wall.to - wall.from;
+  const double len = axis.norm();
+  const Eigen::Vector2d u = len > 0.0 ? Eigen::Vector2d(axis / len) : Eigen::Vector2d(1.0, 0.0);
+  const Eigen::Vector2d n(-u.y(), u.x());
+  const Eigen::Vector2d centre = 0.5 * (wall.from + wall.to);
+  const double hl = 0.5 * len;
+  const double hw = 0.5 * wall.thickness;
+  const double r = map.resolution();
+  // Separating-axis test of the cell square against the wall rectangle.
+  const double lo_x = std::min(wall.from.x(), wall.to.x()) - hw - r;
+  const double hi_x = std::max(wall.from.x(), wall.to.x()) + hw + r;
+  const double lo_y = std::min(wall.from.y(), wall.to.y()) - hw - r;
+  const double hi_y = std::max(wall.from.y(), wall.to.y()) + hw + r;
+  const int ix0 = std::max(0, int(std::floor((lo_x - map.origin().x()) / r)));
+  const int ix1 = std::min(map.sizeX() - 1, int(std::floor((hi_x - map.origin().x()) / r)));
+  const int iy0 = std::max(0, int(std::floor((lo_y - map.origin().y()) / r)));
+  const int iy1 = std::min(map.sizeY() - 1, int(std::floor((hi_y - map.origin().y()) / r)));
+  const double half = 0.5 * r;
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const Eigen::Vector2d d = map.cellCenter(ix, iy) - centre;
+      // cell axes (x, y) and wall axes (u, n)
+      const double ex = half * (std::abs(u.x()) + std::abs(u.y()));
+      const double ey = half * (std::abs(n.x()) + std::abs(n.y()));
+      const bool sep_u = std::abs(d.dot(u)) >= hl + ex;
+      const bool sep_n = std::abs(d.dot(n)) >= hw + ey;
+      const double wx = hl * std::abs(u.x()) + hw * std::abs(n.x());
+      const double wy = hl * std::abs(u.y()) + hw * std::abs(n.y());
+      const bool sep_x = std::abs(d.x()) >= half + wx;
+      const bool sep_y = std::abs(d.y()) >= half + wy;
+      if (!(sep_u || sep_n || sep_x || sep_y))
+        cls[map.linear(ix, iy)] = float(TerrainClass::Obstacle);
+    }
+}
+
+template <class F>
+void forCellsIn(const EnvironmentMap& map, const Rect& area, F&& f) {
+  for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int ix = 0; ix < map.sizeX(); ++ix)
+      if (area.contains(map.cellCenter(ix, iy))) f(ix, iy);
+}
+
+// Heights from the same heightfield the simulation uses; roughness is the local standard deviation of
+// the heights over a disc about a footprint's size.
+void fillRough(const EnvironmentMap& map, const WorldSpec& world, const RoughSpec& rough,
+               std::vector<float>& elevation, std::vector<float>& roughness, std::vector<float>& cls) {
+  constexpr double kRoughnessRadius = 0.25;  // [m]
+  const HeightGrid heights = makeRoughHeights(rough);
+  forCellsIn(map, rough.area, [&](int ix, int iy) {
+    const Eigen::Vector2d p = map.cellCenter(ix, iy);
+    const int i = map.linear(ix, iy);
+    elevation[i] = float(world.ground.height + heights.at(p.x(), p.y()));
+    roughness[i] = float(heights.roughnessAt(p.x(), p.y(), kRoughnessRadius));
+    cls[i] = float(TerrainClass::Rough);
+  });
+}
+
+}  // namespace
+
+const char* terrainClassName(TerrainClass c) {
+  switch (c) {
+    case TerrainClass::Ground: return "ground";
+    case TerrainClass::Rough: return "rough";
+    case TerrainClass::Water: return "water";
+    case TerrainClass::Obstacle: return "obstacle";
+    case TerrainClass::OutOfBounds: return "out_of_bounds";
+  }
+  return "unknown";
+}
+
+std::optional<TerrainClass> terrainClassFromName(const std::string& name) {
+  for (int i = 0; i < kTerrainClassCount; ++i)
+    if (name == terrainClassName(TerrainClass(i))) return TerrainClass(i);
+  return std::nullopt;
+}
+
+EnvironmentMap::EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y)
+    : resolution_(resolution), origin_(origin), size_x_(size_x), size_y_(size_y) {
+  if (!(resolution > 0.0) || size_x <= 0 || size_y <= 0)
+    throw core::InputError(source, "size", "a map needs a positive resolution and at least one cell");
+}
+
+Rect EnvironmentMap::bounds() const {
+  return Rect{origin_, origin_ + Eigen::Vector2d(size_x_, size_y_) * resolution_};
+}
+
+std::optional<Eigen::Vector2i> EnvironmentMap::cellAt(const Eigen::Vector2d& p) const {
+  const int ix = int(std::floor((p.x() - origin_.x()) / resolution_));
+  const int iy = int(std::floor((p.y() - origin_.y()) / resolution_));
+  if (!inside(ix, iy)) return std::nullopt;
+  return Eigen::Vector2i(ix, iy);
+}
+
+Eigen::Vector2d EnvironmentMap::cellCenter(int ix, int iy) const {
+  return origin_ + Eigen::Vector2d(ix + 0.5, iy + 0.5) * resolution_;
+}
+
+std::vector<float>& EnvironmentMap::addLayer(const std::string& name, float fill) {
+  auto& l = layers_[name];
+  l.assign(std::size_t(cellCount()), fill);
+  return l;
+}
+
+const std::vector<float>& EnvironmentMap::layer(const std::string& name) const {
+  auto it = layers_.find(name);
+  if (it == layers_.end()) throw core::InputError(source, "layers." + name, "no such layer");
+  return it->second;
+}
+
+std::vector<float>& EnvironmentMap::layer(const std::string& name) {
+  auto it = layers_.find(name);
+  if (it == layers_.end()) throw core::InputError(source, "layers." + name, "no such layer");
+  return it->second;
+}
+
+std::vector<std::string> EnvironmentMap::layerNames() const {
+  std::vector<std::string> out;
+  for (const auto& kv : layers_) out.push_back(kv.first);
+  return out;
+}
+
+TerrainClass EnvironmentMap::terrainClass(int ix, int iy, bool* known) const {
+  if (known) *known = true;
+  if (!inside(ix, iy)) return TerrainClass::OutOfBounds;
+  const int i = linear(ix, iy);
+  const float c = layer(layers::kTerrainClass)[i];
+  const float e = layer(layers::kElevation)[i];
+  if (std::isnan(c) || std::isnan(e)) {
+    if (known) *known = false;
+    return std::isnan(c) ? TerrainClass::OutOfBounds : TerrainClass(int(c));
+  }
+  return TerrainClass(int(c));
+}
+
+void EnvironmentMap::updateClearance() {
+  std::vector<bool> blocked(std::size_t(cellCount()), false);
+  for (int iy = 0; iy < size_y_; ++iy)
+    for (int ix = 0; ix < size_x_; ++ix) {
+      bool known = true;
+      const TerrainClass c = terrainClass(ix, iy, &known);
+      blocked[linear(ix, iy)] = !known || c == TerrainClass::Obstacle || c == TerrainClass::OutOfBounds;
+    }
+  std::vector<float> d = distanceTransform(blocked, size_x_, size_y_, true);
+  const float shift = float(0.5 * std::sqrt(2.0));
+  for (auto& v : d) v = std::max(0.0f, (v - shift) * float(resolution_));
+  layers_[layers::kClearance] = std::move(d);
+}
+
+void EnvironmentMap::validate() const {
+  for (const char* required : {layers::kElevation, layers::kTerrainClass})
+    if (!hasLayer(required)) throw core::InputError(source, std::string("layers.") + required, "missing");
+  for (const auto& kv : layers_) {
+    const bool any_known = std::any_of(kv.second.begin(), kv.second.end(), [](float v) { return !std::isnan(v); });
+    if (!any_known)
+      throw core::InputError(source, "layers." + kv.first, "every cell is unknown (NaN): the layer holds no data");
+  }
+  for (float c : layer(layers::kTerrainClass))
+    if (!std::isnan(c) && (c < 0.0f || c >= float(kTerrainClassCount) || c != std::floor(c)))
+      throw core::InputError(source, "layers.terrain_class",
+                             "value " + std::to_string(c) + " is not a terrain class code (0..4)");
+}
+
+std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_x, int size_y,
+                                     bool edge_blocked) {
+  // Pad by one cell so that the map edge acts as a blocked border when asked.
+  const int pad = edge_blocked ? 1 : 0;
+  const int wx = size_x + 2 * pad;
+  const int wy = size_y + 2 * pad;
+  std::vector<float> grid(std::size_t(wx) * wy, kInf);
+  for (int iy = 0; iy < wy; ++iy)
+    for (int ix = 0; ix < wx; ++ix) {
+      const int x = ix - pad;
+      const int y = iy - pad;
+      const bool b = (x < 0 || y < 0 || x >= size_x || y >= size_y) ? true : bool(blocked[std::size_t(y) * size_x + x]);
+      if (b) grid[std::size_t(iy) * wx + ix] = 0.0f;
+    }
+  const int n = std::max(wx, wy);
+  std::vector<float> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (int ix = 0; ix < wx; ++ix) {
+    f.resize(wy);
+    d.resize(wy);
+    for (int iy = 0; iy < wy; ++iy) f[iy] = grid[std::size_t(iy) * wx + ix];
+    transform1d(f, d, v, z);
+    for (int iy = 0; iy < wy; ++iy) grid[std::size_t(iy) * wx + ix] = d[iy];
+  }
+  f.resize(wx);
+  d.resize(wx);
+  for (int iy = 0; iy < wy; ++iy) {
+    for (int ix = 0; ix < wx; ++ix) f[ix] = grid[std::size_t(iy) * wx + ix];
+    transform1d(f, d, v, z);
+    for (int ix = 0; ix < wx; ++ix) grid[std::size_t(iy) * wx + ix] = d[ix];
+  }
+  std::vector<float> out(std::size_t(size_x) * size_y);
+  for (int y = 0; y < size_y; ++y)
+    for (int x = 0; x < size_x; ++x)
+      out[std::size_t(y) * size_x + x] = std::sqrt(grid[std::size_t(y + pad) * wx + (x + pad)]);
+  return out;
+}
+
+EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resolution) {
+  const Eigen::Vector2d extent = world.bounds.max - world.bounds.min;
+  const int nx = std::max(1, int(std::ceil(extent.x() / resolution - 1e-9)));
+  const int ny = std::max(1, int(std::ceil(extent.y() / resolution - 1e-9)));
+  EnvironmentMap map(resolution, world.bounds.min, nx, ny);
+  map.source = world.source.empty() ? world.name : world.source;
+  const float ground = world.ground.enabled ? float(world.ground.height) : kNaN;
+  auto& elevation = map.addLayer(layers::kElevation, ground);
+  auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN);
+  auto& cls = map.addLayer(layers::kTerrainClass,
+                           world.ground.enabled ? float(TerrainClass::Ground) : float(TerrainClass::Water));
+  for (const auto& patch : world.patches)
+    forCellsIn(map, patch.area, [&](int ix, int iy) {
+      const int i = map.linear(ix, iy);
+      elevation[i] = float(patch.top);
+      roughness[i] = 0.0f;
+      cls[i] = float(TerrainClass::Ground);
+    });
+  for (const auto& rough : world.rough) fillRough(map, world, rough, elevation, roughness, cls);
+  for (const auto& water : world.water)
+    forCellsIn(map, water.area, [&](int ix, int iy) {
+      const int i = map.linear(ix, iy);
+      elevation[i] = float(world.ground.height - water.depth);
+      roughness[i] = 0.0f;
+      cls[i] = float(TerrainClass::Water);
+    });
+  for (const auto& wall : world.walls) rasteriseWall(map, wall, cls);
+  map.walls_ = world.walls;
+  map.branches_ = world.branches;
+  map.updateClearance();
+  return map;
+}
+
+double horizontalDistanceToBranch(const BranchSpec& branch, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d c = branch.center.head<2>();
+  Eigen::Vector2d dir = branch.direction.head<2>() * (0.5 * branch.length);
+  const Eigen::Vector2d a = c - dir;
+  const Eigen::Vector2d b = c + dir;
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, double grasp_min,
+                                   double grasp_max, double spacing) {
+  BranchNetwork net;
+  const auto& branches = map.branches();
+  std::vector<std::pair<int, int>> range;  // first, count of each branch's points
+  for (int b = 0; b < int(branches.size()); ++b) {
+    const auto& br = branches[b];
+    const Eigen::Vector3d dir = br.direction.normalized();
+    const int n = std::max(1, int(std::floor(br.length / spacing)) + 1);
+    range.emplace_back(int(net.points.size()), n);
+    for (int k = 0; k < n; ++k) {
+      const double s = n == 1 ? 0.0 : -0.5 * br.length + br.length * k / (n - 1);
+      GraspPoint g;
+      g.branch = b;
+      g.position = br.center + dir * s;
+      g.height_above_ground = std::numeric_limits<double>::quiet_NaN();
+      if (auto cell = map.cellAt(g.position.head<2>())) {
+        const float e = map.at(layers::kElevation, cell->x(), cell->y());
+        if (!std::isnan(e)) {
+          g.height_above_ground = g.position.z() - e;
+          g.from_ground = g.height_above_ground >= grasp_min && g.height_above_ground <= grasp_max;
+        }
+      }
+      net.points.push_back(g);
+    }
+  }
+  net.links_from.assign(net.points.size(), {});
+  auto link = [&](int i, int j) {
+    const double d = (net.points[i].position - net.points[j].position).norm();
+    net.links_from[i].push_back(int(net.links.size()));
+    net.links.push_back({i, j, d});
+    net.links_from[j].push_back(int(net.links.size()));
+    net.links.push_back({j, i, d});
+  };
+  for (int b = 0; b < int(range.size()); ++b) {
+    const auto [first, count] = range[b];
+    for (int k = 0; k + 1 < count; ++k) link(first + k, first + k + 1);
+    for (int c = b + 1; c < int(range.size()); ++c)
+      for (int i = first; i < first + count; ++i)
+        for (int j = range[c].first; j < range[c].first + range[c].second; ++j)
+          if ((net.points[i].position - net.points[j].position).norm() <= reach) link(i, j);
+  }
+  return net;
+}
+
+}  // namespace mloco::world

@@ -1,0 +1,129 @@
+#pragma once
+// The environment as a layered 2.5D grid (in the manner of ETH's grid_map) plus the branch network.
+// Cell (ix, iy) covers [origin + (ix, iy) * resolution, origin + (ix + 1, iy + 1) * resolution) in the
+// ground plane of W. Layers are named float grids; NaN means unknown, and unknown is never traversable.
+// Standard layers: "elevation" [m], "roughness" [m], "terrain_class" (a TerrainClass code),
+// "clearance" [m] (distance to the nearest obstacle, out-of-bounds or unknown cell). See docs/map-format.md.
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "world/world_spec.hpp"
+
+namespace mloco::world {
+
+/// What the ground of a cell is. The code is the value stored in the "terrain_class" layer.
+enum class TerrainClass : std::uint8_t { Ground = 0, Rough = 1, Water = 2, Obstacle = 3, OutOfBounds = 4 };
+constexpr int kTerrainClassCount = 5;
+
+/// "ground", "rough", "water", "obstacle", "out_of_bounds".
+const char* terrainClassName(TerrainClass c);
+/// The class named `name`, or nullopt.
+std::optional<TerrainClass> terrainClassFromName(const std::string& name);
+
+namespace layers {
+constexpr const char* kElevation = "elevation";
+constexpr const char* kRoughness = "roughness";
+constexpr const char* kTerrainClass = "terrain_class";
+constexpr const char* kClearance = "clearance";
+}  // namespace layers
+
+class EnvironmentMap {
+ public:
+  /// An empty map of size_x * size_y cells of `resolution` [m], lower-left corner at `origin` [m].
+  EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y);
+
+  /// Rasterises a world: patches and ground set elevation, rough areas get class Rough and the
+  /// heights and roughness of their heightfield, water/gaps class Water, walls class Obstacle (every
+  /// cell a wall overlaps) and are kept as geometry; branches are copied. Ends with updateClearance().
+  static EnvironmentMap fromWorld(const WorldSpec& world, double resolution);
+
+  double resolution() const { return resolution_; }
+  const Eigen::Vector2d& origin() const { return origin_; }
+  int sizeX() const { return size_x_; }
+  int sizeY() const { return size_y_; }
+  int cellCount() const { return size_x_ * size_y_; }
+  /// Extent of the map in W [m].
+  Rect bounds() const;
+  std::string source;  ///< file or world the map came from, for error messages
+
+  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < size_x_ && iy < size_y_; }
+  /// The cell containing `p`, or nullopt outside the map.
+  std::optional<Eigen::Vector2i> cellAt(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d cellCenter(int ix, int iy) const;
+  int linear(int ix, int iy) const { return iy * size_x_ + ix; }
+
+  /// Adds (or resets) a layer filled with `fill`.
+  std::vector<float>& addLayer(const std::string& name, float fill);
+  bool hasLayer(const std::string& name) const { return layers_.count(name) > 0; }
+  /// Throws core::InputError(source, name, "no such layer") if missing.
+  const std::vector<float>& layer(const std::string& name) const;
+  std::vector<float>& layer(const std::string& name);
+  std::vector<std::string> layerNames() const;
+  float at(const std::string& name, int ix, int iy) const { return layer(name)[linear(ix, iy)]; }
+
+  /// Class of a cell; NaN in terrain_class or elevation, or a point outside, reads OutOfBounds/unknown.
+  /// `known` (optional) receives false for unknown cells.
+  TerrainClass terrainClass(int ix, int iy, bool* known = nullptr) const;
+
+  /// Recomputes the "clearance" layer: Euclidean distance [m] from each cell centre to the nearest
+  /// blocked cell (obstacle, out of bounds, unknown), minus half a cell diagonal, so that it is a lower
+  /// bound of the distance to any point of a blocked cell. Cells beyond the map edge count as blocked.
+  void updateClearance();
+
+  /// Throws core::InputError if a layer holds no known value, or terrain_class holds a value that is no
+  /// class code, or a required layer (elevation, terrain_class) is missing.
+  void validate() const;
+
+  const std::vector<WallSpec>& walls() const { return walls_; }
+  std::vector<WallSpec>& walls() { return walls_; }
+  const std::vector<BranchSpec>& branches() const { return branches_; }
+  std::vector<BranchSpec>& branches() { return branches_; }
+
+ private:
+  double resolution_;
+  Eigen::Vector2d origin_;
+  int size_x_;
+  int size_y_;
+  std::map<std::string, std::vector<float>> layers_;
+  std::vector<WallSpec> walls_;
+  std::vector<BranchSpec> branches_;
+};
+
+/// Exact Euclidean distance transform (Felzenszwalb-Huttenlocher): for each cell of a size_x * size_y
+/// grid, the distance in cells from its centre to the nearest centre of a cell with `blocked` true.
+/// Cells beyond the grid edge count as blocked when `edge_blocked`. Grids without blocked cells get +inf.
+std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_x, int size_y,
+                                     bool edge_blocked);
+
+/// Where the branches can be held, and which holds reach which. Built for one brachiation reach.
+struct BranchNetwork {
+  struct GraspPoint {
+    int branch = 0;               ///< index into EnvironmentMap::branches()
+    Eigen::Vector3d position;     ///< on the branch axis [m] in W
+    double height_above_ground = 0.0;  ///< [m]; NaN over unknown ground
+    bool from_ground = false;     ///< grasp height within range: can be grasped standing below it
+  };
+  struct Link {
+    int from = 0;
+    int to = 0;
+    double distance = 0.0;  ///< [m], 3D
+  };
+  std::vector<GraspPoint> points;
+  std::vector<Link> links;                      ///< both directions listed
+  std::vector<std::vector<int>> links_from;     ///< indices into links, per point
+
+  /// Grasp points every `spacing` [m] along each branch (at least its centre); links between points no
+  /// farther apart than `reach` [m] (on the same branch: neighbours only); `from_ground` where the branch
+  /// is between grasp_min and grasp_max [m] above the map's elevation.
+  static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min,
+                             double grasp_max, double spacing);
+};
+
+/// Horizontal distance [m] from `p` to the axis segment of `branch`.
+double horizontalDistanceToBranch(const BranchSpec& branch, const Eigen::Vector2d& p);
+
+}  // namespace mloco::world

@@ -1,0 +1,178 @@
+#pragma once
+// The ODE world of one episode: terrain and branches from a WorldSpec, the bodies that callers add
+// (the robot), contacts, hook grasps on branches, per-link contact sensing, a divergence check every
+// step, and bit-exact snapshot/restore. One World per episode; never share one between threads.
+#include <ode/ode.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "world/world_spec.hpp"
+
+namespace mloco::world {
+
+/// Pose and twist of one body in W.
+struct BodyState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero(); ///< [rad/s]
+  /// ODE's own rotation matrix (3x4, row-major) kept beside the quaternion so that a restore puts
+  /// back the exact bits: ODE would renormalise a quaternion set through its API.
+  std::array<double, 12> ode_rotation{};
+};
+
+/// What a step produced. `diverged` ends the episode; `message` names the step and the body.
+struct StepResult {
+  bool diverged = false;
+  std::string message;
+};
+
+/// A hook grasp of a gripper on a branch: a passive hinge about the branch axis.
+struct GraspState {
+  int gripper = -1;
+  int branch = -1;
+  Eigen::Vector3d anchor_W = Eigen::Vector3d::Zero();  ///< hinge anchor on the branch axis [m]
+  BodyState hand_at_grasp;  ///< hand state when the grasp formed (recreates the joint bit-exactly)
+};
+
+/// Everything needed to continue an episode exactly from here (controllers keep their own state).
+struct Snapshot {
+  double time = 0.0;
+  std::uint64_t steps = 0;
+  unsigned long rng_seed = 0;
+  std::vector<BodyState> bodies;
+  std::vector<GraspState> grasps;  ///< in creation order
+  std::vector<bool> armed;
+};
+
+/// Limits of the divergence check.
+struct DivergenceLimits {
+  double max_speed = 50.0;           ///< [m/s]
+  double max_angular_speed = 300.0;  ///< [rad/s]
+  double max_distance = 1000.0;      ///< from the origin [m]
+};
+
+class World {
+ public:
+  /// Builds terrain and branches. Calls dRandSetSeed(seed) so each episode starts the solver's
+  /// random generator alike.
+  World(const WorldSpec& spec, std::uint32_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const WorldSpec& spec() const { return spec_; }
+  dWorldID ode() const { return world_; }
+  double time() const { return time_; }              ///< simulated time [s]
+  double timestep() const { return spec_.timestep; } ///< [s]
+  std::uint64_t steps() const { return steps_; }
+
+  // --- bodies ---------------------------------------------------------------------------------
+  /// Registers a body for divergence checks, snapshots and recordings; returns its index.
+  int addBody(dBodyID body, const std::string& name);
+  int bodyCount() const { return static_cast<int>(bodies_.size()); }
+  dBodyID body(int index) const { return bodies_.at(index).id; }
+  const std::string& bodyName(int index) const { return bodies_.at(index).name; }
+  BodyState bodyState(int index) const;
+  /// Adds a collision geom of robot body `body` (index from addBody) that belongs to URDF link
+  /// `link` (any caller-chosen id, reported back by linkContactForce). Robot geoms do not collide
+  /// with each other.
+  void addRobotGeom(dGeomID geom, int body, int link);
+
+  // --- grippers and grasps ----------------------------------------------------------------------
+  /// A gripper on body `body` whose grip point sits at `grip_point_B` in the body frame. It can
+  /// hold a branch whose surface is within `capture_distance` [m] of the grip point.
+  int addGripper(const std::string& name, int body, const Eigen::Vector3d& grip_point_B,
+                 double capture_distance = 0.03);
+  int gripperCount() const { return static_cast<int>(grippers_.size()); }
+  const std::string& gripperName(int gripper) const { return grippers_.at(gripper).name; }
+  /// Closes the gripper now: it holds the nearest branch if that is within the capture distance.
+  /// Returns true when it holds a branch.
+  bool closeGripper(int gripper);
+  /// Closes the gripper at the first step its grip point comes within the capture distance of a
+  /// branch (a grasp reflex); stays armed until it holds or is opened.
+  void armGripper(int gripper);
+  void openGripper(int gripper);
+  bool holding(int gripper) const { return heldBranch(gripper) >= 0; }
+  int heldBranch(int gripper) const;  ///< branch index, or -1
+  bool armed(int gripper) const { return grippers_.at(gripper).armed; }
+  Eigen::Vector3d gripPoint(int gripper) const;  ///< in W [m]
+  /// Distance from the grip point to the surface of `branch` (negative inside) [m].
+  double distanceToBranch(int gripper, int branch) const;
+  /// Force that the held branch exerts on the hand [N] in W, from ODE joint feedback of the last
+  /// step; zero when not holding.
+  Eigen::Vector3d graspForce(int gripper) const;
+  int branchIndex(const std::string& name) const;  ///< -1 when absent
+
+  // --- sensing ----------------------------------------------------------------------------------
+  /// Sum of contact forces on the geoms of `link` in the last step [N] in W.
+  Eigen::Vector3d linkContactForce(int link) const;
+  int contactCount() const { return last_contact_count_; }  ///< contacts in the last step
+
+  // --- stepping ---------------------------------------------------------------------------------
+  /// Collides, steps ODE by one timestep, reads joint feedback, checks every body. The caller
+  /// applies its joint torques before each step.
+  StepResult step();
+  void setDivergenceLimits(const DivergenceLimits& limits) { limits_ = limits; }
+
+  Snapshot snapshot() const;
+  void restore(const Snapshot& snapshot);
+
+ private:
+  struct Body {
+    dBodyID id;
+    std::string name;
+  };
+  struct GeomTag;
+  struct Gripper {
+    std::string name;
+    int body;
+    Eigen::Vector3d grip_point_B;
+    double capture_distance;
+    bool armed = false;
+    int grasp = -1;  ///< index into grasps_, or -1
+  };
+  struct Grasp {
+    GraspState state;
+    dJointID joint;
+    dJointFeedback feedback;
+  };
+
+  void buildTerrain();
+  void buildBranches();
+  dGeomID addStaticGeom(dGeomID geom, int kind, int index);
+  void createGraspJoint(Grasp& grasp);
+  bool tryGrasp(int gripper);
+  void releaseGrasp(int gripper);
+  static void nearCallback(void* data, dGeomID o1, dGeomID o2);
+  void collide(dGeomID o1, dGeomID o2);
+  StepResult checkBodies() const;
+
+  WorldSpec spec_;
+  dWorldID world_ = nullptr;
+  dSpaceID env_space_ = nullptr;
+  dSpaceID robot_space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  std::vector<std::unique_ptr<GeomTag>> tags_;
+  std::vector<dGeomID> static_geoms_;
+  std::vector<dHeightfieldDataID> heightfields_;
+  std::vector<std::vector<double>> heightfield_samples_;
+  std::vector<Body> bodies_;
+  std::vector<Gripper> grippers_;
+  std::vector<std::unique_ptr<Grasp>> grasps_;  ///< live grasps in creation order
+  std::vector<dJointFeedback> contact_feedback_;
+  std::vector<std::pair<int, int>> contact_links_;  ///< per contact: robot link, 1 or 2 (which side)
+  std::vector<Eigen::Vector3d> link_forces_;
+  int last_contact_count_ = 0;
+  DivergenceLimits limits_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace mloco::world

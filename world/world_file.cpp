@@ -1,0 +1,418 @@
+#include "world/world_file.hpp"
+
+#include "core/errors.hpp"
+#include "core/yaml_node.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace mloco::embedded {
+extern const char default_world[];
+extern const std::size_t default_world_size;
+}  // namespace mloco::embedded
+
+namespace mloco::world {
+namespace {
+
+using core::YamlNode;
+
+constexpr double kMaxTimestep = 0.01;  // [s]; coarser steps make the 1 kHz PD layer unstable
+
+std::string format(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string formatVec(const Eigen::Vector2d& v) {
+  return "[" + format(v.x()) + ", " + format(v.y()) + "]";
+}
+
+/// The elements of an optional list; an absent or empty (`key:`) list has none.
+std::vector<YamlNode> listOf(const YamlNode& root, const std::string& key) {
+  const auto list = root.find(key);
+  if (!list || list->isNull()) return {};
+  return list->items();
+}
+
+/// Remembers which field defined each name, so that a duplicate names both places.
+class NameRegistry {
+ public:
+  void add(const std::string& name, const YamlNode& where) {
+    const auto [it, inserted] = paths_.emplace(name, where.path());
+    if (!inserted) where.fail("duplicate name '" + name + "' (already used by " + it->second + ")");
+  }
+
+ private:
+  std::map<std::string, std::string> paths_;
+};
+
+/// {min: [x, y], max: [x, y]} with min < max on both axes.
+Rect readRect(const YamlNode& node) {
+  node.allowKeys({"min", "max"});
+  Rect rect{node.at("min").asVec2(), node.at("max").asVec2()};
+  if (!(rect.min.x() < rect.max.x() && rect.min.y() < rect.max.y()))
+    node.fail("min " + formatVec(rect.min) + " must be below max " + formatVec(rect.max) +
+              " in both x and y");
+  return rect;
+}
+
+bool rectInside(const Rect& inner, const Rect& outer) {
+  return outer.contains(inner.min) && outer.contains(inner.max);
+}
+
+void requireInside(const Rect& bounds, const Rect& area, const YamlNode& where) {
+  if (!rectInside(area, bounds))
+    where.fail("area " + formatVec(area.min) + ".." + formatVec(area.max) +
+               " is outside the world bounds " + formatVec(bounds.min) + ".." +
+               formatVec(bounds.max));
+}
+
+void requireInside(const Rect& bounds, const Eigen::Vector2d& point, const YamlNode& where,
+                   const std::string& what) {
+  if (!bounds.contains(point))
+    where.fail(what + " " + formatVec(point) + " is outside the world bounds " +
+               formatVec(bounds.min) + ".." + formatVec(bounds.max));
+}
+
+/// A non-zero vector, normalised.
+Eigen::Vector3d readDirection(const YamlNode& node) {
+  const Eigen::Vector3d v = node.asVec3();
+  const double norm = v.norm();
+  if (!(norm > 1e-9)) node.fail("direction must not be the zero vector");
+  return v / norm;
+}
+
+std::string defaultName(const char* prefix, std::size_t index) {
+  return prefix + std::to_string(index + 1);
+}
+
+std::string readName(const YamlNode& item, const char* prefix, std::size_t index) {
+  const auto name = item.find("name");
+  if (!name) return defaultName(prefix, index);
+  const std::string text = name->asString();
+  if (text.empty()) name->fail("name must not be empty");
+  return text;
+}
+
+/// Both ends of a branch lie inside the bounds (in the ground plane).
+void requireBranchInside(const Rect& bounds, const BranchSpec& branch, const YamlNode& where) {
+  const Eigen::Vector3d half = 0.5 * branch.length * branch.direction;
+  for (const Eigen::Vector3d& end : {Eigen::Vector3d(branch.center - half),
+                                     Eigen::Vector3d(branch.center + half)})
+    requireInside(bounds, Eigen::Vector2d(end.x(), end.y()), where,
+                  "branch '" + branch.name + "' end");
+}
+
+void readGround(const YamlNode& node, GroundSpec& ground) {
+  node.allowKeys({"enabled", "height", "friction"});
+  ground.enabled = node.flag("enabled", ground.enabled);
+  ground.height = node.number("height", ground.height);
+  ground.friction = node.nonNegative("friction", ground.friction);
+}
+
+void readPatches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "patches");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "area", "top"});
+    PatchSpec patch;
+    patch.name = readName(item, "patch", i);
+    names.add(patch.name, item);
+    patch.area = readRect(item.at("area"));
+    requireInside(world.bounds, patch.area, item.at("area"));
+    const YamlNode top = item.at("top");
+    patch.top = top.asNumber();
+    if (world.ground.enabled && !(patch.top > world.ground.height))
+      top.fail("patch top " + format(patch.top) + " must be above the ground height " +
+               format(world.ground.height));
+    world.patches.push_back(patch);
+  }
+}
+
+void readRough(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "rough");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "area", "amplitude", "cell", "seed"});
+    RoughSpec rough;
+    rough.name = readName(item, "rough", i);
+    names.add(rough.name, item);
+    rough.area = readRect(item.at("area"));
+    requireInside(world.bounds, rough.area, item.at("area"));
+    rough.amplitude = item.nonNegative("amplitude", rough.amplitude);
+    rough.cell = item.positive("cell", rough.cell);
+    const Eigen::Vector2d size = rough.area.max - rough.area.min;
+    if (size.minCoeff() < 2.0 * rough.cell)
+      (item.has("cell") ? item.at("cell") : item).fail("cell " + format(rough.cell) +
+                           " is too coarse: the area needs at least 2 cells per side");
+    if (const auto seed = item.find("seed")) {
+      const long value = seed->asInteger();
+      if (value < 0 || value > static_cast<long>(std::numeric_limits<std::uint32_t>::max()))
+        seed->fail("seed must be in 0..4294967295");
+      rough.seed = static_cast<std::uint32_t>(value);
+    }
+    world.rough.push_back(rough);
+  }
+}
+
+void readWalls(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "walls");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "from", "to", "thickness", "height"});
+    WallSpec wall;
+    wall.name = readName(item, "wall", i);
+    names.add(wall.name, item);
+    wall.from = item.at("from").asVec2();
+    wall.to = item.at("to").asVec2();
+    requireInside(world.bounds, wall.from, item.at("from"), "wall end");
+    requireInside(world.bounds, wall.to, item.at("to"), "wall end");
+    if (!((wall.to - wall.from).norm() > 1e-9)) item.at("to").fail("wall has zero length");
+    wall.thickness = item.positive("thickness", wall.thickness);
+    wall.height = item.positive("height", wall.height);
+    world.walls.push_back(wall);
+  }
+}
+
+void readWater(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "water");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "kind", "area", "depth"});
+    WaterSpec water;
+    if (const auto kind = item.find("kind")) {
+      const std::string text = kind->asString();
+      if (text == "water")
+        water.kind = WaterSpec::Kind::Water;
+      else if (text == "gap")
+        water.kind = WaterSpec::Kind::Gap;
+      else
+        kind->fail("kind must be 'water' or 'gap', got '" + text + "'");
+    }
+    water.name = readName(item, water.kind == WaterSpec::Kind::Gap ? "gap" : "water", i);
+    names.add(water.name, item);
+    water.area = readRect(item.at("area"));
+    requireInside(world.bounds, water.area, item.at("area"));
+    water.depth = item.positive("depth", water.depth);
+    world.water.push_back(water);
+  }
+}
+
+/// The direction/length/radius fields shared by branches and ladders.
+void readBranchShape(const YamlNode& item, BranchSpec& branch) {
+  if (const auto direction = item.find("direction")) branch.direction = readDirection(*direction);
+  branch.length = item.positive("length", branch.length);
+  branch.radius = item.positive("radius", branch.radius);
+}
+
+void readBranches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "branches");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "center", "direction", "length", "radius"});
+    BranchSpec branch;
+    branch.name = item.at("name").asString();
+    if (branch.name.empty()) item.at("name").fail("name must not be empty");
+    names.add(branch.name, item.at("name"));
+    branch.center = item.at("center").asVec3();
+    readBranchShape(item, branch);
+    requireBranchInside(world.bounds, branch, item);
+    world.branches.push_back(branch);
+  }
+}
+
+/// Gaps between consecutive ladder branches: `count` + `spacing` (even) or `spacings` (uneven).
+std::vector<double> readLadderGaps(const YamlNode& item) {
+  const bool even = item.has("count") || item.has("spacing");
+  if (item.has("spacings")) {
+    if (even)
+      item.fail("give either 'count' and 'spacing' (even ladder) or 'spacings' (uneven), not both");
+    std::vector<double> gaps;
+    for (const auto& gap : item.at("spacings").items()) gaps.push_back(gap.asPositive());
+    if (gaps.empty()) item.at("spacings").fail("needs at least one gap");
+    return gaps;
+  }
+  if (!item.has("count"))
+    item.fail("a ladder needs 'count' and 'spacing', or a list 'spacings' of gaps");
+  const YamlNode count_node = item.at("count");
+  const long count = count_node.asInteger();
+  if (count < 1 || count > 10000) count_node.fail("count must be in 1..10000");
+  if (count == 1) {
+    if (item.has("spacing")) item.at("spacing").asPositive();  // validated even when unused
+    return {};
+  }
+  const double spacing = item.at("spacing").asPositive();
+  return std::vector<double>(static_cast<std::size_t>(count - 1), spacing);
+}
+
+void readLadders(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "ladders");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "start", "step", "count", "spacing", "spacings", "rise", "heights",
+                    "direction", "length", "radius"});
+    const std::string prefix = item.at("name").asString();
+    if (prefix.empty()) item.at("name").fail("name must not be empty");
+    const Eigen::Vector3d start = item.at("start").asVec3();
+    const Eigen::Vector3d step =
+        item.has("step") ? readDirection(item.at("step")) : Eigen::Vector3d::UnitX();
+    const std::vector<double> gaps = readLadderGaps(item);
+    const std::size_t count = gaps.size() + 1;
+
+    std::vector<double> heights(count, 0.0);
+    if (item.has("heights")) {
+      if (item.has("rise")) item.fail("give either 'rise' or 'heights', not both");
+      const auto list = item.at("heights").items();
+      if (list.size() != count)
+        item.at("heights").fail("has " + std::to_string(list.size()) + " entries but the ladder has " +
+                                std::to_string(count) + " branches");
+      for (std::size_t k = 0; k < count; ++k) heights[k] = list[k].asNumber();
+    } else {
+      const double rise = item.number("rise", 0.0);
+      for (std::size_t k = 0; k < count; ++k) heights[k] = rise * static_cast<double>(k);
+    }
+
+    BranchSpec shape;
+    readBranchShape(item, shape);
+    double along = 0.0;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (k > 0) along += gaps[k - 1];
+      BranchSpec branch = shape;
+      branch.name = prefix + std::to_string(k + 1);
+      names.add(branch.name, item);
+      branch.center = start + along * step + heights[k] * Eigen::Vector3d::UnitZ();
+      requireBranchInside(world.bounds, branch, item);
+      world.branches.push_back(branch);
+    }
+  }
+}
+
+Hand readHand(const YamlNode& node) {
+  const std::string text = node.asString();
+  if (text == "left") return Hand::Left;
+  if (text == "right") return Hand::Right;
+  node.fail("hand must be 'left' or 'right', got '" + text + "'");
+}
+
+void requireBranchExists(const WorldSpec& world, const YamlNode& node) {
+  const std::string name = node.asString();
+  if (world.findBranch(name)) return;
+  std::string known;
+  for (const auto& b : world.branches) known += (known.empty() ? "" : ", ") + b.name;
+  node.fail("no branch named '" + name + "'" +
+            (known.empty() ? std::string(" (the world has no branches)")
+                           : " (branches: " + known + ")"));
+}
+
+StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
+  node.allowKeys({"mode", "branch", "second_branch", "hands", "position", "yaw"});
+  StartSpec start;
+  const YamlNode mode = node.at("mode");
+  const std::string mode_text = mode.asString();
+  if (mode_text == "hang")
+    start.mode = StartSpec::Mode::Hang;
+  else if (mode_text == "stand")
+    start.mode = StartSpec::Mode::Stand;
+  else
+    mode.fail("mode must be 'hang' or 'stand', got '" + mode_text + "'");
+
+  // Fields of the other mode would be silently ignored, so refuse them.
+  const bool hang = start.mode == StartSpec::Mode::Hang;
+  for (const char* key : {"branch", "second_branch", "hands"})
+    if (!hang && node.has(key))
+      node.at(key).fail(std::string("'") + key + "' applies to mode hang only");
+  for (const char* key : {"position", "yaw"})
+    if (hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode stand only");
+
+  if (hang) {
+    if (!node.has("branch"))
+      throw core::InputError(node.source(), node.path() + ".branch",
+                             "missing required field: mode hang needs the name of the branch "
+                             "the first hand holds");
+    requireBranchExists(world, node.at("branch"));
+    start.branch = node.at("branch").asString();
+    if (const auto hands = node.find("hands")) {
+      const auto list = hands->items();
+      if (list.empty() || list.size() > 2) hands->fail("hands must list one or two of left, right");
+      start.hands.clear();
+      for (const auto& hand : list) start.hands.push_back(readHand(hand));
+      if (start.hands.size() == 2 && start.hands[0] == start.hands[1])
+        hands->fail("the same hand is listed twice");
+    }
+    if (const auto second = node.find("second_branch")) {
+      if (start.hands.size() != 2) second->fail("second_branch needs two hands");
+      requireBranchExists(world, *second);
+      start.second_branch = second->asString();
+    }
+  } else {
+    if (const auto position = node.find("position")) {
+      start.position = position->asVec2();
+      requireInside(world.bounds, start.position, *position, "start position");
+      for (const auto& water : world.water)
+        if (water.area.contains(start.position))
+          position->fail("start position " + formatVec(start.position) + " is in " +
+                         (water.kind == WaterSpec::Kind::Gap ? "gap" : "water") + " '" +
+                         water.name + "'");
+    }
+    start.yaw = node.number("yaw", start.yaw);
+  }
+  return start;
+}
+
+WorldSpec readWorld(const YamlNode& root) {
+  if (!root.isMap()) root.fail("a world file must be a map of fields (name, bounds, branches, ...)");
+  root.allowKeys({"name", "bounds", "gravity", "timestep", "solver", "quick_iterations", "ground", "patches", "rough", "walls",
+                  "water", "branches", "ladders", "start"});
+  WorldSpec world;
+  world.source = root.source();
+  world.name = root.string("name", world.name);
+  if (const auto bounds = root.find("bounds")) world.bounds = readRect(*bounds);
+  world.gravity = root.nonNegative("gravity", world.gravity);
+  if (const auto solver = root.find("solver")) {
+    const std::string name = solver->asString();
+    if (name == "direct") world.solver = WorldSpec::Solver::Direct;
+    else if (name == "quick") world.solver = WorldSpec::Solver::Quick;
+    else solver->fail("solver must be 'direct' or 'quick', got '" + name + "'");
+  }
+  if (const auto iterations = root.find("quick_iterations")) {
+    const long n = iterations->asInteger();
+    if (n < 1 || n > 10000) iterations->fail("quick_iterations must be in [1, 10000]");
+    world.quick_iterations = static_cast<int>(n);
+  }
+  if (const auto timestep = root.find("timestep")) {
+    world.timestep = timestep->asNumber();
+    if (!(world.timestep > 0.0 && world.timestep <= kMaxTimestep))
+      timestep->fail("timestep must be in (0, 0.01] s, got " + format(world.timestep));
+  }
+  if (const auto ground = root.find("ground")) readGround(*ground, world.ground);
+
+  NameRegistry names;
+  readPatches(root, world, names);
+  readRough(root, world, names);
+  readWalls(root, world, names);
+  readWater(root, world, names);
+  readBranches(root, world, names);
+  readLadders(root, world, names);
+  if (const auto start = root.find("start")) world.start = readStart(*start, world);
+  return world;
+}
+
+}  // namespace
+
+WorldSpec loadWorldFile(const std::string& path) { return readWorld(YamlNode::loadFile(path)); }
+
+WorldSpec parseWorld(const std::string& yaml_text, const std::string& source) {
+  return readWorld(YamlNode::parse(yaml_text, source));
+}
+
+std::string defaultWorldText() {
+  return std::string(embedded::default_world, embedded::default_world_size);
+}
+
+WorldSpec defaultWorld() { return parseWorld(defaultWorldText(), "<default>"); }
+
+}  // namespace mloco::world

@@ -1,0 +1,116 @@
+#pragma once
+// The world as a plain value: what a world file (docs/world-format.md) describes, with helpers such as
+// ladders already expanded. Read by world_file.hpp, built into ODE by world.hpp, turned into an
+// environment map by the planner. All lengths [m], angles [rad], frame W is REP-103 (x fwd, y left, z up).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mloco::world {
+
+/// Axis-aligned rectangle in the ground plane [m].
+struct Rect {
+  Eigen::Vector2d min{0.0, 0.0};
+  Eigen::Vector2d max{0.0, 0.0};
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+};
+
+/// The infinite ground at height `height`, minus any water/gap regions.
+struct GroundSpec {
+  bool enabled = true;
+  double height = 0.0;    ///< [m]
+  double friction = 1.0;  ///< Coulomb coefficient [-]
+};
+
+/// A raised flat box: its top face at `top` [m] over `area`.
+struct PatchSpec {
+  std::string name;
+  Rect area;
+  double top = 0.0;
+};
+
+/// Rough ground: an ODE heightfield over `area`, heights from seeded value noise (rough_terrain.hpp).
+struct RoughSpec {
+  std::string name;
+  Rect area;
+  double amplitude = 0.05;  ///< peak height above the ground [m]
+  double cell = 0.1;        ///< grid spacing of the heightfield [m]
+  std::uint32_t seed = 1;
+};
+
+/// A vertical wall from `from` to `to` (centre line), making e.g. a narrow passage.
+struct WallSpec {
+  std::string name;
+  Eigen::Vector2d from{0.0, 0.0};
+  Eigen::Vector2d to{0.0, 0.0};
+  double thickness = 0.1;  ///< [m]
+  double height = 1.5;     ///< [m] above the ground
+};
+
+/// A region without ground support: water (a river) or a gap. Ground modes cannot cross it.
+struct WaterSpec {
+  enum class Kind { Water, Gap };
+  std::string name;
+  Kind kind = Kind::Water;
+  Rect area;
+  double depth = 1.0;  ///< [m] below the ground to the bed
+};
+
+/// A branch: a solid cylinder the grippers can hook onto.
+struct BranchSpec {
+  std::string name;
+  Eigen::Vector3d center{0.0, 0.0, 0.0};     ///< [m] in W
+  Eigen::Vector3d direction{0.0, 1.0, 0.0};  ///< unit axis in W
+  double length = 1.0;                       ///< [m]
+  double radius = 0.02;                      ///< [m]
+};
+
+/// Which hand(s) hold the start branch.
+enum class Hand { Left, Right };
+
+/// Where the robot starts an episode.
+struct StartSpec {
+  enum class Mode { Hang, Stand };
+  Mode mode = Mode::Stand;
+  // Hang: hands on branches. `branch` holds `hands[0]`; with two hands, the second holds
+  // `second_branch` if given, else the same branch.
+  std::string branch;
+  std::string second_branch;
+  std::vector<Hand> hands{Hand::Right};
+  // Stand: base position in the ground plane [m] and yaw [rad].
+  Eigen::Vector2d position{0.0, 0.0};
+  double yaw = 0.0;
+};
+
+struct WorldSpec {
+  std::string name = "world";
+  std::string source;  ///< file it was read from, or "<default>" for the embedded world
+  Rect bounds{{-5.0, -5.0}, {5.0, 5.0}};  ///< extent of the world in the ground plane [m]
+  double gravity = 9.81;                   ///< magnitude, pointing to -z [m/s^2]
+  double timestep = 0.001;                 ///< simulation step [s]
+  /// ODE's solver: Direct (dWorldStep, exact LCP: accurate for the robot's long chains) or Quick
+  /// (dWorldQuickStep, iterative: faster with many contacts, softer joints).
+  enum class Solver { Direct, Quick };
+  Solver solver = Solver::Direct;
+  int quick_iterations = 50;  ///< iterations of the Quick solver
+  GroundSpec ground;
+  std::vector<PatchSpec> patches;
+  std::vector<RoughSpec> rough;
+  std::vector<WallSpec> walls;
+  std::vector<WaterSpec> water;
+  std::vector<BranchSpec> branches;
+  std::optional<StartSpec> start;
+
+  /// The branch with this name, or nullptr.
+  const BranchSpec* findBranch(const std::string& branch_name) const {
+    for (const auto& b : branches)
+      if (b.name == branch_name) return &b;
+    return nullptr;
+  }
+};
+
+}  // namespace mloco::world

@@ -1,6 +1,7 @@
 // Planner benchmarks: planning time on a 200 m x 200 m mixed map at 0.25 m (each repetition one
-// seeded start/goal pair; median and p95 over the repetitions), the one-off map preparation, and
-// FCL footprint checks per second. main() comes from the shared bench main.
+// seeded start/goal pair; median and p95 over the repetitions) for the first anytime pass (weighted
+// A*, refined) and for the exact lattice search, with the route time relative to the exact one; the
+// one-off map preparation; FCL footprint checks per second. main() comes from the shared bench main.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,7 +14,7 @@ namespace {
 
 using namespace mloco;
 
-// Walls, rough patches and three rivers, each crossed by a few rows of branches.
+// Walls, rough patches and three 2 m rivers, each crossed by three rows of branches.
 world::WorldSpec mixedWorld(std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -27,9 +28,10 @@ world::WorldSpec mixedWorld(std::uint32_t seed) {
     w.water.push_back(river);
     for (int row = 0; row < 3; ++row) {
       const double y = 20.0 + 160.0 * u(rng);
-      for (int i = 0; i < 5; ++i) {
+      // 0.6 m apart from 0.6 m before the bank to 0.4 m past the far bank.
+      for (int i = 0; i < 6; ++i) {
         world::BranchSpec b;
-        b.center = {x - 0.2 + 0.6 * i, y, 2.0};
+        b.center = {x - 0.6 + 0.6 * i, y, 2.0};
         b.direction = {0.0, 1.0, 0.0};
         b.length = 1.0;
         w.branches.push_back(b);
@@ -86,30 +88,51 @@ double percentile95(const std::vector<double>& v) {
   return s[std::min(s.size() - 1, std::size_t(std::ceil(0.95 * s.size())) - 1)];
 }
 
-void BM_PlanMixed200m(benchmark::State& state) {
+// One repetition per seeded start/goal pair; `weights` is the anytime schedule. The exact lattice
+// route (weight 1, refined) is computed after the timed run as the reference optimum.
+void planMixed(benchmark::State& state, std::vector<double> weights, std::uint32_t& repetition) {
   Fixture& f = fixture();
-  static std::uint32_t repetition = 0;
   const std::uint32_t seed = ++repetition;
   const auto [from, to] = f.query(seed);
   planner::PlanRequest req;
   req.from = from;
   req.to = to;
   req.seed = seed;
-  req.time_budget = 5.0;
+  req.time_budget = 10.0;
+  req.weights = weights;
   planner::PlanResult r;
   for (auto _ : state) {
     r = f.planner.plan(req);
     benchmark::DoNotOptimize(r.cost);
   }
-  state.counters["found"] = r.status == planner::PlanResult::Status::Found ? 1.0 : 0.0;
+  req.weights = {1.0};
+  const planner::PlanResult exact = f.planner.plan(req);
+  const bool found = r.status == planner::PlanResult::Status::Found;
+  state.counters["found"] = found ? 1.0 : 0.0;
   state.counters["route_s"] = r.cost;
-  state.counters["lattice_optimum_s"] = r.lattice_cost;
+  state.counters["vs_exact"] = found && exact.cost > 0.0 ? r.cost / exact.cost : 0.0;
+  state.counters["vs_lattice_opt"] = found && exact.lattice_cost > 0.0 ? r.cost / exact.lattice_cost : 0.0;
   state.counters["expansions"] = double(r.expansions);
 }
-BENCHMARK(BM_PlanMixed200m)
+
+void BM_PlanMixed200mAnytime(benchmark::State& state) {
+  static std::uint32_t repetition = 0;
+  planMixed(state, {2.0}, repetition);
+}
+void BM_PlanMixed200mExact(benchmark::State& state) {
+  static std::uint32_t repetition = 0;
+  planMixed(state, {1.0}, repetition);
+}
+BENCHMARK(BM_PlanMixed200mAnytime)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(20)
+    ->Repetitions(15)
+    ->ComputeStatistics("p95", percentile95)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlanMixed200mExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(15)
     ->ComputeStatistics("p95", percentile95)
     ->ReportAggregatesOnly(true);
 

@@ -89,14 +89,15 @@ int ModeLattice::nodeMode(int node) const {
 }
 
 ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                                         const std::function<bool()>& stop, std::vector<int>& nodes) {
+                                         const std::function<bool()>& stop, double weight,
+                                         std::vector<int>& nodes) {
   Result result;
   const int goal_node = node_count_;
   g_.assign(node_count_ + 1, kInf);
   parent_.assign(node_count_ + 1, -1);
   closed_.assign(node_count_ + 1, 0);
   in_dir_.assign(node_count_ + 1, 0);
-  const double inv_top = 1.0 / checker_.modes().topSpeed();
+  const double inv_top = weight / checker_.modes().topSpeed();
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   auto relax = [&](int v, double cost, int u, int dir) {
@@ -296,12 +297,12 @@ std::vector<PlanState> ModeLattice::statesOf(const std::vector<int>& nodes, cons
 }
 
 ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                                        const std::function<bool()>& stop) {
+                                        const std::function<bool()>& stop, double weight) {
   std::vector<int> nodes;
   std::size_t expansions = 0;
   std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query starts from the same lattice
   for (int round = 0; round < kMaxRepairs; ++round) {
-    Result r = runOnce(from, to, stop, nodes);
+    Result r = runOnce(from, to, stop, weight, nodes);
     expansions += r.expansions;
     r.expansions = expansions;
     if (r.status != Status::Found) return r;
@@ -345,7 +346,7 @@ ompl::base::PlannerStatus ModeLatticePlanner::solve(const ompl::base::PlannerTer
   const auto* goal = pdef_->getGoal()->as<ompl::base::GoalState>();
   const PlanState s = fromOmpl(start);
   const PlanState g = fromOmpl(goal->getState());
-  last_ = lattice_.search(s.position(), g.position(), [&ptc] { return ptc(); });
+  last_ = lattice_.search(s.position(), g.position(), [&ptc] { return ptc(); }, weight_);
   switch (last_.status) {
     case ModeLattice::Status::Found: {
       auto path = std::make_shared<ompl::geometric::PathGeometric>(toOmplPath(si_, last_.states));

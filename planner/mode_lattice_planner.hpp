@@ -31,14 +31,17 @@ class ModeLattice {
 
   explicit ModeLattice(const ValidityChecker& checker);
   /// Fastest route from `from` to `to` (any mode at either end); `stop` is polled during the search.
-  Result search(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop);
+  /// `weight` > 1 inflates the heuristic (weighted A*): fewer expansions, a route at most `weight`
+  /// times the lattice optimum. Unreachability is proved at any weight (the search is exhaustive).
+  Result search(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
+                double weight = 1.0);
 
  private:
   bool dirFree(int node, int dir);
   Eigen::Vector2d nodePosition(int node) const;
   int nodeMode(int node) const;
   Result runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
-                 std::vector<int>& nodes);
+                 double weight, std::vector<int>& nodes);
   std::vector<PlanState> statesOf(const std::vector<int>& nodes, const Eigen::Vector2d& from,
                                   const Eigen::Vector2d& to, std::vector<int>& state_node) const;
 
@@ -66,11 +69,14 @@ class ModeLatticePlanner : public ompl::base::Planner {
  public:
   ModeLatticePlanner(const ompl::base::SpaceInformationPtr& si, ModeLattice& lattice);
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// Heuristic weight of the next solve() (1 = optimal on the lattice).
+  void setWeight(double weight) { weight_ = weight; }
   const ModeLattice::Result& lastResult() const { return last_; }
 
  private:
   ModeLattice& lattice_;
   ModeLattice::Result last_;
+  double weight_ = 1.0;
 };
 
 }  // namespace mloco::planner

@@ -225,22 +225,44 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.time_budget);
-  const ob::PlannerStatus status = planner->solve(ptc);
-  const ModeLattice::Result& lr = planner->lastResult();
-  result.expansions = lr.expansions;
-  result.closest = lr.closest;
-  result.closest_distance = lr.closest_distance;
-  // Only an exact solution is a route; OMPL's APPROXIMATE_SOLUTION would also convert to true.
-  if (status != ob::PlannerStatus::EXACT_SOLUTION || pdef->hasApproximateSolution()) {
-    result.status = lr.status == ModeLattice::Status::Unreachable ? PlanResult::Status::Unreachable
-                                                            : PlanResult::Status::Timeout;
-    result.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  ModeLattice::Result best;
+  bool found = false;
+  bool unreachable = false;
+  for (double weight : request.weights.empty() ? std::vector<double>{1.0} : request.weights) {
+    if (found && ptc()) break;
+    planner->setWeight(std::max(1.0, weight));
+    const ob::PlannerStatus status = planner->solve(ptc);
+    const ModeLattice::Result& lr = planner->lastResult();
+    result.expansions += lr.expansions;
+    // Only an exact solution is a route; OMPL's APPROXIMATE_SOLUTION would also convert to true.
+    if (status == ob::PlannerStatus::EXACT_SOLUTION && !pdef->hasApproximateSolution()) {
+      if (!found || lr.cost < best.cost) {
+        best = lr;
+        result.lattice_weight = std::max(1.0, weight);
+      }
+      if (!found) result.first_solution_time = elapsed();
+      found = true;
+    } else if (lr.status == ModeLattice::Status::Unreachable) {
+      unreachable = true;
+      result.closest = lr.closest;
+      result.closest_distance = lr.closest_distance;
+      break;
+    } else {
+      break;  // budget spent
+    }
+  }
+  if (!found) {
+    result.status = unreachable ? PlanResult::Status::Unreachable : PlanResult::Status::Timeout;
+    result.planning_time = elapsed();
     return result;
   }
+  const ModeLattice::Result& lr = best;
   std::vector<PlanState> states = lr.states;
   result.lattice_cost = pathCost(states);
   double cost = result.lattice_cost;
-  if (request.refine && !ptc()) {
+  if (request.refine) {
+    // String pulling always runs once (bounded work); OMPL's shortcutting only within the budget.
     std::vector<PlanState> pulled = pullStrings(states);
     const double c = pathCost(pulled);
     if (c <= cost && pathValid(pulled)) {

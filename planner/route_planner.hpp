@@ -21,6 +21,9 @@ struct PlanRequest {
   double time_budget = 1.0;        ///< wall-clock limit for search plus refinement [s]
   std::uint32_t seed = 1;
   bool refine = true;              ///< shorten the lattice route (string pulling, OMPL shortcutting)
+  /// Anytime schedule of heuristic weights: each pass that finishes within the budget replaces the
+  /// route if cheaper; a final weight of 1 makes the last pass optimal on the lattice.
+  std::vector<double> weights{2.0, 1.0};
 };
 
 struct PlanResult {
@@ -30,6 +33,8 @@ struct PlanResult {
   std::vector<PlanState> states;    ///< the route as OMPL states (every motion valid), when Found
   double cost = 0.0;                ///< objective value of `states` [s]
   double lattice_cost = 0.0;        ///< objective value of the unrefined lattice route [s]
+  double lattice_weight = 0.0;      ///< heuristic weight of the pass that found it (1 = lattice optimum)
+  double first_solution_time = 0.0; ///< wall clock to the first lattice route [s]
   Eigen::Vector2d closest{0.0, 0.0};  ///< reached point nearest to the goal [m] (Unreachable)
   double closest_distance = 0.0;    ///< [m]
   double planning_time = 0.0;       ///< wall clock [s]

@@ -4,6 +4,7 @@
 // the map and the mode models with the planner, not its lattice or its edge tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <queue>
 #include <random>
@@ -133,8 +134,8 @@ double oracle(const ValidityChecker& ck, const Eigen::Vector2d& from, const Eige
   return kInf;
 }
 
-// A 16 m x 12 m map at 0.25 m: rough blotches, obstacle blocks, a river with a row of branches, which
-// some maps leave out.
+// A 16 m x 12 m map at 0.25 m: rough blotches, walls, a river with a row of branches, which some
+// maps leave out.
 world::EnvironmentMap randomMap(std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -147,9 +148,9 @@ world::EnvironmentMap randomMap(std::uint32_t seed) {
   w.water.push_back(river);
   if (u(rng) < 0.85) {
     const double y = 2.0 + 8.0 * u(rng);
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 6; ++i) {  // from 0.55 m before the bank to 0.7 m past the far one
       world::BranchSpec b;
-      b.center = {river_x - 0.3 + 0.55 * i, y, 2.0};
+      b.center = {river_x - 0.55 + 0.55 * i, y, 2.0};
       b.direction = {0.0, 1.0, 0.0};
       b.length = 1.0;
       w.branches.push_back(b);
@@ -175,7 +176,8 @@ world::EnvironmentMap randomMap(std::uint32_t seed) {
 TEST(PlannerOracle, RouteTimeWithinFivePercentOnRandomMaps) {
   const ModeSet modes = ModeSet::defaults();
   int compared = 0, within = 0, unreachable_agree = 0, disagreements = 0;
-  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+  double worst = 0.0;
+  for (std::uint32_t seed = 1; seed <= 16; ++seed) {
     const world::EnvironmentMap map = randomMap(seed);
     RoutePlanner planner(map, modes);
     PlanRequest req;
@@ -196,14 +198,16 @@ TEST(PlannerOracle, RouteTimeWithinFivePercentOnRandomMaps) {
     // Never better than a true optimum by more than the any-angle gain over an 8-connected oracle.
     EXPECT_GT(r.cost, 0.85 * best) << "seed " << seed;
     if (r.cost <= 1.05 * best) ++within;
+    worst = std::max(worst, r.cost / best);
   }
   EXPECT_EQ(disagreements, 0) << "the oracle found no route but the planner did";
-  ASSERT_GE(compared, 6);
+  ASSERT_GE(compared, 10);
   // Success floor: at least 90% of the reachable maps within 5% of the oracle's time.
   EXPECT_GE(double(within) / compared, 0.9) << within << " of " << compared;
   RecordProperty("within_5_percent", within);
   RecordProperty("compared", compared);
   RecordProperty("unreachable_agree", unreachable_agree);
+  RecordProperty("worst_ratio_permille", int(std::lround(1000.0 * worst)));
 }
 
 }  // namespace

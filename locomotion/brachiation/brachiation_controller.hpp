@@ -1,0 +1,126 @@
+#pragma once
+// Brachiation by the hierarchical behaviour controller (paper Fig. 10): coordinator "preliminary
+// swing" (leg swing, body rotation 1) pumps the pendulum until its amplitude suffices; coordinator
+// "locomotion" (leg stretch, body rotation 2, body lift, arm reaching) carries the free hand to the
+// next branch. The free gripper is armed so it closes when the hand reaches the branch; the
+// trailing hand lets go only after the free arm's force sensor confirms the catch. With several
+// gaps a "secondary swing" (the latter half of the preliminary swing) follows each catch.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/hierarchical_controller.hpp"
+#include "locomotion/mode_controller.hpp"
+
+namespace mloco::locomotion::brachiation {
+
+enum class Style { Overhand, Sidehand };
+const char* toString(Style style);
+
+/// The six learned coefficients (r3, r4, r5, r6, t3, t4) of the locomotion coordinator.
+constexpr int kCoefficientCount = 6;
+/// Learner entry i -> behaviour and kind (activation r or relative timing tau).
+std::vector<std::string> coefficientNames();
+
+struct SwingParams {
+  double period = 2.0;          ///< primitive period of one leg-swing cycle [s]
+  double hip_amplitude = 0.7;   ///< hip pitch amplitude [rad]
+  double knee_amplitude = 0.5;  ///< knee flexion amplitude [rad]
+  double required_amplitude = 0.45;  ///< back-extreme swing angle that starts locomotion [rad]
+  int max_cycles = 14;          ///< swing cycles before giving up
+};
+
+struct LocomotionParams {
+  double duration = 1.2;           ///< t_st^{m+1} - t_st^m of the locomotion coordinator [s]
+  double catch_force = 15.0;       ///< |grasp force| that confirms a catch [N]
+  double confirm_time = 0.02;      ///< the force must last this long [s]
+  double arm_clearance = 0.08;     ///< arm the free gripper once this far from the old branch [m]
+  double give_up_after = 0.6;      ///< after the coordinator's window without a catch [s]
+};
+
+/// One gap: from the branch both (or the support) hand(s) hold to the next branch.
+struct Gap {
+  int from_branch = -1;
+  int to_branch = -1;
+  std::string support;  ///< side that stays ("l" or "r")
+  std::string free;     ///< side that reaches
+};
+
+/// Events of one episode, in simulated time [s] (NaN when it did not happen).
+struct BrachiationEvents {
+  std::vector<double> release;       ///< free hand opened, per gap
+  std::vector<double> catch_time;    ///< free hand closed on the target, per gap
+  std::vector<double> confirmed;     ///< force sensor confirmed, trailing hand opened, per gap
+  double locomotion_start = 0.0;     ///< first locomotion coordinator start
+};
+
+class BrachiationController : public ModeController {
+ public:
+  /// `gaps` in order; `coefficients[g]` are the six coefficients of gap g (all 1 = as designed).
+  BrachiationController(Style style, std::vector<Gap> gaps,
+                        std::vector<Eigen::VectorXd> coefficients, SwingParams swing = {},
+                        LocomotionParams locomotion = {});
+
+  std::string name() const override { return "brachiation"; }
+  bool configure(const robots::RobotModel& model) override;
+  bool canActivate(const robots::RobotSimulation& sim) const override;
+  void activate(robots::RobotSimulation& sim) override;
+  ControlOutput update(robots::RobotSimulation& sim, double t, double dt) override;
+  void deactivate(robots::RobotSimulation& sim) override;
+
+  /// True once the preliminary swing of gap 0 has reached the required amplitude: the next
+  /// update starts locomotion. The learning run snapshots the simulation at this point.
+  bool readyForLocomotion() const { return ready_; }
+  /// Skips the swing: locomotion of gap 0 starts at time t from the desired joint positions
+  /// `q_des` [rad] (used after restoring a snapshot taken when readyForLocomotion() became true,
+  /// with the readyDesired() of that run).
+  void startLocomotionAt(double t, const Eigen::VectorXd& q_des);
+  /// Desired joint positions [rad] when the swing became ready.
+  const Eigen::VectorXd& readyDesired() const { return ready_q_; }
+  /// Replaces the coefficients of gap g (before its locomotion starts).
+  void setCoefficients(int gap, const Eigen::VectorXd& r);
+
+  int gapsDone() const { return gaps_done_; }
+  const BrachiationEvents& events() const { return events_; }
+  const std::vector<Gap>& gaps() const { return gaps_; }
+  /// Back-extreme swing angles measured by the tracker during the swings [rad].
+  const std::vector<double>& swingAmplitudes() const { return amplitudes_; }
+  const core::HierarchicalController& behaviours() const { return *hc_; }
+
+ private:
+  enum class Phase { Swing, Locomotion, Caught, Done, Failed };
+  void buildSwing(const std::string& name, int gap, bool secondary);
+  void buildLocomotion(int gap);
+  void beginLocomotion(robots::RobotSimulation* sim, double t);
+  bool swingExtreme(const robots::RobotSimulation& sim, double* amplitude);
+  int q(const std::string& joint) const;
+
+  Style style_;
+  std::vector<Gap> gaps_;
+  std::vector<Eigen::VectorXd> coefficients_;
+  SwingParams swing_;
+  LocomotionParams loco_;
+  const robots::RobotModel* model_ = nullptr;
+  Eigen::VectorXd q0_;
+  std::unique_ptr<core::HierarchicalController> hc_;
+
+  Phase phase_ = Phase::Swing;
+  int gap_ = 0;
+  int gaps_done_ = 0;
+  bool ready_ = false;
+  bool start_pending_ = false;
+  double pending_start_ = 0.0;
+  Eigen::VectorXd ready_q_;
+  double loco_start_ = 0.0;
+  double force_since_ = -1.0;
+  double caught_at_ = -1.0;
+  int cycles_ = 0;
+  bool armed_ = false;
+  std::size_t frames_seen_ = 0;
+  std::vector<double> theta_;  ///< swing angle per tracker frame of the current swing [rad]
+  std::vector<double> amplitudes_;
+  BrachiationEvents events_;
+};
+
+}  // namespace mloco::locomotion::brachiation

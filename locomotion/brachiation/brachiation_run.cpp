@@ -1,0 +1,180 @@
+#include "locomotion/brachiation/brachiation_run.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "core/errors.hpp"
+
+namespace mloco::locomotion::brachiation {
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+int specIndex(const world::WorldSpec& w, const std::string& name) {
+  for (std::size_t i = 0; i < w.branches.size(); ++i)
+    if (w.branches[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+std::vector<Gap> planGaps(const world::WorldSpec& w, int branches) {
+  const std::string src = w.source.empty() ? w.name : w.source;
+  if (branches < 2) throw core::InputError(src, "--branches", "at least 2 branches are needed");
+  std::string first = w.start && w.start->mode == world::StartSpec::Mode::Hang ? w.start->branch : "";
+  if (first.empty() && !w.branches.empty()) first = w.branches.front().name;
+  const int i0 = specIndex(w, first);
+  if (i0 < 0) throw core::InputError(src, "start.branch", "the world has no branch to hang from");
+  if (i0 + branches > static_cast<int>(w.branches.size()))
+    throw core::InputError(src, "branches",
+                           "only " + std::to_string(w.branches.size() - i0) +
+                               " branches from the start branch, " + std::to_string(branches) +
+                               " requested");
+  std::vector<Gap> gaps;
+  for (int k = 0; k + 1 < branches; ++k) {
+    const auto& a = w.branches[i0 + k];
+    const auto& b = w.branches[i0 + k + 1];
+    const Eigen::Vector3d d = b.center - a.center;
+    const double horizontal = std::hypot(d.x(), d.y());
+    if (horizontal > 2.0 * kArmLength)
+      throw core::Error(core::ExitCode::Unreachable,
+                        src + ": branch " + b.name + " is " + std::to_string(horizontal) +
+                            " m from " + a.name + ", beyond the arm span (" +
+                            std::to_string(2.0 * kArmLength) + " m)");
+    if (std::abs(d.z()) > 0.3)
+      throw core::Error(core::ExitCode::Unreachable,
+                        src + ": branch " + b.name + " is " + std::to_string(d.z()) +
+                            " m above " + a.name + ", outside +-0.3 m");
+    Gap g;
+    g.from_branch = i0 + k;
+    g.to_branch = i0 + k + 1;
+    g.free = k % 2 == 0 ? "l" : "r";
+    g.support = k % 2 == 0 ? "r" : "l";
+    gaps.push_back(g);
+  }
+  return gaps;
+}
+
+BrachiationRun::BrachiationRun(RunSetup setup) : setup_(std::move(setup)) {
+  gaps_ = planGaps(setup_.world, setup_.branches);
+  world::StartSpec start;
+  start.mode = world::StartSpec::Mode::Hang;
+  start.branch = setup_.world.branches[gaps_.front().from_branch].name;
+  start.hands = {world::Hand::Left, world::Hand::Right};
+  start_ = robots::resolveStart(*setup_.model, setup_.world, start);
+  robots::SimulationOptions opt;
+  opt.seed = setup_.seed;
+  sim_ = std::make_unique<robots::RobotSimulation>(setup_.world, *setup_.model, start_, opt);
+}
+
+PerformanceGeometry BrachiationRun::geometry(int gap) const {
+  const auto& a = setup_.world.branches[gaps_[gap].from_branch];
+  const auto& b = setup_.world.branches[gaps_[gap].to_branch];
+  PerformanceGeometry g;
+  g.branch_point = b.center;
+  g.branch_direction = b.direction.normalized();
+  Eigen::Vector3d travel = b.center - a.center;
+  travel.z() = 0.0;
+  g.travel = travel.normalized();
+  g.free_side = gaps_[gap].free;
+  return g;
+}
+
+void BrachiationRun::prepare() {
+  BrachiationController c(setup_.style, {gaps_.front()}, {Eigen::VectorXd::Ones(kCoefficientCount)},
+                          setup_.swing, setup_.locomotion);
+  c.configure(*setup_.model);
+  c.activate(*sim_);
+  const double limit = setup_.swing.period * (setup_.swing.max_cycles + 2);
+  while (sim_->time() < limit) {
+    const double t = sim_->time();
+    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
+    if (c.readyForLocomotion()) {
+      snapshot_ = sim_->snapshot();
+      ready_q_ = c.readyDesired();
+      ready_time_ = t;
+      amplitudes_ = c.swingAmplitudes();
+      return;
+    }
+    if (out.status == ControlOutput::Status::Failed)
+      throw core::Error(core::ExitCode::Failure, "preliminary swing: " + out.message);
+    const auto r = sim_->step(out.q_des, out.qd_des);
+    if (r.diverged) throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + r.message);
+  }
+  throw core::Error(core::ExitCode::Failure, "preliminary swing: no back extreme reached the amplitude");
+}
+
+TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
+                                  const std::function<void(const robots::RobotSimulation&)>& observe,
+                                  std::vector<HandSample>* hand) {
+  if (ready_time_ < 0.0) throw core::Error(core::ExitCode::Internal, "trial before prepare()");
+  gaps = std::max(1, std::min(gaps, static_cast<int>(gaps_.size())));
+  std::vector<Eigen::VectorXd> r(coefficients);
+  if (r.empty()) r.push_back(Eigen::VectorXd::Ones(kCoefficientCount));
+  while (static_cast<int>(r.size()) < gaps) r.push_back(r.back());
+  r.resize(gaps);
+  sim_->restore(snapshot_);
+  sim_->setObserver(observe);
+  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + gaps), r,
+                          setup_.swing, setup_.locomotion);
+  c.configure(*setup_.model);
+  c.startLocomotionAt(ready_time_, ready_q_);
+  c.activate(*sim_);
+  const double limit = ready_time_ + gaps * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
+                                             setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
+  TrialResult res;
+  double done_at = -1.0;
+  const double settle = 0.4;  // hold the last branch this long after letting go [s]
+  const int hand_marker = sim_->mocap().markerIndex(gaps_.front().free + "_hand");
+  std::size_t hand_frames = 0;
+  Eigen::VectorXd limits(setup_.model->dof());
+  for (int k = 0; k < setup_.model->dof(); ++k)
+    limits[k] = setup_.model->joints()[setup_.model->movableJoints()[k]].effort;
+  double effort = 0.0;
+  while (sim_->time() < limit) {
+    const double t = sim_->time();
+    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
+    if (out.status == ControlOutput::Status::Failed) {
+      res.message = out.message;
+      break;
+    }
+    if (out.status == ControlOutput::Status::Done && done_at < 0.0) done_at = t;
+    if (done_at >= 0.0 && t - done_at >= settle) break;
+    const auto step = sim_->step(out.q_des, out.qd_des);
+    effort = std::max(effort, sim_->lastTorques().cwiseAbs().cwiseQuotient(limits).maxCoeff());
+    if (step.diverged) {
+      res.message = "diverged: " + step.message;
+      break;
+    }
+    if (hand) {
+      const auto& frames = sim_->mocap().frames();
+      for (; hand_frames < frames.size(); ++hand_frames)
+        hand->push_back({frames[hand_frames].time, frames[hand_frames].positions[hand_marker]});
+    }
+  }
+  sim_->setObserver({});
+  const auto& ev = c.events();
+  res.gaps_done = c.gapsDone();
+  res.caught = res.gaps_done == gaps;
+  const Gap& last = c.gaps()[gaps - 1];
+  res.held_at_end =
+      res.caught && sim_->world().heldBranch(sim_->robot().gripper(last.free)) == last.to_branch;
+  for (int g = 0; g < gaps; ++g)
+    res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
+  res.locomotion_time = res.locomotion_times.front();
+  res.max_effort_ratio = effort;
+  if (res.message.empty() && !res.caught) res.message = "did not catch every branch in time";
+  // The tracker frames of the trial hold gap 0 and beyond; gap 0's indices use frames up to its
+  // confirmation (or all frames when it was not caught).
+  const auto& frames = sim_->mocap().frames();
+  std::vector<world::MocapFrame> first;
+  const double end0 = std::isnan(ev.confirmed[0]) ? std::numeric_limits<double>::infinity()
+                                                  : ev.confirmed[0] + 0.05;
+  for (const auto& f : frames)
+    if (f.time <= end0) first.push_back(f);
+  if (first.empty()) first = frames;
+  res.performance = measurePerformance(sim_->mocap(), first, geometry(0), ev.catch_time[0]);
+  return res;
+}
+
+}  // namespace mloco::locomotion::brachiation

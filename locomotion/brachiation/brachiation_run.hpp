@@ -1,0 +1,88 @@
+#pragma once
+// One brachiation learning setup: the world, the robot hanging from the first branch, the
+// preliminary swing run once, and trials of the locomotion phase restored from the snapshot taken
+// when the swing was ready (bit-exact, so every trial starts from the same state).
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "locomotion/brachiation/brachiation_controller.hpp"
+#include "locomotion/brachiation/performance.hpp"
+#include "robots/robot_simulation.hpp"
+#include "world/world_spec.hpp"
+
+namespace mloco::locomotion::brachiation {
+
+/// Arm reach of the gorilla2 model: shoulder to grip point [m].
+constexpr double kArmLength = 0.68;
+
+/// The gaps along the branches that follow the start branch in the world, `branches` branches in
+/// all (hands alternate). Throws core::Error(Unreachable) when a branch is beyond the arm span
+/// (2 x arm length) or more than 0.3 m above or below the previous one, core::Error(BadInput)
+/// when the world has too few branches or no hanging start.
+std::vector<Gap> planGaps(const world::WorldSpec& world, int branches);
+
+struct RunSetup {
+  world::WorldSpec world;
+  std::shared_ptr<const robots::RobotModel> model;
+  Style style = Style::Overhand;
+  int branches = 2;
+  std::uint32_t seed = 1;
+  SwingParams swing;
+  LocomotionParams locomotion;
+};
+
+struct TrialResult {
+  Performance performance;   ///< of the first gap (what the learner sees)
+  bool caught = false;       ///< every gap caught and confirmed
+  bool held_at_end = false;  ///< the last caught branch still held at the end of the trial
+  int gaps_done = 0;
+  double locomotion_time = 0.0;  ///< release to catch of the first gap [s] (NaN: no catch)
+  std::vector<double> locomotion_times;  ///< per gap [s]
+  double max_effort_ratio = 0.0;
+  std::string message;
+};
+
+/// Per tracker frame of a trial: time and the free hand of gap 0 [m] in W.
+struct HandSample {
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+class BrachiationRun {
+ public:
+  /// Builds the world and hangs the robot from the first branch with both hands.
+  explicit BrachiationRun(RunSetup setup);
+
+  const RunSetup& setup() const { return setup_; }
+  const std::vector<Gap>& gaps() const { return gaps_; }
+  robots::RobotSimulation& simulation() { return *sim_; }
+
+  /// Runs the preliminary swing until its amplitude suffices and keeps the snapshot. Throws
+  /// core::Error(Failure) when the swing does not build up.
+  void prepare();
+  double readyTime() const { return ready_time_; }
+  const std::vector<double>& swingAmplitudes() const { return amplitudes_; }
+
+  /// One trial of the first `gaps` gaps from the snapshot (coefficients per gap, missing ones =
+  /// the last given). `observe` is called after every step (recorders).
+  TrialResult trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
+                    const std::function<void(const robots::RobotSimulation&)>& observe = {},
+                    std::vector<HandSample>* hand = nullptr);
+
+  PerformanceGeometry geometry(int gap) const;
+
+ private:
+  RunSetup setup_;
+  std::vector<Gap> gaps_;
+  robots::StartPose start_;
+  std::unique_ptr<robots::RobotSimulation> sim_;
+  robots::SimulationSnapshot snapshot_;
+  Eigen::VectorXd ready_q_;
+  double ready_time_ = -1.0;
+  std::vector<double> amplitudes_;
+};
+
+}  // namespace mloco::locomotion::brachiation

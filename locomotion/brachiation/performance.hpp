@@ -1,0 +1,43 @@
+#pragma once
+// The paper's six performance indices (eq. 12), computed only from the 60 Hz tracker frames.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "world/motion_capture.hpp"
+
+namespace mloco::locomotion::brachiation {
+
+/// Index order of the performance vector p.
+enum PerformanceIndex { kDHand = 0, kXHand, kGCog, kThetaBody, kThetaShld, kXNeck, kIndexCount };
+std::vector<std::string> performanceNames();
+
+/// What the indices are measured against.
+struct PerformanceGeometry {
+  Eigen::Vector3d branch_point;      ///< a point on the target branch axis [m] in W
+  Eigen::Vector3d branch_direction;  ///< unit axis of the target branch in W
+  Eigen::Vector3d travel;            ///< unit direction of travel (horizontal) in W
+  std::string free_side;             ///< "l" or "r"
+};
+
+struct Performance {
+  Eigen::VectorXd p;       ///< (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+  int grasp_frame = -1;    ///< tracker frame taken as the grasp moment
+  double grasp_time = 0.0; ///< [s]
+};
+
+/// COG estimated from the markers (paper Fig. 13): segment midpoints weighted by nominal segment
+/// mass fractions of the Gorilla Robot II (trunk+head 0.40, each upper arm 0.085, each
+/// forearm+hand 0.06, each leg 0.155).
+Eigen::Vector3d markerCog(const world::MotionCapture& mocap, const world::MocapFrame& frame);
+
+/// The indices over frames [first, end): the grasp moment is the first frame at or after
+/// `catch_time` [s] (NaN: not caught), otherwise the frame where the free hand came closest to the
+/// target branch. d_hand: distance of the free hand from the branch axis in the plane normal to
+/// the travel (y-z plane) at the closest-x frame... see docs/brachiation.md for the exact
+/// definitions. Signed where a sign tells the learner the direction.
+Performance measurePerformance(const world::MotionCapture& mocap,
+                               const std::vector<world::MocapFrame>& frames,
+                               const PerformanceGeometry& geometry, double catch_time);
+
+}  // namespace mloco::locomotion::brachiation

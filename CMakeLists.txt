@@ -97,6 +97,10 @@ foreach(folder core world robots planner locomotion apps)
       PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+# The CLI tests run the real binary.
+if(TARGET mloco_apps_tests)
+  add_dependencies(mloco_apps_tests mloco)
+endif()
 
 # Browser replay viewer ------------------------------------------------------------------------------
 # viewer/ (three.js) is bundled by esbuild into one script that mloco_apps embeds in every HTML replay.

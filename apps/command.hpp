@@ -20,5 +20,6 @@ void addInfoCommand(CLI::App& app, CommandList& commands);
 void addSimCommand(CLI::App& app, CommandList& commands);
 void addReplayCommand(CLI::App& app, CommandList& commands);
 void addPlanCommand(CLI::App& app, CommandList& commands);
+void addBrachiateCommand(CLI::App& app, CommandList& commands);
 
 }  // namespace mloco::apps

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   mloco::apps::addSimCommand(app, commands);
   mloco::apps::addReplayCommand(app, commands);
   mloco::apps::addPlanCommand(app, commands);
+  mloco::apps::addBrachiateCommand(app, commands);
 
   try {
     app.parse(argc, argv);

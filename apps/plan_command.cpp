@@ -94,6 +94,8 @@ int runPlan(const PlanOptions& o) {
   if (o.json) {
     nlohmann::json j = {{"status", planner::statusName(r.status)},
                         {"planning_time", r.planning_time},
+                        {"first_solution_time", r.first_solution_time},
+                        {"lattice_weight", r.lattice_weight},
                         {"expansions", r.expansions}};
     if (found) j["route"] = planner::routeToJson(r.route);
     else j["closest"] = {{"point", {r.closest.x(), r.closest.y()}}, {"distance_to_goal", r.closest_distance}};

@@ -88,11 +88,13 @@ double percentile95(const std::vector<double>& v) {
   return s[std::min(s.size() - 1, std::size_t(std::ceil(0.95 * s.size())) - 1)];
 }
 
+constexpr std::uint32_t kPairs = 15;
+
 // One repetition per seeded start/goal pair; `weights` is the anytime schedule. The exact lattice
 // route (weight 1, refined) is computed after the timed run as the reference optimum.
 void planMixed(benchmark::State& state, std::vector<double> weights, std::uint32_t& repetition) {
   Fixture& f = fixture();
-  const std::uint32_t seed = ++repetition;
+  const std::uint32_t seed = repetition++ % kPairs + 1;  // every variant plans the same pairs
   const auto [from, to] = f.query(seed);
   planner::PlanRequest req;
   req.from = from;
@@ -117,22 +119,25 @@ void planMixed(benchmark::State& state, std::vector<double> weights, std::uint32
 
 void BM_PlanMixed200mAnytime(benchmark::State& state) {
   static std::uint32_t repetition = 0;
-  planMixed(state, {2.0}, repetition);
+  planMixed(state, {double(state.range(0)) / 10.0}, repetition);
 }
 void BM_PlanMixed200mExact(benchmark::State& state) {
   static std::uint32_t repetition = 0;
   planMixed(state, {1.0}, repetition);
 }
+// Argument: the first pass's heuristic weight x 10.
 BENCHMARK(BM_PlanMixed200mAnytime)
+    ->Arg(20)
+    ->Arg(13)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(15)
+    ->Repetitions(kPairs)
     ->ComputeStatistics("p95", percentile95)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlanMixed200mExact)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(15)
+    ->Repetitions(kPairs)
     ->ComputeStatistics("p95", percentile95)
     ->ReportAggregatesOnly(true);
 

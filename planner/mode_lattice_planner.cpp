@@ -50,6 +50,13 @@ ModeLattice::ModeLattice(const ValidityChecker& checker) : checker_(checker), ma
   dir_cache_.assign(std::size_t(ground_modes_.size()) * cells_, 0);
   forbidden_.assign(node_count_, 0);
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
+  class_.assign(cells_, -1);
+  for (int iy = 0; iy < map_.sizeY(); ++iy)
+    for (int ix = 0; ix < map_.sizeX(); ++ix) {
+      bool known = true;
+      const world::TerrainClass c = map_.terrainClass(ix, iy, &known);
+      if (known) class_[map_.linear(ix, iy)] = std::int8_t(c);
+    }
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
     for (int iy = 0; iy < map_.sizeY(); ++iy)
       for (int ix = 0; ix < map_.sizeX(); ++ix) {
@@ -174,13 +181,12 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         const double len = diagonal ? r * M_SQRT2 : r;
         relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d);
       }
-      bool known = true;
-      const world::TerrainClass cls = map_.terrainClass(ix, iy, &known);
+      const int cls = class_[cell];
       for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
         if (gj == gi) continue;
         const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
         const int v = gj * cells_ + cell;
-        if (!t || !known || !t->on[int(cls)] || closed_[v] || !checker_.cellPassable(ground_modes_[gj], ix, iy)) continue;
+        if (!t || cls < 0 || !t->on[cls] || closed_[v] || !checker_.cellPassable(ground_modes_[gj], ix, iy)) continue;
         if (!dirFree(v, in_dir_[u])) continue;
         relax(v, g_[u] + t->time, u, in_dir_[u]);
       }

@@ -56,6 +56,7 @@ class ModeLattice {
   std::vector<std::uint8_t> forbidden_;
   std::vector<std::vector<std::pair<int, int>>> grasp_by_cell_;  ///< cell -> (branch mode slot, point)
   std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
+  std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   // Search state, kept between queries to avoid reallocation.
   std::vector<double> g_;
   std::vector<int> parent_;

@@ -74,7 +74,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
 
   // Terrain per cell, once.
-  std::vector<std::int8_t> cls(n);
+  class_.assign(n, -1);
+  std::vector<std::int8_t>& cls = class_;
   std::vector<bool> blocked(n, false);
   for (int iy = 0; iy < map.sizeY(); ++iy)
     for (int ix = 0; ix < map.sizeX(); ++ix) {
@@ -171,11 +172,10 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
 ValidityChecker::~ValidityChecker() = default;
 
 double ValidityChecker::speedAt(int mode, int ix, int iy) const {
-  bool known = true;
-  const TerrainClass c = map_.terrainClass(ix, iy, &known);
-  if (!known) return 0.0;
+  const int c = class_[map_.linear(ix, iy)];
+  if (c < 0) return 0.0;
   const ModeModel& m = modes_.modes[mode];
-  return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speedOn(c);
+  return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speed[c];
 }
 
 bool ValidityChecker::fclCollides(int mode, double x, double y, double yaw) const {
@@ -213,13 +213,13 @@ bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw
   return fclCollides(mode, x, y, yaw);
 }
 
-bool ValidityChecker::groundValid(const ModeModel&, int mode, const PlanState& s) const {
+bool ValidityChecker::groundValid(int mode, const PlanState& s) const {
   const auto cell = map_.cellAt(s.position());
   if (!cell || !passable_[mode][map_.linear(cell->x(), cell->y())]) return false;
   return !footprintCollides(mode, s.x, s.y, s.yaw);
 }
 
-bool ValidityChecker::branchValid(const ModeModel& m, int mode, const PlanState& s, double*) const {
+bool ValidityChecker::branchValid(const ModeModel& m, int mode, const PlanState& s) const {
   if (!map_.cellAt(s.position())) return false;
   bool near = false;
   for (const auto& br : map_.branches())
@@ -234,7 +234,7 @@ bool ValidityChecker::isValid(const PlanState& s) const {
   if (s.mode < 0 || s.mode >= int(modes_.modes.size()) || !std::isfinite(s.x) || !std::isfinite(s.y))
     return false;
   const ModeModel& m = modes_.modes[s.mode];
-  return m.kind == ModeModel::Kind::Branch ? branchValid(m, s.mode, s, nullptr) : groundValid(m, s.mode, s);
+  return m.kind == ModeModel::Kind::Branch ? branchValid(m, s.mode, s) : groundValid(s.mode, s);
 }
 
 bool ValidityChecker::transitionAllowedAt(int from, int to, const Eigen::Vector2d& p) const {

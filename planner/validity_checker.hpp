@@ -65,13 +65,14 @@ class ValidityChecker {
 
  private:
   struct Geometry;
-  bool groundValid(const ModeModel& m, int mode, const PlanState& s) const;
-  bool branchValid(const ModeModel& m, int mode, const PlanState& s, double* branch_z) const;
+  bool groundValid(int mode, const PlanState& s) const;
+  bool branchValid(const ModeModel& m, int mode, const PlanState& s) const;
 
   const world::EnvironmentMap& map_;
   ModeSet modes_;
   std::vector<std::vector<std::uint8_t>> passable_;  ///< per mode, per cell
   std::vector<float> slope_;
+  std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   std::vector<world::BranchNetwork> networks_;
   std::unique_ptr<Geometry> geometry_;
   mutable std::uint64_t fcl_checks_ = 0;

@@ -139,6 +139,9 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
     const Eigen::Vector3d grip_B =
         model.linkInBody(link).translation() - model.bodies()[body].inertial.com;
     const int g = world.addGripper(prefix + "_gripper", world_bodies_[body], grip_B);
+    const int finger = model.linkIndex(prefix + "_gripper_finger");
+    if (finger >= 0 && model.bodyOfLink(finger) != body)
+      world.addGripperBody(g, world_bodies_[model.bodyOfLink(finger)]);
     (side == 0 ? left_gripper_ : right_gripper_) = g;
   }
   left_hand_links_ = linksUnder("l_forearm");

@@ -16,6 +16,7 @@ constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
 constexpr double kBranchFriction = 0.9;
 constexpr double kLandThickness = 0.5;  // [m] of the land boxes around water
+constexpr double kReleaseClearance = 0.08;  // [m] from a released branch's surface to its grip point
 
 Eigen::Vector3d toEigen(const dReal* v) { return {v[0], v[1], v[2]}; }
 
@@ -311,6 +312,7 @@ void World::releaseGrasp(int gripper) {
   auto& g = grippers_.at(gripper);
   if (g.grasp < 0) return;
   dJointDestroy(grasps_[g.grasp]->joint);
+  g.releasing = grasps_[g.grasp]->state.branch;
   grasps_.erase(grasps_.begin() + g.grasp);
   const int removed = g.grasp;
   g.grasp = -1;
@@ -359,10 +361,13 @@ void World::collide(dGeomID o1, dGeomID o2) {
   const GeomTag* robot = t1->kind == GeomTag::Robot ? t1 : t2;
   const GeomTag* other = robot == t1 ? t2 : t1;
   if (other->kind == GeomTag::Branch) {
-    // A hand that hooks a branch is carried by the grasp joint, not by contacts with it.
-    for (const auto& g : grippers_)
-      if (g.grasp >= 0 && g.body == robot->index && grasps_[g.grasp]->state.branch == other->index)
-        return;
+    // A hand that hooks a branch is carried by the grasp joint, not by contacts with it; a hook
+    // that just opened slides off the branch it enclosed.
+    for (auto& g : grippers_) {
+      if (!g.owns(robot->index)) continue;
+      if (g.grasp >= 0 && grasps_[g.grasp]->state.branch == other->index) return;
+      if (g.releasing == other->index) return;
+    }
   }
   dContact contact[kMaxContactsPerPair];
   const int n = dCollide(o1, o2, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
@@ -402,6 +407,11 @@ StepResult World::step() {
     link_forces_[link] += toEigen(side == 1 ? contact_feedback_[i].f1 : contact_feedback_[i].f2);
   }
   dJointGroupEmpty(contacts_);
+  for (int g = 0; g < gripperCount(); ++g) {
+    auto& gripper = grippers_[g];
+    if (gripper.releasing >= 0 && distanceToBranch(g, gripper.releasing) > kReleaseClearance)
+      gripper.releasing = -1;
+  }
   ++steps_;
   time_ = static_cast<double>(steps_) * spec_.timestep;
   return checkBodies();
@@ -438,7 +448,10 @@ Snapshot World::snapshot() const {
   s.rng_seed = dRandGetSeed();
   for (const auto& b : bodies_) s.bodies.push_back(readBody(b.id));
   for (const auto& g : grasps_) s.grasps.push_back(g->state);
-  for (const auto& g : grippers_) s.armed.push_back(g.armed);
+  for (const auto& g : grippers_) {
+    s.armed.push_back(g.armed);
+    s.releasing.push_back(g.releasing);
+  }
   return s;
 }
 
@@ -458,7 +471,10 @@ void World::restore(const Snapshot& s) {
     grippers_.at(state.gripper).grasp = static_cast<int>(grasps_.size());
     grasps_.push_back(std::move(grasp));
   }
-  for (std::size_t g = 0; g < grippers_.size(); ++g) grippers_[g].armed = s.armed[g];
+  for (std::size_t g = 0; g < grippers_.size(); ++g) {
+    grippers_[g].armed = s.armed[g];
+    grippers_[g].releasing = s.releasing.at(g);
+  }
   time_ = s.time;
   steps_ = s.steps;
   dRandSetSeed(s.rng_seed);

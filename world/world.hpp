@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -49,6 +50,7 @@ struct Snapshot {
   std::vector<BodyState> bodies;
   std::vector<GraspState> grasps;  ///< in creation order
   std::vector<bool> armed;
+  std::vector<int> releasing;  ///< per gripper: branch it is sliding off, or -1
 };
 
 /// Limits of the divergence check.
@@ -90,6 +92,8 @@ class World {
   /// hold a branch whose surface is within `capture_distance` [m] of the grip point.
   int addGripper(const std::string& name, int body, const Eigen::Vector3d& grip_point_B,
                  double capture_distance = 0.03);
+  /// Another body of the same hand (a finger): it shares the hook's contact rules with the branch.
+  void addGripperBody(int gripper, int body) { grippers_.at(gripper).fingers.push_back(body); }
   int gripperCount() const { return static_cast<int>(grippers_.size()); }
   const std::string& gripperName(int gripper) const { return grippers_.at(gripper).name; }
   /// Closes the gripper now: it holds the nearest branch if that is within the capture distance.
@@ -137,6 +141,13 @@ class World {
     double capture_distance;
     bool armed = false;
     int grasp = -1;  ///< index into grasps_, or -1
+    /// Branch just released. The hand's geometry is a closed hook around it; an opened hand
+    /// slides off, so contacts with that branch stay off until the grip point is clear of it.
+    int releasing = -1;
+    std::vector<int> fingers;  ///< other bodies of the hand
+    bool owns(int b) const {
+      return b == body || std::find(fingers.begin(), fingers.end(), b) != fingers.end();
+    }
   };
   struct Grasp {
     GraspState state;

@@ -1,10 +1,13 @@
 #include "locomotion/brachiation/brachiation_controller.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/cubic_spline.hpp"
 #include "core/errors.hpp"
+#include "locomotion/brachiation/performance.hpp"
 
 namespace mloco::locomotion::brachiation {
 namespace {
@@ -82,6 +85,7 @@ void BrachiationController::activate(robots::RobotSimulation& sim) {
   cycles_ = 0;
   frames_seen_ = sim.mocap().frames().size();
   theta_.clear();
+  last_extreme_ = -1e9;
   events_ = {};
   events_.release.assign(gaps_.size(), kNaN);
   events_.catch_time.assign(gaps_.size(), kNaN);
@@ -120,8 +124,9 @@ void BrachiationController::buildSwing(const std::string& name, int gap, bool se
     const double s = static_cast<double>(i) / n;
     f.push_back(s);
     const double ph = 2.0 * kPi * s;
-    hip.push_back(-swing_.hip_amplitude * std::sin(ph));
-    knee.push_back(swing_.knee_amplitude * 0.5 * (1.0 - std::cos(ph)));
+    hip.push_back(-swing_.hip_amplitude * std::sin(ph + swing_.hip_phase) -
+                  swing_.hip_lift * 0.5 * (1.0 - std::cos(2.0 * ph)));
+    knee.push_back(swing_.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
   }
   for (const char* side : {"l", "r"}) {
     const std::string sd(side);
@@ -230,15 +235,17 @@ bool BrachiationController::swingExtreme(const robots::RobotSimulation& sim, dou
   const auto& frames = sim.mocap().frames();
   const auto& mc = sim.mocap();
   const int hand = mc.markerIndex(gaps_[gap_].support + "_hand");
-  const int pelvis = mc.markerIndex("pelvis");
   bool found = false;
   for (; frames_seen_ < frames.size(); ++frames_seen_) {
-    const auto& p = frames[frames_seen_].positions;
-    const Eigen::Vector3d d = p[pelvis] - p[hand];
+    const auto& f = frames[frames_seen_];
+    const Eigen::Vector3d d = markerCog(mc, f) - f.positions[hand];
     theta_.push_back(std::atan2(d.x(), -d.z()));
     const std::size_t k = theta_.size();
+    // A back extreme: the swing angle turns from decreasing to increasing, at least 0.6 of a
+    // period after the previous one (legs moving relative to the trunk ripple the angle).
     if (k >= 3 && theta_[k - 2] < theta_[k - 3] && theta_[k - 1] >= theta_[k - 2] &&
-        theta_[k - 2] < -0.03) {
+        theta_[k - 2] < -0.03 && f.time - last_extreme_ > 0.6 * swing_.period) {
+      last_extreme_ = f.time;
       *amplitude = -theta_[k - 2];
       found = true;
     }
@@ -246,7 +253,7 @@ bool BrachiationController::swingExtreme(const robots::RobotSimulation& sim, dou
   return found;
 }
 
-ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double t, double) {
+ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double t, double dt) {
   ControlOutput out;
   auto& w = sim.world();
   const Gap& g = gaps_[gap_];
@@ -261,10 +268,14 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
       ++cycles_;
       if (amp >= swing_.required_amplitude) {
         if (gap_ == 0) {
+          // Locomotion starts at the next tick, so that a snapshot taken now (after this update,
+          // before the step) precedes everything locomotion does.
           ready_ = true;
           ready_q_ = hc_->desiredPositions();
+          beginLocomotion(&sim, t + dt);
+        } else {
+          beginLocomotion(&sim, t);
         }
-        beginLocomotion(&sim, t);
       } else if (cycles_ > swing_.max_cycles) {
         phase_ = Phase::Failed;
         out.message = "the swing did not reach the required amplitude";
@@ -335,6 +346,15 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
 
   hc_->update(t);
   out.q_des = hc_->desiredPositions();
+  if (std::getenv("MLOCO_DEBUG2") && std::fmod(t, 0.05) < 0.001 && phase_ != Phase::Swing) {
+    const auto& qq = sim.robot().positions();
+    std::fprintf(stderr, "t %.3f ph %d fsp %.2f/%.2f fel %.2f/%.2f ssp %.2f/%.2f sel %.2f/%.2f hip %.2f/%.2f tau %.1f\n", t,
+                 static_cast<int>(phase_), qq[q(g.free + "_shoulder_pitch_joint")], out.q_des[q(g.free + "_shoulder_pitch_joint")],
+                 qq[q(g.free + "_elbow_joint")], out.q_des[q(g.free + "_elbow_joint")],
+                 qq[q(g.support + "_shoulder_pitch_joint")], out.q_des[q(g.support + "_shoulder_pitch_joint")],
+                 qq[q(g.support + "_elbow_joint")], out.q_des[q(g.support + "_elbow_joint")],
+                 qq[q("l_hip_pitch_joint")], out.q_des[q("l_hip_pitch_joint")], sim.lastTorques()[q(g.free + "_shoulder_pitch_joint")]);
+  }
   out.qd_des = hc_->desiredVelocities();
   if (phase_ == Phase::Done) {
     out.status = ControlOutput::Status::Done;

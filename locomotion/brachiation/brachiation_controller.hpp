@@ -25,8 +25,10 @@ std::vector<std::string> coefficientNames();
 
 struct SwingParams {
   double period = 2.0;          ///< primitive period of one leg-swing cycle [s]
-  double hip_amplitude = 0.7;   ///< hip pitch amplitude [rad]
-  double knee_amplitude = 0.5;  ///< knee flexion amplitude [rad]
+  double hip_amplitude = 1.2;   ///< hip pitch amplitude at the swing frequency [rad]
+  double hip_phase = 0.0;       ///< its phase after the back extreme [rad]
+  double hip_lift = 0.0;        ///< extra hip flexion at the bottoms (twice the frequency) [rad]
+  double knee_amplitude = 0.0;  ///< knee flexion at the bottoms (twice the frequency) [rad]
   double required_amplitude = 0.45;  ///< back-extreme swing angle that starts locomotion [rad]
   int max_cycles = 14;          ///< swing cycles before giving up
 };
@@ -118,6 +120,7 @@ class BrachiationController : public ModeController {
   int cycles_ = 0;
   bool armed_ = false;
   std::size_t frames_seen_ = 0;
+  double last_extreme_ = -1e9;
   std::vector<double> theta_;  ///< swing angle per tracker frame of the current swing [rad]
   std::vector<double> amplitudes_;
   BrachiationEvents events_;

@@ -1,6 +1,8 @@
 #include "locomotion/brachiation/brachiation_run.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/errors.hpp"
@@ -92,12 +94,16 @@ void BrachiationRun::prepare() {
     if (c.readyForLocomotion()) {
       snapshot_ = sim_->snapshot();
       ready_q_ = c.readyDesired();
-      ready_time_ = t;
+      ready_time_ = t + sim_->timestep();
       amplitudes_ = c.swingAmplitudes();
       return;
     }
-    if (out.status == ControlOutput::Status::Failed)
-      throw core::Error(core::ExitCode::Failure, "preliminary swing: " + out.message);
+    if (out.status == ControlOutput::Status::Failed) {
+      std::string amps;
+      for (double a : c.swingAmplitudes()) amps += " " + std::to_string(a).substr(0, 5);
+      throw core::Error(core::ExitCode::Failure, "preliminary swing: " + out.message +
+                                                     " (back-extreme amplitudes [rad]:" + amps + ")");
+    }
     const auto r = sim_->step(out.q_des, out.qd_des);
     if (r.diverged) throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + r.message);
   }
@@ -105,7 +111,7 @@ void BrachiationRun::prepare() {
 }
 
 TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
-                                  const std::function<void(const robots::RobotSimulation&)>& observe,
+                                  const std::function<void(robots::RobotSimulation&)>& attach,
                                   std::vector<HandSample>* hand) {
   if (ready_time_ < 0.0) throw core::Error(core::ExitCode::Internal, "trial before prepare()");
   gaps = std::max(1, std::min(gaps, static_cast<int>(gaps_.size())));
@@ -114,7 +120,8 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   while (static_cast<int>(r.size()) < gaps) r.push_back(r.back());
   r.resize(gaps);
   sim_->restore(snapshot_);
-  sim_->setObserver(observe);
+  sim_->setObserver({});
+  if (attach) attach(*sim_);
   BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + gaps), r,
                           setup_.swing, setup_.locomotion);
   c.configure(*setup_.model);
@@ -154,6 +161,9 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   }
   sim_->setObserver({});
   const auto& ev = c.events();
+  if (std::getenv("MLOCO_DEBUG"))
+    std::fprintf(stderr, "trial: release %.3f catch %.3f confirmed %.3f end %.3f: %s\n", ev.release[0],
+                 ev.catch_time[0], ev.confirmed[0], sim_->time(), res.message.c_str());
   res.gaps_done = c.gapsDone();
   res.caught = res.gaps_done == gaps;
   const Gap& last = c.gaps()[gaps - 1];

@@ -67,9 +67,9 @@ class BrachiationRun {
   const std::vector<double>& swingAmplitudes() const { return amplitudes_; }
 
   /// One trial of the first `gaps` gaps from the snapshot (coefficients per gap, missing ones =
-  /// the last given). `observe` is called after every step (recorders).
+  /// the last given). `attach` is called right after the restore (to attach a recorder).
   TrialResult trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
-                    const std::function<void(const robots::RobotSimulation&)>& observe = {},
+                    const std::function<void(robots::RobotSimulation&)>& attach = {},
                     std::vector<HandSample>* hand = nullptr);
 
   PerformanceGeometry geometry(int gap) const;

@@ -188,8 +188,8 @@ async function main() {
     const a = decodePng(shot0);
     const b = decodePng(shot1);
     const background = [0xee, 0xf3, 0xf8];
-    const corner = a.at(300, 120);
-    check(differing(a, 300, 120, 0, background) === 0 || corner[2] > 200, 'empty sky shows the background colour');
+    // Above the branches, left of the robot, the view shows only the clear colour.
+    check(differing(a, 300, 110, 4, background) === 0, 'empty sky shows the background colour');
     const robot0 = differing(a, trunk0.x, trunk0.y, 6, background);
     const robot1 = differing(b, trunk1.x, trunk1.y, 6, background);
     check(robot0 > 120, `robot drawn at its trunk at t = 0 (${robot0}/169 pixels)`);

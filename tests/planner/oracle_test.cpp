@@ -177,7 +177,7 @@ TEST(PlannerOracle, RouteTimeWithinFivePercentOnRandomMaps) {
   const ModeSet modes = ModeSet::defaults();
   int compared = 0, within = 0, unreachable_agree = 0, disagreements = 0;
   double worst = 0.0;
-  for (std::uint32_t seed = 1; seed <= 16; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     const world::EnvironmentMap map = randomMap(seed);
     RoutePlanner planner(map, modes);
     PlanRequest req;

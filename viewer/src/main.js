@@ -51,7 +51,7 @@ function start() {
   const controls = new OrbitControls(camera, renderer.domElement);
   const bounds = motionBounds(data);
   const centre = bounds.getCenter(new THREE.Vector3());
-  const extent = Math.max(bounds.getSize(new THREE.Vector3()).length(), 1.0) + 0.8;
+  const extent = Math.max(bounds.getSize(new THREE.Vector3()).length(), 1.4) + 0.8;
   const viewpoints = {
     side: new THREE.Vector3(0.15, -1, 0.12),
     front: new THREE.Vector3(1, 0.1, 0.12),

@@ -1,0 +1,308 @@
+// `mloco brachiate`: the robot hangs from the first branch, swings up, and learns the locomotion
+// coordinator (paper eq. 5-18) until its free hand catches the next branch; with --branches N it
+// then brachiates along N branches without stopping.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/command.hpp"
+#include "apps/plot.hpp"
+#include "apps/progress.hpp"
+#include "apps/strobe_picture.hpp"
+#include "core/errors.hpp"
+#include "locomotion/brachiation/brachiation_learning.hpp"
+#include "robots/episode_recording.hpp"
+#include "robots/robot_variants.hpp"
+#include "world/recording.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::apps {
+namespace {
+
+namespace br = locomotion::brachiation;
+
+struct BrachiateOptions {
+  std::string style = "overhand";
+  std::string world;
+  std::string robot;
+  int branches = 2;
+  std::uint32_t seed = 1;
+  int jobs = 1;
+  bool broyden = false;
+  std::string out;
+  bool json = false;
+  bool no_learn = false;
+  double mass_scale = 1.0;
+  int max_steps = 8;
+};
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+/// Whether the base trial of a learning step caught and held the branch.
+bool stepGrasped(const core::StepRecord& s, const std::vector<bool>& caught) {
+  for (const auto& t : s.trials)
+    if (t.context.kind != core::TrialKind::Perturbation && t.context.trial >= 0 &&
+        t.context.trial < static_cast<int>(caught.size()))
+      return caught[t.context.trial];
+  return false;
+}
+
+int runBrachiate(const BrachiateOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  br::RunSetup setup;
+  setup.world = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
+  if (o.mass_scale != 1.0)
+    setup.model = std::make_shared<robots::RobotModel>(
+        o.robot.empty() ? robots::scaledDefaultRobot(o.mass_scale)
+                        : robots::scaledRobotFile(o.robot, o.mass_scale));
+  else
+    setup.model = std::make_shared<robots::RobotModel>(
+        o.robot.empty() ? robots::defaultRobot() : robots::RobotModel::loadFile(o.robot));
+  setup.style = o.style == "sidehand" ? br::Style::Sidehand : br::Style::Overhand;
+  setup.branches = o.branches;
+  setup.seed = o.seed;
+  if (const char* s = std::getenv("MLOCO_SWING")) {
+    std::sscanf(s, "%lf,%lf,%lf,%lf,%lf,%lf", &setup.swing.period, &setup.swing.hip_amplitude,
+                &setup.swing.hip_phase, &setup.swing.hip_lift, &setup.swing.knee_amplitude,
+                &setup.swing.required_amplitude);
+  }
+  br::BrachiationRun run(setup);  // checks reach before any trial
+  run.prepare();
+
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(br::kCoefficientCount);
+  br::LearningOutcome outcome;
+  const auto names = br::performanceNames();
+  const br::PerformanceGoal goal = br::performanceGoal(run);
+  Progress progress("trials", 0);
+  if (o.no_learn) {
+    outcome.final_trial = run.trial({ones}, 1);
+    outcome.learning.r = ones;
+    outcome.learning.p = outcome.final_trial.performance.p;
+    outcome.learning.trials = 1;
+    const Eigen::VectorXd e = (goal.target - outcome.learning.p).cwiseQuotient(goal.scales);
+    outcome.learning.error_norm = e.norm();
+    outcome.learned = outcome.final_trial.caught && outcome.final_trial.held_at_end;
+  } else {
+    br::LearningOptions lo;
+    lo.jobs = o.jobs;
+    lo.broyden = o.broyden;
+    lo.max_steps = o.max_steps;
+    outcome = br::learnLocomotion(run, lo, ones, [&](const core::TrialRecord& t) {
+      char line[160];
+      std::snprintf(line, sizeof line, "step %d trial %d (%s)%s", t.context.step, t.context.trial + 1,
+                    core::toString(t.context.kind), t.failed ? " failed" : "");
+      progress.message(line);
+    });
+  }
+  progress.finish();
+
+  // Continuous locomotion: all gaps with the learned coefficients of the first.
+  br::TrialResult continuous;
+  const int gaps = static_cast<int>(run.gaps().size());
+  std::unique_ptr<world::Recorder> recorder;
+  std::vector<br::HandSample> hand;
+  const bool learned_first = outcome.learned;
+  recorder = std::make_unique<world::Recorder>(robots::recordingHeader(run.simulation()));
+  continuous = run.trial({outcome.learning.r}, gaps,
+                         [&](robots::RobotSimulation& sim) {
+                           recorder->setMode(sim.time(), "brachiation");
+                           robots::attachRecorder(sim, *recorder);
+                         },
+                         &hand);
+  const bool ok = learned_first && continuous.caught && continuous.held_at_end;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const auto& L = outcome.learning;
+  nlohmann::json report;
+  report["style"] = o.style;
+  report["world"] = setup.world.source.empty() ? setup.world.name : setup.world.source;
+  report["robot"] = setup.model->source();
+  report["mass"] = setup.model->totalMass();
+  report["branches"] = o.branches;
+  report["seed"] = o.seed;
+  report["jobs"] = o.jobs;
+  report["broyden"] = o.broyden;
+  report["swing_ready_time"] = run.readyTime();
+  report["swing_amplitudes"] = run.swingAmplitudes();
+  report["target"] = vec(goal.target);
+  report["scales"] = vec(goal.scales);
+  report["learning_status"] = o.no_learn ? "not learned (--no-learn)" : core::toString(L.status);
+  report["learning_message"] = L.message;
+  report["steps"] = L.steps;
+  report["trials"] = L.trials;
+  report["coefficients"] = vec(L.r);
+  report["performance"] = vec(L.p);
+  report["error_norm"] = L.error_norm;
+  report["caught"] = outcome.final_trial.caught && outcome.final_trial.held_at_end;
+  report["learned"] = outcome.learned;
+  report["locomotion_time"] = outcome.final_trial.locomotion_time;
+  report["continuous_gaps_crossed"] = continuous.gaps_done;
+  report["continuous_locomotion_times"] = continuous.locomotion_times;
+  report["continuous_ok"] = continuous.caught && continuous.held_at_end;
+  report["max_torque_ratio"] = std::max(outcome.final_trial.max_effort_ratio, continuous.max_effort_ratio);
+  report["wall_time"] = wall;
+  report["message"] = outcome.final_trial.message;
+  report["continuous_message"] = continuous.message;
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& s : L.history) {
+    nlohmann::json j;
+    j["step"] = s.step;
+    j["trials_so_far"] = s.trials_so_far;
+    j["r"] = vec(s.r);
+    j["p"] = vec(s.p);
+    j["e"] = vec(s.e);
+    j["error_norm"] = s.error_norm;
+    j["grasped"] = stepGrasped(s, outcome.trial_caught);
+    j["damped"] = s.damped;
+    j["condition"] = std::isfinite(s.condition) ? nlohmann::json(s.condition) : nlohmann::json();
+    j["messages"] = s.messages;
+    steps.push_back(j);
+  }
+  report["history"] = steps;
+
+  if (o.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::printf("%-4s %-6s %9s %9s %9s %9s %9s %9s %8s %s\n", "step", "trials", "e_dhand", "e_xhand",
+                "e_gcog", "e_thbody", "e_thshld", "e_xneck", "|e/s|", "grasped");
+    for (const auto& s : L.history) {
+      std::printf("%-4d %-6d", s.step, s.trials_so_far);
+      for (int i = 0; i < s.e.size(); ++i) std::printf(" %9.4f", s.e[i]);
+      std::printf(" %8.3f %s\n", s.error_norm, stepGrasped(s, outcome.trial_caught) ? "yes" : "no");
+    }
+    if (o.no_learn) {
+      const Eigen::VectorXd e = goal.target - L.p;
+      std::printf("%-4d %-6d", 0, 1);
+      for (int i = 0; i < e.size(); ++i) std::printf(" %9.4f", e[i]);
+      std::printf(" %8.3f %s\n", L.error_norm, outcome.learned ? "yes" : "no");
+    }
+    std::printf("\n%-28s %s\n", "style", o.style.c_str());
+    std::printf("%-28s %s\n", "learning", report["learning_status"].get<std::string>().c_str());
+    std::printf("%-28s %d\n", "steps", L.steps);
+    std::printf("%-28s %d\n", "trials", L.trials);
+    std::printf("%-28s", "coefficients");
+    for (int i = 0; i < L.r.size(); ++i) std::printf(" %.4f", L.r[i]);
+    std::printf("\n%-28s", "performance");
+    for (int i = 0; i < L.p.size(); ++i) std::printf(" %s=%.4f", names[i].c_str(), L.p[i]);
+    std::printf("\n%-28s %s\n", "caught bar (learned r)",
+                outcome.final_trial.caught && outcome.final_trial.held_at_end ? "yes" : "no");
+    std::printf("%-28s %.3f s\n", "locomotion time", outcome.final_trial.locomotion_time);
+    std::printf("%-28s %d of %d\n", "gaps crossed (continuous)", continuous.gaps_done, gaps);
+    std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
+    std::printf("%-28s %.1f s\n", "wall time", wall);
+    if (!ok && !outcome.final_trial.message.empty())
+      std::printf("%-28s %s\n", "message", outcome.final_trial.message.c_str());
+    if (!continuous.message.empty() && !(continuous.caught && continuous.held_at_end))
+      std::printf("%-28s %s\n", "continuous", continuous.message.c_str());
+  }
+
+  if (!o.out.empty()) {
+    namespace fs = std::filesystem;
+    fs::create_directories(o.out);
+    const fs::path dir(o.out);
+    {
+      std::ofstream csv(dir / "errors.csv");
+      csv << "step,trials_so_far";
+      for (const auto& n : names) csv << ",e_" << n;
+      csv << ",error_norm,grasped\n";
+      for (const auto& s : L.history) {
+        csv << s.step << "," << s.trials_so_far;
+        for (int i = 0; i < s.e.size(); ++i) csv << "," << s.e[i];
+        csv << "," << s.error_norm << "," << (stepGrasped(s, outcome.trial_caught) ? 1 : 0) << "\n";
+      }
+    }
+    {
+      std::ofstream csv(dir / "free_hand.csv");
+      csv << "time,x,y,z\n";
+      for (const auto& h : hand)
+        csv << h.time << "," << h.position.x() << "," << h.position.y() << "," << h.position.z() << "\n";
+    }
+    std::ofstream(dir / "report.json") << report.dump(2) << "\n";
+    recorder->write((dir / "learned_motion.bin").string());
+    if (!L.history.empty()) {
+      PlotSpec p;
+      p.title = std::string("errors per learning step (") + o.style + ")";
+      p.x_label = "step";
+      p.y_label = "scaled error e_i / s_i";
+      for (int i = 0; i < br::kIndexCount; ++i) {
+        Series s;
+        s.label = names[i];
+        s.markers = true;
+        for (const auto& st : L.history) s.points.emplace_back(st.step, st.scaled_error[i]);
+        p.series.push_back(s);
+      }
+      writePlot(p, (dir / "errors.png").string());
+    }
+    if (hand.size() > 1) {
+      PlotSpec p;
+      p.title = "free hand trajectory (x-z)";
+      p.x_label = "x [m]";
+      p.y_label = "z [m]";
+      p.equal_aspect = true;
+      Series s;
+      s.label = "free hand";
+      for (const auto& h : hand) s.points.emplace_back(h.position.x(), h.position.z());
+      p.series.push_back(s);
+      for (const auto& b : setup.world.branches) {
+        Series m;
+        m.label = "";
+        m.markers = true;
+        m.colour = Rgb{0.4, 0.25, 0.1};
+        m.points.emplace_back(b.center.x(), b.center.z());
+        p.series.push_back(m);
+      }
+      writePlot(p, (dir / "free_hand_xz.png").string());
+      PlotSpec q;
+      q.title = "free hand trajectory (y-z)";
+      q.x_label = "y [m]";
+      q.y_label = "z [m]";
+      q.equal_aspect = true;
+      Series t;
+      t.label = "free hand";
+      for (const auto& h : hand) t.points.emplace_back(h.position.y(), h.position.z());
+      q.series.push_back(t);
+      writePlot(q, (dir / "free_hand_yz.png").string());
+    }
+    StrobeOptions so;
+    so.instants = 12;
+    writeStrobe(recorder->recording(), so, (dir / "strobe.png").string());
+  }
+  return ok ? 0 : static_cast<int>(core::ExitCode::Failure);
+}
+
+}  // namespace
+
+void addBrachiateCommand(CLI::App& app, CommandList& commands) {
+  auto o = std::make_shared<BrachiateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "brachiate", "learn brachiation (swing, reach, catch) and brachiate along the branches");
+  sub->add_option("--style", o->style, "overhand or sidehand")
+      ->check(CLI::IsMember({"overhand", "sidehand"}));
+  sub->add_option("--world", o->world, "world file (YAML); default: the embedded world");
+  sub->add_option("--robot", o->robot, "robot URDF; default: the embedded gorilla2");
+  sub->add_option("--branches", o->branches, "branches to visit (gaps = N - 1)")
+      ->check(CLI::Range(2, 100));
+  sub->add_option("--seed", o->seed, "random seed of the episodes");
+  sub->add_option("--jobs", o->jobs, "trials in parallel (processes)")->check(CLI::Range(1, 64));
+  sub->add_flag("--broyden", o->broyden, "reuse trials: rank-one updates of the gradient matrix");
+  sub->add_option("--out", o->out, "write CSVs, a JSON report, plots, a strobe picture and a recording");
+  sub->add_flag("--json", o->json, "print the report as JSON");
+  sub->add_flag("--no-learn", o->no_learn, "one trial with the designed coefficients (all 1)");
+  sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")
+      ->check(CLI::Range(0.5, 2.0));
+  sub->add_option("--max-steps", o->max_steps, "most learning steps")->check(CLI::Range(1, 50));
+  commands.push_back({sub, [o] { return runBrachiate(*o); }});
+}
+
+}  // namespace mloco::apps

@@ -1,0 +1,91 @@
+#include "locomotion/brachiation/performance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace mloco::locomotion::brachiation {
+namespace {
+
+const std::vector<std::string> kNames = {"l_hand",  "r_hand", "l_elbow", "r_elbow", "l_shoulder",
+                                         "r_shoulder", "neck", "pelvis", "l_ankle", "r_ankle"};
+
+world::MotionCapture tracker() {
+  std::vector<world::Marker> m;
+  for (const auto& n : kNames) m.push_back({n, 0, Eigen::Vector3d::Zero()});
+  return world::MotionCapture(m);
+}
+
+/// A frame with the robot hanging upright at x = cx, the left hand at `hand`.
+world::MocapFrame frame(double t, double cx, const Eigen::Vector3d& hand) {
+  world::MocapFrame f;
+  f.time = t;
+  f.positions = {hand,
+                 {cx, -0.155, 1.68},       // r_hand
+                 {cx, 0.155, 1.2},         // l_elbow
+                 {cx, -0.155, 1.1},        // r_elbow
+                 {cx, 0.155, 1.0},         // l_shoulder
+                 {cx, -0.155, 1.0},        // r_shoulder
+                 {cx, 0.0, 1.03},          // neck
+                 {cx, 0.0, 0.63},          // pelvis
+                 {cx, 0.08, 0.23},         // l_ankle
+                 {cx, -0.08, 0.23}};       // r_ankle
+  return f;
+}
+
+PerformanceGeometry geometry() {
+  PerformanceGeometry g;
+  g.branch_point = {0.6, 0.0, 2.0};
+  g.branch_direction = Eigen::Vector3d::UnitY();
+  g.travel = Eigen::Vector3d::UnitX();
+  g.free_side = "l";
+  return g;
+}
+
+TEST(Performance, ClosestApproachGivesSignedHandOffsets) {
+  const auto mc = tracker();
+  std::vector<world::MocapFrame> frames = {frame(0.0, 0.0, {0.1, 0.155, 1.5}),
+                                           frame(0.1, 0.1, {0.55, 0.155, 1.97}),
+                                           frame(0.2, 0.2, {0.7, 0.155, 1.6})};
+  const auto p = measurePerformance(mc, frames, geometry(), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(p.grasp_frame, 1);
+  EXPECT_NEAR(p.p[kDHand], -0.03, 1e-12);  // below the branch
+  EXPECT_NEAR(p.p[kXHand], -0.05, 1e-12);  // short of it
+  EXPECT_NEAR(p.p[kXNeck], 0.1 - 0.6, 1e-12);
+  EXPECT_NEAR(p.p[kThetaBody], 0.0, 1e-12);
+  EXPECT_NEAR(p.p[kThetaShld], 0.0, 1e-12);
+}
+
+TEST(Performance, GraspMomentIsTheFirstFrameAfterTheCatch) {
+  const auto mc = tracker();
+  std::vector<world::MocapFrame> frames = {frame(0.0, 0.0, {0.1, 0.155, 1.5}),
+                                           frame(0.1, 0.1, {0.58, 0.155, 1.99}),
+                                           frame(0.2, 0.3, {0.6, 0.155, 2.0})};
+  const auto p = measurePerformance(mc, frames, geometry(), 0.15);
+  EXPECT_EQ(p.grasp_frame, 2);
+  EXPECT_NEAR(p.p[kDHand], 0.0, 1e-12);
+  EXPECT_NEAR(p.p[kXNeck], -0.3, 1e-12);
+}
+
+TEST(Performance, BodyTiltAndShoulderTurnHaveTheirSigns) {
+  const auto mc = tracker();
+  auto f = frame(0.0, 0.0, {0.6, 0.155, 2.0});
+  f.positions[6] = {0.4, 0.0, 1.03};  // neck leans toward the travel direction
+  f.positions[4] = {-0.155, 0.0, 1.0};  // l_shoulder behind, r_shoulder ahead: turned
+  f.positions[5] = {0.155, 0.0, 1.0};
+  const auto p = measurePerformance(mc, {f}, geometry(), 0.0);
+  EXPECT_NEAR(p.p[kThetaBody], std::atan2(0.4, 0.4), 1e-12);
+  EXPECT_NEAR(p.p[kThetaShld], 0.5 * M_PI, 1e-12);
+}
+
+TEST(Performance, MarkerCogLiesBetweenNeckAndAnkles) {
+  const auto mc = tracker();
+  const auto c = markerCog(mc, frame(0.0, 0.0, {0.0, 0.155, 1.68}));
+  EXPECT_GT(c.z(), 0.5);
+  EXPECT_LT(c.z(), 1.0);
+  EXPECT_NEAR(c.y(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::brachiation

@@ -154,6 +154,7 @@ void RobotSimulation::restore(const SimulationSnapshot& s) {
   world_->restore(s.world);
   robot_->restore(s.robot);
   mocap_->reset(world_->time());
+  mocap_->update(*world_);
 }
 
 }  // namespace mloco::robots

@@ -3,7 +3,7 @@
 # when every package is already present.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ca-certificates
   libode-dev libeigen3-dev liburdfdom-dev libompl-dev libfcl-dev libccd-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev

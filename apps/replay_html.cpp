@@ -3,11 +3,7 @@
 #include <cstring>
 
 #include "core/errors.hpp"
-
-namespace mloco::embedded {
-extern const char replay_viewer_js[];
-extern const std::size_t replay_viewer_js_size;
-}  // namespace mloco::embedded
+#include "embedded_replay_viewer_js.hpp"
 
 namespace mloco::apps {
 namespace {

@@ -1,5 +1,5 @@
-# Writes OUTPUT: a C++ file defining SYMBOL as the text of INPUT, split into chunks that every
-# compiler accepts as raw string literals.
+# Writes OUTPUT, a C++ file defining SYMBOL as the bytes of INPUT (a char array, NUL added), and the
+# header beside it (same name, .hpp) that declares it.
 file(READ ${INPUT} content HEX)
 string(LENGTH "${content}" hex_length)
 set(body "")
@@ -10,4 +10,6 @@ while(offset LESS hex_length)
   string(APPEND body "${chunk}\n")
   math(EXPR offset "${offset} + 2048")
 endwhile()
+string(REGEX REPLACE "\\.cpp$" ".hpp" header "${OUTPUT}")
+file(WRITE ${header} "// Generated from ${INPUT}; do not edit.\n#pragma once\n#include <cstddef>\nnamespace mloco::embedded {\nextern const char ${SYMBOL}[];\nextern const std::size_t ${SYMBOL}_size;\n}\n")
 file(WRITE ${OUTPUT} "// Generated from ${INPUT}; do not edit.\n#include <cstddef>\nnamespace mloco::embedded {\nextern const char ${SYMBOL}[];\nextern const std::size_t ${SYMBOL}_size;\nconst char ${SYMBOL}[] = {\n${body}'\\0'};\nconst std::size_t ${SYMBOL}_size = sizeof(${SYMBOL}) - 1;\n}\n")

@@ -5,11 +5,7 @@
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
-
-namespace mloco::embedded {
-extern const char default_modes[];
-extern const std::size_t default_modes_size;
-}  // namespace mloco::embedded
+#include "embedded_default_modes.hpp"
 
 namespace mloco::planner {
 

@@ -15,11 +15,7 @@
 #include <stdexcept>
 
 #include "core/errors.hpp"
-
-namespace mloco::embedded {
-extern const char gorilla2_urdf[];
-extern const std::size_t gorilla2_urdf_size;
-}  // namespace mloco::embedded
+#include "embedded_gorilla2_urdf.hpp"
 
 namespace mloco::robots {
 namespace {

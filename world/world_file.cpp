@@ -8,11 +8,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
-
-namespace mloco::embedded {
-extern const char default_world[];
-extern const std::size_t default_world_size;
-}  // namespace mloco::embedded
+#include "embedded_default_world.hpp"
 
 namespace mloco::world {
 namespace {

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -41,21 +40,14 @@ struct BrachiateOptions {
   bool no_learn = false;
   double mass_scale = 1.0;
   int max_steps = 8;
+  double max_step = 0.15;
+  double r0 = 1.0;
 };
 
 nlohmann::json vec(const Eigen::VectorXd& v) {
   nlohmann::json j = nlohmann::json::array();
   for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
   return j;
-}
-
-/// Whether the base trial of a learning step caught and held the branch.
-bool stepGrasped(const core::StepRecord& s, const std::vector<bool>& caught) {
-  for (const auto& t : s.trials)
-    if (t.context.kind != core::TrialKind::Perturbation && t.context.trial >= 0 &&
-        t.context.trial < static_cast<int>(caught.size()))
-      return caught[t.context.trial];
-  return false;
 }
 
 int runBrachiate(const BrachiateOptions& o) {
@@ -72,32 +64,37 @@ int runBrachiate(const BrachiateOptions& o) {
   setup.style = o.style == "sidehand" ? br::Style::Sidehand : br::Style::Overhand;
   setup.branches = o.branches;
   setup.seed = o.seed;
-  if (const char* s = std::getenv("MLOCO_SWING")) {
-    std::sscanf(s, "%lf,%lf,%lf,%lf,%lf,%lf", &setup.swing.period, &setup.swing.hip_amplitude,
-                &setup.swing.hip_phase, &setup.swing.hip_lift, &setup.swing.knee_amplitude,
-                &setup.swing.required_amplitude);
-  }
   br::BrachiationRun run(setup);  // checks reach before any trial
   run.prepare();
 
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(br::kCoefficientCount);
+  const Eigen::VectorXd ones = Eigen::VectorXd::Constant(br::kCoefficientCount, o.r0);
   br::LearningOutcome outcome;
   const auto names = br::performanceNames();
-  const br::PerformanceGoal goal = br::performanceGoal(run);
   Progress progress("trials", 0);
   if (o.no_learn) {
     outcome.final_trial = run.trial({ones}, 1);
+    outcome.goal = br::performanceGoal(outcome.final_trial.performance.p);
+    outcome.trials = 1;
     outcome.learning.r = ones;
     outcome.learning.p = outcome.final_trial.performance.p;
     outcome.learning.trials = 1;
-    const Eigen::VectorXd e = (goal.target - outcome.learning.p).cwiseQuotient(goal.scales);
+    const Eigen::VectorXd e = (outcome.goal.target - outcome.learning.p).cwiseQuotient(outcome.goal.scales);
     outcome.learning.error_norm = e.norm();
     outcome.learned = outcome.final_trial.caught && outcome.final_trial.held_at_end;
+    br::StepRow row;
+    row.trials_so_far = 1;
+    row.r = ones;
+    row.p = outcome.learning.p;
+    row.e = outcome.goal.target - row.p;
+    row.error_norm = outcome.learning.error_norm;
+    row.grasped = outcome.learned;
+    outcome.steps.push_back(row);
   } else {
     br::LearningOptions lo;
     lo.jobs = o.jobs;
     lo.broyden = o.broyden;
     lo.max_steps = o.max_steps;
+    lo.max_step = o.max_step;
     outcome = br::learnLocomotion(run, lo, ones, [&](const core::TrialRecord& t) {
       char line[160];
       std::snprintf(line, sizeof line, "step %d trial %d (%s)%s", t.context.step, t.context.trial + 1,
@@ -135,12 +132,12 @@ int runBrachiate(const BrachiateOptions& o) {
   report["broyden"] = o.broyden;
   report["swing_ready_time"] = run.readyTime();
   report["swing_amplitudes"] = run.swingAmplitudes();
-  report["target"] = vec(goal.target);
-  report["scales"] = vec(goal.scales);
+  report["target"] = vec(outcome.goal.target);
+  report["scales"] = vec(outcome.goal.scales);
   report["learning_status"] = o.no_learn ? "not learned (--no-learn)" : core::toString(L.status);
   report["learning_message"] = L.message;
   report["steps"] = L.steps;
-  report["trials"] = L.trials;
+  report["trials"] = outcome.trials;
   report["coefficients"] = vec(L.r);
   report["performance"] = vec(L.p);
   report["error_norm"] = L.error_norm;
@@ -155,7 +152,7 @@ int runBrachiate(const BrachiateOptions& o) {
   report["message"] = outcome.final_trial.message;
   report["continuous_message"] = continuous.message;
   nlohmann::json steps = nlohmann::json::array();
-  for (const auto& s : L.history) {
+  for (const auto& s : outcome.steps) {
     nlohmann::json j;
     j["step"] = s.step;
     j["trials_so_far"] = s.trials_so_far;
@@ -163,12 +160,20 @@ int runBrachiate(const BrachiateOptions& o) {
     j["p"] = vec(s.p);
     j["e"] = vec(s.e);
     j["error_norm"] = s.error_norm;
-    j["grasped"] = stepGrasped(s, outcome.trial_caught);
-    j["damped"] = s.damped;
-    j["condition"] = std::isfinite(s.condition) ? nlohmann::json(s.condition) : nlohmann::json();
-    j["messages"] = s.messages;
+    j["grasped"] = s.grasped;
     steps.push_back(j);
   }
+  nlohmann::json learner = nlohmann::json::array();
+  for (const auto& s : L.history) {
+    nlohmann::json j;
+    j["step"] = s.step;
+    j["damped"] = s.damped;
+    j["clipped"] = s.clipped;
+    j["condition"] = std::isfinite(s.condition) ? nlohmann::json(s.condition) : nlohmann::json();
+    j["messages"] = s.messages;
+    learner.push_back(j);
+  }
+  report["learner_steps"] = learner;
   report["history"] = steps;
 
   if (o.json) {
@@ -176,21 +181,16 @@ int runBrachiate(const BrachiateOptions& o) {
   } else {
     std::printf("%-4s %-6s %9s %9s %9s %9s %9s %9s %8s %s\n", "step", "trials", "e_dhand", "e_xhand",
                 "e_gcog", "e_thbody", "e_thshld", "e_xneck", "|e/s|", "grasped");
-    for (const auto& s : L.history) {
+    for (const auto& s : outcome.steps) {
       std::printf("%-4d %-6d", s.step, s.trials_so_far);
       for (int i = 0; i < s.e.size(); ++i) std::printf(" %9.4f", s.e[i]);
-      std::printf(" %8.3f %s\n", s.error_norm, stepGrasped(s, outcome.trial_caught) ? "yes" : "no");
-    }
-    if (o.no_learn) {
-      const Eigen::VectorXd e = goal.target - L.p;
-      std::printf("%-4d %-6d", 0, 1);
-      for (int i = 0; i < e.size(); ++i) std::printf(" %9.4f", e[i]);
-      std::printf(" %8.3f %s\n", L.error_norm, outcome.learned ? "yes" : "no");
+      std::printf(" %8.3f %s\n", s.error_norm, s.grasped ? "yes" : "no");
     }
     std::printf("\n%-28s %s\n", "style", o.style.c_str());
     std::printf("%-28s %s\n", "learning", report["learning_status"].get<std::string>().c_str());
     std::printf("%-28s %d\n", "steps", L.steps);
-    std::printf("%-28s %d\n", "trials", L.trials);
+    std::printf("%-28s %d (1 designed-motion trial fixing p*, %d learner trials)\n", "trials",
+                outcome.trials, L.trials);
     std::printf("%-28s", "coefficients");
     for (int i = 0; i < L.r.size(); ++i) std::printf(" %.4f", L.r[i]);
     std::printf("\n%-28s", "performance");
@@ -216,10 +216,10 @@ int runBrachiate(const BrachiateOptions& o) {
       csv << "step,trials_so_far";
       for (const auto& n : names) csv << ",e_" << n;
       csv << ",error_norm,grasped\n";
-      for (const auto& s : L.history) {
+      for (const auto& s : outcome.steps) {
         csv << s.step << "," << s.trials_so_far;
         for (int i = 0; i < s.e.size(); ++i) csv << "," << s.e[i];
-        csv << "," << s.error_norm << "," << (stepGrasped(s, outcome.trial_caught) ? 1 : 0) << "\n";
+        csv << "," << s.error_norm << "," << (s.grasped ? 1 : 0) << "\n";
       }
     }
     {
@@ -230,16 +230,17 @@ int runBrachiate(const BrachiateOptions& o) {
     }
     std::ofstream(dir / "report.json") << report.dump(2) << "\n";
     recorder->write((dir / "learned_motion.bin").string());
-    if (!L.history.empty()) {
+    if (!outcome.steps.empty()) {
       PlotSpec p;
       p.title = std::string("errors per learning step (") + o.style + ")";
-      p.x_label = "step";
+      p.x_label = "trials";
       p.y_label = "scaled error e_i / s_i";
       for (int i = 0; i < br::kIndexCount; ++i) {
         Series s;
         s.label = names[i];
         s.markers = true;
-        for (const auto& st : L.history) s.points.emplace_back(st.step, st.scaled_error[i]);
+        for (const auto& st : outcome.steps)
+          s.points.emplace_back(st.trials_so_far, st.e[i] / outcome.goal.scales[i]);
         p.series.push_back(s);
       }
       writePlot(p, (dir / "errors.png").string());
@@ -302,6 +303,10 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")
       ->check(CLI::Range(0.5, 2.0));
   sub->add_option("--max-steps", o->max_steps, "most learning steps")->check(CLI::Range(1, 50));
+  sub->add_option("--r0", o->r0, "start every coefficient here (1 = the designed motion)")
+      ->check(CLI::Range(0.2, 2.5));
+  sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
+      ->check(CLI::Range(0.01, 2.0));
   commands.push_back({sub, [o] { return runBrachiate(*o); }});
 }
 

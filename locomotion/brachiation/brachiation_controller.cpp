@@ -1,8 +1,6 @@
 #include "locomotion/brachiation/brachiation_controller.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "core/cubic_spline.hpp"
@@ -151,6 +149,13 @@ void BrachiationController::buildLocomotion(int gap) {
   const Eigen::VectorXd& now = hc_->desiredPositions();
   const std::string f = g.free, s = g.support;
   const double sy = s == "l" ? 1.0 : -1.0;  // mirror sign of yaw/roll on the support side
+  // Designed by hand in ODE (docs/brachiation.md): the free hand rises above the target branch
+  // and hooks onto it from behind as the body reaches the front of its swing.
+  const double reach_end = -2.7, reach_mid = -2.3, lift_mid = 1.4, lift_end = 0.9;
+  const double roll_mid = -0.3, roll_end = -0.5;
+  // Side-hand: support yaw mid/end, free shoulder pitch mid/end, roll mid/end, elbow mid.
+  const double turn_mid = 1.2, turn_end = 1.57, side_pitch_mid = -2.9, side_pitch_end = -3.0;
+  const double side_roll_mid = 0.6, side_roll_end = 0.2, side_elbow_mid = 0.8;
   auto& c = hc_->addCoordinator("locomotion" + suffix(gap), T);
   const auto from = [&](const std::string& joint) { return now[q(joint)]; };
 
@@ -170,14 +175,14 @@ void BrachiationController::buildLocomotion(int gap) {
   if (style_ == Style::Overhand)
     rot->addPrimitive(yaw, knots(T, {0, 0.5, 1}, {from(s + "_shoulder_yaw_joint"), 0.15 * sy, 0.0},
                                  "body rotation 2"));
-  else
+  else  // the body turns so that the free shoulder leads (right support: positive yaw)
     rot->addPrimitive(yaw, knots(T, {0, 0.5, 1},
-                                 {from(s + "_shoulder_yaw_joint"), 0.9 * sy, 1.3 * sy},
+                                 {from(s + "_shoulder_yaw_joint"), turn_mid * -sy, turn_end * -sy},
                                  "body rotation 2"));
   // Body lift: the supporting arm pulls up (elbow) near the bottom of the swing.
   auto lift = std::make_unique<SplineBehaviour>("body_lift" + suffix(gap));
   lift->addPrimitive(q(s + "_elbow_joint"),
-                     knots(T, {0, 0.45, 1}, {from(s + "_elbow_joint"), 1.0, 0.3}, "body lift"));
+                     knots(T, {0, 0.45, 1}, {from(s + "_elbow_joint"), lift_mid, lift_end}, "body lift"));
   lift->addPrimitive(q(s + "_shoulder_pitch_joint"),
                      knots(T, {0, 0.5, 1}, {from(s + "_shoulder_pitch_joint"), -3.0, -2.9},
                            "body lift shoulder"));
@@ -186,21 +191,28 @@ void BrachiationController::buildLocomotion(int gap) {
   if (style_ == Style::Overhand) {
     reach->addPrimitive(q(f + "_shoulder_pitch_joint"),
                         knots(T, {0, 0.3, 0.65, 1},
-                              {from(f + "_shoulder_pitch_joint"), -1.9, -2.2, -2.35},
+                              {from(f + "_shoulder_pitch_joint"), -1.9, reach_mid, reach_end},
                               "arm reaching shoulder"));
     reach->addPrimitive(q(f + "_elbow_joint"),
                         knots(T, {0, 0.3, 0.7, 1}, {from(f + "_elbow_joint"), 0.9, 0.2, 0.0},
                               "arm reaching elbow"));
+    // The body rolls under the single supporting hand; the free arm adducts to stay in line.
+    const double fy = f == "l" ? 1.0 : -1.0;
+    reach->addPrimitive(q(f + "_shoulder_roll_joint"),
+                        knots(T, {0, 0.5, 1}, {from(f + "_shoulder_roll_joint"), roll_mid * fy, roll_end * fy},
+                              "arm reaching roll"));
   } else {
+    // Side-hand: the free arm stays overhead and swings out sideways (roll) to the branch ahead.
     const double fy = f == "l" ? 1.0 : -1.0;
     reach->addPrimitive(q(f + "_shoulder_pitch_joint"),
-                        knots(T, {0, 0.4, 1}, {from(f + "_shoulder_pitch_joint"), -2.2, -2.6},
+                        knots(T, {0, 0.5, 1}, {from(f + "_shoulder_pitch_joint"), side_pitch_mid, side_pitch_end},
                               "arm reaching shoulder"));
     reach->addPrimitive(q(f + "_shoulder_roll_joint"),
-                        knots(T, {0, 0.5, 1}, {from(f + "_shoulder_roll_joint"), 0.8 * fy, 0.6 * fy},
+                        knots(T, {0, 0.35, 1},
+                              {from(f + "_shoulder_roll_joint"), side_roll_mid * fy, side_roll_end * fy},
                               "arm reaching roll"));
     reach->addPrimitive(q(f + "_elbow_joint"),
-                        knots(T, {0, 0.3, 1}, {from(f + "_elbow_joint"), 0.8, 0.0},
+                        knots(T, {0, 0.3, 0.7, 1}, {from(f + "_elbow_joint"), side_elbow_mid, 0.3, 0.0},
                               "arm reaching elbow"));
   }
   c.drive(std::move(legs));
@@ -266,7 +278,7 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
     if (swingExtreme(sim, &amp)) {
       amplitudes_.push_back(amp);
       ++cycles_;
-      if (amp >= swing_.required_amplitude) {
+      if (amp >= (gap_ == 0 ? swing_.required_amplitude : swing_.secondary_required)) {
         if (gap_ == 0) {
           // Locomotion starts at the next tick, so that a snapshot taken now (after this update,
           // before the step) precedes everything locomotion does.
@@ -278,11 +290,19 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
         }
       } else if (cycles_ > swing_.max_cycles) {
         phase_ = Phase::Failed;
-        out.message = "the swing did not reach the required amplitude";
+        out.message = "the swing did not reach the required amplitude (gap " +
+                      std::to_string(gap_ + 1) + ", last back extreme " +
+                      std::to_string(amp).substr(0, 5) + " rad)";
       } else {
+        // Only the first cycle of a secondary swing is the latter half; later cycles are whole
+        // and phase-locked to the back extremes like the preliminary swing.
+        if (gap_ > 0)
+          hc_->coordinator(swing).setTiming("leg_swing" + suffix(gap_), core::TimingShift{});
         hc_->startCoordinator(swing, t);
       }
     } else if (hc_->coordinatorFinished(swing)) {
+      if (gap_ > 0)
+        hc_->coordinator(swing).setTiming("leg_swing" + suffix(gap_), core::TimingShift{});
       hc_->startCoordinator(swing, t);  // free-running until the swing shows extremes
     }
   }
@@ -291,7 +311,12 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
       w.openGripper(free_g);
       events_.release[gap_] = t;
     }
-    if (!armed_ && !w.holding(free_g) && w.distanceToBranch(free_g, g.from_branch) > loco_.arm_clearance) {
+    // Arm the reflex only once the hand is clear of the branches it just left (the support
+    // branch, and for later gaps the branch the free hand released at the previous catch).
+    bool clear = w.distanceToBranch(free_g, g.from_branch) > loco_.arm_clearance;
+    if (gap_ > 0)
+      clear = clear && w.distanceToBranch(free_g, gaps_[gap_ - 1].from_branch) > loco_.arm_clearance;
+    if (!armed_ && !w.holding(free_g) && clear) {
       w.armGripper(free_g);
       armed_ = true;
     }
@@ -321,6 +346,7 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
           ++gap_;
           theta_.clear();
           cycles_ = 0;
+          last_extreme_ = t;  // the catch itself is no back extreme of the new swing
           const std::string name = "secondary_swing" + suffix(gap_);
           buildSwing(name, gap_, true);
           hc_->startCoordinator(name, t);
@@ -346,15 +372,6 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
 
   hc_->update(t);
   out.q_des = hc_->desiredPositions();
-  if (std::getenv("MLOCO_DEBUG2") && std::fmod(t, 0.05) < 0.001 && phase_ != Phase::Swing) {
-    const auto& qq = sim.robot().positions();
-    std::fprintf(stderr, "t %.3f ph %d fsp %.2f/%.2f fel %.2f/%.2f ssp %.2f/%.2f sel %.2f/%.2f hip %.2f/%.2f tau %.1f\n", t,
-                 static_cast<int>(phase_), qq[q(g.free + "_shoulder_pitch_joint")], out.q_des[q(g.free + "_shoulder_pitch_joint")],
-                 qq[q(g.free + "_elbow_joint")], out.q_des[q(g.free + "_elbow_joint")],
-                 qq[q(g.support + "_shoulder_pitch_joint")], out.q_des[q(g.support + "_shoulder_pitch_joint")],
-                 qq[q(g.support + "_elbow_joint")], out.q_des[q(g.support + "_elbow_joint")],
-                 qq[q("l_hip_pitch_joint")], out.q_des[q("l_hip_pitch_joint")], sim.lastTorques()[q(g.free + "_shoulder_pitch_joint")]);
-  }
   out.qd_des = hc_->desiredVelocities();
   if (phase_ == Phase::Done) {
     out.status = ControlOutput::Status::Done;

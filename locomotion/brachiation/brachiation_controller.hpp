@@ -29,7 +29,8 @@ struct SwingParams {
   double hip_phase = 0.0;       ///< its phase after the back extreme [rad]
   double hip_lift = 0.0;        ///< extra hip flexion at the bottoms (twice the frequency) [rad]
   double knee_amplitude = 0.0;  ///< knee flexion at the bottoms (twice the frequency) [rad]
-  double required_amplitude = 0.45;  ///< back-extreme swing angle that starts locomotion [rad]
+  double required_amplitude = 0.7;   ///< back-extreme swing angle that starts locomotion [rad]
+  double secondary_required = 0.7;  ///< the same for the secondary swing (one hand) [rad]
   int max_cycles = 14;          ///< swing cycles before giving up
 };
 

@@ -1,6 +1,7 @@
 #include "locomotion/brachiation/brachiation_learning.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <mutex>
 
 #include "core/errors.hpp"
@@ -8,8 +9,6 @@
 
 namespace mloco::locomotion::brachiation {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Trial result <-> numbers sent over the pipe: p (6), caught, held, gaps done, locomotion time,
 /// effort ratio.
@@ -38,31 +37,22 @@ TrialResult decode(const std::vector<double>& v) {
 
 }  // namespace
 
-PerformanceGoal performanceGoal(const BrachiationRun& run) {
-  const auto& w = run.setup().world;
-  const auto& gap = run.gaps().front();
-  const Eigen::Vector3d d = w.branches[gap.to_branch].center - w.branches[gap.from_branch].center;
-  const double spacing = std::hypot(d.x(), d.y());
-  // The catch posture: both hands on their branches, the shoulders half way between them, the
-  // trunk hanging upright below; the COG lies about 0.33 m below the shoulders.
-  const double half = 0.5 * spacing;
-  const double shoulder_depth = std::sqrt(std::max(0.0, kArmLength * kArmLength - half * half));
+PerformanceGoal performanceGoal(const Eigen::VectorXd& designed) {
+  if (designed.size() != kIndexCount)
+    throw core::InputError("", "performance", "six indices are needed");
   PerformanceGoal g;
-  g.target = Eigen::VectorXd::Zero(kIndexCount);
+  g.target = designed;
   g.target[kDHand] = 0.0;
   g.target[kXHand] = 0.0;
-  g.target[kGCog] = std::hypot(half, shoulder_depth + 0.33 - d.z());
-  g.target[kThetaBody] = 0.0;
-  g.target[kThetaShld] = run.setup().style == Style::Overhand ? 0.0 : 0.5 * kPi;
-  g.target[kXNeck] = -half;
   g.scales = Eigen::VectorXd(kIndexCount);
-  g.scales << 0.03, 0.03, 0.08, 0.25, 0.2, 0.08;
+  g.scales << 0.05, 0.05, 0.05, 0.15, 0.15, 0.05;
   return g;
 }
 
 LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& options,
                                 const Eigen::VectorXd& r0, const core::TrialProgress& progress) {
-  const PerformanceGoal goal = performanceGoal(run);
+  const TrialResult designed = run.trial({r0}, 1);
+  const PerformanceGoal goal = performanceGoal(designed.performance.p);
   core::LearnerOptions lo;
   lo.alpha = options.alpha;
   lo.max_steps = options.max_steps;
@@ -72,11 +62,19 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   lo.jobs = std::max(1, options.jobs);
   lo.lower = Eigen::VectorXd::Constant(kCoefficientCount, 0.2);
   lo.upper = Eigen::VectorXd::Constant(kCoefficientCount, 2.5);
-  lo.max_step = 0.4;
+  lo.max_step = options.max_step;
 
   LearningOutcome outcome;
+  outcome.goal = goal;
   std::mutex mutex;
-  std::vector<std::pair<int, bool>> caught;
+  struct Record {
+    core::TrialContext context;
+    Eigen::VectorXd r, p;
+    bool caught = false;
+  };
+  std::vector<Record> records;
+  /// Thrown by the trial at the current coefficients that catches: learning is done.
+  struct Caught {};
   const bool fork = options.jobs > 1;
   const auto trial = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
     TrialResult res;
@@ -84,20 +82,50 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
       res = decode(runInChild([&] { return encode(run.trial({r}, 1)); }));
     else
       res = run.trial({r}, 1);
+    const bool caught = res.caught && res.held_at_end;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      caught.emplace_back(ctx.trial, res.caught && res.held_at_end);
+      records.push_back({ctx, r, res.performance.p, caught});
     }
+    if (caught && ctx.kind != core::TrialKind::Perturbation) throw Caught{};
     return res.performance.p;
   };
   core::NewtonRaphsonLearner learner(lo);
-  outcome.learning = learner.learn(r0, goal.target, trial, progress);
-  outcome.trial_caught.assign(outcome.learning.trials, false);
-  for (const auto& [i, c] : caught)
-    if (i >= 0 && i < static_cast<int>(outcome.trial_caught.size())) outcome.trial_caught[i] = c;
+  bool stopped = false;
+  try {
+    outcome.learning = learner.learn(r0, goal.target, trial, progress);
+  } catch (const Caught&) {
+    stopped = true;
+  }
+  std::sort(records.begin(), records.end(),
+            [](const Record& a, const Record& b) { return a.context.trial < b.context.trial; });
+  for (const auto& rec : records) {
+    if (rec.context.kind == core::TrialKind::Perturbation) continue;
+    StepRow row;
+    row.step = rec.context.step;
+    row.trials_so_far = rec.context.trial + 1;
+    row.r = rec.r;
+    row.p = rec.p;
+    row.e = goal.target - rec.p;
+    row.error_norm = row.e.cwiseQuotient(goal.scales).norm();
+    row.grasped = rec.caught;
+    outcome.steps.push_back(row);
+  }
+  const int learner_trials = static_cast<int>(records.size());
+  if (stopped) {
+    const StepRow& last = outcome.steps.back();
+    outcome.learning.status = core::LearningStatus::Converged;
+    outcome.learning.message = "the trial at the current coefficients caught the branch";
+    outcome.learning.r = last.r;
+    outcome.learning.p = last.p;
+    outcome.learning.error_norm = last.error_norm;
+    outcome.learning.steps = last.step;
+    outcome.learning.trials = learner_trials;
+  }
+  outcome.trials = learner_trials + 1;
   outcome.final_trial = run.trial({outcome.learning.r}, 1);
-  outcome.learned = outcome.learning.converged() && outcome.final_trial.caught &&
-                    outcome.final_trial.held_at_end;
+  outcome.learned = outcome.final_trial.caught && outcome.final_trial.held_at_end;
+  if (outcome.learned) outcome.learned_step = outcome.learning.steps;
   return outcome;
 }
 

@@ -10,29 +10,44 @@
 
 namespace mloco::locomotion::brachiation {
 
-/// Desired performance p* and the error scales for `style` at the geometry of `run`'s first gap
-/// (see docs/brachiation.md: meeting them means the hand is on the branch with the body hanging
-/// between the two branches).
+/// Desired performance p* and the error scales (see docs/brachiation.md): the free hand on the
+/// target branch (d_hand* = x_hand* = 0) with the body's posture at the grasp (g_cog, theta_body,
+/// theta_shld, x_neck) as the designed motion gives it, i.e. p*_3..6 = p_3..6 of the trial at
+/// the designed coefficients `designed`. Meeting p* means: catch, with the designed posture.
 struct PerformanceGoal {
   Eigen::VectorXd target;  ///< p*
   Eigen::VectorXd scales;  ///< per index, in its unit
 };
-PerformanceGoal performanceGoal(const BrachiationRun& run);
+PerformanceGoal performanceGoal(const Eigen::VectorXd& designed);
+
+/// One learning step as the table shows it: the trial at the current coefficients r(s).
+struct StepRow {
+  int step = 0;
+  int trials_so_far = 0;  ///< trials of the learner up to and including this one
+  Eigen::VectorXd r, p, e;  ///< r(s), p(s), e(s) = p* - p(s)
+  double error_norm = 0.0;  ///< |e_i / scale_i|
+  bool grasped = false;     ///< the catch was confirmed by the force sensor and held
+};
 
 struct LearningOptions {
   int jobs = 1;          ///< trials in parallel (processes)
   bool broyden = false;  ///< learner's rank-one updates between explorations
   int max_steps = 8;
   double alpha = 0.05;
-  double tolerance = 1.0;
+  double max_step = 0.15;  ///< trust region per coefficient and step
+  /// Error norm (scaled) that also counts as learned; the run stops earlier, at the first
+  /// trial at the current coefficients that physically catches and holds the branch.
+  double tolerance = 0.5;
 };
 
 struct LearningOutcome {
-  core::LearningResult learning;
+  core::LearningResult learning;  ///< the learner's result (r, p: the last base trial)
+  std::vector<StepRow> steps;     ///< one row per learning step
   TrialResult final_trial;  ///< at the learned coefficients
-  bool learned = false;     ///< error below tolerance and the branch physically held
-  /// Trials whose catch was confirmed and held, by trial index.
-  std::vector<bool> trial_caught;
+  bool learned = false;     ///< the branch physically caught and held at the learned r
+  int learned_step = -1;    ///< step whose trial caught (0 = the designed coefficients)
+  PerformanceGoal goal;
+  int trials = 0;  ///< all trials: the designed-motion trial that fixes p*, then the learner's
 };
 
 /// Learns gap 0 of `run` (prepare() must have run). Trials run in child processes when

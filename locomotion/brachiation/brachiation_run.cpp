@@ -1,8 +1,6 @@
 #include "locomotion/brachiation/brachiation_run.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "core/errors.hpp"
@@ -161,9 +159,6 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   }
   sim_->setObserver({});
   const auto& ev = c.events();
-  if (std::getenv("MLOCO_DEBUG"))
-    std::fprintf(stderr, "trial: release %.3f catch %.3f confirmed %.3f end %.3f: %s\n", ev.release[0],
-                 ev.catch_time[0], ev.confirmed[0], sim_->time(), res.message.c_str());
   res.gaps_done = c.gapsDone();
   res.caught = res.gaps_done == gaps;
   const Gap& last = c.gaps()[gaps - 1];

@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "locomotion/brachiation/brachiation_learning.hpp"
+#include "robots/robot_variants.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::brachiation {
+namespace {
+
+RunSetup defaultSetup() {
+  RunSetup s;
+  s.world = world::defaultWorld();
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  return s;
+}
+
+/// Moves every branch after the first: spacing scaled by `spacing`, raised by `dz` [m].
+world::WorldSpec ladder(double spacing, double dz) {
+  world::WorldSpec w = world::defaultWorld();
+  const Eigen::Vector3d first = w.branches.front().center;
+  for (std::size_t i = 1; i < w.branches.size(); ++i) {
+    auto& c = w.branches[i].center;
+    c.x() = first.x() + (c.x() - first.x()) * spacing;
+    c.z() += dz;
+  }
+  return w;
+}
+
+core::ExitCode planError(const world::WorldSpec& w, int branches) {
+  try {
+    planGaps(w, branches);
+  } catch (const core::Error& e) {
+    return e.code();
+  }
+  return core::ExitCode::Ok;
+}
+
+TEST(PlanGaps, AlternatesHandsAlongTheLadder) {
+  const auto gaps = planGaps(world::defaultWorld(), 4);
+  ASSERT_EQ(gaps.size(), 3u);
+  EXPECT_EQ(gaps[0].free, "l");
+  EXPECT_EQ(gaps[1].free, "r");
+  EXPECT_EQ(gaps[2].free, "l");
+  EXPECT_EQ(gaps[1].from_branch, gaps[0].to_branch);
+}
+
+TEST(PlanGaps, RefusesUnreachableBranchesBeforeAnyTrial) {
+  EXPECT_EQ(planError(ladder(2.5, 0.0), 2), core::ExitCode::Unreachable);  // 1.5 m > arm span
+  EXPECT_EQ(planError(ladder(1.0, 0.4), 2), core::ExitCode::Unreachable);  // 0.4 m higher
+  EXPECT_EQ(planError(ladder(1.0, -0.35), 2), core::ExitCode::Unreachable);
+  EXPECT_EQ(planError(world::defaultWorld(), 9), core::ExitCode::BadInput);  // only 5 branches
+  EXPECT_EQ(planError(ladder(1.15, 0.05), 2), core::ExitCode::Ok);
+}
+
+TEST(Brachiation, DesignedOverhandMotionPhysicallyCatchesTheNextBranch) {
+  BrachiationRun run(defaultSetup());
+  run.prepare();
+  ASSERT_FALSE(run.swingAmplitudes().empty());
+  EXPECT_GE(run.swingAmplitudes().back(), run.setup().swing.required_amplitude);
+  const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
+  EXPECT_TRUE(r.caught) << r.message;
+  EXPECT_TRUE(r.held_at_end);
+  EXPECT_GT(r.locomotion_time, 1.0);
+  EXPECT_LT(r.locomotion_time, 1.8);
+  EXPECT_LE(r.max_effort_ratio, 1.0 + 1e-9);
+  // At the grasp moment the tracker sees the free hand within the capture zone of the branch.
+  EXPECT_LT(std::hypot(r.performance.p[kDHand], r.performance.p[kXHand]), 0.06);
+}
+
+TEST(Brachiation, RestoredTrialsAreBitIdentical) {
+  BrachiationRun run(defaultSetup());
+  run.prepare();
+  const Eigen::VectorXd r = Eigen::VectorXd::Constant(kCoefficientCount, 0.9);
+  const TrialResult a = run.trial({r}, 1);
+  const TrialResult b = run.trial({r}, 1);
+  EXPECT_EQ(a.performance.p, b.performance.p);
+  EXPECT_EQ(a.caught, b.caught);
+}
+
+TEST(Brachiation, ParallelTrialsGiveTheSerialResult) {
+  BrachiationRun run(defaultSetup());
+  run.prepare();
+  LearningOptions o;
+  o.max_steps = 1;
+  o.max_step = 0.1;
+  const Eigen::VectorXd r0 = Eigen::VectorXd::Constant(kCoefficientCount, 0.8);  // misses
+  o.jobs = 1;
+  const LearningOutcome serial = learnLocomotion(run, o, r0);
+  o.jobs = 2;
+  const LearningOutcome parallel = learnLocomotion(run, o, r0);
+  ASSERT_EQ(serial.steps.size(), parallel.steps.size());
+  ASSERT_GE(serial.steps.size(), 2u);  // the base trial missed, a Newton step followed
+  for (std::size_t i = 0; i < serial.steps.size(); ++i) {
+    EXPECT_EQ(serial.steps[i].r, parallel.steps[i].r);
+    EXPECT_EQ(serial.steps[i].p, parallel.steps[i].p);
+  }
+  EXPECT_EQ(serial.trials, parallel.trials);
+}
+
+/// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
+/// variations must be caught within 6 learning steps.
+TEST(Brachiation, LearnsUnderVariationsOfWorldAndRobot) {
+  struct Variation {
+    double spacing, dz, mass;
+  };
+  const std::vector<Variation> set = {{0.85, 0.0, 1.0}, {1.15, 0.0, 1.0}, {1.0, 0.05, 1.0},
+                                      {1.0, -0.05, 1.0}, {1.0, 0.0, 0.9}, {1.0, 0.0, 1.1}};
+  int learned = 0;
+  for (const auto& v : set) {
+    RunSetup s;
+    s.world = ladder(v.spacing, v.dz);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass));
+    BrachiationRun run(s);
+    run.prepare();
+    LearningOptions o;
+    o.max_steps = 6;
+    o.max_step = 0.1;
+    const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
+    if (out.learned && out.learned_step <= 6) ++learned;
+  }
+  EXPECT_GE(learned, 5);
+}
+
+TEST(RobotVariants, ScalesEveryMassAndInertia) {
+  const auto base = robots::defaultRobot();
+  const auto heavy = robots::scaledDefaultRobot(1.1);
+  EXPECT_NEAR(heavy.totalMass(), 1.1 * base.totalMass(), 1e-9);
+  ASSERT_EQ(heavy.links().size(), base.links().size());
+  EXPECT_THROW(robots::scaledDefaultRobot(0.0), core::InputError);
+  EXPECT_EQ(robots::scaleUrdfMass("<mass value=\"2\"/><inertia ixx=\"0.5\" iyy=\"1\"/>", 2.0, "t"),
+            "<mass value=\"4\"/><inertia ixx=\"1\" iyy=\"2\"/>");
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::brachiation

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job on the embedded default world: build, then simulate the robot hanging from its
-# branch for 10 s, and write the recording, a 3D replay page and a stroboscopic picture to out/.
+# The main job on the embedded default world: build; hang the robot from its branch for 10 s; then
+# let it learn over-hand brachiation to the next branch. Recordings, a 3D replay page, strobe
+# pictures, plots, CSV and JSON go to out/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/build.sh"
@@ -11,4 +12,6 @@ status=0
 if [ -f "$root/out/hang.bin" ]; then
   "$mloco" replay "$root/out/hang.bin" --html "$root/out/hang.html" --strobe "$root/out/hang.png"
 fi
+echo
+"$mloco" brachiate --style overhand --out "$root/out/brachiation" || status=$?
 exit "$status"

@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 
+#include "planner/lattice_heuristic.hpp"
 #include "planner/route_planner.hpp"
 
 namespace {
@@ -115,6 +116,9 @@ void planMixed(benchmark::State& state, std::vector<double> weights, std::uint32
   state.counters["vs_exact"] = found && exact.cost > 0.0 ? r.cost / exact.cost : 0.0;
   state.counters["vs_lattice_opt"] = found && exact.lattice_cost > 0.0 ? r.cost / exact.lattice_cost : 0.0;
   state.counters["expansions"] = double(r.expansions);
+  // Wall clock to the first lattice route (heuristic + search) and the whole plan() [ms].
+  state.counters["search_ms"] = 1e3 * r.first_solution_time;
+  state.counters["plan_ms"] = 1e3 * r.planning_time;
 }
 
 void BM_PlanMixed200mAnytime(benchmark::State& state) {
@@ -135,6 +139,28 @@ BENCHMARK(BM_PlanMixed200mAnytime)
     ->ComputeStatistics("p95", percentile95)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlanMixed200mExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(kPairs)
+    ->ComputeStatistics("p95", percentile95)
+    ->ReportAggregatesOnly(true);
+
+// The per-query part of the lattice heuristic: the backward search from the goal of each pair.
+void BM_HeuristicMixed200m(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto& checker = f.planner.checker();
+  static const std::vector<int> ground{0, 1};
+  static const std::vector<std::uint16_t> steps = planner::latticeSteps(checker, ground);
+  static planner::LatticeHeuristic heuristic(checker, ground, steps);
+  static std::uint32_t repetition = 0;
+  const auto [from, to] = f.query(repetition++ % kPairs + 1);
+  const auto cs = f.map.cellAt(from);
+  const auto cg = f.map.cellAt(to);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(heuristic.compute(f.map.linear(cg->x(), cg->y()), f.map.linear(cs->x(), cs->y()), [] { return false; }));
+  state.counters["settled"] = double(heuristic.settled());
+}
+BENCHMARK(BM_HeuristicMixed200m)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(kPairs)

@@ -29,14 +29,40 @@ int dirOf(double yaw) {
 
 bool sameYaw(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)) < 1e-9; }
 
+// Open-list entry: lowest f first; among equal f the one nearer the goal (lower h), so that with a
+// tight heuristic the search runs down one of the many equally fast lattice routes; then node index.
+struct OpenEntry {
+  double f;
+  double h;
+  int node;
+};
+struct Later {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.node > b.node;
+  }
+};
+
+std::vector<int> modesOfKind(const ModeSet& modes, ModeModel::Kind kind) {
+  std::vector<int> out;
+  for (int i = 0; i < int(modes.modes.size()); ++i)
+    if (modes.modes[i].kind == kind) out.push_back(i);
+  return out;
+}
+
 }  // namespace
 
-ModeLattice::ModeLattice(const ValidityChecker& checker) : checker_(checker), map_(checker.map()) {
-  const auto& modes = checker.modes().modes;
-  for (int i = 0; i < int(modes.size()); ++i)
-    (modes[i].kind == ModeModel::Kind::Ground ? ground_modes_ : branch_modes_).push_back(i);
+ModeLattice::ModeLattice(const ValidityChecker& checker)
+    : checker_(checker),
+      map_(checker.map()),
+      ground_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Ground)),
+      branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
+      steps_(latticeSteps(checker, ground_modes_)),
+      heuristic_(checker, ground_modes_, steps_) {
   cells_ = map_.cellCount();
   node_count_ = int(ground_modes_.size()) * cells_;
+  ground_nodes_ = node_count_;
   grasp_by_cell_.assign(cells_, {});
   for (int bi = 0; bi < int(branch_modes_.size()); ++bi) {
     branch_base_.push_back(node_count_);
@@ -47,7 +73,6 @@ ModeLattice::ModeLattice(const ValidityChecker& checker) : checker_(checker), ma
           grasp_by_cell_[map_.linear(cell->x(), cell->y())].emplace_back(bi, k);
     node_count_ += int(net.points.size());
   }
-  dir_cache_.assign(std::size_t(ground_modes_.size()) * cells_, 0);
   forbidden_.assign(node_count_, 0);
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
   class_.assign(cells_, -1);
@@ -65,17 +90,7 @@ ModeLattice::ModeLattice(const ValidityChecker& checker) : checker_(checker), ma
       }
 }
 
-bool ModeLattice::dirFree(int node, int dir) {
-  std::uint16_t& c = dir_cache_[node];
-  if (!(c & (1u << dir))) {
-    const int gi = node / cells_;
-    const int cell = node % cells_;
-    const Eigen::Vector2d p = map_.cellCenter(cell % map_.sizeX(), cell / map_.sizeX());
-    const bool free = !checker_.footprintCollides(ground_modes_[gi], p.x(), p.y(), dir * M_PI / 4);
-    c |= std::uint16_t((1u << dir) | (free ? (1u << (8 + dir)) : 0u));
-  }
-  return c & (1u << (8 + dir));
-}
+bool ModeLattice::headingFree(int node, int dir) const { return steps_[node] & (1u << (8 + dir % 4)); }
 
 Eigen::Vector2d ModeLattice::nodePosition(int node) const {
   if (node < int(ground_modes_.size()) * cells_) {
@@ -100,21 +115,30 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
                                          std::vector<int>& nodes) {
   Result result;
   const int goal_node = node_count_;
-  g_.assign(node_count_ + 1, kInf);
-  parent_.assign(node_count_ + 1, -1);
-  closed_.assign(node_count_ + 1, 0);
-  in_dir_.assign(node_count_ + 1, 0);
-  const double inv_top = weight / checker_.modes().topSpeed();
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  if (stamp_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffffffeu) {
+    g_.assign(node_count_ + 1, kInf);
+    parent_.assign(node_count_ + 1, -1);
+    in_dir_.assign(node_count_ + 1, 0);
+    stamp_.assign(node_count_ + 1, 0);
+    generation_ = 0;
+  }
+  ++generation_;
+  const std::uint32_t reached = 2 * generation_;
+  const std::uint32_t closed = reached + 1;
+  auto isClosed = [&](int v) { return stamp_[v] == closed; };
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, Later> open;
   auto relax = [&](int v, double cost, int u, int dir) {
     if (forbidden_[v] && v != goal_node) return;
+    if (stamp_[v] < reached) {
+      stamp_[v] = reached;
+      g_[v] = kInf;
+    }
     if (cost < g_[v]) {
       g_[v] = cost;
       parent_[v] = u;
       in_dir_[v] = std::uint8_t(dir);
-      const double h = v == goal_node ? 0.0 : (nodePosition(v) - to).norm() * inv_top;
-      open.emplace(cost + h, v);
+      const double h = v == goal_node ? 0.0 : heuristic_.at(heuristicNode(v));
+      open.push({cost + weight * h, h, v});
     }
   };
 
@@ -137,14 +161,13 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     const PlanState b{to.x(), to.y(), gyaw, m};
     if (checker_.motionValid(a, b)) goal_link[gi] = checker_.motionCost(a, b);
   }
-  const auto& elevation = map_.layer(world::layers::kElevation);
   const double r = map_.resolution();
   double best_distance = kInf;
   while (!open.empty()) {
-    const auto [f, u] = open.top();
+    const int u = open.top().node;
     open.pop();
-    if (closed_[u]) continue;
-    closed_[u] = 1;
+    if (isClosed(u)) continue;
+    stamp_[u] = closed;
     if (u == goal_node) break;
     if ((++result.expansions & 1023u) == 0 && stop()) {
       result.status = Status::Timeout;
@@ -162,23 +185,15 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       const int ix = cell % map_.sizeX();
       const int iy = cell / map_.sizeX();
       const int m = ground_modes_[gi];
-      const ModeModel& mm = checker_.modes().modes[m];
       const std::size_t base = std::size_t(gi) * cells_;
       if (cell == goal_cell && goal_link[gi] < kInf) relax(goal_node, g_[u] + goal_link[gi], u, in_dir_[u]);
+      const unsigned steps = steps_[u];
       for (int d = 0; d < 8; ++d) {
-        const int nx = ix + kDx[d];
-        const int ny = iy + kDy[d];
-        if (!map_.inside(nx, ny) || !checker_.cellPassable(m, nx, ny)) continue;
-        const int nc = map_.linear(nx, ny);
+        if (!(steps & (1u << d))) continue;
+        const int nc = map_.linear(ix + kDx[d], iy + kDy[d]);
         const int v = int(base) + nc;
-        if (closed_[v] || forbidden_[v]) continue;
-        if (std::abs(elevation[nc] - elevation[cell]) > mm.max_step) continue;
-        const bool diagonal = (d & 1) != 0;
-        if (diagonal && (!checker_.cellPassable(m, nx, iy) || !checker_.cellPassable(m, ix, ny))) continue;
-        if (!dirFree(u, d) || !dirFree(v, d)) continue;
-        const Eigen::Vector2d mid = pu + 0.5 * r * Eigen::Vector2d(kDx[d], kDy[d]);
-        if (checker_.footprintCollides(m, mid.x(), mid.y(), d * M_PI / 4)) continue;
-        const double len = diagonal ? r * M_SQRT2 : r;
+        if (isClosed(v) || forbidden_[v]) continue;
+        const double len = (d & 1) ? r * M_SQRT2 : r;
         relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d);
       }
       const int cls = class_[cell];
@@ -186,14 +201,13 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         if (gj == gi) continue;
         const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
         const int v = gj * cells_ + cell;
-        if (!t || cls < 0 || !t->on[cls] || closed_[v] || !checker_.cellPassable(ground_modes_[gj], ix, iy)) continue;
-        if (!dirFree(v, in_dir_[u])) continue;
+        if (!t || cls < 0 || !t->on[cls] || isClosed(v) || !headingFree(v, in_dir_[u])) continue;
         relax(v, g_[u] + t->time, u, in_dir_[u]);
       }
       for (const auto& [bi, k] : grasp_by_cell_[cell]) {
         const int bm = branch_modes_[bi];
         const int v = branch_base_[bi] + k;
-        if (closed_[v]) continue;
+        if (isClosed(v)) continue;
         const Eigen::Vector2d p = checker_.network(bm).points[k].position.head<2>();
         const double yaw = headingOf(p - pu, in_dir_[u] * M_PI / 4);
         const PlanState c{pu.x(), pu.y(), yaw, m};
@@ -211,7 +225,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       for (int li : net.links_from[k]) {
         const int q = net.links[li].to;
         const int v = branch_base_[bi] + q;
-        if (closed_[v]) continue;
+        if (isClosed(v)) continue;
         const Eigen::Vector2d pq = net.points[q].position.head<2>();
         const double yaw = headingOf(pq - pu, 0.0);
         const PlanState a{pu.x(), pu.y(), yaw, bm};
@@ -227,7 +241,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
           const int m = ground_modes_[gi];
           const int v = gi * cells_ + c;
-          if (closed_[v] || !checker_.modes().transition(bm, m)) continue;
+          if (isClosed(v) || !checker_.modes().transition(bm, m)) continue;
           const double yaw = headingOf(centre - pu, in_dir_[u] * M_PI / 4);
           const PlanState sb{pu.x(), pu.y(), yaw, bm};
           const PlanState sg{pu.x(), pu.y(), yaw, m};
@@ -239,7 +253,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     }
   }
   result.closest_distance = best_distance;
-  if (!closed_[goal_node]) {
+  if (!isClosed(goal_node)) {
     result.status = Status::Unreachable;
     return result;
   }
@@ -306,6 +320,21 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
                                         const std::function<bool()>& stop, double weight) {
   std::vector<int> nodes;
   std::size_t expansions = 0;
+  const auto cs = map_.cellAt(from);
+  const auto cg = map_.cellAt(to);
+  if (!cs || !cg) return Result{};
+  const int start_cell = map_.linear(cs->x(), cs->y());
+  const int goal_cell = map_.linear(cg->x(), cg->y());
+  if (goal_cell != heuristic_goal_ || start_cell != heuristic_start_) {
+    heuristic_goal_ = -1;
+    if (!heuristic_.compute(goal_cell, start_cell, stop)) {
+      Result r;
+      r.status = Status::Timeout;
+      return r;
+    }
+    heuristic_goal_ = goal_cell;
+    heuristic_start_ = start_cell;
+  }
   std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query starts from the same lattice
   for (int round = 0; round < kMaxRepairs; ++round) {
     Result r = runOnce(from, to, stop, weight, nodes);

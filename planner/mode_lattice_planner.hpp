@@ -1,10 +1,12 @@
 #pragma once
 // An OMPL planner over a mode-layered lattice: one layer of the map's grid cells (8-connected, no
 // corner cutting) per ground mode, one node per grasp point for each branch mode, and explicit edges
-// for the mode changes the mode models allow where they allow them. A* with the admissible heuristic
-// distance / top speed finds the fastest lattice route or proves that none exists; every edge is
-// checked with the ValidityChecker, and the extracted path is re-validated motion by motion (lattice
-// nodes on a rejected motion are dropped and the search repeats). See docs/planner.md.
+// for the mode changes the mode models allow where they allow them. A* with an admissible heuristic
+// (LatticeHeuristic: the exact cost-to-go on a relaxation of this lattice, searched backwards from the
+// goal) finds the fastest lattice route or proves that none exists. Every ground step is tested with
+// the ValidityChecker once per map (latticeSteps), every other edge when the search meets it, and the
+// extracted path is re-validated motion by motion (lattice nodes on a rejected motion are dropped and
+// the search repeats). See docs/planner.md.
 #include <ompl/base/Planner.h>
 
 #include <Eigen/Core>
@@ -12,11 +14,12 @@
 #include <functional>
 #include <vector>
 
+#include "planner/lattice_heuristic.hpp"
 #include "planner/validity_checker.hpp"
 
 namespace mloco::planner {
 
-/// The lattice search itself, reusable across queries on one map (it caches footprint tests).
+/// The lattice search itself, reusable across queries on one map (its step table is built once).
 class ModeLattice {
  public:
   enum class Status { Found, Unreachable, Timeout };
@@ -37,9 +40,12 @@ class ModeLattice {
                 double weight = 1.0);
 
  private:
-  bool dirFree(int node, int dir);
+  /// Whether the footprint of ground node `node` is free at heading `dir` x 45 degrees.
+  bool headingFree(int node, int dir) const;
   Eigen::Vector2d nodePosition(int node) const;
   int nodeMode(int node) const;
+  /// The heuristic's node for lattice node `node` (its cell, or its grasp point).
+  int heuristicNode(int node) const { return node < ground_nodes_ ? node % cells_ : node - ground_nodes_ + cells_; }
   Result runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
                  double weight, std::vector<int>& nodes);
   std::vector<PlanState> statesOf(const std::vector<int>& nodes, const Eigen::Vector2d& from,
@@ -47,20 +53,26 @@ class ModeLattice {
 
   const ValidityChecker& checker_;
   const world::EnvironmentMap& map_;
-  std::vector<int> ground_modes_;
+  std::vector<int> ground_modes_;  ///< mode index of each ground slot
   std::vector<int> branch_modes_;
   std::vector<int> branch_base_;  ///< first node of each branch mode
   int cells_ = 0;
+  int ground_nodes_ = 0;  ///< ground modes x cells; the grasp points follow
   int node_count_ = 0;
-  std::vector<std::uint16_t> dir_cache_;  ///< per ground node: bit d = tested, bit 8 + d = free
+  std::vector<std::uint16_t> steps_;  ///< per ground node: latticeSteps()
   std::vector<std::uint8_t> forbidden_;
   std::vector<std::vector<std::pair<int, int>>> grasp_by_cell_;  ///< cell -> (branch mode slot, point)
   std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
-  // Search state, kept between queries to avoid reallocation.
+  LatticeHeuristic heuristic_;
+  int heuristic_goal_ = -1;   ///< cells the heuristic was last computed for
+  int heuristic_start_ = -1;
+  // Search state, kept between queries; a node's entries are current only where stamp_ says so
+  // (2 x generation: reached, + 1: closed), so a query needs no clearing pass.
   std::vector<double> g_;
   std::vector<int> parent_;
-  std::vector<std::uint8_t> closed_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t generation_ = 0;
   std::vector<std::uint8_t> in_dir_;
 };
 

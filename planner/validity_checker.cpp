@@ -205,6 +205,8 @@ bool ValidityChecker::fclCollides(int mode, double x, double y, double yaw) cons
   return data.result.isCollision();
 }
 
+float ValidityChecker::clearance(int ix, int iy) const { return geometry_->clearance[map_.linear(ix, iy)]; }
+
 bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw) const {
   const auto cell = map_.cellAt({x, y});
   if (!cell) return true;

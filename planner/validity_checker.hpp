@@ -44,6 +44,9 @@ class ValidityChecker {
   /// Whether the FCL footprint of `mode` at (x, y, yaw) touches obstacle geometry (skipped, with the
   /// same answer, where the clearance layer proves the footprint is free).
   bool footprintCollides(int mode, double x, double y, double yaw) const;
+  /// Lower bound [m] of the distance from cell (ix, iy)'s centre to the obstacle geometry: a footprint
+  /// whose circumscribed circle fits is free (footprintCollides skips FCL there).
+  float clearance(int ix, int iy) const;
   /// The FCL test itself, always run (for benchmarks).
   bool fclCollides(int mode, double x, double y, double yaw) const;
   std::uint64_t fclChecks() const { return fcl_checks_; }

@@ -34,14 +34,16 @@ struct BrachiateOptions {
   int branches = 2;
   std::uint32_t seed = 1;
   int jobs = 1;
-  bool broyden = false;
+  bool broyden = true;
+  std::string model = "affine";
   std::string out;
   bool json = false;
   bool no_learn = false;
   double mass_scale = 1.0;
-  int max_steps = 8;
-  double max_step = 0.15;
+  int max_steps = 14;
+  double max_step = 0.3;
   double r0 = 1.0;
+  double secondary_amplitude = 0.7;
 };
 
 nlohmann::json vec(const Eigen::VectorXd& v) {
@@ -64,11 +66,15 @@ int runBrachiate(const BrachiateOptions& o) {
   setup.style = o.style == "sidehand" ? br::Style::Sidehand : br::Style::Overhand;
   setup.branches = o.branches;
   setup.seed = o.seed;
+  setup.swing.secondary_required = o.secondary_amplitude;
   br::BrachiationRun run(setup);  // checks reach before any trial
   run.prepare();
 
   const Eigen::VectorXd ones = Eigen::VectorXd::Constant(br::kCoefficientCount, o.r0);
   br::LearningOutcome outcome;
+  std::vector<Eigen::VectorXd> learned_r;         // per gap learned so far
+  std::vector<br::LearningOutcome> gap_outcomes;  // per gap learned so far
+  std::string later_message;
   const auto names = br::performanceNames();
   Progress progress("trials", 0);
   if (o.no_learn) {
@@ -95,23 +101,32 @@ int runBrachiate(const BrachiateOptions& o) {
     lo.broyden = o.broyden;
     lo.max_steps = o.max_steps;
     lo.max_step = o.max_step;
-    outcome = br::learnLocomotion(run, lo, ones, [&](const core::TrialRecord& t) {
-      char line[160];
-      std::snprintf(line, sizeof line, "step %d trial %d (%s)%s", t.context.step, t.context.trial + 1,
-                    core::toString(t.context.kind), t.failed ? " failed" : "");
-      progress.message(line);
-    });
+    lo.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
+    const br::ContinuousOutcome all =
+        br::learnContinuous(run, lo, ones, [&](int gap, const core::TrialRecord& t) {
+          char line[160];
+          std::snprintf(line, sizeof line, "gap %d step %d trial %d (%s)%s", gap + 1,
+                        t.context.step, t.context.trial + 1, core::toString(t.context.kind),
+                        t.failed ? " failed" : "");
+          progress.message(line);
+        });
+    gap_outcomes = all.gaps;
+    learned_r = all.coefficients;
+    later_message = all.message;
+    outcome = gap_outcomes.front();
   }
   progress.finish();
+  if (learned_r.empty()) learned_r.push_back(outcome.learning.r);
 
-  // Continuous locomotion: all gaps with the learned coefficients of the first.
+  // Continuous locomotion: all gaps from the first snapshot, each with its learned coefficients
+  // (gaps not learned use the last learned ones).
   br::TrialResult continuous;
   const int gaps = static_cast<int>(run.gaps().size());
   std::unique_ptr<world::Recorder> recorder;
   std::vector<br::HandSample> hand;
   const bool learned_first = outcome.learned;
   recorder = std::make_unique<world::Recorder>(robots::recordingHeader(run.simulation()));
-  continuous = run.trial({outcome.learning.r}, gaps,
+  continuous = run.trial(learned_r, gaps,
                          [&](robots::RobotSimulation& sim) {
                            recorder->setMode(sim.time(), "brachiation");
                            robots::attachRecorder(sim, *recorder);
@@ -175,6 +190,35 @@ int runBrachiate(const BrachiateOptions& o) {
   }
   report["learner_steps"] = learner;
   report["history"] = steps;
+  nlohmann::json per_gap = nlohmann::json::array();
+  for (std::size_t g = 0; g < gap_outcomes.size(); ++g) {
+    const auto& go = gap_outcomes[g];
+    nlohmann::json j;
+    j["gap"] = g + 1;
+    j["status"] = core::toString(go.learning.status);
+    j["learned"] = go.learned;
+    j["steps"] = go.learning.steps;
+    j["trials"] = go.trials;
+    j["start_coefficients"] = g == 0 ? vec(ones) : vec(learned_r[g - 1]);
+    j["coefficients"] = vec(go.learning.r);
+    j["error_norm"] = go.learning.error_norm;
+    j["locomotion_time"] = go.final_trial.locomotion_time;
+    j["max_torque_ratio"] = go.final_trial.max_effort_ratio;
+    j["message"] = go.final_trial.message;
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& st : go.steps)
+      rows.push_back({{"step", st.step}, {"trials_so_far", st.trials_so_far}, {"r", vec(st.r)},
+                      {"p", vec(st.p)}, {"e", vec(st.e)}, {"error_norm", st.error_norm},
+                      {"grasped", st.grasped}});
+    j["history"] = rows;
+    per_gap.push_back(j);
+  }
+  report["gaps"] = per_gap;
+  int total_trials = 0;
+  for (const auto& go : gap_outcomes) total_trials += go.trials;
+  report["total_trials"] = gap_outcomes.empty() ? outcome.trials : total_trials;
+  report["model"] = o.model;
+  if (!later_message.empty()) report["later_gap_message"] = later_message;
 
   if (o.json) {
     std::cout << report.dump(2) << "\n";
@@ -198,7 +242,19 @@ int runBrachiate(const BrachiateOptions& o) {
     std::printf("\n%-28s %s\n", "caught bar (learned r)",
                 outcome.final_trial.caught && outcome.final_trial.held_at_end ? "yes" : "no");
     std::printf("%-28s %.3f s\n", "locomotion time", outcome.final_trial.locomotion_time);
+    for (std::size_t g = 1; g < gap_outcomes.size(); ++g) {
+      const auto& go = gap_outcomes[g];
+      std::printf("%-28s %s, %d steps, %d trials, locomotion %.3f s, |e/s| %.3f\n",
+                  ("gap " + std::to_string(g + 1) + " (own snapshot)").c_str(),
+                  go.learned ? "learned" : "not learned", go.learning.steps, go.trials,
+                  go.final_trial.locomotion_time, go.learning.error_norm);
+    }
+    if (!later_message.empty()) std::printf("%-28s %s\n", "later gaps", later_message.c_str());
+    std::printf("%-28s %d\n", "trials (all gaps)", report["total_trials"].get<int>());
     std::printf("%-28s %d of %d\n", "gaps crossed (continuous)", continuous.gaps_done, gaps);
+    std::printf("%-28s", "continuous locomotion times");
+    for (double t : continuous.locomotion_times) std::printf(" %.3f", t);
+    std::printf(" s\n");
     std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
     std::printf("%-28s %.1f s\n", "wall time", wall);
     if (!ok && !outcome.final_trial.message.empty())
@@ -296,7 +352,12 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::Range(2, 100));
   sub->add_option("--seed", o->seed, "random seed of the episodes");
   sub->add_option("--jobs", o->jobs, "trials in parallel (processes)")->check(CLI::Range(1, 64));
-  sub->add_flag("--broyden", o->broyden, "reuse trials: rank-one updates of the gradient matrix");
+  sub->add_flag("--broyden,!--no-broyden", o->broyden,
+                "reuse trials: rank-one updates of the gradient matrix (default on)");
+  sub->add_option("--model", o->model,
+                  "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
+                  "eq. 7-9; the paper's learner is --model paper --no-broyden)")
+      ->check(CLI::IsMember({"paper", "affine"}));
   sub->add_option("--out", o->out, "write CSVs, a JSON report, plots, a strobe picture and a recording");
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("--no-learn", o->no_learn, "one trial with the designed coefficients (all 1)");
@@ -307,6 +368,9 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::Range(0.2, 2.5));
   sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
       ->check(CLI::Range(0.01, 2.0));
+  sub->add_option("--secondary-amplitude", o->secondary_amplitude,
+                  "back-extreme swing angle that starts a later gap's locomotion [rad]")
+      ->check(CLI::Range(0.3, 1.2));
   commands.push_back({sub, [o] { return runBrachiate(*o); }});
 }
 

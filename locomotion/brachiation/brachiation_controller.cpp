@@ -69,17 +69,18 @@ bool BrachiationController::configure(const robots::RobotModel& model) {
 
 bool BrachiationController::canActivate(const robots::RobotSimulation& sim) const {
   const auto& w = sim.world();
-  const int s = sim.robot().gripper(gaps_.front().support);
-  return s >= 0 && w.heldBranch(s) == gaps_.front().from_branch;
+  const Gap& g = gaps_[start_pending_ ? pending_gap_ : 0];
+  const int s = sim.robot().gripper(g.support);
+  return s >= 0 && w.heldBranch(s) == g.from_branch;
 }
 
 void BrachiationController::activate(robots::RobotSimulation& sim) {
   q0_ = start_pending_ ? ready_q_ : sim.robot().positions();
   hc_ = std::make_unique<core::HierarchicalController>(q0_);
   phase_ = Phase::Swing;
-  gap_ = 0;
-  gaps_done_ = 0;
-  ready_ = false;
+  gap_ = start_pending_ ? pending_gap_ : 0;
+  gaps_done_ = gap_;
+  ready_gap_ = -1;
   cycles_ = 0;
   frames_seen_ = sim.mocap().frames().size();
   theta_.clear();
@@ -90,15 +91,18 @@ void BrachiationController::activate(robots::RobotSimulation& sim) {
   events_.confirmed.assign(gaps_.size(), kNaN);
   buildSwing("preliminary_swing", 0, false);
   if (start_pending_) {
-    ready_ = true;
+    ready_gap_ = gap_;
     beginLocomotion(&sim, pending_start_);
   } else {
     hc_->startCoordinator("preliminary_swing", sim.time());
   }
 }
 
-void BrachiationController::startLocomotionAt(double t, const Eigen::VectorXd& q_des) {
+void BrachiationController::startLocomotionAt(double t, const Eigen::VectorXd& q_des, int gap) {
+  if (gap < 0 || gap >= static_cast<int>(gaps_.size()))
+    throw core::InputError("", "gap", "no such gap");
   start_pending_ = true;
+  pending_gap_ = gap;
   pending_start_ = t;
   ready_q_ = q_des;
 }
@@ -141,6 +145,26 @@ void BrachiationController::buildSwing(const std::string& name, int gap, bool se
   }
   c.drive(std::move(rot));
   if (secondary) c.setTiming("leg_swing" + suffix(gap), core::TimingShift::absolute(-0.5 * P, -0.5 * P));
+}
+
+void BrachiationController::buildArmReturn(int gap) {
+  // Both arms go back to the hanging posture (shoulder pitch -pi, elbow and roll 0) during the
+  // secondary swing, so that the next locomotion starts from the posture the preliminary swing
+  // gives (mirrored) instead of from the end of the previous reach and lift.
+  auto& c = hc_->addCoordinator("arm_return" + suffix(gap), swing_.arm_return_time);
+  const Eigen::VectorXd& now = hc_->desiredPositions();
+  auto arms = std::make_unique<SplineBehaviour>("arm_return" + suffix(gap));
+  const double T = swing_.arm_return_time;
+  for (const char* side : {"l", "r"}) {
+    const std::string sd(side);
+    for (const auto& [joint, target] : {std::pair<std::string, double>{"_shoulder_pitch_joint", -kPi},
+                                        {"_shoulder_roll_joint", 0.0},
+                                        {"_elbow_joint", 0.0}}) {
+      const int j = q(sd + joint);
+      arms->addPrimitive(j, knots(T, {0, 1}, {now[j], target}, "arm return"));
+    }
+  }
+  c.drive(std::move(arms));
 }
 
 void BrachiationController::buildLocomotion(int gap) {
@@ -279,15 +303,11 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
       amplitudes_.push_back(amp);
       ++cycles_;
       if (amp >= (gap_ == 0 ? swing_.required_amplitude : swing_.secondary_required)) {
-        if (gap_ == 0) {
-          // Locomotion starts at the next tick, so that a snapshot taken now (after this update,
-          // before the step) precedes everything locomotion does.
-          ready_ = true;
-          ready_q_ = hc_->desiredPositions();
-          beginLocomotion(&sim, t + dt);
-        } else {
-          beginLocomotion(&sim, t);
-        }
+        // Locomotion starts at the next tick, so that a snapshot taken now (after this update,
+        // before the step) precedes everything locomotion does.
+        ready_gap_ = gap_;
+        ready_q_ = hc_->desiredPositions();
+        beginLocomotion(&sim, t + dt);
       } else if (cycles_ > swing_.max_cycles) {
         phase_ = Phase::Failed;
         out.message = "the swing did not reach the required amplitude (gap " +
@@ -307,8 +327,10 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
     }
   }
   if (phase_ == Phase::Locomotion && t >= loco_start_) {
-    if (std::isnan(events_.release[gap_]) && w.holding(free_g)) {
-      w.openGripper(free_g);
+    // Gap 0 releases the free hand here; on later gaps it let go when the previous catch was
+    // confirmed, so the gap's locomotion time runs from its coordinator's start.
+    if (std::isnan(events_.release[gap_])) {
+      if (w.holding(free_g)) w.openGripper(free_g);
       events_.release[gap_] = t;
     }
     // Arm the reflex only once the hand is clear of the branches it just left (the support
@@ -350,6 +372,8 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
           const std::string name = "secondary_swing" + suffix(gap_);
           buildSwing(name, gap_, true);
           hc_->startCoordinator(name, t);
+          buildArmReturn(gap_);
+          hc_->startCoordinator("arm_return" + suffix(gap_), t);
           phase_ = Phase::Swing;
         } else {
           phase_ = Phase::Done;

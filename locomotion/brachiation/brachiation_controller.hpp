@@ -32,6 +32,7 @@ struct SwingParams {
   double required_amplitude = 0.7;   ///< back-extreme swing angle that starts locomotion [rad]
   double secondary_required = 0.7;  ///< the same for the secondary swing (one hand) [rad]
   int max_cycles = 14;          ///< swing cycles before giving up
+  double arm_return_time = 0.8;  ///< arms back to the hanging posture after a catch [s]
 };
 
 struct LocomotionParams {
@@ -72,14 +73,14 @@ class BrachiationController : public ModeController {
   ControlOutput update(robots::RobotSimulation& sim, double t, double dt) override;
   void deactivate(robots::RobotSimulation& sim) override;
 
-  /// True once the preliminary swing of gap 0 has reached the required amplitude: the next
-  /// update starts locomotion. The learning run snapshots the simulation at this point.
-  bool readyForLocomotion() const { return ready_; }
-  /// Skips the swing: locomotion of gap 0 starts at time t from the desired joint positions
-  /// `q_des` [rad] (used after restoring a snapshot taken when readyForLocomotion() became true,
-  /// with the readyDesired() of that run).
-  void startLocomotionAt(double t, const Eigen::VectorXd& q_des);
-  /// Desired joint positions [rad] when the swing became ready.
+  /// The gap whose swing has just reached the required amplitude (its locomotion starts at the
+  /// next update), -1 otherwise. A learning run snapshots the simulation at this point.
+  int readyGap() const { return ready_gap_; }
+  /// Skips the swing: locomotion of gap `gap` starts at time t from the desired joint positions
+  /// `q_des` [rad] (used after restoring a snapshot taken when readyGap() == gap, with the
+  /// readyDesired() of that run). Earlier gaps count as done.
+  void startLocomotionAt(double t, const Eigen::VectorXd& q_des, int gap = 0);
+  /// Desired joint positions [rad] when the last swing became ready.
   const Eigen::VectorXd& readyDesired() const { return ready_q_; }
   /// Replaces the coefficients of gap g (before its locomotion starts).
   void setCoefficients(int gap, const Eigen::VectorXd& r);
@@ -95,6 +96,7 @@ class BrachiationController : public ModeController {
   enum class Phase { Swing, Locomotion, Caught, Done, Failed };
   void buildSwing(const std::string& name, int gap, bool secondary);
   void buildLocomotion(int gap);
+  void buildArmReturn(int gap);
   void beginLocomotion(robots::RobotSimulation* sim, double t);
   bool swingExtreme(const robots::RobotSimulation& sim, double* amplitude);
   int q(const std::string& joint) const;
@@ -111,7 +113,8 @@ class BrachiationController : public ModeController {
   Phase phase_ = Phase::Swing;
   int gap_ = 0;
   int gaps_done_ = 0;
-  bool ready_ = false;
+  int ready_gap_ = -1;
+  int pending_gap_ = 0;
   bool start_pending_ = false;
   double pending_start_ = 0.0;
   Eigen::VectorXd ready_q_;

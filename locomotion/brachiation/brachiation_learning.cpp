@@ -50,8 +50,10 @@ PerformanceGoal performanceGoal(const Eigen::VectorXd& designed) {
 }
 
 LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& options,
-                                const Eigen::VectorXd& r0, const core::TrialProgress& progress) {
-  const TrialResult designed = run.trial({r0}, 1);
+                                const Eigen::VectorXd& r0, const core::TrialProgress& progress,
+                                int gap) {
+  const auto one = [&run, gap](const Eigen::VectorXd& r) { return run.trial({r}, 1, {}, nullptr, gap); };
+  const TrialResult designed = one(r0);
   const PerformanceGoal goal = performanceGoal(designed.performance.p);
   core::LearnerOptions lo;
   lo.alpha = options.alpha;
@@ -59,6 +61,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   lo.tolerance = options.tolerance;
   lo.error_scales = goal.scales;
   lo.broyden = options.broyden;
+  lo.model = options.model;
   lo.jobs = std::max(1, options.jobs);
   lo.lower = Eigen::VectorXd::Constant(kCoefficientCount, 0.2);
   lo.upper = Eigen::VectorXd::Constant(kCoefficientCount, 2.5);
@@ -79,9 +82,9 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   const auto trial = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
     TrialResult res;
     if (fork)
-      res = decode(runInChild([&] { return encode(run.trial({r}, 1)); }));
+      res = decode(runInChild([&] { return encode(one(r)); }));
     else
-      res = run.trial({r}, 1);
+      res = one(r);
     const bool caught = res.caught && res.held_at_end;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -123,10 +126,46 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
     outcome.learning.trials = learner_trials;
   }
   outcome.trials = learner_trials + 1;
-  outcome.final_trial = run.trial({outcome.learning.r}, 1);
+  outcome.final_trial = one(outcome.learning.r);
   outcome.learned = outcome.final_trial.caught && outcome.final_trial.held_at_end;
   if (outcome.learned) outcome.learned_step = outcome.learning.steps;
   return outcome;
+}
+
+bool ContinuousOutcome::learned() const {
+  return !gaps.empty() && gaps.back().learned && message.empty() &&
+         static_cast<int>(gaps.size()) == total_gaps;
+}
+
+int ContinuousOutcome::trials() const {
+  int n = 0;
+  for (const auto& g : gaps) n += g.trials;
+  return n;
+}
+
+ContinuousOutcome learnContinuous(BrachiationRun& run, const LearningOptions& options,
+                                  const Eigen::VectorXd& r0,
+                                  const std::function<void(int, const core::TrialRecord&)>& progress) {
+  ContinuousOutcome out;
+  out.total_gaps = static_cast<int>(run.gaps().size());
+  Eigen::VectorXd start = r0;
+  for (int g = 0; g < out.total_gaps; ++g) {
+    if (g > 0) {
+      try {
+        run.prepareGap(g, out.coefficients);
+      } catch (const core::Error& e) {
+        out.message = e.what();
+        break;
+      }
+    }
+    core::TrialProgress report;
+    if (progress) report = [&progress, g](const core::TrialRecord& t) { progress(g, t); };
+    out.gaps.push_back(learnLocomotion(run, options, start, report, g));
+    out.coefficients.push_back(out.gaps.back().learning.r);
+    if (!out.gaps.back().learned) break;
+    start = out.coefficients.back();
+  }
+  return out;
 }
 
 }  // namespace mloco::locomotion::brachiation

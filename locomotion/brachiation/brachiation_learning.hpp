@@ -3,6 +3,7 @@
 // coefficients from trials restored from the swing snapshot, each trial in its own process.
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/newton_raphson_learner.hpp"
@@ -32,6 +33,8 @@ struct StepRow {
 struct LearningOptions {
   int jobs = 1;          ///< trials in parallel (processes)
   bool broyden = false;  ///< learner's rank-one updates between explorations
+  /// Paper: W = P R^-1 (eq. 7-9); Affine: finite-difference Jacobian (docs/learning.md).
+  core::GradientModel model = core::GradientModel::Paper;
   int max_steps = 8;
   double alpha = 0.05;
   double max_step = 0.15;  ///< trust region per coefficient and step
@@ -50,10 +53,26 @@ struct LearningOutcome {
   int trials = 0;  ///< all trials: the designed-motion trial that fixes p*, then the learner's
 };
 
-/// Learns gap 0 of `run` (prepare() must have run). Trials run in child processes when
-/// options.jobs > 1, in this process otherwise; the results are the same.
+/// Learns gap `gap` of `run` from its snapshot (prepare(), and prepareGap(gap) for gap > 0, must
+/// have run). Trials run in child processes when options.jobs > 1, in this process otherwise; the
+/// results are the same.
 LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& options,
                                 const Eigen::VectorXd& r0,
-                                const core::TrialProgress& progress = {});
+                                const core::TrialProgress& progress = {}, int gap = 0);
+
+/// Learns gap 0, then each later gap from the snapshot at the start of its own locomotion (after
+/// its secondary swing), starting from the previous gap's learned coefficients. Stops at the
+/// first gap not learned; `message` tells why when a secondary swing or an earlier gap failed.
+struct ContinuousOutcome {
+  std::vector<LearningOutcome> gaps;         ///< per gap learned (or tried)
+  std::vector<Eigen::VectorXd> coefficients;  ///< learned r per gap in `gaps`
+  std::string message;
+  int total_gaps = 0;
+  bool learned() const;  ///< every gap of the run learned
+  int trials() const;    ///< over all gaps
+};
+ContinuousOutcome learnContinuous(BrachiationRun& run, const LearningOptions& options,
+                                  const Eigen::VectorXd& r0,
+                                  const std::function<void(int gap, const core::TrialRecord&)>& progress = {});
 
 }  // namespace mloco::locomotion::brachiation

@@ -89,10 +89,9 @@ void BrachiationRun::prepare() {
   while (sim_->time() < limit) {
     const double t = sim_->time();
     const ControlOutput out = c.update(*sim_, t, sim_->timestep());
-    if (c.readyForLocomotion()) {
-      snapshot_ = sim_->snapshot();
-      ready_q_ = c.readyDesired();
-      ready_time_ = t + sim_->timestep();
+    if (c.readyGap() == 0) {
+      starts_.assign(gaps_.size(), GapStart{});
+      starts_[0] = {sim_->snapshot(), c.readyDesired(), t + sim_->timestep()};
       amplitudes_ = c.swingAmplitudes();
       return;
     }
@@ -108,29 +107,73 @@ void BrachiationRun::prepare() {
   throw core::Error(core::ExitCode::Failure, "preliminary swing: no back extreme reached the amplitude");
 }
 
-TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
-                                  const std::function<void(robots::RobotSimulation&)>& attach,
-                                  std::vector<HandSample>* hand) {
-  if (ready_time_ < 0.0) throw core::Error(core::ExitCode::Internal, "trial before prepare()");
-  gaps = std::max(1, std::min(gaps, static_cast<int>(gaps_.size())));
-  std::vector<Eigen::VectorXd> r(coefficients);
-  if (r.empty()) r.push_back(Eigen::VectorXd::Ones(kCoefficientCount));
-  while (static_cast<int>(r.size()) < gaps) r.push_back(r.back());
-  r.resize(gaps);
-  sim_->restore(snapshot_);
+bool BrachiationRun::prepared(int gap) const {
+  return gap >= 0 && gap < static_cast<int>(starts_.size()) && starts_[gap].time >= 0.0;
+}
+
+void BrachiationRun::prepareGap(int gap, const std::vector<Eigen::VectorXd>& earlier) {
+  if (!prepared(0)) throw core::Error(core::ExitCode::Internal, "prepareGap before prepare()");
+  if (gap <= 0 || gap >= static_cast<int>(gaps_.size()) || static_cast<int>(earlier.size()) < gap)
+    throw core::InputError("", "gap", "no such gap, or coefficients missing for earlier gaps");
+  std::vector<Eigen::VectorXd> r(earlier.begin(), earlier.begin() + gap);
+  r.push_back(r.back());
+  const GapStart& s0 = starts_[0];
+  sim_->restore(s0.snapshot);
   sim_->setObserver({});
-  if (attach) attach(*sim_);
-  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + gaps), r,
+  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + gap + 1), r,
                           setup_.swing, setup_.locomotion);
   c.configure(*setup_.model);
-  c.startLocomotionAt(ready_time_, ready_q_);
+  c.startLocomotionAt(s0.time, s0.q_des);
   c.activate(*sim_);
-  const double limit = ready_time_ + gaps * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
+  const double limit = s0.time + gap * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
+                                        setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
+  while (sim_->time() < limit) {
+    const double t = sim_->time();
+    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
+    if (c.readyGap() == gap) {
+      starts_[gap] = {sim_->snapshot(), c.readyDesired(), t + sim_->timestep()};
+      return;
+    }
+    if (out.status == ControlOutput::Status::Failed)
+      throw core::Error(core::ExitCode::Failure,
+                        "before gap " + std::to_string(gap + 1) + ": " + out.message);
+    const auto step = sim_->step(out.q_des, out.qd_des);
+    if (step.diverged)
+      throw core::Error(core::ExitCode::Diverged, "before gap " + std::to_string(gap + 1) + ": " +
+                                                      step.message);
+  }
+  throw core::Error(core::ExitCode::Failure,
+                    "the secondary swing of gap " + std::to_string(gap + 1) + " never became ready");
+}
+
+TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
+                                  const std::function<void(robots::RobotSimulation&)>& attach,
+                                  std::vector<HandSample>* hand, int first_gap) {
+  if (!prepared(first_gap))
+    throw core::Error(core::ExitCode::Internal, "trial of a gap that was not prepared");
+  const GapStart& start = starts_[first_gap];
+  const int all = static_cast<int>(gaps_.size());
+  gaps = std::max(1, std::min(gaps, all - first_gap));
+  const int end = first_gap + gaps;
+  std::vector<Eigen::VectorXd> r(first_gap, Eigen::VectorXd::Ones(kCoefficientCount));
+  if (coefficients.empty()) r.push_back(Eigen::VectorXd::Ones(kCoefficientCount));
+  for (const auto& c : coefficients) r.push_back(c);
+  while (static_cast<int>(r.size()) < end) r.push_back(r.back());
+  r.resize(end);
+  sim_->restore(start.snapshot);
+  sim_->setObserver({});
+  if (attach) attach(*sim_);
+  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + end), r,
+                          setup_.swing, setup_.locomotion);
+  c.configure(*setup_.model);
+  c.startLocomotionAt(start.time, start.q_des, first_gap);
+  c.activate(*sim_);
+  const double limit = start.time + gaps * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
                                              setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
   TrialResult res;
   double done_at = -1.0;
   const double settle = 0.4;  // hold the last branch this long after letting go [s]
-  const int hand_marker = sim_->mocap().markerIndex(gaps_.front().free + "_hand");
+  const int hand_marker = sim_->mocap().markerIndex(gaps_[first_gap].free + "_hand");
   std::size_t hand_frames = 0;
   Eigen::VectorXd limits(setup_.model->dof());
   for (int k = 0; k < setup_.model->dof(); ++k)
@@ -159,26 +202,27 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   }
   sim_->setObserver({});
   const auto& ev = c.events();
-  res.gaps_done = c.gapsDone();
-  res.caught = res.gaps_done == gaps;
-  const Gap& last = c.gaps()[gaps - 1];
+  res.gaps_done = c.gapsDone() - first_gap;
+  res.caught = c.gapsDone() == end;
+  const Gap& last = c.gaps()[end - 1];
   res.held_at_end =
       res.caught && sim_->world().heldBranch(sim_->robot().gripper(last.free)) == last.to_branch;
-  for (int g = 0; g < gaps; ++g)
+  for (int g = first_gap; g < end; ++g)
     res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
   res.locomotion_time = res.locomotion_times.front();
   res.max_effort_ratio = effort;
   if (res.message.empty() && !res.caught) res.message = "did not catch every branch in time";
-  // The tracker frames of the trial hold gap 0 and beyond; gap 0's indices use frames up to its
-  // confirmation (or all frames when it was not caught).
+  // The tracker frames hold first_gap and beyond; its indices use the frames up to its
+  // confirmation (or all frames when it was not caught), for later gaps from their start on
+  // (the earlier gaps' frames would show the hand near the branches it left).
   const auto& frames = sim_->mocap().frames();
   std::vector<world::MocapFrame> first;
-  const double end0 = std::isnan(ev.confirmed[0]) ? std::numeric_limits<double>::infinity()
-                                                  : ev.confirmed[0] + 0.05;
+  const double end0 = std::isnan(ev.confirmed[first_gap]) ? std::numeric_limits<double>::infinity()
+                                                          : ev.confirmed[first_gap] + 0.05;
   for (const auto& f : frames)
-    if (f.time <= end0) first.push_back(f);
+    if ((first_gap == 0 || f.time >= start.time - 1e-9) && f.time <= end0) first.push_back(f);
   if (first.empty()) first = frames;
-  res.performance = measurePerformance(sim_->mocap(), first, geometry(0), ev.catch_time[0]);
+  res.performance = measurePerformance(sim_->mocap(), first, geometry(first_gap), ev.catch_time[first_gap]);
   return res;
 }
 

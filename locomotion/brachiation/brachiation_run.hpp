@@ -60,17 +60,24 @@ class BrachiationRun {
   const std::vector<Gap>& gaps() const { return gaps_; }
   robots::RobotSimulation& simulation() { return *sim_; }
 
-  /// Runs the preliminary swing until its amplitude suffices and keeps the snapshot. Throws
-  /// core::Error(Failure) when the swing does not build up.
+  /// Runs the preliminary swing until its amplitude suffices and keeps the snapshot of gap 0.
+  /// Throws core::Error(Failure) when the swing does not build up.
   void prepare();
-  double readyTime() const { return ready_time_; }
+  /// Keeps the snapshot at the start of gap `gap`'s locomotion (after its secondary swing),
+  /// reached from gap 0's snapshot with `earlier[k]` as the coefficients of gap k < gap.
+  /// Throws core::Error(Failure) when an earlier gap or the secondary swing fails.
+  void prepareGap(int gap, const std::vector<Eigen::VectorXd>& earlier);
+  bool prepared(int gap) const;
+  double readyTime(int gap = 0) const { return starts_.at(gap).time; }
   const std::vector<double>& swingAmplitudes() const { return amplitudes_; }
 
-  /// One trial of the first `gaps` gaps from the snapshot (coefficients per gap, missing ones =
-  /// the last given). `attach` is called right after the restore (to attach a recorder).
+  /// One trial of gaps first_gap .. first_gap + gaps - 1 from the snapshot of `first_gap`
+  /// (coefficients per gap from first_gap on, missing ones = the last given). Performance,
+  /// hand samples and `locomotion_time` are of first_gap. `attach` is called right after the
+  /// restore (to attach a recorder).
   TrialResult trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
                     const std::function<void(robots::RobotSimulation&)>& attach = {},
-                    std::vector<HandSample>* hand = nullptr);
+                    std::vector<HandSample>* hand = nullptr, int first_gap = 0);
 
   PerformanceGeometry geometry(int gap) const;
 
@@ -79,9 +86,13 @@ class BrachiationRun {
   std::vector<Gap> gaps_;
   robots::StartPose start_;
   std::unique_ptr<robots::RobotSimulation> sim_;
-  robots::SimulationSnapshot snapshot_;
-  Eigen::VectorXd ready_q_;
-  double ready_time_ = -1.0;
+  /// Where a gap's locomotion starts: the simulation, the desired positions, the time [s].
+  struct GapStart {
+    robots::SimulationSnapshot snapshot;
+    Eigen::VectorXd q_des;
+    double time = -1.0;
+  };
+  std::vector<GapStart> starts_;  ///< per gap; time < 0: not prepared
   std::vector<double> amplitudes_;
 };
 

@@ -100,6 +100,52 @@ TEST(Brachiation, ParallelTrialsGiveTheSerialResult) {
   EXPECT_EQ(serial.trials, parallel.trials);
 }
 
+TEST(Brachiation, LaterGapTrialsRestoreTheirOwnSnapshotBitIdentically) {
+  RunSetup s = defaultSetup();
+  s.branches = 3;
+  BrachiationRun run(s);
+  run.prepare();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
+  run.prepareGap(1, {ones});
+  ASSERT_TRUE(run.prepared(1));
+  // Gap 2 starts after gap 1's catch and a secondary swing.
+  const TrialResult first = run.trial({ones}, 1);
+  ASSERT_TRUE(first.caught) << first.message;
+  EXPECT_GT(run.readyTime(1), run.readyTime(0) + first.locomotion_time);
+  const Eigen::VectorXd r = Eigen::VectorXd::Constant(kCoefficientCount, 0.95);
+  const TrialResult a = run.trial({r}, 1, {}, nullptr, 1);
+  const TrialResult b = run.trial({r}, 1, {}, nullptr, 1);
+  EXPECT_EQ(a.performance.p, b.performance.p);
+  EXPECT_EQ(a.caught, b.caught);
+  EXPECT_EQ(a.gaps_done, a.caught ? 1 : 0);
+}
+
+/// Continuous locomotion along 4 branches: each later gap learned from its own snapshot (Affine
+/// model with Broyden updates), then one run from the first snapshot crosses all 3 gaps.
+TEST(Brachiation, LearnsEachGapAndCrossesThreeGapsWithoutStopping) {
+  RunSetup s = defaultSetup();
+  s.branches = 4;
+  BrachiationRun run(s);
+  run.prepare();
+  LearningOptions o;
+  o.jobs = 2;
+  o.model = core::GradientModel::Affine;
+  o.broyden = true;
+  o.max_steps = 14;
+  o.max_step = 0.3;
+  const ContinuousOutcome learned = learnContinuous(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
+  ASSERT_TRUE(learned.learned()) << learned.message;
+  ASSERT_EQ(learned.coefficients.size(), 3u);
+  const TrialResult all = run.trial(learned.coefficients, 3);
+  EXPECT_EQ(all.gaps_done, 3) << all.message;
+  EXPECT_TRUE(all.held_at_end);
+  for (double t : all.locomotion_times) {
+    EXPECT_GT(t, 0.8);
+    EXPECT_LT(t, 1.8);
+  }
+  EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
+}
+
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
 /// variations must be caught within 6 learning steps.
 TEST(Brachiation, LearnsUnderVariationsOfWorldAndRobot) {

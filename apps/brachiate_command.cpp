@@ -302,34 +302,30 @@ int runBrachiate(const BrachiateOptions& o) {
       writePlot(p, (dir / "errors.png").string());
     }
     if (hand.size() > 1) {
-      PlotSpec p;
-      p.title = "free hand trajectory (x-z)";
-      p.x_label = "x [m]";
-      p.y_label = "z [m]";
-      p.equal_aspect = true;
-      Series s;
-      s.label = "free hand";
-      for (const auto& h : hand) s.points.emplace_back(h.position.x(), h.position.z());
-      p.series.push_back(s);
-      for (const auto& b : setup.world.branches) {
-        Series m;
-        m.label = "";
-        m.markers = true;
-        m.colour = Rgb{0.4, 0.25, 0.1};
-        m.points.emplace_back(b.center.x(), b.center.z());
-        p.series.push_back(m);
-      }
-      writePlot(p, (dir / "free_hand_xz.png").string());
-      PlotSpec q;
-      q.title = "free hand trajectory (y-z)";
-      q.x_label = "y [m]";
-      q.y_label = "z [m]";
-      q.equal_aspect = true;
-      Series t;
-      t.label = "free hand";
-      for (const auto& h : hand) t.points.emplace_back(h.position.y(), h.position.z());
-      q.series.push_back(t);
-      writePlot(q, (dir / "free_hand_yz.png").string());
+      // The free hand in a vertical plane (paper Fig. 17/19); axis 0 = x (branches shown), 1 = y.
+      const auto handPlot = [&](int axis, const std::string& file) {
+        const char* name = axis == 0 ? "x" : "y";
+        PlotSpec p;
+        p.title = std::string("free hand trajectory (") + name + "-z)";
+        p.x_label = std::string(name) + " [m]";
+        p.y_label = "z [m]";
+        p.equal_aspect = true;
+        Series s;
+        s.label = "free hand";
+        for (const auto& h : hand) s.points.emplace_back(h.position[axis], h.position.z());
+        p.series.push_back(s);
+        if (axis == 0)
+          for (const auto& b : setup.world.branches) {
+            Series m;
+            m.markers = true;
+            m.colour = Rgb{0.4, 0.25, 0.1};
+            m.points.emplace_back(b.center.x(), b.center.z());
+            p.series.push_back(m);
+          }
+        writePlot(p, (dir / file).string());
+      };
+      handPlot(0, "free_hand_xz.png");
+      handPlot(1, "free_hand_yz.png");
     }
     StrobeOptions so;
     so.instants = 12;

@@ -27,20 +27,9 @@ void runEpisode(benchmark::State& state, const world::StartSpec& start, world::W
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
-world::StartSpec hang(std::vector<world::Hand> hands) {
-  world::StartSpec s;
-  s.mode = world::StartSpec::Mode::Hang;
-  s.branch = "bar1";
-  s.hands = std::move(hands);
-  return s;
-}
+world::StartSpec hang(std::vector<world::Hand> hands) { return world::StartSpec::hang("bar1", std::move(hands)); }
 
-world::StartSpec stand() {
-  world::StartSpec s;
-  s.mode = world::StartSpec::Mode::Stand;
-  s.position = {-1.0, 0.0};
-  return s;
-}
+world::StartSpec stand() { return world::StartSpec::stand({-1.0, 0.0}); }
 
 void BM_HangOneHand(benchmark::State& state) {
   runEpisode(state, hang({world::Hand::Right}), static_cast<world::WorldSpec::Solver>(state.range(0)));

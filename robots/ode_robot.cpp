@@ -88,7 +88,6 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
   }
   const auto& movable = model.movableJoints();
   joints_.resize(movable.size());
-  q0_.resize(movable.size());
   for (std::size_t k = 0; k < movable.size(); ++k) {
     const Joint& j = model.joints()[movable[k]];
     dBodyID child = world.body(world_bodies_[j.child_body]);
@@ -110,7 +109,6 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
       dJointSetHingeAxis(id, axis_W.x(), axis_W.y(), axis_W.z());
     }
     joints_[k] = id;
-    q0_[k] = q0[k];
     // End stops: ODE's implicit ones where the range (relative to the creation angle, which is
     // ODE's zero) fits inside (-pi, pi); an explicit spring sized to the distal inertia elsewhere.
     const double lo = j.lower - q0[k], hi = j.upper - q0[k];

@@ -71,7 +71,6 @@ class OdeRobot {
   world::World& world_;
   std::vector<int> world_bodies_;
   std::vector<dJointID> joints_;  ///< per q index
-  std::vector<double> q0_;        ///< joint position at creation (ODE's zero angle)
   std::vector<bool> explicit_stops_;  ///< end stops that ODE cannot represent, as springs
   std::vector<double> stop_stiffness_, stop_damping_;
   dJointID weld_ = nullptr;

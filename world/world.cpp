@@ -237,7 +237,12 @@ int World::addGripper(const std::string& name, int body_index, const Eigen::Vect
                       double capture_distance) {
   if (body_index < 0 || body_index >= bodyCount())
     throw core::Error(core::ExitCode::Internal, "gripper '" + name + "' on an unknown body");
-  grippers_.push_back(Gripper{name, body_index, grip_point_B, capture_distance});
+  Gripper gripper;
+  gripper.name = name;
+  gripper.body = body_index;
+  gripper.grip_point_B = grip_point_B;
+  gripper.capture_distance = capture_distance;
+  grippers_.push_back(std::move(gripper));
   return static_cast<int>(grippers_.size()) - 1;
 }
 

@@ -136,9 +136,9 @@ class World {
   struct GeomTag;
   struct Gripper {
     std::string name;
-    int body;
-    Eigen::Vector3d grip_point_B;
-    double capture_distance;
+    int body = -1;
+    Eigen::Vector3d grip_point_B = Eigen::Vector3d::Zero();
+    double capture_distance = 0.0;
     bool armed = false;
     int grasp = -1;  ///< index into grasps_, or -1
     /// Branch just released. The hand's geometry is a closed hook around it; an opened hand

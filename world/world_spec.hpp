@@ -84,6 +84,21 @@ struct StartSpec {
   // Stand: base position in the ground plane [m] and yaw [rad].
   Eigen::Vector2d position{0.0, 0.0};
   double yaw = 0.0;
+
+  static StartSpec hang(const std::string& branch_name, std::vector<Hand> holding_hands) {
+    StartSpec s;
+    s.mode = Mode::Hang;
+    s.branch = branch_name;
+    s.hands = std::move(holding_hands);
+    return s;
+  }
+  static StartSpec stand(const Eigen::Vector2d& where, double yaw_angle = 0.0) {
+    StartSpec s;
+    s.mode = Mode::Stand;
+    s.position = where;
+    s.yaw = yaw_angle;
+    return s;
+  }
 };
 
 struct WorldSpec {

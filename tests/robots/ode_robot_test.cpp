@@ -16,8 +16,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-world::WorldSpec groundOnly() { return world::WorldSpec{}; }
-
 world::WorldSpec noGround() {
   world::WorldSpec spec;
   spec.ground.enabled = false;
@@ -183,11 +181,7 @@ HoldResult hold(const world::WorldSpec& spec, const world::StartSpec& start, dou
 }
 
 world::StartSpec hangStart(std::vector<world::Hand> hands) {
-  world::StartSpec s;
-  s.mode = world::StartSpec::Mode::Hang;
-  s.branch = "bar1";
-  s.hands = std::move(hands);
-  return s;
+  return world::StartSpec::hang("bar1", std::move(hands));
 }
 
 TEST(RobotSimulation, HangingFromOneHandIsHeldForTenSeconds) {
@@ -211,10 +205,7 @@ TEST(RobotSimulation, HangingFromTwoHandsIsHeldForTenSeconds) {
 }
 
 TEST(RobotSimulation, StandingOnBothFeetIsHeldForTenSeconds) {
-  world::StartSpec stand;
-  stand.mode = world::StartSpec::Mode::Stand;
-  stand.position = {-1.0, 0.0};
-  const HoldResult r = hold(world::defaultWorld(), stand, 10.0);
+  const HoldResult r = hold(world::defaultWorld(), world::StartSpec::stand({-1.0, 0.0}), 10.0);
   ASSERT_FALSE(r.diverged);
   EXPECT_LT(r.pelvis_drop, 0.05);
   EXPECT_LT(r.max_joint_error, 0.1);

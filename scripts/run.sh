@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the embedded default world: build; hang the robot from its branch for 10 s; then
-# let it learn over-hand brachiation to the next branch. Recordings, a 3D replay page, strobe
-# pictures, plots, CSV and JSON go to out/.
+# let it learn over-hand brachiation to the next branch, then side-hand along three branches.
+# Recordings, a 3D replay page, strobe pictures, plots, CSV and JSON go to out/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/build.sh"
@@ -14,4 +14,6 @@ if [ -f "$root/out/hang.bin" ]; then
 fi
 echo
 "$mloco" brachiate --style overhand --out "$root/out/brachiation" || status=$?
+echo
+"$mloco" brachiate --style sidehand --branches 3 --out "$root/out/sidehand" || status=$?
 exit "$status"

@@ -53,6 +53,10 @@ BrachiationController::BrachiationController(Style style, std::vector<Gap> gaps,
       throw core::InputError("", "coefficients", "six finite values per gap are needed");
 }
 
+double BrachiationController::duration() const {
+  return style_ == Style::Overhand ? loco_.duration : loco_.sidehand_duration;
+}
+
 int BrachiationController::q(const std::string& joint) const { return model_->qIndex(joint); }
 
 bool BrachiationController::configure(const robots::RobotModel& model) {
@@ -169,7 +173,7 @@ void BrachiationController::buildArmReturn(int gap) {
 
 void BrachiationController::buildLocomotion(int gap) {
   const Gap& g = gaps_[gap];
-  const double T = loco_.duration;
+  const double T = duration();
   const Eigen::VectorXd& now = hc_->desiredPositions();
   const std::string f = g.free, s = g.support;
   const double sy = s == "l" ? 1.0 : -1.0;  // mirror sign of yaw/roll on the support side
@@ -177,9 +181,14 @@ void BrachiationController::buildLocomotion(int gap) {
   // and hooks onto it from behind as the body reaches the front of its swing.
   const double reach_end = -2.7, reach_mid = -2.3, lift_mid = 1.4, lift_end = 0.9;
   const double roll_mid = -0.3, roll_end = -0.5;
-  // Side-hand: support yaw mid/end, free shoulder pitch mid/end, roll mid/end, elbow mid.
-  const double turn_mid = 1.2, turn_end = 1.57, side_pitch_mid = -2.9, side_pitch_end = -3.0;
-  const double side_roll_mid = 0.6, side_roll_end = 0.2, side_elbow_mid = 0.8;
+  // Side-hand: the support yaw turns the body so that the free shoulder leads; the free arm's
+  // yaw turns the other way so its hand keeps facing the branches (the hook across them).
+  // Chosen by a random search over these values in ODE (docs/brachiation.md): the design that
+  // caught in every spacing/height/mass variation without learning. The reach peaks at 0.9 of
+  // the window and returns overhead, so r6 scales the whole reach at the catch.
+  const double turn_mid = 1.36, turn_end = 1.38;
+  const double side_reach_mid = -2.63, side_reach_f = 0.36, side_reach_peak = -2.83, side_peak_f = 0.9;
+  const double side_elbow_mid = 0.64, side_elbow_f2 = 0.65, side_elbow_end = 0.18;
   auto& c = hc_->addCoordinator("locomotion" + suffix(gap), T);
   const auto from = [&](const std::string& joint) { return now[q(joint)]; };
 
@@ -199,10 +208,13 @@ void BrachiationController::buildLocomotion(int gap) {
   if (style_ == Style::Overhand)
     rot->addPrimitive(yaw, knots(T, {0, 0.5, 1}, {from(s + "_shoulder_yaw_joint"), 0.15 * sy, 0.0},
                                  "body rotation 2"));
-  else  // the body turns so that the free shoulder leads (right support: positive yaw)
-    rot->addPrimitive(yaw, knots(T, {0, 0.5, 1},
-                                 {from(s + "_shoulder_yaw_joint"), turn_mid * -sy, turn_end * -sy},
-                                 "body rotation 2"));
+  else {  // the free shoulder leads (right support: positive yaw); the free yaw follows it
+    for (const std::string& side : {s, f})
+      rot->addPrimitive(q(side + "_shoulder_yaw_joint"),
+                        knots(T, {0, 0.5, 1},
+                              {from(side + "_shoulder_yaw_joint"), turn_mid * -sy, turn_end * -sy},
+                              "body rotation 2"));
+  }
   // Body lift: the supporting arm pulls up (elbow) near the bottom of the swing.
   auto lift = std::make_unique<SplineBehaviour>("body_lift" + suffix(gap));
   lift->addPrimitive(q(s + "_elbow_joint"),
@@ -226,17 +238,15 @@ void BrachiationController::buildLocomotion(int gap) {
                         knots(T, {0, 0.5, 1}, {from(f + "_shoulder_roll_joint"), roll_mid * fy, roll_end * fy},
                               "arm reaching roll"));
   } else {
-    // Side-hand: the free arm stays overhead and swings out sideways (roll) to the branch ahead.
-    const double fy = f == "l" ? 1.0 : -1.0;
+    // Side-hand: the body's turn already puts the free shoulder ahead; the arm flexes to clear
+    // the old branch and tilts forward onto the target (its yaw is part of body rotation 2).
     reach->addPrimitive(q(f + "_shoulder_pitch_joint"),
-                        knots(T, {0, 0.5, 1}, {from(f + "_shoulder_pitch_joint"), side_pitch_mid, side_pitch_end},
+                        knots(T, {0, side_reach_f, side_peak_f, 1},
+                              {from(f + "_shoulder_pitch_joint"), side_reach_mid, side_reach_peak,
+                               from(f + "_shoulder_pitch_joint")},
                               "arm reaching shoulder"));
-    reach->addPrimitive(q(f + "_shoulder_roll_joint"),
-                        knots(T, {0, 0.35, 1},
-                              {from(f + "_shoulder_roll_joint"), side_roll_mid * fy, side_roll_end * fy},
-                              "arm reaching roll"));
     reach->addPrimitive(q(f + "_elbow_joint"),
-                        knots(T, {0, 0.3, 0.7, 1}, {from(f + "_elbow_joint"), side_elbow_mid, 0.3, 0.0},
+                        knots(T, {0, 0.3, side_elbow_f2, 1}, {from(f + "_elbow_joint"), side_elbow_mid, 0.2, side_elbow_end},
                               "arm reaching elbow"));
   }
   c.drive(std::move(legs));
@@ -351,7 +361,7 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
         phase_ = Phase::Failed;
         out.message = "the free hand closed on the wrong branch";
       }
-    } else if (t > loco_start_ + loco_.duration + loco_.give_up_after) {
+    } else if (t > loco_start_ + duration() + loco_.give_up_after) {
       phase_ = Phase::Failed;
       out.message = "the free hand missed the target branch";
     }

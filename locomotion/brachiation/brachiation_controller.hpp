@@ -37,6 +37,7 @@ struct SwingParams {
 
 struct LocomotionParams {
   double duration = 1.2;           ///< t_st^{m+1} - t_st^m of the locomotion coordinator [s]
+  double sidehand_duration = 1.4;  ///< the same for side-hand (the paper's side-hand is slower) [s]
   double catch_force = 15.0;       ///< |grasp force| that confirms a catch [N]
   double confirm_time = 0.02;      ///< the force must last this long [s]
   double arm_clearance = 0.08;     ///< arm the free gripper once this far from the old branch [m]
@@ -100,6 +101,7 @@ class BrachiationController : public ModeController {
   void beginLocomotion(robots::RobotSimulation* sim, double t);
   bool swingExtreme(const robots::RobotSimulation& sim, double* amplitude);
   int q(const std::string& joint) const;
+  double duration() const;  ///< of this style's locomotion coordinator [s]
 
   Style style_;
   std::vector<Gap> gaps_;

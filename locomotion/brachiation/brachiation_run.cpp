@@ -1,5 +1,6 @@
 #include "locomotion/brachiation/brachiation_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +10,9 @@ namespace mloco::locomotion::brachiation {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Episode time limits use the longer of the styles' locomotion windows [s].
+double longestLocomotion(const LocomotionParams& p) { return std::max(p.duration, p.sidehand_duration); }
 
 int specIndex(const world::WorldSpec& w, const std::string& name) {
   for (std::size_t i = 0; i < w.branches.size(); ++i)
@@ -125,7 +129,7 @@ void BrachiationRun::prepareGap(int gap, const std::vector<Eigen::VectorXd>& ear
   c.configure(*setup_.model);
   c.startLocomotionAt(s0.time, s0.q_des);
   c.activate(*sim_);
-  const double limit = s0.time + gap * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
+  const double limit = s0.time + gap * (longestLocomotion(setup_.locomotion) + setup_.locomotion.give_up_after +
                                         setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
   while (sim_->time() < limit) {
     const double t = sim_->time();
@@ -168,7 +172,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   c.configure(*setup_.model);
   c.startLocomotionAt(start.time, start.q_des, first_gap);
   c.activate(*sim_);
-  const double limit = start.time + gaps * (setup_.locomotion.duration + setup_.locomotion.give_up_after +
+  const double limit = start.time + gaps * (longestLocomotion(setup_.locomotion) + setup_.locomotion.give_up_after +
                                              setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
   TrialResult res;
   double done_at = -1.0;

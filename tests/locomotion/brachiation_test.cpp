@@ -70,6 +70,23 @@ TEST(Brachiation, DesignedOverhandMotionPhysicallyCatchesTheNextBranch) {
   EXPECT_LT(std::hypot(r.performance.p[kDHand], r.performance.p[kXHand]), 0.06);
 }
 
+TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
+  RunSetup s = defaultSetup();
+  s.style = Style::Sidehand;
+  BrachiationRun run(s);
+  run.prepare();
+  const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
+  EXPECT_TRUE(r.caught) << r.message;
+  EXPECT_TRUE(r.held_at_end);
+  EXPECT_GT(r.locomotion_time, 1.0);
+  EXPECT_LT(r.locomotion_time, 1.8);
+  EXPECT_LE(r.max_effort_ratio, 1.0 + 1e-9);
+  EXPECT_LT(std::hypot(r.performance.p[kDHand], r.performance.p[kXHand]), 0.06);
+  // Side-hand: at the grasp the shoulder line lies along the travel direction, i.e. it is
+  // turned by about 90 deg from the branch (over-hand keeps it near 0).
+  EXPECT_GT(std::abs(r.performance.p[kThetaShld]), 1.2);
+}
+
 TEST(Brachiation, RestoredTrialsAreBitIdentical) {
   BrachiationRun run(defaultSetup());
   run.prepare();
@@ -147,8 +164,10 @@ TEST(Brachiation, LearnsEachGapAndCrossesThreeGapsWithoutStopping) {
 }
 
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
-/// variations must be caught within 6 learning steps.
-TEST(Brachiation, LearnsUnderVariationsOfWorldAndRobot) {
+/// variations must be caught within 6 learning steps, for either style.
+class BrachiationVariations : public ::testing::TestWithParam<Style> {};
+
+TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
   struct Variation {
     double spacing, dz, mass;
   };
@@ -157,6 +176,7 @@ TEST(Brachiation, LearnsUnderVariationsOfWorldAndRobot) {
   int learned = 0;
   for (const auto& v : set) {
     RunSetup s;
+    s.style = GetParam();
     s.world = ladder(v.spacing, v.dz);
     s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass));
     BrachiationRun run(s);
@@ -169,6 +189,10 @@ TEST(Brachiation, LearnsUnderVariationsOfWorldAndRobot) {
   }
   EXPECT_GE(learned, 5);
 }
+
+INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations,
+                         ::testing::Values(Style::Overhand, Style::Sidehand),
+                         [](const auto& info) { return std::string(toString(info.param)); });
 
 TEST(RobotVariants, ScalesEveryMassAndInertia) {
   const auto base = robots::defaultRobot();

@@ -35,6 +35,9 @@ struct BrachiateOptions {
   std::uint32_t seed = 1;
   int jobs = 1;
   bool broyden = true;
+  bool backtrack = false;
+  std::string method = "newton";
+  int max_trials = 100;
   std::string model = "affine";
   std::string out;
   bool json = false;
@@ -42,7 +45,9 @@ struct BrachiateOptions {
   double mass_scale = 1.0;
   int max_steps = 14;
   double max_step = 0.3;
+  double alpha = 0.05;
   double r0 = 1.0;
+  std::vector<double> coefficients;  ///< explicit start (r3, r4, r5, r6, t3, t4); overrides r0
   double secondary_amplitude = 0.7;
 };
 
@@ -70,7 +75,8 @@ int runBrachiate(const BrachiateOptions& o) {
   br::BrachiationRun run(setup);  // checks reach before any trial
   run.prepare();
 
-  const Eigen::VectorXd ones = Eigen::VectorXd::Constant(br::kCoefficientCount, o.r0);
+  Eigen::VectorXd ones = Eigen::VectorXd::Constant(br::kCoefficientCount, o.r0);
+  if (!o.coefficients.empty()) ones = Eigen::Map<const Eigen::VectorXd>(o.coefficients.data(), br::kCoefficientCount);
   br::LearningOutcome outcome;
   std::vector<Eigen::VectorXd> learned_r;         // per gap learned so far
   std::vector<br::LearningOutcome> gap_outcomes;  // per gap learned so far
@@ -99,6 +105,12 @@ int runBrachiate(const BrachiateOptions& o) {
     br::LearningOptions lo;
     lo.jobs = o.jobs;
     lo.broyden = o.broyden;
+    lo.backtrack = o.backtrack;
+    lo.method = o.method == "fd"   ? br::LearningMethod::FiniteDifference
+                : o.method == "es" ? br::LearningMethod::Evolution
+                                   : br::LearningMethod::Newton;
+    lo.max_trials = o.max_trials;
+    lo.alpha = o.alpha;
     lo.max_steps = o.max_steps;
     lo.max_step = o.max_step;
     lo.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
@@ -145,6 +157,8 @@ int runBrachiate(const BrachiateOptions& o) {
   report["seed"] = o.seed;
   report["jobs"] = o.jobs;
   report["broyden"] = o.broyden;
+  report["backtrack"] = o.backtrack;
+  report["method"] = o.method;
   report["swing_ready_time"] = run.readyTime();
   report["swing_amplitudes"] = run.swingAmplitudes();
   report["target"] = vec(outcome.goal.target);
@@ -350,18 +364,34 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--jobs", o->jobs, "trials in parallel (processes)")->check(CLI::Range(1, 64));
   sub->add_flag("--broyden,!--no-broyden", o->broyden,
                 "reuse trials: rank-one updates of the gradient matrix (default on)");
+  sub->add_option("--method", o->method,
+                  "who proposes the coefficients: newton (the paper's learner, default), or the "
+                  "reference optimisers fd (finite-difference descent) and es (evolution strategy)")
+      ->check(CLI::IsMember({"newton", "fd", "es"}));
+  sub->add_option("--max-trials", o->max_trials, "trial budget of fd and es per gap")
+      ->check(CLI::Range(1, 10000));
+  sub->add_flag("--backtrack,!--no-backtrack", o->backtrack,
+                "reject a step that raises the error and retry it shorter (default off)");
   sub->add_option("--model", o->model,
                   "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
                   "eq. 7-9; the paper's learner is --model paper --no-broyden)")
       ->check(CLI::IsMember({"paper", "affine"}));
   sub->add_option("--out", o->out, "write CSVs, a JSON report, plots, a strobe picture and a recording");
   sub->add_flag("--json", o->json, "print the report as JSON");
-  sub->add_flag("--no-learn", o->no_learn, "one trial with the designed coefficients (all 1)");
+  sub->add_flag("--no-learn", o->no_learn, "one trial with the start coefficients (default all 1)");
   sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")
       ->check(CLI::Range(0.5, 2.0));
   sub->add_option("--max-steps", o->max_steps, "most learning steps")->check(CLI::Range(1, 50));
   sub->add_option("--r0", o->r0, "start every coefficient here (1 = the designed motion)")
       ->check(CLI::Range(0.2, 2.5));
+  sub->add_option("--coefficients", o->coefficients,
+                  "start coefficients r3,r4,r5,r6,t3,t4 (overrides --r0)")
+      ->expected(br::kCoefficientCount)
+      ->delimiter(',')
+      ->check(CLI::Range(0.2, 2.5))
+      ->excludes("--r0");
+  sub->add_option("--alpha", o->alpha, "perturbation of a coefficient per exploration trial (paper: 0.05)")
+      ->check(CLI::Range(0.005, 0.5));
   sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
       ->check(CLI::Range(0.01, 2.0));
   sub->add_option("--secondary-amplitude", o->secondary_amplitude,

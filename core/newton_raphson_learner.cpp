@@ -72,7 +72,7 @@ class Run {
   bool buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert, LearningResult& result);
   void broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p);
   /// Delta r from the (scaled) gradient; false with a status if there is no usable direction.
-  bool solveStep(StepRecord& rec, LearningResult& result);
+  bool solveStep(StepRecord& rec, LearningResult& result, double radius);
   void finish(LearningResult& result, LearningStatus status, std::string message);
   /// finish() for the step helpers, which report "no step" by returning false.
   bool fail(LearningResult& result, LearningStatus status, std::string message) {
@@ -216,7 +216,7 @@ void Run::broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p) {
   model_p_ = p;
 }
 
-bool Run::solveStep(StepRecord& rec, LearningResult& result) {
+bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
   // Work in scaled indices (e_i / scale_i) so m and rad weigh alike in the SVD and the damping.
   const Eigen::MatrixXd Ws = scales_.cwiseInverse().asDiagonal() * model_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ws, Eigen::ComputeThinU | Eigen::ComputeThinV);
@@ -244,12 +244,12 @@ bool Run::solveStep(StepRecord& rec, LearningResult& result) {
   Eigen::VectorXd dr =
       svd.matrixV() * (gain.asDiagonal() * (svd.matrixU().transpose() * rec.scaled_error));
   const double largest = dr.cwiseAbs().maxCoeff();
-  if (o_.max_step > 0.0 && largest > o_.max_step) {
-    dr *= o_.max_step / largest;
+  if (radius > 0.0 && largest > radius) {
+    dr *= radius / largest;
     rec.clipped = true;
     rec.messages.push_back(
         format("step shortened to the trust region (largest component %.3g > %.3g)", largest,
-               o_.max_step));
+               radius));
   }
   Eigen::VectorXd next = rec.r + dr;  // eq. (11)
   for (int j = 0; j < next.size(); ++j) {
@@ -311,6 +311,32 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
     rec.e = target_ - base.p;  // eq. (6)
     rec.scaled_error = rec.e.cwiseQuotient(scales_);
     rec.error_norm = rec.scaled_error.norm();
+    if (o_.backtrack_on_increase && step > 0 && rec.error_norm >= last_error &&
+        backtracks < o_.max_backtracks && rec.error_norm >= o_.tolerance) {
+      // Reject the step. With Broyden the rejected trial still refines the model (secant
+      // through the accepted point), and the step is re-solved within half the radius.
+      ++backtracks;
+      StepRecord& prev = history_.back();
+      prev.messages.push_back(
+          format("error rose (%.3g -> %.3g): step rejected, radius halved", last_error, rec.error_norm));
+      prev.trials.push_back(base);
+      const double radius = 0.5 * last_dr.cwiseAbs().maxCoeff();
+      if (o_.broyden && have_model_) {
+        const Eigen::VectorXd anchor_r = model_r_, anchor_p = model_p_;
+        broydenUpdate(r, base.p);
+        model_r_ = anchor_r;
+        model_p_ = anchor_p;
+        if (!solveStep(prev, result, radius)) break;
+        last_dr = prev.delta_r;
+      } else {
+        last_dr *= 0.5;
+        prev.delta_r = last_dr;
+      }
+      prev.trials_so_far = next_trial_;
+      r = last_r + last_dr;
+      rec = StepRecord();
+      continue;
+    }
     result.r = r;
     result.p = base.p;
     result.error_norm = rec.error_norm;
@@ -346,7 +372,7 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       broydenUpdate(r, base.p);
       rec.broyden_update = true;
     }
-    ok = ok && solveStep(rec, result);
+    ok = ok && solveStep(rec, result, o_.max_step);
     close();
     if (!ok) break;
     last_r = r;

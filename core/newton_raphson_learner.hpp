@@ -106,7 +106,11 @@ struct LearnerOptions {
   double max_condition = 1e6;    ///< above it (scaled W) the step is damped
   double max_step = 0.5;         ///< per-component trust region |Delta r_j|; <= 0: none
   Eigen::VectorXd lower, upper;  ///< bounds on r; empty = unbounded
-  int max_backtracks = 3;        ///< halvings of a step whose base trial failed
+  int max_backtracks = 3;        ///< halvings of a step whose base trial failed (or rose)
+  /// Beyond the paper: a step whose base trial has a larger error than the point it left is
+  /// halved (up to max_backtracks times) instead of accepted, so the error never rises while a
+  /// shorter step may still help.
+  bool backtrack_on_increase = false;
   int jobs = 1;                  ///< worker threads for the trials of a step
 };
 

@@ -306,6 +306,7 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
   const int free_g = sim.robot().gripper(g.free);
   const int sup_g = sim.robot().gripper(g.support);
 
+  bool ready_tick = false;
   if (phase_ == Phase::Swing) {
     double amp = 0.0;
     const std::string swing = gap_ == 0 ? "preliminary_swing" : "secondary_swing" + suffix(gap_);
@@ -317,6 +318,7 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
         // before the step) precedes everything locomotion does.
         ready_gap_ = gap_;
         ready_q_ = hc_->desiredPositions();
+        ready_tick = true;
         beginLocomotion(&sim, t + dt);
       } else if (cycles_ > swing_.max_cycles) {
         phase_ = Phase::Failed;
@@ -407,6 +409,12 @@ ControlOutput BrachiationController::update(robots::RobotSimulation& sim, double
   hc_->update(t);
   out.q_des = hc_->desiredPositions();
   out.qd_des = hc_->desiredVelocities();
+  if (ready_tick) {
+    // The tick a swing becomes ready holds its desired positions: a trial restored from the
+    // snapshot taken here starts the same way, so it and a run passing through agree exactly.
+    out.q_des = ready_q_;
+    out.qd_des.setZero();
+  }
   if (phase_ == Phase::Done) {
     out.status = ControlOutput::Status::Done;
     out.message = "caught the last branch";

@@ -1,7 +1,7 @@
 #include "locomotion/brachiation/brachiation_learning.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 
 #include "core/errors.hpp"
@@ -66,6 +66,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   lo.lower = Eigen::VectorXd::Constant(kCoefficientCount, 0.2);
   lo.upper = Eigen::VectorXd::Constant(kCoefficientCount, 2.5);
   lo.max_step = options.max_step;
+  lo.backtrack_on_increase = options.backtrack;
 
   LearningOutcome outcome;
   outcome.goal = goal;
@@ -90,20 +91,56 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
       std::lock_guard<std::mutex> lock(mutex);
       records.push_back({ctx, r, res.performance.p, caught});
     }
-    if (caught && ctx.kind != core::TrialKind::Perturbation) throw Caught{};
+    if (caught) throw Caught{};  // a perturbed trial that catches has learned it, too
     return res.performance.p;
   };
-  core::NewtonRaphsonLearner learner(lo);
   bool stopped = false;
   try {
-    outcome.learning = learner.learn(r0, goal.target, trial, progress);
+    if (options.method == LearningMethod::Newton) {
+      outcome.learning = core::NewtonRaphsonLearner(lo).learn(r0, goal.target, trial, progress);
+    } else {
+      core::BaselineOptions bo;
+      bo.tolerance = lo.tolerance;
+      bo.error_scales = lo.error_scales;
+      bo.max_trials = options.max_trials;
+      bo.jobs = lo.jobs;
+      bo.alpha = lo.alpha;
+      bo.seed = run.setup().seed;
+      const auto traced = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
+        core::TrialRecord t;
+        t.context = ctx;
+        t.r = r;
+        try {
+          t.p = trial(r, ctx);
+        } catch (const core::TrialFailed& e) {
+          t.failed = true;
+          t.failure = e.what();
+          if (progress) progress(t);
+          throw;
+        }
+        if (progress) progress(t);
+        return t.p;
+      };
+      const core::BaselineResult b =
+          options.method == LearningMethod::FiniteDifference
+              ? core::finiteDifferenceDescent(r0, goal.target, traced, bo)
+              : core::evolutionStrategy(r0, goal.target, traced, bo);
+      outcome.learning.status = core::LearningStatus::MaxSteps;
+      outcome.learning.message = b.message;
+      outcome.learning.r = b.r;
+      outcome.learning.error_norm = b.error_norm;
+      outcome.learning.trials = b.trials;
+    }
   } catch (const Caught&) {
     stopped = true;
   }
   std::sort(records.begin(), records.end(),
             [](const Record& a, const Record& b) { return a.context.trial < b.context.trial; });
+  // Parallel trials may run past the first catch; what counts ends there, as in a serial run.
+  const auto first_catch = std::find_if(records.begin(), records.end(), [](const Record& r) { return r.caught; });
+  if (first_catch != records.end()) records.erase(first_catch + 1, records.end());
   for (const auto& rec : records) {
-    if (rec.context.kind == core::TrialKind::Perturbation) continue;
+    if (rec.context.kind == core::TrialKind::Perturbation && !rec.caught) continue;
     StepRow row;
     row.step = rec.context.step;
     row.trials_so_far = rec.context.trial + 1;
@@ -118,7 +155,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   if (stopped) {
     const StepRow& last = outcome.steps.back();
     outcome.learning.status = core::LearningStatus::Converged;
-    outcome.learning.message = "the trial at the current coefficients caught the branch";
+    outcome.learning.message = "a trial at the current (or a perturbed) coefficients caught the branch";
     outcome.learning.r = last.r;
     outcome.learning.p = last.p;
     outcome.learning.error_norm = last.error_norm;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/baseline_optimisers.hpp"
 #include "core/newton_raphson_learner.hpp"
 #include "locomotion/brachiation/brachiation_run.hpp"
 
@@ -30,7 +31,13 @@ struct StepRow {
   bool grasped = false;     ///< the catch was confirmed by the force sensor and held
 };
 
+/// Who proposes the coefficients: the paper's Newton-Raphson learner, or a reference optimiser on
+/// the same trials (core/baseline_optimisers.hpp), to compare the trials they need.
+enum class LearningMethod { Newton, FiniteDifference, Evolution };
+
 struct LearningOptions {
+  LearningMethod method = LearningMethod::Newton;
+  int max_trials = 100;  ///< trial budget of the reference optimisers
   int jobs = 1;          ///< trials in parallel (processes)
   bool broyden = false;  ///< learner's rank-one updates between explorations
   /// Paper: W = P R^-1 (eq. 7-9); Affine: finite-difference Jacobian (docs/learning.md).
@@ -38,9 +45,12 @@ struct LearningOptions {
   int max_steps = 8;
   double alpha = 0.05;
   double max_step = 0.15;  ///< trust region per coefficient and step
-  /// Error norm (scaled) that also counts as learned; the run stops earlier, at the first
-  /// trial at the current coefficients that physically catches and holds the branch.
-  double tolerance = 0.5;
+  bool backtrack = false;  ///< reject steps that raise the error (core::LearnerOptions)
+  /// Learning ends at the first trial (base or perturbed) that physically catches and holds the
+  /// branch. The error cannot reach 0 first (the reflex closes at the capture zone's edge, 5 cm
+  /// from the axis), so the learner's own tolerance is only a guard: a small error without a
+  /// catch is no success.
+  double tolerance = 1e-6;
 };
 
 struct LearningOutcome {

@@ -77,6 +77,7 @@ PerformanceGeometry BrachiationRun::geometry(int gap) const {
   PerformanceGeometry g;
   g.branch_point = b.center;
   g.branch_direction = b.direction.normalized();
+  g.half_length = 0.5 * b.length;
   Eigen::Vector3d travel = b.center - a.center;
   travel.z() = 0.0;
   g.travel = travel.normalized();
@@ -216,15 +217,15 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   res.locomotion_time = res.locomotion_times.front();
   res.max_effort_ratio = effort;
   if (res.message.empty() && !res.caught) res.message = "did not catch every branch in time";
-  // The tracker frames hold first_gap and beyond; its indices use the frames up to its
-  // confirmation (or all frames when it was not caught), for later gaps from their start on
-  // (the earlier gaps' frames would show the hand near the branches it left).
+  // The indices use the frames of this locomotion only: from its start (the snapshot; earlier
+  // frames are the swing, or earlier gaps with the hand near branches it left) up to the
+  // confirmation of its catch (or the end of the trial).
   const auto& frames = sim_->mocap().frames();
   std::vector<world::MocapFrame> first;
   const double end0 = std::isnan(ev.confirmed[first_gap]) ? std::numeric_limits<double>::infinity()
                                                           : ev.confirmed[first_gap] + 0.05;
   for (const auto& f : frames)
-    if ((first_gap == 0 || f.time >= start.time - 1e-9) && f.time <= end0) first.push_back(f);
+    if (f.time >= start.time - 1e-9 && f.time <= end0) first.push_back(f);
   if (first.empty()) first = frames;
   res.performance = measurePerformance(sim_->mocap(), first, geometry(first_gap), ev.catch_time[first_gap]);
   return res;

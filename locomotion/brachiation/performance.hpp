@@ -1,6 +1,7 @@
 #pragma once
 // The paper's six performance indices (eq. 12), computed only from the 60 Hz tracker frames.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,12 +18,15 @@ struct PerformanceGeometry {
   Eigen::Vector3d branch_point;      ///< a point on the target branch axis [m] in W
   Eigen::Vector3d branch_direction;  ///< unit axis of the target branch in W
   Eigen::Vector3d travel;            ///< unit direction of travel (horizontal) in W
+  /// Half the target branch's length [m] (branch_point is its centre): beyond an end the hand is
+  /// off the branch and the excess counts in d_hand, as the grasp reflex measures it.
+  double half_length = std::numeric_limits<double>::infinity();
   std::string free_side;             ///< "l" or "r"
 };
 
 struct Performance {
   Eigen::VectorXd p;       ///< (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
-  int grasp_frame = -1;    ///< tracker frame taken as the grasp moment
+  int grasp_frame = -1;    ///< tracker frame of the grasp moment (a miss: the frame ending its interval)
   double grasp_time = 0.0; ///< [s]
 };
 
@@ -33,9 +37,9 @@ Eigen::Vector3d markerCog(const world::MotionCapture& mocap, const world::MocapF
 
 /// The indices over frames [first, end): the grasp moment is the first frame at or after
 /// `catch_time` [s] (NaN: not caught), otherwise the frame where the free hand came closest to the
-/// target branch. d_hand: distance of the free hand from the branch axis in the plane normal to
-/// the travel (y-z plane) at the closest-x frame... see docs/brachiation.md for the exact
-/// definitions. Signed where a sign tells the learner the direction.
+/// target branch (segment, not infinite axis). d_hand: the hand's offset from the branch in the
+/// y-z plane (vertical, plus the excess beyond a branch end), signed by the vertical offset;
+/// x_hand: its offset along the travel. docs/brachiation.md has all six definitions.
 Performance measurePerformance(const world::MotionCapture& mocap,
                                const std::vector<world::MocapFrame>& frames,
                                const PerformanceGeometry& geometry, double catch_time);

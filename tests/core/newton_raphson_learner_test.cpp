@@ -407,5 +407,32 @@ TEST(BaselineOptimisersTest, ConvergeButNeedMoreTrialsThanNewtonRaphson) {
   EXPECT_FALSE(evolutionStrategy(Eigen::Vector3d::Ones(), target, nonlinearTrial(), b).converged);
 }
 
+// Newton's method on atan(r) = 0 from r = 1.5 overshoots further every step (a classic).
+// Rejecting steps that raise the error and halving them makes it converge.
+TEST(NewtonRaphsonLearnerTest, BacktrackingRejectsStepsThatRaiseTheError) {
+  const TrialFunction atan1 = [](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd {
+    return Eigen::VectorXd::Constant(1, std::atan(r[0]));
+  };
+  LearnerOptions o = options(GradientModel::Affine, 1e-6);
+  o.alpha = 1e-4;
+  o.max_steps = 12;
+  const auto plain = NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5),
+                                                   Eigen::VectorXd::Zero(1), atan1);
+  EXPECT_NE(plain.status, LearningStatus::Converged);  // diverged until atan is flat
+  EXPECT_GT(std::abs(plain.r[0]), 10.0);
+  for (bool broyden : {false, true}) {
+    o.backtrack_on_increase = true;
+    o.broyden = broyden;
+    const auto safe = NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5),
+                                                    Eigen::VectorXd::Zero(1), atan1);
+    EXPECT_EQ(safe.status, LearningStatus::Converged) << safe.message;
+    EXPECT_NEAR(safe.r[0], 0.0, 1e-5);
+    // Every accepted step lowered the error.
+    for (std::size_t k = 1; k < safe.history.size(); ++k)
+      EXPECT_LT(safe.history[k].error_norm, safe.history[k - 1].error_norm);
+    EXPECT_NE(safe.history.front().messages.back().find("step rejected"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace mloco::core

@@ -137,6 +137,27 @@ TEST(Brachiation, LaterGapTrialsRestoreTheirOwnSnapshotBitIdentically) {
   EXPECT_EQ(a.gaps_done, a.caught ? 1 : 0);
 }
 
+/// What a later gap learns from its snapshot must hold in the run that passes through it: the
+/// trial from gap 2's snapshot and the continuous run from gap 1 take the same second gap.
+TEST(Brachiation, LaterGapSnapshotTrialMatchesTheContinuousRun) {
+  RunSetup s = defaultSetup();
+  s.branches = 3;
+  BrachiationRun run(s);
+  run.prepare();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
+  run.prepareGap(1, {ones});
+  for (double c : {0.9, 1.0, 1.05, 1.1}) {
+    const Eigen::VectorXd r = Eigen::VectorXd::Constant(kCoefficientCount, c);
+    const TrialResult from_snapshot = run.trial({r}, 1, {}, nullptr, 1);
+    const TrialResult continuous = run.trial({ones, r}, 2);
+    ASSERT_EQ(continuous.locomotion_times.size(), 2u);
+    EXPECT_EQ(from_snapshot.caught, continuous.gaps_done == 2) << "r = " << c;
+    if (from_snapshot.caught) {
+      EXPECT_DOUBLE_EQ(from_snapshot.locomotion_time, continuous.locomotion_times[1]) << "r = " << c;
+    }
+  }
+}
+
 /// Continuous locomotion along 4 branches: each later gap learned from its own snapshot (Affine
 /// model with Broyden updates), then one run from the first snapshot crosses all 3 gaps.
 TEST(Brachiation, LearnsEachGapAndCrossesThreeGapsWithoutStopping) {
@@ -156,8 +177,11 @@ TEST(Brachiation, LearnsEachGapAndCrossesThreeGapsWithoutStopping) {
   const TrialResult all = run.trial(learned.coefficients, 3);
   EXPECT_EQ(all.gaps_done, 3) << all.message;
   EXPECT_TRUE(all.held_at_end);
+  // The first gap from release to catch; later gaps from their coordinator's start, after a
+  // secondary swing that may carry the hand close already.
+  EXPECT_GT(all.locomotion_times[0], 1.0);
   for (double t : all.locomotion_times) {
-    EXPECT_GT(t, 0.8);
+    EXPECT_GT(t, 0.5);
     EXPECT_LT(t, 1.8);
   }
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
@@ -193,6 +217,33 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
 INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations,
                          ::testing::Values(Style::Overhand, Style::Sidehand),
                          [](const auto& info) { return std::string(toString(info.param)); });
+
+/// Learning from a miss: starts whose motion misses the branch (every coefficient 0.6, arm
+/// reaching 1.4, arm-reaching timing 1.3). The default learner (affine + Broyden) must catch in
+/// at least 2 of the 3 within 6 steps; each start is checked to miss first.
+TEST(Brachiation, LearnsToCatchFromStartsThatMiss) {
+  Eigen::VectorXd all_low = Eigen::VectorXd::Constant(kCoefficientCount, 0.6);
+  Eigen::VectorXd far_reach = Eigen::VectorXd::Ones(kCoefficientCount);
+  far_reach[3] = 1.4;
+  Eigen::VectorXd late_reach = Eigen::VectorXd::Ones(kCoefficientCount);
+  late_reach[5] = 1.3;
+  BrachiationRun run(defaultSetup());
+  run.prepare();
+  int learned = 0;
+  for (const Eigen::VectorXd& r0 : {all_low, far_reach, late_reach}) {
+    LearningOptions o;
+    o.jobs = 2;
+    o.model = core::GradientModel::Affine;
+    o.broyden = true;
+    o.max_steps = 6;
+    o.max_step = 0.3;
+    const LearningOutcome out = learnLocomotion(run, o, r0);
+    ASSERT_FALSE(out.steps.empty());
+    EXPECT_FALSE(out.steps.front().grasped) << "the start must miss: " << r0.transpose();
+    if (out.learned && out.learned_step <= 6) ++learned;
+  }
+  EXPECT_GE(learned, 2);
+}
 
 TEST(RobotVariants, ScalesEveryMassAndInertia) {
   const auto base = robots::defaultRobot();

@@ -35,6 +35,46 @@ TrialResult decode(const std::vector<double>& v) {
   return r;
 }
 
+/// A reference optimiser on the learner's trials, its result in the learner's terms.
+core::LearningResult runBaseline(LearningMethod method, const Eigen::VectorXd& r0,
+                                 const Eigen::VectorXd& target, const core::TrialFunction& trial,
+                                 const core::TrialProgress& progress, const core::LearnerOptions& lo,
+                                 int max_trials, std::uint64_t seed) {
+  core::BaselineOptions bo;
+  bo.tolerance = lo.tolerance;
+  bo.error_scales = lo.error_scales;
+  bo.max_trials = max_trials;
+  bo.jobs = lo.jobs;
+  bo.alpha = lo.alpha;
+  bo.seed = seed;
+  // The optimisers do not report trials; the learner's progress callback gets each one.
+  const core::TrialFunction reported = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
+    core::TrialRecord t;
+    t.context = ctx;
+    t.r = r;
+    try {
+      t.p = trial(r, ctx);
+    } catch (const core::TrialFailed& e) {
+      t.failed = true;
+      t.failure = e.what();
+      if (progress) progress(t);
+      throw;
+    }
+    if (progress) progress(t);
+    return t.p;
+  };
+  const core::BaselineResult b = method == LearningMethod::FiniteDifference
+                                     ? core::finiteDifferenceDescent(r0, target, reported, bo)
+                                     : core::evolutionStrategy(r0, target, reported, bo);
+  core::LearningResult out;
+  out.status = core::LearningStatus::MaxSteps;
+  out.message = b.message;
+  out.r = b.r;
+  out.error_norm = b.error_norm;
+  out.trials = b.trials;
+  return out;
+}
+
 }  // namespace
 
 PerformanceGoal performanceGoal(const Eigen::VectorXd& designed) {
@@ -99,37 +139,8 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
     if (options.method == LearningMethod::Newton) {
       outcome.learning = core::NewtonRaphsonLearner(lo).learn(r0, goal.target, trial, progress);
     } else {
-      core::BaselineOptions bo;
-      bo.tolerance = lo.tolerance;
-      bo.error_scales = lo.error_scales;
-      bo.max_trials = options.max_trials;
-      bo.jobs = lo.jobs;
-      bo.alpha = lo.alpha;
-      bo.seed = run.setup().seed;
-      const auto traced = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
-        core::TrialRecord t;
-        t.context = ctx;
-        t.r = r;
-        try {
-          t.p = trial(r, ctx);
-        } catch (const core::TrialFailed& e) {
-          t.failed = true;
-          t.failure = e.what();
-          if (progress) progress(t);
-          throw;
-        }
-        if (progress) progress(t);
-        return t.p;
-      };
-      const core::BaselineResult b =
-          options.method == LearningMethod::FiniteDifference
-              ? core::finiteDifferenceDescent(r0, goal.target, traced, bo)
-              : core::evolutionStrategy(r0, goal.target, traced, bo);
-      outcome.learning.status = core::LearningStatus::MaxSteps;
-      outcome.learning.message = b.message;
-      outcome.learning.r = b.r;
-      outcome.learning.error_norm = b.error_norm;
-      outcome.learning.trials = b.trials;
+      outcome.learning = runBaseline(options.method, r0, goal.target, trial, progress, lo,
+                                     options.max_trials, run.setup().seed);
     }
   } catch (const Caught&) {
     stopped = true;

@@ -113,6 +113,16 @@ TEST_F(CliBadInput, UnknownOptionIsAUsageError) {
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
+TEST_F(CliBadInput, BrachiateRefusesMalformedCoefficientsAndMethods) {
+  for (const char* args : {"--coefficients 1,1,1", "--coefficients 1,1,1,1,1,9",
+                           "--coefficients 1,1,1,1,1,1 --r0 0.8", "--method cmaes",
+                           "--alpha 0", "--max-trials 0"}) {
+    const CliRun r = mloco(std::string("brachiate --no-learn ") + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_EQ(r.output.find("caught bar"), std::string::npos) << args;  // no trial ran
+  }
+}
+
 TEST(Cli, SimHoldsTheDefaultHangAndReportsJson) {
   const CliRun r = mloco("sim --start hang --hands both --duration 1 --json");
   ASSERT_EQ(r.code, 0) << r.output;

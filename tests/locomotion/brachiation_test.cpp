@@ -55,35 +55,37 @@ TEST(PlanGaps, RefusesUnreachableBranchesBeforeAnyTrial) {
   EXPECT_EQ(planError(ladder(1.15, 0.05), 2), core::ExitCode::Ok);
 }
 
-TEST(Brachiation, DesignedOverhandMotionPhysicallyCatchesTheNextBranch) {
-  BrachiationRun run(defaultSetup());
+/// The designed motion (all coefficients 1) of `style` from the default world's swing snapshot:
+/// a physical catch held to the end, the paper's locomotion time range, within effort limits,
+/// and the tracker seeing the hand in the capture zone at the grasp.
+TrialResult expectDesignedMotionCatches(Style style) {
+  RunSetup s = defaultSetup();
+  s.style = style;
+  BrachiationRun run(s);
   run.prepare();
-  ASSERT_FALSE(run.swingAmplitudes().empty());
-  EXPECT_GE(run.swingAmplitudes().back(), run.setup().swing.required_amplitude);
+  EXPECT_FALSE(run.swingAmplitudes().empty());
+  if (!run.swingAmplitudes().empty()) {
+    EXPECT_GE(run.swingAmplitudes().back(), run.setup().swing.required_amplitude);
+  }
   const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
   EXPECT_TRUE(r.caught) << r.message;
   EXPECT_TRUE(r.held_at_end);
   EXPECT_GT(r.locomotion_time, 1.0);
   EXPECT_LT(r.locomotion_time, 1.8);
   EXPECT_LE(r.max_effort_ratio, 1.0 + 1e-9);
-  // At the grasp moment the tracker sees the free hand within the capture zone of the branch.
   EXPECT_LT(std::hypot(r.performance.p[kDHand], r.performance.p[kXHand]), 0.06);
+  return r;
+}
+
+TEST(Brachiation, DesignedOverhandMotionPhysicallyCatchesTheNextBranch) {
+  const TrialResult r = expectDesignedMotionCatches(Style::Overhand);
+  EXPECT_LT(std::abs(r.performance.p[kThetaShld]), 0.5);  // shoulders stay across the travel
 }
 
 TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
-  RunSetup s = defaultSetup();
-  s.style = Style::Sidehand;
-  BrachiationRun run(s);
-  run.prepare();
-  const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
-  EXPECT_TRUE(r.caught) << r.message;
-  EXPECT_TRUE(r.held_at_end);
-  EXPECT_GT(r.locomotion_time, 1.0);
-  EXPECT_LT(r.locomotion_time, 1.8);
-  EXPECT_LE(r.max_effort_ratio, 1.0 + 1e-9);
-  EXPECT_LT(std::hypot(r.performance.p[kDHand], r.performance.p[kXHand]), 0.06);
   // Side-hand: at the grasp the shoulder line lies along the travel direction, i.e. it is
-  // turned by about 90 deg from the branch (over-hand keeps it near 0).
+  // turned by about 90 deg from the branch.
+  const TrialResult r = expectDesignedMotionCatches(Style::Sidehand);
   EXPECT_GT(std::abs(r.performance.p[kThetaShld]), 1.2);
 }
 

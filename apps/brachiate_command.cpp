@@ -344,6 +344,8 @@ int runBrachiate(const BrachiateOptions& o) {
     StrobeOptions so;
     so.instants = 12;
     writeStrobe(recorder->recording(), so, (dir / "strobe.png").string());
+    so.view = StrobeView::Front;  // shows the side-hand body turn and the drift along the branch
+    writeStrobe(recorder->recording(), so, (dir / "strobe_front.png").string());
   }
   return ok ? 0 : static_cast<int>(core::ExitCode::Failure);
 }

@@ -347,7 +347,8 @@ int runBrachiate(const BrachiateOptions& o) {
     so.view = StrobeView::Front;  // shows the side-hand body turn and the drift along the branch
     writeStrobe(recorder->recording(), so, (dir / "strobe_front.png").string());
   }
-  return ok ? 0 : static_cast<int>(core::ExitCode::Failure);
+  if (ok) return 0;
+  return static_cast<int>(continuous.diverged ? core::ExitCode::Diverged : core::ExitCode::Failure);
 }
 
 }  // namespace

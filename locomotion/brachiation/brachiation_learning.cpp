@@ -11,7 +11,7 @@ namespace mloco::locomotion::brachiation {
 namespace {
 
 /// Trial result <-> numbers sent over the pipe: p (6), caught, held, gaps done, locomotion time,
-/// effort ratio.
+/// effort ratio, diverged.
 std::vector<double> encode(const TrialResult& r) {
   std::vector<double> v(r.performance.p.data(), r.performance.p.data() + r.performance.p.size());
   v.push_back(r.caught ? 1.0 : 0.0);
@@ -19,11 +19,12 @@ std::vector<double> encode(const TrialResult& r) {
   v.push_back(r.gaps_done);
   v.push_back(r.locomotion_time);
   v.push_back(r.max_effort_ratio);
+  v.push_back(r.diverged ? 1.0 : 0.0);
   return v;
 }
 
 TrialResult decode(const std::vector<double>& v) {
-  if (v.size() != kIndexCount + 5)
+  if (v.size() != kIndexCount + 6)
     throw core::Error(core::ExitCode::Internal, "trial process returned a malformed result");
   TrialResult r;
   r.performance.p = Eigen::Map<const Eigen::VectorXd>(v.data(), kIndexCount);
@@ -32,6 +33,7 @@ TrialResult decode(const std::vector<double>& v) {
   r.gaps_done = static_cast<int>(v[kIndexCount + 2]);
   r.locomotion_time = v[kIndexCount + 3];
   r.max_effort_ratio = v[kIndexCount + 4];
+  r.diverged = v[kIndexCount + 5] > 0.5;
   return r;
 }
 
@@ -115,6 +117,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
     core::TrialContext context;
     Eigen::VectorXd r, p;
     bool caught = false;
+    bool failed = false;  ///< diverged: counted, but no performance to learn from
   };
   std::vector<Record> records;
   /// Thrown by the trial at the current coefficients that catches: learning is done.
@@ -129,9 +132,11 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
     const bool caught = res.caught && res.held_at_end;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      records.push_back({ctx, r, res.performance.p, caught});
+      records.push_back({ctx, r, res.performance.p, caught, res.diverged});
     }
     if (caught) throw Caught{};  // a perturbed trial that catches has learned it, too
+    // The learner halves a step whose trial failed, and retries a failed perturbation the other way.
+    if (res.diverged) throw core::TrialFailed("the simulation diverged");
     return res.performance.p;
   };
   bool stopped = false;
@@ -151,7 +156,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   const auto first_catch = std::find_if(records.begin(), records.end(), [](const Record& r) { return r.caught; });
   if (first_catch != records.end()) records.erase(first_catch + 1, records.end());
   for (const auto& rec : records) {
-    if (rec.context.kind == core::TrialKind::Perturbation && !rec.caught) continue;
+    if ((rec.context.kind == core::TrialKind::Perturbation && !rec.caught) || rec.failed) continue;
     StepRow row;
     row.step = rec.context.step;
     row.trials_so_far = rec.context.trial + 1;
@@ -172,6 +177,10 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
     outcome.learning.error_norm = last.error_norm;
     outcome.learning.steps = last.step;
     outcome.learning.trials = learner_trials;
+  }
+  if (outcome.learning.r.size() == 0) {  // the very first trial failed: nothing was learned
+    outcome.learning.r = r0;
+    outcome.learning.p = designed.performance.p;
   }
   outcome.trials = learner_trials + 1;
   outcome.final_trial = one(outcome.learning.r);

@@ -196,6 +196,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
     const auto step = sim_->step(out.q_des, out.qd_des);
     effort = std::max(effort, sim_->lastTorques().cwiseAbs().cwiseQuotient(limits).maxCoeff());
     if (step.diverged) {
+      res.diverged = true;
       res.message = "diverged: " + step.message;
       break;
     }

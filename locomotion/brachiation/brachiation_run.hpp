@@ -42,6 +42,7 @@ struct TrialResult {
   double locomotion_time = 0.0;  ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
   double max_effort_ratio = 0.0;
+  bool diverged = false;  ///< the episode ended because the simulation diverged (see message)
   std::string message;
 };
 

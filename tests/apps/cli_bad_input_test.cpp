@@ -123,6 +123,14 @@ TEST_F(CliBadInput, BrachiateRefusesMalformedCoefficientsAndMethods) {
   }
 }
 
+TEST(Cli, BrachiationThatDivergesExitsWithDivergedAndNamesTheBody) {
+  // Arm reaching and body lift at 2.4x drive the light shoulder-yaw link unstable in ODE.
+  const CliRun r = mloco("brachiate --no-learn --coefficients 1,1,2.4,2.4,1,1");
+  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_NE(r.output.find("diverged at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("shoulder_yaw_link"), std::string::npos) << r.output;
+}
+
 TEST(Cli, SimHoldsTheDefaultHangAndReportsJson) {
   const CliRun r = mloco("sim --start hang --hands both --duration 1 --json");
   ASSERT_EQ(r.code, 0) << r.output;

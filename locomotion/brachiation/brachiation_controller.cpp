@@ -187,7 +187,8 @@ void BrachiationController::buildLocomotion(int gap) {
   // caught in every spacing/height/mass variation without learning. The reach peaks at 0.9 of
   // the window and returns overhead, so r6 scales the whole reach at the catch.
   const double turn_mid = 1.36, turn_end = 1.38;
-  const double side_reach_mid = -2.63, side_reach_f = 0.36, side_reach_peak = -2.83, side_peak_f = 0.9;
+  const double side_reach_mid = -2.63, side_reach_f = 0.36;
+  const double side_reach_peak = -2.83, side_peak_f = 0.9;
   const double side_elbow_mid = 0.64, side_elbow_f2 = 0.65, side_elbow_end = 0.18;
   auto& c = hc_->addCoordinator("locomotion" + suffix(gap), T);
   const auto from = [&](const std::string& joint) { return now[q(joint)]; };
@@ -246,7 +247,8 @@ void BrachiationController::buildLocomotion(int gap) {
                                from(f + "_shoulder_pitch_joint")},
                               "arm reaching shoulder"));
     reach->addPrimitive(q(f + "_elbow_joint"),
-                        knots(T, {0, 0.3, side_elbow_f2, 1}, {from(f + "_elbow_joint"), side_elbow_mid, 0.2, side_elbow_end},
+                        knots(T, {0, 0.3, side_elbow_f2, 1},
+                              {from(f + "_elbow_joint"), side_elbow_mid, 0.2, side_elbow_end},
                               "arm reaching elbow"));
   }
   c.drive(std::move(legs));

@@ -153,7 +153,8 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   std::sort(records.begin(), records.end(),
             [](const Record& a, const Record& b) { return a.context.trial < b.context.trial; });
   // Parallel trials may run past the first catch; what counts ends there, as in a serial run.
-  const auto first_catch = std::find_if(records.begin(), records.end(), [](const Record& r) { return r.caught; });
+  const auto first_catch =
+      std::find_if(records.begin(), records.end(), [](const Record& r) { return r.caught; });
   if (first_catch != records.end()) records.erase(first_catch + 1, records.end());
   for (const auto& rec : records) {
     if ((rec.context.kind == core::TrialKind::Perturbation && !rec.caught) || rec.failed) continue;

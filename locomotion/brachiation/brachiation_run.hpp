@@ -93,8 +93,6 @@ class BrachiationRun {
     Eigen::VectorXd q_des;
     double time = -1.0;
   };
-  /// Steps the simulation with `out`, or with the stored command on the step `start` precedes.
-  world::StepResult stepFrom(const GapStart& start, const ControlOutput& out);
   std::vector<GapStart> starts_;  ///< per gap; time < 0: not prepared
   std::vector<double> amplitudes_;
 };

@@ -51,7 +51,7 @@ Performance measurePerformance(const world::MotionCapture& mocap,
   const auto indices = [&](const world::MocapFrame& f) {
     Eigen::VectorXd p = Eigen::VectorXd::Zero(kIndexCount);
     const Eigen::Vector3d h = perp(f.positions[hand]);
-    p[kDHand] = h.dot(up);  // vertical part; handDistance() adds the excess beyond an end
+    p[kDHand] = h.dot(up);  // vertical part; the excess beyond an end is added at the end
     p[kXHand] = h.dot(g.travel);
     const Eigen::Vector3d body = f.positions[neck] - f.positions[pelvis];
     p[kThetaBody] = std::atan2(body.dot(g.travel), body.dot(up));

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
@@ -119,13 +120,20 @@ TEST(Brachiation, ParallelTrialsGiveTheSerialResult) {
   EXPECT_EQ(serial.trials, parallel.trials);
 }
 
-TEST(Brachiation, LaterGapTrialsRestoreTheirOwnSnapshotBitIdentically) {
+/// Three branches, both gaps' snapshots taken (gap 1 with the designed coefficients).
+std::unique_ptr<BrachiationRun> twoGapRun() {
   RunSetup s = defaultSetup();
   s.branches = 3;
-  BrachiationRun run(s);
-  run.prepare();
+  auto run = std::make_unique<BrachiationRun>(s);
+  run->prepare();
+  run->prepareGap(1, {Eigen::VectorXd::Ones(kCoefficientCount)});
+  return run;
+}
+
+TEST(Brachiation, LaterGapTrialsRestoreTheirOwnSnapshotBitIdentically) {
+  const auto owned = twoGapRun();
+  BrachiationRun& run = *owned;
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
-  run.prepareGap(1, {ones});
   ASSERT_TRUE(run.prepared(1));
   // Gap 2 starts after gap 1's catch and a secondary swing.
   const TrialResult first = run.trial({ones}, 1);
@@ -142,12 +150,9 @@ TEST(Brachiation, LaterGapTrialsRestoreTheirOwnSnapshotBitIdentically) {
 /// What a later gap learns from its snapshot must hold in the run that passes through it: the
 /// trial from gap 2's snapshot and the continuous run from gap 1 take the same second gap.
 TEST(Brachiation, LaterGapSnapshotTrialMatchesTheContinuousRun) {
-  RunSetup s = defaultSetup();
-  s.branches = 3;
-  BrachiationRun run(s);
-  run.prepare();
+  const auto owned = twoGapRun();
+  BrachiationRun& run = *owned;
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
-  run.prepareGap(1, {ones});
   for (double c : {0.9, 1.0, 1.05, 1.1}) {
     const Eigen::VectorXd r = Eigen::VectorXd::Constant(kCoefficientCount, c);
     const TrialResult from_snapshot = run.trial({r}, 1, {}, nullptr, 1);

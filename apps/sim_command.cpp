@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,6 +12,8 @@
 #include "apps/command.hpp"
 #include "apps/progress.hpp"
 #include "core/errors.hpp"
+#include "locomotion/control_loop.hpp"
+#include "locomotion/hold/hold_posture.hpp"
 #include "robots/episode_recording.hpp"
 #include "robots/robot_simulation.hpp"
 #include "world/world_file.hpp"
@@ -56,39 +60,46 @@ int runSim(const SimOptions& o) {
   const world::StartSpec start = chooseStart(spec, o);
   const robots::StartPose pose = robots::resolveStart(model, spec, start);
   robots::RobotSimulation sim(spec, model, pose, robots::SimulationOptions{o.seed});
+  // Hold the start posture; --release-at opens every hook at that time.
+  locomotion::hold::HoldPosture hold(pose.q, pose.holding,
+                                     o.release_at >= 0.0 ? o.release_at : std::numeric_limits<double>::infinity());
+  locomotion::ModeContext context{&model, &spec, sim.timestep()};
+  hold.configure(context);
+  locomotion::ControlLoop loop(sim);
   std::unique_ptr<world::Recorder> recorder;
   if (!o.record.empty()) {
     recorder = std::make_unique<world::Recorder>(robots::recordingHeader(sim));
-    recorder->setMode(0.0, start.mode == world::StartSpec::Mode::Hang ? "hang" : "stand");
-    robots::attachRecorder(sim, *recorder);
+    loop.record(*recorder);
   }
+  loop.switchTo(hold);
 
   const double z0 = sim.robot().linkPose(0).translation().z();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
   const long steps = std::lround(o.duration / sim.timestep());
   Progress progress("sim", steps);
   double max_error = 0.0;
   world::StepResult result;
-  bool released = false;
+  long done = 0;
   const auto wall_start = std::chrono::steady_clock::now();
-  for (long i = 0; i < steps; ++i) {
-    if (o.release_at >= 0.0 && !released && sim.time() >= o.release_at) {
-      for (int g = 0; g < sim.world().gripperCount(); ++g) sim.world().openGripper(g);
-      released = true;
-    }
-    result = sim.step(pose.q, zero);
-    if (result.diverged) break;
+  locomotion::TickHooks hooks;
+  hooks.after_step = [&](const world::StepResult& r) {
+    result = r;
+    if (r.diverged) return;
     if (sim.time() > 1.0)
       max_error = std::max(max_error, (sim.robot().positions() - pose.q).cwiseAbs().maxCoeff());
-    progress.update(i + 1);
-  }
+    progress.update(++done);
+  };
+  const locomotion::LoopResult ended = loop.run(0.0, hooks, steps);
+  if (ended.end == locomotion::LoopEnd::ModeFailed)
+    throw core::Error(core::ExitCode::Failure, "the start posture cannot be held: " + ended.message);
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   const double z = sim.robot().linkPose(0).translation().z();
   int holding = 0;
   for (int g = 0; g < sim.world().gripperCount(); ++g) holding += sim.world().holding(g) ? 1 : 0;
-  const double foot_load = (sim.robot().ankleForce("l") + sim.robot().ankleForce("r")).z();
+  double foot_load = 0.0;
+  for (const auto& e : loop.state().end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole) foot_load += sim.robot().contactForce(*e.effector).z();
   const bool hang = start.mode == world::StartSpec::Mode::Hang;
   const bool held = !result.diverged && (hang ? holding == static_cast<int>(pose.holding.size()) &&
                                                     std::abs(z - z0) < 0.1

@@ -3,6 +3,8 @@
 // contacts.
 #include <benchmark/benchmark.h>
 
+#include "locomotion/control_loop.hpp"
+#include "locomotion/hold/hold_posture.hpp"
 #include "robots/robot_simulation.hpp"
 #include "world/world_file.hpp"
 
@@ -15,12 +17,15 @@ void runEpisode(benchmark::State& state, const world::StartSpec& start, world::W
   world::WorldSpec spec = world::defaultWorld();
   spec.solver = solver;
   const robots::StartPose pose = robots::resolveStart(model, spec, start);
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
   const int steps = 2000;
   double simulated = 0.0;
   for (auto _ : state) {
     robots::RobotSimulation sim(spec, model, pose);
-    for (int i = 0; i < steps; ++i) sim.step(pose.q, zero);
+    locomotion::hold::HoldPosture hold(pose.q, pose.holding);
+    hold.configure({&model, &spec, sim.timestep()});
+    locomotion::ControlLoop loop(sim);
+    loop.switchTo(hold);
+    loop.run(0.0, {}, steps);
     simulated += sim.time();
     benchmark::DoNotOptimize(sim.robot().positions().data());
   }

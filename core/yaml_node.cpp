@@ -125,6 +125,19 @@ std::vector<YamlNode> YamlNode::items() const {
   return out;
 }
 
+std::vector<std::pair<std::string, YamlNode>> YamlNode::entries() const {
+  if (node_.IsNull()) return {};
+  if (!node_.IsMap()) fail("expected a map {...}, got " + describe());
+  std::vector<std::pair<std::string, YamlNode>> out;
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    for (const auto& seen : out)
+      if (seen.first == key) fail("duplicate field '" + key + "'");
+    out.emplace_back(key, child(entry.second, childPath(key)));
+  }
+  return out;
+}
+
 double YamlNode::asNumber() const {
   if (!node_.IsScalar()) fail("expected a number, got " + describe());
   const std::string& text = node_.Scalar();

@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mloco::core {
@@ -42,6 +43,9 @@ class YamlNode {
   std::optional<YamlNode> find(const std::string& key) const;
   /// Elements of a sequence, with paths "key[i]"; fails unless this is a sequence.
   std::vector<YamlNode> items() const;
+  /// Entries of a map in file order, each value with path "key"; {} for null; fails for
+  /// sequences and scalars, and on a duplicate key.
+  std::vector<std::pair<std::string, YamlNode>> entries() const;
   /// Number of elements of a sequence or entries of a map, 0 for scalars and null.
   std::size_t size() const { return node_.size(); }
 

@@ -129,42 +129,25 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
   }
   q_ = q0;
   raw_prev_.assign(movable.size(), 0.0);
-  for (int side = 0; side < 2; ++side) {
-    const std::string prefix = side == 0 ? "l" : "r";
-    const int link = model.linkIndex(prefix + "_gripper");
-    if (link < 0) continue;
-    const int body = model.bodyOfLink(link);
+  addGrippers();
+}
+
+void OdeRobot::addGrippers() {
+  for (const EndEffector& hook : model_.semantics().endEffectors()) {
+    if (hook.kind != EndEffectorKind::Hook) continue;
+    const int body = model_.bodyOfLink(hook.link);
     const Eigen::Vector3d grip_B =
-        model.linkInBody(link).translation() - model.bodies()[body].inertial.com;
-    const int g = world.addGripper(prefix + "_gripper", world_bodies_[body], grip_B);
-    const int finger = model.linkIndex(prefix + "_gripper_finger");
-    if (finger >= 0 && model.bodyOfLink(finger) != body)
-      world.addGripperBody(g, world_bodies_[model.bodyOfLink(finger)]);
-    (side == 0 ? left_gripper_ : right_gripper_) = g;
+        model_.linkInBody(hook.link).translation() - model_.bodies()[body].inertial.com;
+    const int g = world_.addGripper(model_.links()[hook.link].name, world_bodies_[body], grip_B);
+    if (hook.finger_link >= 0 && model_.bodyOfLink(hook.finger_link) != body)
+      world_.addGripperBody(g, world_bodies_[model_.bodyOfLink(hook.finger_link)]);
+    grippers_[sideIndex(hook.side)] = g;
   }
-  left_hand_links_ = linksUnder("l_forearm");
-  right_hand_links_ = linksUnder("r_forearm");
-  left_foot_links_ = linksUnder("l_ankle_link");
-  right_foot_links_ = linksUnder("r_ankle_link");
 }
 
 OdeRobot::~OdeRobot() {
   for (dJointID j : joints_) dJointDestroy(j);
   if (weld_) dJointDestroy(weld_);
-}
-
-std::vector<int> OdeRobot::linksUnder(const std::string& root_name) const {
-  std::vector<int> out;
-  const int root = model_.linkIndex(root_name);
-  if (root < 0) return out;
-  std::vector<int> stack{root};
-  while (!stack.empty()) {
-    const int l = stack.back();
-    stack.pop_back();
-    out.push_back(l);
-    for (int j : model_.links()[l].child_joints) stack.push_back(model_.joints()[j].child_link);
-  }
-  return out;
 }
 
 double OdeRobot::rawPosition(int k) const {
@@ -185,11 +168,15 @@ void OdeRobot::sense() {
 
 Eigen::VectorXd OdeRobot::velocities() const {
   Eigen::VectorXd qd(dof());
+  velocities(qd);
+  return qd;
+}
+
+void OdeRobot::velocities(Eigen::VectorXd& qd) const {
   for (int k = 0; k < dof(); ++k) {
     const bool prismatic = model_.joints()[model_.movableJoints()[k]].type == JointType::Prismatic;
     qd[k] = prismatic ? dJointGetSliderPositionRate(joints_[k]) : dJointGetHingeAngleRate(joints_[k]);
   }
-  return qd;
 }
 
 Eigen::VectorXd OdeRobot::applyTorques(const Eigen::VectorXd& tau) {
@@ -251,21 +238,9 @@ Eigen::Vector3d OdeRobot::centreOfMassVelocity() const {
   return sum / model_.totalMass();
 }
 
-int OdeRobot::gripper(const std::string& side) const {
-  return side == "l" ? left_gripper_ : side == "r" ? right_gripper_ : -1;
-}
-
-Eigen::Vector3d OdeRobot::wristForce(const std::string& side) const {
+Eigen::Vector3d OdeRobot::contactForce(const EndEffector& effector) const {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  const int g = gripper(side);
-  if (g >= 0) f += world_.graspForce(g);
-  for (int l : side == "l" ? left_hand_links_ : right_hand_links_) f += world_.linkContactForce(l);
-  return f;
-}
-
-Eigen::Vector3d OdeRobot::ankleForce(const std::string& side) const {
-  Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  for (int l : side == "l" ? left_foot_links_ : right_foot_links_) f += world_.linkContactForce(l);
+  for (int l : effector.contact_links) f += world_.linkContactForce(l);
   return f;
 }
 

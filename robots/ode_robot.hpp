@@ -1,16 +1,18 @@
 #pragma once
 // A RobotModel instantiated in a World: one ODE body per model body, hinge/slider joints, collision
-// geoms, a gripper on each `*_gripper` link. The robot moves only by the torques given to
+// geoms, a gripper at each hook end effector of the model's semantics. The robot moves only by the torques given to
 // applyTorques (clamped at the URDF effort limits); joint damping and mechanical end stops act as the
 // hardware would. Joint angles are unwrapped every step, so revolute joints may exceed +-pi.
 #include <ode/ode.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
 #include "robots/robot_model.hpp"
+#include "robots/robot_semantics.hpp"
 #include "world/world.hpp"
 
 namespace mloco::robots {
@@ -37,6 +39,8 @@ class OdeRobot {
   /// Joint positions [rad]/[m] and rates [rad/s]/[m/s], indexed like model().movableJoints().
   const Eigen::VectorXd& positions() const { return q_; }
   Eigen::VectorXd velocities() const;
+  /// The same into `qd` (sized dof(); no allocation).
+  void velocities(Eigen::VectorXd& qd) const;
 
   /// Applies motor torques for the coming step, each clamped to +-effort. Returns the clamped
   /// torques. Joint damping and end stops are added on top (they are not motors).
@@ -52,20 +56,18 @@ class OdeRobot {
   Eigen::Vector3d centreOfMass() const;  ///< [m] in W
   Eigen::Vector3d centreOfMassVelocity() const;  ///< [m/s] in W
 
-  /// World gripper index of the gripper on link `<side>_gripper` ("l" or "r"), or -1.
-  int gripper(const std::string& side) const;
-  /// Wrist force/torque sensor: force the environment exerts on the hand through the grasp and
-  /// contacts, in W [N].
-  Eigen::Vector3d wristForce(const std::string& side) const;
-  /// Ankle sensor: contact force on the foot, in W [N].
-  Eigen::Vector3d ankleForce(const std::string& side) const;
+  /// World gripper index of the hook on `side`, or -1 when that side has none.
+  int gripper(Side side) const { return grippers_[sideIndex(side)]; }
+  /// Sum of the environment's contact forces on an end effector's contact links in the last step,
+  /// in W [N] (a hook's grasp force is apart: World::graspForce).
+  Eigen::Vector3d contactForce(const EndEffector& effector) const;
 
   RobotSnapshot snapshot() const { return {q_}; }
   void restore(const RobotSnapshot& snapshot);
 
  private:
   double rawPosition(int q_index) const;
-  std::vector<int> linksUnder(const std::string& prefix) const;
+  void addGrippers();
 
   const RobotModel& model_;
   world::World& world_;
@@ -76,9 +78,7 @@ class OdeRobot {
   dJointID weld_ = nullptr;
   Eigen::VectorXd q_;
   std::vector<double> raw_prev_;
-  int left_gripper_ = -1;
-  int right_gripper_ = -1;
-  std::vector<int> left_hand_links_, right_hand_links_, left_foot_links_, right_foot_links_;
+  std::array<int, 2> grippers_{-1, -1};  ///< per side
 };
 
 }  // namespace mloco::robots

@@ -30,6 +30,11 @@ class PdController {
   /// Torques before the effort clamp.
   Eigen::VectorXd torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                           const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) const;
+  /// The same with each joint's gains scaled by `gain_scale` and `tau_ff` added, into `tau`
+  /// (sized like q; no allocation).
+  void torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_des,
+               const Eigen::VectorXd& qd_des, const Eigen::VectorXd& gain_scale,
+               const Eigen::VectorXd& tau_ff, Eigen::VectorXd& tau) const;
 
  private:
   std::vector<PdGains> gains_;

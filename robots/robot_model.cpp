@@ -1,5 +1,7 @@
 #include "robots/robot_model.hpp"
 
+#include "robots/robot_semantics.hpp"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -421,7 +423,9 @@ RobotModel RobotModel::loadFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw InputError(path, "", "cannot be read", core::ExitCode::MissingFile);
-  return parse(text.str(), path);
+  RobotModel model = parse(text.str(), path);
+  attachSemanticsFile(model, semanticsPathFor(path));
+  return model;
 }
 
 int RobotModel::linkIndex(const std::string& name) const {
@@ -517,7 +521,10 @@ Eigen::Vector3d RobotModel::centreOfMass(const std::vector<Eigen::Isometry3d>& l
 }
 
 RobotModel defaultRobot() {
-  return RobotModel::parse(std::string(embedded::gorilla2_urdf, embedded::gorilla2_urdf_size), "<gorilla2>");
+  RobotModel model =
+      RobotModel::parse(std::string(embedded::gorilla2_urdf, embedded::gorilla2_urdf_size), "<gorilla2>");
+  attachDefaultSemantics(model);
+  return model;
 }
 
 }  // namespace mloco::robots

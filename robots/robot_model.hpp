@@ -14,11 +14,14 @@
 // Units: [m], [kg], [kg m^2], [rad], [N m] or [N], [rad/s] or [m/s].
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace mloco::robots {
+
+class RobotSemantics;
 
 enum class JointType { Revolute, Continuous, Prismatic, Fixed };
 
@@ -132,6 +135,12 @@ class RobotModel {
 
   double totalMass() const { return total_mass_; }
 
+  /// What the links and joints are for (robots/robot_semantics.hpp); empty when the robot came
+  /// without a semantics file. loadFile() and defaultRobot() attach it.
+  const RobotSemantics& semantics() const;
+  /// Attaches semantics read for this model (once, while loading).
+  void setSemantics(RobotSemantics semantics);
+
   /// Joint frame of movable joint `joint` in its parent body frame (constant): the hinge anchor is
   /// its translation and the axis (parent body axes) is its rotation times joints()[joint].axis.
   Eigen::Isometry3d jointFrameInParentBody(int joint) const;
@@ -160,11 +169,13 @@ class RobotModel {
   std::vector<int> link_body_;
   std::vector<Eigen::Isometry3d> X_BL_;
   double total_mass_ = 0.0;
+  std::shared_ptr<const RobotSemantics> semantics_;
 
   friend class RobotModelBuilder;
 };
 
-/// The embedded Gorilla Robot II model (robots/gorilla2/gorilla2.urdf), source "<gorilla2>".
+/// The embedded Gorilla Robot II model (robots/gorilla2/gorilla2.urdf), source "<gorilla2>", with
+/// its semantics (robots/gorilla2/gorilla2.semantics.yaml).
 RobotModel defaultRobot();
 
 /// Lowest-level shape helper: axis-aligned bounds of a shape placed at X_WS.

@@ -7,8 +7,6 @@
 namespace mloco::robots {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 /// Rotates X_WRoot about the line through `pivot` along `axis` by `angle`.
 Eigen::Isometry3d rotateAbout(const Eigen::Isometry3d& X, const Eigen::Vector3d& pivot,
                               const Eigen::Vector3d& axis, double angle) {
@@ -32,7 +30,9 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
                        const world::StartSpec& start) {
   StartPose pose;
   pose.q = Eigen::VectorXd::Zero(model.dof());
+  const RobotSemantics& sem = model.semantics();
   if (start.mode == world::StartSpec::Mode::Stand) {
+    if (sem.posture("stand")) pose.q = sem.apply("stand", pose.q);
     pose.X_WRoot.linear() =
         Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);
@@ -52,19 +52,24 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
       throw core::InputError(w.source, "start.second_branch",
                              "no branch named '" + start.second_branch + "'");
   }
-  std::vector<std::string> sides;
-  for (auto h : start.hands) sides.push_back(h == world::Hand::Left ? "l" : "r");
-  for (const auto& side : sides) pose.q[model.qIndex(side + "_shoulder_pitch_joint")] = -kPi;
+  const std::vector<Side>& sides = start.hands;
+  std::vector<int> grips;
+  for (Side side : sides) {
+    const EndEffector* hook = sem.find(EndEffectorKind::Hook, side);
+    if (!hook)
+      throw core::InputError(sem.source().empty() ? model.source() : sem.source(),
+                             std::string("end_effectors (") + sideName(side) + " hook)",
+                             "the robot has no hook to hang from on this side");
+    grips.push_back(hook->link);
+    pose.q = sem.apply(std::string("hang_") + sideName(side), pose.q);
+  }
   pose.holding = sides;
-  const int grip0 = model.linkIndex(sides[0] + "_gripper");
-  if (grip0 < 0)
-    throw core::InputError(model.source(), sides[0] + "_gripper",
-                           "the robot has no gripper link to hang from");
+  const int grip0 = grips[0];
   // Put the grip point(s) at the branch centre, then turn the robot about them so its COM hangs
   // straight below (no start swing, no roll torque on the wrist).
   auto gripOf = [&](const std::vector<Eigen::Isometry3d>& links) {
     Eigen::Vector3d grip = links[grip0].translation();
-    if (sides.size() > 1) grip = 0.5 * (grip + links[model.linkIndex(sides[1] + "_gripper")].translation());
+    if (sides.size() > 1) grip = 0.5 * (grip + links[grips[1]].translation());
     return grip;
   };
   auto links = model.linkPoses(pose.X_WRoot, pose.q);
@@ -82,7 +87,7 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
   Eigen::Vector3d grip = links[grip0].translation();
   Eigen::Vector3d on_axis = branch->center + (grip - branch->center).dot(branch->direction) * branch->direction;
   if (sides.size() > 1 && second != branch) {
-    const Eigen::Vector3d g1 = links[model.linkIndex(sides[1] + "_gripper")].translation();
+    const Eigen::Vector3d g1 = links[grips[1]].translation();
     const Eigen::Vector3d a1 = second->center + (g1 - second->center).dot(second->direction) * second->direction;
     grip = 0.5 * (grip + g1);
     on_axis = 0.5 * (on_axis + a1);
@@ -92,20 +97,13 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
 }
 
 std::vector<world::Marker> defaultMarkers(const RobotModel& model, const OdeRobot& robot) {
-  const std::pair<const char*, const char*> points[] = {
-      {"l_hand", "l_gripper"},      {"r_hand", "r_gripper"},       {"l_elbow", "l_forearm"},
-      {"r_elbow", "r_forearm"},     {"l_shoulder", "l_shoulder_link"}, {"r_shoulder", "r_shoulder_link"},
-      {"neck", "head"},             {"pelvis", "base_link"},       {"l_ankle", "l_ankle_link"},
-      {"r_ankle", "r_ankle_link"}};
   std::vector<world::Marker> markers;
-  for (const auto& [name, link_name] : points) {
-    const int link = model.linkIndex(link_name);
-    if (link < 0) continue;
-    const int body = model.bodyOfLink(link);
+  for (const auto& point : model.semantics().markers()) {
+    const int body = model.bodyOfLink(point.link);
     world::Marker m;
-    m.name = name;
+    m.name = point.name;
     m.body = robot.worldBody(body);
-    m.point_B = model.linkInBody(link).translation() - model.bodies()[body].inertial.com;
+    m.point_B = model.linkInBody(point.link).translation() - model.bodies()[body].inertial.com;
     markers.push_back(m);
   }
   return markers;
@@ -117,16 +115,25 @@ RobotSimulation::RobotSimulation(const world::WorldSpec& spec, const RobotModel&
       world_(std::make_unique<world::World>(spec, options.seed)),
       pd_(PdController::fromModel(model, spec.timestep)) {
   robot_ = std::make_unique<OdeRobot>(model, *world_, start.X_WRoot, start.q, options.fixed_base);
-  for (const auto& side : start.holding) {
+  for (Side side : start.holding) {
     const int g = robot_->gripper(side);
     if (g < 0 || !world_->closeGripper(g))
-      throw core::Error(core::ExitCode::BadInput,
-                        "the " + side + " gripper does not reach a branch at the start pose");
+      throw core::InputError(spec.source.empty() ? spec.name : spec.source, "start",
+                             std::string("the ") + sideName(side) +
+                                 " hook does not reach a branch at the start pose");
   }
   mocap_ = std::make_unique<world::MotionCapture>(defaultMarkers(model, *robot_), options.mocap_rate,
                                                   options.mocap_noise, options.seed);
   last_tau_ = Eigen::VectorXd::Zero(model.dof());
+  qd_ = Eigen::VectorXd::Zero(model.dof());
   mocap_->update(*world_);
+}
+
+void RobotSimulation::pdTorques(const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des,
+                                const Eigen::VectorXd& gain_scale, const Eigen::VectorXd& tau_ff,
+                                Eigen::VectorXd& tau) {
+  robot_->velocities(qd_);
+  pd_.torques(robot_->positions(), qd_, q_des, qd_des, gain_scale, tau_ff, tau);
 }
 
 world::StepResult RobotSimulation::step(const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) {

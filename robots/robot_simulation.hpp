@@ -26,17 +26,18 @@ struct SimulationOptions {
 struct StartPose {
   Eigen::Isometry3d X_WRoot = Eigen::Isometry3d::Identity();
   Eigen::VectorXd q;
-  std::vector<std::string> holding;  ///< gripper sides ("l", "r") closed at t = 0
+  std::vector<Side> holding;  ///< hooks closed at t = 0
 };
 
-/// The start a WorldSpec's StartSpec asks for: standing on the ground with q = 0, or hanging with
-/// the holding arm(s) overhead and the grip point(s) on the branch axis, the body turned so that
-/// its COM hangs below the grip. Throws InputError for a branch that does not exist.
+/// The start a WorldSpec's StartSpec asks for: standing on the ground in the semantics' `stand`
+/// posture (q = 0 without one), or hanging with the holding arm(s) in the `hang_left`/`hang_right`
+/// posture and the grip point(s) on the branch axis, the body turned so that its COM hangs below
+/// the grip. Throws InputError for a branch that does not exist, or a robot without hooks or those
+/// postures.
 StartPose resolveStart(const RobotModel& model, const world::WorldSpec& world,
                        const world::StartSpec& start);
 
-/// The markers of the simulated tracker (paper Fig. 13): hands (grip points), elbows, shoulders,
-/// neck, pelvis, ankles, for the links of the model that exist.
+/// The markers of the simulated tracker (paper Fig. 13) as the model's semantics name them.
 std::vector<world::Marker> defaultMarkers(const RobotModel& model, const OdeRobot& robot);
 
 struct SimulationSnapshot {
@@ -68,6 +69,11 @@ class RobotSimulation {
   world::StepResult stepTorques(const Eigen::VectorXd& tau);
 
   const Eigen::VectorXd& lastTorques() const { return last_tau_; }
+  /// Torques the PD layer asks for, before the motor clamp: gains scaled per joint by
+  /// `gain_scale` (1 = as designed) plus the feed-forward torque `tau_ff` [N m].
+  void pdTorques(const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des,
+                 const Eigen::VectorXd& gain_scale, const Eigen::VectorXd& tau_ff, Eigen::VectorXd& tau);
+
   /// Largest |tau| / effort over all joints and steps so far (<= 1 by the clamp).
   double maxEffortRatio() const { return max_effort_ratio_; }
   /// Name of the joint that reached maxEffortRatio.
@@ -88,6 +94,7 @@ class RobotSimulation {
   std::unique_ptr<world::MotionCapture> mocap_;
   PdController pd_;
   Eigen::VectorXd last_tau_;
+  Eigen::VectorXd qd_;  ///< scratch for pdTorques
   double max_effort_ratio_ = 0.0;
   std::string max_effort_joint_;
   std::function<void(const RobotSimulation&)> observer_;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "robots/robot_semantics.hpp"
 
 namespace mloco::embedded {
 extern const char gorilla2_urdf[];
@@ -64,7 +65,9 @@ std::string scaleUrdfMass(const std::string& urdf, double factor, const std::str
 RobotModel scaledDefaultRobot(double factor) {
   const std::string text(embedded::gorilla2_urdf, embedded::gorilla2_urdf_size);
   const std::string source = "<gorilla2 x " + formatNumber(factor) + " mass>";
-  return RobotModel::parse(scaleUrdfMass(text, factor, source), source);
+  RobotModel model = RobotModel::parse(scaleUrdfMass(text, factor, source), source);
+  attachDefaultSemantics(model);
+  return model;
 }
 
 RobotModel scaledRobotFile(const std::string& path, double factor) {
@@ -73,7 +76,9 @@ RobotModel scaledRobotFile(const std::string& path, double factor) {
     throw core::InputError(path, "", "cannot read the file", core::ExitCode::MissingFile);
   std::stringstream b;
   b << in.rdbuf();
-  return RobotModel::parse(scaleUrdfMass(b.str(), factor, path), path);
+  RobotModel model = RobotModel::parse(scaleUrdfMass(b.str(), factor, path), path);
+  attachSemanticsFile(model, semanticsPathFor(path));
+  return model;
 }
 
 }  // namespace mloco::robots

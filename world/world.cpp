@@ -101,6 +101,10 @@ std::vector<Rect> landRects(const Rect& bounds, const std::vector<WaterSpec>& wa
 
 }  // namespace
 
+double branchSurfaceDistance(const BranchSpec& b, const Eigen::Vector3d& p) {
+  return (p - closestOnAxis(b, p)).norm() - b.radius;
+}
+
 /// Attached to every geom (dGeomSetData): what it is, for contact filtering and sensing.
 struct World::GeomTag {
   enum Kind { Terrain, Branch, Robot };
@@ -123,6 +127,7 @@ World::World(const WorldSpec& spec, std::uint32_t seed) : spec_(spec) {
   robot_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
   contact_feedback_.reserve(kMaxFeedback);
+  contact_points_.reserve(kMaxFeedback);
   buildTerrain();
   buildBranches();
 }
@@ -260,9 +265,7 @@ Eigen::Vector3d World::gripPoint(int gripper) const {
 }
 
 double World::distanceToBranch(int gripper, int branch) const {
-  const auto& b = spec_.branches.at(branch);
-  const Eigen::Vector3d p = gripPoint(gripper);
-  return (p - closestOnAxis(b, p)).norm() - b.radius;
+  return branchSurfaceDistance(spec_.branches.at(branch), gripPoint(gripper));
 }
 
 int World::heldBranch(int gripper) const {
@@ -388,6 +391,11 @@ void World::collide(dGeomID o1, dGeomID o2) {
       contact_feedback_.emplace_back();
       dJointSetFeedback(j, &contact_feedback_.back());
       contact_links_.emplace_back(robot->link, robot == t1 ? 1 : 2);
+      // ODE's normal points into the first geom: into the robot when it is o1.
+      const Eigen::Vector3d n = toEigen(contact[i].geom.normal);
+      contact_points_.push_back(ContactPoint{robot->link, other->kind == GeomTag::Branch,
+                                       toEigen(contact[i].geom.pos), robot == t1 ? n : Eigen::Vector3d(-n),
+                                       Eigen::Vector3d::Zero()});
     }
   }
   last_contact_count_ += n;
@@ -398,6 +406,7 @@ StepResult World::step() {
     if (grippers_[g].armed) tryGrasp(g);
   contact_feedback_.clear();
   contact_links_.clear();
+  contact_points_.clear();
   last_contact_count_ = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(env_space_),
                  this, &World::nearCallback);
@@ -408,8 +417,10 @@ StepResult World::step() {
   std::fill(link_forces_.begin(), link_forces_.end(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < contact_feedback_.size(); ++i) {
     const auto& [link, side] = contact_links_[i];
+    const Eigen::Vector3d f = toEigen(side == 1 ? contact_feedback_[i].f1 : contact_feedback_[i].f2);
+    contact_points_[i].force = f;
     if (link < 0) continue;
-    link_forces_[link] += toEigen(side == 1 ? contact_feedback_[i].f1 : contact_feedback_[i].f2);
+    link_forces_[link] += f;
   }
   dJointGroupEmpty(contacts_);
   for (int g = 0; g < gripperCount(); ++g) {

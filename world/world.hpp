@@ -53,6 +53,18 @@ struct Snapshot {
   std::vector<int> releasing;  ///< per gripper: branch it is sliding off, or -1
 };
 
+/// One contact between a robot link and the environment in the last step.
+struct ContactPoint {
+  int link = -1;                                   ///< the caller's link id of the robot geom
+  bool branch = false;                             ///< against a branch (else terrain)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] in W
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit, from the environment into the link
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on the robot link [N] in W
+};
+
+/// Distance from `p` [m] to the surface of branch `b` (its axis segment, radius), negative inside.
+double branchSurfaceDistance(const BranchSpec& b, const Eigen::Vector3d& p);
+
 /// Limits of the divergence check.
 struct DivergenceLimits {
   double max_speed = 50.0;           ///< [m/s]
@@ -118,6 +130,9 @@ class World {
   /// Sum of contact forces on the geoms of `link` in the last step [N] in W.
   Eigen::Vector3d linkContactForce(int link) const;
   int contactCount() const { return last_contact_count_; }  ///< contacts in the last step
+  /// Every robot-environment contact of the last step, with its point, normal and force (up to the
+  /// feedback capacity, 8192 contacts).
+  const std::vector<ContactPoint>& contacts() const { return contact_points_; }
 
   // --- stepping ---------------------------------------------------------------------------------
   /// Collides, steps ODE by one timestep, reads joint feedback, checks every body. The caller
@@ -179,6 +194,7 @@ class World {
   std::vector<std::unique_ptr<Grasp>> grasps_;  ///< live grasps in creation order
   std::vector<dJointFeedback> contact_feedback_;
   std::vector<std::pair<int, int>> contact_links_;  ///< per contact: robot link, 1 or 2 (which side)
+  std::vector<ContactPoint> contact_points_;  ///< per contact with feedback: geometry now, force after the step
   std::vector<Eigen::Vector3d> link_forces_;
   int last_contact_count_ = 0;
   DivergenceLimits limits_;

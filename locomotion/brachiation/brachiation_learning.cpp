@@ -4,8 +4,9 @@
 #include <cmath>
 #include <mutex>
 
+#include "core/check.hpp"
 #include "core/errors.hpp"
-#include "locomotion/trial_runner.hpp"
+#include "core/trial_runner.hpp"
 
 namespace mloco::locomotion::brachiation {
 namespace {
@@ -79,15 +80,13 @@ core::LearningResult runBaseline(LearningMethod method, const Eigen::VectorXd& r
 
 }  // namespace
 
-PerformanceGoal performanceGoal(const Eigen::VectorXd& designed) {
-  if (designed.size() != kIndexCount)
-    throw core::InputError("", "performance", "six indices are needed");
+PerformanceGoal performanceGoal(const Eigen::VectorXd& designed, const BrachiationParams& params) {
+  MLOCO_DEMAND(designed.size() == kIndexCount, "six performance indices are needed");
   PerformanceGoal g;
   g.target = designed;
   g.target[kDHand] = 0.0;
   g.target[kXHand] = 0.0;
-  g.scales = Eigen::VectorXd(kIndexCount);
-  g.scales << 0.05, 0.05, 0.05, 0.15, 0.15, 0.05;
+  g.scales = Eigen::Map<const Eigen::VectorXd>(params.performance_scales.data(), kIndexCount);
   return g;
 }
 
@@ -96,7 +95,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
                                 int gap) {
   const auto one = [&run, gap](const Eigen::VectorXd& r) { return run.trial({r}, 1, {}, nullptr, gap); };
   const TrialResult designed = one(r0);
-  const PerformanceGoal goal = performanceGoal(designed.performance.p);
+  const PerformanceGoal goal = performanceGoal(designed.performance.p, run.setup().params);
   core::LearnerOptions lo;
   lo.alpha = options.alpha;
   lo.max_steps = options.max_steps;
@@ -105,8 +104,8 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   lo.broyden = options.broyden;
   lo.model = options.model;
   lo.jobs = std::max(1, options.jobs);
-  lo.lower = Eigen::VectorXd::Constant(kCoefficientCount, 0.2);
-  lo.upper = Eigen::VectorXd::Constant(kCoefficientCount, 2.5);
+  lo.lower = Eigen::VectorXd::Constant(kCoefficientCount, options.lower);
+  lo.upper = Eigen::VectorXd::Constant(kCoefficientCount, options.upper);
   lo.max_step = options.max_step;
   lo.backtrack_on_increase = options.backtrack;
 
@@ -126,7 +125,7 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
   const auto trial = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
     TrialResult res;
     if (fork)
-      res = decode(runInChild([&] { return encode(one(r)); }));
+      res = decode(core::runInChild([&] { return encode(one(r)); }));
     else
       res = one(r);
     const bool caught = res.caught && res.held_at_end;

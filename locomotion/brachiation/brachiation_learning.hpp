@@ -20,7 +20,8 @@ struct PerformanceGoal {
   Eigen::VectorXd target;  ///< p*
   Eigen::VectorXd scales;  ///< per index, in its unit
 };
-PerformanceGoal performanceGoal(const Eigen::VectorXd& designed);
+PerformanceGoal performanceGoal(const Eigen::VectorXd& designed,
+                                const BrachiationParams& params = BrachiationParams::defaults());
 
 /// One learning step as the table shows it: the trial at the current coefficients r(s).
 struct StepRow {
@@ -29,28 +30,6 @@ struct StepRow {
   Eigen::VectorXd r, p, e;  ///< r(s), p(s), e(s) = p* - p(s)
   double error_norm = 0.0;  ///< |e_i / scale_i|
   bool grasped = false;     ///< the catch was confirmed by the force sensor and held
-};
-
-/// Who proposes the coefficients: the paper's Newton-Raphson learner, or a reference optimiser on
-/// the same trials (core/baseline_optimisers.hpp), to compare the trials they need.
-enum class LearningMethod { Newton, FiniteDifference, Evolution };
-
-struct LearningOptions {
-  LearningMethod method = LearningMethod::Newton;
-  int max_trials = 100;  ///< trial budget of the reference optimisers
-  int jobs = 1;          ///< trials in parallel (processes)
-  bool broyden = false;  ///< learner's rank-one updates between explorations
-  /// Paper: W = P R^-1 (eq. 7-9); Affine: finite-difference Jacobian (docs/learning.md).
-  core::GradientModel model = core::GradientModel::Paper;
-  int max_steps = 8;
-  double alpha = 0.05;
-  double max_step = 0.15;  ///< trust region per coefficient and step
-  bool backtrack = false;  ///< reject steps that raise the error (core::LearnerOptions)
-  /// Learning ends at the first trial (base or perturbed) that physically catches and holds the
-  /// branch. The error cannot reach 0 first (the reflex closes at the capture zone's edge, 5 cm
-  /// from the axis), so the learner's own tolerance is only a guard: a small error without a
-  /// catch is no success.
-  double tolerance = 1e-6;
 };
 
 struct LearningOutcome {
@@ -65,7 +44,7 @@ struct LearningOutcome {
 
 /// Learns gap `gap` of `run` from its snapshot (prepare(), and prepareGap(gap) for gap > 0, must
 /// have run). Trials run in child processes when options.jobs > 1, in this process otherwise; the
-/// results are the same.
+/// results are the same. The defaults are run.setup().params.learning.
 LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& options,
                                 const Eigen::VectorXd& r0,
                                 const core::TrialProgress& progress = {}, int gap = 0);

@@ -4,15 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "core/check.hpp"
 #include "core/errors.hpp"
 
 namespace mloco::locomotion::brachiation {
 namespace {
-
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// Episode time limits use the longer of the styles' locomotion windows [s].
-double longestLocomotion(const LocomotionParams& p) { return std::max(p.duration, p.sidehand_duration); }
 
 int specIndex(const world::WorldSpec& w, const std::string& name) {
   for (std::size_t i = 0; i < w.branches.size(); ++i)
@@ -22,7 +18,7 @@ int specIndex(const world::WorldSpec& w, const std::string& name) {
 
 }  // namespace
 
-std::vector<Gap> planGaps(const world::WorldSpec& w, int branches) {
+std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& model, int branches) {
   const std::string src = w.source.empty() ? w.name : w.source;
   if (branches < 2) throw core::InputError(src, "--branches", "at least 2 branches are needed");
   std::string first = w.start && w.start->mode == world::StartSpec::Mode::Hang ? w.start->branch : "";
@@ -34,17 +30,18 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, int branches) {
                            "only " + std::to_string(w.branches.size() - i0) +
                                " branches from the start branch, " + std::to_string(branches) +
                                " requested");
+  const auto& sem = model.semantics();
+  const double span = sem.armLength(model, robots::Side::Left) + sem.armLength(model, robots::Side::Right);
   std::vector<Gap> gaps;
   for (int k = 0; k + 1 < branches; ++k) {
     const auto& a = w.branches[i0 + k];
     const auto& b = w.branches[i0 + k + 1];
     const Eigen::Vector3d d = b.center - a.center;
     const double horizontal = std::hypot(d.x(), d.y());
-    if (horizontal > 2.0 * kArmLength)
+    if (horizontal > span)
       throw core::Error(core::ExitCode::Unreachable,
                         src + ": branch " + b.name + " is " + std::to_string(horizontal) +
-                            " m from " + a.name + ", beyond the arm span (" +
-                            std::to_string(2.0 * kArmLength) + " m)");
+                            " m from " + a.name + ", beyond the arm span (" + std::to_string(span) + " m)");
     if (std::abs(d.z()) > 0.3)
       throw core::Error(core::ExitCode::Unreachable,
                         src + ": branch " + b.name + " is " + std::to_string(d.z()) +
@@ -52,15 +49,15 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, int branches) {
     Gap g;
     g.from_branch = i0 + k;
     g.to_branch = i0 + k + 1;
-    g.free = k % 2 == 0 ? "l" : "r";
-    g.support = k % 2 == 0 ? "r" : "l";
+    g.free = k % 2 == 0 ? robots::Side::Left : robots::Side::Right;
+    g.support = robots::otherSide(g.free);
     gaps.push_back(g);
   }
   return gaps;
 }
 
 BrachiationRun::BrachiationRun(RunSetup setup) : setup_(std::move(setup)) {
-  gaps_ = planGaps(setup_.world, setup_.branches);
+  gaps_ = planGaps(setup_.world, *setup_.model, setup_.branches);
   world::StartSpec start;
   start.mode = world::StartSpec::Mode::Hang;
   start.branch = setup_.world.branches[gaps_.front().from_branch].name;
@@ -85,29 +82,45 @@ PerformanceGeometry BrachiationRun::geometry(int gap) const {
   return g;
 }
 
-void BrachiationRun::prepare() {
-  BrachiationController c(setup_.style, {gaps_.front()}, {Eigen::VectorXd::Ones(kCoefficientCount)},
-                          setup_.swing, setup_.locomotion);
-  c.configure(*setup_.model);
-  c.activate(*sim_);
-  const double limit = setup_.swing.period * (setup_.swing.max_cycles + 2);
-  while (sim_->time() < limit) {
-    const double t = sim_->time();
-    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
-    if (c.readyGap() == 0) {
-      starts_.assign(gaps_.size(), GapStart{});
-      starts_[0] = {sim_->snapshot(), c.readyDesired(), t + sim_->timestep()};
-      amplitudes_ = c.swingAmplitudes();
-      return;
-    }
-    if (out.status == ControlOutput::Status::Failed) {
-      std::string amps;
-      for (double a : c.swingAmplitudes()) amps += " " + std::to_string(a).substr(0, 5);
-      throw core::Error(core::ExitCode::Failure, "preliminary swing: " + out.message +
-                                                     " (back-extreme amplitudes [rad]:" + amps + ")");
-    }
-    const auto r = sim_->step(out.q_des, out.qd_des);
-    if (r.diverged) throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + r.message);
+std::unique_ptr<BrachiationController> BrachiationRun::controller(int end,
+                                                                  const std::vector<Eigen::VectorXd>& r) const {
+  auto c = std::make_unique<BrachiationController>(
+      setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + end), r, setup_.params);
+  ModeContext context;
+  context.model = setup_.model.get();
+  context.world = &setup_.world;
+  context.dt = sim_->timestep();
+  c->configure(context);
+  return c;
+}
+
+double BrachiationRun::limit(double start, int gaps) const {
+  const auto& p = setup_.params;
+  return start + gaps * (p.longestWindow() + p.grasp.give_up_after + p.swing.period * (p.swing.max_cycles + 1)) + 1.0;
+}
+
+void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
+  auto c = controller(1, {Eigen::VectorXd::Ones(kCoefficientCount)});
+  ControlLoop loop(*sim_);
+  if (attach) attach(loop);
+  loop.switchTo(*c);
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult&) {
+    if (c->readyGap() != 0) return TickAction::Continue;
+    starts_.assign(gaps_.size(), GapStart{});
+    starts_[0] = {sim_->snapshot(), c->readyDesired(), sim_->time() + sim_->timestep()};
+    amplitudes_ = c->swingAmplitudes();
+    return TickAction::Stop;
+  };
+  const SwingParams& sp = setup_.params.swing;
+  const LoopResult end = loop.run(sp.period * (sp.max_cycles + 2), hooks);
+  if (end.end == LoopEnd::Stopped) return;
+  if (end.end == LoopEnd::Diverged) throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + end.message);
+  if (end.end == LoopEnd::ModeFailed) {
+    std::string amps;
+    for (double a : c->swingAmplitudes()) amps += " " + std::to_string(a).substr(0, 5);
+    throw core::Error(core::ExitCode::Failure,
+                      "preliminary swing: " + end.message + " (back-extreme amplitudes [rad]:" + amps + ")");
   }
   throw core::Error(core::ExitCode::Failure, "preliminary swing: no back extreme reached the amplitude");
 }
@@ -117,45 +130,37 @@ bool BrachiationRun::prepared(int gap) const {
 }
 
 void BrachiationRun::prepareGap(int gap, const std::vector<Eigen::VectorXd>& earlier) {
-  if (!prepared(0)) throw core::Error(core::ExitCode::Internal, "prepareGap before prepare()");
-  if (gap <= 0 || gap >= static_cast<int>(gaps_.size()) || static_cast<int>(earlier.size()) < gap)
-    throw core::InputError("", "gap", "no such gap, or coefficients missing for earlier gaps");
+  MLOCO_DEMAND(prepared(0), "prepareGap before prepare()");
+  MLOCO_DEMAND(gap > 0 && gap < static_cast<int>(gaps_.size()) && static_cast<int>(earlier.size()) >= gap,
+               "no such gap, or coefficients missing for earlier gaps");
   std::vector<Eigen::VectorXd> r(earlier.begin(), earlier.begin() + gap);
   r.push_back(r.back());
   const GapStart& s0 = starts_[0];
   sim_->restore(s0.snapshot);
   sim_->setObserver({});
-  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + gap + 1), r,
-                          setup_.swing, setup_.locomotion);
-  c.configure(*setup_.model);
-  c.startLocomotionAt(s0.time, s0.q_des);
-  c.activate(*sim_);
-  const double limit = s0.time + gap * (longestLocomotion(setup_.locomotion) + setup_.locomotion.give_up_after +
-                                        setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
-  while (sim_->time() < limit) {
-    const double t = sim_->time();
-    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
-    if (c.readyGap() == gap) {
-      starts_[gap] = {sim_->snapshot(), c.readyDesired(), t + sim_->timestep()};
-      return;
-    }
-    if (out.status == ControlOutput::Status::Failed)
-      throw core::Error(core::ExitCode::Failure,
-                        "before gap " + std::to_string(gap + 1) + ": " + out.message);
-    const auto step = sim_->step(out.q_des, out.qd_des);
-    if (step.diverged)
-      throw core::Error(core::ExitCode::Diverged, "before gap " + std::to_string(gap + 1) + ": " +
-                                                      step.message);
-  }
+  auto c = controller(gap + 1, r);
+  c->startLocomotionAt(s0.time, s0.q_des);
+  ControlLoop loop(*sim_);
+  loop.switchTo(*c);
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult&) {
+    if (c->readyGap() != gap) return TickAction::Continue;
+    starts_[gap] = {sim_->snapshot(), c->readyDesired(), sim_->time() + sim_->timestep()};
+    return TickAction::Stop;
+  };
+  const LoopResult end = loop.run(limit(s0.time, gap), hooks);
+  const std::string before = "before gap " + std::to_string(gap + 1) + ": ";
+  if (end.end == LoopEnd::Stopped) return;
+  if (end.end == LoopEnd::ModeFailed) throw core::Error(core::ExitCode::Failure, before + end.message);
+  if (end.end == LoopEnd::Diverged) throw core::Error(core::ExitCode::Diverged, before + end.message);
   throw core::Error(core::ExitCode::Failure,
                     "the secondary swing of gap " + std::to_string(gap + 1) + " never became ready");
 }
 
 TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
-                                  const std::function<void(robots::RobotSimulation&)>& attach,
+                                  const std::function<void(ControlLoop&)>& attach,
                                   std::vector<HandSample>* hand, int first_gap) {
-  if (!prepared(first_gap))
-    throw core::Error(core::ExitCode::Internal, "trial of a gap that was not prepared");
+  MLOCO_DEMAND(prepared(first_gap), "trial of a gap that was not prepared");
   const GapStart& start = starts_[first_gap];
   const int all = static_cast<int>(gaps_.size());
   gaps = std::max(1, std::min(gaps, all - first_gap));
@@ -167,50 +172,45 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   r.resize(end);
   sim_->restore(start.snapshot);
   sim_->setObserver({});
-  if (attach) attach(*sim_);
-  BrachiationController c(setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + end), r,
-                          setup_.swing, setup_.locomotion);
-  c.configure(*setup_.model);
-  c.startLocomotionAt(start.time, start.q_des, first_gap);
-  c.activate(*sim_);
-  const double limit = start.time + gaps * (longestLocomotion(setup_.locomotion) + setup_.locomotion.give_up_after +
-                                             setup_.swing.period * (setup_.swing.max_cycles + 1)) + 1.0;
+  auto c = controller(end, r);
+  c->startLocomotionAt(start.time, start.q_des, first_gap);
+  ControlLoop loop(*sim_);
+  if (attach) attach(loop);
+  loop.switchTo(*c);
   TrialResult res;
   double done_at = -1.0;
-  const double settle = 0.4;  // hold the last branch this long after letting go [s]
-  const int hand_marker = sim_->mocap().markerIndex(gaps_[first_gap].free + "_hand");
+  const double settle = setup_.params.settle;
+  const int hand_marker = setup_.model->semantics().requireMarker("hand", gaps_[first_gap].free, "a trial");
   std::size_t hand_frames = 0;
   Eigen::VectorXd limits(setup_.model->dof());
   for (int k = 0; k < setup_.model->dof(); ++k)
     limits[k] = setup_.model->joints()[setup_.model->movableJoints()[k]].effort;
   double effort = 0.0;
-  while (sim_->time() < limit) {
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult& m) {
     const double t = sim_->time();
-    const ControlOutput out = c.update(*sim_, t, sim_->timestep());
-    if (out.status == ControlOutput::Status::Failed) {
-      res.message = out.message;
-      break;
-    }
-    if (out.status == ControlOutput::Status::Done && done_at < 0.0) done_at = t;
-    if (done_at >= 0.0 && t - done_at >= settle) break;
-    const auto step = sim_->step(out.q_des, out.qd_des);
+    if (m.failed()) return TickAction::Continue;  // the loop ends with the mode's failure
+    if (m.status == ModeStatus::Succeeded && done_at < 0.0) done_at = t;
+    return done_at >= 0.0 && t - done_at >= settle ? TickAction::Stop : TickAction::Continue;
+  };
+  hooks.after_step = [&](const world::StepResult& step) {
     effort = std::max(effort, sim_->lastTorques().cwiseAbs().cwiseQuotient(limits).maxCoeff());
-    if (step.diverged) {
-      res.diverged = true;
-      res.message = "diverged: " + step.message;
-      break;
-    }
-    if (hand) {
-      const auto& frames = sim_->mocap().frames();
-      for (; hand_frames < frames.size(); ++hand_frames)
-        hand->push_back({frames[hand_frames].time, frames[hand_frames].positions[hand_marker]});
-    }
+    if (step.diverged || !hand) return;
+    const auto& frames = sim_->mocap().frames();
+    for (; hand_frames < frames.size(); ++hand_frames)
+      hand->push_back({frames[hand_frames].time, frames[hand_frames].positions[hand_marker]});
+  };
+  const LoopResult ended = loop.run(limit(start.time, gaps), hooks);
+  if (ended.end == LoopEnd::ModeFailed) res.message = ended.message;
+  if (ended.end == LoopEnd::Diverged) {
+    res.diverged = true;
+    res.message = "diverged: " + ended.message;
   }
   sim_->setObserver({});
-  const auto& ev = c.events();
-  res.gaps_done = c.gapsDone() - first_gap;
-  res.caught = c.gapsDone() == end;
-  const Gap& last = c.gaps()[end - 1];
+  const auto& ev = c->events();
+  res.gaps_done = c->gapsDone() - first_gap;
+  res.caught = c->gapsDone() == end;
+  const Gap& last = c->gaps()[end - 1];
   res.held_at_end =
       res.caught && sim_->world().heldBranch(sim_->robot().gripper(last.free)) == last.to_branch;
   for (int g = first_gap; g < end; ++g)
@@ -228,7 +228,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   for (const auto& f : frames)
     if (f.time >= start.time - 1e-9 && f.time <= end0) first.push_back(f);
   if (first.empty()) first = frames;
-  res.performance = measurePerformance(sim_->mocap(), first, geometry(first_gap), ev.catch_time[first_gap]);
+  res.performance = measurePerformance(setup_.model->semantics(), first, geometry(first_gap), ev.catch_time[first_gap]);
   return res;
 }
 

@@ -10,19 +10,17 @@
 
 #include "locomotion/brachiation/brachiation_controller.hpp"
 #include "locomotion/brachiation/performance.hpp"
+#include "locomotion/control_loop.hpp"
 #include "robots/robot_simulation.hpp"
 #include "world/world_spec.hpp"
 
 namespace mloco::locomotion::brachiation {
 
-/// Arm reach of the gorilla2 model: shoulder to grip point [m].
-constexpr double kArmLength = 0.68;
-
 /// The gaps along the branches that follow the start branch in the world, `branches` branches in
 /// all (hands alternate). Throws core::Error(Unreachable) when a branch is beyond the arm span
-/// (2 x arm length) or more than 0.3 m above or below the previous one, core::Error(BadInput)
-/// when the world has too few branches or no hanging start.
-std::vector<Gap> planGaps(const world::WorldSpec& world, int branches);
+/// (twice the model's shoulder-to-grip length) or more than 0.3 m above or below the previous one,
+/// core::Error(BadInput) when the world has too few branches or no hanging start.
+std::vector<Gap> planGaps(const world::WorldSpec& world, const robots::RobotModel& model, int branches);
 
 struct RunSetup {
   world::WorldSpec world;
@@ -30,8 +28,7 @@ struct RunSetup {
   Style style = Style::Overhand;
   int branches = 2;
   std::uint32_t seed = 1;
-  SwingParams swing;
-  LocomotionParams locomotion;
+  BrachiationParams params = BrachiationParams::defaults();
 };
 
 struct TrialResult {
@@ -62,8 +59,9 @@ class BrachiationRun {
   robots::RobotSimulation& simulation() { return *sim_; }
 
   /// Runs the preliminary swing until its amplitude suffices and keeps the snapshot of gap 0.
+  /// `attach` is called on the episode's control loop first (to record it).
   /// Throws core::Error(Failure) when the swing does not build up.
-  void prepare();
+  void prepare(const std::function<void(ControlLoop&)>& attach = {});
   /// Keeps the snapshot at the start of gap `gap`'s locomotion (after its secondary swing),
   /// reached from gap 0's snapshot with `earlier[k]` as the coefficients of gap k < gap.
   /// Throws core::Error(Failure) when an earlier gap or the secondary swing fails.
@@ -74,15 +72,20 @@ class BrachiationRun {
 
   /// One trial of gaps first_gap .. first_gap + gaps - 1 from the snapshot of `first_gap`
   /// (coefficients per gap from first_gap on, missing ones = the last given). Performance,
-  /// hand samples and `locomotion_time` are of first_gap. `attach` is called right after the
-  /// restore (to attach a recorder).
+  /// hand samples and `locomotion_time` are of first_gap. `attach` is called on the trial's
+  /// control loop right after the restore (to attach a recorder).
   TrialResult trial(const std::vector<Eigen::VectorXd>& coefficients, int gaps,
-                    const std::function<void(robots::RobotSimulation&)>& attach = {},
+                    const std::function<void(ControlLoop&)>& attach = {},
                     std::vector<HandSample>* hand = nullptr, int first_gap = 0);
 
   PerformanceGeometry geometry(int gap) const;
 
  private:
+  /// A configured controller for gaps 0 .. end - 1 with coefficients `r`.
+  std::unique_ptr<BrachiationController> controller(int end, const std::vector<Eigen::VectorXd>& r) const;
+  /// Episode time limit for `gaps` gaps from time `start` [s].
+  double limit(double start, int gaps) const;
+
   RunSetup setup_;
   std::vector<Gap> gaps_;
   robots::StartPose start_;

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.hpp"
+#include "core/check.hpp"
+#include "locomotion/common/marker_cog.hpp"
 
 namespace mloco::locomotion::brachiation {
 
@@ -12,33 +13,15 @@ std::vector<std::string> performanceNames() {
   return {"d_hand", "x_hand", "g_cog", "theta_body", "theta_shld", "x_neck"};
 }
 
-namespace {
-
-int marker(const world::MotionCapture& mocap, const std::string& name) {
-  const int i = mocap.markerIndex(name);
-  if (i < 0) throw core::InputError("", "marker " + name, "the tracker has no such marker");
-  return i;
-}
-
-}  // namespace
-
-Eigen::Vector3d markerCog(const world::MotionCapture& mocap, const world::MocapFrame& f) {
-  const auto& p = f.positions;
-  const auto at = [&](const char* n) -> const Eigen::Vector3d& { return p[marker(mocap, n)]; };
-  Eigen::Vector3d cog = 0.40 * 0.5 * (at("neck") + at("pelvis"));
-  cog += 0.085 * 0.5 * (at("l_shoulder") + at("l_elbow")) + 0.085 * 0.5 * (at("r_shoulder") + at("r_elbow"));
-  cog += 0.06 * 0.5 * (at("l_elbow") + at("l_hand")) + 0.06 * 0.5 * (at("r_elbow") + at("r_hand"));
-  cog += 0.155 * 0.5 * (at("pelvis") + at("l_ankle")) + 0.155 * 0.5 * (at("pelvis") + at("r_ankle"));
-  return cog;
-}
-
-Performance measurePerformance(const world::MotionCapture& mocap,
+Performance measurePerformance(const robots::RobotSemantics& semantics,
                                const std::vector<world::MocapFrame>& frames,
                                const PerformanceGeometry& g, double catch_time) {
-  if (frames.empty()) throw core::InputError("", "tracker frames", "no frames to evaluate");
-  const int hand = marker(mocap, g.free_side + "_hand");
-  const int neck = marker(mocap, "neck"), pelvis = marker(mocap, "pelvis");
-  const int ls = marker(mocap, "l_shoulder"), rs = marker(mocap, "r_shoulder");
+  MLOCO_DEMAND(!frames.empty(), "no tracker frames to evaluate");
+  const char* who = "the brachiation indices";
+  const int hand = semantics.requireMarker("hand", g.free_side, who);
+  const int neck = semantics.requireMarker("neck", who), pelvis = semantics.requireMarker("pelvis", who);
+  const int ls = semantics.requireMarker("shoulder", robots::Side::Left, who);
+  const int rs = semantics.requireMarker("shoulder", robots::Side::Right, who);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   // Offset from the closest point of the branch segment (the reflex's capture test).
   const auto perp = [&](const Eigen::Vector3d& x) {
@@ -118,8 +101,8 @@ Performance measurePerformance(const world::MotionCapture& mocap,
   // g_cog: the COG's closest approach up to the grasp moment (later frames are after the miss).
   double g_cog = std::numeric_limits<double>::infinity();
   for (const auto& f : frames)
-    if (f.time <= out.grasp_time + 1e-9) g_cog = std::min(g_cog, perp(markerCog(mocap, f)).norm());
-  if (!std::isfinite(g_cog)) g_cog = perp(markerCog(mocap, frames.front())).norm();
+    if (f.time <= out.grasp_time + 1e-9) g_cog = std::min(g_cog, perp(markerCog(semantics, f)).norm());
+  if (!std::isfinite(g_cog)) g_cog = perp(markerCog(semantics, frames.front())).norm();
   out.p[kGCog] = g_cog;
   // d_hand in the y-z plane: the vertical offset and the excess beyond an end, signed by the
   // vertical (averaged apart, so that passes above and below do not cancel the excess).

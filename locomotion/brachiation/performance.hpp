@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "robots/robot_semantics.hpp"
 #include "world/motion_capture.hpp"
 
 namespace mloco::locomotion::brachiation {
@@ -21,7 +22,7 @@ struct PerformanceGeometry {
   /// Half the target branch's length [m] (branch_point is its centre): beyond an end the hand is
   /// off the branch and the excess counts in d_hand, as the grasp reflex measures it.
   double half_length = std::numeric_limits<double>::infinity();
-  std::string free_side;             ///< "l" or "r"
+  robots::Side free_side = robots::Side::Left;
 };
 
 struct Performance {
@@ -30,17 +31,14 @@ struct Performance {
   double grasp_time = 0.0; ///< [s]
 };
 
-/// COG estimated from the markers (paper Fig. 13): segment midpoints weighted by nominal segment
-/// mass fractions of the Gorilla Robot II (trunk+head 0.40, each upper arm 0.085, each
-/// forearm+hand 0.06, each leg 0.155).
-Eigen::Vector3d markerCog(const world::MotionCapture& mocap, const world::MocapFrame& frame);
-
 /// The indices over frames [first, end): the grasp moment is the first frame at or after
 /// `catch_time` [s] (NaN: not caught), otherwise the frame where the free hand came closest to the
 /// target branch (segment, not infinite axis). d_hand: the hand's offset from the branch in the
 /// y-z plane (vertical, plus the excess beyond a branch end), signed by the vertical offset;
 /// x_hand: its offset along the travel. docs/brachiation.md has all six definitions.
-Performance measurePerformance(const world::MotionCapture& mocap,
+/// Frames hold the markers of `semantics` (hand, shoulder, neck and pelvis roles are used; the COG
+/// is locomotion::markerCog).
+Performance measurePerformance(const robots::RobotSemantics& semantics,
                                const std::vector<world::MocapFrame>& frames,
                                const PerformanceGeometry& geometry, double catch_time);
 

@@ -18,6 +18,14 @@ RunSetup defaultSetup() {
   return s;
 }
 
+/// The paper's learner (W = P R^-1, no rank-one updates) with the project's other defaults.
+LearningOptions paperLearner() {
+  LearningOptions o = BrachiationParams::defaults().learning;
+  o.model = core::GradientModel::Paper;
+  o.broyden = false;
+  return o;
+}
+
 /// Moves every branch after the first: spacing scaled by `spacing`, raised by `dz` [m].
 world::WorldSpec ladder(double spacing, double dz) {
   world::WorldSpec w = world::defaultWorld();
@@ -32,7 +40,7 @@ world::WorldSpec ladder(double spacing, double dz) {
 
 core::ExitCode planError(const world::WorldSpec& w, int branches) {
   try {
-    planGaps(w, branches);
+    planGaps(w, robots::defaultRobot(), branches);
   } catch (const core::Error& e) {
     return e.code();
   }
@@ -40,11 +48,12 @@ core::ExitCode planError(const world::WorldSpec& w, int branches) {
 }
 
 TEST(PlanGaps, AlternatesHandsAlongTheLadder) {
-  const auto gaps = planGaps(world::defaultWorld(), 4);
+  const auto gaps = planGaps(world::defaultWorld(), robots::defaultRobot(), 4);
   ASSERT_EQ(gaps.size(), 3u);
-  EXPECT_EQ(gaps[0].free, "l");
-  EXPECT_EQ(gaps[1].free, "r");
-  EXPECT_EQ(gaps[2].free, "l");
+  EXPECT_EQ(gaps[0].free, robots::Side::Left);
+  EXPECT_EQ(gaps[1].free, robots::Side::Right);
+  EXPECT_EQ(gaps[2].free, robots::Side::Left);
+  EXPECT_EQ(gaps[1].support, robots::Side::Left);
   EXPECT_EQ(gaps[1].from_branch, gaps[0].to_branch);
 }
 
@@ -66,7 +75,7 @@ TrialResult expectDesignedMotionCatches(Style style) {
   run.prepare();
   EXPECT_FALSE(run.swingAmplitudes().empty());
   if (!run.swingAmplitudes().empty()) {
-    EXPECT_GE(run.swingAmplitudes().back(), run.setup().swing.required_amplitude);
+    EXPECT_GE(run.swingAmplitudes().back(), run.setup().params.swing.required_amplitude);
   }
   const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
   EXPECT_TRUE(r.caught) << r.message;
@@ -103,7 +112,7 @@ TEST(Brachiation, RestoredTrialsAreBitIdentical) {
 TEST(Brachiation, ParallelTrialsGiveTheSerialResult) {
   BrachiationRun run(defaultSetup());
   run.prepare();
-  LearningOptions o;
+  LearningOptions o = paperLearner();
   o.max_steps = 1;
   o.max_step = 0.1;
   const Eigen::VectorXd r0 = Eigen::VectorXd::Constant(kCoefficientCount, 0.8);  // misses
@@ -172,12 +181,8 @@ TEST(Brachiation, LearnsEachGapAndCrossesThreeGapsWithoutStopping) {
   s.branches = 4;
   BrachiationRun run(s);
   run.prepare();
-  LearningOptions o;
+  LearningOptions o = BrachiationParams::defaults().learning;  // the CLI's learner
   o.jobs = 2;
-  o.model = core::GradientModel::Affine;
-  o.broyden = true;
-  o.max_steps = 14;
-  o.max_step = 0.3;
   const ContinuousOutcome learned = learnContinuous(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
   ASSERT_TRUE(learned.learned()) << learned.message;
   ASSERT_EQ(learned.coefficients.size(), 3u);
@@ -212,7 +217,7 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
     s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass));
     BrachiationRun run(s);
     run.prepare();
-    LearningOptions o;
+    LearningOptions o = paperLearner();
     o.max_steps = 6;
     o.max_step = 0.1;
     const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
@@ -238,12 +243,9 @@ TEST(Brachiation, LearnsToCatchFromStartsThatMiss) {
   run.prepare();
   int learned = 0;
   for (const Eigen::VectorXd& r0 : {all_low, far_reach, late_reach}) {
-    LearningOptions o;
+    LearningOptions o = BrachiationParams::defaults().learning;
     o.jobs = 2;
-    o.model = core::GradientModel::Affine;
-    o.broyden = true;
     o.max_steps = 6;
-    o.max_step = 0.3;
     const LearningOutcome out = learnLocomotion(run, o, r0);
     ASSERT_FALSE(out.steps.empty());
     EXPECT_FALSE(out.steps.front().grasped) << "the start must miss: " << r0.transpose();

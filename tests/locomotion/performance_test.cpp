@@ -1,5 +1,8 @@
 #include "locomotion/brachiation/performance.hpp"
 
+#include "locomotion/common/marker_cog.hpp"
+#include "robots/robot_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,10 +14,10 @@ namespace {
 const std::vector<std::string> kNames = {"l_hand",  "r_hand", "l_elbow", "r_elbow", "l_shoulder",
                                          "r_shoulder", "neck", "pelvis", "l_ankle", "r_ankle"};
 
-world::MotionCapture tracker() {
-  std::vector<world::Marker> m;
-  for (const auto& n : kNames) m.push_back({n, 0, Eigen::Vector3d::Zero()});
-  return world::MotionCapture(m);
+/// The gorilla2 semantics: its markers are kNames, in this order.
+const robots::RobotSemantics& tracker() {
+  static const robots::RobotModel model = robots::defaultRobot();
+  return model.semantics();
 }
 
 /// A frame with the robot hanging upright at x = cx, the left hand at `hand`.
@@ -39,14 +42,14 @@ PerformanceGeometry geometry() {
   g.branch_point = {0.6, 0.0, 2.0};
   g.branch_direction = Eigen::Vector3d::UnitY();
   g.travel = Eigen::Vector3d::UnitX();
-  g.free_side = "l";
+  g.free_side = robots::Side::Left;
   return g;
 }
 
 constexpr double kMiss = std::numeric_limits<double>::quiet_NaN();
 
 TEST(Performance, ClosestApproachGivesSignedHandOffsets) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   // The hand rises to 3 cm below and 5 cm short of the branch and drops back along the same
   // line: the closest point of the path is frame 1 (the soft minimum adds < 2 mm).
   std::vector<world::MocapFrame> frames = {frame(0.0, 0.1, {0.55, 0.155, 1.5}),
@@ -63,7 +66,7 @@ TEST(Performance, ClosestApproachGivesSignedHandOffsets) {
 }
 
 TEST(Performance, ClosestApproachLiesBetweenFrames) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   // The hand passes 2 cm under the branch between two frames 10 cm apart.
   std::vector<world::MocapFrame> frames = {frame(0.0, 0.0, {0.55, 0.155, 1.98}),
                                            frame(0.1, 0.0, {0.65, 0.155, 1.98})};
@@ -74,7 +77,7 @@ TEST(Performance, ClosestApproachLiesBetweenFrames) {
 }
 
 TEST(Performance, TwoPassesTradingPlacesMoveTheIndicesContinuously) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   // Two passes 5 cm from the branch (short, then beyond it): when the second comes 0.1 mm
   // closer, the indices change a little, not from one pass to the other.
   const auto run = [&](double second_z) {
@@ -92,7 +95,7 @@ TEST(Performance, TwoPassesTradingPlacesMoveTheIndicesContinuously) {
 }
 
 TEST(Performance, AHandBeyondTheBranchEndIsOffTheBranch) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   PerformanceGeometry g = geometry();
   g.half_length = 0.5;
   // Along the branch 2 cm above its axis, from 0.4 m beyond its end to 0.2 m beyond it: the
@@ -110,7 +113,7 @@ TEST(Performance, AHandBeyondTheBranchEndIsOffTheBranch) {
 }
 
 TEST(Performance, GraspMomentIsTheFirstFrameAfterTheCatch) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   std::vector<world::MocapFrame> frames = {frame(0.0, 0.0, {0.1, 0.155, 1.5}),
                                            frame(0.1, 0.1, {0.58, 0.155, 1.99}),
                                            frame(0.2, 0.3, {0.6, 0.155, 2.0})};
@@ -121,7 +124,7 @@ TEST(Performance, GraspMomentIsTheFirstFrameAfterTheCatch) {
 }
 
 TEST(Performance, BodyTiltAndShoulderTurnHaveTheirSigns) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   auto f = frame(0.0, 0.0, {0.6, 0.155, 2.0});
   f.positions[6] = {0.4, 0.0, 1.03};  // neck leans toward the travel direction
   f.positions[4] = {-0.155, 0.0, 1.0};  // l_shoulder behind, r_shoulder ahead: turned
@@ -132,7 +135,7 @@ TEST(Performance, BodyTiltAndShoulderTurnHaveTheirSigns) {
 }
 
 TEST(Performance, MarkerCogLiesBetweenNeckAndAnkles) {
-  const auto mc = tracker();
+  const auto& mc = tracker();
   const auto c = markerCog(mc, frame(0.0, 0.0, {0.0, 0.155, 1.68}));
   EXPECT_GT(c.z(), 0.5);
   EXPECT_LT(c.z(), 1.0);

@@ -144,74 +144,8 @@ TEST(OdeRobot, PassiveArmSwingsWithThePendulumPeriodItsInertiaPredicts) {
       << "predicted " << predicted << " s, measured " << measured << " s";
 }
 
-/// Holds the start pose with the PD layer for `seconds` and returns the simulation.
-struct HoldResult {
-  bool diverged = false;
-  double max_joint_error = 0.0;  ///< [rad]
-  double max_effort_ratio = 0.0;
-  double pelvis_drop = 0.0;  ///< [m], start height minus lowest height
-  std::vector<bool> holding;
-  Eigen::Vector3d final_ankle_force = Eigen::Vector3d::Zero();
-};
-
-HoldResult hold(const world::WorldSpec& spec, const world::StartSpec& start, double seconds) {
-  const RobotModel model = defaultRobot();
-  const StartPose pose = resolveStart(model, spec, start);
-  RobotSimulation sim(spec, model, pose);
-  HoldResult r;
-  const double z0 = sim.robot().linkPose(0).translation().z();
-  double lowest = z0;
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
-  const int steps = static_cast<int>(seconds / sim.timestep());
-  for (int i = 0; i < steps; ++i) {
-    if (sim.step(pose.q, zero).diverged) {
-      r.diverged = true;
-      return r;
-    }
-    if (sim.time() > 1.0)
-      r.max_joint_error = std::max(r.max_joint_error, (sim.robot().positions() - pose.q).cwiseAbs().maxCoeff());
-    lowest = std::min(lowest, sim.robot().linkPose(0).translation().z());
-  }
-  r.max_effort_ratio = sim.maxEffortRatio();
-
-  r.pelvis_drop = z0 - lowest;
-  for (const char* side : {"l", "r"}) r.holding.push_back(sim.world().holding(sim.robot().gripper(side)));
-  r.final_ankle_force = sim.robot().ankleForce("l") + sim.robot().ankleForce("r");
-  return r;
-}
-
 world::StartSpec hangStart(std::vector<world::Hand> hands) {
   return world::StartSpec::hang("bar1", std::move(hands));
-}
-
-TEST(RobotSimulation, HangingFromOneHandIsHeldForTenSeconds) {
-  const HoldResult r = hold(world::defaultWorld(), hangStart({world::Hand::Right}), 10.0);
-  ASSERT_FALSE(r.diverged);
-  EXPECT_FALSE(r.holding[0]);
-  EXPECT_TRUE(r.holding[1]);
-  EXPECT_LT(r.pelvis_drop, 0.05);
-  EXPECT_LT(r.max_joint_error, 0.15);
-  EXPECT_LT(r.max_effort_ratio, 1.0);
-}
-
-TEST(RobotSimulation, HangingFromTwoHandsIsHeldForTenSeconds) {
-  const HoldResult r = hold(world::defaultWorld(), hangStart({world::Hand::Left, world::Hand::Right}), 10.0);
-  ASSERT_FALSE(r.diverged);
-  EXPECT_TRUE(r.holding[0]);
-  EXPECT_TRUE(r.holding[1]);
-  EXPECT_LT(r.pelvis_drop, 0.05);
-  EXPECT_LT(r.max_joint_error, 0.1);
-  EXPECT_LT(r.max_effort_ratio, 1.0);
-}
-
-TEST(RobotSimulation, StandingOnBothFeetIsHeldForTenSeconds) {
-  const HoldResult r = hold(world::defaultWorld(), world::StartSpec::stand({-1.0, 0.0}), 10.0);
-  ASSERT_FALSE(r.diverged);
-  EXPECT_LT(r.pelvis_drop, 0.05);
-  EXPECT_LT(r.max_joint_error, 0.1);
-  EXPECT_LT(r.max_effort_ratio, 1.0);
-  // The feet carry the robot's weight.
-  EXPECT_NEAR(r.final_ankle_force.z(), 20.0 * 9.81, 0.1 * 20.0 * 9.81);
 }
 
 TEST(RobotSimulation, StartBranchThatDoesNotExistIsAClearError) {

@@ -1,4 +1,4 @@
-#include "locomotion/trial_runner.hpp"
+#include "core/trial_runner.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 
 #include "core/errors.hpp"
 
-namespace mloco::locomotion {
+namespace mloco::core {
 namespace {
 
 bool writeAll(int fd, const void* data, std::size_t n) {
@@ -43,12 +43,12 @@ bool readAll(int fd, void* data, std::size_t n) {
 std::vector<double> runInChild(const std::function<std::vector<double>()>& work) {
   int fds[2];
   if (::pipe(fds) != 0)
-    throw core::Error(core::ExitCode::Internal, std::string("pipe: ") + std::strerror(errno));
+    throw Error(ExitCode::Internal, std::string("pipe: ") + std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    throw core::Error(core::ExitCode::Internal, std::string("fork: ") + std::strerror(errno));
+    throw Error(ExitCode::Internal, std::string("fork: ") + std::strerror(errno));
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -84,9 +84,9 @@ std::vector<double> runInChild(const std::function<std::vector<double>()>& work)
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (!got) throw core::Error(core::ExitCode::Internal, "trial process died without a result");
-  if (!error.empty()) throw core::Error(core::ExitCode::Internal, "trial process: " + error);
+  if (!got) throw Error(ExitCode::Internal, "trial process died without a result");
+  if (!error.empty()) throw Error(ExitCode::Internal, "trial process: " + error);
   return v;
 }
 
-}  // namespace mloco::locomotion
+}  // namespace mloco::core

@@ -1,4 +1,4 @@
-#include "locomotion/trial_runner.hpp"
+#include "core/trial_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "core/errors.hpp"
 
-namespace mloco::locomotion {
+namespace mloco::core {
 namespace {
 
 TEST(TrialRunner, ReturnsWhatTheChildComputed) {
@@ -47,4 +47,4 @@ TEST(TrialRunner, SeveralThreadsForkAtOnce) {
 }
 
 }  // namespace
-}  // namespace mloco::locomotion
+}  // namespace mloco::core

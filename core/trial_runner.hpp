@@ -5,11 +5,11 @@
 #include <functional>
 #include <vector>
 
-namespace mloco::locomotion {
+namespace mloco::core {
 
-/// Forks, runs `work` in the child and returns what it returned. Throws core::Error(Internal) when
-/// the child could not be started or died; an exception in `work` comes back as core::Error with
+/// Forks, runs `work` in the child and returns what it returned. Throws Error(Internal) when
+/// the child could not be started or died; an exception in `work` comes back as Error with
 /// its message. Safe to call from several threads at once.
 std::vector<double> runInChild(const std::function<std::vector<double>()>& work);
 
-}  // namespace mloco::locomotion
+}  // namespace mloco::core

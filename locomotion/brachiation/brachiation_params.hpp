@@ -1,0 +1,118 @@
+#pragma once
+// The tunables of brachiation as data: locomotion/brachiation/brachiation_params.yaml (embedded) is
+// the one source of defaults for the library, the CLI and the tests; a `--params` file overrides
+// any of its keys. Strictly validated: unknown keys, wrong kinds and out-of-range values are
+// InputErrors naming the file and the field.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/behaviour_coordinator.hpp"
+#include "core/newton_raphson_learner.hpp"
+#include "robots/robot_semantics.hpp"
+
+namespace mloco::core {
+class YamlNode;
+}
+
+namespace mloco::locomotion::brachiation {
+
+enum class Style { Overhand, Sidehand };
+const char* toString(Style style);
+
+struct SwingParams {
+  double period = 0.0;          ///< primitive period of one leg-swing cycle [s]
+  double hip_amplitude = 0.0;   ///< hip pitch amplitude at the swing frequency [rad]
+  double hip_phase = 0.0;       ///< its phase after the back extreme [rad]
+  double hip_lift = 0.0;        ///< extra hip flexion at the bottoms (twice the frequency) [rad]
+  double knee_amplitude = 0.0;  ///< knee flexion at the bottoms (twice the frequency) [rad]
+  int knots = 0;                ///< spline knots per cycle
+  double required_amplitude = 0.0;  ///< back-extreme swing angle that starts locomotion [rad]
+  double secondary_required = 0.0;  ///< the same for the secondary swing (one hand) [rad]
+  int max_cycles = 0;               ///< swing cycles before giving up
+  double extreme_spacing = 0.0;     ///< back extremes at least this fraction of a period apart
+  double extreme_threshold = 0.0;   ///< and at least this far behind the vertical [rad]
+  double arm_return_time = 0.0;     ///< arms back to the hanging posture after a catch [s]
+  double return_shoulder_pitch = 0.0, return_shoulder_roll = 0.0, return_elbow = 0.0;  ///< [rad]
+};
+
+struct GraspParams {
+  double catch_force = 0.0;      ///< |grasp force| that confirms a catch [N]
+  double confirm_time = 0.0;     ///< the force must last this long [s]
+  double confirm_timeout = 0.0;  ///< an unconfirmed catch fails after this [s]
+  double arm_clearance = 0.0;    ///< arm the free gripper once this far from the old branch [m]
+  double give_up_after = 0.0;    ///< after the coordinator's window without a catch [s]
+};
+
+/// Which arm a primitive drives: the supporting one, the free one, or both sides.
+enum class Limb { Support, Free, Both };
+/// Whose side mirrors the values (+1 left, -1 right), if any.
+enum class Mirror { None, Support, Free };
+
+struct PrimitiveSpec {
+  Limb limb = Limb::Both;
+  robots::JointRole joint = robots::JointRole::HipPitch;
+  std::vector<double> at;                    ///< knot fractions of the window, 0 ... 1
+  std::vector<std::optional<double>> value;  ///< [rad]; nullopt = the coordinator's start value
+  Mirror mirror = Mirror::None;
+};
+
+struct BehaviourSpec {
+  std::string name;
+  std::vector<PrimitiveSpec> primitives;
+};
+
+/// One style's locomotion coordinator.
+struct LocomotionDesign {
+  double duration = 0.0;  ///< t_st^{m+1} - t_st^m [s]
+  std::vector<BehaviourSpec> behaviours;
+};
+
+struct CoefficientSpec {
+  std::string name;       ///< "r3 leg stretch"
+  std::string behaviour;  ///< base name (a later gap's behaviours carry "#k")
+  core::CoefficientRef::Kind kind = core::CoefficientRef::Kind::Activation;
+};
+
+/// Who proposes the coefficients: the paper's Newton-Raphson learner, or a reference optimiser on
+/// the same trials (core/baseline_optimisers.hpp), to compare the trials they need.
+enum class LearningMethod { Newton, FiniteDifference, Evolution };
+
+struct LearningOptions {
+  LearningMethod method = LearningMethod::Newton;
+  core::GradientModel model = core::GradientModel::Affine;
+  bool broyden = false;    ///< learner's rank-one updates between explorations
+  bool backtrack = false;  ///< reject steps that raise the error (core::LearnerOptions)
+  int max_steps = 0;
+  double max_step = 0.0;   ///< trust region per coefficient and step
+  double alpha = 0.0;
+  int max_trials = 0;      ///< trial budget of the reference optimisers
+  double lower = 0.0, upper = 0.0;  ///< coefficient bounds
+  /// Learning ends at the first trial (base or perturbed) that physically catches and holds the
+  /// branch; the learner's own tolerance is only a guard: a small error without a catch is no success.
+  double tolerance = 0.0;
+  int jobs = 1;            ///< trials in parallel (processes); not a file key
+};
+
+struct BrachiationParams {
+  SwingParams swing;
+  GraspParams grasp;
+  LocomotionDesign overhand, sidehand;
+  std::vector<CoefficientSpec> coefficients;
+  double settle = 0.0;                      ///< trial: hold the last branch this long [s]
+  std::vector<double> performance_scales;  ///< per index
+  LearningOptions learning;
+
+  const LocomotionDesign& design(Style style) const { return style == Style::Overhand ? overhand : sidehand; }
+  /// The longer of the two styles' windows [s].
+  double longestWindow() const;
+
+  /// The embedded defaults.
+  static const BrachiationParams& defaults();
+  /// `base` with the keys of `file` applied (any subset of the defaults' keys).
+  static BrachiationParams loadFile(const std::string& path, BrachiationParams base = defaults());
+  static BrachiationParams parse(const std::string& yaml, const std::string& source,
+                                 BrachiationParams base = defaults());
+};
+
+}  // namespace mloco::locomotion::brachiation

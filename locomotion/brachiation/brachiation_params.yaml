@@ -1,0 +1,101 @@
+# Tunables of brachiation (locomotion/brachiation/brachiation_params.hpp; docs/brachiation.md): the
+# swing, the designed locomotion primitives of both styles, the gripper logic, the learned
+# coefficients, and the learner's defaults. The one source of defaults for the library, `mloco
+# brachiate` and the tests; `mloco brachiate --params FILE` overrides any of these keys.
+# Angles [rad], times [s], lengths [m], forces [N].
+
+swing:
+  period: 2.0               # primitive period of one leg-swing cycle (the pendulum's)
+  hip_amplitude: 1.2        # hip pitch amplitude at the swing frequency
+  hip_phase: 0.0            # its phase after the back extreme
+  hip_lift: 0.0             # extra hip flexion at the bottoms (twice the frequency)
+  knee_amplitude: 0.0       # knee flexion at the bottoms (twice the frequency)
+  knots: 12                 # spline knots per cycle
+  required_amplitude: 0.7   # back-extreme swing angle that starts locomotion
+  secondary_required: 0.7   # the same for the secondary swing (one hand)
+  max_cycles: 14            # swing cycles before giving up
+  extreme_spacing: 0.6      # back extremes at least this fraction of a period apart
+  extreme_threshold: 0.03   # and at least this far behind the vertical
+  arm_return_time: 0.8      # arms back to the hanging posture after a catch
+  arm_return: {shoulder_pitch: -3.141592653589793, shoulder_roll: 0.0, elbow: 0.0}
+
+grasp:
+  catch_force: 15.0         # |grasp force| on the free hand that confirms a catch
+  confirm_time: 0.02        # the force must last this long
+  confirm_timeout: 0.5      # a catch the force sensor does not confirm in this time fails
+  arm_clearance: 0.08       # arm the free gripper once this far from the branches it left
+  give_up_after: 0.6        # no catch this long after the locomotion window: a miss
+
+# The locomotion coordinator of each style: behaviours and their primitives (eq. 1-3). A
+# primitive drives one joint role on `side` (support, free, or both = left and right), through
+# knots at fractions `at` of the window with `value`s ("from" = the desired position when the
+# coordinator starts). `mirror: support|free` multiplies the values by +1 when that side is the
+# left one and -1 when it is the right one (yaw and roll are mirrored between the sides).
+overhand:
+  duration: 1.2
+  behaviours:
+    - name: leg_stretch     # legs swing forward and straighten: the COG moves toward the target
+      primitives:
+        - {side: both, joint: hip_pitch, at: [0, 0.45, 1], value: [from, -1.0, -0.6]}
+        - {side: both, joint: knee, at: [0, 0.4, 1], value: [from, 0.1, 0.0]}
+    - name: body_rotation_2  # the supporting arm's yaw turns the body about the hanging arm
+      primitives:
+        - {side: support, joint: shoulder_yaw, at: [0, 0.5, 1], value: [from, 0.15, 0.0], mirror: support}
+    - name: body_lift       # the supporting arm pulls up near the bottom of the swing
+      primitives:
+        - {side: support, joint: elbow, at: [0, 0.45, 1], value: [from, 1.4, 0.9]}
+        - {side: support, joint: shoulder_pitch, at: [0, 0.5, 1], value: [from, -3.0, -2.9]}
+    - name: arm_reaching    # the free arm swings down, forward and up onto the target branch
+      primitives:
+        - {side: free, joint: shoulder_pitch, at: [0, 0.3, 0.65, 1], value: [from, -1.9, -2.3, -2.7]}
+        - {side: free, joint: elbow, at: [0, 0.3, 0.7, 1], value: [from, 0.9, 0.2, 0.0]}
+        - {side: free, joint: shoulder_roll, at: [0, 0.5, 1], value: [from, -0.3, -0.5], mirror: free}
+
+sidehand:
+  duration: 1.4
+  behaviours:
+    - name: leg_stretch
+      primitives:
+        - {side: both, joint: hip_pitch, at: [0, 0.45, 1], value: [from, -1.0, -0.6]}
+        - {side: both, joint: knee, at: [0, 0.4, 1], value: [from, 0.1, 0.0]}
+    - name: body_rotation_2  # the body turns ~80 deg about the hanging arm; the free arm's yaw follows
+      primitives:
+        - {side: support, joint: shoulder_yaw, at: [0, 0.5, 1], value: [from, -1.36, -1.38], mirror: support}
+        - {side: free, joint: shoulder_yaw, at: [0, 0.5, 1], value: [from, -1.36, -1.38], mirror: support}
+    - name: body_lift
+      primitives:
+        - {side: support, joint: elbow, at: [0, 0.45, 1], value: [from, 1.4, 0.9]}
+        - {side: support, joint: shoulder_pitch, at: [0, 0.5, 1], value: [from, -3.0, -2.9]}
+    - name: arm_reaching    # the elbow clears the old branch, the arm tilts forward and back overhead
+      primitives:
+        - {side: free, joint: shoulder_pitch, at: [0, 0.36, 0.9, 1], value: [from, -2.63, -2.83, from]}
+        - {side: free, joint: elbow, at: [0, 0.3, 0.65, 1], value: [from, 0.64, 0.2, 0.18]}
+
+# The learned coefficients (r3, r4, r5, r6, t3, t4): activations of four behaviours and the
+# relative timing of two (a window shift of (tau - 1) x duration).
+coefficients:
+  - {name: r3 leg stretch, behaviour: leg_stretch, kind: activation}
+  - {name: r4 body rotation 2, behaviour: body_rotation_2, kind: activation}
+  - {name: r5 body lift, behaviour: body_lift, kind: activation}
+  - {name: r6 arm reaching, behaviour: arm_reaching, kind: activation}
+  - {name: t3 body lift timing, behaviour: body_lift, kind: timing}
+  - {name: t4 arm reaching timing, behaviour: arm_reaching, kind: timing}
+
+trial:
+  settle: 0.4               # hold the last branch this long after letting go
+
+# Error scales of the six indices (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck).
+performance_scales: [0.05, 0.05, 0.05, 0.15, 0.15, 0.05]
+
+learning:
+  method: newton            # newton, fd (finite-difference descent) or es (evolution strategy)
+  model: affine             # affine (finite-difference Jacobian) or paper (W = P R^-1)
+  broyden: true             # rank-one updates between explorations
+  backtrack: false          # reject steps that raise the error
+  max_steps: 14             # learning steps per gap
+  max_step: 0.3             # trust region per coefficient and step
+  alpha: 0.05               # perturbation per exploration trial (the paper's)
+  max_trials: 100           # trial budget of fd and es per gap
+  lower: 0.2                # coefficient bounds
+  upper: 2.5
+  tolerance: 1.0e-6         # the learner's own guard; learning ends at the first catch

@@ -1,0 +1,82 @@
+#include "locomotion/mode_registry.hpp"
+
+#include "core/check.hpp"
+#include "core/errors.hpp"
+#include "locomotion/brachiation/brachiation_controller.hpp"
+#include "locomotion/hold/hold_posture.hpp"
+
+namespace mloco::locomotion {
+
+void ModeRegistry::add(const std::string& name, bool route_mode, Factory factory) {
+  MLOCO_DEMAND(!has(name), "mode '" + name + "' registered twice");
+  entries_.push_back({name, route_mode, std::move(factory)});
+}
+
+bool ModeRegistry::has(const std::string& name) const {
+  for (const auto& e : entries_)
+    if (e.name == name) return true;
+  return false;
+}
+
+std::vector<std::string> ModeRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_) out.push_back(e.name);
+  return out;
+}
+
+std::unique_ptr<ModeController> ModeRegistry::create(const std::string& name, const ModeGoal& goal) const {
+  for (const auto& e : entries_)
+    if (e.name == name) {
+      auto mode = e.factory(goal);
+      MLOCO_DEMAND(mode && mode->name() == name, "the factory of mode '" + name + "' made another mode");
+      return mode;
+    }
+  std::string known;
+  for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
+  throw core::InputError("", "mode", "no controller for mode '" + name + "' (known: " + known + ")");
+}
+
+std::vector<std::string> ModeRegistry::checkPlannerModes(const planner::ModeSet& modes) const {
+  std::vector<std::string> problems;
+  for (const auto& m : modes.modes)
+    if (!has(m.name)) problems.push_back("the planner's mode '" + m.name + "' has no controller");
+  for (const auto& e : entries_)
+    if (e.route_mode && modes.index(e.name) < 0)
+      problems.push_back("mode '" + e.name + "' is not a mode of the planner's mode set");
+  return problems;
+}
+
+namespace {
+
+std::unique_ptr<ModeController> makeHold(const ModeGoal& goal) {
+  MLOCO_DEMAND(goal.model, "a hold goal without a model");
+  const Eigen::VectorXd q = goal.model->semantics().apply(goal.posture, Eigen::VectorXd::Zero(goal.model->dof()));
+  return std::make_unique<hold::HoldPosture>(q);
+}
+
+std::unique_ptr<ModeController> makeBrachiation(const ModeGoal& goal) {
+  namespace br = brachiation;
+  if (goal.branches.size() < 2)
+    throw core::InputError("", "branches", "brachiation needs the held branch and at least one more");
+  if (!goal.style.empty() && goal.style != "overhand" && goal.style != "sidehand")
+    throw core::InputError("", "style", "expected overhand or sidehand, got '" + goal.style + "'");
+  std::vector<br::Gap> gaps;
+  robots::Side free = goal.first_free;
+  for (std::size_t k = 0; k + 1 < goal.branches.size(); ++k) {
+    gaps.push_back({goal.branches[k], goal.branches[k + 1], robots::otherSide(free), free});
+    free = robots::otherSide(free);
+  }
+  const br::Style style = goal.style == "sidehand" ? br::Style::Sidehand : br::Style::Overhand;
+  return std::make_unique<br::BrachiationController>(style, gaps, std::vector<Eigen::VectorXd>{});
+}
+
+}  // namespace
+
+ModeRegistry ModeRegistry::builtIn() {
+  ModeRegistry r;
+  r.add("hold", false, makeHold);
+  r.add("brachiation", true, makeBrachiation);
+  return r;
+}
+
+}  // namespace mloco::locomotion

@@ -1,0 +1,55 @@
+#pragma once
+// Which controller runs which mode: a registry of factories by mode name. Route modes are the
+// planner's (planner::ModeSet) and must each have a controller before a route is run; checkPlannerModes
+// reports those that do not. Modes that are no planner mode (e.g. "hold") are registered as such.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "locomotion/mode_controller.hpp"
+#include "planner/mode_models.hpp"
+
+namespace mloco::locomotion {
+
+/// What a route segment asks of a mode: the robot, the world, and the segment's goal.
+struct ModeGoal {
+  const robots::RobotModel* model = nullptr;
+  const world::WorldSpec* world = nullptr;
+  std::vector<int> branches;   ///< branch modes: world branch indices to visit, the held one first
+  robots::Side first_free = robots::Side::Left;  ///< branch modes: the hand that reaches first
+  std::string posture = "stand";  ///< hold: the named posture of the robot's semantics
+  std::string style;              ///< a mode's variant ("overhand", "sidehand"); "" = its default
+};
+
+class ModeRegistry {
+ public:
+  /// Makes an unconfigured controller for a goal; InputError when the goal does not suit the mode.
+  using Factory = std::function<std::unique_ptr<ModeController>(const ModeGoal&)>;
+
+  /// Registers `factory` for `name`; `route_mode` says whether the planner's routes use it.
+  /// Registering a name twice is a programmer error.
+  void add(const std::string& name, bool route_mode, Factory factory);
+  bool has(const std::string& name) const;
+  /// A new, unconfigured controller for `name`; InputError("mode", ...) naming the known modes
+  /// when there is none.
+  std::unique_ptr<ModeController> create(const std::string& name, const ModeGoal& goal) const;
+  std::vector<std::string> names() const;
+
+  /// The planner's modes that have no controller here, and the registered route modes the planner
+  /// does not know, as one message each ("" when both agree).
+  std::vector<std::string> checkPlannerModes(const planner::ModeSet& modes) const;
+
+  /// The modes mloco ships: "hold" (keep a posture) and "brachiation".
+  static ModeRegistry builtIn();
+
+ private:
+  struct Entry {
+    std::string name;
+    bool route_mode = false;
+    Factory factory;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace mloco::locomotion

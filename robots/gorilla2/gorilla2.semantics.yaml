@@ -1,0 +1,63 @@
+# Semantics of gorilla2.urdf (after SRDF): what its links and joints are for. Read with the URDF
+# (robots/robot_semantics.hpp); every name must exist in the model. Format: robots/gorilla2/README.md.
+robot: gorilla2
+
+# Limbs: the joints a locomotion mode addresses by role, per side.
+limbs:
+  left_arm:
+    side: left
+    joints: {shoulder_yaw: l_shoulder_yaw_joint, shoulder_pitch: l_shoulder_pitch_joint,
+             shoulder_roll: l_shoulder_roll_joint, elbow: l_elbow_joint, gripper: l_gripper_joint}
+  right_arm:
+    side: right
+    joints: {shoulder_yaw: r_shoulder_yaw_joint, shoulder_pitch: r_shoulder_pitch_joint,
+             shoulder_roll: r_shoulder_roll_joint, elbow: r_elbow_joint, gripper: r_gripper_joint}
+  left_leg:
+    side: left
+    joints: {hip_roll: l_hip_roll_joint, hip_pitch: l_hip_pitch_joint, knee: l_knee_joint,
+             ankle_pitch: l_ankle_pitch_joint, ankle_roll: l_ankle_roll_joint}
+  right_leg:
+    side: right
+    joints: {hip_roll: r_hip_roll_joint, hip_pitch: r_hip_pitch_joint, knee: r_knee_joint,
+             ankle_pitch: r_ankle_pitch_joint, ankle_roll: r_ankle_roll_joint}
+
+# End effectors: a hook holds branches at its grip point (`link`); a knuckle pad and a sole bear
+# the robot on the ground. `contact_links` are the links whose contacts each one senses.
+end_effectors:
+  - {name: l_hook, kind: hook, side: left, link: l_gripper, finger_link: l_gripper_finger,
+     contact_links: [l_forearm, l_hand, l_gripper_finger]}
+  - {name: r_hook, kind: hook, side: right, link: r_gripper, finger_link: r_gripper_finger,
+     contact_links: [r_forearm, r_hand, r_gripper_finger]}
+  - {name: l_knuckle, kind: knuckle, side: left, link: l_hand, contact_links: [l_hand]}
+  - {name: r_knuckle, kind: knuckle, side: right, link: r_hand, contact_links: [r_hand]}
+  - {name: l_sole, kind: sole, side: left, link: l_sole, contact_links: [l_ankle_link, l_foot]}
+  - {name: r_sole, kind: sole, side: right, link: r_sole, contact_links: [r_ankle_link, r_foot]}
+
+# Named postures: the joints each sets [rad]; the others keep the value they are applied to.
+# stand is q = 0; hang_left/hang_right put that arm straight overhead (shoulder pitch -pi).
+postures:
+  stand: {}
+  hang_left: {l_shoulder_pitch_joint: -3.141592653589793}
+  hang_right: {r_shoulder_pitch_joint: -3.141592653589793}
+
+# The tracker (paper Fig. 13): a marker at each link's origin, in this order; `role` (hand, elbow,
+# shoulder, neck, pelvis, ankle) and `side` say what a measurement uses it for.
+tracker:
+  markers:
+    - {name: l_hand, link: l_gripper, role: hand, side: left}
+    - {name: r_hand, link: r_gripper, role: hand, side: right}
+    - {name: l_elbow, link: l_forearm, role: elbow, side: left}
+    - {name: r_elbow, link: r_forearm, role: elbow, side: right}
+    - {name: l_shoulder, link: l_shoulder_link, role: shoulder, side: left}
+    - {name: r_shoulder, link: r_shoulder_link, role: shoulder, side: right}
+    - {name: neck, link: head, role: neck}
+    - {name: pelvis, link: base_link, role: pelvis}
+    - {name: l_ankle, link: l_ankle_link, role: ankle, side: left}
+    - {name: r_ankle, link: r_ankle_link, role: ankle, side: right}
+  # The COG estimate from the markers: segment midpoints weighed by nominal mass fractions
+  # (trunk + head 0.40, each upper arm 0.085, each forearm + hand 0.06, each leg 0.155).
+  cog:
+    - {fraction: 0.40, segments: [[neck, pelvis]]}
+    - {fraction: 0.085, segments: [[l_shoulder, l_elbow], [r_shoulder, r_elbow]]}
+    - {fraction: 0.06, segments: [[l_elbow, l_hand], [r_elbow, r_hand]]}
+    - {fraction: 0.155, segments: [[pelvis, l_ankle], [pelvis, r_ankle]]}

@@ -1,5 +1,7 @@
 #include "core/baseline_optimisers.hpp"
 
+#include "core/check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,10 +19,10 @@ class Evaluator {
  public:
   Evaluator(const Eigen::VectorXd& target, const TrialFunction& trial, const BaselineOptions& o)
       : target_(target), trial_(trial), o_(o), pool_(o.jobs) {
-    if (o.max_trials < 1) throw InputError("", "baseline.max_trials", "must be at least 1");
-    if (!(o.tolerance > 0.0)) throw InputError("", "baseline.tolerance", "must be positive");
+    if (o.max_trials < 1) throw internalError("baseline.max_trials", "must be at least 1");
+    if (!(o.tolerance > 0.0)) throw internalError("baseline.tolerance", "must be positive");
     if (o.error_scales.size() && o.error_scales.size() != target.size())
-      throw InputError("", "baseline.error_scales", "size differs from the performance indices");
+      throw internalError("baseline.error_scales", "size differs from the performance indices");
     scales_ = o.error_scales.size() ? o.error_scales : Eigen::VectorXd::Ones(target.size());
     result_.error_norm = std::numeric_limits<double>::infinity();
   }
@@ -42,7 +44,7 @@ class Evaluator {
       try {
         const Eigen::VectorXd p = trial_(points[i], c);
         if (p.size() != target_.size())
-          throw InputError("", "performance",
+          throw internalError("performance",
                            "trial returned " + std::to_string(p.size()) +
                                " indices, the target has " + std::to_string(target_.size()));
         if (p.allFinite()) {
@@ -85,7 +87,7 @@ class Evaluator {
 
 BaselineResult finiteDifferenceDescent(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
                                        const TrialFunction& trial, const BaselineOptions& o) {
-  if (!(o.alpha > 0.0)) throw InputError("", "baseline.alpha", "must be positive");
+  if (!(o.alpha > 0.0)) throw internalError("baseline.alpha", "must be positive");
   Evaluator ev(target, trial, o);
   Eigen::VectorXd r = r0;
   std::vector<Eigen::VectorXd> e;
@@ -124,8 +126,8 @@ BaselineResult finiteDifferenceDescent(const Eigen::VectorXd& r0, const Eigen::V
 
 BaselineResult evolutionStrategy(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
                                  const TrialFunction& trial, const BaselineOptions& o) {
-  if (o.mu < 1 || o.lambda < o.mu) throw InputError("", "baseline.mu", "need 1 <= mu <= lambda");
-  if (!(o.sigma > 0.0)) throw InputError("", "baseline.sigma", "must be positive");
+  if (o.mu < 1 || o.lambda < o.mu) throw internalError("baseline.mu", "need 1 <= mu <= lambda");
+  if (!(o.sigma > 0.0)) throw internalError("baseline.sigma", "must be positive");
   Evaluator ev(target, trial, o);
   const int n = static_cast<int>(r0.size());
   const double tau = 1.0 / std::sqrt(2.0 * n);

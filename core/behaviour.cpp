@@ -1,5 +1,7 @@
 #include "core/behaviour.hpp"
 
+#include "core/check.hpp"
+
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -8,12 +10,12 @@ namespace mloco::core {
 
 void validateActivation(const Activation& a, const std::string& behaviour) {
   const std::string field = "behaviour " + behaviour;
-  if (!std::isfinite(a.r)) throw InputError("", field, "activation coefficient is not finite");
+  if (!std::isfinite(a.r)) throw internalError(field, "activation coefficient is not finite");
   if (!std::isfinite(a.phase_start) || !std::isfinite(a.shift.start) || !std::isfinite(a.shift.end))
-    throw InputError("", field, "start time or timing coefficient is not finite");
-  if (!(a.phase_duration > 0.0)) throw InputError("", field, "phase duration must be positive");
+    throw internalError(field, "start time or timing coefficient is not finite");
+  if (!(a.phase_duration > 0.0)) throw internalError(field, "phase duration must be positive");
   if (!(a.windowEnd() > a.windowStart()))
-    throw InputError("", field,
+    throw internalError(field,
                      "timing coefficients collapse the window (start shift " +
                          std::to_string(a.shift.start) + " s, end shift " +
                          std::to_string(a.shift.end) + " s, duration " +
@@ -61,10 +63,10 @@ void Behaviour::halt(double t) {
 
 void BehaviourController::addPrimitive(int actuator, CubicSpline primitive) {
   if (actuator < 0)
-    throw InputError("", "behaviour " + name(),
+    throw internalError("behaviour " + name(),
                      "negative actuator index " + std::to_string(actuator));
   if (drives(actuator))
-    throw InputError("", "behaviour " + name(),
+    throw internalError("behaviour " + name(),
                      "actuator " + std::to_string(actuator) + " has two primitives");
   primitives_.push_back({actuator, std::move(primitive)});
   setpoints_.emplace_back();

@@ -1,5 +1,7 @@
 #include "core/behaviour_coordinator.hpp"
 
+#include "core/check.hpp"
+
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -9,23 +11,23 @@ namespace mloco::core {
 BehaviourCoordinator::BehaviourCoordinator(std::string name, double duration, int actuator_count)
     : name_(std::move(name)), duration_(duration), actuator_count_(actuator_count) {
   if (!(duration_ > 0.0) || !std::isfinite(duration_))
-    throw InputError("", "coordinator " + name_, "duration must be positive and finite");
+    throw internalError("coordinator " + name_, "duration must be positive and finite");
 }
 
 BehaviourController& BehaviourCoordinator::drive(std::unique_ptr<BehaviourController> behaviour) {
   const std::string field = "coordinator " + name_;
-  if (!behaviour) throw InputError("", field, "null behaviour");
+  if (!behaviour) throw internalError(field, "null behaviour");
   if (addresses(behaviour->name()))
-    throw InputError("", field, "behaviour '" + behaviour->name() + "' added twice");
+    throw internalError(field, "behaviour '" + behaviour->name() + "' added twice");
   for (const auto& p : behaviour->primitives()) {
     if (p.actuator >= actuator_count_)
-      throw InputError("", field,
+      throw internalError(field,
                        "behaviour '" + behaviour->name() + "' drives actuator " +
                            std::to_string(p.actuator) + " of only " +
                            std::to_string(actuator_count_));
     for (const auto& other : links_)
       if (other.behaviour && other.behaviour->drives(p.actuator))
-        throw InputError("", field,
+        throw internalError(field,
                          "behaviours '" + other.name + "' and '" + behaviour->name() +
                              "' both drive actuator " + std::to_string(p.actuator));
   }
@@ -38,7 +40,7 @@ BehaviourController& BehaviourCoordinator::drive(std::unique_ptr<BehaviourContro
 
 void BehaviourCoordinator::modulate(const std::string& behaviour, double r) {
   if (addresses(behaviour))
-    throw InputError("", "coordinator " + name_, "behaviour '" + behaviour + "' added twice");
+    throw internalError("coordinator " + name_, "behaviour '" + behaviour + "' added twice");
   Link l;
   l.name = behaviour;
   links_.push_back(std::move(l));
@@ -48,7 +50,7 @@ void BehaviourCoordinator::modulate(const std::string& behaviour, double r) {
 BehaviourCoordinator::Link& BehaviourCoordinator::link(const std::string& behaviour) {
   for (auto& l : links_)
     if (l.name == behaviour) return l;
-  throw InputError("", "coordinator " + name_, "no behaviour '" + behaviour + "'");
+  throw internalError("coordinator " + name_, "no behaviour '" + behaviour + "'");
 }
 
 const BehaviourCoordinator::Link& BehaviourCoordinator::link(const std::string& behaviour) const {
@@ -57,7 +59,7 @@ const BehaviourCoordinator::Link& BehaviourCoordinator::link(const std::string& 
 
 void BehaviourCoordinator::setActivation(const std::string& behaviour, double r) {
   if (!std::isfinite(r))
-    throw InputError("", "coordinator " + name_ + ": " + behaviour,
+    throw internalError("coordinator " + name_ + ": " + behaviour,
                      "activation coefficient is not finite");
   link(behaviour).r = r;
 }
@@ -69,7 +71,7 @@ double BehaviourCoordinator::activation(const std::string& behaviour) const {
 void BehaviourCoordinator::setTiming(const std::string& behaviour, const TimingShift& shift) {
   Link& l = link(behaviour);
   if (!l.behaviour)
-    throw InputError("", "coordinator " + name_ + ": " + behaviour,
+    throw internalError("coordinator " + name_ + ": " + behaviour,
                      "timing applies only to behaviours this coordinator drives");
   Activation probe;
   probe.phase_duration = duration_;
@@ -115,7 +117,7 @@ BehaviourController* BehaviourCoordinator::find(const std::string& behaviour) co
 void applyCoefficients(BehaviourCoordinator& coordinator, const std::vector<CoefficientRef>& refs,
                        const Eigen::VectorXd& values) {
   if (static_cast<std::size_t>(values.size()) != refs.size())
-    throw InputError("", "coordinator " + coordinator.name(),
+    throw internalError("coordinator " + coordinator.name(),
                      std::to_string(values.size()) + " coefficients for " +
                          std::to_string(refs.size()) + " entries");
   for (std::size_t i = 0; i < refs.size(); ++i) {

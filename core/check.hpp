@@ -8,6 +8,10 @@
 
 namespace mloco::core {
 
+/// The error for a caller that broke an API's contract (a bad argument from code, not from a file):
+/// core::Error(Internal) reading "internal error: FIELD: REASON".
+Error internalError(const std::string& field, const std::string& reason);
+
 [[noreturn]] void failedCheck(const char* condition, const char* file, int line,
                               const std::string& message);
 

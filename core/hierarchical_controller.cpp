@@ -1,5 +1,7 @@
 #include "core/hierarchical_controller.hpp"
 
+#include "core/check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,13 +16,13 @@ HierarchicalController::HierarchicalController(Eigen::VectorXd initial)
       desired_velocity_(Eigen::VectorXd::Zero(desired_position_.size())),
       last_time_(-std::numeric_limits<double>::infinity()) {
   if (!desired_position_.allFinite())
-    throw InputError("", "initial desired positions", "not finite");
+    throw internalError("initial desired positions", "not finite");
 }
 
 BehaviourCoordinator& HierarchicalController::addCoordinator(const std::string& name,
                                                              double duration) {
   for (const auto& p : phases_)
-    if (p.coordinator->name() == name) throw InputError("", "coordinator " + name, "added twice");
+    if (p.coordinator->name() == name) throw internalError("coordinator " + name, "added twice");
   Phase p;
   p.coordinator = std::make_unique<BehaviourCoordinator>(name, duration, actuatorCount());
   phases_.push_back(std::move(p));
@@ -30,7 +32,7 @@ BehaviourCoordinator& HierarchicalController::addCoordinator(const std::string& 
 HierarchicalController::Phase& HierarchicalController::phase(const std::string& name) {
   for (auto& p : phases_)
     if (p.coordinator->name() == name) return p;
-  throw InputError("", "coordinator " + name, "no such coordinator");
+  throw internalError("coordinator " + name, "no such coordinator");
 }
 
 const HierarchicalController::Phase& HierarchicalController::phase(const std::string& name) const {
@@ -48,7 +50,7 @@ const BehaviourCoordinator& HierarchicalController::coordinator(const std::strin
 BehaviourController& HierarchicalController::behaviour(const std::string& name) const {
   for (const auto& p : phases_)
     if (auto* b = p.coordinator->find(name)) return *b;
-  throw InputError("", "behaviour " + name, "no coordinator drives it");
+  throw internalError("behaviour " + name, "no coordinator drives it");
 }
 
 void HierarchicalController::checkNames() const {
@@ -56,17 +58,17 @@ void HierarchicalController::checkNames() const {
   for (const auto& p : phases_)
     for (const auto* b : p.coordinator->behaviours())
       if (!driven.insert(b->name()).second)
-        throw InputError("", "behaviour " + b->name(), "driven by two coordinators");
+        throw internalError("behaviour " + b->name(), "driven by two coordinators");
   for (const auto& p : phases_)
     for (const auto& m : p.coordinator->modulated())
       if (!driven.count(m))
-        throw InputError("", "coordinator " + p.coordinator->name(),
+        throw internalError("coordinator " + p.coordinator->name(),
                          "modulates '" + m + "', which no coordinator drives");
 }
 
 void HierarchicalController::startCoordinator(const std::string& name, double t_start) {
   if (!std::isfinite(t_start))
-    throw InputError("", "coordinator " + name, "start time is not finite");
+    throw internalError("coordinator " + name, "start time is not finite");
   checkNames();
   Phase& p = phase(name);
   p.pending = true;

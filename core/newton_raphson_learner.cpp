@@ -1,5 +1,7 @@
 #include "core/newton_raphson_learner.hpp"
 
+#include "core/check.hpp"
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
@@ -101,7 +103,7 @@ void Run::runTrials(std::vector<TrialRecord>& trials) {
     try {
       Eigen::VectorXd p = trial_(t.r, t.context);
       if (p.size() != m)
-        throw InputError("", "performance",
+        throw internalError("performance",
                          "trial returned " + std::to_string(p.size()) +
                              " indices, the target has " + std::to_string(m));
       if (!p.allFinite()) {
@@ -393,7 +395,7 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
 NewtonRaphsonLearner::NewtonRaphsonLearner(LearnerOptions options) : options_(std::move(options)) {
   const auto& o = options_;
   auto bad = [](const std::string& field, const std::string& reason) {
-    throw InputError("", std::string(kField) + "." + field, reason);
+    throw internalError(std::string(kField) + "." + field, reason);
   };
   if (!(o.alpha > 0.0) || !std::isfinite(o.alpha)) bad("alpha", "must be positive");
   if (o.max_steps < 0) bad("max_steps", "must not be negative");
@@ -411,7 +413,7 @@ LearningResult NewtonRaphsonLearner::learn(const Eigen::VectorXd& r0, const Eige
                                            const TrialProgress& progress) const {
   const auto& o = options_;
   auto bad = [](const std::string& field, const std::string& reason) {
-    throw InputError("", std::string(kField) + "." + field, reason);
+    throw internalError(std::string(kField) + "." + field, reason);
   };
   const auto n = r0.size();
   if (n < 1) bad("initial coefficients", "empty");

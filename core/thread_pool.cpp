@@ -1,11 +1,13 @@
 #include "core/thread_pool.hpp"
 
+#include "core/check.hpp"
+
 #include "core/errors.hpp"
 
 namespace mloco::core {
 
 ThreadPool::ThreadPool(int jobs) : jobs_(jobs) {
-  if (jobs_ < 1) throw InputError("", "jobs", "must be at least 1, got " + std::to_string(jobs));
+  if (jobs_ < 1) throw internalError("jobs", "must be at least 1, got " + std::to_string(jobs));
   if (jobs_ > 1)
     for (int i = 0; i < jobs_; ++i) workers_.emplace_back([this] { work(); });
 }

@@ -77,7 +77,9 @@ struct Posture {
 class RobotSemantics {
  public:
   /// No semantics: no limbs, end effectors, postures or markers. Hold modes still work.
-  RobotSemantics() = default;
+  RobotSemantics() {
+    for (auto& side : roles_) side.fill(-1);
+  }
   /// Parses and checks `yaml` against `model`; `source` names it in errors (InputError naming the
   /// file and field on any unknown name, role, kind or side).
   static RobotSemantics parse(const std::string& yaml, const std::string& source, const RobotModel& model);

@@ -48,7 +48,6 @@ std::vector<std::string> coefficientNames(const BrachiationParams& params) {
 struct BrachiationController::Tick {
   const ControlInput& in;
   ControlOutput& out;
-  std::string message;
   bool ready_tick = false;
   std::array<bool, 2> opened{false, false};
 
@@ -205,11 +204,12 @@ void BrachiationController::buildLocomotion(int gap) {
   for (const BehaviourSpec& spec : design.behaviours) {
     auto behaviour = std::make_unique<SplineBehaviour>(spec.name + sf);
     for (const PrimitiveSpec& p : spec.primitives) {
-      std::vector<Side> sides;
-      if (p.limb == Limb::Both) sides = {Side::Left, Side::Right};
-      else sides = {p.limb == Limb::Support ? g.support : g.free};
+      const Side one = p.limb == Limb::Support ? g.support : g.free;
+      const std::array<Side, 2> both{Side::Left, Side::Right};
+      const std::size_t count = p.limb == Limb::Both ? 2 : 1;
       const double m = p.mirror == Mirror::Support ? sign(g.support) : p.mirror == Mirror::Free ? sign(g.free) : 1.0;
-      for (Side side : sides) {
+      for (std::size_t k = 0; k < count; ++k) {
+        const Side side = p.limb == Limb::Both ? both[k] : one;
         const int j = q(side, p.joint);
         std::vector<double> values;
         for (const auto& v : p.value) values.push_back(!v ? now[j] : *v == 0.0 ? *v : *v * m);
@@ -365,7 +365,7 @@ ModeResult BrachiationController::updateCaught(Tick& tick) {
 }
 
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
-  Tick tick{in, out};
+  Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
   if (phase_ == Phase::Swing) result = updateSwing(tick);
   if (phase_ == Phase::Locomotion && in.t >= loco_start_) result = updateLocomotion(tick);

@@ -31,6 +31,12 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& m
                                " branches from the start branch, " + std::to_string(branches) +
                                " requested");
   const auto& sem = model.semantics();
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    if (sem.armLength(model, side) <= 0.0)
+      throw core::InputError(sem.source().empty() ? model.source() : sem.source(),
+                             std::string("end_effectors (") + robots::sideName(side) + " hook)",
+                             "brachiation needs a hook and a shoulder_yaw joint on each arm (the robot's semantics "
+                             "file names them; see robots/gorilla2/README.md)");
   const double span = sem.armLength(model, robots::Side::Left) + sem.armLength(model, robots::Side::Right);
   std::vector<Gap> gaps;
   for (int k = 0; k + 1 < branches; ++k) {

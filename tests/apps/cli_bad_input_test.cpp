@@ -123,6 +123,38 @@ TEST_F(CliBadInput, BrachiateRefusesMalformedCoefficientsAndMethods) {
   }
 }
 
+TEST_F(CliBadInput, BrachiateRefusesABadParameterFileBeforeAnyTrial) {
+  const std::string params = write("p.yaml", "swing: {period: -2}\n");
+  const CliRun r = mloco("brachiate --no-learn --params " + params);
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("p.yaml: swing.period"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("caught bar"), std::string::npos);  // no trial ran
+  EXPECT_EQ(mloco("brachiate --no-learn --params " + write("q.yaml", "swing: {period: 2}\nswng: {}\n")).code, 4);
+  EXPECT_EQ(mloco("brachiate --no-learn --params /nonexistent/p.yaml").code, 3);
+}
+
+TEST_F(CliBadInput, BrachiateWithARobotWithoutArmsIsAClearError) {
+  // The acrobot has no semantics file: no hooks to hang from, no arm joints by role.
+  const CliRun r = mloco(std::string("brachiate --no-learn --robot ") + MLOCO_SOURCE_DIR + "/robots/acrobot/acrobot.urdf");
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("hook"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BrachiateParameterFileChangesTheLearnerDefaults) {
+  const std::string path = (fs::temp_directory_path() / "mloco_params_test.yaml").string();
+  std::ofstream(path) << "learning: {model: paper, broyden: false}\n";
+  const CliRun r = mloco("brachiate --no-learn --json --params " + path);
+  fs::remove(path);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"model\": \"paper\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"broyden\": false"), std::string::npos) << r.output;
+  // A flag still wins over the file.
+  std::ofstream(path) << "learning: {model: paper}\n";
+  const CliRun f = mloco("brachiate --no-learn --json --model affine --params " + path);
+  fs::remove(path);
+  EXPECT_NE(f.output.find("\"model\": \"affine\""), std::string::npos) << f.output;
+}
+
 TEST(Cli, BrachiationThatDivergesExitsWithDivergedAndNamesTheBody) {
   // Arm reaching and body lift at 2.4x drive the light shoulder-yaw link unstable in ODE.
   const CliRun r = mloco("brachiate --no-learn --coefficients 1,1,2.4,2.4,1,1");

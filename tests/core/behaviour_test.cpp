@@ -98,10 +98,10 @@ TEST(ShapePrimitiveTest, VelocityIsTheDerivativeOfPosition) {
 
 TEST(ShapePrimitiveTest, CollapsedWindowIsRejected) {
   EXPECT_THROW(validateActivation(activation(0.0, 1.0, 1.0, TimingShift::absolute(0.5, -0.5)), "x"),
-               InputError);
+               Error);
   EXPECT_THROW(
       validateActivation(activation(0.0, 1.0, std::numeric_limits<double>::quiet_NaN()), "x"),
-      InputError);
+      Error);
   EXPECT_NO_THROW(
       validateActivation(activation(0.0, 1.0, -0.5, TimingShift::relative(0.2, 1.0)), "x"));
 }
@@ -242,23 +242,23 @@ TEST(HierarchicalControllerTest, LearnerVectorMapsOntoCoordinatorCoefficients) {
   c.startCoordinator("locomotion", 0.0);
   c.update(1.0);  // leg: window [0.5, 2.5], s = 0.5 -> 2.3125 (as AmplitudeScalesAboutTheBaseLine)
   EXPECT_NEAR(c.desiredPositions()[0], 2.3125, 1e-12);
-  EXPECT_THROW(applyCoefficients(loco, refs, Eigen::Vector2d(1.0, 1.0)), InputError);
+  EXPECT_THROW(applyCoefficients(loco, refs, Eigen::Vector2d(1.0, 1.0)), Error);
 }
 
 TEST(HierarchicalControllerTest, RejectsInconsistentDesigns) {
   HierarchicalController c(Eigen::VectorXd::Zero(2));
   auto& swing = c.addCoordinator("swing", 1.0);
   swing.drive(behaviour("a", 0, bumpPrimitive()));
-  EXPECT_THROW(swing.drive(behaviour("b", 0, bumpPrimitive())), InputError);  // same actuator
-  EXPECT_THROW(swing.drive(behaviour("c", 2, bumpPrimitive())), InputError);  // out of range
-  EXPECT_THROW(swing.setActivation("nope", 1.0), InputError);
-  EXPECT_THROW(swing.setTiming("a", TimingShift::absolute(0.6, -0.6)), InputError);
-  EXPECT_THROW(c.addCoordinator("swing", 1.0), InputError);
-  EXPECT_THROW(c.addCoordinator("zero", 0.0), InputError);
+  EXPECT_THROW(swing.drive(behaviour("b", 0, bumpPrimitive())), Error);  // same actuator
+  EXPECT_THROW(swing.drive(behaviour("c", 2, bumpPrimitive())), Error);  // out of range
+  EXPECT_THROW(swing.setActivation("nope", 1.0), Error);
+  EXPECT_THROW(swing.setTiming("a", TimingShift::absolute(0.6, -0.6)), Error);
+  EXPECT_THROW(c.addCoordinator("swing", 1.0), Error);
+  EXPECT_THROW(c.addCoordinator("zero", 0.0), Error);
   auto& other = c.addCoordinator("other", 1.0);
   other.modulate("ghost", 2.0);
-  EXPECT_THROW(c.startCoordinator("swing", 0.0), InputError);  // modulates an undriven name
-  EXPECT_THROW(c.startCoordinator("missing", 0.0), InputError);
+  EXPECT_THROW(c.startCoordinator("swing", 0.0), Error);  // modulates an undriven name
+  EXPECT_THROW(c.startCoordinator("missing", 0.0), Error);
 }
 
 }  // namespace

@@ -352,16 +352,16 @@ TEST(NewtonRaphsonLearnerTest, ScalesWeighIndicesOfDifferentUnits) {
 TEST(NewtonRaphsonLearnerTest, RejectsBadInput) {
   LearnerOptions o;
   o.alpha = 0.0;
-  EXPECT_THROW(NewtonRaphsonLearner{o}, InputError);
+  EXPECT_THROW(NewtonRaphsonLearner{o}, Error);
   o = LearnerOptions();
   o.jobs = 0;
-  EXPECT_THROW(NewtonRaphsonLearner{o}, InputError);
+  EXPECT_THROW(NewtonRaphsonLearner{o}, Error);
   o = LearnerOptions();
   o.error_scales = Eigen::Vector3d(1, 1, 1);
   const auto trial = linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero());
   EXPECT_THROW(
       NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), trial),
-      InputError);
+      Error);
   const TrialFunction wrong = [](const Eigen::VectorXd&, const TrialContext&) -> Eigen::VectorXd {
     return Eigen::VectorXd::Zero(5);
   };
@@ -369,7 +369,8 @@ TEST(NewtonRaphsonLearnerTest, RejectsBadInput) {
     NewtonRaphsonLearner(LearnerOptions())
         .learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), wrong);
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::Internal);
     EXPECT_NE(std::string(e.what()).find("5 indices"), std::string::npos) << e.what();
   }
 }

@@ -1,0 +1,92 @@
+#include "robots/robot_semantics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "robots/robot_model.hpp"
+
+namespace mloco::robots {
+namespace {
+
+TEST(RobotSemantics, Gorilla2NamesItsLimbsEndEffectorsPosturesAndMarkers) {
+  const RobotModel model = defaultRobot();
+  const RobotSemantics& s = model.semantics();
+  EXPECT_EQ(s.q(Side::Left, JointRole::Elbow), model.qIndex("l_elbow_joint"));
+  EXPECT_EQ(s.q(Side::Right, JointRole::AnkleRoll), model.qIndex("r_ankle_roll_joint"));
+  for (Side side : {Side::Left, Side::Right})
+    for (EndEffectorKind kind : {EndEffectorKind::Sole, EndEffectorKind::Knuckle, EndEffectorKind::Hook})
+      EXPECT_NE(s.find(kind, side), nullptr) << toString(kind);
+  EXPECT_EQ(s.find(EndEffectorKind::Hook, Side::Left)->link, model.linkIndex("l_gripper"));
+  const Eigen::VectorXd hang = s.apply("hang_right", Eigen::VectorXd::Zero(model.dof()));
+  EXPECT_EQ(hang[model.qIndex("r_shoulder_pitch_joint")], -M_PI);
+  EXPECT_EQ(hang.cwiseAbs().sum(), M_PI);
+  EXPECT_EQ(s.markers().size(), 10u);
+  EXPECT_EQ(s.marker("hand", Side::Left), 0);
+  EXPECT_EQ(s.marker("neck"), 6);
+  double fractions = 0.0;
+  for (const auto& g : s.cogGroups()) fractions += g.fraction * g.segments.size();
+  EXPECT_NEAR(fractions, 1.0, 1e-12);
+}
+
+TEST(RobotSemantics, ArmLengthIsDerivedFromTheModel) {
+  const RobotModel model = defaultRobot();
+  // Shoulder joints at z 0.37, grip point at -0.31 in base_link (robots/gorilla2/README.md).
+  EXPECT_NEAR(model.semantics().armLength(model, Side::Left), 0.68, 1e-9);
+  EXPECT_NEAR(model.semantics().armLength(model, Side::Right), 0.68, 1e-9);
+}
+
+
+core::InputError parseError(const std::string& yaml) {
+  const RobotModel model = defaultRobot();
+  try {
+    RobotSemantics::parse(yaml, "bad.semantics.yaml", model);
+  } catch (const core::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for: " << yaml;
+  return core::InputError("", "", "");
+}
+
+TEST(RobotSemantics, BadFilesNameTheFieldAndTheReason) {
+  struct Case {
+    const char* yaml;
+    const char* field;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"limbs: {left_arm: {side: left, joints: {elbow: no_such_joint}}}", "limbs.left_arm.joints.elbow", "no joint"},
+      {"limbs: {left_arm: {side: up, joints: {}}}", "limbs.left_arm.side", "left or right"},
+      {"limbs: {left_arm: {side: left, joints: {wrist: l_elbow_joint}}}", "limbs.left_arm.joints.wrist", "unknown joint role"},
+      {"limbs: {left_arm: {side: left, joints: {elbow: head_fixed_joint}}}", "limbs.left_arm.joints.elbow", "fixed"},
+      {"end_effectors: [{name: h, kind: claw, side: left, link: l_gripper}]", "end_effectors[0].kind", "hook"},
+      {"end_effectors: [{name: h, kind: hook, side: left, link: nowhere}]", "end_effectors[0].link", "no link"},
+      {"postures: {stand: {l_knee_joint: .nan}}", "postures.stand.l_knee_joint", "finite"},
+      {"tracker: {markers: [{name: m, link: head}], cog: [{fraction: 1, segments: [[m, x]]}]}",
+       "tracker.cog[0].segments[0][1]", "no tracker marker"},
+      {"limbz: {}", "limbz", "did you mean 'limbs'"},
+  };
+  for (const auto& c : cases) {
+    const core::InputError e = parseError(c.yaml);
+    EXPECT_EQ(e.file(), "bad.semantics.yaml");
+    EXPECT_EQ(e.field(), c.field) << c.yaml;
+    EXPECT_NE(e.reason().find(c.reason), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotSemantics, AModeNamesTheMissingRole) {
+  const RobotModel model = defaultRobot();
+  const RobotSemantics none;
+  try {
+    none.requireQ(Side::Left, JointRole::Elbow, "brachiation");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "limbs.left.elbow");
+    EXPECT_NE(e.reason().find("brachiation"), std::string::npos);
+  }
+  EXPECT_THROW(model.semantics().apply("cartwheel", Eigen::VectorXd::Zero(model.dof())), core::InputError);
+}
+
+}  // namespace
+}  // namespace mloco::robots

@@ -9,6 +9,7 @@
 
 #include "core/behaviour_coordinator.hpp"
 #include "core/newton_raphson_learner.hpp"
+#include "locomotion/learning/trial_learning.hpp"
 #include "robots/robot_semantics.hpp"
 
 namespace mloco::core {
@@ -74,25 +75,8 @@ struct CoefficientSpec {
   core::CoefficientRef::Kind kind = core::CoefficientRef::Kind::Activation;
 };
 
-/// Who proposes the coefficients: the paper's Newton-Raphson learner, or a reference optimiser on
-/// the same trials (core/baseline_optimisers.hpp), to compare the trials they need.
-enum class LearningMethod { Newton, FiniteDifference, Evolution };
-
-struct LearningOptions {
-  LearningMethod method = LearningMethod::Newton;
-  core::GradientModel model = core::GradientModel::Affine;
-  bool broyden = false;    ///< learner's rank-one updates between explorations
-  bool backtrack = false;  ///< reject steps that raise the error (core::LearnerOptions)
-  int max_steps = 0;
-  double max_step = 0.0;   ///< trust region per coefficient and step
-  double alpha = 0.0;
-  int max_trials = 0;      ///< trial budget of the reference optimisers
-  double lower = 0.0, upper = 0.0;  ///< coefficient bounds
-  /// Learning ends at the first trial (base or perturbed) that physically catches and holds the
-  /// branch; the learner's own tolerance is only a guard: a small error without a catch is no success.
-  double tolerance = 0.0;
-  int jobs = 1;            ///< trials in parallel (processes); not a file key
-};
+using learning::LearningMethod;
+using learning::LearningOptions;
 
 struct BrachiationParams {
   SwingParams swing;

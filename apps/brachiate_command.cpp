@@ -262,6 +262,10 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["continuous_locomotion_times"] = continuous.locomotion_times;
   report["continuous_ok"] = continuous.caught && continuous.held_at_end;
   report["max_torque_ratio"] = std::max(outcome.final_trial.max_effort_ratio, continuous.max_effort_ratio);
+  report["max_speed_ratio"] = std::max(outcome.final_trial.max_speed_ratio, continuous.max_speed_ratio);
+  report["max_speed_joint"] = outcome.final_trial.max_speed_ratio > continuous.max_speed_ratio
+                                  ? outcome.final_trial.max_speed_joint
+                                  : continuous.max_speed_joint;
   report["wall_time"] = wall;
   report["message"] = outcome.final_trial.message;
   report["continuous_message"] = continuous.message;
@@ -314,6 +318,8 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   for (double t : continuous.locomotion_times) std::printf(" %.3f", t);
   std::printf(" s\n");
   std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
+  std::printf("%-28s %.3f (%s)\n", "max joint rate / limit", report["max_speed_ratio"].get<double>(),
+              report["max_speed_joint"].get<std::string>().c_str());
   std::printf("%-28s %.1f s\n", "wall time", report["wall_time"].get<double>());
   if (!ok && !outcome.final_trial.message.empty())
     std::printf("%-28s %s\n", "message", outcome.final_trial.message.c_str());

@@ -1,5 +1,6 @@
 #include "robots/episode_recording.hpp"
 
+#include "robots/robot_semantics.hpp"
 #include "world/rough_terrain.hpp"
 
 namespace mloco::robots {
@@ -17,10 +18,28 @@ world::RecordedShape toRecorded(const Shape& s, const world::Colour& colour) {
   return r;
 }
 
+/// Per link: 0 left, 1 right, -1 neither: the links a side's role joints move (robot semantics).
+std::vector<int> sideOfLinks(const RobotModel& model) {
+  std::vector<int> side(model.links().size(), -1);
+  for (Side s : {Side::Left, Side::Right})
+    for (int r = 0; r < kJointRoleCount; ++r) {
+      const int q = model.semantics().q(s, static_cast<JointRole>(r));
+      if (q < 0) continue;
+      std::vector<int> stack{model.joints()[model.movableJoints()[q]].child_link};
+      while (!stack.empty()) {
+        const int l = stack.back();
+        stack.pop_back();
+        side[l] = sideIndex(s);
+        for (int j : model.links()[l].child_joints) stack.push_back(model.joints()[j].child_link);
+      }
+    }
+  return side;
+}
+
 /// Left side bluish, right side reddish, trunk and head grey: a viewer tells the hands apart.
-world::Colour colourFor(const std::string& link) {
-  if (link.rfind("l_", 0) == 0) return {0.30f, 0.45f, 0.80f};
-  if (link.rfind("r_", 0) == 0) return {0.80f, 0.35f, 0.30f};
+world::Colour colourFor(int side) {
+  if (side == 0) return {0.30f, 0.45f, 0.80f};
+  if (side == 1) return {0.80f, 0.35f, 0.30f};
   return {0.55f, 0.55f, 0.55f};
 }
 
@@ -45,11 +64,13 @@ world::Recording recordingHeader(const RobotSimulation& sim, double frame_rate) 
     for (double h : grid.heights) hf.heights.push_back(static_cast<float>(h + spec.ground.height));
     r.scene.heightfields.push_back(std::move(hf));
   }
-  for (const auto& link : model.links()) {
+  const std::vector<int> sides = sideOfLinks(model);
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    const Link& link = model.links()[l];
     world::RecordedBody body;
     body.name = link.name;
     const auto& shapes = link.visuals.empty() ? link.collisions : link.visuals;
-    for (const auto& s : shapes) body.shapes.push_back(toRecorded(s, colourFor(link.name)));
+    for (const auto& s : shapes) body.shapes.push_back(toRecorded(s, colourFor(sides[l])));
     r.bodies.push_back(std::move(body));
   }
   for (const auto& m : sim.mocap().markers()) r.marker_names.push_back(m.name);

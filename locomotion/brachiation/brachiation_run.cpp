@@ -192,6 +192,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   for (int k = 0; k < setup_.model->dof(); ++k)
     limits[k] = setup_.model->joints()[setup_.model->movableJoints()[k]].effort;
   double effort = 0.0;
+  Eigen::VectorXd qd(setup_.model->dof());
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& m) {
     const double t = sim_->time();
@@ -201,6 +202,14 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   };
   hooks.after_step = [&](const world::StepResult& step) {
     effort = std::max(effort, sim_->lastTorques().cwiseAbs().cwiseQuotient(limits).maxCoeff());
+    sim_->robot().velocities(qd);
+    for (int k = 0; k < qd.size(); ++k) {
+      const robots::Joint& j = setup_.model->joints()[setup_.model->movableJoints()[k]];
+      if (std::abs(qd[k]) / j.velocity > res.max_speed_ratio) {
+        res.max_speed_ratio = std::abs(qd[k]) / j.velocity;
+        res.max_speed_joint = j.name;
+      }
+    }
     if (step.diverged || !hand) return;
     const auto& frames = sim_->mocap().frames();
     for (; hand_frames < frames.size(); ++hand_frames)

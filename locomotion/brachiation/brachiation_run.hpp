@@ -39,6 +39,8 @@ struct TrialResult {
   double locomotion_time = 0.0;  ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
   double max_effort_ratio = 0.0;
+  double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit over joints and steps
+  std::string max_speed_joint;   ///< where it happened
   bool diverged = false;  ///< the episode ended because the simulation diverged (see message)
   std::string message;
 };

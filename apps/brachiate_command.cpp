@@ -227,6 +227,19 @@ nlohmann::json gapReports(const Learned& l) {
   return per_gap;
 }
 
+/// Why the run did not reach its goal ("" when it did): the first gap not learned, else the
+/// continuous run's failure.
+std::string runMessage(const Learned& l, const br::TrialResult& continuous) {
+  for (std::size_t g = 0; g < l.gaps.size(); ++g)
+    if (!l.gaps[g].learned)
+      return "gap " + std::to_string(g + 1) + " not learned: " + l.gaps[g].final_trial.message;
+  if (!l.later_message.empty()) return l.later_message;
+  if (l.gaps.empty() && !l.outcome.learned) return "gap 1: " + l.outcome.final_trial.message;
+  if (!(continuous.caught && continuous.held_at_end))
+    return "continuous run, gap " + std::to_string(continuous.gaps_done + 1) + ": " + continuous.message;
+  return "";
+}
+
 nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, const Learned& l,
                           const br::TrialResult& continuous, double wall) {
   const br::RunSetup& setup = run.setup();
@@ -255,8 +268,16 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["coefficients"] = vec(L.r);
   report["performance"] = vec(L.p);
   report["error_norm"] = L.error_norm;
-  report["caught"] = outcome.final_trial.caught && outcome.final_trial.held_at_end;
-  report["learned"] = outcome.learned;
+  // The whole run: every gap learned (or tried once with --no-learn) and crossed without stopping.
+  const bool all_learned = o.no_learn ? outcome.learned
+                                      : !l.gaps.empty() && l.later_message.empty() &&
+                                            l.gaps.size() == run.gaps().size() && l.gaps.back().learned;
+  const bool crossed = continuous.caught && continuous.held_at_end;
+  report["caught"] = crossed && outcome.learned;
+  report["learned"] = all_learned;
+  report["gaps_total"] = run.gaps().size();
+  report["first_gap_caught"] = outcome.final_trial.caught && outcome.final_trial.held_at_end;
+  report["first_gap_learned"] = outcome.learned;
   report["locomotion_time"] = outcome.final_trial.locomotion_time;
   report["continuous_gaps_crossed"] = continuous.gaps_done;
   report["continuous_locomotion_times"] = continuous.locomotion_times;
@@ -267,7 +288,8 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
                                   ? outcome.final_trial.max_speed_joint
                                   : continuous.max_speed_joint;
   report["wall_time"] = wall;
-  report["message"] = outcome.final_trial.message;
+  report["message"] = runMessage(l, continuous);
+  report["first_gap_message"] = outcome.final_trial.message;
   report["continuous_message"] = continuous.message;
   report["learner_steps"] = learnerSteps(L);
   report["history"] = stepRows(outcome.steps);
@@ -350,14 +372,18 @@ void writeErrorPlot(const std::filesystem::path& dir, const std::string& style, 
   if (outcome.steps.empty()) return;
   const auto names = br::performanceNames();
   PlotSpec p;
-  p.title = std::string("errors per learning step (") + style + ")";
-  p.x_label = "trials";
+  const auto& last = outcome.steps.back();
+  p.title = std::string("errors per learning step (") + style + ", gap 1): " +
+            (last.grasped ? "caught at step " + std::to_string(last.step) +
+                                (last.step == 0 ? " (the start motion, nothing to learn)" : "")
+                          : std::string("not caught"));
+  p.x_label = "learning step";
   p.y_label = "scaled error e_i / s_i";
   for (int i = 0; i < br::kIndexCount; ++i) {
     Series s;
     s.label = names[i];
     s.markers = true;
-    for (const auto& st : outcome.steps) s.points.emplace_back(st.trials_so_far, st.e[i] / outcome.goal.scales[i]);
+    for (const auto& st : outcome.steps) s.points.emplace_back(st.step, st.e[i] / outcome.goal.scales[i]);
     p.series.push_back(s);
   }
   writePlot(p, (dir / "errors.png").string());

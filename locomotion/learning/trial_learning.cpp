@@ -1,6 +1,7 @@
 #include "locomotion/learning/trial_learning.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <mutex>
 
 #include "core/check.hpp"
@@ -91,9 +92,14 @@ SearchResult learnFromTrials(const Eigen::VectorXd& r0, const Eigen::VectorXd& t
   std::mutex mutex;
   /// Thrown by the trial that succeeds: learning is done.
   struct Succeeded {};
-  const bool fork = options.jobs > 1;
+  // Parallel trials run in children of a server forked now, before the learner starts its threads.
+  std::unique_ptr<core::TrialServer> server;
+  if (options.jobs > 1)
+    server = std::make_unique<core::TrialServer>([&run](const std::vector<double>& r) {
+      return encode(run(Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()))));
+    });
   const auto trial = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
-    const TrialOutcome res = fork ? decode(core::runInChild([&] { return encode(run(r)); })) : run(r);
+    const TrialOutcome res = server ? decode(server->call(std::vector<double>(r.data(), r.data() + r.size()))) : run(r);
     {
       std::lock_guard<std::mutex> lock(mutex);
       out.rows.push_back({ctx, r, res.p, res.success, res.failed});

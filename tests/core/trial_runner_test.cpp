@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <thread>
+#include <unistd.h>
 
 #include "core/errors.hpp"
 
@@ -37,13 +38,45 @@ TEST(TrialRunner, ChildExceptionComesBackWithItsMessage) {
   }
 }
 
-TEST(TrialRunner, SeveralThreadsForkAtOnce) {
-  std::vector<double> out(4, 0.0);
+TEST(TrialRunner, RefusesToForkFromAMultiThreadedProcess) {
+  bool refused = false;
+  std::thread t([&] {
+    try {
+      runInChild([] { return std::vector<double>{}; });
+    } catch (const Error& e) {
+      refused = e.code() == ExitCode::Internal;
+    }
+  });
+  t.join();
+  EXPECT_TRUE(refused);
+}
+
+TEST(TrialServer, ServesSeveralThreadsAtOnceFromTheMemoryItWasForkedWith) {
+  double base = 1.5;  // the server sees this value as it was when it was forked
+  TrialServer server([&base](const std::vector<double>& r) { return std::vector<double>{r[0] * base, -r[0]}; });
+  base = 100.0;
+  std::vector<double> out(8, 0.0);
   std::vector<std::thread> threads;
-  for (int i = 0; i < 4; ++i)
-    threads.emplace_back([&, i] { out[i] = runInChild([i] { return std::vector<double>{i * 1.5}; })[0]; });
+  for (int i = 0; i < 8; ++i) threads.emplace_back([&, i] { out[i] = server.call({double(i)})[0]; });
   for (auto& t : threads) t.join();
-  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(out[i], i * 1.5);
+  for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(out[i], i * 1.5);
+}
+
+TEST(TrialServer, AnExceptionOrADeadChildComesBackAsAnError) {
+  TrialServer server([](const std::vector<double>& r) -> std::vector<double> {
+    if (r[0] > 1.5) ::_exit(3);  // dies without a result
+    if (r[0] > 0.5) throw std::runtime_error("robot fell");
+    return {7.0};
+  });
+  EXPECT_EQ(server.call({0.0}), std::vector<double>{7.0});
+  try {
+    server.call({1.0});
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("robot fell"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(server.call({2.0}), Error);
+  EXPECT_EQ(server.call({0.0}), std::vector<double>{7.0});  // still serving
 }
 
 }  // namespace

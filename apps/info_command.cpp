@@ -9,6 +9,7 @@
 
 #include "apps/command.hpp"
 #include "robots/robot_model.hpp"
+#include "robots/robot_semantics.hpp"
 
 namespace mloco::apps {
 namespace {
@@ -65,6 +66,14 @@ nlohmann::json toJson(const robots::RobotModel& model) {
                    {"bodies", model.bodies().size()},
                    {"total_mass", model.totalMass()},
                    {"standing_height", model.standingHeight()}};
+  const robots::RobotSemantics& sem = model.semantics();
+  out["semantics"] = sem.source();
+  nlohmann::json hooks = nlohmann::json::object();
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    if (sem.find(robots::EndEffectorKind::Hook, side))
+      hooks[robots::sideName(side)] = {{"arm_length", sem.armLength(model, side)},
+                                       {"graspable_radius", sem.graspableRadius(model, side)}};
+  out["hooks"] = hooks;
   return out;
 }
 
@@ -91,6 +100,12 @@ void printTable(const robots::RobotModel& model) {
   std::printf("links %zu, joints %zu, actuated joints %d, bodies after merging %zu\n", model.links().size(),
               model.joints().size(), model.dof(), model.bodies().size());
   std::printf("total mass %.3f kg, standing height %.3f m\n", model.totalMass(), model.standingHeight());
+  const robots::RobotSemantics& sem = model.semantics();
+  std::printf("semantics %s\n", sem.source().empty() ? "(none)" : sem.source().c_str());
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    if (sem.find(robots::EndEffectorKind::Hook, side))
+      std::printf("%s hook: arm length %.3f m, largest graspable branch radius %.4f m\n", robots::sideName(side),
+                  sem.armLength(model, side), sem.graspableRadius(model, side));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
@@ -239,6 +240,25 @@ const RobotSemantics& RobotModel::semantics() const {
 
 void RobotModel::setSemantics(RobotSemantics semantics) {
   semantics_ = std::make_shared<const RobotSemantics>(std::move(semantics));
+}
+
+double RobotSemantics::graspableRadius(const RobotModel& model, Side side) const {
+  const EndEffector* hook = find(EndEffectorKind::Hook, side);
+  if (!hook) return 0.0;
+  const auto poses = model.linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.dof()));
+  const Eigen::Isometry3d X_GW = poses[hook->link].inverse();
+  std::vector<int> links = hook->contact_links;
+  if (hook->finger_link >= 0) links.push_back(hook->finger_link);
+  double behind = -std::numeric_limits<double>::infinity(), ahead = std::numeric_limits<double>::infinity();
+  for (int l : links)
+    for (const Shape& shape : model.links()[l].collisions) {
+      const Eigen::AlignedBox3d b = shapeBounds(shape, X_GW * poses[l] * shape.pose);
+      if (b.min().y() > 0.0 || b.max().y() < 0.0 || b.min().z() > 0.0 || b.max().z() < 0.0) continue;
+      if (b.max().x() <= 0.0) behind = std::max(behind, b.max().x());
+      if (b.min().x() >= 0.0) ahead = std::min(ahead, b.min().x());
+    }
+  if (!std::isfinite(behind) || !std::isfinite(ahead)) return 0.0;
+  return 0.5 * (ahead - behind);
 }
 
 std::string semanticsPathFor(const std::string& urdf_path) {

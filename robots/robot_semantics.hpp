@@ -114,6 +114,11 @@ class RobotSemantics {
 
   /// Shoulder (the arm's first joint) to the hook's grip point at q = 0 [m]; 0 without that arm.
   double armLength(const RobotModel& model, Side side) const;
+  /// The largest branch radius the hook of `side` can enclose [m]: half the opening, along the grip
+  /// frame's x axis at q = 0, between the hand's collision shapes behind the grip point (the palm)
+  /// and in front of it (the open finger), among the shapes that span the grip point in y and z.
+  /// 0 when the side has no hook or the hook has no shape on one side of the grip point.
+  double graspableRadius(const RobotModel& model, Side side) const;
 
  private:
   static RobotSemantics read(const core::YamlNode& root, const RobotModel& model);

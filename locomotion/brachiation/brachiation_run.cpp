@@ -38,6 +38,15 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& m
                              "brachiation needs a hook and a shoulder_yaw joint on each arm (the robot's semantics "
                              "file names them; see robots/gorilla2/README.md)");
   const double span = sem.armLength(model, robots::Side::Left) + sem.armLength(model, robots::Side::Right);
+  const double graspable = std::min(sem.graspableRadius(model, robots::Side::Left),
+                                    sem.graspableRadius(model, robots::Side::Right));
+  for (int k = 0; k < branches; ++k) {
+    const auto& b = w.branches[i0 + k];
+    if (b.radius > graspable)
+      throw core::Error(core::ExitCode::Unreachable,
+                        src + ": branch " + b.name + " has radius " + std::to_string(b.radius) +
+                            " m; the hook encloses at most " + std::to_string(graspable) + " m");
+  }
   std::vector<Gap> gaps;
   for (int k = 0; k + 1 < branches; ++k) {
     const auto& a = w.branches[i0 + k];

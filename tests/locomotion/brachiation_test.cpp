@@ -63,6 +63,9 @@ TEST(PlanGaps, RefusesUnreachableBranchesBeforeAnyTrial) {
   EXPECT_EQ(planError(ladder(1.0, -0.35), 2), core::ExitCode::Unreachable);
   EXPECT_EQ(planError(world::defaultWorld(), 9), core::ExitCode::BadInput);  // only 5 branches
   EXPECT_EQ(planError(ladder(1.15, 0.05), 2), core::ExitCode::Ok);
+  world::WorldSpec thick = world::defaultWorld();
+  thick.branches[1].radius = 0.035;  // a 7 cm branch cannot enter the 4.75 cm hook
+  EXPECT_EQ(planError(thick, 2), core::ExitCode::Unreachable);
 }
 
 /// The designed motion (all coefficients 1) of `style` from the default world's swing snapshot:

@@ -49,6 +49,14 @@ core::InputError parseError(const std::string& yaml) {
   return core::InputError("", "", "");
 }
 
+TEST(RobotSemantics, TheHookEnclosesBranchesUpToHalfItsOpening) {
+  const RobotModel model = defaultRobot();
+  // Palm face 2.0 cm behind the grip point, open finger 2.75 cm in front (README): 4.75 cm.
+  EXPECT_NEAR(model.semantics().graspableRadius(model, Side::Left), 0.02375, 1e-9);
+  EXPECT_NEAR(model.semantics().graspableRadius(model, Side::Right), 0.02375, 1e-9);
+  EXPECT_EQ(RobotSemantics().graspableRadius(model, Side::Left), 0.0);
+}
+
 TEST(RobotSemantics, BadFilesNameTheFieldAndTheReason) {
   struct Case {
     const char* yaml;

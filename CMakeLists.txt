@@ -57,7 +57,7 @@ target_include_directories(mloco_ompl INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(mloco_ompl INTERFACE ${OMPL_LIBRARIES})
 mloco_library(robots mloco::world mloco_urdfdom)
 mloco_embed(mloco_robots gorilla2_urdf ${CMAKE_CURRENT_SOURCE_DIR}/robots/gorilla2/gorilla2.urdf)
-mloco_library(planner mloco::robots mloco_ompl fcl PkgConfig::CAIRO)
+mloco_library(planner mloco::robots mloco_ompl fcl)
 mloco_embed(mloco_planner default_modes ${CMAKE_CURRENT_SOURCE_DIR}/planner/default_modes.yaml)
 mloco_library(locomotion mloco::planner)
 

@@ -1,17 +1,23 @@
-// `mloco plan [--world FILE | --map FILE] --from X,Y --to X,Y [--time-budget S] [--seed N]
-// [--modes FILE] [--resolution M] [--json] [--route OUT.json] [--picture OUT.png|.svg]`: a route with
-// a locomotion mode per stretch (docs/planner.md). Exit codes: 0 found, 6 unreachable (proved),
-// 1 no route within the time budget, 2-4 bad arguments or input files.
+// `mloco plan [--world FILE | --map FILE] (--from X,Y --to X,Y | --queries FILE | --scen FILE [--bucket B])
+// [--time-budget S] [--max-cells N] [--seed N] [--modes FILE] [--resolution M] [--json] [--route OUT.json]
+// [--picture OUT.png|.svg]`: routes with a locomotion mode per stretch (docs/planner.md). Exit codes:
+// 0 found, 6 unreachable (proved), 1 no route within the time budget, 2-4 bad arguments or input files.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "apps/command.hpp"
+#include "apps/route_picture.hpp"
 #include "core/errors.hpp"
-#include "planner/route_picture.hpp"
 #include "planner/route_planner.hpp"
 #include "world/map_import.hpp"
 #include "world/world_file.hpp"
@@ -19,19 +25,37 @@
 namespace mloco::apps {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+constexpr double kMaxTimeBudget = 86400.0;  // [s]
+constexpr double kDefaultResolution = 0.1;  // [m] for worlds
+
 struct PlanOptions {
   std::string world;
   std::string map;
   std::string from;
   std::string to;
+  std::string queries;
+  std::string scen;
+  int bucket = -1;
   double time_budget = 1.0;
+  std::int64_t max_cells = world::limits::kDefaultMaxCells;
   std::uint32_t seed = 1;
   std::string modes;
-  double resolution = 0.1;
+  double resolution = kDefaultResolution;
+  bool resolution_given = false;
   bool json = false;
   std::string route;
   std::string picture;
 };
+
+/// One problem: endpoints, and for a scenario its optimal length [m].
+struct Query {
+  Eigen::Vector2d from{0.0, 0.0};
+  Eigen::Vector2d to{0.0, 0.0};
+  std::optional<world::MovingAiScenario> scenario;
+};
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 Eigen::Vector2d parsePoint(const std::string& text, const std::string& option) {
   std::istringstream ss(text);
@@ -40,6 +64,81 @@ Eigen::Vector2d parsePoint(const std::string& text, const std::string& option) {
   if (!(ss >> x >> comma >> y) || comma != ',' || !(ss >> std::ws).eof() || !std::isfinite(x) || !std::isfinite(y))
     throw core::Error(core::ExitCode::Usage, option + ": expected X,Y in metres, found '" + text + "'");
   return {x, y};
+}
+
+void checkOptions(const PlanOptions& o) {
+  auto usage = [](const std::string& m) { throw core::Error(core::ExitCode::Usage, m); };
+  if (!(o.time_budget > 0.0 && o.time_budget <= kMaxTimeBudget))
+    usage("--time-budget: must be > 0 and at most " + std::to_string(int(kMaxTimeBudget)) + " [s]");
+  if (!(o.resolution >= world::limits::kMinResolution && o.resolution <= world::limits::kMaxResolution))
+    usage("--resolution: must lie in [0.001, 1000] m");
+  if (o.resolution_given && !o.map.empty() && std::filesystem::path(o.map).extension() != ".map")
+    usage("--resolution: a raster map's header fixes its resolution; --resolution applies to worlds and .map files");
+  if (o.max_cells < 1 || o.max_cells > world::limits::kMaxCellsLimit)
+    usage("--max-cells: must lie in [1, " + std::to_string(world::limits::kMaxCellsLimit) + "]");
+  const int sources = int(!o.from.empty() || !o.to.empty()) + int(!o.queries.empty()) + int(!o.scen.empty());
+  if (sources != 1) usage("give either --from and --to, or --queries FILE, or --scen FILE");
+  if (!o.from.empty() != !o.to.empty()) usage("--from and --to go together");
+  if (o.bucket >= 0 && o.scen.empty()) usage("--bucket: needs --scen");
+  if (!o.scen.empty() && !o.world.empty()) usage("--scen: plans on a Moving AI map (--map), not a world");
+  if ((!o.queries.empty() || !o.scen.empty()) && (!o.route.empty() || !o.picture.empty()))
+    usage("--route and --picture draw one route: give --from and --to");
+}
+
+std::vector<Query> readQueries(const std::string& path) {
+  core::requireReadableFile(path);
+  std::ifstream in(path);
+  std::vector<Query> out;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream ss(line);
+    std::string a, b, rest;
+    if (!(ss >> a)) continue;
+    if (!(ss >> b) || (ss >> rest))
+      throw core::InputError(path, "line " + std::to_string(n), "expected 'X,Y X,Y' (from, to in metres)");
+    try {
+      out.push_back({parsePoint(a, "from"), parsePoint(b, "to"), std::nullopt});
+    } catch (const core::Error& e) {
+      throw core::InputError(path, "line " + std::to_string(n), e.what());
+    }
+    if (out.size() > 1000000) throw core::InputError(path, "", "more than 1000000 queries");
+  }
+  if (out.empty()) throw core::InputError(path, "", "holds no query (one 'X,Y X,Y' per line)");
+  return out;
+}
+
+std::vector<Query> scenarioQueries(const PlanOptions& o, const world::EnvironmentMap& map) {
+  std::vector<Query> out;
+  for (const auto& s : world::loadMovingAiScenarios(o.scen)) {
+    if (o.bucket >= 0 && s.bucket != o.bucket) continue;
+    if (s.width != map.sizeX() || s.height != map.sizeY())
+      throw core::InputError(o.scen, "map", "scenario for a " + std::to_string(s.width) + "x" +
+                                                std::to_string(s.height) + " map, the map is " +
+                                                std::to_string(map.sizeX()) + "x" + std::to_string(map.sizeY()));
+    for (const Eigen::Vector2i& c : {s.start, s.goal})
+      if (c.x() < 0 || c.y() < 0 || c.x() >= s.width || c.y() >= s.height)
+        throw core::InputError(o.scen, "bucket " + std::to_string(s.bucket), "cell outside the map");
+    out.push_back({world::movingAiCellCenter(map, s.start.x(), s.start.y()),
+                   world::movingAiCellCenter(map, s.goal.x(), s.goal.y()), s});
+  }
+  if (out.empty()) throw core::InputError(o.scen, "", "holds no scenario" + std::string(o.bucket >= 0 ? " in that bucket" : ""));
+  return out;
+}
+
+// The scenario file's map, relative to the scenario file, when --map is not given.
+std::string scenarioMap(const PlanOptions& o) {
+  if (!o.map.empty()) return o.map;
+  const auto scenarios = world::loadMovingAiScenarios(o.scen);
+  if (scenarios.empty()) throw core::InputError(o.scen, "", "holds no scenario");
+  return (std::filesystem::path(o.scen).parent_path() / scenarios.front().map).string();
+}
+
+world::EnvironmentMap loadMap(const PlanOptions& o) {
+  const std::string map = o.scen.empty() ? o.map : scenarioMap(o);
+  if (!map.empty()) return world::loadMapFile(map, o.max_cells, o.resolution_given ? o.resolution : 1.0);
+  const world::WorldSpec w = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
+  return world::EnvironmentMap::fromWorld(w, o.resolution, o.max_cells);
 }
 
 std::string fmt(const char* f, double a, double b) {
@@ -69,50 +168,172 @@ void printTable(const planner::PlanResult& r) {
               route.travelTime(), route.transitionTime(), route.transitions.size(), route.totalTime());
 }
 
-int runPlan(const PlanOptions& o) {
-  const Eigen::Vector2d from = parsePoint(o.from, "--from");
-  const Eigen::Vector2d to = parsePoint(o.to, "--to");
-  if (!(o.time_budget > 0.0)) throw core::Error(core::ExitCode::Usage, "--time-budget: must be > 0 [s]");
-  world::EnvironmentMap map = !o.map.empty()
-                                  ? world::loadMapFile(o.map)
-                                  : world::EnvironmentMap::fromWorld(
-                                        o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world),
-                                        o.resolution);
-  const planner::ModeSet modes = o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
-  planner::RoutePlanner planner(map, modes);
-  planner::PlanRequest req;
-  req.from = from;
-  req.to = to;
-  req.time_budget = o.time_budget;
-  req.seed = o.seed;
-  const planner::PlanResult r = planner.plan(req);
+int exitCodeOf(planner::PlanResult::Status s) {
+  switch (s) {
+    case planner::PlanResult::Status::Found: return int(core::ExitCode::Ok);
+    case planner::PlanResult::Status::Unreachable: return int(core::ExitCode::Unreachable);
+    case planner::PlanResult::Status::Timeout: break;
+  }
+  return int(core::ExitCode::Failure);
+}
+
+nlohmann::json resultJson(const planner::PlanResult& r, double preparation_time) {
+  nlohmann::json j = {{"status", planner::statusName(r.status)},
+                      {"preparation_time", preparation_time},
+                      {"planning_time", r.planning_time},
+                      {"first_solution_time", r.first_solution_time},
+                      {"lattice_weight", r.lattice_weight},
+                      {"expansions", r.expansions}};
+  if (r.status == planner::PlanResult::Status::Found) j["route"] = planner::routeToJson(r.route);
+  // Only a proof of unreachability has a closest point; a timeout knows none.
+  if (r.status == planner::PlanResult::Status::Unreachable)
+    j["closest"] = {{"point", {r.closest.x(), r.closest.y()}}, {"distance_to_goal", r.closest_distance}};
+  return j;
+}
+
+int reportOne(const PlanOptions& o, const world::EnvironmentMap& map, const planner::ModeSet& modes,
+              const Query& q, const planner::PlanResult& r, double preparation_time) {
   std::vector<std::string> names;
   for (const auto& m : modes.modes) names.push_back(m.name);
   const bool found = r.status == planner::PlanResult::Status::Found;
   if (found && !o.route.empty()) planner::writeRouteJson(r.route, o.route);
-  if (!o.picture.empty()) planner::writeRoutePicture(map, found ? &r.route : nullptr, names, o.picture);
+  if (!o.picture.empty()) {
+    RouteMarkers markers{q.from, q.to, std::nullopt};
+    if (r.status == planner::PlanResult::Status::Unreachable) markers.closest = r.closest;
+    writeRoutePicture(map, found ? &r.route : nullptr, names, markers, o.picture);
+  }
   if (o.json) {
-    nlohmann::json j = {{"status", planner::statusName(r.status)},
-                        {"planning_time", r.planning_time},
-                        {"first_solution_time", r.first_solution_time},
-                        {"lattice_weight", r.lattice_weight},
-                        {"expansions", r.expansions}};
-    if (found) j["route"] = planner::routeToJson(r.route);
-    else j["closest"] = {{"point", {r.closest.x(), r.closest.y()}}, {"distance_to_goal", r.closest_distance}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << resultJson(r, preparation_time).dump(2) << "\n";
   } else if (found) {
     printTable(r);
   } else if (r.status == planner::PlanResult::Status::Unreachable) {
     std::printf("unreachable: no route from (%.2f, %.2f) to (%.2f, %.2f) for these modes (proved in %.3f s)\n",
-                from.x(), from.y(), to.x(), to.y(), r.planning_time);
+                q.from.x(), q.from.y(), q.to.x(), q.to.y(), r.planning_time);
     std::printf("closest reachable point: (%.2f, %.2f), %.2f m from the goal\n", r.closest.x(), r.closest.y(),
                 r.closest_distance);
   } else {
     std::printf("no route found within the time budget of %.3f s\n", o.time_budget);
   }
-  if (found) return int(core::ExitCode::Ok);
-  return int(r.status == planner::PlanResult::Status::Unreachable ? core::ExitCode::Unreachable
-                                                                  : core::ExitCode::Failure);
+  return exitCodeOf(r.status);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, std::size_t(std::ceil(p * double(v.size())) - 1.0));
+  return v[i];
+}
+
+int reportMany(const PlanOptions& o, const std::vector<Query>& queries, const std::vector<planner::PlanResult>& results,
+               double resolution, double preparation_time) {
+  nlohmann::json list = nlohmann::json::array();
+  std::vector<double> times, ratios;
+  int found = 0, unreachable = 0, timeout = 0;
+  if (!o.json)
+    std::printf("%5s %-24s %-24s %-11s %10s %10s %7s %9s\n", "#", "from [m]", "to [m]", "status", "length [m]",
+                "optimal", "ratio", "time [ms]");
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Query& q = queries[i];
+    const planner::PlanResult& r = results[i];
+    const bool ok = r.status == planner::PlanResult::Status::Found;
+    found += ok;
+    unreachable += r.status == planner::PlanResult::Status::Unreachable;
+    timeout += r.status == planner::PlanResult::Status::Timeout;
+    times.push_back(r.planning_time);
+    nlohmann::json j = {{"from", {q.from.x(), q.from.y()}}, {"to", {q.to.x(), q.to.y()}},
+                        {"status", planner::statusName(r.status)}, {"planning_time", r.planning_time}};
+    double optimal = std::nan(""), ratio = std::nan("");
+    if (q.scenario) {
+      optimal = q.scenario->optimal_length * resolution;
+      j["bucket"] = q.scenario->bucket;
+      j["optimal_length"] = optimal;
+    }
+    if (ok) {
+      j["length"] = r.route.length();
+      j["time"] = r.route.totalTime();
+      if (optimal > 0.0) {
+        ratio = r.route.length() / optimal;
+        ratios.push_back(ratio);
+        j["ratio"] = ratio;
+      }
+    }
+    if (r.status == planner::PlanResult::Status::Unreachable)
+      j["closest"] = {{"point", {r.closest.x(), r.closest.y()}}, {"distance_to_goal", r.closest_distance}};
+    list.push_back(j);
+    if (!o.json)
+      std::printf("%5zu %-24s %-24s %-11s %10.2f %10.2f %7.4f %9.2f\n", i + 1,
+                  fmt("(%.2f, %.2f)", q.from.x(), q.from.y()).c_str(), fmt("(%.2f, %.2f)", q.to.x(), q.to.y()).c_str(),
+                  planner::statusName(r.status), ok ? r.route.length() : std::nan(""), optimal, ratio,
+                  1e3 * r.planning_time);
+  }
+  const nlohmann::json summary = {
+      {"queries", queries.size()}, {"found", found}, {"unreachable", unreachable}, {"timeout", timeout},
+      {"preparation_time", preparation_time},
+      {"planning_time_median", percentile(times, 0.5)}, {"planning_time_p95", percentile(times, 0.95)},
+      {"ratio_median", ratios.empty() ? nlohmann::json() : nlohmann::json(percentile(ratios, 0.5))},
+      {"ratio_max", ratios.empty() ? nlohmann::json() : nlohmann::json(percentile(ratios, 1.0))}};
+  if (o.json) {
+    std::cout << nlohmann::json{{"summary", summary}, {"queries", list}}.dump(2) << "\n";
+  } else {
+    std::printf("summary: %zu queries, %d found, %d unreachable, %d timeout; preparation %.1f ms; planning median "
+                "%.2f ms, p95 %.2f ms",
+                queries.size(), found, unreachable, timeout, 1e3 * preparation_time, 1e3 * percentile(times, 0.5),
+                1e3 * percentile(times, 0.95));
+    if (!ratios.empty())
+      std::printf("; length / optimal median %.4f, max %.4f", percentile(ratios, 0.5), percentile(ratios, 1.0));
+    std::printf("\n");
+  }
+  if (timeout > 0) return int(core::ExitCode::Failure);
+  return unreachable > 0 ? int(core::ExitCode::Unreachable) : int(core::ExitCode::Ok);
+}
+
+planner::PlanResult timedOut(double elapsed) {
+  planner::PlanResult r;
+  r.status = planner::PlanResult::Status::Timeout;
+  r.planning_time = elapsed;
+  return r;
+}
+
+int runPlan(const PlanOptions& o) {
+  const Clock::time_point t0 = Clock::now();
+  checkOptions(o);
+  std::vector<Query> queries;
+  if (!o.from.empty()) queries.push_back({parsePoint(o.from, "--from"), parsePoint(o.to, "--to"), std::nullopt});
+  if (!o.queries.empty()) queries = readQueries(o.queries);
+  const planner::ModeSet modes = o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
+  const world::EnvironmentMap map = loadMap(o);
+  if (!o.scen.empty()) queries = scenarioQueries(o, map);
+  // Cheap endpoint checks before the heavy preparation.
+  for (const Query& q : queries) {
+    planner::requireEndpointCell(map, q.from, "from");
+    planner::requireEndpointCell(map, q.to, "to");
+  }
+  // One query: the budget covers everything from here on, preparation included. Many: preparation
+  // gets one budget, each query its own.
+  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(o.time_budget));
+  std::unique_ptr<planner::RoutePlanner> planner;
+  const Clock::time_point prep0 = Clock::now();
+  try {
+    planner = std::make_unique<planner::RoutePlanner>(map, modes, [deadline] { return Clock::now() >= deadline; });
+  } catch (const planner::PreparationCancelled&) {
+    if (queries.size() == 1) return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), seconds(prep0));
+    throw;
+  }
+  const double preparation_time = seconds(prep0);
+  std::vector<planner::PlanResult> results;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    planner::PlanRequest req;
+    req.from = queries[i].from;
+    req.to = queries[i].to;
+    req.seed = o.seed;
+    req.time_budget = queries.size() == 1 ? std::chrono::duration<double>(deadline - Clock::now()).count()
+                                          : o.time_budget;
+    results.push_back(req.time_budget > 0.0 ? planner->plan(req) : timedOut(seconds(t0)));
+  }
+  if (queries.size() == 1 && o.queries.empty() && o.scen.empty())
+    return reportOne(o, map, modes, queries.front(), results.front(), preparation_time);
+  return reportMany(o, queries, results, map.resolution(), preparation_time);
 }
 
 }  // namespace
@@ -123,16 +344,26 @@ void addPlanCommand(CLI::App& app, CommandList& commands) {
   auto* world = sub->add_option("--world", o->world, "World file (default: the embedded default world)");
   auto* map = sub->add_option("--map", o->map, "Map file: Moving AI .map or raster .yaml (docs/map-format.md)");
   world->excludes(map);
-  sub->add_option("--from", o->from, "Start X,Y [m]")->required();
-  sub->add_option("--to", o->to, "Goal X,Y [m]")->required();
-  sub->add_option("--time-budget", o->time_budget, "Planning time limit [s] (default 1)");
+  sub->add_option("--from", o->from, "Start X,Y [m]");
+  sub->add_option("--to", o->to, "Goal X,Y [m]");
+  sub->add_option("--queries", o->queries, "File of queries, one 'X,Y X,Y' (from, to [m]) per line");
+  sub->add_option("--scen", o->scen, "Moving AI scenario file (.scen); its map unless --map is given");
+  sub->add_option("--bucket", o->bucket, "Only this bucket of the scenario file");
+  sub->add_option("--time-budget", o->time_budget,
+                  "Time limit [s] (default 1): map preparation plus planning for one query; with --queries or "
+                  "--scen, preparation and each query");
+  sub->add_option("--max-cells", o->max_cells, "Largest map accepted [cells] (default 4194304 = 2048 x 2048)");
   sub->add_option("--seed", o->seed, "Seed of the randomised refinement (default 1)");
   sub->add_option("--modes", o->modes, "Mode models YAML (default: planner/default_modes.yaml)");
-  sub->add_option("--resolution", o->resolution, "Cell size when rasterising a world [m] (default 0.1)");
+  auto* resolution =
+      sub->add_option("--resolution", o->resolution, "Cell size [m] of a rasterised world (default 0.1) or a .map (default 1)");
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
   sub->add_option("--route", o->route, "Write the route as JSON to this file");
   sub->add_option("--picture", o->picture, "Draw map and route to this .png or .svg file");
-  commands.push_back({sub, [o]() { return runPlan(*o); }});
+  commands.push_back({sub, [o, resolution]() {
+                        o->resolution_given = resolution->count() > 0;
+                        return runPlan(*o);
+                      }});
 }
 
 }  // namespace mloco::apps

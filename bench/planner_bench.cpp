@@ -191,7 +191,7 @@ void BM_FclFootprintChecks(benchmark::State& state) {
   std::size_t i = 0, hits = 0;
   for (auto _ : state) {
     const auto& p = poses[i++ % poses.size()];
-    hits += f.planner.checker().fclCollides(mode, p.x(), p.y(), p.z());
+    hits += f.planner.checker().referenceCollides(mode, p.x(), p.y(), p.z());
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["collision_fraction"] = double(hits) / double(state.iterations());

@@ -36,7 +36,8 @@ std::vector<double> headingsOf(const Eigen::Vector2d& d) {
 
 }  // namespace
 
-std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const std::vector<int>& ground_modes) {
+std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const std::vector<int>& ground_modes,
+                                        const StopFn& stop) {
   const auto& map = checker.map();
   const int cells = map.cellCount();
   const double r = map.resolution();
@@ -48,7 +49,8 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
     // Every step midpoint lies within half a cell diagonal of the cell centre.
     const double roomy = checker.modes().modes[m].footprint.circumRadius() + 0.5 * M_SQRT2 * r;
     std::uint16_t* s = steps.data() + std::size_t(gi) * cells;
-    for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int iy = 0; iy < map.sizeY(); ++iy) {
+      pollStop(stop);
       for (int ix = 0; ix < map.sizeX(); ++ix) {
         const int c = map.linear(ix, iy);
         if (!checker.cellPassable(m, ix, iy)) continue;
@@ -61,8 +63,10 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
         for (int h = 0; h < 4; ++h)
           if (!checker.footprintCollides(m, p.x(), p.y(), h * M_PI / 4)) s[c] |= std::uint16_t(1u << (8 + h));
       }
+    }
     // Each undirected step once, from the cell to its east, north-east, north and north-west neighbour.
-    for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int iy = 0; iy < map.sizeY(); ++iy) {
+      pollStop(stop);
       for (int ix = 0; ix < map.sizeX(); ++ix) {
         const int c = map.linear(ix, iy);
         for (int d = 0; d < 4; ++d) {
@@ -80,6 +84,7 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
           s[n] |= std::uint16_t(1u << (d + 4));
         }
       }
+    }
   }
   return steps;
 }

@@ -22,7 +22,9 @@ namespace mloco::planner {
 /// footprint free at heading d at both cell centres and midway); bit 8 + h (h = 0..3) = the footprint is
 /// free at the cell centre at heading h x 45 degrees, and so at h + 4 too (box and cylinder footprints
 /// are symmetric under a half turn). Cells a mode cannot pass have no bits.
-std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const std::vector<int>& ground_modes);
+/// `stop` is polled per map row (PreparationCancelled when it fires).
+std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const std::vector<int>& ground_modes,
+                                        const StopFn& stop = {});
 
 class LatticeHeuristic {
  public:

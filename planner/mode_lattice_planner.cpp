@@ -53,13 +53,14 @@ std::vector<int> modesOfKind(const ModeSet& modes, ModeModel::Kind kind) {
 
 }  // namespace
 
-ModeLattice::ModeLattice(const ValidityChecker& checker)
+ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
     : checker_(checker),
       map_(checker.map()),
       ground_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Ground)),
       branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
-      steps_(latticeSteps(checker, ground_modes_)),
+      steps_(latticeSteps(checker, ground_modes_, stop)),
       heuristic_(checker, ground_modes_, steps_) {
+  pollStop(stop);
   cells_ = map_.cellCount();
   node_count_ = int(ground_modes_.size()) * cells_;
   ground_nodes_ = node_count_;
@@ -73,7 +74,7 @@ ModeLattice::ModeLattice(const ValidityChecker& checker)
           grasp_by_cell_[map_.linear(cell->x(), cell->y())].emplace_back(bi, k);
     node_count_ += int(net.points.size());
   }
-  forbidden_.assign(node_count_, 0);
+  forbidden_.assign(std::size_t(node_count_) + 1, 0);  // + the goal node, never forbidden
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
   class_.assign(cells_, -1);
   for (int iy = 0; iy < map_.sizeY(); ++iy)
@@ -128,7 +129,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
   auto isClosed = [&](int v) { return stamp_[v] == closed; };
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, Later> open;
   auto relax = [&](int v, double cost, int u, int dir) {
-    if (forbidden_[v] && v != goal_node) return;
+    if (v != goal_node && forbidden_[v]) return;
     if (stamp_[v] < reached) {
       stamp_[v] = reached;
       g_[v] = kInf;
@@ -162,7 +163,9 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     if (checker_.motionValid(a, b)) goal_link[gi] = checker_.motionCost(a, b);
   }
   const double r = map_.resolution();
-  double best_distance = kInf;
+  // The start itself is reached: the closest point is never a made-up one.
+  double best_distance = (from - to).norm();
+  result.closest = from;
   while (!open.empty()) {
     const int u = open.top().node;
     open.pop();

@@ -32,7 +32,8 @@ class ModeLattice {
     std::size_t expansions = 0;
   };
 
-  explicit ModeLattice(const ValidityChecker& checker);
+  /// Builds the step table and the heuristic's tables; `stop` is polled (PreparationCancelled).
+  explicit ModeLattice(const ValidityChecker& checker, const StopFn& stop = {});
   /// Fastest route from `from` to `to` (any mode at either end); `stop` is polled during the search.
   /// `weight` > 1 inflates the heuristic (weighted A*): fewer expansions, a route at most `weight`
   /// times the lattice optimum. Unreachability is proved at any weight (the search is exhaustive).

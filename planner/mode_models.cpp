@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
@@ -13,28 +14,53 @@ namespace {
 
 using world::TerrainClass;
 
+// Documented physical ranges (docs/planner.md): values outside them are refused, so that no cost,
+// footprint or grasp spacing underflows or overflows downstream.
+constexpr double kMinLength = 1e-3, kMaxLength = 100.0;  // [m]
+constexpr double kMinSpeed = 1e-3, kMaxSpeed = 100.0;    // [m/s]
+constexpr double kMaxTime = 1e6;                         // [s]
+
+double checkRange(const core::YamlNode& node, double v, double lo, double hi, const char* unit) {
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream ss;
+    ss << "must lie in [" << lo << ", " << hi << "] " << unit << ", found " << v;
+    node.fail(ss.str());
+  }
+  return v;
+}
+
+double ranged(const core::YamlNode& node, const char* key, double v, double lo, double hi, const char* unit) {
+  return node.has(key) ? checkRange(node.at(key), v, lo, hi, unit) : v;
+}
+
+// A speed: 0 (cannot go there) or within [kMinSpeed, kMaxSpeed].
+double speedOf(const core::YamlNode& speed, const char* key) {
+  const double v = speed.nonNegative(key, 0.0);
+  return v == 0.0 ? 0.0 : ranged(speed, key, v, kMinSpeed, kMaxSpeed, "m/s (or 0: cannot go there)");
+}
+
 Footprint parseFootprint(const core::YamlNode& node) {
   node.allowKeys({"shape", "length", "width", "radius", "height"});
   Footprint f;
   const std::string shape = node.at("shape").asString();
   if (shape == "box") {
     f.shape = Footprint::Shape::Box;
-    f.length = node.at("length").asPositive();
-    f.width = node.at("width").asPositive();
+    f.length = checkRange(node.at("length"), node.at("length").asPositive(), kMinLength, kMaxLength, "m");
+    f.width = checkRange(node.at("width"), node.at("width").asPositive(), kMinLength, kMaxLength, "m");
     if (node.has("radius")) node.at("radius").fail("a box has length and width, not a radius");
   } else if (shape == "cylinder") {
     f.shape = Footprint::Shape::Cylinder;
-    f.radius = node.at("radius").asPositive();
+    f.radius = checkRange(node.at("radius"), node.at("radius").asPositive(), kMinLength, kMaxLength, "m");
     if (node.has("length") || node.has("width")) node.fail("a cylinder has a radius, not length/width");
   } else {
     node.at("shape").fail("expected 'box' or 'cylinder', found '" + shape + "'");
   }
-  f.height = node.positive("height", 1.0);
+  f.height = ranged(node, "height", node.positive("height", 1.0), kMinLength, kMaxLength, "m");
   return f;
 }
 
 ModeModel parseMode(const core::YamlNode& node) {
-  node.allowKeys({"name", "kind", "footprint", "speed", "max_slope", "max_step", "branch_speed", "reach",
+  node.allowKeys({"name", "kind", "footprint", "margin", "speed", "max_slope", "max_step", "branch_speed", "reach",
                   "grasp_height", "grasp_spacing"});
   ModeModel m;
   m.name = node.at("name").asString();
@@ -43,34 +69,49 @@ ModeModel parseMode(const core::YamlNode& node) {
   else if (kind == "branch") m.kind = ModeModel::Kind::Branch;
   else node.at("kind").fail("expected 'ground' or 'branch', found '" + kind + "'");
   m.footprint = parseFootprint(node.at("footprint"));
+  m.margin = ranged(node, "margin", node.nonNegative("margin", 0.05), 0.0, 10.0, "m");
   if (m.kind == ModeModel::Kind::Ground) {
     for (const char* key : {"branch_speed", "reach", "grasp_height", "grasp_spacing"})
       if (node.has(key)) node.at(key).fail("only a branch mode has this field");
     const core::YamlNode speed = node.at("speed");
     speed.allowKeys({"ground", "rough", "water"});
-    m.speed[int(TerrainClass::Ground)] = speed.nonNegative("ground", 0.0);
-    m.speed[int(TerrainClass::Rough)] = speed.nonNegative("rough", 0.0);
-    m.speed[int(TerrainClass::Water)] = speed.nonNegative("water", 0.0);
+    m.speed[int(TerrainClass::Ground)] = speedOf(speed, "ground");
+    m.speed[int(TerrainClass::Rough)] = speedOf(speed, "rough");
+    m.speed[int(TerrainClass::Water)] = speedOf(speed, "water");
     if (m.topSpeed() <= 0.0) speed.fail("a ground mode needs a speed > 0 on some terrain class");
     m.max_slope = node.positive("max_slope", 0.5);
     if (m.max_slope >= M_PI / 2) node.at("max_slope").fail("must be below pi/2 [rad]");
-    m.max_step = node.positive("max_step", 0.1);
+    m.max_step = ranged(node, "max_step", node.positive("max_step", 0.1), 0.0, kMaxLength, "m");
   } else {
     for (const char* key : {"speed", "max_slope", "max_step"})
       if (node.has(key)) node.at(key).fail("a branch mode has branch_speed and reach instead");
-    m.branch_speed = node.at("branch_speed").asPositive();
-    m.reach = node.at("reach").asPositive();
+    m.branch_speed =
+        checkRange(node.at("branch_speed"), node.at("branch_speed").asPositive(), kMinSpeed, kMaxSpeed, "m/s");
+    m.reach = checkRange(node.at("reach"), node.at("reach").asPositive(), kMinLength, kMaxLength, "m");
     const core::YamlNode range = node.at("grasp_height");
     const Eigen::Vector2d g = range.asVec2();
-    if (!(g.x() >= 0.0 && g.x() <= g.y())) range.fail("expected [min, max] with 0 <= min <= max [m]");
+    if (!(g.x() >= 0.0 && g.x() <= g.y() && g.y() <= kMaxLength))
+      range.fail("expected [min, max] with 0 <= min <= max <= 100 [m]");
     m.grasp_min = g.x();
     m.grasp_max = g.y();
-    m.grasp_spacing = node.positive("grasp_spacing", 0.25);
+    m.grasp_spacing =
+        ranged(node, "grasp_spacing", node.positive("grasp_spacing", 0.25), kMinLength, kMaxLength, "m");
   }
   return m;
 }
 
 }  // namespace
+
+Footprint Footprint::inflated(double margin) const {
+  Footprint f = *this;
+  if (shape == Shape::Box) {
+    f.length += 2.0 * margin;
+    f.width += 2.0 * margin;
+  } else {
+    f.radius += margin;
+  }
+  return f;
+}
 
 double Footprint::circumRadius() const {
   return shape == Shape::Box ? 0.5 * std::hypot(length, width) : radius;
@@ -126,7 +167,7 @@ ModeSet ModeSet::fromYaml(const core::YamlNode& root) {
         if (t.to < 0) item.at("to").fail("no mode named '" + to + "'");
         if (t.from == t.to) item.fail("a transition needs two different modes");
         if (set.transition(t.from, t.to)) item.fail("transition " + from + " -> " + to + " is defined twice");
-        t.time = item.at("time").asNonNegative();
+        t.time = checkRange(item.at("time"), item.at("time").asNonNegative(), 0.0, kMaxTime, "s");
         const core::YamlNode on = item.at("on");
         if (!on.isSequence() || on.size() == 0) on.fail("expected a non-empty list of terrain classes");
         for (const auto& c : on.items()) {

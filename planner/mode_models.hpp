@@ -28,6 +28,8 @@ struct Footprint {
   double halfWidth() const { return shape == Shape::Box ? 0.5 * width : radius; }
   /// Radius of the smallest circle about the centre that contains the footprint [m].
   double circumRadius() const;
+  /// This footprint grown by `margin` [m] on every side (a box: length and width + 2 margin).
+  Footprint inflated(double margin) const;
 };
 
 struct ModeModel {
@@ -39,6 +41,8 @@ struct ModeModel {
   std::array<double, world::kTerrainClassCount> speed{};
   double max_slope = 0.5;  ///< [rad]
   double max_step = 0.1;   ///< largest height change between neighbouring cells [m]
+  /// Clearance a route keeps from obstacles and walls [m]: the footprint is grown by it when checked.
+  double margin = 0.05;
   // Branch modes:
   double branch_speed = 0.0;   ///< along the branch network [m/s]
   double reach = 0.0;          ///< largest distance between consecutive grasps [m]

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/errors.hpp"
+#include "world/recording.hpp"
 
 namespace mloco::planner {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A planned route as a value: stretches each covered in one locomotion mode, and the mode changes
-// between them. Written as JSON (routeToJson) and drawn by route_picture.hpp.
+// between them. Written as JSON (routeToJson) and drawn by apps/route_picture.hpp.
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>

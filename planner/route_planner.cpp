@@ -54,18 +54,17 @@ struct RoutePlanner::Impl {
   std::unique_ptr<ModeLattice> lattice;
 };
 
-RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes)
-    : checker_(std::make_unique<ValidityChecker>(map, modes)), impl_(std::make_unique<Impl>()) {
+RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
+    : checker_(std::make_unique<ValidityChecker>(map, modes, stop)), impl_(std::make_unique<Impl>()) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   impl_->si = makeSpaceInformation(*checker_);
   impl_->objective = std::make_shared<TravelTimeObjective>(impl_->si, *checker_);
-  impl_->lattice = std::make_unique<ModeLattice>(*checker_);
+  impl_->lattice = std::make_unique<ModeLattice>(*checker_, stop);
 }
 
 RoutePlanner::~RoutePlanner() = default;
 
-void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
-  const auto& map = checker_->map();
+void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p, const std::string& field) {
   const auto cell = map.cellAt(p);
   if (!cell) {
     const world::Rect b = map.bounds();
@@ -80,6 +79,12 @@ void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& fi
   if (c == world::TerrainClass::Obstacle || c == world::TerrainClass::OutOfBounds)
     throw core::InputError(map.source, field,
                            "point " + point(p) + " lies in an obstacle (" + world::terrainClassName(c) + " cell)");
+}
+
+void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
+  const auto& map = checker_->map();
+  requireEndpointCell(map, p, field);
+  const world::TerrainClass c = map.terrainClass(map.cellAt(p)->x(), map.cellAt(p)->y());
   for (int m = 0; m < int(checker_->modes().modes.size()); ++m) {
     if (checker_->modes().modes[m].kind != ModeModel::Kind::Ground) continue;
     for (int d = 0; d < 8; ++d)

@@ -43,11 +43,15 @@ struct PlanResult {
 
 const char* statusName(PlanResult::Status s);
 
+/// The cheap endpoint checks, for use before any preparation: throws core::InputError(map.source,
+/// field, reason) for a point outside the map, on an unknown cell or in an obstacle cell.
+void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p, const std::string& field);
+
 class RoutePlanner {
  public:
-  /// Precomputes the per-mode layers, the FCL obstacle geometry and the lattice for `map` (which
-  /// must outlive the planner).
-  RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes);
+  /// Precomputes the per-mode layers, the obstacle geometry and the lattice for `map` (which must
+  /// outlive the planner). `stop` is polled throughout; when it fires, PreparationCancelled is thrown.
+  RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {});
   ~RoutePlanner();
 
   /// Throws core::InputError (field "from"/"to") for a start or goal outside the map, in an obstacle,

@@ -34,19 +34,55 @@ std::shared_ptr<fcl::CollisionGeometryd> shapeOf(const Footprint& f) {
 }  // namespace
 
 struct ValidityChecker::Geometry {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
+  enum CellKind : std::uint8_t { kFree = 0, kSolid = 1, kWall = 2 };
+  // Walls as exact FCL boxes (with their heights), one broad phase built once.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> walls;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> footprints;  // per mode, moved for each query
   std::vector<float> clearance;  // lower bound of the distance from a cell centre to obstacles [m]
+  // Per cell: free; solid (an obstacle or out-of-bounds square, decided exactly on the raster); or an
+  // obstacle cell of a wall's conservative raster (the wall's FCL box decides).
+  std::vector<std::uint8_t> kind;
+  // The reference (every solid cell, row runs merged, as an FCL box, plus walls and a frame), built on
+  // first use by referenceCollides() only.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> reference_objects;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> reference;
 
-  void add(double cx, double cy, double cz, double yaw, double lx, double ly, double lz) {
-    auto box = std::make_shared<fcl::Boxd>(lx, ly, lz);
-    obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(box, pose(cx, cy, cz, yaw)));
-    obstacles.back()->computeAABB();
+  static std::unique_ptr<fcl::CollisionObjectd> box(double cx, double cy, double cz, double yaw, double lx,
+                                                    double ly, double lz) {
+    auto shape = std::make_shared<fcl::Boxd>(lx, ly, lz);
+    auto object = std::make_unique<fcl::CollisionObjectd>(shape, pose(cx, cy, cz, yaw));
+    object->computeAABB();
+    return object;
   }
 };
 
-ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes)
+namespace {
+
+// Whether the footprint f at (x, y) with heading (c, s) = (cos, sin) overlaps the axis-aligned square
+// of half-width h about (qx, qy) with positive area (separating axes; a circle by its distance).
+bool overlapsSquare(const Footprint& f, double x, double y, double c, double s, double qx, double qy, double h) {
+  constexpr double kTouch = 1e-9;  // touching is not overlapping
+  const double dx = qx - x;
+  const double dy = qy - y;
+  if (f.shape == Footprint::Shape::Cylinder) {
+    const double ex = std::max(std::abs(dx) - h, 0.0);
+    const double ey = std::max(std::abs(dy) - h, 0.0);
+    return ex * ex + ey * ey < (f.radius - kTouch) * (f.radius - kTouch);
+  }
+  const double a = 0.5 * f.length;
+  const double b = 0.5 * f.width;
+  const double ac = std::abs(c), as = std::abs(s);
+  if (std::abs(dx) >= h + a * ac + b * as - kTouch) return false;
+  if (std::abs(dy) >= h + a * as + b * ac - kTouch) return false;
+  if (std::abs(dx * c + dy * s) >= a + h * (ac + as) - kTouch) return false;
+  if (std::abs(-dx * s + dy * c) >= b + h * (ac + as) - kTouch) return false;
+  return true;
+}
+
+}  // namespace
+
+ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
     : map_(map), modes_(modes), geometry_(std::make_unique<Geometry>()) {
   const int n = map.cellCount();
   const double r = map.resolution();
@@ -58,7 +94,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   auto e = [&](int ix, int iy) {
     return map.inside(ix, iy) ? elevation[map.linear(ix, iy)] : std::numeric_limits<float>::quiet_NaN();
   };
-  for (int iy = 0; iy < map.sizeY(); ++iy)
+  for (int iy = 0; iy < map.sizeY(); ++iy) {
+    pollStop(stop);
     for (int ix = 0; ix < map.sizeX(); ++ix) {
       const float c = e(ix, iy);
       if (std::isnan(c)) continue;
@@ -72,6 +109,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
       };
       slope_[map.linear(ix, iy)] = float(std::atan(std::hypot(diff(1, 0), diff(0, 1))));
     }
+  }
 
   // Terrain per cell, once.
   class_.assign(n, -1);
@@ -90,8 +128,10 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   passable_.resize(modes_.modes.size());
   networks_.resize(modes_.modes.size());
   for (int mi = 0; mi < int(modes_.modes.size()); ++mi) {
+    pollStop(stop);
     const ModeModel& m = modes_.modes[mi];
-    geometry_->footprints.push_back(std::make_unique<fcl::CollisionObjectd>(shapeOf(m.footprint)));
+    shapes_.push_back(m.footprint.inflated(m.margin));
+    geometry_->footprints.push_back(std::make_unique<fcl::CollisionObjectd>(shapeOf(shapes_.back())));
     if (m.kind == ModeModel::Kind::Branch) {
       networks_[mi] = world::BranchNetwork::build(map, m.reach, m.grasp_min, m.grasp_max, m.grasp_spacing);
       continue;
@@ -112,61 +152,52 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
   }
 
-  // Obstacle geometry: walls as boxes, runs of obstacle cells not explained by a wall, the map frame.
-  const double ground = 0.0;
+  // Obstacle geometry: solid cells on the raster, walls (and the cells of their raster) for FCL.
+  auto& kind = geometry_->kind;
+  kind.assign(n, Geometry::kFree);
+  for (int i = 0; i < n; ++i)
+    if (cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds)) kind[i] = Geometry::kSolid;
   for (const auto& w : map.walls()) {
+    pollStop(stop);
+    markWallCells(w);
     const Eigen::Vector2d d = w.to - w.from;
     const Eigen::Vector2d c = 0.5 * (w.from + w.to);
-    double base = ground;
+    double base = 0.0;
     if (auto cell = map.cellAt(c)) {
       const float ec = elevation[map.linear(cell->x(), cell->y())];
       if (!std::isnan(ec)) base = ec;
     }
-    geometry_->add(c.x(), c.y(), base + 0.5 * w.height, std::atan2(d.y(), d.x()), std::max(d.norm(), 1e-3),
-                   w.thickness, w.height);
+    geometry_->walls.push_back(Geometry::box(c.x(), c.y(), base + 0.5 * w.height, std::atan2(d.y(), d.x()),
+                                             std::max(d.norm(), 1e-3), w.thickness, w.height));
   }
-  auto fromWall = [&](const Eigen::Vector2d& p) {
-    for (const auto& w : map.walls()) {
-      const Eigen::Vector2d ab = w.to - w.from;
-      const double l2 = ab.squaredNorm();
-      const double t = l2 > 0.0 ? std::clamp((p - w.from).dot(ab) / l2, 0.0, 1.0) : 0.0;
-      if ((w.from + t * ab - p).norm() <= 0.5 * w.thickness + kHalfDiagonal * r + 1e-9) return true;
-    }
-    return false;
-  };
-  for (int iy = 0; iy < map.sizeY(); ++iy) {
-    int ix = 0;
-    while (ix < map.sizeX()) {
-      const int i = map.linear(ix, iy);
-      const bool solid = cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
-      if (!solid || fromWall(map.cellCenter(ix, iy))) {
-        ++ix;
-        continue;
-      }
-      int end = ix + 1;
-      while (end < map.sizeX()) {
-        const int j = map.linear(end, iy);
-        const bool s = cls[j] == int(TerrainClass::Obstacle) || cls[j] == int(TerrainClass::OutOfBounds);
-        if (!s || fromWall(map.cellCenter(end, iy))) break;
-        ++end;
-      }
-      const Eigen::Vector2d lo = map.cellCenter(ix, iy) - Eigen::Vector2d(0.5 * r, 0.5 * r);
-      const double len = (end - ix) * r;
-      geometry_->add(lo.x() + 0.5 * len, lo.y() + 0.5 * r, 0.0, 0.0, len, r, kColumnHeight);
-      ix = end;
-    }
-  }
-  const world::Rect b = map.bounds();
-  const Eigen::Vector2d size = b.max - b.min;
-  const double t = 1.0;  // frame thickness [m]
-  geometry_->add(b.min.x() - 0.5 * t, b.min.y() + 0.5 * size.y(), 0.0, 0.0, t, size.y() + 2 * t, kColumnHeight);
-  geometry_->add(b.max.x() + 0.5 * t, b.min.y() + 0.5 * size.y(), 0.0, 0.0, t, size.y() + 2 * t, kColumnHeight);
-  geometry_->add(b.min.x() + 0.5 * size.x(), b.min.y() - 0.5 * t, 0.0, 0.0, size.x(), t, kColumnHeight);
-  geometry_->add(b.min.x() + 0.5 * size.x(), b.max.y() + 0.5 * t, 0.0, 0.0, size.x(), t, kColumnHeight);
   std::vector<fcl::CollisionObjectd*> raw;
-  for (auto& o : geometry_->obstacles) raw.push_back(o.get());
+  for (auto& o : geometry_->walls) raw.push_back(o.get());
   geometry_->manager.registerObjects(raw);
   geometry_->manager.setup();
+}
+
+// Obstacle cells within half a wall's thickness (plus half a cell diagonal) of its axis belong to the
+// wall: the wall's FCL box decides there, not the cell's square.
+void ValidityChecker::markWallCells(const world::WallSpec& w) {
+  const double r = map_.resolution();
+  const double reach = 0.5 * w.thickness + kHalfDiagonal * r + 1e-9;
+  const Eigen::Vector2d lo = w.from.cwiseMin(w.to) - Eigen::Vector2d::Constant(reach);
+  const Eigen::Vector2d hi = w.from.cwiseMax(w.to) + Eigen::Vector2d::Constant(reach);
+  const Eigen::Vector2d o = map_.origin();
+  const int x0 = int(std::clamp(std::floor((lo.x() - o.x()) / r), 0.0, double(map_.sizeX() - 1)));
+  const int x1 = int(std::clamp(std::floor((hi.x() - o.x()) / r), -1.0, double(map_.sizeX() - 1)));
+  const int y0 = int(std::clamp(std::floor((lo.y() - o.y()) / r), 0.0, double(map_.sizeY() - 1)));
+  const int y1 = int(std::clamp(std::floor((hi.y() - o.y()) / r), -1.0, double(map_.sizeY() - 1)));
+  const Eigen::Vector2d ab = w.to - w.from;
+  const double l2 = ab.squaredNorm();
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const int i = map_.linear(ix, iy);
+      if (geometry_->kind[i] == Geometry::kFree || class_[i] != int(TerrainClass::Obstacle)) continue;
+      const Eigen::Vector2d p = map_.cellCenter(ix, iy);
+      const double t = l2 > 0.0 ? std::clamp((p - w.from).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      if ((w.from + t * ab - p).norm() <= reach) geometry_->kind[i] = Geometry::kWall;
+    }
 }
 
 ValidityChecker::~ValidityChecker() = default;
@@ -178,10 +209,8 @@ double ValidityChecker::speedAt(int mode, int ix, int iy) const {
   return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speed[c];
 }
 
-bool ValidityChecker::fclCollides(int mode, double x, double y, double yaw) const {
-  ++fcl_checks_;
+double ValidityChecker::footprintZ(int mode, double x, double y) const {
   const ModeModel& m = modes_.modes[mode];
-  double z = 0.5 * m.footprint.height + kFootLift;
   if (m.kind == ModeModel::Kind::Branch) {
     double best = std::numeric_limits<double>::infinity();
     double bz = 0.0;
@@ -192,16 +221,97 @@ bool ValidityChecker::fclCollides(int mode, double x, double y, double yaw) cons
         bz = br.center.z();
       }
     }
-    z = bz - 0.5 * m.footprint.height;
-  } else if (auto cell = map_.cellAt({x, y})) {
+    return bz - 0.5 * m.footprint.height;
+  }
+  double z = 0.5 * m.footprint.height + kFootLift;
+  if (auto cell = map_.cellAt({x, y})) {
     const float e = map_.at(world::layers::kElevation, cell->x(), cell->y());
     if (!std::isnan(e)) z += e;
   }
+  return z;
+}
+
+bool ValidityChecker::cellsCollide(int mode, double x, double y, double yaw, bool* near_wall) const {
+  const Footprint& f = shapes_[mode];
+  const double reach = f.circumRadius();
+  const double r = map_.resolution();
+  const Eigen::Vector2d o = map_.origin();
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const int x0 = int(std::floor((x - reach - o.x()) / r)), x1 = int(std::floor((x + reach - o.x()) / r));
+  const int y0 = int(std::floor((y - reach - o.y()) / r)), y1 = int(std::floor((y + reach - o.y()) / r));
+  const auto& kind = geometry_->kind;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      // Beyond the map edge everything is solid (the frame).
+      const std::uint8_t k = map_.inside(ix, iy) ? kind[map_.linear(ix, iy)] : std::uint8_t(Geometry::kSolid);
+      if (k == Geometry::kFree) continue;
+      const double qx = o.x() + (ix + 0.5) * r, qy = o.y() + (iy + 0.5) * r;
+      if (!overlapsSquare(f, x, y, c, s, qx, qy, 0.5 * r)) continue;
+      if (k == Geometry::kSolid) return true;
+      *near_wall = true;
+    }
+  return false;
+}
+
+bool ValidityChecker::wallsCollide(int mode, double x, double y, double yaw) const {
+  ++fcl_checks_;
   fcl::CollisionObjectd& fp = *geometry_->footprints[mode];
-  fp.setTransform(pose(x, y, z, yaw));
+  fp.setTransform(pose(x, y, footprintZ(mode, x, y), yaw));
   fp.computeAABB();
   fcl::DefaultCollisionData<double> data;
   geometry_->manager.collide(&fp, &data, fcl::DefaultCollisionFunction<double>);
+  return data.result.isCollision();
+}
+
+void ValidityChecker::buildReference() const {
+  Geometry& g = *geometry_;
+  const double r = map_.resolution();
+  for (const auto& w : g.walls) {
+    const auto& box = static_cast<const fcl::Boxd&>(*w->collisionGeometry());
+    const Eigen::Vector3d t = w->getTranslation();
+    const double yaw = std::atan2(w->getRotation()(1, 0), w->getRotation()(0, 0));
+    g.reference_objects.push_back(Geometry::box(t.x(), t.y(), t.z(), yaw, box.side.x(), box.side.y(), box.side.z()));
+  }
+  for (int iy = 0; iy < map_.sizeY(); ++iy) {
+    int ix = 0;
+    while (ix < map_.sizeX()) {
+      if (g.kind[map_.linear(ix, iy)] != Geometry::kSolid) {
+        ++ix;
+        continue;
+      }
+      int end = ix + 1;
+      while (end < map_.sizeX() && g.kind[map_.linear(end, iy)] == Geometry::kSolid) ++end;
+      const Eigen::Vector2d lo = map_.cellCenter(ix, iy) - Eigen::Vector2d(0.5 * r, 0.5 * r);
+      const double len = (end - ix) * r;
+      g.reference_objects.push_back(Geometry::box(lo.x() + 0.5 * len, lo.y() + 0.5 * r, 0.0, 0.0, len, r, kColumnHeight));
+      ix = end;
+    }
+  }
+  const world::Rect b = map_.bounds();
+  const Eigen::Vector2d size = b.max - b.min;
+  const double t = 1000.0;  // frame thickness [m]: everything beyond the edge is solid
+  auto frame = [&](double cx, double cy, double lx, double ly) {
+    g.reference_objects.push_back(Geometry::box(cx, cy, 0.0, 0.0, lx, ly, kColumnHeight));
+  };
+  frame(b.min.x() - 0.5 * t, b.min.y() + 0.5 * size.y(), t, size.y() + 2 * t);
+  frame(b.max.x() + 0.5 * t, b.min.y() + 0.5 * size.y(), t, size.y() + 2 * t);
+  frame(b.min.x() + 0.5 * size.x(), b.min.y() - 0.5 * t, size.x(), t);
+  frame(b.min.x() + 0.5 * size.x(), b.max.y() + 0.5 * t, size.x(), t);
+  for (auto& o : g.reference_objects) o->computeAABB();
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (auto& o : g.reference_objects) raw.push_back(o.get());
+  g.reference = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  g.reference->registerObjects(raw);
+  g.reference->setup();
+}
+
+bool ValidityChecker::referenceCollides(int mode, double x, double y, double yaw) const {
+  if (!geometry_->reference) buildReference();
+  fcl::CollisionObjectd fp(shapeOf(shapes_[mode]));
+  fp.setTransform(pose(x, y, footprintZ(mode, x, y), yaw));
+  fp.computeAABB();
+  fcl::DefaultCollisionData<double> data;
+  geometry_->reference->collide(&fp, &data, fcl::DefaultCollisionFunction<double>);
   return data.result.isCollision();
 }
 
@@ -211,8 +321,10 @@ bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw
   const auto cell = map_.cellAt({x, y});
   if (!cell) return true;
   const double free = geometry_->clearance[map_.linear(cell->x(), cell->y())] - kHalfDiagonal * map_.resolution();
-  if (free >= modes_.modes[mode].footprint.circumRadius()) return false;
-  return fclCollides(mode, x, y, yaw);
+  if (free >= shapes_[mode].circumRadius()) return false;
+  bool near_wall = false;
+  if (cellsCollide(mode, x, y, yaw, &near_wall)) return true;
+  return near_wall && wallsCollide(mode, x, y, yaw);
 }
 
 bool ValidityChecker::groundValid(int mode, const PlanState& s) const {

@@ -9,9 +9,11 @@
 //  branch mode: within reach/2 (horizontally) of a branch, and the hanging footprint touches nothing.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "planner/mode_models.hpp"
 #include "world/environment_map.hpp"
 
@@ -26,9 +28,25 @@ struct PlanState {
   Eigen::Vector2d position() const { return {x, y}; }
 };
 
+/// Polled during map preparation; returning true cancels it (the time budget ran out).
+using StopFn = std::function<bool()>;
+
+/// Thrown when preparation is cancelled by its StopFn: no route within the time budget (exit code 1).
+class PreparationCancelled : public core::Error {
+ public:
+  PreparationCancelled()
+      : core::Error(core::ExitCode::Failure, "no route within the time budget: map preparation did not finish") {}
+};
+
+/// Throws PreparationCancelled if `stop` is set and fires.
+inline void pollStop(const StopFn& stop) {
+  if (stop && stop()) throw PreparationCancelled();
+}
+
 class ValidityChecker {
  public:
-  ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes);
+  /// Prepares the per-mode layers and obstacle geometry; `stop` is polled per map row.
+  ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {});
   ~ValidityChecker();
   ValidityChecker(const ValidityChecker&) = delete;
   ValidityChecker& operator=(const ValidityChecker&) = delete;
@@ -41,14 +59,20 @@ class ValidityChecker {
   bool isValid(const PlanState& s) const;
   /// Ground mode: every condition except the FCL footprint test, at cell (ix, iy)'s centre.
   bool cellPassable(int mode, int ix, int iy) const { return passable_[mode][map_.linear(ix, iy)] != 0; }
-  /// Whether the FCL footprint of `mode` at (x, y, yaw) touches obstacle geometry (skipped, with the
-  /// same answer, where the clearance layer proves the footprint is free).
+  /// Whether the footprint of `mode` (grown by the mode's margin) at (x, y, yaw) overlaps obstacle
+  /// geometry: free at once where the clearance layer proves it; else exactly against the squares of
+  /// the solid cells around it (and everything beyond the map edge); FCL only where a wall's raster
+  /// cells are touched, against the walls' exact boxes.
   bool footprintCollides(int mode, double x, double y, double yaw) const;
   /// Lower bound [m] of the distance from cell (ix, iy)'s centre to the obstacle geometry: a footprint
-  /// whose circumscribed circle fits is free (footprintCollides skips FCL there).
+  /// whose circumscribed circle fits is free (footprintCollides skips everything there).
   float clearance(int ix, int iy) const;
-  /// The FCL test itself, always run (for benchmarks).
-  bool fclCollides(int mode, double x, double y, double yaw) const;
+  /// The same question asked of FCL alone over all the geometry (solid cells as boxes, walls, a frame),
+  /// built on first use: the reference for tests and benchmarks.
+  bool referenceCollides(int mode, double x, double y, double yaw) const;
+  /// The footprint the checker uses for `mode`: the mode's own, grown by its margin.
+  const Footprint& footprint(int mode) const { return shapes_[mode]; }
+  /// FCL queries made (walls only).
   std::uint64_t fclChecks() const { return fcl_checks_; }
 
   /// a -> b: same mode: every state along the straight interpolation valid (steps <= resolution/4,
@@ -69,6 +93,11 @@ class ValidityChecker {
  private:
   struct Geometry;
   bool groundValid(int mode, const PlanState& s) const;
+  void markWallCells(const world::WallSpec& wall);
+  double footprintZ(int mode, double x, double y) const;
+  bool cellsCollide(int mode, double x, double y, double yaw, bool* near_wall) const;
+  bool wallsCollide(int mode, double x, double y, double yaw) const;
+  void buildReference() const;
   bool branchValid(const ModeModel& m, int mode, const PlanState& s) const;
 
   const world::EnvironmentMap& map_;
@@ -77,6 +106,7 @@ class ValidityChecker {
   std::vector<float> slope_;
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   std::vector<world::BranchNetwork> networks_;
+  std::vector<Footprint> shapes_;  ///< per mode, grown by its margin
   std::unique_ptr<Geometry> geometry_;
   mutable std::uint64_t fcl_checks_ = 0;
 };

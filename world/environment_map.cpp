@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
 
 #include "core/errors.hpp"
 #include "world/rough_terrain.hpp"
@@ -90,11 +93,28 @@ void rasteriseWall(EnvironmentMap& map, const WallSpec& wall, std::vector<float>
     }
 }
 
+// Cell index range [lo, hi] whose centres may lie in [a, b] along one axis (clamped to the map).
+std::pair<int, int> cellSpan(double a, double b, double origin, double r, int size) {
+  const double lo = std::floor((a - origin) / r - 0.5) - 1.0;
+  const double hi = std::ceil((b - origin) / r - 0.5) + 1.0;
+  return {int(std::clamp(lo, 0.0, double(size - 1))), int(std::clamp(hi, -1.0, double(size - 1)))};
+}
+
 template <class F>
 void forCellsIn(const EnvironmentMap& map, const Rect& area, F&& f) {
-  for (int iy = 0; iy < map.sizeY(); ++iy)
-    for (int ix = 0; ix < map.sizeX(); ++ix)
+  const double r = map.resolution();
+  const auto [x0, x1] = cellSpan(area.min.x(), area.max.x(), map.origin().x(), r, map.sizeX());
+  const auto [y0, y1] = cellSpan(area.min.y(), area.max.y(), map.origin().y(), r, map.sizeY());
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
       if (area.contains(map.cellCenter(ix, iy))) f(ix, iy);
+}
+
+std::string number(double v) {
+  std::ostringstream ss;
+  ss.precision(6);
+  ss << v;
+  return ss.str();
 }
 
 // Heights from the same heightfield the simulation uses; roughness is the local standard deviation of
@@ -131,10 +151,35 @@ std::optional<TerrainClass> terrainClassFromName(const std::string& name) {
   return std::nullopt;
 }
 
-EnvironmentMap::EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y)
-    : resolution_(resolution), origin_(origin), size_x_(size_x), size_y_(size_y) {
-  if (!(resolution > 0.0) || size_x <= 0 || size_y <= 0)
-    throw core::InputError(source, "size", "a map needs a positive resolution and at least one cell");
+void requireCellBudget(const std::string& source, const std::string& field, double size_x, double size_y,
+                       std::int64_t max_cells) {
+  const std::string size = number(size_x) + " x " + number(size_y) + " cells";
+  if (!(size_x >= 1.0 && size_y >= 1.0))
+    throw core::InputError(source, field, "the map would be " + size + ": it needs at least one cell each way");
+  const double cells = size_x * size_y;
+  if (!(cells <= double(max_cells)))
+    throw core::InputError(source, field,
+                           "the map would be " + size + " (" + number(cells) + "), more than the budget of " +
+                               std::to_string(max_cells) + " cells (mloco plan --max-cells)");
+}
+
+void requireResolution(const std::string& source, const std::string& field, double resolution) {
+  if (!(resolution >= limits::kMinResolution && resolution <= limits::kMaxResolution))
+    throw core::InputError(source, field,
+                           "resolution " + number(resolution) + " m is outside [" + number(limits::kMinResolution) +
+                               ", " + number(limits::kMaxResolution) + "] m");
+}
+
+EnvironmentMap::EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y,
+                               const std::string& source_name)
+    : source(source_name), resolution_(resolution), origin_(origin), size_x_(size_x), size_y_(size_y) {
+  requireResolution(source, "resolution", resolution);
+  requireCellBudget(source, "size", size_x, size_y, limits::kMaxCellsLimit);
+  const Eigen::Vector2d far = origin + Eigen::Vector2d(size_x, size_y) * resolution;
+  if (!(origin.allFinite() && origin.cwiseAbs().maxCoeff() <= limits::kMaxCoordinate &&
+        far.cwiseAbs().maxCoeff() <= limits::kMaxCoordinate))
+    throw core::InputError(source, "origin",
+                           "the map's corners must lie within +-" + number(limits::kMaxCoordinate) + " m");
 }
 
 Rect EnvironmentMap::bounds() const {
@@ -255,12 +300,20 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
   return out;
 }
 
-EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resolution) {
+EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resolution, std::int64_t max_cells) {
+  const std::string source = world.source.empty() ? world.name : world.source;
+  requireResolution(source, "resolution", resolution);
   const Eigen::Vector2d extent = world.bounds.max - world.bounds.min;
-  const int nx = std::max(1, int(std::ceil(extent.x() / resolution - 1e-9)));
-  const int ny = std::max(1, int(std::ceil(extent.y() / resolution - 1e-9)));
-  EnvironmentMap map(resolution, world.bounds.min, nx, ny);
-  map.source = world.source.empty() ? world.name : world.source;
+  const bool finite = world.bounds.min.allFinite() && world.bounds.max.allFinite();
+  if (!(finite && std::max(world.bounds.min.cwiseAbs().maxCoeff(), world.bounds.max.cwiseAbs().maxCoeff()) <=
+                      limits::kMaxCoordinate))
+    throw core::InputError(source, "bounds", "must lie within +-" + number(limits::kMaxCoordinate) + " m");
+  if (!(extent.x() > 0.0 && extent.y() > 0.0))
+    throw core::InputError(source, "bounds", "the world has zero extent: max must exceed min in x and y");
+  const double nx = std::max(1.0, std::ceil(extent.x() / resolution - 1e-9));
+  const double ny = std::max(1.0, std::ceil(extent.y() / resolution - 1e-9));
+  requireCellBudget(source, "bounds", nx, ny, max_cells);
+  EnvironmentMap map(resolution, world.bounds.min, int(nx), int(ny), source);
   const float ground = world.ground.enabled ? float(world.ground.height) : kNaN;
   auto& elevation = map.addLayer(layers::kElevation, ground);
   auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN);
@@ -303,6 +356,13 @@ BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, doub
                                    double grasp_max, double spacing) {
   BranchNetwork net;
   const auto& branches = map.branches();
+  double total = 0.0;
+  for (const auto& br : branches) total += std::max(1.0, std::floor(br.length / spacing) + 1.0);
+  if (!(total <= double(limits::kMaxGraspPoints)))
+    throw core::InputError(map.source, "branches",
+                           "the branches would hold " + number(total) + " grasp points (one every " +
+                               number(spacing) + " m), more than the limit of " +
+                               std::to_string(limits::kMaxGraspPoints));
   std::vector<std::pair<int, int>> range;  // first, count of each branch's points
   for (int b = 0; b < int(branches.size()); ++b) {
     const auto& br = branches[b];
@@ -325,21 +385,41 @@ BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, doub
       net.points.push_back(g);
     }
   }
+  // Links in a fixed order: per branch its neighbour links, then those to later branches (by branch,
+  // then point). Candidates across branches come from a hash grid of reach-sized cells.
+  using Key = std::tuple<int, int, int, int, int>;  // branch a, cross?, branch b, point i, point j
+  std::vector<Key> keys;
+  for (int b = 0; b < int(range.size()); ++b)
+    for (int k = 0; k + 1 < range[b].second; ++k) keys.emplace_back(b, 0, b, range[b].first + k, range[b].first + k + 1);
+  const double cell = std::max(reach, 1e-6);
+  auto key2 = [&](const Eigen::Vector3d& p, int dx, int dy) {
+    return (std::int64_t(std::floor(p.x() / cell)) + dx) * 73856093LL ^ (std::int64_t(std::floor(p.y() / cell)) + dy);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> grid;
+  for (int i = 0; i < int(net.points.size()); ++i) grid[key2(net.points[i].position, 0, 0)].push_back(i);
+  for (int i = 0; i < int(net.points.size()); ++i)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find(key2(net.points[i].position, dx, dy));
+        if (it == grid.end()) continue;
+        for (int j : it->second) {
+          const int bi = net.points[i].branch;
+          const int bj = net.points[j].branch;
+          if (bj <= bi || (net.points[i].position - net.points[j].position).norm() > reach) continue;
+          keys.emplace_back(bi, 1, bj, i, j);
+        }
+      }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   net.links_from.assign(net.points.size(), {});
-  auto link = [&](int i, int j) {
+  for (const auto& key : keys) {
+    const int i = std::get<3>(key);
+    const int j = std::get<4>(key);
     const double d = (net.points[i].position - net.points[j].position).norm();
     net.links_from[i].push_back(int(net.links.size()));
     net.links.push_back({i, j, d});
     net.links_from[j].push_back(int(net.links.size()));
     net.links.push_back({j, i, d});
-  };
-  for (int b = 0; b < int(range.size()); ++b) {
-    const auto [first, count] = range[b];
-    for (int k = 0; k + 1 < count; ++k) link(first + k, first + k + 1);
-    for (int c = b + 1; c < int(range.size()); ++c)
-      for (int i = first; i < first + count; ++i)
-        for (int j = range[c].first; j < range[c].first + range[c].second; ++j)
-          if ((net.points[i].position - net.points[j].position).norm() <= reach) link(i, j);
   }
   return net;
 }

@@ -31,21 +31,49 @@ constexpr const char* kTerrainClass = "terrain_class";
 constexpr const char* kClearance = "clearance";
 }  // namespace layers
 
+/// Limits every map is held to before anything is allocated (docs/map-format.md, "Limits").
+namespace limits {
+/// Default cell budget (`mloco plan --max-cells`): 2048 x 2048 cells, about 0.4 GB of planner memory.
+constexpr std::int64_t kDefaultMaxCells = std::int64_t(1) << 22;
+/// The largest budget that may be asked for: every cell and lattice node index stays an int.
+constexpr std::int64_t kMaxCellsLimit = std::int64_t(1) << 28;
+constexpr double kMinResolution = 1e-3;  ///< [m]
+constexpr double kMaxResolution = 1e3;   ///< [m]
+constexpr double kMaxCoordinate = 1e6;   ///< largest |coordinate| of a map corner [m]
+constexpr std::int64_t kMaxGraspPoints = 200000;  ///< grasp points of one branch network
+}  // namespace limits
+
+/// Throws core::InputError(source, field, "... N x M cells ... budget ...") unless a map of
+/// size_x x size_y cells (doubles, so that absurd sizes are named rather than overflowed) has at least
+/// one cell each way and no more than `max_cells` cells.
+void requireCellBudget(const std::string& source, const std::string& field, double size_x, double size_y,
+                       std::int64_t max_cells);
+/// Throws core::InputError(source, field, ...) unless `resolution` [m] is finite and within
+/// [limits::kMinResolution, limits::kMaxResolution].
+void requireResolution(const std::string& source, const std::string& field, double resolution);
+
 class EnvironmentMap {
  public:
   /// An empty map of size_x * size_y cells of `resolution` [m], lower-left corner at `origin` [m].
-  EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y);
+  /// Throws core::InputError (naming `source`) for a resolution or corner outside the limits or more
+  /// than limits::kMaxCellsLimit cells; callers check their own (smaller) budget first.
+  EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y,
+                 const std::string& source = "");
 
   /// Rasterises a world: patches and ground set elevation, rough areas get class Rough and the
   /// heights and roughness of their heightfield, water/gaps class Water, walls class Obstacle (every
   /// cell a wall overlaps) and are kept as geometry; branches are copied. Ends with updateClearance().
-  static EnvironmentMap fromWorld(const WorldSpec& world, double resolution);
+  /// A resolution outside the limits, bounds of zero extent or a raster above `max_cells` cells are
+  /// refused (core::InputError) before anything is allocated.
+  static EnvironmentMap fromWorld(const WorldSpec& world, double resolution,
+                                  std::int64_t max_cells = limits::kDefaultMaxCells);
 
   double resolution() const { return resolution_; }
   const Eigen::Vector2d& origin() const { return origin_; }
   int sizeX() const { return size_x_; }
   int sizeY() const { return size_y_; }
-  int cellCount() const { return size_x_ * size_y_; }
+  /// At most limits::kMaxCellsLimit, so an int.
+  int cellCount() const { return int(std::int64_t(size_x_) * size_y_); }
   /// Extent of the map in W [m].
   Rect bounds() const;
   std::string source;  ///< file or world the map came from, for error messages
@@ -118,7 +146,8 @@ struct BranchNetwork {
 
   /// Grasp points every `spacing` [m] along each branch (at least its centre); links between points no
   /// farther apart than `reach` [m] (on the same branch: neighbours only); `from_ground` where the branch
-  /// is between grasp_min and grasp_max [m] above the map's elevation.
+  /// is between grasp_min and grasp_max [m] above the map's elevation. More than
+  /// limits::kMaxGraspPoints points are refused (core::InputError) before they are made.
   static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min,
                              double grasp_max, double spacing);
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -17,12 +18,46 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::string readAll(const std::string& path) {
+// Regular files only (a FIFO or a device would block or never end), at most `max_bytes`.
+std::string readAll(const std::string& path, std::int64_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec) &&
+      !std::filesystem::is_regular_file(path, ec))
+    throw core::InputError(path, "", "is not a regular file (a device, FIFO or socket cannot be read as a map)");
   core::requireReadableFile(path);
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && std::int64_t(size) > max_bytes)
+    throw core::InputError(path, "", "is " + std::to_string(size) + " bytes, more than the " +
+                                         std::to_string(max_bytes) + " read for the cell budget (--max-cells)");
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string out(std::size_t(ec ? 0 : size), '\0');
+  in.read(out.data(), std::streamsize(out.size()));
+  out.resize(std::size_t(in.gcount()));
+  return out;
+}
+
+// `text` for a message: at most 40 characters, anything unprintable as \xNN.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 32 && c < 127) {
+      out += char(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02x", c);
+      out += buffer;
+    }
+  }
+  if (text.size() > 40) out += "...";
+  return out;
+}
+
+// A decimal count of at most 15 digits (so that it converts to double exactly), or -1.
+double parseCount(const std::string& t) {
+  if (t.empty() || t.size() > 15 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return -1.0;
+  return std::stod(t);
 }
 
 std::string trimCr(std::string line) {
@@ -30,19 +65,23 @@ std::string trimCr(std::string line) {
   return line;
 }
 
-int headerNumber(const std::string& source, const std::string& line, const std::string& key) {
+double headerNumber(const std::string& source, const std::string& line, const std::string& key) {
   std::istringstream ss(line);
-  std::string word;
-  long value = 0;
-  if (!(ss >> word) || word != key || !(ss >> value) || value <= 0 || value > 100000)
-    throw core::InputError(source, "header", "expected '" + key + " N' with N > 0, found '" + line + "'");
-  return int(value);
+  std::string word, value, rest;
+  const bool ok = (ss >> word) && word == key && (ss >> value) && !(ss >> rest);
+  const double n = ok ? parseCount(value) : -1.0;
+  if (!(n > 0.0))
+    throw core::InputError(source, "header",
+                           "expected '" + key + " N' with a whole N > 0, found '" + printable(line) + "'");
+  return n;
 }
 
 }  // namespace
 
+std::int64_t maxFileBytes(std::int64_t max_cells) { return 8 * max_cells + (std::int64_t(1) << 20); }
+
 EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& source, double resolution,
-                                const Eigen::Vector2d& origin) {
+                                const Eigen::Vector2d& origin, std::int64_t max_cells) {
   std::istringstream in(text);
   std::string line;
   auto next = [&](const char* what) {
@@ -51,16 +90,20 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
   };
   next("the 'type' line");
   if (line.rfind("type ", 0) != 0)
-    throw core::InputError(source, "header", "first line must be 'type octile', found '" + line + "'");
+    throw core::InputError(source, "header", "first line must be 'type octile', found '" + printable(line) + "'");
   next("the 'height' line");
-  const int height = headerNumber(source, line, "height");
+  const double h = headerNumber(source, line, "height");
   next("the 'width' line");
-  const int width = headerNumber(source, line, "width");
+  const double w = headerNumber(source, line, "width");
+  requireCellBudget(source, "header", w, h, max_cells);
+  requireResolution(source, "resolution", resolution);
+  const int height = int(h);
+  const int width = int(w);
   next("the 'map' line");
-  if (line != "map") throw core::InputError(source, "header", "expected the line 'map', found '" + line + "'");
+  if (line != "map")
+    throw core::InputError(source, "header", "expected the line 'map', found '" + printable(line) + "'");
 
-  EnvironmentMap map(resolution, origin, width, height);
-  map.source = source;
+  EnvironmentMap map(resolution, origin, width, height, source);
   auto& elevation = map.addLayer(layers::kElevation, 0.0f);
   auto& cls = map.addLayer(layers::kTerrainClass, float(TerrainClass::Ground));
   map.addLayer(layers::kRoughness, 0.0f);
@@ -84,7 +127,7 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
         case '@': case 'O': c = TerrainClass::OutOfBounds; break;
         default:
           throw core::InputError(source, "row " + std::to_string(row + 1) + " column " + std::to_string(x + 1),
-                                 std::string("unknown symbol '") + line[x] + "' (expected . G S W T @ O)");
+                                 "unknown symbol '" + printable(std::string(1, line[x])) + "' (expected . G S W T @ O)");
       }
       cls[map.linear(x, iy)] = float(c);
       if (c == TerrainClass::Water) elevation[map.linear(x, iy)] = -1.0f;
@@ -99,8 +142,9 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
   return map;
 }
 
-EnvironmentMap loadMovingAiMap(const std::string& path, double resolution, const Eigen::Vector2d& origin) {
-  return parseMovingAiMap(readAll(path), path, resolution, origin);
+EnvironmentMap loadMovingAiMap(const std::string& path, double resolution, const Eigen::Vector2d& origin,
+                               std::int64_t max_cells) {
+  return parseMovingAiMap(readAll(path, maxFileBytes(max_cells)), path, resolution, origin, max_cells);
 }
 
 Eigen::Vector2d movingAiCellCenter(const EnvironmentMap& map, int x, int y) {
@@ -108,7 +152,7 @@ Eigen::Vector2d movingAiCellCenter(const EnvironmentMap& map, int x, int y) {
 }
 
 std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path) {
-  std::istringstream in(readAll(path));
+  std::istringstream in(readAll(path, maxFileBytes(limits::kDefaultMaxCells)));
   std::string line;
   std::vector<MovingAiScenario> out;
   int n = 0;
@@ -126,8 +170,8 @@ std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path) {
   return out;
 }
 
-PgmImage loadPgm(const std::string& path) {
-  const std::string data = readAll(path);
+PgmImage loadPgm(const std::string& path, std::int64_t max_pixels) {
+  const std::string data = readAll(path, maxFileBytes(max_pixels));
   std::size_t pos = 0;
   auto token = [&]() {
     while (pos < data.size()) {
@@ -145,21 +189,24 @@ PgmImage loadPgm(const std::string& path) {
   };
   auto number = [&](const char* what) {
     const std::string t = token();
-    char* end = nullptr;
-    const long v = std::strtol(t.c_str(), &end, 10);
-    if (t.empty() || *end != '\0' || v < 0)
-      throw core::InputError(path, "header", std::string("bad ") + what + " '" + t + "'");
-    return int(v);
+    const double v = parseCount(t);
+    if (v < 0.0) throw core::InputError(path, "header", std::string("bad ") + what + " '" + printable(t) + "'");
+    return v;
   };
   const std::string magic = token();
   if (magic != "P2" && magic != "P5")
-    throw core::InputError(path, "header", "not a PGM image: expected magic P2 or P5, found '" + magic + "'");
+    throw core::InputError(path, "header",
+                           "not a PGM image: expected magic P2 or P5, found '" + printable(magic) + "'");
   PgmImage img;
-  img.width = number("width");
-  img.height = number("height");
-  img.max_value = number("maximum value");
-  if (img.width <= 0 || img.height <= 0 || img.max_value <= 0 || img.max_value > 65535)
-    throw core::InputError(path, "header", "width, height must be > 0 and the maximum value 1..65535");
+  const double w = number("width");
+  const double h = number("height");
+  requireCellBudget(path, "header", w, h, max_pixels);
+  const double max_value = number("maximum value");
+  if (max_value <= 0.0 || max_value > 65535.0)
+    throw core::InputError(path, "header", "the maximum value must be 1..65535, found " + std::to_string(max_value));
+  img.width = int(w);
+  img.height = int(h);
+  img.max_value = int(max_value);
   const std::size_t count = std::size_t(img.width) * img.height;
   img.pixels.resize(count);
   if (magic == "P2") {
@@ -167,7 +214,11 @@ PgmImage loadPgm(const std::string& path) {
       const std::string t = token();
       if (t.empty())
         throw core::InputError(path, "pixels", "ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
-      img.pixels[i] = std::atoi(t.c_str());
+      const double v = parseCount(t);
+      if (v < 0.0 || v > 65535.0)
+        throw core::InputError(path, "pixels", "value " + std::to_string(i + 1) + " is '" + printable(t) +
+                                                   "', not a whole number 0..65535");
+      img.pixels[i] = int(v);
     }
   } else {
     ++pos;  // the single whitespace after the maximum value
@@ -197,10 +248,12 @@ void writePgm(const std::string& path, const PgmImage& image) {
   }
 }
 
-EnvironmentMap loadRasterMap(const std::string& yaml_path) {
+EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cells) {
+  readAll(yaml_path, maxFileBytes(0));  // a regular file of sane size, before the YAML reader sees it
   const core::YamlNode root = core::YamlNode::loadFile(yaml_path);
   root.allowKeys({"resolution", "origin", "layers"});
   const double resolution = root.at("resolution").asPositive();
+  requireResolution(yaml_path, "resolution", resolution);
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   if (auto o = root.find("origin")) {
     // ROS writes [x, y, yaw]; a rotated raster is not supported.
@@ -230,7 +283,7 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path) {
     const std::string image = node->at("image").asString();
     const std::filesystem::path image_path =
         std::filesystem::path(image).is_absolute() ? std::filesystem::path(image) : folder / image;
-    loaded.push_back({name, *node, loadPgm(image_path.string())});
+    loaded.push_back({name, *node, loadPgm(image_path.string(), max_cells)});
   }
   const int width = loaded.front().image.width;
   const int height = loaded.front().image.height;
@@ -243,8 +296,7 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path) {
   for (const auto& l : loaded) has_class |= (l.name == "terrain_class" || l.name == "occupancy");
   if (!has_class) layer_nodes.fail("needs a 'terrain_class' or an 'occupancy' layer");
 
-  EnvironmentMap map(resolution, origin, width, height);
-  map.source = yaml_path;
+  EnvironmentMap map(resolution, origin, width, height, yaml_path);
   auto& cls = map.addLayer(layers::kTerrainClass, kNaN);
   bool has_elevation = false;
   for (const auto& l : loaded) {
@@ -300,10 +352,10 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path) {
   return map;
 }
 
-EnvironmentMap loadMapFile(const std::string& path) {
+EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells, double movingai_resolution) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".map") return loadMovingAiMap(path);
-  if (ext == ".yaml" || ext == ".yml") return loadRasterMap(path);
+  if (ext == ".map") return loadMovingAiMap(path, movingai_resolution, Eigen::Vector2d::Zero(), max_cells);
+  if (ext == ".yaml" || ext == ".yml") return loadRasterMap(path, max_cells);
   throw core::InputError(path, "", "unknown map format: expected a Moving AI '.map' or a raster '.yaml' header");
 }
 

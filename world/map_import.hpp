@@ -13,12 +13,17 @@
 namespace mloco::world {
 
 /// Reads a Moving AI `.map` file; each cell is `resolution` [m] wide, the map's lower-left corner at
-/// `origin` [m]. Ground cells get elevation 0.
+/// `origin` [m]. Ground cells get elevation 0. A header announcing more than `max_cells` cells is
+/// refused before anything is allocated; only regular files are read, at most maxFileBytes(max_cells).
 EnvironmentMap loadMovingAiMap(const std::string& path, double resolution = 1.0,
-                               const Eigen::Vector2d& origin = Eigen::Vector2d::Zero());
+                               const Eigen::Vector2d& origin = Eigen::Vector2d::Zero(),
+                               std::int64_t max_cells = limits::kDefaultMaxCells);
 /// As loadMovingAiMap, from text; `source` names it in errors.
 EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& source, double resolution = 1.0,
-                                const Eigen::Vector2d& origin = Eigen::Vector2d::Zero());
+                                const Eigen::Vector2d& origin = Eigen::Vector2d::Zero(),
+                                std::int64_t max_cells = limits::kDefaultMaxCells);
+/// Largest map, raster or scenario file read for a cell budget [bytes]: 8 per cell plus 1 MiB.
+std::int64_t maxFileBytes(std::int64_t max_cells);
 
 /// Centre [m] of the Moving AI cell (column x, row y counted from the top) of `map`.
 Eigen::Vector2d movingAiCellCenter(const EnvironmentMap& map, int x, int y);
@@ -37,11 +42,14 @@ struct MovingAiScenario {
 std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path);
 
 /// Reads a raster map: a YAML header (resolution, origin, layers: name -> image + value mapping) with
-/// PGM images (P2 or P5, 8 or 16 bit) resolved relative to the header's folder.
-EnvironmentMap loadRasterMap(const std::string& yaml_path);
+/// PGM images (P2 or P5, 8 or 16 bit) resolved relative to the header's folder. Images above
+/// `max_cells` pixels are refused from their header.
+EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cells = limits::kDefaultMaxCells);
 
-/// Picks the reader by extension: `.map` -> Moving AI (1 m cells), `.yaml`/`.yml` -> raster.
-EnvironmentMap loadMapFile(const std::string& path);
+/// Picks the reader by extension: `.map` -> Moving AI (cells of `movingai_resolution` [m]),
+/// `.yaml`/`.yml` -> raster (its header fixes the resolution).
+EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells = limits::kDefaultMaxCells,
+                           double movingai_resolution = 1.0);
 
 /// A PGM image: width x height samples, row 0 at the top.
 struct PgmImage {
@@ -50,8 +58,8 @@ struct PgmImage {
   int max_value = 255;
   std::vector<int> pixels;  ///< row-major
 };
-/// Reads a P2/P5 PGM image; errors name `path`.
-PgmImage loadPgm(const std::string& path);
+/// Reads a P2/P5 PGM image; errors name `path`. More than `max_pixels` pixels are refused from the header.
+PgmImage loadPgm(const std::string& path, std::int64_t max_pixels = limits::kDefaultMaxCells);
 /// Writes a P5 PGM (max_value <= 255: 8 bit, else 16 bit big-endian).
 void writePgm(const std::string& path, const PgmImage& image);
 

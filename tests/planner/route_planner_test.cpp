@@ -7,7 +7,6 @@
 #include <fstream>
 
 #include "core/errors.hpp"
-#include "planner/route_picture.hpp"
 #include "test_course.hpp"
 
 namespace mloco::planner {
@@ -168,7 +167,7 @@ TEST(RoutePlanner, OnlyExactSolutionsAreRoutes) {
   EXPECT_TRUE(r.route.segments.empty());
 }
 
-TEST(Route, JsonAndPicture) {
+TEST(Route, Json) {
   Course& c = course();
   PlanRequest req;
   req.from = {1.0, 0.0};
@@ -182,19 +181,6 @@ TEST(Route, JsonAndPicture) {
   EXPECT_EQ(j["transitions"].size(), r.route.transitions.size());
   EXPECT_EQ(j["segments"][0]["waypoints"][0].size(), 3u);
 
-  const std::string dir = ::testing::TempDir();
-  const std::string png = dir + "/mloco_course.png";
-  const std::string svg = dir + "/mloco_course.svg";
-  std::vector<std::string> names;
-  for (const auto& m : c.modes.modes) names.push_back(m.name);
-  writeRoutePicture(c.map, &r.route, names, png);
-  writeRoutePicture(c.map, &r.route, names, svg);
-  std::ifstream in(png, std::ios::binary);
-  char magic[8] = {};
-  in.read(magic, 8);
-  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
-  EXPECT_GT(std::filesystem::file_size(svg), 1000u);
-  EXPECT_THROW(writeRoutePicture(c.map, &r.route, names, dir + "/x.bmp"), core::InputError);
 }
 
 }  // namespace

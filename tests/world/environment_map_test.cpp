@@ -141,5 +141,36 @@ TEST(BranchNetwork, LinksBranchesWithinReachAndGraspsFromGround) {
   EXPECT_NEAR(horizontalDistanceToBranch(map.branches()[0], {6.0, 4.5}), 1.0, 1e-12);
 }
 
+TEST(EnvironmentMap, WorldSizesAreCheckedBeforeAllocation) {
+  WorldSpec w;
+  w.name = "w";
+  w.bounds = {{0.0, 0.0}, {65536.0, 65537.0}};  // 65536 x 65537 cells overflow a 32-bit count
+  auto refused = [&](double resolution, const std::string& words, std::int64_t budget = limits::kDefaultMaxCells) {
+    try {
+      EnvironmentMap::fromWorld(w, resolution, budget);
+      ADD_FAILURE() << "accepted at resolution " << resolution;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused(1.0, "65536 x 65537 cells");
+  refused(1e-9, "resolution");
+  refused(std::numeric_limits<double>::quiet_NaN(), "resolution");
+  refused(std::numeric_limits<double>::infinity(), "resolution");
+  w.bounds = {{-1e9, -1e9}, {1e9, 1e9}};
+  refused(1.0, "bounds");
+  w.bounds = {{0.0, 0.0}, {0.0, 3.0}};
+  refused(0.1, "zero extent");
+  w.bounds = {{0.0, 0.0}, {4.0, 3.0}};
+  refused(1.0, "4 x 3 cells", 11);
+  EXPECT_EQ(EnvironmentMap::fromWorld(w, 1.0, 12).cellCount(), 12);
+}
+
+TEST(EnvironmentMap, CellCountIsWide) {
+  EXPECT_THROW(EnvironmentMap(1.0, Eigen::Vector2d::Zero(), 65536, 65537), core::InputError);
+  EXPECT_THROW(EnvironmentMap(0.0, Eigen::Vector2d::Zero(), 2, 2), core::InputError);
+  EXPECT_THROW(EnvironmentMap(1.0, Eigen::Vector2d(1e300, 0.0), 2, 2), core::InputError);
+}
+
 }  // namespace
 }  // namespace mloco::world

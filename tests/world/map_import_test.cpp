@@ -151,5 +151,51 @@ TEST_F(RasterMap, BadRastersGetClearErrors) {
   expectBad("resolution: 1\nlayers:\n  terrain_class: {image: text.pgm}\n", "header", "P2 or P5");
 }
 
+TEST_F(RasterMap, OversizePgmHeadersAreRefusedBeforeAllocation) {
+  // 4294967297 would wrap to 1 in 32 bits; the header is refused naming its real size.
+  write("wrap.pgm", std::string("P5\n4294967297 1\n255\n") + '\0');
+  try {
+    loadPgm((dir_ / "wrap.pgm").string());
+    ADD_FAILURE() << "a 4294967297 x 1 header was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("4.29497e+09 x 1 cells"), std::string::npos) << e.what();
+  }
+  write("big.pgm", "P5\n100000 100000\n255\n");
+  EXPECT_THROW(loadPgm((dir_ / "big.pgm").string()), core::InputError);
+  image("ok.pgm", 3, 2, {0, 0, 0, 0, 0, 0});
+  EXPECT_THROW(loadPgm((dir_ / "ok.pgm").string(), 5), core::InputError);  // 6 pixels, budget 5
+  EXPECT_EQ(loadPgm((dir_ / "ok.pgm").string(), 6).width, 3);
+}
+
+TEST(MovingAiMap, HeaderSizesAreCheckedAgainstTheCellBudget) {
+  auto refused = [](const std::string& text, std::int64_t budget, const std::string& words) {
+    try {
+      parseMovingAiMap(text, "<t>", 1.0, Eigen::Vector2d::Zero(), budget);
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused("type octile\nheight 100000\nwidth 100000\nmap\n", limits::kDefaultMaxCells, "100000 x 100000 cells");
+  refused("type octile\nheight 1\nwidth 2000000000\nmap\n", limits::kDefaultMaxCells, "budget");
+  refused("type octile\nheight 1\nwidth 99999999999999999999\nmap\n", limits::kDefaultMaxCells, "whole N");
+  refused("type octile\nheight 2\nwidth 2\nmap\n..\n..\n", 3, "2 x 2 cells");
+  refused("type octile\nheight \x01\xff\nwidth 2\nmap\n", 3, "\\x01\\xff");
+  EXPECT_EQ(parseMovingAiMap("type octile\nheight 2\nwidth 2\nmap\n..\n..\n", "<t>", 1.0, Eigen::Vector2d::Zero(), 4)
+                .cellCount(),
+            4);
+}
+
+TEST_F(RasterMap, OnlyRegularFilesAreRead) {
+  std::filesystem::remove(dir_ / "zero.map");
+  std::filesystem::create_symlink("/dev/zero", dir_ / "zero.map");
+  try {
+    loadMapFile((dir_ / "zero.map").string());
+    ADD_FAILURE() << "a device was read as a map";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace mloco::world

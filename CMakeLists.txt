@@ -73,6 +73,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cp
 if(bench_sources)
   add_executable(mloco_bench ${bench_sources})
   target_link_libraries(mloco_bench PRIVATE mloco_apps benchmark::benchmark)
+  target_compile_definitions(mloco_bench PRIVATE MLOCO_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared")
 endif()
 
 enable_testing()

@@ -131,7 +131,11 @@ std::string scenarioMap(const PlanOptions& o) {
   if (!o.map.empty()) return o.map;
   const auto scenarios = world::loadMovingAiScenarios(o.scen);
   if (scenarios.empty()) throw core::InputError(o.scen, "", "holds no scenario");
-  return (std::filesystem::path(o.scen).parent_path() / scenarios.front().map).string();
+  // The file names it as in the benchmark's tree (maps/random/x.map); else it lies next to the scenarios.
+  const std::filesystem::path folder = std::filesystem::path(o.scen).parent_path();
+  const std::filesystem::path named = folder / scenarios.front().map;
+  if (std::filesystem::exists(named)) return named.string();
+  return (folder / std::filesystem::path(scenarios.front().map).filename()).string();
 }
 
 world::EnvironmentMap loadMap(const PlanOptions& o) {

@@ -1,15 +1,21 @@
 // Planner benchmarks: planning time on a 200 m x 200 m mixed map at 0.25 m (each repetition one
 // seeded start/goal pair; median and p95 over the repetitions) for the first anytime pass (weighted
 // A*, refined) and for the exact lattice search, with the route time relative to the exact one; the
-// one-off map preparation; FCL footprint checks per second. main() comes from the shared bench main.
+// one-off map preparation; FCL footprint checks per second; Moving AI maps: preparation, and mloco
+// against plain A* and A* with string pulling on the same queries. main() comes from the shared bench main.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iterator>
 #include <memory>
+#include <queue>
 #include <random>
 
 #include "planner/lattice_heuristic.hpp"
 #include "planner/route_planner.hpp"
+#include "world/map_import.hpp"
 
 namespace {
 
@@ -199,3 +205,223 @@ void BM_FclFootprintChecks(benchmark::State& state) {
 BENCHMARK(BM_FclFootprintChecks)->Arg(0)->Arg(1);  // 0 biped (cylinder), 1 quadruped (box)
 
 }  // namespace
+
+// ---- Moving AI maps: preparation, and mloco side by side with two grid peers ---------------------
+// The peers solve the same queries on the same map in the same run: plain 8-connected A* (octile
+// heuristic, no corner cutting, binary heap) over the cells the walker may stand on, and the same A*
+// followed by greedy string pulling (a waypoint is dropped while the straight line to the next one
+// stays on passable cells, sampled every quarter cell). mloco plans with one small ground mode.
+namespace movingai {
+
+const std::string kDir = std::string(MLOCO_SHARED_DIR) + "/benchmarks/movingai/";
+const char* const kMaps[] = {"random512-10-0", "den520d", "maze512-1-0"};
+constexpr int kQueries = 30;
+
+planner::ModeSet walker() {
+  return planner::ModeSet::parse(R"(
+modes:
+  - name: walker
+    kind: ground
+    footprint: {shape: cylinder, radius: 0.1, height: 1.0}
+    speed: {ground: 1.0, rough: 1.0}
+    max_step: 0.5
+)", "<walker>");
+}
+
+struct Problem {
+  world::EnvironmentMap map;
+  std::vector<world::MovingAiScenario> queries;
+};
+
+Problem& problem(int index) {
+  static std::vector<std::unique_ptr<Problem>> cache(std::size(kMaps));
+  if (!cache[index]) {
+    const std::string name = kMaps[index];
+    auto scenarios = world::loadMovingAiScenarios(kDir + name + ".map.scen");
+    std::vector<world::MovingAiScenario> picked;
+    for (int k = 0; k < kQueries; ++k) picked.push_back(scenarios[(scenarios.size() - 1) * (k + 1) / kQueries]);
+    cache[index] = std::make_unique<Problem>(Problem{world::loadMovingAiMap(kDir + name + ".map"), picked});
+  }
+  return *cache[index];
+}
+
+// Plain 8-connected A* on the passable cells; returns the cell path (empty if none).
+class GridAStar {
+ public:
+  explicit GridAStar(const world::EnvironmentMap& map) : map_(map), nx_(map.sizeX()), ny_(map.sizeY()) {
+    const auto codes = map.classCodes();
+    passable_.resize(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i)
+      passable_[i] = codes[i] == int(world::TerrainClass::Ground) || codes[i] == int(world::TerrainClass::Rough);
+    g_.assign(codes.size(), 0.0);
+    parent_.assign(codes.size(), -1);
+    stamp_.assign(codes.size(), 0);
+  }
+
+  std::vector<int> search(int start, int goal) {
+    ++generation_;
+    const int gx = goal % nx_, gy = goal / nx_;
+    auto h = [&](int c) {
+      const int dx = std::abs(c % nx_ - gx), dy = std::abs(c / nx_ - gy);
+      return double(std::max(dx, dy)) + (M_SQRT2 - 1.0) * std::min(dx, dy);
+    };
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    auto reach = [&](int c, double g, int from) {
+      if (stamp_[c] >= 2 * generation_ && g >= g_[c]) return;
+      stamp_[c] = 2 * generation_;
+      g_[c] = g;
+      parent_[c] = from;
+      open.push({g + h(c), c});
+    };
+    reach(start, 0.0, -1);
+    static constexpr int dx[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+    while (!open.empty()) {
+      const int u = open.top().second;
+      open.pop();
+      if (stamp_[u] == 2 * generation_ + 1) continue;
+      stamp_[u] = 2 * generation_ + 1;
+      if (u == goal) break;
+      const int ux = u % nx_, uy = u / nx_;
+      for (int d = 0; d < 8; ++d) {
+        const int x = ux + dx[d], y = uy + dy[d];
+        if (x < 0 || y < 0 || x >= nx_ || y >= ny_ || !passable_[y * nx_ + x]) continue;
+        if ((d & 1) && (!passable_[uy * nx_ + x] || !passable_[y * nx_ + ux])) continue;  // no corner cutting
+        const int v = y * nx_ + x;
+        if (stamp_[v] == 2 * generation_ + 1) continue;
+        reach(v, g_[u] + ((d & 1) ? M_SQRT2 : 1.0), u);
+      }
+    }
+    std::vector<int> path;
+    if (stamp_[goal] != 2 * generation_ + 1) return path;
+    for (int c = goal; c >= 0; c = parent_[c]) path.push_back(c);
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  Eigen::Vector2d centre(int c) const { return map_.cellCenter(c % nx_, c / nx_); }
+
+  // Whether the segment a-b stays on passable cells (sampled every quarter cell).
+  bool lineOfSight(int a, int b) const {
+    const Eigen::Vector2d pa = centre(a), pb = centre(b);
+    const int n = std::max(1, int(std::ceil(4.0 * (pb - pa).norm() / map_.resolution())));
+    for (int i = 0; i <= n; ++i) {
+      const auto cell = map_.cellAt(pa + (pb - pa) * (double(i) / n));
+      if (!cell || !passable_[map_.linear(cell->x(), cell->y())]) return false;
+    }
+    return true;
+  }
+
+  double length(const std::vector<int>& path) const {
+    double l = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) l += (centre(path[i]) - centre(path[i - 1])).norm();
+    return l;
+  }
+
+  std::vector<int> pull(const std::vector<int>& path) const {
+    if (path.size() < 3) return path;
+    std::vector<int> out{path.front()};
+    std::size_t anchor = 0;
+    for (std::size_t i = 2; i < path.size(); ++i)
+      if (!lineOfSight(path[anchor], path[i])) {
+        out.push_back(path[i - 1]);
+        anchor = i - 1;
+      }
+    out.push_back(path.back());
+    return out;
+  }
+
+ private:
+  const world::EnvironmentMap& map_;
+  int nx_, ny_;
+  std::vector<std::uint8_t> passable_;
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t generation_ = 0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+void report(benchmark::State& state, const std::vector<double>& ms, const std::vector<double>& ratio, int found) {
+  state.counters["found"] = found;
+  state.counters["median_ms"] = median(ms);
+  state.counters["p95_ms"] = ms.empty() ? 0.0 : percentile95(ms);
+  state.counters["ratio_median"] = median(ratio);
+  state.counters["ratio_max"] = ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end());
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Map preparation (per-mode layers, footprint raster tests, lattice steps, heuristic tables).
+bool haveMaps(benchmark::State& state) {
+  if (std::ifstream(kDir + kMaps[state.range(0)] + ".map")) return true;
+  state.SkipWithError(("no Moving AI maps in " + kDir).c_str());
+  return false;
+}
+
+void BM_MovingAiPrepare(benchmark::State& state) {
+  if (!haveMaps(state)) return;
+  const Problem& p = problem(int(state.range(0)));
+  const planner::ModeSet modes = state.range(1) ? planner::ModeSet::defaults() : walker();
+  for (auto _ : state) {
+    planner::RoutePlanner planner(p.map, modes);
+    benchmark::DoNotOptimize(&planner);
+  }
+  state.SetLabel(std::string(kMaps[state.range(0)]) + (state.range(1) ? " default modes" : " walker"));
+}
+BENCHMARK(BM_MovingAiPrepare)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Arguments: map, planner (0 mloco, 1 plain A*, 2 A* + string pulling). Each iteration plans all
+// kQueries queries; the counters are per query.
+void BM_MovingAiPlan(benchmark::State& state) {
+  if (!haveMaps(state)) return;
+  const Problem& p = problem(int(state.range(0)));
+  const int who = int(state.range(1));
+  static const char* const kWho[] = {"mloco", "A*", "A*+pull"};
+  std::unique_ptr<planner::RoutePlanner> mloco;
+  std::unique_ptr<GridAStar> astar;
+  if (who == 0) mloco = std::make_unique<planner::RoutePlanner>(p.map, walker());
+  else astar = std::make_unique<GridAStar>(p.map);
+  std::vector<double> ms, ratio;
+  int found = 0;
+  for (auto _ : state) {
+    ms.clear();
+    ratio.clear();
+    found = 0;
+    for (const auto& s : p.queries) {
+      const Eigen::Vector2d from = world::movingAiCellCenter(p.map, s.start.x(), s.start.y());
+      const Eigen::Vector2d to = world::movingAiCellCenter(p.map, s.goal.x(), s.goal.y());
+      const auto t0 = std::chrono::steady_clock::now();
+      double length = 0.0;
+      if (mloco) {
+        planner::PlanRequest req;
+        req.from = from;
+        req.to = to;
+        req.time_budget = 10.0;
+        const planner::PlanResult r = mloco->plan(req);
+        if (r.status == planner::PlanResult::Status::Found) length = r.route.length();
+      } else {
+        const auto a = p.map.cellAt(from), b = p.map.cellAt(to);
+        std::vector<int> path = astar->search(p.map.linear(a->x(), a->y()), p.map.linear(b->x(), b->y()));
+        if (who == 2) path = astar->pull(path);
+        if (!path.empty()) length = astar->length(path);
+      }
+      ms.push_back(msSince(t0));
+      if (length > 0.0) {
+        ++found;
+        ratio.push_back(length / s.optimal_length);
+      }
+    }
+  }
+  report(state, ms, ratio, found);
+  state.SetLabel(std::string(kMaps[state.range(0)]) + " " + kWho[who]);
+}
+BENCHMARK(BM_MovingAiPlan)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace movingai

@@ -49,6 +49,12 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
     // Every step midpoint lies within half a cell diagonal of the cell centre.
     const double roomy = checker.modes().modes[m].footprint.circumRadius() + 0.5 * M_SQRT2 * r;
     std::uint16_t* s = steps.data() + std::size_t(gi) * cells;
+    // The footprint at the cell centre at heading h, and midway along the step in direction d.
+    std::vector<CellStencil> at_centre, midway;
+    for (int h = 0; h < 4; ++h) {
+      at_centre.push_back(checker.stencil(m, Eigen::Vector2d::Zero(), h * M_PI / 4));
+      midway.push_back(checker.stencil(m, 0.5 * r * Eigen::Vector2d(kDx[h], kDy[h]), h * M_PI / 4));
+    }
     for (int iy = 0; iy < map.sizeY(); ++iy) {
       pollStop(stop);
       for (int ix = 0; ix < map.sizeX(); ++ix) {
@@ -59,9 +65,8 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
           s[c] = 0xf00u;
           continue;
         }
-        const Eigen::Vector2d p = map.cellCenter(ix, iy);
         for (int h = 0; h < 4; ++h)
-          if (!checker.footprintCollides(m, p.x(), p.y(), h * M_PI / 4)) s[c] |= std::uint16_t(1u << (8 + h));
+          if (!checker.stencilCollides(at_centre[h], ix, iy)) s[c] |= std::uint16_t(1u << (8 + h));
       }
     }
     // Each undirected step once, from the cell to its east, north-east, north and north-west neighbour.
@@ -78,8 +83,7 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
           if (!(s[c] & head) || !(s[n] & head)) continue;
           if (std::abs(elevation[n] - elevation[c]) > checker.modes().modes[m].max_step) continue;
           if ((d & 1) && (!checker.cellPassable(m, nx, iy) || !checker.cellPassable(m, ix, ny))) continue;
-          const Eigen::Vector2d mid = map.cellCenter(ix, iy) + 0.5 * r * Eigen::Vector2d(kDx[d], kDy[d]);
-          if (!open_cell[c] && !open_cell[n] && checker.footprintCollides(m, mid.x(), mid.y(), d * M_PI / 4)) continue;
+          if (!open_cell[c] && !open_cell[n] && checker.stencilCollides(midway[d], ix, iy)) continue;
           s[c] |= std::uint16_t(1u << d);
           s[n] |= std::uint16_t(1u << (d + 4));
         }
@@ -107,16 +111,21 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
   const double half_step[2] = {0.5 * r, 0.5 * (r * M_SQRT2)};  // as the lattice charges
   std::vector<float> best(std::size_t(cells_) * 8, kInfF);
   double cheapest = kInf;
-  for (int c = 0; c < cells_; ++c)
-    for (int k = 0; k < 8; ++k)
-      for (int gi = 0; gi < int(ground_modes.size()); ++gi) {
-        const std::size_t base = std::size_t(gi) * cells_;
-        if (!(steps[base + c] & (1u << k))) continue;
+  for (int gi = 0; gi < int(ground_modes.size()); ++gi) {
+    const std::size_t base = std::size_t(gi) * cells_;
+    for (int c = 0; c < cells_; ++c) {
+      const unsigned bits = steps[base + c] & 0xffu;
+      if (!bits) continue;
+      for (int k = 0; k < 8; ++k) {
+        if (!(bits & (1u << k))) continue;
         const int n = c + kDy[k] * size_x_ + kDx[k];
         const double cost = half_step[k & 1] * (inv[base + c] + inv[base + n]);
-        best[std::size_t(c) * 8 + k] = std::min(best[std::size_t(c) * 8 + k], float(cost));
+        float& b = best[std::size_t(c) * 8 + k];
+        b = std::min(b, float(cost));
         cheapest = std::min(cheapest, cost);
       }
+    }
+  }
   // Step costs in units of 1/4096 of the cheapest step, rounded down (and capped) so that they stay
   // lower bounds: 16 bits a step keep the table small enough to stream, at 0.03% loss on a cheap step.
   bucket_ = std::isfinite(cheapest) ? cheapest : 1.0;

@@ -3,6 +3,7 @@
 #include <ompl/base/goals/GoalState.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -64,25 +65,19 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
   cells_ = map_.cellCount();
   node_count_ = int(ground_modes_.size()) * cells_;
   ground_nodes_ = node_count_;
-  grasp_by_cell_.assign(cells_, {});
   for (int bi = 0; bi < int(branch_modes_.size()); ++bi) {
     branch_base_.push_back(node_count_);
     const auto& net = checker.network(branch_modes_[bi]);
     for (int k = 0; k < int(net.points.size()); ++k)
       if (net.points[k].from_ground)
         if (auto cell = map_.cellAt(net.points[k].position.head<2>()))
-          grasp_by_cell_[map_.linear(cell->x(), cell->y())].emplace_back(bi, k);
+          grasp_by_cell_.push_back({map_.linear(cell->x(), cell->y()), bi, k});
     node_count_ += int(net.points.size());
   }
+  std::sort(grasp_by_cell_.begin(), grasp_by_cell_.end());
   forbidden_.assign(std::size_t(node_count_) + 1, 0);  // + the goal node, never forbidden
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
-  class_.assign(cells_, -1);
-  for (int iy = 0; iy < map_.sizeY(); ++iy)
-    for (int ix = 0; ix < map_.sizeX(); ++ix) {
-      bool known = true;
-      const world::TerrainClass c = map_.terrainClass(ix, iy, &known);
-      if (known) class_[map_.linear(ix, iy)] = std::int8_t(c);
-    }
+  class_ = map_.classCodes();
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
     for (int iy = 0; iy < map_.sizeY(); ++iy)
       for (int ix = 0; ix < map_.sizeX(); ++ix) {
@@ -207,7 +202,11 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         if (!t || cls < 0 || !t->on[cls] || isClosed(v) || !headingFree(v, in_dir_[u])) continue;
         relax(v, g_[u] + t->time, u, in_dir_[u]);
       }
-      for (const auto& [bi, k] : grasp_by_cell_[cell]) {
+      const auto grasps = std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
+                                           [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
+      for (auto g = grasps.first; g != grasps.second; ++g) {
+        const int bi = (*g)[1];
+        const int k = (*g)[2];
         const int bm = branch_modes_[bi];
         const int v = branch_base_[bi] + k;
         if (isClosed(v)) continue;

@@ -10,6 +10,7 @@
 #include <ompl/base/Planner.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -62,7 +63,7 @@ class ModeLattice {
   int node_count_ = 0;
   std::vector<std::uint16_t> steps_;  ///< per ground node: latticeSteps()
   std::vector<std::uint8_t> forbidden_;
-  std::vector<std::vector<std::pair<int, int>>> grasp_by_cell_;  ///< cell -> (branch mode slot, point)
+  std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
   std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   LatticeHeuristic heuristic_;

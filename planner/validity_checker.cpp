@@ -112,16 +112,11 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   }
 
   // Terrain per cell, once.
-  class_.assign(n, -1);
+  class_ = map.classCodes();
   std::vector<std::int8_t>& cls = class_;
   std::vector<bool> blocked(n, false);
-  for (int iy = 0; iy < map.sizeY(); ++iy)
-    for (int ix = 0; ix < map.sizeX(); ++ix) {
-      bool known = true;
-      const TerrainClass c = map.terrainClass(ix, iy, &known);
-      cls[map.linear(ix, iy)] = known ? std::int8_t(c) : std::int8_t(-1);
-      blocked[map.linear(ix, iy)] = !known || c == TerrainClass::Obstacle || c == TerrainClass::OutOfBounds;
-    }
+  for (int i = 0; i < n; ++i)
+    blocked[i] = cls[i] < 0 || cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
   geometry_->clearance = world::distanceTransform(blocked, map.sizeX(), map.sizeY(), true);
   for (auto& v : geometry_->clearance) v = float(std::max(0.0, (v - kHalfDiagonal) * r));
 
@@ -251,6 +246,36 @@ bool ValidityChecker::cellsCollide(int mode, double x, double y, double yaw, boo
       *near_wall = true;
     }
   return false;
+}
+
+CellStencil ValidityChecker::stencil(int mode, const Eigen::Vector2d& offset, double yaw) const {
+  CellStencil st{mode, offset, yaw, {}};
+  const Footprint& f = shapes_[mode];
+  const double r = map_.resolution();
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double reach = f.circumRadius();
+  const int x0 = int(std::floor((offset.x() - reach) / r + 0.5)), x1 = int(std::floor((offset.x() + reach) / r + 0.5));
+  const int y0 = int(std::floor((offset.y() - reach) / r + 0.5)), y1 = int(std::floor((offset.y() + reach) / r + 0.5));
+  for (int j = y0; j <= y1; ++j)
+    for (int i = x0; i <= x1; ++i)
+      if (overlapsSquare(f, offset.x(), offset.y(), c, s, i * r, j * r, 0.5 * r)) st.cells.emplace_back(i, j);
+  return st;
+}
+
+bool ValidityChecker::stencilCollides(const CellStencil& st, int ix, int iy) const {
+  const auto& kind = geometry_->kind;
+  const int sx = map_.sizeX(), sy = map_.sizeY();
+  bool near_wall = false;
+  for (const Eigen::Vector2i& o : st.cells) {
+    const int x = ix + o.x(), y = iy + o.y();
+    if (x < 0 || y < 0 || x >= sx || y >= sy) return true;  // beyond the edge: the frame
+    const std::uint8_t k = kind[std::size_t(y) * sx + x];
+    if (k == Geometry::kSolid) return true;
+    near_wall |= k == Geometry::kWall;
+  }
+  if (!near_wall) return false;
+  const Eigen::Vector2d p = map_.cellCenter(ix, iy) + st.offset;
+  return wallsCollide(st.mode, p.x(), p.y(), st.yaw);
 }
 
 bool ValidityChecker::wallsCollide(int mode, double x, double y, double yaw) const {

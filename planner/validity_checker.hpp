@@ -43,6 +43,15 @@ inline void pollStop(const StopFn& stop) {
   if (stop && stop()) throw PreparationCancelled();
 }
 
+/// The cells a footprint overlaps when placed at a fixed offset from a cell centre: the lattice's
+/// poses repeat on every cell, so their cell tests reduce to a list of neighbour offsets.
+struct CellStencil {
+  int mode = 0;
+  Eigen::Vector2d offset{0.0, 0.0};  ///< footprint centre relative to the cell centre [m]
+  double yaw = 0.0;                  ///< [rad]
+  std::vector<Eigen::Vector2i> cells;  ///< neighbour offsets whose square the footprint overlaps
+};
+
 class ValidityChecker {
  public:
   /// Prepares the per-mode layers and obstacle geometry; `stop` is polled per map row.
@@ -64,6 +73,10 @@ class ValidityChecker {
   /// the solid cells around it (and everything beyond the map edge); FCL only where a wall's raster
   /// cells are touched, against the walls' exact boxes.
   bool footprintCollides(int mode, double x, double y, double yaw) const;
+  /// The stencil of `mode`'s footprint at `offset` [m] from a cell centre with heading `yaw`.
+  CellStencil stencil(int mode, const Eigen::Vector2d& offset, double yaw) const;
+  /// footprintCollides() at cell (ix, iy)'s centre + s.offset with heading s.yaw (same answer).
+  bool stencilCollides(const CellStencil& s, int ix, int iy) const;
   /// Lower bound [m] of the distance from cell (ix, iy)'s centre to the obstacle geometry: a footprint
   /// whose circumscribed circle fits is free (footprintCollides skips everything there).
   float clearance(int ix, int iy) const;

@@ -234,14 +234,20 @@ TerrainClass EnvironmentMap::terrainClass(int ix, int iy, bool* known) const {
   return TerrainClass(int(c));
 }
 
+std::vector<std::int8_t> EnvironmentMap::classCodes() const {
+  const auto& cls = layer(layers::kTerrainClass);
+  const auto& elevation = layer(layers::kElevation);
+  std::vector<std::int8_t> out(cls.size());
+  for (std::size_t i = 0; i < cls.size(); ++i)
+    out[i] = std::isnan(cls[i]) || std::isnan(elevation[i]) ? std::int8_t(-1) : std::int8_t(cls[i]);
+  return out;
+}
+
 void EnvironmentMap::updateClearance() {
-  std::vector<bool> blocked(std::size_t(cellCount()), false);
-  for (int iy = 0; iy < size_y_; ++iy)
-    for (int ix = 0; ix < size_x_; ++ix) {
-      bool known = true;
-      const TerrainClass c = terrainClass(ix, iy, &known);
-      blocked[linear(ix, iy)] = !known || c == TerrainClass::Obstacle || c == TerrainClass::OutOfBounds;
-    }
+  const std::vector<std::int8_t> codes = classCodes();
+  std::vector<bool> blocked(codes.size(), false);
+  for (std::size_t i = 0; i < codes.size(); ++i)
+    blocked[i] = codes[i] < 0 || codes[i] == int(TerrainClass::Obstacle) || codes[i] == int(TerrainClass::OutOfBounds);
   std::vector<float> d = distanceTransform(blocked, size_x_, size_y_, true);
   const float shift = float(0.5 * std::sqrt(2.0));
   for (auto& v : d) v = std::max(0.0f, (v - shift) * float(resolution_));

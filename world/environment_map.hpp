@@ -96,6 +96,8 @@ class EnvironmentMap {
   /// Class of a cell; NaN in terrain_class or elevation, or a point outside, reads OutOfBounds/unknown.
   /// `known` (optional) receives false for unknown cells.
   TerrainClass terrainClass(int ix, int iy, bool* known = nullptr) const;
+  /// terrainClass() of every cell in one pass: the class code, or -1 for an unknown cell.
+  std::vector<std::int8_t> classCodes() const;
 
   /// Recomputes the "clearance" layer: Euclidean distance [m] from each cell centre to the nearest
   /// blocked cell (obstacle, out of bounds, unknown), minus half a cell diagonal, so that it is a lower

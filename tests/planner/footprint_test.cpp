@@ -55,6 +55,27 @@ TEST(Footprint, RasterTestAgreesWithFclEverywhere) {
   }
 }
 
+TEST(Footprint, StencilsAgreeWithTheFootprintTest) {
+  const world::EnvironmentMap map = clutteredMap(3);
+  const ModeSet modes = ModeSet::defaults();
+  const ValidityChecker checker(map, modes);
+  int collisions = 0, checked = 0;
+  for (int m = 0; m < 2; ++m)  // the ground modes
+    for (int h = 0; h < 8; ++h) {
+      const Eigen::Vector2d offset = h < 4 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(0.05, 0.05);
+      const CellStencil st = checker.stencil(m, offset, h * M_PI / 4);
+      for (int iy = 0; iy < map.sizeY(); iy += 2)
+        for (int ix = 0; ix < map.sizeX(); ix += 3) {
+          const Eigen::Vector2d p = map.cellCenter(ix, iy) + offset;
+          const bool expected = checker.footprintCollides(m, p.x(), p.y(), h * M_PI / 4);
+          ASSERT_EQ(checker.stencilCollides(st, ix, iy), expected) << "mode " << m << " cell " << ix << ", " << iy;
+          collisions += expected;
+          ++checked;
+        }
+    }
+  EXPECT_GT(collisions, checked / 20);
+}
+
 TEST(Footprint, MarginIsKept) {
   world::EnvironmentMap map(0.05, Eigen::Vector2d::Zero(), 40, 20, "<margin>");
   map.addLayer(world::layers::kElevation, 0.0f);

@@ -59,8 +59,11 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
       map_(checker.map()),
       ground_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Ground)),
       branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
-      steps_(latticeSteps(checker, ground_modes_, stop)),
-      heuristic_(checker, ground_modes_, steps_) {
+      steps_(latticeSteps(checker, ground_modes_, stop)) {
+  if (ground_modes_.size() != 1 || !branch_modes_.empty())
+    heuristic_ = std::make_unique<LatticeHeuristic>(checker, ground_modes_, steps_);
+  for (int m : ground_modes_) inv_top_speed_ = std::max(inv_top_speed_, checker.modes().modes[m].topSpeed());
+  inv_top_speed_ = 1.0 / inv_top_speed_;
   pollStop(stop);
   cells_ = map_.cellCount();
   node_count_ = int(ground_modes_.size()) * cells_;
@@ -84,6 +87,18 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
         const double v = checker.speedAt(ground_modes_[gi], ix, iy);
         inv_speed_[std::size_t(gi) * cells_ + map_.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
       }
+}
+
+double ModeLattice::heuristicAt(int node) const {
+  if (heuristic_) return heuristic_->at(heuristicNode(node));
+  // Octile distance to the goal cell at the top speed: every lattice step is one of the 8 moves and
+  // costs at least its length over the top speed, so this is admissible and consistent.
+  const int cell = node % cells_;
+  const int dx = std::abs(cell % map_.sizeX() - goal_x_);
+  const int dy = std::abs(cell / map_.sizeX() - goal_y_);
+  const double octile = std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy);
+  // One ulp-scale step down keeps rounding from lifting it above the lattice's own sums.
+  return octile * map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);
 }
 
 bool ModeLattice::headingFree(int node, int dir) const { return steps_[node] & (1u << (8 + dir % 4)); }
@@ -133,7 +148,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       g_[v] = cost;
       parent_[v] = u;
       in_dir_[v] = std::uint8_t(dir);
-      const double h = v == goal_node ? 0.0 : heuristic_.at(heuristicNode(v));
+      const double h = v == goal_node ? 0.0 : heuristicAt(v);
       open.push({cost + weight * h, h, v});
     }
   };
@@ -327,9 +342,11 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
   if (!cs || !cg) return Result{};
   const int start_cell = map_.linear(cs->x(), cs->y());
   const int goal_cell = map_.linear(cg->x(), cg->y());
-  if (goal_cell != heuristic_goal_ || start_cell != heuristic_start_) {
+  goal_x_ = cg->x();
+  goal_y_ = cg->y();
+  if (heuristic_ && (goal_cell != heuristic_goal_ || start_cell != heuristic_start_)) {
     heuristic_goal_ = -1;
-    if (!heuristic_.compute(goal_cell, start_cell, stop)) {
+    if (!heuristic_->compute(goal_cell, start_cell, stop)) {
       Result r;
       r.status = Status::Timeout;
       return r;

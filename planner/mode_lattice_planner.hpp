@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "planner/lattice_heuristic.hpp"
@@ -40,6 +41,9 @@ class ModeLattice {
   /// times the lattice optimum. Unreachability is proved at any weight (the search is exhaustive).
   Result search(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
                 double weight = 1.0);
+  /// Whether the lattice is a plain grid (one ground mode, no branch mode) searched with the octile
+  /// heuristic: then the exact pass is as cheap as a weighted one.
+  bool plainGrid() const { return !heuristic_; }
 
  private:
   /// Whether the footprint of ground node `node` is free at heading `dir` x 45 degrees.
@@ -66,7 +70,14 @@ class ModeLattice {
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
   std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
-  LatticeHeuristic heuristic_;
+  /// The tight heuristic, for maps with mode changes; null where a single ground mode and no branch
+  /// mode make the lattice a plain 8-connected grid, whose octile distance / top speed is tight enough
+  /// and needs no per-query search.
+  std::unique_ptr<LatticeHeuristic> heuristic_;
+  double inv_top_speed_ = 0.0;  ///< [s/m] of the fastest ground mode
+  int goal_x_ = 0;              ///< goal cell of the current query (octile heuristic)
+  int goal_y_ = 0;
+  double heuristicAt(int node) const;
   int heuristic_goal_ = -1;   ///< cells the heuristic was last computed for
   int heuristic_start_ = -1;
   // Search state, kept between queries; a node's entries are current only where stamp_ says so

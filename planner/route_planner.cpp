@@ -234,7 +234,9 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   ModeLattice::Result best;
   bool found = false;
   bool unreachable = false;
-  for (double weight : request.weights.empty() ? std::vector<double>{1.0} : request.weights) {
+  // On a plain grid the octile heuristic makes the exact pass as cheap as a weighted one: skip those.
+  const bool exact_only = request.weights.empty() || impl_->lattice->plainGrid();
+  for (double weight : exact_only ? std::vector<double>{1.0} : request.weights) {
     if (found && ptc()) break;
     planner->setWeight(std::max(1.0, weight));
     const ob::PlannerStatus status = planner->solve(ptc);
@@ -266,8 +268,8 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   std::vector<PlanState> states = lr.states;
   result.lattice_cost = pathCost(states);
   double cost = result.lattice_cost;
-  if (request.refine) {
-    // String pulling always runs once (bounded work); OMPL's shortcutting only within the budget.
+  if (request.refine && !ptc()) {
+    // String pulling runs once if budget remains (bounded work); OMPL's shortcutting only within it.
     std::vector<PlanState> pulled = pullStrings(states);
     const double c = pathCost(pulled);
     if (c <= cost && pathValid(pulled)) {

@@ -186,17 +186,6 @@ Rect EnvironmentMap::bounds() const {
   return Rect{origin_, origin_ + Eigen::Vector2d(size_x_, size_y_) * resolution_};
 }
 
-std::optional<Eigen::Vector2i> EnvironmentMap::cellAt(const Eigen::Vector2d& p) const {
-  const int ix = int(std::floor((p.x() - origin_.x()) / resolution_));
-  const int iy = int(std::floor((p.y() - origin_.y()) / resolution_));
-  if (!inside(ix, iy)) return std::nullopt;
-  return Eigen::Vector2i(ix, iy);
-}
-
-Eigen::Vector2d EnvironmentMap::cellCenter(int ix, int iy) const {
-  return origin_ + Eigen::Vector2d(ix + 0.5, iy + 0.5) * resolution_;
-}
-
 std::vector<float>& EnvironmentMap::addLayer(const std::string& name, float fill) {
   auto& l = layers_[name];
   l.assign(std::size_t(cellCount()), fill);

@@ -5,6 +5,7 @@
 // Standard layers: "elevation" [m], "roughness" [m], "terrain_class" (a TerrainClass code),
 // "clearance" [m] (distance to the nearest obstacle, out-of-bounds or unknown cell). See docs/map-format.md.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -80,8 +81,16 @@ class EnvironmentMap {
 
   bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < size_x_ && iy < size_y_; }
   /// The cell containing `p`, or nullopt outside the map.
-  std::optional<Eigen::Vector2i> cellAt(const Eigen::Vector2d& p) const;
-  Eigen::Vector2d cellCenter(int ix, int iy) const;
+  std::optional<Eigen::Vector2i> cellAt(const Eigen::Vector2d& p) const {
+    const double fx = std::floor((p.x() - origin_.x()) / resolution_);
+    const double fy = std::floor((p.y() - origin_.y()) / resolution_);
+    // Compared as doubles: a far point never overflows an int.
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_x_ && fy < size_y_)) return std::nullopt;
+    return Eigen::Vector2i(int(fx), int(fy));
+  }
+  Eigen::Vector2d cellCenter(int ix, int iy) const {
+    return origin_ + Eigen::Vector2d(ix + 0.5, iy + 0.5) * resolution_;
+  }
   int linear(int ix, int iy) const { return iy * size_x_ + ix; }
 
   /// Adds (or resets) a layer filled with `fill`.

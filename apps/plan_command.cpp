@@ -318,6 +318,8 @@ int runPlan(const PlanOptions& o) {
                                               std::chrono::duration<double>(o.time_budget));
   std::unique_ptr<planner::RoutePlanner> planner;
   const Clock::time_point prep0 = Clock::now();
+  if (queries.size() == 1 && prep0 >= deadline)  // reading the map spent the budget already
+    return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), 0.0);
   try {
     planner = std::make_unique<planner::RoutePlanner>(map, modes, [deadline] { return Clock::now() >= deadline; });
   } catch (const planner::PreparationCancelled&) {

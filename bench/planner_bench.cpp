@@ -388,9 +388,10 @@ void BM_MovingAiPlan(benchmark::State& state) {
   std::unique_ptr<GridAStar> astar;
   if (who == 0) mloco = std::make_unique<planner::RoutePlanner>(p.map, walker());
   else astar = std::make_unique<GridAStar>(p.map);
-  std::vector<double> ms, ratio;
+  std::vector<double> ms, ratio, search;
   int found = 0;
   for (auto _ : state) {
+    search.clear();
     ms.clear();
     ratio.clear();
     found = 0;
@@ -406,6 +407,7 @@ void BM_MovingAiPlan(benchmark::State& state) {
         req.time_budget = 10.0;
         const planner::PlanResult r = mloco->plan(req);
         if (r.status == planner::PlanResult::Status::Found) length = r.route.length();
+        search.push_back(1e3 * r.first_solution_time);
       } else {
         const auto a = p.map.cellAt(from), b = p.map.cellAt(to);
         std::vector<int> path = astar->search(p.map.linear(a->x(), a->y()), p.map.linear(b->x(), b->y()));
@@ -420,6 +422,7 @@ void BM_MovingAiPlan(benchmark::State& state) {
     }
   }
   report(state, ms, ratio, found);
+  if (!search.empty()) state.counters["search_median_ms"] = median(search);  // to the lattice route
   state.SetLabel(std::string(kMaps[state.range(0)]) + " " + kWho[who]);
 }
 BENCHMARK(BM_MovingAiPlan)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <queue>
 
@@ -32,18 +33,15 @@ bool sameYaw(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M
 
 // Open-list entry: lowest f first; among equal f the one nearer the goal (lower h), so that with a
 // tight heuristic the search runs down one of the many equally fast lattice routes; then node index.
-struct OpenEntry {
-  double f;
-  double h;
-  int node;
-};
-struct Later {
-  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    return a.node > b.node;
-  }
-};
+// Open-list entries are 16 bytes: f, then the tie key (h as a float's bits, which order like the
+// non-negative floats, then the node): among equal f the one nearer the goal first, so that with a
+// tight heuristic the search runs down one of the many equally fast lattice routes.
+std::uint64_t tieKey(double h, int node) {
+  std::uint32_t bits = 0;
+  const float hf = float(h);
+  std::memcpy(&bits, &hf, sizeof bits);
+  return (std::uint64_t(bits) << 32) | std::uint32_t(node);
+}
 
 std::vector<int> modesOfKind(const ModeSet& modes, ModeModel::Kind kind) {
   std::vector<int> out;
@@ -96,9 +94,8 @@ double ModeLattice::heuristicAt(int node) const {
   const int cell = node % cells_;
   const int dx = std::abs(cell % map_.sizeX() - goal_x_);
   const int dy = std::abs(cell / map_.sizeX() - goal_y_);
-  const double octile = std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy);
-  // One ulp-scale step down keeps rounding from lifting it above the lattice's own sums.
-  return octile * map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);
+  // A relative 1e-12 down keeps rounding from lifting it above the lattice's own sums.
+  return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * (map_.resolution() * inv_top_speed_ * (1.0 - 1e-12));
 }
 
 bool ModeLattice::headingFree(int node, int dir) const { return steps_[node] & (1u << (8 + dir % 4)); }
@@ -137,8 +134,15 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
   const std::uint32_t reached = 2 * generation_;
   const std::uint32_t closed = reached + 1;
   auto isClosed = [&](int v) { return stamp_[v] == closed; };
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, Later> open;
-  auto relax = [&](int v, double cost, int u, int dir) {
+  // A binary heap in a member vector, reused across queries; top = lowest (f, key).
+  auto later = [](const auto& a, const auto& b) { return a.f != b.f ? a.f > b.f : a.key > b.key; };
+  auto& open = open_;
+  open.clear();
+  auto push = [&](double f, double h, int v) {
+    open.push_back({f, tieKey(h, v)});
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  auto relax = [&](int v, double cost, int u, int dir, double h = -1.0) {
     if (v != goal_node && forbidden_[v]) return;
     if (stamp_[v] < reached) {
       stamp_[v] = reached;
@@ -148,8 +152,8 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       g_[v] = cost;
       parent_[v] = u;
       in_dir_[v] = std::uint8_t(dir);
-      const double h = v == goal_node ? 0.0 : heuristicAt(v);
-      open.push({cost + weight * h, h, v});
+      if (h < 0.0) h = v == goal_node ? 0.0 : heuristicAt(v);
+      push(cost + weight * h, h, v);
     }
   };
 
@@ -174,11 +178,17 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
   }
   const double r = map_.resolution();
   // The start itself is reached: the closest point is never a made-up one.
-  double best_distance = (from - to).norm();
+  double best_distance2 = (from - to).squaredNorm();
   result.closest = from;
+  const double h_step = map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);  // octile heuristic per cell
+  auto octile = [&](int x, int y) {
+    const int dx = std::abs(x - goal_x_), dy = std::abs(y - goal_y_);
+    return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * h_step;
+  };
   while (!open.empty()) {
-    const int u = open.top().node;
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const int u = int(std::uint32_t(open.back().key));
+    open.pop_back();
     if (isClosed(u)) continue;
     stamp_[u] = closed;
     if (u == goal_node) break;
@@ -187,9 +197,9 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       return result;
     }
     const Eigen::Vector2d pu = nodePosition(u);
-    const double du = (pu - to).norm();
-    if (du < best_distance) {
-      best_distance = du;
+    const double du2 = (pu - to).squaredNorm();
+    if (du2 < best_distance2) {
+      best_distance2 = du2;
       result.closest = pu;
     }
     if (u < int(ground_modes_.size()) * cells_) {
@@ -207,7 +217,8 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         const int v = int(base) + nc;
         if (isClosed(v) || forbidden_[v]) continue;
         const double len = (d & 1) ? r * M_SQRT2 : r;
-        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d);
+        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
+              heuristic_ ? -1.0 : octile(ix + kDx[d], iy + kDy[d]));
       }
       const int cls = class_[cell];
       for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
@@ -269,7 +280,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       }
     }
   }
-  result.closest_distance = best_distance;
+  result.closest_distance = std::sqrt(best_distance2);
   if (!isClosed(goal_node)) {
     result.status = Status::Unreachable;
     return result;

@@ -87,6 +87,11 @@ class ModeLattice {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t generation_ = 0;
   std::vector<std::uint8_t> in_dir_;
+  struct OpenSlot {
+    double f;
+    std::uint64_t key;
+  };
+  std::vector<OpenSlot> open_;  ///< the open list's heap, reused across queries
 };
 
 /// OMPL face of ModeLattice: reads start and goal from the problem definition, adds an exact solution

@@ -138,11 +138,11 @@ std::string scenarioMap(const PlanOptions& o) {
   return (folder / std::filesystem::path(scenarios.front().map).filename()).string();
 }
 
-world::EnvironmentMap loadMap(const PlanOptions& o) {
+world::EnvironmentMap loadMap(const PlanOptions& o, const world::StopFn& stop) {
   const std::string map = o.scen.empty() ? o.map : scenarioMap(o);
-  if (!map.empty()) return world::loadMapFile(map, o.max_cells, o.resolution_given ? o.resolution : 1.0);
+  if (!map.empty()) return world::loadMapFile(map, o.max_cells, o.resolution_given ? o.resolution : 1.0, stop);
   const world::WorldSpec w = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
-  return world::EnvironmentMap::fromWorld(w, o.resolution, o.max_cells);
+  return world::EnvironmentMap::fromWorld(w, o.resolution, o.max_cells, stop);
 }
 
 std::string fmt(const char* f, double a, double b) {
@@ -305,24 +305,35 @@ int runPlan(const PlanOptions& o) {
   if (!o.from.empty()) queries.push_back({parsePoint(o.from, "--from"), parsePoint(o.to, "--to"), std::nullopt});
   if (!o.queries.empty()) queries = readQueries(o.queries);
   const planner::ModeSet modes = o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
-  const world::EnvironmentMap map = loadMap(o);
+  // One query: the budget covers everything from here on, map reading and preparation included.
+  // Many: reading and preparation get one budget, each query its own.
+  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(o.time_budget));
+  const world::StopFn stop = [deadline] { return Clock::now() >= deadline; };
+  auto timeout = [&] {  // the budget ran out while reading the map
+    if (queries.size() != 1) throw world::Cancelled();
+    if (o.json) std::cout << resultJson(timedOut(seconds(t0)), 0.0).dump(2) << "\n";
+    else std::printf("no route found within the time budget of %.3f s\n", o.time_budget);
+    return int(core::ExitCode::Failure);
+  };
+  std::optional<world::EnvironmentMap> loaded;
+  try {
+    loaded.emplace(loadMap(o, stop));
+  } catch (const world::Cancelled&) {
+    return timeout();
+  }
+  const world::EnvironmentMap& map = *loaded;
   if (!o.scen.empty()) queries = scenarioQueries(o, map);
   // Cheap endpoint checks before the heavy preparation.
   for (const Query& q : queries) {
     planner::requireEndpointCell(map, q.from, "from");
     planner::requireEndpointCell(map, q.to, "to");
   }
-  // One query: the budget covers everything from here on, preparation included. Many: preparation
-  // gets one budget, each query its own.
-  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                              std::chrono::duration<double>(o.time_budget));
   std::unique_ptr<planner::RoutePlanner> planner;
   const Clock::time_point prep0 = Clock::now();
-  if (queries.size() == 1 && prep0 >= deadline)  // reading the map spent the budget already
-    return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), 0.0);
   try {
-    planner = std::make_unique<planner::RoutePlanner>(map, modes, [deadline] { return Clock::now() >= deadline; });
-  } catch (const planner::PreparationCancelled&) {
+    planner = std::make_unique<planner::RoutePlanner>(map, modes, stop);
+  } catch (const world::Cancelled&) {
     if (queries.size() == 1) return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), seconds(prep0));
     throw;
   }

@@ -29,19 +29,10 @@ struct PlanState {
 };
 
 /// Polled during map preparation; returning true cancels it (the time budget ran out).
-using StopFn = std::function<bool()>;
-
+using world::StopFn;
 /// Thrown when preparation is cancelled by its StopFn: no route within the time budget (exit code 1).
-class PreparationCancelled : public core::Error {
- public:
-  PreparationCancelled()
-      : core::Error(core::ExitCode::Failure, "no route within the time budget: map preparation did not finish") {}
-};
-
-/// Throws PreparationCancelled if `stop` is set and fires.
-inline void pollStop(const StopFn& stop) {
-  if (stop && stop()) throw PreparationCancelled();
-}
+using PreparationCancelled = world::Cancelled;
+using world::pollStop;
 
 /// The cells a footprint overlaps when placed at a fixed offset from a cell centre: the lattice's
 /// poses repeat on every cell, so their cell tests reduce to a list of neighbour offsets.

@@ -232,12 +232,12 @@ std::vector<std::int8_t> EnvironmentMap::classCodes() const {
   return out;
 }
 
-void EnvironmentMap::updateClearance() {
+void EnvironmentMap::updateClearance(const StopFn& stop) {
   const std::vector<std::int8_t> codes = classCodes();
   std::vector<bool> blocked(codes.size(), false);
   for (std::size_t i = 0; i < codes.size(); ++i)
     blocked[i] = codes[i] < 0 || codes[i] == int(TerrainClass::Obstacle) || codes[i] == int(TerrainClass::OutOfBounds);
-  std::vector<float> d = distanceTransform(blocked, size_x_, size_y_, true);
+  std::vector<float> d = distanceTransform(blocked, size_x_, size_y_, true, stop);
   const float shift = float(0.5 * std::sqrt(2.0));
   for (auto& v : d) v = std::max(0.0f, (v - shift) * float(resolution_));
   layers_[layers::kClearance] = std::move(d);
@@ -258,7 +258,7 @@ void EnvironmentMap::validate() const {
 }
 
 std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_x, int size_y,
-                                     bool edge_blocked) {
+                                     bool edge_blocked, const StopFn& stop) {
   // Pad by one cell so that the map edge acts as a blocked border when asked.
   const int pad = edge_blocked ? 1 : 0;
   const int wx = size_x + 2 * pad;
@@ -275,6 +275,7 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
   std::vector<float> f(n), d(n), z(n + 1);
   std::vector<int> v(n);
   for (int ix = 0; ix < wx; ++ix) {
+    if ((ix & 63) == 0) pollStop(stop);
     f.resize(wy);
     d.resize(wy);
     for (int iy = 0; iy < wy; ++iy) f[iy] = grid[std::size_t(iy) * wx + ix];
@@ -284,6 +285,7 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
   f.resize(wx);
   d.resize(wx);
   for (int iy = 0; iy < wy; ++iy) {
+    if ((iy & 63) == 0) pollStop(stop);
     for (int ix = 0; ix < wx; ++ix) f[ix] = grid[std::size_t(iy) * wx + ix];
     transform1d(f, d, v, z);
     for (int ix = 0; ix < wx; ++ix) grid[std::size_t(iy) * wx + ix] = d[ix];
@@ -295,7 +297,8 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
   return out;
 }
 
-EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resolution, std::int64_t max_cells) {
+EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resolution, std::int64_t max_cells,
+                                         const StopFn& stop) {
   const std::string source = world.source.empty() ? world.name : world.source;
   requireResolution(source, "resolution", resolution);
   const Eigen::Vector2d extent = world.bounds.max - world.bounds.min;
@@ -314,6 +317,7 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
   auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN);
   auto& cls = map.addLayer(layers::kTerrainClass,
                            world.ground.enabled ? float(TerrainClass::Ground) : float(TerrainClass::Water));
+  pollStop(stop);
   for (const auto& patch : world.patches)
     forCellsIn(map, patch.area, [&](int ix, int iy) {
       const int i = map.linear(ix, iy);
@@ -321,7 +325,11 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
       roughness[i] = 0.0f;
       cls[i] = float(TerrainClass::Ground);
     });
-  for (const auto& rough : world.rough) fillRough(map, world, rough, elevation, roughness, cls);
+  for (const auto& rough : world.rough) {
+    pollStop(stop);
+    fillRough(map, world, rough, elevation, roughness, cls);
+  }
+  pollStop(stop);
   for (const auto& water : world.water)
     forCellsIn(map, water.area, [&](int ix, int iy) {
       const int i = map.linear(ix, iy);
@@ -329,10 +337,11 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
       roughness[i] = 0.0f;
       cls[i] = float(TerrainClass::Water);
     });
+  pollStop(stop);
   for (const auto& wall : world.walls) rasteriseWall(map, wall, cls);
   map.walls_ = world.walls;
   map.branches_ = world.branches;
-  map.updateClearance();
+  map.updateClearance(stop);
   return map;
 }
 

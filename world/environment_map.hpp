@@ -7,14 +7,30 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "world/world_spec.hpp"
 
 namespace mloco::world {
+
+/// Polled during long loading and preparation work; returning true cancels it (a time budget ran out).
+using StopFn = std::function<bool()>;
+
+/// Thrown when a StopFn fires: no result within the time budget (exit code 1).
+class Cancelled : public core::Error {
+ public:
+  Cancelled() : core::Error(core::ExitCode::Failure, "no route within the time budget: map preparation did not finish") {}
+};
+
+/// Throws Cancelled if `stop` is set and fires.
+inline void pollStop(const StopFn& stop) {
+  if (stop && stop()) throw Cancelled();
+}
 
 /// What the ground of a cell is. The code is the value stored in the "terrain_class" layer.
 enum class TerrainClass : std::uint8_t { Ground = 0, Rough = 1, Water = 2, Obstacle = 3, OutOfBounds = 4 };
@@ -66,8 +82,9 @@ class EnvironmentMap {
   /// cell a wall overlaps) and are kept as geometry; branches are copied. Ends with updateClearance().
   /// A resolution outside the limits, bounds of zero extent or a raster above `max_cells` cells are
   /// refused (core::InputError) before anything is allocated.
+  /// `stop` is polled between features and during the clearance transform (Cancelled).
   static EnvironmentMap fromWorld(const WorldSpec& world, double resolution,
-                                  std::int64_t max_cells = limits::kDefaultMaxCells);
+                                  std::int64_t max_cells = limits::kDefaultMaxCells, const StopFn& stop = {});
 
   double resolution() const { return resolution_; }
   const Eigen::Vector2d& origin() const { return origin_; }
@@ -111,7 +128,7 @@ class EnvironmentMap {
   /// Recomputes the "clearance" layer: Euclidean distance [m] from each cell centre to the nearest
   /// blocked cell (obstacle, out of bounds, unknown), minus half a cell diagonal, so that it is a lower
   /// bound of the distance to any point of a blocked cell. Cells beyond the map edge count as blocked.
-  void updateClearance();
+  void updateClearance(const StopFn& stop = {});
 
   /// Throws core::InputError if a layer holds no known value, or terrain_class holds a value that is no
   /// class code, or a required layer (elevation, terrain_class) is missing.
@@ -136,7 +153,7 @@ class EnvironmentMap {
 /// grid, the distance in cells from its centre to the nearest centre of a cell with `blocked` true.
 /// Cells beyond the grid edge count as blocked when `edge_blocked`. Grids without blocked cells get +inf.
 std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_x, int size_y,
-                                     bool edge_blocked);
+                                     bool edge_blocked, const StopFn& stop = {});
 
 /// Where the branches can be held, and which holds reach which. Built for one brachiation reach.
 struct BranchNetwork {

@@ -352,8 +352,10 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
   return map;
 }
 
-EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells, double movingai_resolution) {
+EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells, double movingai_resolution,
+                           const StopFn& stop) {
   const std::string ext = std::filesystem::path(path).extension().string();
+  pollStop(stop);
   if (ext == ".map") return loadMovingAiMap(path, movingai_resolution, Eigen::Vector2d::Zero(), max_cells);
   if (ext == ".yaml" || ext == ".yml") return loadRasterMap(path, max_cells);
   throw core::InputError(path, "", "unknown map format: expected a Moving AI '.map' or a raster '.yaml' header");

@@ -48,8 +48,9 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
 
 /// Picks the reader by extension: `.map` -> Moving AI (cells of `movingai_resolution` [m]),
 /// `.yaml`/`.yml` -> raster (its header fixes the resolution).
+/// `stop` is polled while the map's clearance layer is computed (Cancelled).
 EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells = limits::kDefaultMaxCells,
-                           double movingai_resolution = 1.0);
+                           double movingai_resolution = 1.0, const StopFn& stop = {});
 
 /// A PGM image: width x height samples, row 0 at the top.
 struct PgmImage {

@@ -84,6 +84,14 @@ bool overlapsSquare(const Footprint& f, double x, double y, double c, double s, 
 
 ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
     : map_(map), modes_(modes), geometry_(std::make_unique<Geometry>()) {
+  // The lattice holds a layer of cells per ground mode: its node indices must stay ints.
+  double layers = 0.0;
+  for (const auto& m : modes_.modes) layers += m.kind == ModeModel::Kind::Ground;
+  if (layers * map.cellCount() > double(world::limits::kMaxCellsLimit))
+    throw core::InputError(map.source, "modes",
+                           std::to_string(int(layers)) + " ground modes x " + std::to_string(map.cellCount()) +
+                               " cells are more lattice nodes than the limit of " +
+                               std::to_string(world::limits::kMaxCellsLimit));
   const int n = map.cellCount();
   const double r = map.resolution();
   const auto& elevation = map.layer(world::layers::kElevation);

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "apps/command.hpp"
+#include "apps/plot.hpp"
 #include "apps/route_picture.hpp"
 #include "core/errors.hpp"
 #include "planner/route_planner.hpp"
@@ -66,6 +67,22 @@ Eigen::Vector2d parsePoint(const std::string& text, const std::string& option) {
   return {x, y};
 }
 
+// An output is checked before any work: its folder exists, it is no directory, device or FIFO, and
+// it is none of the inputs.
+void checkOutput(const std::string& path, const PlanOptions& o) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  const fs::path p(path);
+  std::error_code ec;
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (!fs::is_directory(dir, ec)) throw core::InputError(path, "", "cannot be written: its folder does not exist");
+  if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
+    throw core::InputError(path, "", "exists and is not a regular file (a directory, device or FIFO is never replaced)");
+  for (const std::string& input : {o.world, o.map, o.modes, o.queries, o.scen})
+    if (!input.empty() && fs::exists(p, ec) && fs::equivalent(p, input, ec))
+      throw core::InputError(path, "", "is also an input (" + input + "): refusing to overwrite it");
+}
+
 void checkOptions(const PlanOptions& o) {
   auto usage = [](const std::string& m) { throw core::Error(core::ExitCode::Usage, m); };
   if (!(o.time_budget > 0.0 && o.time_budget <= kMaxTimeBudget))
@@ -83,6 +100,9 @@ void checkOptions(const PlanOptions& o) {
   if (!o.scen.empty() && !o.world.empty()) usage("--scen: plans on a Moving AI map (--map), not a world");
   if ((!o.queries.empty() || !o.scen.empty()) && (!o.route.empty() || !o.picture.empty()))
     usage("--route and --picture draw one route: give --from and --to");
+  if (!o.picture.empty()) imageFormatFor(o.picture);
+  checkOutput(o.route, o);
+  checkOutput(o.picture, o);
 }
 
 std::vector<Query> readQueries(const std::string& path) {

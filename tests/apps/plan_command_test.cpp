@@ -104,6 +104,13 @@ std::vector<BadCase> badCases() {
       {"footprint 1e308",
        {{"m.yaml", "modes:\n  - {name: w, kind: ground, footprint: {shape: cylinder, radius: 1e308}, speed: {ground: 1}}\n"}},
        "plan --modes $D/m.yaml --from 0,0 --to 1,0", 4, "radius"},
+      {"picture with an unknown extension, before planning", {}, "plan --from 0,0 --to 1,0 --picture $D/x.bmp", 2,
+       ".png or .svg"},
+      {"route into a missing folder", {}, "plan --from -6,0 --to 6,0 --route $D/none/r.json", 4, "folder does not exist"},
+      {"picture onto a directory", {{"d.png/x", ""}}, "plan --from -6,0 --to 6,0 --picture $D/d.png", 4,
+       "not a regular file"},
+      {"route onto its own map", {{"t.map", kTinyMap}}, "plan --map $D/t.map --from 0.5,0.5 --to 3.5,0.5 --route $D/t.map", 4,
+       "also an input"},
       {"queries file with a bad line", {{"q.txt", "0,0 1,0\n0,0\n"}}, "plan --queries $D/q.txt", 4, "line 2"},
   };
 }
@@ -115,6 +122,7 @@ TEST_P(PlanBadInput, RefusedWithCodeAndReason) {
   const fs::path dir = fs::temp_directory_path() / ("mloco_plan_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const File& f : c.files) {
+    fs::create_directories((dir / f.name).parent_path());
     if (f.text.rfind("->", 0) == 0) fs::create_symlink(f.text.substr(2), dir / f.name);  // "->TARGET": a symlink
     else std::ofstream(dir / f.name, std::ios::binary) << f.text;
   }

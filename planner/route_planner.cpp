@@ -279,6 +279,7 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
     // OMPL shortcutting per run of one ground mode (endpoints and mode changes stay where they are).
     SeededSimplifier simplifier(impl_->si, impl_->objective, request.seed);
     std::vector<PlanState> refined;
+    bool shortened = false;
     std::size_t a = 0;
     while (a < states.size()) {
       std::size_t b = a;
@@ -288,13 +289,17 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
         og::PathGeometric path = toOmplPath(impl_->si, run);
         simplifier.shortcutPath(path);
         std::vector<PlanState> shorter = fromOmplPath(path);
-        if (pathCost(shorter) < pathCost(run) - 1e-9 && pathValid(shorter)) run = std::move(shorter);
+        if (pathCost(shorter) < pathCost(run) - 1e-9 && pathValid(shorter)) {
+          run = std::move(shorter);
+          shortened = true;
+        }
       }
       refined.insert(refined.end(), run.begin(), run.end());
       a = b + 1;
     }
-    const double c2 = pathCost(refined);
-    if (c2 <= cost && pathValid(refined)) {
+    // Unchanged runs need no second check; a changed one is re-checked with its neighbours.
+    const double c2 = shortened ? pathCost(refined) : cost;
+    if (shortened && c2 <= cost && pathValid(refined)) {
       states = std::move(refined);
       cost = c2;
     }

@@ -3,7 +3,9 @@
 #include <ompl/base/goals/GoalState.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <queue>
 
@@ -31,18 +33,15 @@ bool sameYaw(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M
 
 // Open-list entry: lowest f first; among equal f the one nearer the goal (lower h), so that with a
 // tight heuristic the search runs down one of the many equally fast lattice routes; then node index.
-struct OpenEntry {
-  double f;
-  double h;
-  int node;
-};
-struct Later {
-  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    return a.node > b.node;
-  }
-};
+// Open-list entries are 16 bytes: f, then the tie key (h as a float's bits, which order like the
+// non-negative floats, then the node): among equal f the one nearer the goal first, so that with a
+// tight heuristic the search runs down one of the many equally fast lattice routes.
+std::uint64_t tieKey(double h, int node) {
+  std::uint32_t bits = 0;
+  const float hf = float(h);
+  std::memcpy(&bits, &hf, sizeof bits);
+  return (std::uint64_t(bits) << 32) | std::uint32_t(node);
+}
 
 std::vector<int> modesOfKind(const ModeSet& modes, ModeModel::Kind kind) {
   std::vector<int> out;
@@ -53,41 +52,50 @@ std::vector<int> modesOfKind(const ModeSet& modes, ModeModel::Kind kind) {
 
 }  // namespace
 
-ModeLattice::ModeLattice(const ValidityChecker& checker)
+ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
     : checker_(checker),
       map_(checker.map()),
       ground_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Ground)),
       branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
-      steps_(latticeSteps(checker, ground_modes_)),
-      heuristic_(checker, ground_modes_, steps_) {
+      steps_(latticeSteps(checker, ground_modes_, stop)) {
+  if (ground_modes_.size() != 1 || !branch_modes_.empty())
+    heuristic_ = std::make_unique<LatticeHeuristic>(checker, ground_modes_, steps_);
+  for (int m : ground_modes_) inv_top_speed_ = std::max(inv_top_speed_, checker.modes().modes[m].topSpeed());
+  inv_top_speed_ = 1.0 / inv_top_speed_;
+  pollStop(stop);
   cells_ = map_.cellCount();
   node_count_ = int(ground_modes_.size()) * cells_;
   ground_nodes_ = node_count_;
-  grasp_by_cell_.assign(cells_, {});
   for (int bi = 0; bi < int(branch_modes_.size()); ++bi) {
     branch_base_.push_back(node_count_);
     const auto& net = checker.network(branch_modes_[bi]);
     for (int k = 0; k < int(net.points.size()); ++k)
       if (net.points[k].from_ground)
         if (auto cell = map_.cellAt(net.points[k].position.head<2>()))
-          grasp_by_cell_[map_.linear(cell->x(), cell->y())].emplace_back(bi, k);
+          grasp_by_cell_.push_back({map_.linear(cell->x(), cell->y()), bi, k});
     node_count_ += int(net.points.size());
   }
-  forbidden_.assign(node_count_, 0);
+  std::sort(grasp_by_cell_.begin(), grasp_by_cell_.end());
+  forbidden_.assign(std::size_t(node_count_) + 1, 0);  // + the goal node, never forbidden
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
-  class_.assign(cells_, -1);
-  for (int iy = 0; iy < map_.sizeY(); ++iy)
-    for (int ix = 0; ix < map_.sizeX(); ++ix) {
-      bool known = true;
-      const world::TerrainClass c = map_.terrainClass(ix, iy, &known);
-      if (known) class_[map_.linear(ix, iy)] = std::int8_t(c);
-    }
+  class_ = map_.classCodes();
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
     for (int iy = 0; iy < map_.sizeY(); ++iy)
       for (int ix = 0; ix < map_.sizeX(); ++ix) {
         const double v = checker.speedAt(ground_modes_[gi], ix, iy);
         inv_speed_[std::size_t(gi) * cells_ + map_.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
       }
+}
+
+double ModeLattice::heuristicAt(int node) const {
+  if (heuristic_) return heuristic_->at(heuristicNode(node));
+  // Octile distance to the goal cell at the top speed: every lattice step is one of the 8 moves and
+  // costs at least its length over the top speed, so this is admissible and consistent.
+  const int cell = node % cells_;
+  const int dx = std::abs(cell % map_.sizeX() - goal_x_);
+  const int dy = std::abs(cell / map_.sizeX() - goal_y_);
+  // A relative 1e-12 down keeps rounding from lifting it above the lattice's own sums.
+  return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * (map_.resolution() * inv_top_speed_ * (1.0 - 1e-12));
 }
 
 bool ModeLattice::headingFree(int node, int dir) const { return steps_[node] & (1u << (8 + dir % 4)); }
@@ -126,9 +134,16 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
   const std::uint32_t reached = 2 * generation_;
   const std::uint32_t closed = reached + 1;
   auto isClosed = [&](int v) { return stamp_[v] == closed; };
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, Later> open;
-  auto relax = [&](int v, double cost, int u, int dir) {
-    if (forbidden_[v] && v != goal_node) return;
+  // A binary heap in a member vector, reused across queries; top = lowest (f, key).
+  auto later = [](const auto& a, const auto& b) { return a.f != b.f ? a.f > b.f : a.key > b.key; };
+  auto& open = open_;
+  open.clear();
+  auto push = [&](double f, double h, int v) {
+    open.push_back({f, tieKey(h, v)});
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  auto relax = [&](int v, double cost, int u, int dir, double h = -1.0) {
+    if (v != goal_node && forbidden_[v]) return;
     if (stamp_[v] < reached) {
       stamp_[v] = reached;
       g_[v] = kInf;
@@ -137,8 +152,8 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       g_[v] = cost;
       parent_[v] = u;
       in_dir_[v] = std::uint8_t(dir);
-      const double h = v == goal_node ? 0.0 : heuristic_.at(heuristicNode(v));
-      open.push({cost + weight * h, h, v});
+      if (h < 0.0) h = v == goal_node ? 0.0 : heuristicAt(v);
+      push(cost + weight * h, h, v);
     }
   };
 
@@ -162,10 +177,18 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     if (checker_.motionValid(a, b)) goal_link[gi] = checker_.motionCost(a, b);
   }
   const double r = map_.resolution();
-  double best_distance = kInf;
+  // The start itself is reached: the closest point is never a made-up one.
+  double best_distance2 = (from - to).squaredNorm();
+  result.closest = from;
+  const double h_step = map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);  // octile heuristic per cell
+  auto octile = [&](int x, int y) {
+    const int dx = std::abs(x - goal_x_), dy = std::abs(y - goal_y_);
+    return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * h_step;
+  };
   while (!open.empty()) {
-    const int u = open.top().node;
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const int u = int(std::uint32_t(open.back().key));
+    open.pop_back();
     if (isClosed(u)) continue;
     stamp_[u] = closed;
     if (u == goal_node) break;
@@ -174,9 +197,9 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       return result;
     }
     const Eigen::Vector2d pu = nodePosition(u);
-    const double du = (pu - to).norm();
-    if (du < best_distance) {
-      best_distance = du;
+    const double du2 = (pu - to).squaredNorm();
+    if (du2 < best_distance2) {
+      best_distance2 = du2;
       result.closest = pu;
     }
     if (u < int(ground_modes_.size()) * cells_) {
@@ -194,7 +217,8 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         const int v = int(base) + nc;
         if (isClosed(v) || forbidden_[v]) continue;
         const double len = (d & 1) ? r * M_SQRT2 : r;
-        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d);
+        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
+              heuristic_ ? -1.0 : octile(ix + kDx[d], iy + kDy[d]));
       }
       const int cls = class_[cell];
       for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
@@ -204,7 +228,11 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
         if (!t || cls < 0 || !t->on[cls] || isClosed(v) || !headingFree(v, in_dir_[u])) continue;
         relax(v, g_[u] + t->time, u, in_dir_[u]);
       }
-      for (const auto& [bi, k] : grasp_by_cell_[cell]) {
+      const auto grasps = std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
+                                           [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
+      for (auto g = grasps.first; g != grasps.second; ++g) {
+        const int bi = (*g)[1];
+        const int k = (*g)[2];
         const int bm = branch_modes_[bi];
         const int v = branch_base_[bi] + k;
         if (isClosed(v)) continue;
@@ -252,7 +280,7 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       }
     }
   }
-  result.closest_distance = best_distance;
+  result.closest_distance = std::sqrt(best_distance2);
   if (!isClosed(goal_node)) {
     result.status = Status::Unreachable;
     return result;
@@ -325,9 +353,11 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
   if (!cs || !cg) return Result{};
   const int start_cell = map_.linear(cs->x(), cs->y());
   const int goal_cell = map_.linear(cg->x(), cg->y());
-  if (goal_cell != heuristic_goal_ || start_cell != heuristic_start_) {
+  goal_x_ = cg->x();
+  goal_y_ = cg->y();
+  if (heuristic_ && (goal_cell != heuristic_goal_ || start_cell != heuristic_start_)) {
     heuristic_goal_ = -1;
-    if (!heuristic_.compute(goal_cell, start_cell, stop)) {
+    if (!heuristic_->compute(goal_cell, start_cell, stop)) {
       Result r;
       r.status = Status::Timeout;
       return r;

@@ -54,18 +54,17 @@ struct RoutePlanner::Impl {
   std::unique_ptr<ModeLattice> lattice;
 };
 
-RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes)
-    : checker_(std::make_unique<ValidityChecker>(map, modes)), impl_(std::make_unique<Impl>()) {
+RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
+    : checker_(std::make_unique<ValidityChecker>(map, modes, stop)), impl_(std::make_unique<Impl>()) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   impl_->si = makeSpaceInformation(*checker_);
   impl_->objective = std::make_shared<TravelTimeObjective>(impl_->si, *checker_);
-  impl_->lattice = std::make_unique<ModeLattice>(*checker_);
+  impl_->lattice = std::make_unique<ModeLattice>(*checker_, stop);
 }
 
 RoutePlanner::~RoutePlanner() = default;
 
-void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
-  const auto& map = checker_->map();
+void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p, const std::string& field) {
   const auto cell = map.cellAt(p);
   if (!cell) {
     const world::Rect b = map.bounds();
@@ -80,6 +79,12 @@ void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& fi
   if (c == world::TerrainClass::Obstacle || c == world::TerrainClass::OutOfBounds)
     throw core::InputError(map.source, field,
                            "point " + point(p) + " lies in an obstacle (" + world::terrainClassName(c) + " cell)");
+}
+
+void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
+  const auto& map = checker_->map();
+  requireEndpointCell(map, p, field);
+  const world::TerrainClass c = map.terrainClass(map.cellAt(p)->x(), map.cellAt(p)->y());
   for (int m = 0; m < int(checker_->modes().modes.size()); ++m) {
     if (checker_->modes().modes[m].kind != ModeModel::Kind::Ground) continue;
     for (int d = 0; d < 8; ++d)
@@ -229,7 +234,9 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   ModeLattice::Result best;
   bool found = false;
   bool unreachable = false;
-  for (double weight : request.weights.empty() ? std::vector<double>{1.0} : request.weights) {
+  // On a plain grid the octile heuristic makes the exact pass as cheap as a weighted one: skip those.
+  const bool exact_only = request.weights.empty() || impl_->lattice->plainGrid();
+  for (double weight : exact_only ? std::vector<double>{1.0} : request.weights) {
     if (found && ptc()) break;
     planner->setWeight(std::max(1.0, weight));
     const ob::PlannerStatus status = planner->solve(ptc);
@@ -261,8 +268,8 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   std::vector<PlanState> states = lr.states;
   result.lattice_cost = pathCost(states);
   double cost = result.lattice_cost;
-  if (request.refine) {
-    // String pulling always runs once (bounded work); OMPL's shortcutting only within the budget.
+  if (request.refine && !ptc()) {
+    // String pulling runs once if budget remains (bounded work); OMPL's shortcutting only within it.
     std::vector<PlanState> pulled = pullStrings(states);
     const double c = pathCost(pulled);
     if (c <= cost && pathValid(pulled)) {
@@ -272,6 +279,7 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
     // OMPL shortcutting per run of one ground mode (endpoints and mode changes stay where they are).
     SeededSimplifier simplifier(impl_->si, impl_->objective, request.seed);
     std::vector<PlanState> refined;
+    bool shortened = false;
     std::size_t a = 0;
     while (a < states.size()) {
       std::size_t b = a;
@@ -281,13 +289,17 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
         og::PathGeometric path = toOmplPath(impl_->si, run);
         simplifier.shortcutPath(path);
         std::vector<PlanState> shorter = fromOmplPath(path);
-        if (pathCost(shorter) < pathCost(run) - 1e-9 && pathValid(shorter)) run = std::move(shorter);
+        if (pathCost(shorter) < pathCost(run) - 1e-9 && pathValid(shorter)) {
+          run = std::move(shorter);
+          shortened = true;
+        }
       }
       refined.insert(refined.end(), run.begin(), run.end());
       a = b + 1;
     }
-    const double c2 = pathCost(refined);
-    if (c2 <= cost && pathValid(refined)) {
+    // Unchanged runs need no second check; a changed one is re-checked with its neighbours.
+    const double c2 = shortened ? pathCost(refined) : cost;
+    if (shortened && c2 <= cost && pathValid(refined)) {
       states = std::move(refined);
       cost = c2;
     }

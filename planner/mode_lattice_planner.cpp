@@ -118,11 +118,9 @@ int ModeLattice::nodeMode(int node) const {
   return 0;
 }
 
-ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                                         const std::function<bool()>& stop, double weight,
-                                         std::vector<int>& nodes) {
-  Result result;
-  const int goal_node = node_count_;
+void ModeLattice::beginQuery(Query& q, double weight) {
+  q.goal_node = node_count_;
+  q.weight = weight;
   if (stamp_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffffffeu) {
     g_.assign(node_count_ + 1, kInf);
     parent_.assign(node_count_ + 1, -1);
@@ -131,67 +129,154 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     generation_ = 0;
   }
   ++generation_;
-  const std::uint32_t reached = 2 * generation_;
-  const std::uint32_t closed = reached + 1;
-  auto isClosed = [&](int v) { return stamp_[v] == closed; };
-  // A binary heap in a member vector, reused across queries; top = lowest (f, key).
-  auto later = [](const auto& a, const auto& b) { return a.f != b.f ? a.f > b.f : a.key > b.key; };
-  auto& open = open_;
-  open.clear();
-  auto push = [&](double f, double h, int v) {
-    open.push_back({f, tieKey(h, v)});
-    std::push_heap(open.begin(), open.end(), later);
-  };
-  auto relax = [&](int v, double cost, int u, int dir, double h = -1.0) {
-    if (v != goal_node && forbidden_[v]) return;
-    if (stamp_[v] < reached) {
-      stamp_[v] = reached;
-      g_[v] = kInf;
-    }
-    if (cost < g_[v]) {
-      g_[v] = cost;
-      parent_[v] = u;
-      in_dir_[v] = std::uint8_t(dir);
-      if (h < 0.0) h = v == goal_node ? 0.0 : heuristicAt(v);
-      push(cost + weight * h, h, v);
-    }
-  };
+  q.reached = 2 * generation_;
+  q.closed = q.reached + 1;
+  open_.clear();
+}
 
+void ModeLattice::relax(const Query& q, int v, double cost, int u, int dir, double h) {
+  if (v != q.goal_node && forbidden_[v]) return;
+  if (stamp_[v] < q.reached) {
+    stamp_[v] = q.reached;
+    g_[v] = kInf;
+  }
+  if (cost < g_[v]) {
+    g_[v] = cost;
+    parent_[v] = u;
+    in_dir_[v] = std::uint8_t(dir);
+    if (h < 0.0) h = v == q.goal_node ? 0.0 : heuristicAt(v);
+    // A binary heap in a member vector, reused across queries; top = lowest (f, key).
+    open_.push_back({cost + q.weight * h, tieKey(h, v)});
+    std::push_heap(open_.begin(), open_.end(), openLater);
+  }
+}
+
+bool ModeLattice::seedQuery(Query& q, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   const auto cs = map_.cellAt(from);
   const auto cg = map_.cellAt(to);
-  if (!cs || !cg) return result;
+  if (!cs || !cg) return false;
   const int start_cell = map_.linear(cs->x(), cs->y());
-  const int goal_cell = map_.linear(cg->x(), cg->y());
+  q.goal_cell = map_.linear(cg->x(), cg->y());
   const Eigen::Vector2d start_centre = map_.cellCenter(cs->x(), cs->y());
   const Eigen::Vector2d goal_centre = map_.cellCenter(cg->x(), cg->y());
-  std::vector<double> goal_link(ground_modes_.size(), kInf);
+  q.goal_link.assign(ground_modes_.size(), kInf);
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
     const int m = ground_modes_[gi];
     const double yaw = headingOf(start_centre - from, 0.0);
     const PlanState s{from.x(), from.y(), yaw, m};
     const PlanState c{start_centre.x(), start_centre.y(), yaw, m};
-    if (checker_.isValid(s) && checker_.motionValid(s, c)) relax(gi * cells_ + start_cell, checker_.motionCost(s, c), -1, dirOf(yaw));
+    if (checker_.isValid(s) && checker_.motionValid(s, c))
+      relax(q, gi * cells_ + start_cell, checker_.motionCost(s, c), -1, dirOf(yaw));
     const double gyaw = headingOf(to - goal_centre, 0.0);
     const PlanState a{goal_centre.x(), goal_centre.y(), gyaw, m};
     const PlanState b{to.x(), to.y(), gyaw, m};
-    if (checker_.motionValid(a, b)) goal_link[gi] = checker_.motionCost(a, b);
+    if (checker_.motionValid(a, b)) q.goal_link[gi] = checker_.motionCost(a, b);
   }
+  q.h_step = map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);  // octile heuristic per cell
+  return true;
+}
+
+void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu) {
   const double r = map_.resolution();
+  const int gi = u / cells_;
+  const int cell = u % cells_;
+  const int ix = cell % map_.sizeX();
+  const int iy = cell / map_.sizeX();
+  const int m = ground_modes_[gi];
+  const std::size_t base = std::size_t(gi) * cells_;
+  const auto octile = [&](int x, int y) {
+    const int dx = std::abs(x - goal_x_), dy = std::abs(y - goal_y_);
+    return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
+  };
+  if (cell == q.goal_cell && q.goal_link[gi] < kInf) relax(q, q.goal_node, g_[u] + q.goal_link[gi], u, in_dir_[u]);
+  const unsigned steps = steps_[u];
+  for (int d = 0; d < 8; ++d) {
+    if (!(steps & (1u << d))) continue;
+    const int nc = map_.linear(ix + kDx[d], iy + kDy[d]);
+    const int v = int(base) + nc;
+    if (stamp_[v] == q.closed || forbidden_[v]) continue;
+    const double len = (d & 1) ? r * M_SQRT2 : r;
+    relax(q, v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
+          heuristic_ ? -1.0 : octile(ix + kDx[d], iy + kDy[d]));
+  }
+  const int cls = class_[cell];
+  for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
+    if (gj == gi) continue;
+    const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
+    const int v = gj * cells_ + cell;
+    if (!t || cls < 0 || !t->on[cls] || stamp_[v] == q.closed || !headingFree(v, in_dir_[u])) continue;
+    relax(q, v, g_[u] + t->time, u, in_dir_[u]);
+  }
+  const auto grasps = std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
+                                       [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
+  for (auto g = grasps.first; g != grasps.second; ++g) {
+    const int bi = (*g)[1];
+    const int k = (*g)[2];
+    const int bm = branch_modes_[bi];
+    const int v = branch_base_[bi] + k;
+    if (stamp_[v] == q.closed) continue;
+    const Eigen::Vector2d p = checker_.network(bm).points[k].position.head<2>();
+    const double yaw = headingOf(p - pu, in_dir_[u] * M_PI / 4);
+    const PlanState c{pu.x(), pu.y(), yaw, m};
+    const PlanState sg{p.x(), p.y(), yaw, m};
+    const PlanState sb{p.x(), p.y(), yaw, bm};
+    if (!checker_.motionValid(c, sg) || !checker_.motionValid(sg, sb)) continue;
+    relax(q, v, g_[u] + checker_.motionCost(c, sg) + checker_.motionCost(sg, sb), u, dirOf(yaw));
+  }
+}
+
+void ModeLattice::expandBranch(const Query& q, int u, const Eigen::Vector2d& pu) {
+  int bi = int(branch_base_.size()) - 1;
+  while (u < branch_base_[bi]) --bi;
+  const int bm = branch_modes_[bi];
+  const int k = u - branch_base_[bi];
+  const auto& net = checker_.network(bm);
+  for (int li : net.links_from[k]) {
+    const int to = net.links[li].to;
+    const int v = branch_base_[bi] + to;
+    if (stamp_[v] == q.closed) continue;
+    const Eigen::Vector2d pq = net.points[to].position.head<2>();
+    const double yaw = headingOf(pq - pu, 0.0);
+    const PlanState a{pu.x(), pu.y(), yaw, bm};
+    const PlanState b{pq.x(), pq.y(), yaw, bm};
+    if (!checker_.motionValid(a, b)) continue;
+    relax(q, v, g_[u] + checker_.motionCost(a, b), u, dirOf(yaw));
+  }
+  if (!net.points[k].from_ground) return;
+  const auto cell = map_.cellAt(pu);
+  if (!cell) return;
+  const int c = map_.linear(cell->x(), cell->y());
+  const Eigen::Vector2d centre = map_.cellCenter(cell->x(), cell->y());
+  for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
+    const int m = ground_modes_[gi];
+    const int v = gi * cells_ + c;
+    if (stamp_[v] == q.closed || !checker_.modes().transition(bm, m)) continue;
+    const double yaw = headingOf(centre - pu, in_dir_[u] * M_PI / 4);
+    const PlanState sb{pu.x(), pu.y(), yaw, bm};
+    const PlanState sg{pu.x(), pu.y(), yaw, m};
+    const PlanState sc{centre.x(), centre.y(), yaw, m};
+    if (!checker_.motionValid(sb, sg) || !checker_.motionValid(sg, sc)) continue;
+    relax(q, v, g_[u] + checker_.motionCost(sb, sg) + checker_.motionCost(sg, sc), u, dirOf(yaw));
+  }
+}
+
+ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                         const std::function<bool()>& stop, double weight,
+                                         std::vector<int>& nodes) {
+  Result result;
+  Query q;
+  beginQuery(q, weight);
+  if (!seedQuery(q, from, to)) return result;
   // The start itself is reached: the closest point is never a made-up one.
   double best_distance2 = (from - to).squaredNorm();
   result.closest = from;
-  const double h_step = map_.resolution() * inv_top_speed_ * (1.0 - 1e-12);  // octile heuristic per cell
-  auto octile = [&](int x, int y) {
-    const int dx = std::abs(x - goal_x_), dy = std::abs(y - goal_y_);
-    return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * h_step;
-  };
-  while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), later);
-    const int u = int(std::uint32_t(open.back().key));
-    open.pop_back();
-    if (isClosed(u)) continue;
-    stamp_[u] = closed;
-    if (u == goal_node) break;
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), openLater);
+    const int u = int(std::uint32_t(open_.back().key));
+    open_.pop_back();
+    if (stamp_[u] == q.closed) continue;
+    stamp_[u] = q.closed;
+    if (u == q.goal_node) break;
     if ((++result.expansions & 1023u) == 0 && stop()) {
       result.status = Status::Timeout;
       return result;
@@ -202,93 +287,20 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       best_distance2 = du2;
       result.closest = pu;
     }
-    if (u < int(ground_modes_.size()) * cells_) {
-      const int gi = u / cells_;
-      const int cell = u % cells_;
-      const int ix = cell % map_.sizeX();
-      const int iy = cell / map_.sizeX();
-      const int m = ground_modes_[gi];
-      const std::size_t base = std::size_t(gi) * cells_;
-      if (cell == goal_cell && goal_link[gi] < kInf) relax(goal_node, g_[u] + goal_link[gi], u, in_dir_[u]);
-      const unsigned steps = steps_[u];
-      for (int d = 0; d < 8; ++d) {
-        if (!(steps & (1u << d))) continue;
-        const int nc = map_.linear(ix + kDx[d], iy + kDy[d]);
-        const int v = int(base) + nc;
-        if (isClosed(v) || forbidden_[v]) continue;
-        const double len = (d & 1) ? r * M_SQRT2 : r;
-        relax(v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
-              heuristic_ ? -1.0 : octile(ix + kDx[d], iy + kDy[d]));
-      }
-      const int cls = class_[cell];
-      for (int gj = 0; gj < int(ground_modes_.size()); ++gj) {
-        if (gj == gi) continue;
-        const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
-        const int v = gj * cells_ + cell;
-        if (!t || cls < 0 || !t->on[cls] || isClosed(v) || !headingFree(v, in_dir_[u])) continue;
-        relax(v, g_[u] + t->time, u, in_dir_[u]);
-      }
-      const auto grasps = std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
-                                           [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
-      for (auto g = grasps.first; g != grasps.second; ++g) {
-        const int bi = (*g)[1];
-        const int k = (*g)[2];
-        const int bm = branch_modes_[bi];
-        const int v = branch_base_[bi] + k;
-        if (isClosed(v)) continue;
-        const Eigen::Vector2d p = checker_.network(bm).points[k].position.head<2>();
-        const double yaw = headingOf(p - pu, in_dir_[u] * M_PI / 4);
-        const PlanState c{pu.x(), pu.y(), yaw, m};
-        const PlanState sg{p.x(), p.y(), yaw, m};
-        const PlanState sb{p.x(), p.y(), yaw, bm};
-        if (!checker_.motionValid(c, sg) || !checker_.motionValid(sg, sb)) continue;
-        relax(v, g_[u] + checker_.motionCost(c, sg) + checker_.motionCost(sg, sb), u, dirOf(yaw));
-      }
-    } else {
-      int bi = int(branch_base_.size()) - 1;
-      while (u < branch_base_[bi]) --bi;
-      const int bm = branch_modes_[bi];
-      const int k = u - branch_base_[bi];
-      const auto& net = checker_.network(bm);
-      for (int li : net.links_from[k]) {
-        const int q = net.links[li].to;
-        const int v = branch_base_[bi] + q;
-        if (isClosed(v)) continue;
-        const Eigen::Vector2d pq = net.points[q].position.head<2>();
-        const double yaw = headingOf(pq - pu, 0.0);
-        const PlanState a{pu.x(), pu.y(), yaw, bm};
-        const PlanState b{pq.x(), pq.y(), yaw, bm};
-        if (!checker_.motionValid(a, b)) continue;
-        relax(v, g_[u] + checker_.motionCost(a, b), u, dirOf(yaw));
-      }
-      if (net.points[k].from_ground) {
-        const auto cell = map_.cellAt(pu);
-        if (!cell) continue;
-        const int c = map_.linear(cell->x(), cell->y());
-        const Eigen::Vector2d centre = map_.cellCenter(cell->x(), cell->y());
-        for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
-          const int m = ground_modes_[gi];
-          const int v = gi * cells_ + c;
-          if (isClosed(v) || !checker_.modes().transition(bm, m)) continue;
-          const double yaw = headingOf(centre - pu, in_dir_[u] * M_PI / 4);
-          const PlanState sb{pu.x(), pu.y(), yaw, bm};
-          const PlanState sg{pu.x(), pu.y(), yaw, m};
-          const PlanState sc{centre.x(), centre.y(), yaw, m};
-          if (!checker_.motionValid(sb, sg) || !checker_.motionValid(sg, sc)) continue;
-          relax(v, g_[u] + checker_.motionCost(sb, sg) + checker_.motionCost(sg, sc), u, dirOf(yaw));
-        }
-      }
-    }
+    if (u < int(ground_modes_.size()) * cells_)
+      expandGround(q, u, pu);
+    else
+      expandBranch(q, u, pu);
   }
   result.closest_distance = std::sqrt(best_distance2);
-  if (!isClosed(goal_node)) {
+  if (stamp_[q.goal_node] != q.closed) {
     result.status = Status::Unreachable;
     return result;
   }
   result.status = Status::Found;
-  result.cost = g_[goal_node];
+  result.cost = g_[q.goal_node];
   nodes.clear();
-  for (int v = parent_[goal_node]; v >= 0; v = parent_[v]) nodes.push_back(v);
+  for (int v = parent_[q.goal_node]; v >= 0; v = parent_[v]) nodes.push_back(v);
   std::reverse(nodes.begin(), nodes.end());
   result.closest = to;
   result.closest_distance = 0.0;

@@ -52,8 +52,24 @@ class ModeLattice {
   int nodeMode(int node) const;
   /// The heuristic's node for lattice node `node` (its cell, or its grasp point).
   int heuristicNode(int node) const { return node < ground_nodes_ ? node % cells_ : node - ground_nodes_ + cells_; }
+  /// One query's constants: the goal node, the stamps of this generation, the goal cell and links.
+  struct Query {
+    int goal_node = 0;
+    std::uint32_t reached = 0, closed = 0;
+    double weight = 1.0;
+    int goal_cell = -1;
+    std::vector<double> goal_link;  ///< per ground mode: cost from the goal cell's centre to the goal
+    double h_step = 0.0;            ///< octile heuristic per cell [s]
+  };
   Result runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
                  double weight, std::vector<int>& nodes);
+  void beginQuery(Query& q, double weight);
+  /// Links the start to its cell and the goal cell to the goal; false when either is off the map.
+  bool seedQuery(Query& q, const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+  /// Lowers node v's cost to `cost` through u (arriving at heading `dir`); h < 0: look it up.
+  void relax(const Query& q, int v, double cost, int u, int dir, double h = -1.0);
+  void expandGround(const Query& q, int u, const Eigen::Vector2d& pu);
+  void expandBranch(const Query& q, int u, const Eigen::Vector2d& pu);
   std::vector<PlanState> statesOf(const std::vector<int>& nodes, const Eigen::Vector2d& from,
                                   const Eigen::Vector2d& to, std::vector<int>& state_node) const;
 
@@ -92,6 +108,7 @@ class ModeLattice {
     std::uint64_t key;
   };
   std::vector<OpenSlot> open_;  ///< the open list's heap, reused across queries
+  static bool openLater(const OpenSlot& a, const OpenSlot& b) { return a.f != b.f ? a.f > b.f : a.key > b.key; }
 };
 
 /// OMPL face of ModeLattice: reads start and goal from the problem definition, adds an exact solution

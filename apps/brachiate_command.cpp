@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.hpp"
@@ -16,6 +16,7 @@
 #include "apps/progress.hpp"
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
 #include "robots/episode_recording.hpp"
 #include "robots/robot_variants.hpp"
@@ -59,6 +60,10 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
 
 int runBrachiate(const BrachiateOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  if (!o.out.empty())  // a bad --out fails now, not after the run
+    core::checkOutputDirectory(o.out, {"errors.csv", "free_hand.csv", "report.json", "learned_motion.bin", "errors.png",
+                                       "free_hand_xz.png", "free_hand_yz.png", "strobe.png", "strobe_front.png"},
+                               {o.world, o.robot}, "--out");
   br::RunSetup setup;
   setup.world = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
   if (o.mass_scale != 1.0)
@@ -279,10 +284,10 @@ int runBrachiate(const BrachiateOptions& o) {
 
   if (!o.out.empty()) {
     namespace fs = std::filesystem;
-    fs::create_directories(o.out);
+    core::createOutputDirectory(o.out, "--out");
     const fs::path dir(o.out);
     {
-      std::ofstream csv(dir / "errors.csv");
+      std::ostringstream csv;
       csv << "step,trials_so_far";
       for (const auto& n : names) csv << ",e_" << n;
       csv << ",error_norm,grasped\n";
@@ -291,14 +296,16 @@ int runBrachiate(const BrachiateOptions& o) {
         for (int i = 0; i < s.e.size(); ++i) csv << "," << s.e[i];
         csv << "," << s.error_norm << "," << (s.grasped ? 1 : 0) << "\n";
       }
+      core::writeOutputFile((dir / "errors.csv").string(), csv.str());
     }
     {
-      std::ofstream csv(dir / "free_hand.csv");
+      std::ostringstream csv;
       csv << "time,x,y,z\n";
       for (const auto& h : hand)
         csv << h.time << "," << h.position.x() << "," << h.position.y() << "," << h.position.z() << "\n";
+      core::writeOutputFile((dir / "free_hand.csv").string(), csv.str());
     }
-    std::ofstream(dir / "report.json") << report.dump(2) << "\n";
+    core::writeOutputFile((dir / "report.json").string(), report.dump(2) + "\n");
     recorder->write((dir / "learned_motion.bin").string());
     if (!outcome.steps.empty()) {
       PlotSpec p;

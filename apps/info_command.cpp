@@ -34,6 +34,13 @@ std::string axisText(const Eigen::Vector3d& a) {
   return buffer;
 }
 
+/// Movable joints with a motor (a passive joint, URDF effort="0", has none).
+int actuatedJoints(const robots::RobotModel& model) {
+  int n = 0;
+  for (int j : model.movableJoints()) n += model.joints()[j].actuated ? 1 : 0;
+  return n;
+}
+
 nlohmann::json toJson(const robots::RobotModel& model) {
   nlohmann::json out;
   out["name"] = model.name();
@@ -53,6 +60,7 @@ nlohmann::json toJson(const robots::RobotModel& model) {
       j["axis"] = {joint.axis.x(), joint.axis.y(), joint.axis.z()};
       j["lower"] = limitJson(joint.lower);
       j["upper"] = limitJson(joint.upper);
+      j["actuated"] = joint.actuated;
       j["effort"] = joint.effort;
       j["velocity"] = joint.velocity;
       j["damping"] = joint.damping;
@@ -61,7 +69,8 @@ nlohmann::json toJson(const robots::RobotModel& model) {
   }
   out["totals"] = {{"links", model.links().size()},
                    {"joints", model.joints().size()},
-                   {"actuated_joints", model.dof()},
+                   {"movable_joints", model.dof()},
+                   {"actuated_joints", actuatedJoints(model)},
                    {"bodies", model.bodies().size()},
                    {"total_mass", model.totalMass()},
                    {"standing_height", model.standingHeight()}};
@@ -83,13 +92,13 @@ void printTable(const robots::RobotModel& model) {
       std::printf("%-24s %-10s\n", joint.name.c_str(), "fixed");
       continue;
     }
-    std::printf("%-24s %-10s %-14s %8s %8s %9.2f %9.2f\n", joint.name.c_str(), robots::jointTypeName(joint.type),
+    std::printf("%-24s %-10s %-14s %8s %8s %9.2f %9.2f%s\n", joint.name.c_str(), robots::jointTypeName(joint.type),
                 axisText(joint.axis).c_str(), limitText(joint.lower).c_str(), limitText(joint.upper).c_str(),
-                joint.effort, joint.velocity);
+                joint.effort, joint.velocity, joint.actuated ? "" : "  passive");
   }
   std::printf("\nunits: limits [rad] or [m], effort [N m] or [N], velocity [rad/s] or [m/s]\n");
-  std::printf("links %zu, joints %zu, actuated joints %d, bodies after merging %zu\n", model.links().size(),
-              model.joints().size(), model.dof(), model.bodies().size());
+  std::printf("links %zu, joints %zu, movable joints %d, actuated joints %d, bodies after merging %zu\n",
+              model.links().size(), model.joints().size(), model.dof(), actuatedJoints(model), model.bodies().size());
   std::printf("total mass %.3f kg, standing height %.3f m\n", model.totalMass(), model.standingHeight());
 }
 

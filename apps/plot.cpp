@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 #include "world/recording.hpp"
 
 namespace mloco::apps {
@@ -136,7 +137,7 @@ std::string Canvas::finish() {
   return bytes;
 }
 
-void Canvas::save(const std::string& path) { world::writeFileAtomically(path, finish()); }
+void Canvas::save(const std::string& path) { core::writeOutputFile(path, finish()); }
 
 // ---- Axes ----------------------------------------------------------------------------------------
 Axes::Axes(Canvas& canvas, const AxesSpec& spec, double left, double top, double width, double height)
@@ -388,7 +389,7 @@ void writePlot(const PlotSpec& spec, const std::string& path) {
   } catch (const core::InputError& e) {
     throw core::InputError(path, e.field(), e.reason(), e.code());
   }
-  world::writeFileAtomically(path, bytes);
+  core::writeOutputFile(path, bytes);
 }
 
 }  // namespace mloco::apps

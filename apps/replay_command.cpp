@@ -8,6 +8,7 @@
 #include "apps/replay_html.hpp"
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 #include "world/recording.hpp"
 
 namespace mloco::apps {
@@ -41,6 +42,10 @@ int runReplay(const ReplayOptions& o) {
   if (o.plot.empty() && !o.series.empty())
     throw core::InputError("", "--plot", "--series needs --plot OUT.png|OUT.svg", core::ExitCode::Usage);
   const StrobeView view = parseStrobeView(o.view);
+  // Devices, directories, /proc files, unwritable places and the input itself are refused here.
+  if (!o.html.empty()) core::checkOutputFile(o.html, {o.input}, "--html");
+  if (!o.strobe.empty()) core::checkOutputFile(o.strobe, {o.input}, "--strobe");
+  if (!o.plot.empty()) core::checkOutputFile(o.plot, {o.input}, "--plot");
 
   const world::Recording r = world::readRecording(o.input);
   std::vector<std::string> written;

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 #include "embedded_replay_viewer_js.hpp"
 
 namespace mloco::apps {
@@ -174,7 +175,7 @@ std::string replayHtml(const world::Recording& r) {
 }
 
 void writeReplayHtml(const world::Recording& r, const std::string& path) {
-  world::writeFileAtomically(path, replayHtml(r));
+  core::writeOutputFile(path, replayHtml(r));
 }
 
 }  // namespace mloco::apps

@@ -10,6 +10,8 @@
 #include "apps/command.hpp"
 #include "apps/progress.hpp"
 #include "core/errors.hpp"
+#include "core/limits.hpp"
+#include "core/output_file.hpp"
 #include "robots/episode_recording.hpp"
 #include "robots/robot_simulation.hpp"
 #include "world/world_file.hpp"
@@ -50,7 +52,9 @@ world::StartSpec chooseStart(const world::WorldSpec& spec, const SimOptions& o) 
 }
 
 int runSim(const SimOptions& o) {
+  if (!o.record.empty()) core::checkOutputFile(o.record, {o.world, o.robot}, "--record");
   const world::WorldSpec spec = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
+  core::requireStepBudget(o.duration, spec.timestep, spec.source);
   const robots::RobotModel model =
       o.robot.empty() ? robots::defaultRobot() : robots::RobotModel::loadFile(o.robot);
   const world::StartSpec start = chooseStart(spec, o);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 
 namespace mloco::apps {
 namespace {
@@ -427,7 +428,7 @@ std::string renderStrobe(const Recording& r, const StrobeOptions& o, ImageFormat
 
 void writeStrobe(const Recording& r, const StrobeOptions& o, const std::string& path) {
   const ImageFormat format = imageFormatFor(path);
-  world::writeFileAtomically(path, renderStrobe(r, o, format));
+  core::writeOutputFile(path, renderStrobe(r, o, format));
 }
 
 }  // namespace mloco::apps

@@ -197,7 +197,8 @@ Eigen::VectorXd OdeRobot::applyTorques(const Eigen::VectorXd& tau) {
   const Eigen::VectorXd qd = velocities();
   for (int k = 0; k < dof(); ++k) {
     const Joint& j = model_.joints()[model_.movableJoints()[k]];
-    const double motor = std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort);
+    const double motor =
+        j.actuated ? std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort) : 0.0;  // passive: none
     applied[k] = motor;
     double passive = -j.damping * qd[k];
     if (explicit_stops_[k]) {

@@ -5,16 +5,23 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
+#include "core/utf8.hpp"
 #include "embedded_gorilla2_urdf.hpp"
 
 namespace mloco::robots {
@@ -29,6 +36,22 @@ std::string num(double v) {
 }
 
 std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
+// Physical ranges of the values a URDF gives (README.md, "Limits"): beyond them a value is a mistake,
+// and magnitudes such as 1e300 would overflow the checks below or make ODE assert.
+constexpr double kMaxLength = 1e3;       // [m]: |origin xyz| components, shape sizes
+constexpr double kMinSize = 1e-6;        // [m]: shape sizes
+constexpr double kMinMass = 1e-6;        // [kg] of a link that has mass
+constexpr double kMaxMass = 1e6;         // [kg]
+constexpr double kMinInertia = 1e-12;    // [kg m^2]: largest principal moment of a link with mass
+constexpr double kMaxInertia = 1e6;      // [kg m^2]
+constexpr double kMinAxis = 1e-6;        // length of an axis vector before normalising
+constexpr double kMaxAxis = 1e6;
+constexpr double kMaxLimit = 1e4;        // [rad] or [m]: |lower|, |upper|
+constexpr double kMaxEffort = 1e7;       // [N m] or [N]
+constexpr double kMaxVelocity = 1e6;     // [rad/s] or [m/s]
+constexpr double kMaxDamping = 1e6;      // [N m s/rad], and friction [N m]
+constexpr int kMaxXmlDepth = 64;         // nesting of XML elements (a URDF needs about 6)
 
 std::string linkField(const std::string& link, const std::string& what) {
   return "link '" + link + "' " + what;
@@ -65,6 +88,62 @@ std::string fieldFromMessages(const std::vector<std::string>& messages) {
     }
   }
   return "xml";
+}
+
+/// A linear scan of the XML before urdfdom sees it: refuses nesting deeper than kMaxXmlDepth (deep
+/// nesting makes XML parsers recurse to a stack overflow and take quadratic time) and more <link> or
+/// <joint> elements than the link budget, before any DOM is built.
+void prescanXml(const std::string& xml, const std::string& source) {
+  const std::size_t n = xml.size();
+  int depth = 0;
+  std::uint64_t links = 0, joints = 0;
+  const auto skipTo = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? n : at + std::strlen(end);
+  };
+  std::size_t i = 0;
+  while (i < n) {
+    const std::size_t lt = xml.find('<', i);
+    if (lt == std::string::npos) break;
+    if (xml.compare(lt, 4, "<!--") == 0) {
+      i = skipTo(lt + 4, "-->");
+    } else if (xml.compare(lt, 9, "<![CDATA[") == 0) {
+      i = skipTo(lt + 9, "]]>");
+    } else if (xml.compare(lt, 2, "<?") == 0) {
+      i = skipTo(lt + 2, "?>");
+    } else if (xml.compare(lt, 2, "<!") == 0) {
+      i = skipTo(lt + 2, ">");
+    } else if (xml.compare(lt, 2, "</") == 0) {
+      if (depth > 0) --depth;
+      i = skipTo(lt + 2, ">");
+    } else {
+      std::size_t j = lt + 1;
+      const std::size_t name_begin = j;
+      while (j < n && !std::isspace(static_cast<unsigned char>(xml[j])) && xml[j] != '>' && xml[j] != '/') ++j;
+      const std::string name = xml.substr(name_begin, j - name_begin);
+      // To the end of the tag, skipping quoted attribute values (they may hold '>').
+      char quote = 0;
+      while (j < n && (quote || xml[j] != '>')) {
+        if (quote) {
+          if (xml[j] == quote) quote = 0;
+        } else if (xml[j] == '"' || xml[j] == '\'') {
+          quote = xml[j];
+        }
+        ++j;
+      }
+      const bool self_closing = j < n && j > lt && xml[j - 1] == '/';
+      if (name == "link" && depth == 1) ++links;
+      if (name == "joint" && depth == 1) ++joints;
+      if (!self_closing && ++depth > kMaxXmlDepth)
+        throw InputError(source, "xml",
+                         "elements nested deeper than " + std::to_string(kMaxXmlDepth) +
+                             " levels (a URDF needs about 6); refused before parsing");
+      i = j + 1;
+    }
+  }
+  const std::uint64_t budget = core::limits().links;
+  core::requireWithinBudget(links, budget, "links", "--limit-links", source, "robot");
+  core::requireWithinBudget(joints, budget, "joints", "--limit-links", source, "robot");
 }
 
 urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
@@ -104,15 +183,33 @@ bool finitePose(const urdf::Pose& pose) {
          std::isfinite(pose.rotation.w);
 }
 
+/// Finite, a unit rotation, and every xyz component within kMaxLength.
+void checkPose(const urdf::Pose& pose, const std::string& source, const std::string& field) {
+  if (!finitePose(pose)) throw InputError(source, field, "origin must be finite");
+  const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
+  if (p.cwiseAbs().maxCoeff() > kMaxLength)
+    throw InputError(source, field,
+                     "origin xyz " + vec(p) + " lies beyond +-" + num(kMaxLength) + " m (the physical range)");
+  const double q = std::sqrt(pose.rotation.x * pose.rotation.x + pose.rotation.y * pose.rotation.y +
+                             pose.rotation.z * pose.rotation.z + pose.rotation.w * pose.rotation.w);
+  if (!(std::abs(q - 1.0) < 1e-6)) throw InputError(source, field, "origin rotation is not a valid rotation");
+}
+
 // Principal moments must be positive and obey I1 <= I2 + I3 (any real mass distribution does).
 void checkInertia(const Eigen::Matrix3d& inertia, const std::string& source, const std::string& field) {
   if (!inertia.allFinite()) throw InputError(source, field, "inertia has non-finite entries");
+  if (inertia.cwiseAbs().maxCoeff() > kMaxInertia)
+    throw InputError(source, field, "inertia entries must be within +-" + num(kMaxInertia) + " kg m^2");
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia);
   const Eigen::Vector3d moments = solver.eigenvalues();
   const double scale = std::max(moments.cwiseAbs().maxCoeff(), 1e-300);
   if (moments.minCoeff() <= 1e-12 * scale)
     throw InputError(source, field,
                      "inertia must be positive definite (principal moments " + vec(moments) + ")");
+  if (moments.maxCoeff() < kMinInertia)
+    throw InputError(source, field,
+                     "inertia is implausibly small (principal moments " + vec(moments) + ", the largest must be >= " +
+                         num(kMinInertia) + " kg m^2)");
   // Lenient enough for third-party values rounded to a few digits (a thin plate sits on the bound).
   const double tolerance = 1e-3 * scale;
   for (int i = 0; i < 3; ++i) {
@@ -179,12 +276,68 @@ class RobotModelBuilder {
     model_.name_ = urdf_.getName();
     model_.source_ = source_;
     if (!urdf_.getRoot()) throw InputError(source_, "robot", "has no root link");
+    checkTopology();
+    // Depth-first from the root, children in alphabetical order of their joint names, with an explicit
+    // stack: a chain of any length cannot overflow the call stack.
     addLink(*urdf_.getRoot(), -1);
+    std::vector<std::pair<urdf::JointSharedPtr, int>> pending;  // (joint, index of its parent link)
+    pushChildren(*urdf_.getRoot(), 0, pending);
+    std::unordered_set<const urdf::Link*> visited{urdf_.getRoot().get()};
+    while (!pending.empty()) {
+      const auto [child, parent_index] = pending.back();
+      pending.pop_back();
+      const auto child_link = urdf_.getLink(child->child_link_name);
+      if (!child_link)
+        throw InputError(source_, jointField(child->name, "child"),
+                         "link '" + child->child_link_name + "' does not exist");
+      if (!visited.insert(child_link.get()).second)
+        throw InputError(source_, jointField(child->name, "child"),
+                         "link '" + child_link->name + "' is reached a second time (through joint '" + child->name +
+                             "' from link '" + model_.links_[parent_index].name +
+                             "'): the joints form a kinematic cycle or give the link two parents");
+      const int joint_index = addJoint(*child, parent_index);
+      model_.links_[parent_index].child_joints.push_back(joint_index);
+      const int index = static_cast<int>(model_.links_.size());
+      model_.joints_[joint_index].child_link = index;
+      addLink(*child_link, joint_index);
+      pushChildren(*child_link, index, pending);
+    }
+    if (visited.size() != urdf_.links_.size()) {
+      std::vector<std::string> cut_off;
+      for (const auto& [name, link] : urdf_.links_)
+        if (link && !visited.count(link.get())) cut_off.push_back(name);
+      std::string list;
+      for (std::size_t i = 0; i < cut_off.size() && i < 10; ++i) list += (i ? ", '" : "'") + cut_off[i] + "'";
+      if (cut_off.size() > 10) list += " and " + std::to_string(cut_off.size() - 10) + " more";
+      throw InputError(source_, "link " + list,
+                       std::to_string(cut_off.size()) + " link(s) not connected to the root link '" +
+                           urdf_.getRoot()->name + "' (their joints form a kinematic cycle cut off from the root)");
+    }
     buildBodies();
     return std::move(model_);
   }
 
  private:
+  /// What urdfdom leaves unchecked: a joint that is its own parent, and names that are not UTF-8.
+  void checkTopology() {
+    for (const auto& [name, joint] : urdf_.joints_) {
+      if (!joint) continue;
+      if (!core::isValidUtf8(name)) throw InputError(source_, "joint", "a joint name is not valid UTF-8 text");
+      if (joint->parent_link_name == joint->child_link_name)
+        throw InputError(source_, jointField(name, "parent"),
+                         "link '" + joint->child_link_name + "' is both the parent and the child of the joint");
+    }
+    for (const auto& [name, link] : urdf_.links_)
+      if (!core::isValidUtf8(name)) throw InputError(source_, "link", "a link name is not valid UTF-8 text");
+  }
+
+  /// Pushes the child joints of `in` so that they pop in alphabetical order of their names.
+  static void pushChildren(const urdf::Link& in, int index, std::vector<std::pair<urdf::JointSharedPtr, int>>& pending) {
+    std::vector<urdf::JointSharedPtr> children(in.child_joints.begin(), in.child_joints.end());
+    std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name > b->name; });
+    for (const auto& child : children) pending.emplace_back(child, index);
+  }
+
   void addLink(const urdf::Link& in, int parent_joint) {
     const int index = static_cast<int>(model_.links_.size());
     Link link;
@@ -206,20 +359,6 @@ class RobotModelBuilder {
                        "mass must be positive for a link with collision geometry (got " +
                            num(link.inertial.mass) + " kg" + (in.inertial ? "" : ", no <inertial>") + ")");
     model_.links_.push_back(link);
-
-    std::vector<urdf::JointSharedPtr> children(in.child_joints.begin(), in.child_joints.end());
-    std::sort(children.begin(), children.end(),
-              [](const auto& a, const auto& b) { return a->name < b->name; });
-    for (const auto& child : children) {
-      const int joint_index = addJoint(*child, index);
-      model_.links_[index].child_joints.push_back(joint_index);
-      const auto child_link = urdf_.getLink(child->child_link_name);
-      if (!child_link)
-        throw InputError(source_, jointField(child->name, "child"),
-                         "link '" + child->child_link_name + "' does not exist");
-      model_.joints_[joint_index].child_link = static_cast<int>(model_.links_.size());
-      addLink(*child_link, joint_index);
-    }
   }
 
   Inertial readInertial(const urdf::Link& in) {
@@ -229,8 +368,11 @@ class RobotModelBuilder {
     const std::string field = linkField(in.name, "mass");
     if (!std::isfinite(src.mass)) throw InputError(source_, field, "mass must be finite (got " + num(src.mass) + ")");
     if (src.mass < 0.0) throw InputError(source_, field, "mass must be positive (got " + num(src.mass) + " kg)");
-    if (!finitePose(src.origin))
-      throw InputError(source_, linkField(in.name, "inertial origin"), "origin must be finite");
+    if (src.mass > 0.0 && !(src.mass >= kMinMass && src.mass <= kMaxMass))
+      throw InputError(source_, field,
+                       "mass must be 0 (a frame link) or in [" + num(kMinMass) + ", " + num(kMaxMass) + "] kg (got " +
+                           num(src.mass) + ")");
+    checkPose(src.origin, source_, linkField(in.name, "inertial origin"));
     Eigen::Matrix3d I;
     I << src.ixx, src.ixy, src.ixz, src.ixy, src.iyy, src.iyz, src.ixz, src.iyz, src.izz;
     out.mass = src.mass;
@@ -248,13 +390,16 @@ class RobotModelBuilder {
   Shape readShape(const std::string& link, const std::string& what, const urdf::GeometrySharedPtr& geometry,
                   const urdf::Pose& origin, int link_index) {
     if (!geometry) throw InputError(source_, linkField(link, what), "has no geometry");
-    if (!finitePose(origin)) throw InputError(source_, linkField(link, what + " origin"), "origin must be finite");
+    checkPose(origin, source_, linkField(link, what + " origin"));
     Shape shape;
     shape.pose = toIsometry(origin);
     shape.link = link_index;
     auto positive = [&](double v, const std::string& name) {
       if (!std::isfinite(v) || v <= 0.0)
         throw InputError(source_, linkField(link, what + " " + name), name + " must be positive (got " + num(v) + ")");
+      if (!(v >= kMinSize && v <= kMaxLength))
+        throw InputError(source_, linkField(link, what + " " + name),
+                         name + " must be in [" + num(kMinSize) + ", " + num(kMaxLength) + "] m (got " + num(v) + ")");
     };
     switch (geometry->type) {
       case urdf::Geometry::BOX: {
@@ -301,17 +446,22 @@ class RobotModelBuilder {
                              (in.type == urdf::Joint::FLOATING ? "floating" : in.type == urdf::Joint::PLANAR ? "planar" : "unknown") +
                              "' not supported; use revolute, continuous, prismatic or fixed");
     }
-    if (!finitePose(in.parent_to_joint_origin_transform))
-      throw InputError(source_, jointField(in.name, "origin"), "origin must be finite");
+    checkPose(in.parent_to_joint_origin_transform, source_, jointField(in.name, "origin"));
     joint.X_PJ = toIsometry(in.parent_to_joint_origin_transform);
     const double inf = std::numeric_limits<double>::infinity();
     joint.lower = -inf;
     joint.upper = inf;
     if (joint.type != JointType::Fixed) {
       const Eigen::Vector3d axis(in.axis.x, in.axis.y, in.axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-9)
+      // The length is computed from the scaled vector, so components near 1e308 cannot overflow it.
+      const double largest = axis.cwiseAbs().maxCoeff();
+      if (!axis.allFinite() || !(largest > 0.0))
         throw InputError(source_, jointField(in.name, "axis"), "axis must be a nonzero vector (got " + vec(axis) + ")");
-      joint.axis = axis.normalized();
+      const double length = largest * (axis / largest).norm();
+      if (!(length >= kMinAxis && length <= kMaxAxis))
+        throw InputError(source_, jointField(in.name, "axis"),
+                         "axis length must be in [" + num(kMinAxis) + ", " + num(kMaxAxis) + "] (got " + vec(axis) + ")");
+      joint.axis = (axis / largest).normalized();
       if (!in.limits)
         throw InputError(source_, jointField(in.name, "limit"),
                          "a movable joint needs <limit effort=... velocity=...> (the PD layer clamps at the effort limit)");
@@ -319,6 +469,10 @@ class RobotModelBuilder {
       if (joint.type != JointType::Continuous) {
         if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper))
           throw InputError(source_, jointField(in.name, "limit"), "lower and upper must be finite");
+        if (std::abs(limits.lower) > kMaxLimit || std::abs(limits.upper) > kMaxLimit)
+          throw InputError(source_, jointField(in.name, "limit"),
+                           "lower and upper must be within +-" + num(kMaxLimit) + " (got lower " + num(limits.lower) +
+                               ", upper " + num(limits.upper) + ")");
         if (!(limits.lower < limits.upper))
           throw InputError(source_, jointField(in.name, "limit"),
                            "lower must be less than upper (got lower " + num(limits.lower) + ", upper " +
@@ -326,19 +480,24 @@ class RobotModelBuilder {
         joint.lower = limits.lower;
         joint.upper = limits.upper;
       }
-      if (!std::isfinite(limits.effort) || limits.effort <= 0.0)
+      // effort="0" is how URDFs declare a passive (unactuated) joint: no motor torque ever.
+      if (!std::isfinite(limits.effort) || limits.effort < 0.0 || limits.effort > kMaxEffort)
         throw InputError(source_, jointField(in.name, "limit effort"),
-                         "effort must be positive (got " + num(limits.effort) + "); passive joints too, as the PD layer clamps at it");
-      if (!std::isfinite(limits.velocity) || limits.velocity <= 0.0)
+                         "effort must be 0 (a passive joint) or positive up to " + num(kMaxEffort) + " (got " +
+                             num(limits.effort) + ")");
+      joint.actuated = limits.effort > 0.0;
+      const bool velocity_ok = joint.actuated ? limits.velocity > 0.0 : limits.velocity >= 0.0;
+      if (!std::isfinite(limits.velocity) || !velocity_ok || limits.velocity > kMaxVelocity)
         throw InputError(source_, jointField(in.name, "limit velocity"),
-                         "velocity must be positive (got " + num(limits.velocity) + ")");
+                         std::string(joint.actuated ? "velocity must be positive" : "velocity must be >= 0") +
+                             " and at most " + num(kMaxVelocity) + " (got " + num(limits.velocity) + ")");
       joint.effort = limits.effort;
       joint.velocity = limits.velocity;
       if (in.dynamics) {
-        if (!std::isfinite(in.dynamics->damping) || in.dynamics->damping < 0.0)
+        if (!std::isfinite(in.dynamics->damping) || in.dynamics->damping < 0.0 || in.dynamics->damping > kMaxDamping)
           throw InputError(source_, jointField(in.name, "dynamics damping"),
                            "damping must be finite and >= 0 (got " + num(in.dynamics->damping) + ")");
-        if (!std::isfinite(in.dynamics->friction) || in.dynamics->friction < 0.0)
+        if (!std::isfinite(in.dynamics->friction) || in.dynamics->friction < 0.0 || in.dynamics->friction > kMaxDamping)
           throw InputError(source_, jointField(in.name, "dynamics friction"),
                            "friction must be finite and >= 0 (got " + num(in.dynamics->friction) + ")");
         joint.damping = in.dynamics->damping;
@@ -411,17 +570,13 @@ class RobotModelBuilder {
 };
 
 RobotModel RobotModel::parse(const std::string& xml, const std::string& source) {
+  prescanXml(xml, source);
   const urdf::ModelInterfaceSharedPtr urdf = parseWithUrdfdom(xml, source);
   return RobotModelBuilder(*urdf, source).build();
 }
 
 RobotModel RobotModel::loadFile(const std::string& path) {
-  core::requireReadableFile(path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw InputError(path, "", "cannot be read", core::ExitCode::MissingFile);
-  return parse(text.str(), path);
+  return parse(core::readInputFile(path, core::limits().text_bytes, "URDF", "--limit-text-mb"), path);
 }
 
 int RobotModel::linkIndex(const std::string& name) const {
@@ -445,8 +600,9 @@ int RobotModel::bodyIndex(const std::string& name) const {
 int RobotModel::qIndex(const std::string& joint_name) const {
   const int joint = jointIndex(joint_name);
   if (joint < 0 || joints_[joint].q_index < 0)
-    throw core::Error(core::ExitCode::Internal,
-                      "robot '" + name_ + "' has no movable joint '" + joint_name + "'");
+    throw InputError(source_, "joint '" + joint_name + "'",
+                     "robot '" + name_ + "' has no movable joint of that name, which this command needs" +
+                         std::string(joint < 0 ? "" : " (it is fixed)"));
   return joints_[joint].q_index;
 }
 

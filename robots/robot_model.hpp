@@ -64,8 +64,10 @@ struct Joint {
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
   /// Position limits [rad] or [m]; -inf/+inf for continuous and fixed joints.
   double lower = 0.0, upper = 0.0;
-  double effort = 0.0;    ///< max |torque| [N m] or |force| [N]; > 0 for every movable joint
-  double velocity = 0.0;  ///< max |rate| [rad/s] or [m/s]; > 0 for every movable joint
+  double effort = 0.0;    ///< max |torque| [N m] or |force| [N]; > 0 for actuated joints, 0 for passive
+  double velocity = 0.0;  ///< max |rate| [rad/s] or [m/s]; > 0 for actuated joints, >= 0 for passive
+  /// False for a passive movable joint (URDF `effort="0"`): it gets no motor torque, only damping.
+  bool actuated = false;
   double damping = 0.0;   ///< viscous damping [N m s/rad] or [N s/m], >= 0
   double friction = 0.0;  ///< Coulomb friction [N m] or [N], >= 0
   int q_index = -1;       ///< coordinate in q (index into movableJoints()); -1 for fixed joints
@@ -96,12 +98,18 @@ class RobotModel {
   /// cannot be read, ExitCode::BadInput for malformed or invalid content.
   static RobotModel loadFile(const std::string& path);
   /// Parses URDF text; `source` names it in error messages (a path, or e.g. "<gorilla2>").
-  /// Rejects: XML/URDF syntax errors (urdfdom's messages), non-finite numbers anywhere, negative
-  /// masses, zero mass on a link with collision geometry or on a body that a movable joint moves,
-  /// inertia that is not positive definite or breaks the triangle inequality, zero joint axes,
-  /// lower >= upper, effort <= 0 or velocity <= 0 on movable joints (a continuous joint needs a
-  /// <limit> too, for effort and velocity), negative damping/friction, shape sizes <= 0, collision
-  /// meshes, floating/planar joints. Visual meshes are skipped (drawing only); mimic tags are ignored.
+  /// Rejects: XML nested deeper than 64 elements and more <link> or <joint> elements than
+  /// core::limits().links (both found by a linear scan before the XML is parsed), XML/URDF syntax
+  /// errors (urdfdom's messages), kinematic cycles, links with two parents, a joint that is its own
+  /// parent, links not connected to the root (named), names that are not UTF-8, non-finite numbers
+  /// anywhere, values outside the physical ranges of README.md ("Limits": origins within 1e3 m,
+  /// masses 0 or in [1e-6, 1e6] kg, ...), negative masses, zero mass on a link with collision
+  /// geometry or on a body that a movable joint moves, inertia that is not positive definite or breaks
+  /// the triangle inequality, zero joint axes, lower >= upper, negative effort, velocity <= 0 on
+  /// actuated joints (a continuous joint needs a <limit> too, for effort and velocity), negative
+  /// damping/friction, shape sizes <= 0, collision meshes, floating/planar joints. A movable joint with
+  /// effort="0" is passive (Joint::actuated false). Visual meshes are skipped (drawing only); mimic
+  /// tags are ignored.
   /// Body 0 alone may be massless (a bare root such as <link name="world"/> with no massive link
   /// fixed to it); such a model is a valid description, but a simulator needs a mass to build it.
   static RobotModel parse(const std::string& xml, const std::string& source);
@@ -123,8 +131,8 @@ class RobotModel {
   int linkIndex(const std::string& name) const;
   int jointIndex(const std::string& name) const;
   int bodyIndex(const std::string& name) const;  ///< by body name (= its root link's name)
-  /// Index into q of the named movable joint; throws core::Error(Internal) if it is not one, since
-  /// callers name joints of a known model.
+  /// Index into q of the named movable joint; throws core::InputError(source(), "joint 'NAME'", ...,
+  /// BadInput) if the model has none: a command that needs a joint names it and the file.
   int qIndex(const std::string& joint_name) const;
   int bodyOfLink(int link) const { return link_body_[link]; }
   /// Pose of a link in the frame of the body that holds it.

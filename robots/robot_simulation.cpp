@@ -120,8 +120,10 @@ RobotSimulation::RobotSimulation(const world::WorldSpec& spec, const RobotModel&
   for (const auto& side : start.holding) {
     const int g = robot_->gripper(side);
     if (g < 0 || !world_->closeGripper(g))
-      throw core::Error(core::ExitCode::BadInput,
-                        "the " + side + " gripper does not reach a branch at the start pose");
+      throw core::InputError(spec.source.empty() ? spec.name : spec.source,
+                             spec.start ? "start.branch" : "start",
+                             "the " + side + " gripper of robot " + model.source() +
+                                 " does not reach a branch at the start pose");
   }
   mocap_ = std::make_unique<world::MotionCapture>(defaultMarkers(model, *robot_), options.mocap_rate,
                                                   options.mocap_noise, options.seed);

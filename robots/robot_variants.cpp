@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 
 namespace mloco::embedded {
 extern const char gorilla2_urdf[];
@@ -68,12 +70,8 @@ RobotModel scaledDefaultRobot(double factor) {
 }
 
 RobotModel scaledRobotFile(const std::string& path, double factor) {
-  std::ifstream in(path);
-  if (!in)
-    throw core::InputError(path, "", "cannot read the file", core::ExitCode::MissingFile);
-  std::stringstream b;
-  b << in.rdbuf();
-  return RobotModel::parse(scaleUrdfMass(b.str(), factor, path), path);
+  const std::string text = core::readInputFile(path, core::limits().text_bytes, "URDF", "--limit-text-mb");
+  return RobotModel::parse(scaleUrdfMass(text, factor, path), path);
 }
 
 }  // namespace mloco::robots

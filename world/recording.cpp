@@ -10,6 +10,10 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
+#include "core/output_file.hpp"
+#include "core/utf8.hpp"
 
 namespace mloco::world {
 namespace {
@@ -19,6 +23,13 @@ using core::InputError;
 constexpr char kMagic[8] = {'M', 'L', 'O', 'C', 'O', 'R', 'E', 'C'};
 constexpr std::uint32_t kVersion = 1;
 constexpr std::size_t kMaxString = 65535;
+constexpr double kMaxMagnitude = 1e6;  // [m], [s], [rad]: bound of every stored coordinate, size, time
+
+std::string number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
 
 // Sections in file order: tag and the name used in error messages.
 struct SectionName {
@@ -184,17 +195,26 @@ class Checker {
   [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
     throw InputError(source_, field, reason);
   }
+  // Coordinates [m], sizes [m], times [s] and angles [rad] must be finite and at most kMaxMagnitude
+  // in absolute value (docs/recording-format.md), so that pictures and the viewer get sane numbers.
   void finite(double v, const std::string& field) const {
     if (!std::isfinite(v)) fail(field, "not a finite number");
+    if (std::abs(v) > kMaxMagnitude) fail(field, "magnitude " + number(v) + " exceeds " + number(kMaxMagnitude));
   }
   void finite(const Eigen::Vector3d& v, const std::string& field) const {
     if (!v.allFinite()) fail(field, "not a finite vector");
+    if (v.cwiseAbs().maxCoeff() > kMaxMagnitude)
+      fail(field, "a component's magnitude exceeds " + number(kMaxMagnitude));
   }
   void positive(double v, const std::string& field) const {
-    if (!std::isfinite(v) || v <= 0.0) fail(field, "must be a positive number, is " + std::to_string(v));
+    if (!std::isfinite(v) || v <= 0.0) fail(field, "must be a positive number, is " + number(v));
+    if (v > kMaxMagnitude) fail(field, "magnitude " + number(v) + " exceeds " + number(kMaxMagnitude));
   }
   void name(const std::string& s, const std::string& field) const {
     if (s.size() > kMaxString) fail(field, "longer than " + std::to_string(kMaxString) + " bytes");
+    const std::size_t bad = core::invalidUtf8Offset(s);
+    if (bad != std::string::npos)
+      fail(field, "is not valid UTF-8 text (bad byte at offset " + std::to_string(bad) + ")");
   }
   void unit(const Eigen::Quaterniond& q, const std::string& field) const {
     if (!q.coeffs().allFinite()) fail(field, "not a finite quaternion");
@@ -220,7 +240,8 @@ void checkScene(const RecordedScene& scene, const Checker& c) {
     const std::string f = indexed("scene.water", i);
     c.name(w.name, f + ".name");
     if (!w.area.min.allFinite() || !w.area.max.allFinite() || w.area.max.x() < w.area.min.x() ||
-        w.area.max.y() < w.area.min.y())
+        w.area.max.y() < w.area.min.y() || w.area.min.cwiseAbs().maxCoeff() > kMaxMagnitude ||
+        w.area.max.cwiseAbs().maxCoeff() > kMaxMagnitude)
       c.fail(f + ".area", "not a finite rectangle with min <= max");
     c.finite(w.depth, f + ".depth");
   }
@@ -233,9 +254,10 @@ void checkScene(const RecordedScene& scene, const Checker& c) {
       c.fail(f + ".heights", "has " + std::to_string(h.heights.size()) + " values, expected nx * ny = " +
                                  std::to_string(std::size_t(h.nx) * std::size_t(h.ny)));
     c.positive(h.cell, f + ".cell");
-    if (!h.origin.allFinite()) c.fail(f + ".origin", "not finite");
+    if (!h.origin.allFinite() || h.origin.cwiseAbs().maxCoeff() > kMaxMagnitude)
+      c.fail(f + ".origin", "not finite or beyond " + number(kMaxMagnitude));
     for (float v : h.heights)
-      if (!std::isfinite(v)) c.fail(f + ".heights", "holds a non-finite height");
+      if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) c.fail(f + ".heights", "holds a non-finite or absurd height");
   }
   for (std::size_t i = 0; i < scene.branches.size(); ++i) {
     const auto& b = scene.branches[i];
@@ -497,7 +519,8 @@ void decodeSection(int section, Reader& in, Recording& r) {
                 " markers declared");
       const std::size_t per_frame = frameBytes(bodies, markers);
       const std::size_t count = in.u32("frame count");
-      if (in.remaining() != count * per_frame)
+      // Division, not count * per_frame: the product of two counts read from the file may overflow.
+      if (in.remaining() % per_frame != 0 || in.remaining() / per_frame != count)
         in.fail("holds " + std::to_string(in.remaining()) + " bytes of frame data, expected " + std::to_string(count) +
                 " frames x " + std::to_string(per_frame) + " bytes = " + std::to_string(count * per_frame));
       r.frames.resize(count);
@@ -637,7 +660,10 @@ void validateRecording(const Recording& r, const std::string& source) {
   for (std::size_t i = 0; i < r.events.size(); ++i) c.name(r.events[i].text, indexed("events", i) + ".text");
   checkTimeline(r.modes, "modes", c);
   for (std::size_t i = 0; i < r.modes.size(); ++i)
-    if (r.modes[i].mode.empty()) c.fail(indexed("modes", i) + ".mode", "is empty");
+    if (r.modes[i].mode.empty())
+      c.fail(indexed("modes", i) + ".mode", "is empty");
+    else
+      c.name(r.modes[i].mode, indexed("modes", i) + ".mode");
 }
 
 std::string encodeRecording(const Recording& r) {
@@ -702,29 +728,7 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
   return r;
 }
 
-void writeFileAtomically(const std::string& path, const std::string& bytes) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path temp = target.parent_path() / (target.filename().string() + ".tmp");
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "", "cannot write (cannot create " + temp.string() + ")");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temp, ignored);
-      throw InputError(path, "", "cannot write all " + std::to_string(bytes.size()) + " bytes");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw InputError(path, "", "cannot replace the file: " + ec.message());
-  }
-}
+void writeFileAtomically(const std::string& path, const std::string& bytes) { core::writeOutputFile(path, bytes); }
 
 void writeRecording(const Recording& recording, const std::string& path) {
   std::string bytes;
@@ -733,14 +737,12 @@ void writeRecording(const Recording& recording, const std::string& path) {
   } catch (const InputError& e) {
     throw InputError(path, e.field(), e.reason());
   }
-  writeFileAtomically(path, bytes);
+  core::writeOutputFile(path, bytes);
 }
 
 Recording readRecording(const std::string& path) {
-  core::requireReadableFile(path);
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "", "read error");
+  const std::string bytes =
+      core::readInputFile(path, core::limits().recording_bytes, "recording", "--limit-recording-mb");
   return decodeRecording(bytes, path);
 }
 

@@ -148,13 +148,14 @@ struct Recording {
 /// the caller, who knows the built terrain's heights (add them to `heightfields`).
 RecordedScene sceneFromWorld(const WorldSpec& spec);
 
-/// Writes `recording` to `path` (docs/recording-format.md): into a temporary file beside it, renamed
-/// over `path` only when complete. Throws core::InputError if the recording is inconsistent (frame
+/// Writes `recording` to `path` (docs/recording-format.md) with core::writeOutputFile: into a
+/// temporary file beside it, renamed over `path` only when complete; only a regular file is replaced. Throws core::InputError if the recording is inconsistent (frame
 /// sizes, times, non-finite values) or the file cannot be written.
 void writeRecording(const Recording& recording, const std::string& path);
 
 /// Reads and validates a recording. Throws core::InputError (file, section, reason) for a missing,
-/// truncated, corrupt (checksum) or inconsistent file.
+/// truncated, corrupt (checksum) or inconsistent file, one that is not a regular file, one larger
+/// than core::limits().recording_bytes, and names that are not valid UTF-8.
 Recording readRecording(const std::string& path);
 
 /// Encodes / decodes the byte image of a recording; `source` names the input in error messages.
@@ -164,8 +165,7 @@ Recording decodeRecording(const std::string& bytes, const std::string& source);
 /// Checks the invariants that writeRecording and readRecording rely on; throws InputError(source, ...).
 void validateRecording(const Recording& recording, const std::string& source);
 
-/// Writes `bytes` to a temporary file beside `path` and renames it over `path`, so that `path` never
-/// holds a half-written file. Throws core::InputError(path, "", reason) on failure.
+/// Same as core::writeOutputFile (core/output_file.hpp), which new code should call directly.
 void writeFileAtomically(const std::string& path, const std::string& bytes);
 
 /// Collects a Recording while an episode runs: the simulation loop asks `due(t)` every step and, when

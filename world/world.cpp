@@ -122,9 +122,20 @@ World::World(const WorldSpec& spec, std::uint32_t seed) : spec_(spec) {
   env_space_ = dSimpleSpaceCreate(nullptr);
   robot_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
-  contact_feedback_.reserve(kMaxFeedback);
-  buildTerrain();
-  buildBranches();
+  try {
+    contact_feedback_.reserve(kMaxFeedback);
+    buildTerrain();
+    buildBranches();
+  } catch (...) {
+    // The destructor does not run for a constructor that throws: release the ODE objects here
+    // (the same steps as ~World; no grasp exists yet).
+    dJointGroupDestroy(contacts_);
+    dSpaceDestroy(robot_space_);
+    dSpaceDestroy(env_space_);
+    for (auto h : heightfields_) dGeomHeightfieldDataDestroy(h);
+    dWorldDestroy(world_);
+    throw;
+  }
 }
 
 World::~World() {

@@ -1,8 +1,12 @@
 #include "world/world_file.hpp"
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
+#include "core/utf8.hpp"
 #include "core/yaml_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -15,7 +19,21 @@ namespace {
 
 using core::YamlNode;
 
-constexpr double kMaxTimestep = 0.01;  // [s]; coarser steps make the 1 kHz PD layer unstable
+// Physical ranges (docs/world-format.md, "Ranges"): values beyond them are mistakes, and would make
+// ODE assert or the planner allocate without bound.
+constexpr double kMinTimestep = 1e-5;     // [s]; finer steps only make an episode endless
+constexpr double kMaxTimestep = 0.01;     // [s]; coarser steps make the 1 kHz PD layer unstable
+constexpr double kMaxCoordinate = 1e4;    // [m]: |x|, |y|, |z| of every point, bound and height
+constexpr double kMaxLength = 1e3;        // [m]: branch lengths, wall thickness and height, depths
+constexpr double kMinRadius = 1e-4;       // [m]: branch radius
+constexpr double kMaxRadius = 10.0;       // [m]
+constexpr double kMaxGravity = 1000.0;    // [m/s^2], about 100 g
+constexpr double kMaxFriction = 100.0;    // [-]
+constexpr double kMaxAngle = 1000.0;      // [rad]: yaw
+constexpr double kMinCell = 1e-3;         // [m]: rough-ground cell
+constexpr double kMaxRoughSamples = 4e6;  // heightfield samples of one rough area (2000 x 2000)
+constexpr double kMinDirection = 1e-6;    // length of a direction vector before normalising
+constexpr double kMaxDirection = 1e6;
 
 std::string format(double value) {
   std::ostringstream out;
@@ -46,10 +64,44 @@ class NameRegistry {
   std::map<std::string, std::string> paths_;
 };
 
+/// `value` lies in [lo, hi], else `node` fails naming the range and `unit`.
+double inRange(const YamlNode& node, double value, double lo, double hi, const std::string& unit) {
+  if (!(value >= lo && value <= hi))
+    node.fail("must be in [" + format(lo) + ", " + format(hi) + "] " + unit + ", got " + format(value));
+  return value;
+}
+
+double number(const YamlNode& node, double lo, double hi, const std::string& unit) {
+  return inRange(node, node.asNumber(), lo, hi, unit);
+}
+
+/// An optional number of a map in [lo, hi]; `positive` also refuses 0 with the reader's "must be > 0".
+double optional(const YamlNode& item, const std::string& key, double fallback, double lo, double hi,
+                const std::string& unit, bool positive = false) {
+  const auto value = item.find(key);
+  if (!value) return fallback;
+  return inRange(*value, positive ? value->asPositive() : value->asNumber(), lo, hi, unit);
+}
+
+Eigen::Vector2d point2(const YamlNode& node) {
+  const Eigen::Vector2d v = node.asVec2();
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    node.fail("coordinates must be within +-" + format(kMaxCoordinate) + " m, got " + formatVec(v));
+  return v;
+}
+
+Eigen::Vector3d point3(const YamlNode& node) {
+  const Eigen::Vector3d v = node.asVec3();
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    node.fail("coordinates must be within +-" + format(kMaxCoordinate) + " m, got [" + format(v.x()) + ", " +
+              format(v.y()) + ", " + format(v.z()) + "]");
+  return v;
+}
+
 /// {min: [x, y], max: [x, y]} with min < max on both axes.
 Rect readRect(const YamlNode& node) {
   node.allowKeys({"min", "max"});
-  Rect rect{node.at("min").asVec2(), node.at("max").asVec2()};
+  Rect rect{point2(node.at("min")), point2(node.at("max"))};
   if (!(rect.min.x() < rect.max.x() && rect.min.y() < rect.max.y()))
     node.fail("min " + formatVec(rect.min) + " must be below max " + formatVec(rect.max) +
               " in both x and y");
@@ -74,12 +126,17 @@ void requireInside(const Rect& bounds, const Eigen::Vector2d& point, const YamlN
                formatVec(bounds.min) + ".." + formatVec(bounds.max));
 }
 
-/// A non-zero vector, normalised.
+/// A non-zero vector, normalised. Its length (computed without overflow) must lie in
+/// [kMinDirection, kMaxDirection]: 1e308 or 1e-300 components are mistakes, not directions.
 Eigen::Vector3d readDirection(const YamlNode& node) {
   const Eigen::Vector3d v = node.asVec3();
-  const double norm = v.norm();
-  if (!(norm > 1e-9)) node.fail("direction must not be the zero vector");
-  return v / norm;
+  const double largest = v.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) node.fail("direction must not be the zero vector");
+  const double norm = largest * (v / largest).norm();
+  if (!(norm >= kMinDirection && norm <= kMaxDirection))
+    node.fail("direction length must be in [" + format(kMinDirection) + ", " + format(kMaxDirection) + "], got " +
+              format(norm));
+  return (v / largest).normalized();
 }
 
 std::string defaultName(const char* prefix, std::size_t index) {
@@ -91,11 +148,15 @@ std::string readName(const YamlNode& item, const char* prefix, std::size_t index
   if (!name) return defaultName(prefix, index);
   const std::string text = name->asString();
   if (text.empty()) name->fail("name must not be empty");
+  if (!core::isValidUtf8(text)) name->fail("name is not valid UTF-8 text");
   return text;
 }
 
 /// Both ends of a branch lie inside the bounds (in the ground plane).
 void requireBranchInside(const Rect& bounds, const BranchSpec& branch, const YamlNode& where) {
+  if (std::abs(branch.center.z()) > kMaxCoordinate)
+    where.fail("branch '" + branch.name + "' height " + format(branch.center.z()) + " m is beyond +-" +
+               format(kMaxCoordinate) + " m");
   const Eigen::Vector3d half = 0.5 * branch.length * branch.direction;
   for (const Eigen::Vector3d& end : {Eigen::Vector3d(branch.center - half),
                                      Eigen::Vector3d(branch.center + half)})
@@ -106,8 +167,9 @@ void requireBranchInside(const Rect& bounds, const BranchSpec& branch, const Yam
 void readGround(const YamlNode& node, GroundSpec& ground) {
   node.allowKeys({"enabled", "height", "friction"});
   ground.enabled = node.flag("enabled", ground.enabled);
-  ground.height = node.number("height", ground.height);
-  ground.friction = node.nonNegative("friction", ground.friction);
+  ground.height = optional(node, "height", ground.height, -kMaxCoordinate, kMaxCoordinate, "m");
+  if (const auto friction = node.find("friction"))
+    ground.friction = inRange(*friction, friction->asNonNegative(), 0.0, kMaxFriction, "");
 }
 
 void readPatches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
@@ -121,7 +183,7 @@ void readPatches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
     patch.area = readRect(item.at("area"));
     requireInside(world.bounds, patch.area, item.at("area"));
     const YamlNode top = item.at("top");
-    patch.top = top.asNumber();
+    patch.top = number(top, -kMaxCoordinate, kMaxCoordinate, "m");
     if (world.ground.enabled && !(patch.top > world.ground.height))
       top.fail("patch top " + format(patch.top) + " must be above the ground height " +
                format(world.ground.height));
@@ -139,9 +201,15 @@ void readRough(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
     names.add(rough.name, item);
     rough.area = readRect(item.at("area"));
     requireInside(world.bounds, rough.area, item.at("area"));
-    rough.amplitude = item.nonNegative("amplitude", rough.amplitude);
-    rough.cell = item.positive("cell", rough.cell);
+    if (const auto amplitude = item.find("amplitude"))
+      rough.amplitude = inRange(*amplitude, amplitude->asNonNegative(), 0.0, kMaxLength, "m");
+    rough.cell = optional(item, "cell", rough.cell, kMinCell, kMaxLength, "m", true);
     const Eigen::Vector2d size = rough.area.max - rough.area.min;
+    const double samples = (std::floor(size.x() / rough.cell) + 1) * (std::floor(size.y() / rough.cell) + 1);
+    if (samples > kMaxRoughSamples)
+      (item.has("cell") ? item.at("cell") : item)
+          .fail("the area needs " + format(samples) + " heightfield samples at cell " + format(rough.cell) +
+                " m, more than the limit of " + format(kMaxRoughSamples) + "; use a coarser cell");
     if (size.minCoeff() < 2.0 * rough.cell)
       (item.has("cell") ? item.at("cell") : item).fail("cell " + format(rough.cell) +
                            " is too coarse: the area needs at least 2 cells per side");
@@ -163,13 +231,13 @@ void readWalls(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
     WallSpec wall;
     wall.name = readName(item, "wall", i);
     names.add(wall.name, item);
-    wall.from = item.at("from").asVec2();
-    wall.to = item.at("to").asVec2();
+    wall.from = point2(item.at("from"));
+    wall.to = point2(item.at("to"));
     requireInside(world.bounds, wall.from, item.at("from"), "wall end");
     requireInside(world.bounds, wall.to, item.at("to"), "wall end");
     if (!((wall.to - wall.from).norm() > 1e-9)) item.at("to").fail("wall has zero length");
-    wall.thickness = item.positive("thickness", wall.thickness);
-    wall.height = item.positive("height", wall.height);
+    wall.thickness = optional(item, "thickness", wall.thickness, 0.0, kMaxLength, "m", true);
+    wall.height = optional(item, "height", wall.height, 0.0, kMaxLength, "m", true);
     world.walls.push_back(wall);
   }
 }
@@ -193,7 +261,7 @@ void readWater(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
     names.add(water.name, item);
     water.area = readRect(item.at("area"));
     requireInside(world.bounds, water.area, item.at("area"));
-    water.depth = item.positive("depth", water.depth);
+    water.depth = optional(item, "depth", water.depth, 0.0, kMaxLength, "m", true);
     world.water.push_back(water);
   }
 }
@@ -201,8 +269,8 @@ void readWater(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
 /// The direction/length/radius fields shared by branches and ladders.
 void readBranchShape(const YamlNode& item, BranchSpec& branch) {
   if (const auto direction = item.find("direction")) branch.direction = readDirection(*direction);
-  branch.length = item.positive("length", branch.length);
-  branch.radius = item.positive("radius", branch.radius);
+  branch.length = optional(item, "length", branch.length, 0.0, kMaxLength, "m", true);
+  branch.radius = optional(item, "radius", branch.radius, kMinRadius, kMaxRadius, "m", true);
 }
 
 void readBranches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
@@ -213,12 +281,19 @@ void readBranches(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
     BranchSpec branch;
     branch.name = item.at("name").asString();
     if (branch.name.empty()) item.at("name").fail("name must not be empty");
+    if (!core::isValidUtf8(branch.name)) item.at("name").fail("name is not valid UTF-8 text");
     names.add(branch.name, item.at("name"));
-    branch.center = item.at("center").asVec3();
+    branch.center = point3(item.at("center"));
     readBranchShape(item, branch);
     requireBranchInside(world.bounds, branch, item);
     world.branches.push_back(branch);
   }
+}
+
+/// The branch budget applied to one ladder's rungs (the world's total is checked in readWorld).
+void requireLadderBudget(const YamlNode& node, std::uint64_t rungs) {
+  core::requireWithinBudget(rungs, core::limits().branches, "branches", "--limit-branches", node.source(),
+                            node.path());
 }
 
 /// Gaps between consecutive ladder branches: `count` + `spacing` (even) or `spacings` (uneven).
@@ -228,7 +303,7 @@ std::vector<double> readLadderGaps(const YamlNode& item) {
     if (even)
       item.fail("give either 'count' and 'spacing' (even ladder) or 'spacings' (uneven), not both");
     std::vector<double> gaps;
-    for (const auto& gap : item.at("spacings").items()) gaps.push_back(gap.asPositive());
+    for (const auto& gap : item.at("spacings").items()) gaps.push_back(inRange(gap, gap.asPositive(), 0.0, kMaxLength, "m"));
     if (gaps.empty()) item.at("spacings").fail("needs at least one gap");
     return gaps;
   }
@@ -236,12 +311,14 @@ std::vector<double> readLadderGaps(const YamlNode& item) {
     item.fail("a ladder needs 'count' and 'spacing', or a list 'spacings' of gaps");
   const YamlNode count_node = item.at("count");
   const long count = count_node.asInteger();
-  if (count < 1 || count > 10000) count_node.fail("count must be in 1..10000");
+  if (count < 1) count_node.fail("count must be at least 1");
+  requireLadderBudget(count_node, static_cast<std::uint64_t>(count));
   if (count == 1) {
     if (item.has("spacing")) item.at("spacing").asPositive();  // validated even when unused
     return {};
   }
-  const double spacing = item.at("spacing").asPositive();
+  const YamlNode spacing_node = item.at("spacing");
+  const double spacing = inRange(spacing_node, spacing_node.asPositive(), 0.0, kMaxLength, "m");
   return std::vector<double>(static_cast<std::size_t>(count - 1), spacing);
 }
 
@@ -253,7 +330,8 @@ void readLadders(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
                     "direction", "length", "radius"});
     const std::string prefix = item.at("name").asString();
     if (prefix.empty()) item.at("name").fail("name must not be empty");
-    const Eigen::Vector3d start = item.at("start").asVec3();
+    if (!core::isValidUtf8(prefix)) item.at("name").fail("name is not valid UTF-8 text");
+    const Eigen::Vector3d start = point3(item.at("start"));
     const Eigen::Vector3d step =
         item.has("step") ? readDirection(item.at("step")) : Eigen::Vector3d::UnitX();
     const std::vector<double> gaps = readLadderGaps(item);
@@ -266,9 +344,9 @@ void readLadders(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
       if (list.size() != count)
         item.at("heights").fail("has " + std::to_string(list.size()) + " entries but the ladder has " +
                                 std::to_string(count) + " branches");
-      for (std::size_t k = 0; k < count; ++k) heights[k] = list[k].asNumber();
+      for (std::size_t k = 0; k < count; ++k) heights[k] = number(list[k], -kMaxCoordinate, kMaxCoordinate, "m");
     } else {
-      const double rise = item.number("rise", 0.0);
+      const double rise = optional(item, "rise", 0.0, -kMaxLength, kMaxLength, "m");
       for (std::size_t k = 0; k < count; ++k) heights[k] = rise * static_cast<double>(k);
     }
 
@@ -346,7 +424,7 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
     }
   } else {
     if (const auto position = node.find("position")) {
-      start.position = position->asVec2();
+      start.position = point2(*position);
       requireInside(world.bounds, start.position, *position, "start position");
       for (const auto& water : world.water)
         if (water.area.contains(start.position))
@@ -354,9 +432,25 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
                          (water.kind == WaterSpec::Kind::Gap ? "gap" : "water") + " '" +
                          water.name + "'");
     }
-    start.yaw = node.number("yaw", start.yaw);
+    start.yaw = optional(node, "yaw", start.yaw, -kMaxAngle, kMaxAngle, "rad");
   }
   return start;
+}
+
+/// Counts branches and ladder rungs before any is built, against core::limits().branches.
+void requireBranchBudget(const YamlNode& root) {
+  std::uint64_t total = listOf(root, "branches").size();
+  for (const auto& ladder : listOf(root, "ladders")) {
+    if (!ladder.isMap()) continue;  // reported when the ladder is read
+    if (const auto spacings = ladder.find("spacings"); spacings && spacings->isSequence())
+      total += spacings->size() + 1;
+    else if (const auto count = ladder.find("count"); count && count->isScalar())
+      total += static_cast<std::uint64_t>(std::max(1L, count->asInteger()));
+    else
+      total += 1;
+  }
+  core::requireWithinBudget(total, core::limits().branches, "branches", "--limit-branches", root.source(),
+                            "branches");
 }
 
 WorldSpec readWorld(const YamlNode& root) {
@@ -366,8 +460,10 @@ WorldSpec readWorld(const YamlNode& root) {
   WorldSpec world;
   world.source = root.source();
   world.name = root.string("name", world.name);
+  if (!core::isValidUtf8(world.name)) root.at("name").fail("name is not valid UTF-8 text");
   if (const auto bounds = root.find("bounds")) world.bounds = readRect(*bounds);
-  world.gravity = root.nonNegative("gravity", world.gravity);
+  if (const auto gravity = root.find("gravity"))
+    world.gravity = inRange(*gravity, gravity->asNonNegative(), 0.0, kMaxGravity, "m/s^2");
   if (const auto solver = root.find("solver")) {
     const std::string name = solver->asString();
     if (name == "direct") world.solver = WorldSpec::Solver::Direct;
@@ -381,11 +477,13 @@ WorldSpec readWorld(const YamlNode& root) {
   }
   if (const auto timestep = root.find("timestep")) {
     world.timestep = timestep->asNumber();
-    if (!(world.timestep > 0.0 && world.timestep <= kMaxTimestep))
-      timestep->fail("timestep must be in (0, 0.01] s, got " + format(world.timestep));
+    if (!(world.timestep >= kMinTimestep && world.timestep <= kMaxTimestep))
+      timestep->fail("timestep must be in [" + format(kMinTimestep) + ", " + format(kMaxTimestep) + "] s, got " +
+                     format(world.timestep));
   }
   if (const auto ground = root.find("ground")) readGround(*ground, world.ground);
 
+  requireBranchBudget(root);
   NameRegistry names;
   readPatches(root, world, names);
   readRough(root, world, names);
@@ -399,7 +497,9 @@ WorldSpec readWorld(const YamlNode& root) {
 
 }  // namespace
 
-WorldSpec loadWorldFile(const std::string& path) { return readWorld(YamlNode::loadFile(path)); }
+WorldSpec loadWorldFile(const std::string& path) {
+  return readWorld(YamlNode::parse(core::readInputFile(path, core::limits().text_bytes, "world", "--limit-text-mb"), path));
+}
 
 WorldSpec parseWorld(const std::string& yaml_text, const std::string& source) {
   return readWorld(YamlNode::parse(yaml_text, source));

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/limits.hpp"
 
 namespace mloco::robots {
 namespace {
@@ -325,6 +328,127 @@ TEST(RobotModelBadInput, MasslessMovingBody) {
   std::string xml = robot();
   xml.replace(xml.find("<link name=\"hand\">"), std::string::npos, "<link name=\"hand\"/></robot>");
   expectInputError(xml, "link 'hand' mass", "moving body needs positive mass");
+}
+
+// ---- hardening: passive joints, topology, budgets, magnitudes ----
+
+const std::string kLinkBody =
+    R"(<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>)";
+
+std::string link(const std::string& name) { return "<link name=\"" + name + "\">" + kLinkBody + "</link>\n"; }
+
+std::string joint(const std::string& name, const std::string& parent, const std::string& child,
+                  const std::string& limit = R"(lower="-1" upper="1" effort="5" velocity="2")",
+                  const std::string& extra = "") {
+  return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+         "\"/><axis xyz=\"0 1 0\"/><limit " + limit + "/>" + extra + "</joint>\n";
+}
+
+TEST(RobotModelHardening, PassiveJointWithZeroEffortLoadsUnactuated) {
+  const RobotModel model = RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/acrobot_passive.urdf");
+  ASSERT_EQ(model.dof(), 2);
+  int actuated = 0;
+  for (int j : model.movableJoints()) actuated += model.joints()[j].actuated ? 1 : 0;
+  EXPECT_EQ(actuated, 1);
+  EXPECT_FALSE(model.joints()[model.jointIndex("shoulder")].actuated);
+  EXPECT_TRUE(model.joints()[model.jointIndex("elbow")].actuated);
+  EXPECT_TRUE(RobotModel::loadFile(kAcrobot).joints()[RobotModel::loadFile(kAcrobot).jointIndex("shoulder")].actuated);
+  // velocity 0 is allowed on a passive joint only; a negative effort is still refused.
+  EXPECT_NO_THROW(RobotModel::parse("<robot name=\"p\">" + link("a") + link("b") +
+                                        joint("j", "a", "b", R"(lower="-1" upper="1" effort="0" velocity="0")") + "</robot>",
+                                    "p.urdf"));
+  expectInputError("<robot name=\"bad\">" + link("a") + link("b") +
+                       joint("j", "a", "b", R"(lower="-1" upper="1" effort="5" velocity="0")") + "</robot>",
+                   "joint 'j' limit velocity", "velocity must be positive");
+  expectInputError("<robot name=\"bad\">" + link("a") + link("b") +
+                       joint("j", "a", "b", R"(lower="-1" upper="1" effort="-1" velocity="1")") + "</robot>",
+                   "joint 'j' limit effort", "effort must be 0 (a passive joint) or positive");
+}
+
+TEST(RobotModelHardening, CyclesSelfParentsAndCutOffLinksAreRefusedByName) {
+  expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("b") + joint("j0", "base", "a") +
+                       joint("j1", "a", "b") + joint("j2", "b", "a") + "</robot>",
+                   "joint 'j2' child", "link 'a' is reached a second time");
+  expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("x") + link("y") + joint("j0", "base", "a") +
+                       joint("jx", "x", "y") + joint("jy", "y", "x") + "</robot>",
+                   "link 'x', 'y'", "2 link(s) not connected to the root link 'base'");
+  expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("s") + joint("j0", "base", "a") +
+                       joint("js", "s", "s") + "</robot>",
+                   "joint 'js' parent", "link 's' is both the parent and the child");
+}
+
+TEST(RobotModelHardening, DeepNestingAndLinkBudgetAreRefusedBeforeParsing) {
+  std::string deep = "<robot name=\"d\"><link name=\"a\">";
+  for (int i = 0; i < 40000; ++i) deep += "<x a='>'>";
+  for (int i = 0; i < 40000; ++i) deep += "</x>";
+  deep += "</link></robot>";
+  const auto start = std::chrono::steady_clock::now();
+  expectInputError(deep, "xml", "nested deeper than 64 levels");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  // Comments, CDATA and self-closing tags do not count as nesting.
+  std::string shallow = "<?xml version=\"1.0\"?><!-- <a><b><c> --><robot name=\"s\">" + link("a");
+  for (int i = 0; i < 200; ++i) shallow += "<gazebo reference=\"a\"/><![CDATA[<x><y>]]>";
+  EXPECT_NO_THROW(RobotModel::parse(shallow + "</robot>", "s.urdf"));
+
+  std::ostringstream chain;
+  chain << "<robot name=\"chain\">";
+  for (int i = 0; i < 257; ++i) {
+    chain << link("l" + std::to_string(i));
+    if (i) chain << joint("j" + std::to_string(i), "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  }
+  chain << "</robot>";
+  expectInputError(chain.str(), "robot", "257 links exceed the budget of 256 links");
+}
+
+TEST(RobotModelHardening, LongChainsLoadWithoutRecursion) {
+  // 20 000 links would overflow the stack of a recursive loader; this one walks with a stack of its own.
+  auto& limits = core::limits();
+  const auto saved = limits.links;
+  limits.links = 30000;
+  std::ostringstream chain;
+  chain << "<robot name=\"chain\">";
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    chain << "<link name=\"l" << i << "\">" << kLinkBody << "</link>";
+    if (i) chain << "<joint name=\"j" << i << "\" type=\"fixed\"><parent link=\"l" << i - 1 << "\"/><child link=\"l" << i
+                 << "\"/></joint>";
+  }
+  chain << "</robot>";
+  const RobotModel model = RobotModel::parse(chain.str(), "chain.urdf");
+  limits.links = saved;
+  EXPECT_EQ(model.links().size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(model.links().back().name, "l" + std::to_string(n - 1));
+  EXPECT_EQ(model.bodies().size(), 1u);
+  EXPECT_NEAR(model.totalMass(), n, 1e-6);
+}
+
+TEST(RobotModelHardening, MagnitudesBeyondThePhysicalRangesAreRefused) {
+  expectInputError(robot("1", "0.1 0.1 0.1", "1e308 0 0"), "joint 'elbow' axis", "axis length must be in");
+  expectInputError(robot("1", "0.1 0.1 0.1", "1e155 1e155 0"), "joint 'elbow' axis", "axis length must be in");
+  expectInputError(robot("1", "0.1 0.1 0.1", "1e-300 0 0"), "joint 'elbow' axis", "axis length must be in");
+  EXPECT_NEAR(RobotModel::parse(robot("1", "0.1 0.1 0.1", "0 0 5e5"), "ok.urdf").joints()[0].axis.z(), 1.0, 1e-15);
+  expectInputError(robot("1e-12"), "link 'arm' mass", "mass must be 0 (a frame link) or in [1e-06, 1e+06] kg");
+  expectInputError(robot("1e300"), "link 'arm' mass", "mass must be 0 (a frame link) or in");
+  expectInputError(robot("1", "1e300 0.1 0.1"), "link 'arm' collision box size", "must be in [1e-06, 1000] m");
+  const std::string far = "<robot name=\"bad\">" + link("a") + link("b") +
+                          joint("j", "a", "b", R"(lower="-1" upper="1" effort="5" velocity="2")",
+                                "<origin xyz=\"1e300 0 0\"/>") + "</robot>";
+  expectInputError(far, "joint 'j' origin", "lies beyond +-1000 m");
+  expectInputError("<robot name=\"bad\">" + link("a") + link("b") +
+                       joint("j", "a", "b", R"(lower="-1e300" upper="1" effort="5" velocity="2")") + "</robot>",
+                   "joint 'j' limit", "within +-10000");
+}
+
+TEST(RobotModelHardening, AMissingMovableJointNamesTheFileAndTheJoint) {
+  const RobotModel model = RobotModel::loadFile(kAcrobot);
+  try {
+    model.qIndex("l_shoulder_pitch_joint");
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.code(), core::ExitCode::BadInput);
+    EXPECT_EQ(e.file(), kAcrobot);
+    EXPECT_EQ(e.field(), "joint 'l_shoulder_pitch_joint'");
+  }
 }
 
 }  // namespace

@@ -232,5 +232,43 @@ TEST(Recording, FailedWriteLeavesTheOldFile) {
   EXPECT_THROW(writeFileAtomically("/nonexistent_dir_for_mloco/x.bin", "data"), core::InputError);
 }
 
+TEST(Recording, NamesMustBeUtf8AndValuesSane) {
+  Recording r = testing::syntheticApe();
+  r.robot_name = "ape\xff";
+  try {
+    encodeRecording(r);
+    FAIL() << "accepted invalid UTF-8";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "header.robot_name");
+    EXPECT_NE(e.reason().find("not valid UTF-8"), std::string::npos) << e.what();
+  }
+  Recording m = testing::syntheticApe();
+  m.marker_names[0] = "\xc0\x80";  // an overlong encoding of NUL
+  EXPECT_THROW(encodeRecording(m), core::InputError);
+  Recording ok = testing::syntheticApe();
+  ok.robot_name = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x92";  // 2-, 3- and 4-byte sequences
+  EXPECT_EQ(decodeRecording(encodeRecording(ok), "ok").robot_name, ok.robot_name);
+  Recording far = testing::syntheticApe();
+  far.frames[1].markers[0].x() = 1e30;
+  EXPECT_THROW(encodeRecording(far), core::InputError);
+  Recording huge = testing::syntheticApe();
+  huge.scene.branches.push_back(RecordedBranch{"b", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 1e300, 0.02});
+  EXPECT_THROW(encodeRecording(huge), core::InputError);
+}
+
+TEST(Recording, CorpusFilesAreRefusedBeforeAllocating) {
+  const std::string bad = std::string(MLOCO_SOURCE_DIR) + "/tests/data/bad/";
+  for (const char* name : {"recording_invalid_utf8_name.bin", "recording_frame_count_huge.bin",
+                           "recording_body_count_huge.bin"})
+    EXPECT_THROW(readRecording(bad + name), core::InputError) << name;
+  EXPECT_NO_THROW(readRecording(std::string(MLOCO_SOURCE_DIR) + "/tests/data/small_recording.bin"));
+  try {
+    readRecording("/dev/zero");
+    FAIL() << "read /dev/zero";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.code(), core::ExitCode::MissingFile);
+  }
+}
+
 }  // namespace
 }  // namespace mloco::world

@@ -1,10 +1,12 @@
 #include "world/world_file.hpp"
 
 #include "core/errors.hpp"
+#include "core/limits.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -317,9 +319,12 @@ TEST(WorldFile, OtherStartErrors) {
 }
 
 TEST(WorldFile, TimestepRange) {
-  expectNames(parseError("timestep: 0\n"), "timestep", "must be in (0, 0.01] s, got 0");
-  expectNames(parseError("timestep: 0.02\n"), "timestep", "must be in (0, 0.01] s, got 0.02");
+  expectNames(parseError("timestep: 0\n"), "timestep", "must be in [1e-05, 0.01] s, got 0");
+  expectNames(parseError("timestep: 0.02\n"), "timestep", "must be in [1e-05, 0.01] s, got 0.02");
+  expectNames(parseError("timestep: 1e-9\n"), "timestep", "must be in [1e-05, 0.01] s, got 1e-09");
+  expectNames(parseError("timestep: 5e-324\n"), "timestep", "must be in [1e-05, 0.01] s");
   EXPECT_DOUBLE_EQ(parseWorld("timestep: 0.01\n", kFile).timestep, 0.01);
+  EXPECT_DOUBLE_EQ(parseWorld("timestep: 1e-5\n", kFile).timestep, 1e-5);
 }
 
 TEST(WorldFile, ThingsOutsideBounds) {
@@ -337,6 +342,74 @@ TEST(WorldFile, ThingsOutsideBounds) {
 TEST(WorldFile, RootMustBeMap) {
   expectNames(parseError(""), "", "must be a map");
   expectNames(parseError("- a\n- b\n"), "", "must be a map");
+}
+
+TEST(WorldFile, MagnitudesBeyondThePhysicalRangesAreRefused) {
+  expectNames(parseError("gravity: 1e308\n"), "gravity", "must be in [0, 1000] m/s^2");
+  expectNames(parseError("ground: {height: 1e300}\n"), "ground.height", "must be in [-10000, 10000] m");
+  expectNames(parseError("ground: {friction: 1e300}\n"), "ground.friction", "must be in [0, 100]");
+  expectNames(parseError("walls: [{from: [0, 0], to: [1, 0], height: 1e308}]\n"), "walls[0].height",
+              "must be in [0, 1000] m");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 2], direction: [0, 1e308, 0]}]\n"),
+              "branches[0].direction", "direction length must be in [1e-06, 1e+06]");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 2], direction: [1e155, 1e155, 0]}]\n"),
+              "branches[0].direction", "direction length must be in");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 2], radius: 1e308}]\n"), "branches[0].radius",
+              "must be in [0.0001, 10] m");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 1e300]}]\n"), "branches[0].center",
+              "coordinates must be within +-10000 m");
+  expectNames(parseError("bounds: {min: [-1e308, -1], max: [1e308, 1]}\n"), "bounds.min",
+              "coordinates must be within +-10000 m");
+  expectNames(parseError("bounds: {min: [0, 0], max: [65536, 65537]}\n"), "bounds.max", "within +-10000 m");
+  expectNames(parseError("ladders: [{name: l, start: [0, 0, 2], count: 3, spacing: 0.5, rise: 1e300}]\n"),
+              "ladders[0].rise", "must be in [-1000, 1000] m");
+  expectNames(parseError("rough: [{area: {min: [-4, -4], max: [4, 4]}, cell: 0.001}]\n"), "rough[0].cell",
+              "heightfield samples");
+  // A direction given with a large but sane length is normalised exactly.
+  const WorldSpec w = parseWorld("branches: [{name: a, center: [0, 0, 2], direction: [0, 0, 5e5]}]\n", kFile);
+  EXPECT_DOUBLE_EQ(w.branches[0].direction.z(), 1.0);
+}
+
+TEST(WorldFile, BranchBudgetIsCheckedBeforeTheBranchesAreBuilt) {
+  std::string many = "bounds: {min: [-100, -100], max: [100, 100]}\nbranches:\n";
+  for (int i = 0; i < 10000; ++i) many += "  - {name: b" + std::to_string(i) + ", center: [0, 0, 2]}\n";
+  const auto start = std::chrono::steady_clock::now();
+  expectNames(parseError(many), "branches", "10000 branches exceed the budget of 500 branches");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  expectNames(parseError("bounds: {min: [-100, -100], max: [7000, 100]}\n"
+                         "ladders: [{name: l, start: [0, 0, 2], count: 10000, spacing: 0.6}]\n"),
+              "branches", "10000 branches exceed the budget");
+  expectNames(parseError("ladders: [{name: l, start: [0, 0, 2], count: 300, spacing: 0.01},\n"
+                         "          {name: m, start: [0, 0, 3], count: 300, spacing: 0.01}]\n"),
+              "branches", "600 branches exceed the budget of 500");
+  auto& limits = core::limits();
+  const auto saved = limits.branches;
+  limits.branches = 600;
+  EXPECT_EQ(parseWorld("ladders: [{name: l, start: [0, 0, 2], count: 300, spacing: 0.01},\n"
+                       "          {name: m, start: [0, 0, 3], count: 300, spacing: 0.01}]\n", kFile)
+                .branches.size(),
+            600u);
+  limits.branches = saved;
+}
+
+TEST(WorldFile, InputsThatAreNotRegularFilesAreRefusedWithoutBlocking) {
+  const auto start = std::chrono::steady_clock::now();
+  for (const char* path : {"/dev/zero", "/dev/null", "/tmp"}) {
+    try {
+      loadWorldFile(path);
+      ADD_FAILURE() << path;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.code(), core::ExitCode::MissingFile) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr("not a regular file"));
+    }
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+TEST(WorldFile, NamesMustBeUtf8) {
+  expectNames(parseError("name: \"caf\xe9\"\n"), "name", "not valid UTF-8");
+  expectNames(parseError("branches: [{name: \"b\xff\", center: [0, 0, 2]}]\n"), "branches[0].name", "not valid UTF-8");
+  EXPECT_EQ(parseWorld("name: \"caf\xc3\xa9\"\n", kFile).name, "caf\xc3\xa9");
 }
 
 }  // namespace

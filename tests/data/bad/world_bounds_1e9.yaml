@@ -1,0 +1,4 @@
+bounds: {min: [-1e9, -1e9], max: [1e9, 1e9]}
+branches:
+  - {name: bar1, center: [0, 0, 2], length: 1.0, radius: 0.02}
+start: {mode: hang, branch: bar1, hands: [right]}

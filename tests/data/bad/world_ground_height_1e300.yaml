@@ -1,0 +1,4 @@
+ground: {height: 1e300}
+branches:
+  - {name: bar1, center: [0, 0, 2], length: 1.0, radius: 0.02}
+start: {mode: hang, branch: bar1, hands: [right]}

@@ -11,6 +11,23 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (CI builds it into build-asan/,
+# see .ci/run): any report aborts the test that caused it.
+option(MLOCO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(MLOCO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer harnesses of the file readers (fuzz/); needs clang: CC=clang CXX=clang++.
+option(MLOCO_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(MLOCO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MLOCO_FUZZ needs clang (configure with CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
@@ -73,6 +90,16 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cp
 if(bench_sources)
   add_executable(mloco_bench ${bench_sources})
   target_link_libraries(mloco_bench PRIVATE mloco_apps benchmark::benchmark)
+endif()
+
+if(MLOCO_FUZZ)
+  file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzzer.cpp)
+  foreach(source ${fuzz_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(mloco_${name} ${source})
+    target_link_libraries(mloco_${name} PRIVATE mloco::robots)
+    target_link_options(mloco_${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 enable_testing()

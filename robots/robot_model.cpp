@@ -572,6 +572,19 @@ class RobotModelBuilder {
 RobotModel RobotModel::parse(const std::string& xml, const std::string& source) {
   prescanXml(xml, source);
   const urdf::ModelInterfaceSharedPtr urdf = parseWithUrdfdom(xml, source);
+  // urdfdom links own their children through shared_ptr: a kinematic cycle is a reference cycle that
+  // would leak, and a long chain would be destroyed recursively. Cutting the child lists first lets
+  // the model's link map free every link, one by one.
+  struct CutTree {
+    urdf::ModelInterface& model;
+    ~CutTree() {
+      for (auto& entry : model.links_)
+        if (entry.second) {
+          entry.second->child_links.clear();
+          entry.second->child_joints.clear();
+        }
+    }
+  } cut{*urdf};
   return RobotModelBuilder(*urdf, source).build();
 }
 

@@ -375,7 +375,9 @@ TEST(WorldFile, BranchBudgetIsCheckedBeforeTheBranchesAreBuilt) {
   for (int i = 0; i < 10000; ++i) many += "  - {name: b" + std::to_string(i) + ", center: [0, 0, 2]}\n";
   const auto start = std::chrono::steady_clock::now();
   expectNames(parseError(many), "branches", "10000 branches exceed the budget of 500 branches");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  // About 0.5 s in a release build (the YAML parse), a few seconds under the sanitizers; building the
+  // branches used to take minutes.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
   expectNames(parseError("bounds: {min: [-100, -100], max: [7000, 100]}\n"
                          "ladders: [{name: l, start: [0, 0, 2], count: 10000, spacing: 0.6}]\n"),
               "branches", "10000 branches exceed the budget");

@@ -146,6 +146,17 @@ void prescanXml(const std::string& xml, const std::string& source) {
   core::requireWithinBudget(joints, budget, "joints", "--limit-links", source, "robot");
 }
 
+/// urdfdom links own their children through shared_ptr: a kinematic cycle is a reference cycle that
+/// would leak, and a long chain would be destroyed recursively. Cutting the child lists lets the
+/// model's link map free every link, one by one.
+void cutTree(urdf::ModelInterface& model) {
+  for (auto& entry : model.links_)
+    if (entry.second) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
+    }
+}
+
 urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
   std::lock_guard<std::mutex> lock(parseMutex());
   LogCapture capture;
@@ -160,6 +171,7 @@ urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std
   console_bridge::restorePreviousOutputHandler();
   if (!thrown.empty()) capture.errors.push_back(thrown);
   if (!capture.errors.empty() || !model) {
+    if (model) cutTree(*model);  // urdfdom may log an error and still return a (cyclic) model
     std::string reason;
     for (const auto& message : capture.errors) reason += (reason.empty() ? "" : "; ") + message;
     if (reason.empty()) reason = "not a valid URDF document";
@@ -572,18 +584,9 @@ class RobotModelBuilder {
 RobotModel RobotModel::parse(const std::string& xml, const std::string& source) {
   prescanXml(xml, source);
   const urdf::ModelInterfaceSharedPtr urdf = parseWithUrdfdom(xml, source);
-  // urdfdom links own their children through shared_ptr: a kinematic cycle is a reference cycle that
-  // would leak, and a long chain would be destroyed recursively. Cutting the child lists first lets
-  // the model's link map free every link, one by one.
-  struct CutTree {
+  struct CutTree {  // on every way out, see cutTree
     urdf::ModelInterface& model;
-    ~CutTree() {
-      for (auto& entry : model.links_)
-        if (entry.second) {
-          entry.second->child_links.clear();
-          entry.second->child_joints.clear();
-        }
-    }
+    ~CutTree() { cutTree(model); }
   } cut{*urdf};
   return RobotModelBuilder(*urdf, source).build();
 }

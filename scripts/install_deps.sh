@@ -8,6 +8,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libcairo2-dev fonts-dejavu-core
+  clang ccache
   chromium
 )
 missing=()

@@ -1,0 +1,34 @@
+# The default mloco world, embedded in the binary (format: docs/world-format.md).
+# From west to east: a narrow passage between two walls, open ground, a ladder of branches
+# over a river that ground modes cannot cross, open ground again, and a patch of rough ground.
+name: default
+bounds: {min: [-8, -4], max: [8, 4]}
+gravity: 9.81
+timestep: 0.001
+ground: {enabled: true, height: 0.0, friction: 1.0}
+
+walls:
+  - {name: passage_left, from: [-5, 0.3], to: [-3, 0.3], thickness: 0.1, height: 1.5}
+  - {name: passage_right, from: [-5, -0.3], to: [-3, -0.3], thickness: 0.1, height: 1.5}
+
+water:
+  - {name: river, kind: water, area: {min: [0.3, -4], max: [2.1, 4]}, depth: 1.0}
+
+rough:
+  - {name: rocks, area: {min: [3.5, -2], max: [6.5, 2]}, amplitude: 0.06, cell: 0.1, seed: 7}
+
+ladders:
+  # bar1..bar5 along +x, 0.6 m apart, each running along y at 2.0 m height.
+  - name: bar
+    start: [0, 0, 2.0]
+    step: [1, 0, 0]
+    count: 5
+    spacing: 0.6
+    direction: [0, 1, 0]
+    length: 1.0
+    radius: 0.02
+
+start:
+  mode: hang
+  branch: bar1
+  hands: [left, right]

@@ -18,7 +18,7 @@ for name in urdf world recording; do
   rm -rf "$work" && mkdir -p "$work"
   cp "$root/fuzz/corpus/$name/"* "$work/"
   echo "fuzzing $name for $seconds s"
-  "$build/bin/mloco_${name}_fuzzer" "$work" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
+  "$build/bin/mloco_${name}_fuzzer" "$work" -seed=1 -max_total_time="$seconds" -max_len=65536 -timeout=10 \
     -rss_limit_mb=2048 -artifact_prefix="$build/findings/${name}-" -print_final_stats=1 \
     >"$build/${name}.log" 2>&1 || { status=1; tail -40 "$build/${name}.log"; }
   grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "$build/${name}.log" | tail -2 || true

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.hpp"
@@ -16,6 +16,7 @@
 #include "apps/progress.hpp"
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
 #include "locomotion/control_loop.hpp"
 #include "robots/episode_recording.hpp"
@@ -352,7 +353,7 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
 void writeCsvs(const std::filesystem::path& dir, const Learned& l, const std::vector<br::HandSample>& hand) {
   const auto names = br::performanceNames();
   {
-    std::ofstream csv(dir / "errors.csv");
+    std::ostringstream csv;
     csv << "step,trials_so_far";
     for (const auto& n : names) csv << ",e_" << n;
     csv << ",error_norm,grasped\n";
@@ -361,11 +362,13 @@ void writeCsvs(const std::filesystem::path& dir, const Learned& l, const std::ve
       for (int i = 0; i < s.e.size(); ++i) csv << "," << s.e[i];
       csv << "," << s.error_norm << "," << (s.grasped ? 1 : 0) << "\n";
     }
+    core::writeOutputFile((dir / "errors.csv").string(), csv.str());
   }
-  std::ofstream csv(dir / "free_hand.csv");
+  std::ostringstream csv;
   csv << "time,x,y,z\n";
   for (const auto& h : hand)
     csv << h.time << "," << h.position.x() << "," << h.position.y() << "," << h.position.z() << "\n";
+  core::writeOutputFile((dir / "free_hand.csv").string(), csv.str());
 }
 
 void writeErrorPlot(const std::filesystem::path& dir, const std::string& style, const br::LearningOutcome& outcome) {
@@ -416,10 +419,10 @@ void writeHandPlot(const std::filesystem::path& dir, int axis, const std::vector
 void writeOutputs(const BrachiateOptions& o, const br::RunSetup& setup, const Learned& l, const Continuous& c,
                   const nlohmann::json& report) {
   namespace fs = std::filesystem;
-  fs::create_directories(o.out);
+  core::createOutputDirectory(o.out, "--out");
   const fs::path dir(o.out);
   writeCsvs(dir, l, c.hand);
-  std::ofstream(dir / "report.json") << report.dump(2) << "\n";
+  core::writeOutputFile((dir / "report.json").string(), report.dump(2) + "\n");
   c.recorder->write((dir / "learned_motion.bin").string());
   writeErrorPlot(dir, o.style, l.outcome);
   if (c.hand.size() > 1) {
@@ -435,6 +438,10 @@ void writeOutputs(const BrachiateOptions& o, const br::RunSetup& setup, const Le
 
 int runBrachiate(const BrachiateOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  if (!o.out.empty())  // a bad --out fails now, not after the run
+    core::checkOutputDirectory(o.out, {"errors.csv", "free_hand.csv", "report.json", "learned_motion.bin", "errors.png",
+                                       "free_hand_xz.png", "free_hand_yz.png", "strobe.png", "strobe_front.png"},
+                               {o.world, o.robot, o.params}, "--out");
   br::BrachiationRun run(makeSetup(o));  // checks reach before any trial
   run.prepare();
   const Learned l = learn(o, run);

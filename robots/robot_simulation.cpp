@@ -118,9 +118,10 @@ RobotSimulation::RobotSimulation(const world::WorldSpec& spec, const RobotModel&
   for (Side side : start.holding) {
     const int g = robot_->gripper(side);
     if (g < 0 || !world_->closeGripper(g))
-      throw core::InputError(spec.source.empty() ? spec.name : spec.source, "start",
-                             std::string("the ") + sideName(side) +
-                                 " hook does not reach a branch at the start pose");
+      throw core::InputError(spec.source.empty() ? spec.name : spec.source,
+                             spec.start ? "start.branch" : "start",
+                             std::string("the ") + sideName(side) + " hook of robot " + model.source() +
+                                 " does not reach a branch at the start pose");
   }
   mocap_ = std::make_unique<world::MotionCapture>(defaultMarkers(model, *robot_), options.mocap_rate,
                                                   options.mocap_noise, options.seed);

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 #include "robots/robot_semantics.hpp"
 
 namespace mloco::embedded {
@@ -71,12 +73,8 @@ RobotModel scaledDefaultRobot(double factor) {
 }
 
 RobotModel scaledRobotFile(const std::string& path, double factor) {
-  std::ifstream in(path);
-  if (!in)
-    throw core::InputError(path, "", "cannot read the file", core::ExitCode::MissingFile);
-  std::stringstream b;
-  b << in.rdbuf();
-  RobotModel model = RobotModel::parse(scaleUrdfMass(b.str(), factor, path), path);
+  const std::string text = core::readInputFile(path, core::limits().text_bytes, "URDF", "--limit-text-mb");
+  RobotModel model = RobotModel::parse(scaleUrdfMass(text, factor, path), path);
   attachSemanticsFile(model, semanticsPathFor(path));
   return model;
 }

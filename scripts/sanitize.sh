@@ -11,12 +11,8 @@ cmake --build "$build" -j "$jobs" --target mloco mloco_core_tests mloco_world_te
 # Slow physics tests, skipped here (they run in the normal build): the learning runs and the long
 # brachiation episodes take minutes each under the sanitizers. Everything else runs, the planner and
 # trial-runner tests included.
-slow='Brachiation\.|Styles/BrachiationVariations\.|Cli\.BrachiationThatDiverges|PlannerOracle\.|browser_replay'
-# Known planner defect (issue 15, first item: heap-buffer-overflow reading forbidden_[goal] in
-# planner/mode_lattice_planner.cpp, fixed on the planner branch): these tests hit it. Remove this list
-# once that fix is merged, so the sanitizer job covers the planner again.
-planner_known='LatticeHeuristic\.LowerBoundAndTightOnTheCourse|MovingAi\.|RoutePlanner\.|Route\.JsonAndPicture'
-skip="^(${slow}|${planner_known})"
+slow='Brachiation\.|Styles/BrachiationVariations\.|Cli\.BrachiationThatDiverges|Cli\.BrachiateParameterFile|HoldThroughTheLoop\.|PlannerOracle\.|browser_replay'
+skip="^(${slow})"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"

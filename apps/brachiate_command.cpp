@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "apps/command.hpp"
 #include "apps/plot.hpp"
@@ -63,13 +63,15 @@ struct BrachiateOptions {
 };
 
 const char* methodName(br::LearningMethod m) {
-  return m == br::LearningMethod::FiniteDifference ? "fd" : m == br::LearningMethod::Evolution ? "es" : "newton";
+  return m == br::LearningMethod::FiniteDifference ? "fd"
+         : m == br::LearningMethod::Evolution      ? "es"
+                                                   : "newton";
 }
 
 /// The parameters: the embedded defaults, a --params file over them, then the flags over both.
 br::BrachiationParams resolveParams(const BrachiateOptions& o) {
-  br::BrachiationParams p = o.params.empty() ? br::BrachiationParams::defaults()
-                                             : br::BrachiationParams::loadFile(o.params);
+  br::BrachiationParams p =
+      o.params.empty() ? br::BrachiationParams::defaults() : br::BrachiationParams::loadFile(o.params);
   br::LearningOptions& l = p.learning;
   if (o.gave("--broyden")) l.broyden = o.broyden;
   if (o.gave("--backtrack")) l.backtrack = o.backtrack;
@@ -77,7 +79,8 @@ br::BrachiationParams resolveParams(const BrachiateOptions& o) {
     l.method = o.method == "fd"   ? br::LearningMethod::FiniteDifference
                : o.method == "es" ? br::LearningMethod::Evolution
                                   : br::LearningMethod::Newton;
-  if (o.gave("--model")) l.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
+  if (o.gave("--model"))
+    l.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
   if (o.gave("--max-trials")) l.max_trials = o.max_trials;
   if (o.gave("--max-steps")) l.max_steps = o.max_steps;
   if (o.gave("--max-step")) l.max_step = o.max_step;
@@ -97,9 +100,9 @@ br::RunSetup makeSetup(const BrachiateOptions& o) {
   br::RunSetup setup;
   setup.world = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
   if (o.mass_scale != 1.0)
-    setup.model = std::make_shared<robots::RobotModel>(
-        o.robot.empty() ? robots::scaledDefaultRobot(o.mass_scale)
-                        : robots::scaledRobotFile(o.robot, o.mass_scale));
+    setup.model = std::make_shared<robots::RobotModel>(o.robot.empty()
+                                                           ? robots::scaledDefaultRobot(o.mass_scale)
+                                                           : robots::scaledRobotFile(o.robot, o.mass_scale));
   else
     setup.model = std::make_shared<robots::RobotModel>(
         o.robot.empty() ? robots::defaultRobot() : robots::RobotModel::loadFile(o.robot));
@@ -112,11 +115,11 @@ br::RunSetup makeSetup(const BrachiateOptions& o) {
 
 /// What learning (or the single --no-learn trial) produced, per gap.
 struct Learned {
-  br::LearningOutcome outcome;                  ///< gap 1
-  std::vector<Eigen::VectorXd> coefficients;    ///< per gap learned so far
-  std::vector<br::LearningOutcome> gaps;        ///< per gap learned so far
+  br::LearningOutcome outcome;                ///< gap 1
+  std::vector<Eigen::VectorXd> coefficients;  ///< per gap learned so far
+  std::vector<br::LearningOutcome> gaps;      ///< per gap learned so far
   std::string later_message;
-  Eigen::VectorXd start;                        ///< the start coefficients
+  Eigen::VectorXd start;  ///< the start coefficients
 };
 
 /// One trial at the start coefficients, reported as step 0 of a learning run.
@@ -145,13 +148,14 @@ br::LearningOutcome singleTrial(br::BrachiationRun& run, const Eigen::VectorXd& 
 Learned learn(const BrachiateOptions& o, br::BrachiationRun& run) {
   Learned l;
   l.start = Eigen::VectorXd::Constant(br::kCoefficientCount, o.r0);
-  if (!o.coefficients.empty()) l.start = Eigen::Map<const Eigen::VectorXd>(o.coefficients.data(), br::kCoefficientCount);
+  if (!o.coefficients.empty())
+    l.start = Eigen::Map<const Eigen::VectorXd>(o.coefficients.data(), br::kCoefficientCount);
   Progress progress("trials", 0);
   if (o.no_learn) {
     l.outcome = singleTrial(run, l.start);
   } else {
-    const br::ContinuousOutcome all =
-        br::learnContinuous(run, run.setup().params.learning, l.start, [&](int gap, const core::TrialRecord& t) {
+    const br::ContinuousOutcome all = br::learnContinuous(
+        run, run.setup().params.learning, l.start, [&](int gap, const core::TrialRecord& t) {
           char line[160];
           std::snprintf(line, sizeof line, "gap %d step %d trial %d (%s)%s", gap + 1, t.context.step,
                         t.context.trial + 1, core::toString(t.context.kind), t.failed ? " failed" : "");
@@ -178,16 +182,21 @@ struct Continuous {
 Continuous runContinuous(br::BrachiationRun& run, const std::vector<Eigen::VectorXd>& r) {
   Continuous c;
   c.recorder = std::make_unique<world::Recorder>(robots::recordingHeader(run.simulation()));
-  c.result = run.trial(r, static_cast<int>(run.gaps().size()),
-                       [&](locomotion::ControlLoop& loop) { loop.record(*c.recorder); }, &c.hand);
+  c.result = run.trial(
+      r, static_cast<int>(run.gaps().size()),
+      [&](locomotion::ControlLoop& loop) { loop.record(*c.recorder); }, &c.hand);
   return c;
 }
 
 nlohmann::json stepRows(const std::vector<br::StepRow>& steps) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& st : steps)
-    rows.push_back({{"step", st.step}, {"trials_so_far", st.trials_so_far}, {"r", vec(st.r)},
-                    {"p", vec(st.p)}, {"e", vec(st.e)}, {"error_norm", st.error_norm},
+    rows.push_back({{"step", st.step},
+                    {"trials_so_far", st.trials_so_far},
+                    {"r", vec(st.r)},
+                    {"p", vec(st.p)},
+                    {"e", vec(st.e)},
+                    {"error_norm", st.error_norm},
                     {"grasped", st.grasped}});
   return rows;
 }
@@ -308,8 +317,8 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   const auto& outcome = l.outcome;
   const auto& L = outcome.learning;
   const auto names = br::performanceNames();
-  std::printf("%-4s %-6s %9s %9s %9s %9s %9s %9s %8s %s\n", "step", "trials", "e_dhand", "e_xhand",
-              "e_gcog", "e_thbody", "e_thshld", "e_xneck", "|e/s|", "grasped");
+  std::printf("%-4s %-6s %9s %9s %9s %9s %9s %9s %8s %s\n", "step", "trials", "e_dhand", "e_xhand", "e_gcog",
+              "e_thbody", "e_thshld", "e_xneck", "|e/s|", "grasped");
   for (const auto& s : outcome.steps) {
     std::printf("%-4d %-6d", s.step, s.trials_so_far);
     for (int i = 0; i < s.e.size(); ++i) std::printf(" %9.4f", s.e[i]);
@@ -318,8 +327,8 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   std::printf("\n%-28s %s\n", "style", o.style.c_str());
   std::printf("%-28s %s\n", "learning", report["learning_status"].get<std::string>().c_str());
   std::printf("%-28s %d\n", "steps", L.steps);
-  std::printf("%-28s %d (1 designed-motion trial fixing p*, %d learner trials)\n", "trials",
-              outcome.trials, L.trials);
+  std::printf("%-28s %d (1 designed-motion trial fixing p*, %d learner trials)\n", "trials", outcome.trials,
+              L.trials);
   std::printf("%-28s", "coefficients");
   for (int i = 0; i < L.r.size(); ++i) std::printf(" %.4f", L.r[i]);
   std::printf("\n%-28s", "performance");
@@ -371,7 +380,8 @@ void writeCsvs(const std::filesystem::path& dir, const Learned& l, const std::ve
   core::writeOutputFile((dir / "free_hand.csv").string(), csv.str());
 }
 
-void writeErrorPlot(const std::filesystem::path& dir, const std::string& style, const br::LearningOutcome& outcome) {
+void writeErrorPlot(const std::filesystem::path& dir, const std::string& style,
+                    const br::LearningOutcome& outcome) {
   if (outcome.steps.empty()) return;
   const auto names = br::performanceNames();
   PlotSpec p;
@@ -439,9 +449,11 @@ void writeOutputs(const BrachiateOptions& o, const br::RunSetup& setup, const Le
 int runBrachiate(const BrachiateOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (!o.out.empty())  // a bad --out fails now, not after the run
-    core::checkOutputDirectory(o.out, {"errors.csv", "free_hand.csv", "report.json", "learned_motion.bin", "errors.png",
-                                       "free_hand_xz.png", "free_hand_yz.png", "strobe.png", "strobe_front.png"},
-                               {o.world, o.robot, o.params}, "--out");
+    core::checkOutputDirectory(
+        o.out,
+        {"errors.csv", "free_hand.csv", "report.json", "learned_motion.bin", "errors.png", "free_hand_xz.png",
+         "free_hand_yz.png", "strobe.png", "strobe_front.png"},
+        {o.world, o.robot, o.params}, "--out");
   br::BrachiationRun run(makeSetup(o));  // checks reach before any trial
   run.prepare();
   const Learned l = learn(o, run);
@@ -468,30 +480,35 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::IsMember({"overhand", "sidehand"}));
   sub->add_option("--world", o->world, "world file (YAML); default: the embedded world");
   sub->add_option("--robot", o->robot, "robot URDF; default: the embedded gorilla2");
-  sub->add_option("--branches", o->branches, "branches to visit (gaps = N - 1)")
-      ->check(CLI::Range(2, 100));
+  sub->add_option("--branches", o->branches, "branches to visit (gaps = N - 1)")->check(CLI::Range(2, 100));
   sub->add_option("--seed", o->seed, "random seed of the episodes");
   sub->add_option("--jobs", o->jobs, "trials in parallel (processes)")->check(CLI::Range(1, 64));
   const br::LearningOptions& d = br::BrachiationParams::defaults().learning;
-  const auto given = [o](const std::string& name, const CLI::Option* opt) { o->given.emplace_back(name, opt); };
+  const auto given = [o](const std::string& name, const CLI::Option* opt) {
+    o->given.emplace_back(name, opt);
+  };
   sub->add_option("--params", o->params,
                   "parameter file (YAML) overriding any key of the embedded brachiation_params.yaml");
-  given("--broyden", sub->add_flag("--broyden,!--no-broyden", o->broyden,
-                                   std::string("reuse trials: rank-one updates of the gradient matrix (default ") +
-                                       (d.broyden ? "on)" : "off)")));
-  given("--method", sub->add_option("--method", o->method,
-                  "who proposes the coefficients: newton (the paper's learner, default), or the "
-                  "reference optimisers fd (finite-difference descent) and es (evolution strategy)")
-      ->check(CLI::IsMember({"newton", "fd", "es"})));
-  given("--max-trials", sub->add_option("--max-trials", o->max_trials,
-                                        "trial budget of fd and es per gap (default " + std::to_string(d.max_trials) + ")")
-                            ->check(CLI::Range(1, 10000)));
+  given("--broyden",
+        sub->add_flag("--broyden,!--no-broyden", o->broyden,
+                      std::string("reuse trials: rank-one updates of the gradient matrix (default ") +
+                          (d.broyden ? "on)" : "off)")));
+  given("--method",
+        sub->add_option("--method", o->method,
+                        "who proposes the coefficients: newton (the paper's learner, default), or the "
+                        "reference optimisers fd (finite-difference descent) and es (evolution strategy)")
+            ->check(CLI::IsMember({"newton", "fd", "es"})));
+  given("--max-trials",
+        sub->add_option("--max-trials", o->max_trials,
+                        "trial budget of fd and es per gap (default " + std::to_string(d.max_trials) + ")")
+            ->check(CLI::Range(1, 10000)));
   given("--backtrack", sub->add_flag("--backtrack,!--no-backtrack", o->backtrack,
                                      "reject a step that raises the error and retry it shorter"));
-  given("--model", sub->add_option("--model", o->model,
-                  "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
-                  "eq. 7-9; the paper's learner is --model paper --no-broyden)")
-      ->check(CLI::IsMember({"paper", "affine"})));
+  given("--model",
+        sub->add_option("--model", o->model,
+                        "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
+                        "eq. 7-9; the paper's learner is --model paper --no-broyden)")
+            ->check(CLI::IsMember({"paper", "affine"})));
   sub->add_option("--out", o->out, "write CSVs, a JSON report, plots, a strobe picture and a recording");
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("--no-learn", o->no_learn, "one trial with the start coefficients (default all 1)");
@@ -502,19 +519,21 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
                            ->check(CLI::Range(1, 50)));
   sub->add_option("--r0", o->r0, "start every coefficient here (1 = the designed motion)")
       ->check(CLI::Range(0.2, 2.5));
-  sub->add_option("--coefficients", o->coefficients,
-                  "start coefficients r3,r4,r5,r6,t3,t4 (overrides --r0)")
+  sub->add_option("--coefficients", o->coefficients, "start coefficients r3,r4,r5,r6,t3,t4 (overrides --r0)")
       ->expected(br::kCoefficientCount)
       ->delimiter(',')
       ->check(CLI::Range(0.2, 2.5))
       ->excludes("--r0");
-  given("--alpha", sub->add_option("--alpha", o->alpha, "perturbation of a coefficient per exploration trial (paper: 0.05)")
+  given("--alpha", sub->add_option("--alpha", o->alpha,
+                                   "perturbation of a coefficient per exploration trial (paper: 0.05)")
                        ->check(CLI::Range(0.005, 0.5)));
-  given("--max-step", sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
-                          ->check(CLI::Range(0.01, 2.0)));
-  given("--secondary-amplitude", sub->add_option("--secondary-amplitude", o->secondary_amplitude,
-                                                 "back-extreme swing angle that starts a later gap's locomotion [rad]")
-                                     ->check(CLI::Range(0.3, 1.2)));
+  given("--max-step",
+        sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
+            ->check(CLI::Range(0.01, 2.0)));
+  given("--secondary-amplitude",
+        sub->add_option("--secondary-amplitude", o->secondary_amplitude,
+                        "back-extreme swing angle that starts a later gap's locomotion [rad]")
+            ->check(CLI::Range(0.3, 1.2)));
   commands.push_back({sub, [o] { return runBrachiate(*o); }});
 }
 

@@ -9,8 +9,8 @@
 namespace mloco::apps {
 
 struct Command {
-  CLI::App* app = nullptr;        ///< the subcommand inside the top-level app
-  std::function<int()> run;       ///< returns the process exit code
+  CLI::App* app = nullptr;   ///< the subcommand inside the top-level app
+  std::function<int()> run;  ///< returns the process exit code
 };
 
 using CommandList = std::vector<Command>;

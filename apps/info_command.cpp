@@ -20,7 +20,9 @@ struct InfoOptions {
 };
 
 // JSON has no infinity: unbounded limits are written as null.
-nlohmann::json limitJson(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json limitJson(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 std::string limitText(double v) {
   if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
@@ -94,27 +96,29 @@ void printTable(const robots::RobotModel& model) {
     std::printf("%-24s %9.3f  %s\n", link.name.c_str(), link.inertial.mass,
                 model.bodies()[model.bodyOfLink(static_cast<int>(l))].name.c_str());
   }
-  std::printf("\n%-24s %-10s %-14s %8s %8s %9s %9s\n", "joint", "type", "axis", "lower", "upper",
-              "effort", "velocity");
+  std::printf("\n%-24s %-10s %-14s %8s %8s %9s %9s\n", "joint", "type", "axis", "lower", "upper", "effort",
+              "velocity");
   for (const auto& joint : model.joints()) {
     if (joint.type == robots::JointType::Fixed) {
       std::printf("%-24s %-10s\n", joint.name.c_str(), "fixed");
       continue;
     }
-    std::printf("%-24s %-10s %-14s %8s %8s %9.2f %9.2f%s\n", joint.name.c_str(), robots::jointTypeName(joint.type),
-                axisText(joint.axis).c_str(), limitText(joint.lower).c_str(), limitText(joint.upper).c_str(),
-                joint.effort, joint.velocity, joint.actuated ? "" : "  passive");
+    std::printf("%-24s %-10s %-14s %8s %8s %9.2f %9.2f%s\n", joint.name.c_str(),
+                robots::jointTypeName(joint.type), axisText(joint.axis).c_str(),
+                limitText(joint.lower).c_str(), limitText(joint.upper).c_str(), joint.effort, joint.velocity,
+                joint.actuated ? "" : "  passive");
   }
   std::printf("\nunits: limits [rad] or [m], effort [N m] or [N], velocity [rad/s] or [m/s]\n");
   std::printf("links %zu, joints %zu, movable joints %d, actuated joints %d, bodies after merging %zu\n",
-              model.links().size(), model.joints().size(), model.dof(), actuatedJoints(model), model.bodies().size());
+              model.links().size(), model.joints().size(), model.dof(), actuatedJoints(model),
+              model.bodies().size());
   std::printf("total mass %.3f kg, standing height %.3f m\n", model.totalMass(), model.standingHeight());
   const robots::RobotSemantics& sem = model.semantics();
   std::printf("semantics %s\n", sem.source().empty() ? "(none)" : sem.source().c_str());
   for (robots::Side side : {robots::Side::Left, robots::Side::Right})
     if (sem.find(robots::EndEffectorKind::Hook, side))
-      std::printf("%s hook: arm length %.3f m, largest graspable branch radius %.4f m\n", robots::sideName(side),
-                  sem.armLength(model, side), sem.graspableRadius(model, side));
+      std::printf("%s hook: arm length %.3f m, largest graspable branch radius %.4f m\n",
+                  robots::sideName(side), sem.armLength(model, side), sem.graspableRadius(model, side));
 }
 
 }  // namespace

@@ -56,13 +56,16 @@ struct Query {
   std::optional<world::MovingAiScenario> scenario;
 };
 
-double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
 
 Eigen::Vector2d parsePoint(const std::string& text, const std::string& option) {
   std::istringstream ss(text);
   double x = 0.0, y = 0.0;
   char comma = 0;
-  if (!(ss >> x >> comma >> y) || comma != ',' || !(ss >> std::ws).eof() || !std::isfinite(x) || !std::isfinite(y))
+  if (!(ss >> x >> comma >> y) || comma != ',' || !(ss >> std::ws).eof() || !std::isfinite(x) ||
+      !std::isfinite(y))
     throw core::Error(core::ExitCode::Usage, option + ": expected X,Y in metres, found '" + text + "'");
   return {x, y};
 }
@@ -75,9 +78,11 @@ void checkOutput(const std::string& path, const PlanOptions& o) {
   const fs::path p(path);
   std::error_code ec;
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  if (!fs::is_directory(dir, ec)) throw core::InputError(path, "", "cannot be written: its folder does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw core::InputError(path, "", "cannot be written: its folder does not exist");
   if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
-    throw core::InputError(path, "", "exists and is not a regular file (a directory, device or FIFO is never replaced)");
+    throw core::InputError(
+        path, "", "exists and is not a regular file (a directory, device or FIFO is never replaced)");
   for (const std::string& input : {o.world, o.map, o.modes, o.queries, o.scen})
     if (!input.empty() && fs::exists(p, ec) && fs::equivalent(p, input, ec))
       throw core::InputError(path, "", "is also an input (" + input + "): refusing to overwrite it");
@@ -90,7 +95,9 @@ void checkOptions(const PlanOptions& o) {
   if (!(o.resolution >= world::limits::kMinResolution && o.resolution <= world::limits::kMaxResolution))
     usage("--resolution: must lie in [0.001, 1000] m");
   if (o.resolution_given && !o.map.empty() && std::filesystem::path(o.map).extension() != ".map")
-    usage("--resolution: a raster map's header fixes its resolution; --resolution applies to worlds and .map files");
+    usage(
+        "--resolution: a raster map's header fixes its resolution; --resolution applies to worlds and .map "
+        "files");
   if (o.max_cells < 1 || o.max_cells > world::limits::kMaxCellsLimit)
     usage("--max-cells: must lie in [1, " + std::to_string(world::limits::kMaxCellsLimit) + "]");
   const int sources = int(!o.from.empty() || !o.to.empty()) + int(!o.queries.empty()) + int(!o.scen.empty());
@@ -133,16 +140,19 @@ std::vector<Query> scenarioQueries(const PlanOptions& o, const world::Environmen
   for (const auto& s : world::loadMovingAiScenarios(o.scen)) {
     if (o.bucket >= 0 && s.bucket != o.bucket) continue;
     if (s.width != map.sizeX() || s.height != map.sizeY())
-      throw core::InputError(o.scen, "map", "scenario for a " + std::to_string(s.width) + "x" +
-                                                std::to_string(s.height) + " map, the map is " +
-                                                std::to_string(map.sizeX()) + "x" + std::to_string(map.sizeY()));
+      throw core::InputError(o.scen, "map",
+                             "scenario for a " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                 " map, the map is " + std::to_string(map.sizeX()) + "x" +
+                                 std::to_string(map.sizeY()));
     for (const Eigen::Vector2i& c : {s.start, s.goal})
       if (c.x() < 0 || c.y() < 0 || c.x() >= s.width || c.y() >= s.height)
         throw core::InputError(o.scen, "bucket " + std::to_string(s.bucket), "cell outside the map");
     out.push_back({world::movingAiCellCenter(map, s.start.x(), s.start.y()),
                    world::movingAiCellCenter(map, s.goal.x(), s.goal.y()), s});
   }
-  if (out.empty()) throw core::InputError(o.scen, "", "holds no scenario" + std::string(o.bucket >= 0 ? " in that bucket" : ""));
+  if (out.empty())
+    throw core::InputError(o.scen, "",
+                           "holds no scenario" + std::string(o.bucket >= 0 ? " in that bucket" : ""));
   return out;
 }
 
@@ -160,7 +170,8 @@ std::string scenarioMap(const PlanOptions& o) {
 
 world::EnvironmentMap loadMap(const PlanOptions& o, const world::StopFn& stop) {
   const std::string map = o.scen.empty() ? o.map : scenarioMap(o);
-  if (!map.empty()) return world::loadMapFile(map, o.max_cells, o.resolution_given ? o.resolution : 1.0, stop);
+  if (!map.empty())
+    return world::loadMapFile(map, o.max_cells, o.resolution_given ? o.resolution : 1.0, stop);
   const world::WorldSpec w = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
   return world::EnvironmentMap::fromWorld(w, o.resolution, o.max_cells, stop);
 }
@@ -180,8 +191,8 @@ void printTable(const planner::PlanResult& r) {
     const auto& a = s.waypoints.front();
     const auto& b = s.waypoints.back();
     std::printf("%3zu  %-12s %-18s %-18s %10.2f %9.2f\n", i + 1, s.mode.c_str(),
-                fmt("(%.2f, %.2f)", a.x(), a.y()).c_str(), fmt("(%.2f, %.2f)", b.x(), b.y()).c_str(), s.length,
-                s.time);
+                fmt("(%.2f, %.2f)", a.x(), a.y()).c_str(), fmt("(%.2f, %.2f)", b.x(), b.y()).c_str(),
+                s.length, s.time);
     if (i < route.transitions.size()) {
       const auto& t = route.transitions[i];
       std::printf("     %s -> %s at %s: %.2f s\n", t.from.c_str(), t.to.c_str(),
@@ -194,20 +205,21 @@ void printTable(const planner::PlanResult& r) {
 
 int exitCodeOf(planner::PlanResult::Status s) {
   switch (s) {
-    case planner::PlanResult::Status::Found: return int(core::ExitCode::Ok);
-    case planner::PlanResult::Status::Unreachable: return int(core::ExitCode::Unreachable);
-    case planner::PlanResult::Status::Timeout: break;
+    case planner::PlanResult::Status::Found:
+      return int(core::ExitCode::Ok);
+    case planner::PlanResult::Status::Unreachable:
+      return int(core::ExitCode::Unreachable);
+    case planner::PlanResult::Status::Timeout:
+      break;
   }
   return int(core::ExitCode::Failure);
 }
 
 nlohmann::json resultJson(const planner::PlanResult& r, double preparation_time) {
-  nlohmann::json j = {{"status", planner::statusName(r.status)},
-                      {"preparation_time", preparation_time},
-                      {"planning_time", r.planning_time},
-                      {"first_solution_time", r.first_solution_time},
-                      {"lattice_weight", r.lattice_weight},
-                      {"expansions", r.expansions}};
+  nlohmann::json j = {
+      {"status", planner::statusName(r.status)}, {"preparation_time", preparation_time},
+      {"planning_time", r.planning_time},        {"first_solution_time", r.first_solution_time},
+      {"lattice_weight", r.lattice_weight},      {"expansions", r.expansions}};
   if (r.status == planner::PlanResult::Status::Found) j["route"] = planner::routeToJson(r.route);
   // Only a proof of unreachability has a closest point; a timeout knows none.
   if (r.status == planner::PlanResult::Status::Unreachable)
@@ -231,8 +243,9 @@ int reportOne(const PlanOptions& o, const world::EnvironmentMap& map, const plan
   } else if (found) {
     printTable(r);
   } else if (r.status == planner::PlanResult::Status::Unreachable) {
-    std::printf("unreachable: no route from (%.2f, %.2f) to (%.2f, %.2f) for these modes (proved in %.3f s)\n",
-                q.from.x(), q.from.y(), q.to.x(), q.to.y(), r.planning_time);
+    std::printf(
+        "unreachable: no route from (%.2f, %.2f) to (%.2f, %.2f) for these modes (proved in %.3f s)\n",
+        q.from.x(), q.from.y(), q.to.x(), q.to.y(), r.planning_time);
     std::printf("closest reachable point: (%.2f, %.2f), %.2f m from the goal\n", r.closest.x(), r.closest.y(),
                 r.closest_distance);
   } else {
@@ -248,14 +261,14 @@ double percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
-int reportMany(const PlanOptions& o, const std::vector<Query>& queries, const std::vector<planner::PlanResult>& results,
-               double resolution, double preparation_time) {
+int reportMany(const PlanOptions& o, const std::vector<Query>& queries,
+               const std::vector<planner::PlanResult>& results, double resolution, double preparation_time) {
   nlohmann::json list = nlohmann::json::array();
   std::vector<double> times, ratios;
   int found = 0, unreachable = 0, timeout = 0;
   if (!o.json)
-    std::printf("%5s %-24s %-24s %-11s %10s %10s %7s %9s\n", "#", "from [m]", "to [m]", "status", "length [m]",
-                "optimal", "ratio", "time [ms]");
+    std::printf("%5s %-24s %-24s %-11s %10s %10s %7s %9s\n", "#", "from [m]", "to [m]", "status",
+                "length [m]", "optimal", "ratio", "time [ms]");
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Query& q = queries[i];
     const planner::PlanResult& r = results[i];
@@ -264,8 +277,10 @@ int reportMany(const PlanOptions& o, const std::vector<Query>& queries, const st
     unreachable += r.status == planner::PlanResult::Status::Unreachable;
     timeout += r.status == planner::PlanResult::Status::Timeout;
     times.push_back(r.planning_time);
-    nlohmann::json j = {{"from", {q.from.x(), q.from.y()}}, {"to", {q.to.x(), q.to.y()}},
-                        {"status", planner::statusName(r.status)}, {"planning_time", r.planning_time}};
+    nlohmann::json j = {{"from", {q.from.x(), q.from.y()}},
+                        {"to", {q.to.x(), q.to.y()}},
+                        {"status", planner::statusName(r.status)},
+                        {"planning_time", r.planning_time}};
     double optimal = std::nan(""), ratio = std::nan("");
     if (q.scenario) {
       optimal = q.scenario->optimal_length * resolution;
@@ -286,25 +301,31 @@ int reportMany(const PlanOptions& o, const std::vector<Query>& queries, const st
     list.push_back(j);
     if (!o.json)
       std::printf("%5zu %-24s %-24s %-11s %10.2f %10.2f %7.4f %9.2f\n", i + 1,
-                  fmt("(%.2f, %.2f)", q.from.x(), q.from.y()).c_str(), fmt("(%.2f, %.2f)", q.to.x(), q.to.y()).c_str(),
-                  planner::statusName(r.status), ok ? r.route.length() : std::nan(""), optimal, ratio,
-                  1e3 * r.planning_time);
+                  fmt("(%.2f, %.2f)", q.from.x(), q.from.y()).c_str(),
+                  fmt("(%.2f, %.2f)", q.to.x(), q.to.y()).c_str(), planner::statusName(r.status),
+                  ok ? r.route.length() : std::nan(""), optimal, ratio, 1e3 * r.planning_time);
   }
   const nlohmann::json summary = {
-      {"queries", queries.size()}, {"found", found}, {"unreachable", unreachable}, {"timeout", timeout},
+      {"queries", queries.size()},
+      {"found", found},
+      {"unreachable", unreachable},
+      {"timeout", timeout},
       {"preparation_time", preparation_time},
-      {"planning_time_median", percentile(times, 0.5)}, {"planning_time_p95", percentile(times, 0.95)},
+      {"planning_time_median", percentile(times, 0.5)},
+      {"planning_time_p95", percentile(times, 0.95)},
       {"ratio_median", ratios.empty() ? nlohmann::json() : nlohmann::json(percentile(ratios, 0.5))},
       {"ratio_max", ratios.empty() ? nlohmann::json() : nlohmann::json(percentile(ratios, 1.0))}};
   if (o.json) {
     std::cout << nlohmann::json{{"summary", summary}, {"queries", list}}.dump(2) << "\n";
   } else {
-    std::printf("summary: %zu queries, %d found, %d unreachable, %d timeout; preparation %.1f ms; planning median "
-                "%.2f ms, p95 %.2f ms",
-                queries.size(), found, unreachable, timeout, 1e3 * preparation_time, 1e3 * percentile(times, 0.5),
-                1e3 * percentile(times, 0.95));
+    std::printf(
+        "summary: %zu queries, %d found, %d unreachable, %d timeout; preparation %.1f ms; planning median "
+        "%.2f ms, p95 %.2f ms",
+        queries.size(), found, unreachable, timeout, 1e3 * preparation_time, 1e3 * percentile(times, 0.5),
+        1e3 * percentile(times, 0.95));
     if (!ratios.empty())
-      std::printf("; length / optimal median %.4f, max %.4f", percentile(ratios, 0.5), percentile(ratios, 1.0));
+      std::printf("; length / optimal median %.4f, max %.4f", percentile(ratios, 0.5),
+                  percentile(ratios, 1.0));
     std::printf("\n");
   }
   if (timeout > 0) return int(core::ExitCode::Failure);
@@ -322,18 +343,22 @@ int runPlan(const PlanOptions& o) {
   const Clock::time_point t0 = Clock::now();
   checkOptions(o);
   std::vector<Query> queries;
-  if (!o.from.empty()) queries.push_back({parsePoint(o.from, "--from"), parsePoint(o.to, "--to"), std::nullopt});
+  if (!o.from.empty())
+    queries.push_back({parsePoint(o.from, "--from"), parsePoint(o.to, "--to"), std::nullopt});
   if (!o.queries.empty()) queries = readQueries(o.queries);
-  const planner::ModeSet modes = o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
+  const planner::ModeSet modes =
+      o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
   // One query: the budget covers everything from here on, map reading and preparation included.
   // Many: reading and preparation get one budget, each query its own.
-  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                              std::chrono::duration<double>(o.time_budget));
+  const Clock::time_point deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_budget));
   const world::StopFn stop = [deadline] { return Clock::now() >= deadline; };
   auto timeout = [&] {  // the budget ran out while reading the map
     if (queries.size() != 1) throw world::Cancelled();
-    if (o.json) std::cout << resultJson(timedOut(seconds(t0)), 0.0).dump(2) << "\n";
-    else std::printf("no route found within the time budget of %.3f s\n", o.time_budget);
+    if (o.json)
+      std::cout << resultJson(timedOut(seconds(t0)), 0.0).dump(2) << "\n";
+    else
+      std::printf("no route found within the time budget of %.3f s\n", o.time_budget);
     return int(core::ExitCode::Failure);
   };
   std::optional<world::EnvironmentMap> loaded;
@@ -354,7 +379,8 @@ int runPlan(const PlanOptions& o) {
   try {
     planner = std::make_unique<planner::RoutePlanner>(map, modes, stop);
   } catch (const world::Cancelled&) {
-    if (queries.size() == 1) return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), seconds(prep0));
+    if (queries.size() == 1)
+      return reportOne(o, map, modes, queries.front(), timedOut(seconds(t0)), seconds(prep0));
     throw;
   }
   const double preparation_time = seconds(prep0);
@@ -364,8 +390,8 @@ int runPlan(const PlanOptions& o) {
     req.from = queries[i].from;
     req.to = queries[i].to;
     req.seed = o.seed;
-    req.time_budget = queries.size() == 1 ? std::chrono::duration<double>(deadline - Clock::now()).count()
-                                          : o.time_budget;
+    req.time_budget =
+        queries.size() == 1 ? std::chrono::duration<double>(deadline - Clock::now()).count() : o.time_budget;
     results.push_back(req.time_budget > 0.0 ? planner->plan(req) : timedOut(seconds(t0)));
   }
   if (queries.size() == 1 && o.queries.empty() && o.scen.empty())
@@ -379,21 +405,25 @@ void addPlanCommand(CLI::App& app, CommandList& commands) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand("plan", "Plan a route with a locomotion mode per stretch");
   auto* world = sub->add_option("--world", o->world, "World file (default: the embedded default world)");
-  auto* map = sub->add_option("--map", o->map, "Map file: Moving AI .map or raster .yaml (docs/map-format.md)");
+  auto* map =
+      sub->add_option("--map", o->map, "Map file: Moving AI .map or raster .yaml (docs/map-format.md)");
   world->excludes(map);
   sub->add_option("--from", o->from, "Start X,Y [m]");
   sub->add_option("--to", o->to, "Goal X,Y [m]");
   sub->add_option("--queries", o->queries, "File of queries, one 'X,Y X,Y' (from, to [m]) per line");
   sub->add_option("--scen", o->scen, "Moving AI scenario file (.scen); its map unless --map is given");
   sub->add_option("--bucket", o->bucket, "Only this bucket of the scenario file");
-  sub->add_option("--time-budget", o->time_budget,
-                  "Time limit [s] (default 1): map preparation plus planning for one query; with --queries or "
-                  "--scen, preparation and each query");
-  sub->add_option("--max-cells", o->max_cells, "Largest map accepted [cells] (default 4194304 = 2048 x 2048)");
+  sub->add_option(
+      "--time-budget", o->time_budget,
+      "Time limit [s] (default 1): map preparation plus planning for one query; with --queries or "
+      "--scen, preparation and each query");
+  sub->add_option("--max-cells", o->max_cells,
+                  "Largest map accepted [cells] (default 4194304 = 2048 x 2048)");
   sub->add_option("--seed", o->seed, "Seed of the randomised refinement (default 1)");
   sub->add_option("--modes", o->modes, "Mode models YAML (default: planner/default_modes.yaml)");
   auto* resolution =
-      sub->add_option("--resolution", o->resolution, "Cell size [m] of a rasterised world (default 0.1) or a .map (default 1)");
+      sub->add_option("--resolution", o->resolution,
+                      "Cell size [m] of a rasterised world (default 0.1) or a .map (default 1)");
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
   sub->add_option("--route", o->route, "Write the route as JSON to this file");
   sub->add_option("--picture", o->picture, "Draw map and route to this .png or .svg file");

@@ -44,7 +44,8 @@ ImageFormat imageFormatFor(const std::string& path) {
   const std::string l = lower(path);
   if (endsWith(l, ".png")) return ImageFormat::Png;
   if (endsWith(l, ".svg")) return ImageFormat::Svg;
-  throw core::InputError(path, "", "unknown picture format: the name must end in .png or .svg", core::ExitCode::Usage);
+  throw core::InputError(path, "", "unknown picture format: the name must end in .png or .svg",
+                         core::ExitCode::Usage);
 }
 
 Rgb paletteColour(std::size_t i) {
@@ -59,11 +60,14 @@ Rgb paletteColour(std::size_t i) {
   return palette[i % palette.size()];
 }
 
-void setColour(cairo_t* cr, const Rgb& c, double alpha) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+void setColour(cairo_t* cr, const Rgb& c, double alpha) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
 
-void drawText(cairo_t* cr, const std::string& text, double x, double y, double size, double align_x, double align_y,
-              bool bold) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+void drawText(cairo_t* cr, const std::string& text, double x, double y, double size, double align_x,
+              double align_y, bool bold) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t te;
   cairo_text_extents(cr, text.c_str(), &te);
@@ -119,7 +123,8 @@ Canvas::~Canvas() {
 
 std::string Canvas::finish() {
   if (cairo_status(cr_) != CAIRO_STATUS_SUCCESS)
-    throw core::Error(core::ExitCode::Internal, std::string("cairo: ") + cairo_status_to_string(cairo_status(cr_)));
+    throw core::Error(core::ExitCode::Internal,
+                      std::string("cairo: ") + cairo_status_to_string(cairo_status(cr_)));
   cairo_destroy(cr_);
   cr_ = nullptr;
   std::string bytes;
@@ -127,7 +132,8 @@ std::string Canvas::finish() {
     cairo_surface_flush(surface_);
     const cairo_status_t status = cairo_surface_write_to_png_stream(surface_, appendToString, &bytes);
     if (status != CAIRO_STATUS_SUCCESS)
-      throw core::Error(core::ExitCode::Internal, std::string("cairo png: ") + cairo_status_to_string(status));
+      throw core::Error(core::ExitCode::Internal,
+                        std::string("cairo png: ") + cairo_status_to_string(status));
   } else {
     cairo_surface_finish(surface_);
     bytes.swap(svg_bytes_);
@@ -137,7 +143,9 @@ std::string Canvas::finish() {
   return bytes;
 }
 
-void Canvas::save(const std::string& path) { core::writeOutputFile(path, finish()); }
+void Canvas::save(const std::string& path) {
+  core::writeOutputFile(path, finish());
+}
 
 // ---- Axes ----------------------------------------------------------------------------------------
 Axes::Axes(Canvas& canvas, const AxesSpec& spec, double left, double top, double width, double height)
@@ -169,7 +177,8 @@ Axes::Axes(Canvas& canvas, const AxesSpec& spec, double left, double top, double
     cairo_stroke(cr);
   }
   setColour(cr, ink);
-  cairo_rectangle(cr, std::round(left_) + 0.5, std::round(top_) + 0.5, std::round(width_), std::round(height_));
+  cairo_rectangle(cr, std::round(left_) + 0.5, std::round(top_) + 0.5, std::round(width_),
+                  std::round(height_));
   cairo_stroke(cr);
   const double step_x = xticks.size() > 1 ? xticks[1] - xticks[0] : 1.0;
   const double step_y = yticks.size() > 1 ? yticks[1] - yticks[0] : 1.0;
@@ -205,7 +214,9 @@ void Axes::clip() const {
   cairo_clip(cr);
 }
 
-void Axes::unclip() const { cairo_restore(canvas_.cr()); }
+void Axes::unclip() const {
+  cairo_restore(canvas_.cr());
+}
 
 // ---- plots ---------------------------------------------------------------------------------------
 std::string renderPlot(const PlotSpec& spec, ImageFormat format) {
@@ -377,7 +388,8 @@ PlotSpec recordingPlot(const world::Recording& r, const std::vector<std::string>
     plot.x_label = "time [s]";
     plot.y_label = kind == "angle" ? "angle [rad]" : "position [m]";
   }
-  plot.title = r.robot_name + " in " + r.world_name + (kind.rfind("path:", 0) == 0 ? ": path in the " + kind.substr(5) + " plane" : "");
+  plot.title = r.robot_name + " in " + r.world_name +
+               (kind.rfind("path:", 0) == 0 ? ": path in the " + kind.substr(5) + " plane" : "");
   return plot;
 }
 

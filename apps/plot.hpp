@@ -110,8 +110,8 @@ struct Series {
   std::vector<Eigen::Vector2d> points;
   std::optional<Rgb> colour;  ///< default: paletteColour(index)
   bool dashed = false;
-  bool markers = false;      ///< a dot at every point
-  double line_width = 2.0;   ///< [px]
+  bool markers = false;     ///< a dot at every point
+  double line_width = 2.0;  ///< [px]
 };
 
 /// A labelled vertical line, e.g. an event in a time series.
@@ -145,7 +145,8 @@ void writePlot(const PlotSpec& spec, const std::string& path);
 ///   angle:BODY_A:BODY_B                    the rotation angle between two bodies over time [rad]
 ///                                          (a hinge's joint angle up to its zero).
 /// Time series mark the recording's events (except mode changes) as vertical lines.
-/// Paths and time series cannot share a plot, nor can paths in different planes. Throws core::InputError("", "--series", reason) for a bad entry.
+/// Paths and time series cannot share a plot, nor can paths in different planes. Throws core::InputError("",
+/// "--series", reason) for a bad entry.
 PlotSpec recordingPlot(const world::Recording& recording, const std::vector<std::string>& series);
 
 /// Text helpers shared by the pictures: draws `text` with its reference point at (x, y) [px];

@@ -26,8 +26,8 @@ struct ReplayOptions {
 
 void printSummary(const world::Recording& r, const std::string& path) {
   std::printf("%s: %s in %s, %zu frames at %.0f Hz, %.2f-%.2f s, %zu bodies, %zu markers\n", path.c_str(),
-              r.robot_name.c_str(), r.world_name.c_str(), r.frames.size(), r.frame_rate, r.startTime(), r.endTime(),
-              r.bodies.size(), r.marker_names.size());
+              r.robot_name.c_str(), r.world_name.c_str(), r.frames.size(), r.frame_rate, r.startTime(),
+              r.endTime(), r.bodies.size(), r.marker_names.size());
   for (const auto& m : r.modes) std::printf("  mode %8.3f s  %s\n", m.time, m.mode.c_str());
   for (const auto& e : r.events)
     std::printf("  event %7.3f s  %-11s %s\n", e.time, world::eventKindName(e.kind), e.text.c_str());
@@ -79,8 +79,10 @@ int runReplay(const ReplayOptions& o) {
 
 void addReplayCommand(CLI::App& app, CommandList& commands) {
   auto options = std::make_shared<ReplayOptions>();
-  CLI::App* sub = app.add_subcommand("replay", "Look at a recording: browser replay, stroboscopic picture, plots");
-  sub->add_option("file", options->input, "recording written by --record (docs/recording-format.md)")->required();
+  CLI::App* sub =
+      app.add_subcommand("replay", "Look at a recording: browser replay, stroboscopic picture, plots");
+  sub->add_option("file", options->input, "recording written by --record (docs/recording-format.md)")
+      ->required();
   sub->add_option("--html", options->html, "write a self-contained HTML replay (opens offline)");
   sub->add_option("--strobe", options->strobe, "write a stroboscopic picture (.png or .svg)");
   sub->add_option("--view", options->view, "strobe view: side (x-z) or front (y-z)")->capture_default_str();

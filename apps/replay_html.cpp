@@ -11,23 +11,33 @@ namespace {
 
 using nlohmann::json;
 
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json vec(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
+json vec(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+json vec(const Eigen::Vector2d& v) {
+  return json::array({v.x(), v.y()});
+}
 
 const char* shapeKind(world::RecordedShape::Kind k) {
   switch (k) {
-    case world::RecordedShape::Kind::Box: return "box";
-    case world::RecordedShape::Kind::Cylinder: return "cylinder";
-    case world::RecordedShape::Kind::Sphere: return "sphere";
+    case world::RecordedShape::Kind::Box:
+      return "box";
+    case world::RecordedShape::Kind::Cylinder:
+      return "cylinder";
+    case world::RecordedShape::Kind::Sphere:
+      return "sphere";
   }
   return "box";
 }
 
 const char* boxKind(world::RecordedBox::Kind k) {
   switch (k) {
-    case world::RecordedBox::Kind::Patch: return "patch";
-    case world::RecordedBox::Kind::Wall: return "wall";
-    case world::RecordedBox::Kind::Land: return "land";
+    case world::RecordedBox::Kind::Patch:
+      return "patch";
+    case world::RecordedBox::Kind::Wall:
+      return "wall";
+    case world::RecordedBox::Kind::Land:
+      return "land";
   }
   return "patch";
 }
@@ -56,10 +66,14 @@ std::string scriptSafe(std::string text) {
 std::string htmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out.push_back(c);
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out.push_back(c);
   }
   return out;
 }
@@ -75,7 +89,8 @@ std::string base64Encode(const std::string& bytes) {
     const std::uint32_t n = (std::uint32_t(static_cast<unsigned char>(bytes[i])) << 16) |
                             (std::uint32_t(static_cast<unsigned char>(bytes[i + 1])) << 8) |
                             std::uint32_t(static_cast<unsigned char>(bytes[i + 2]));
-    out += alphabet[(n >> 18) & 63], out += alphabet[(n >> 12) & 63], out += alphabet[(n >> 6) & 63], out += alphabet[n & 63];
+    out += alphabet[(n >> 18) & 63], out += alphabet[(n >> 12) & 63], out += alphabet[(n >> 6) & 63],
+        out += alphabet[n & 63];
   }
   if (i < bytes.size()) {
     std::uint32_t n = std::uint32_t(static_cast<unsigned char>(bytes[i])) << 16;
@@ -92,7 +107,11 @@ json replayData(const world::Recording& r) {
   scene["ground"] = {{"enabled", r.scene.ground_enabled}, {"height", r.scene.ground_height}};
   scene["boxes"] = json::array();
   for (const auto& b : r.scene.boxes)
-    scene["boxes"].push_back({{"name", b.name}, {"kind", boxKind(b.kind)}, {"center", vec(b.center)}, {"size", vec(b.size)}, {"yaw", b.yaw}});
+    scene["boxes"].push_back({{"name", b.name},
+                              {"kind", boxKind(b.kind)},
+                              {"center", vec(b.center)},
+                              {"size", vec(b.size)},
+                              {"yaw", b.yaw}});
   scene["water"] = json::array();
   for (const auto& w : r.scene.water)
     scene["water"].push_back({{"name", w.name},
@@ -102,8 +121,12 @@ json replayData(const world::Recording& r) {
                               {"depth", w.depth}});
   scene["heightfields"] = json::array();
   for (const auto& h : r.scene.heightfields)
-    scene["heightfields"].push_back(
-        {{"name", h.name}, {"nx", h.nx}, {"ny", h.ny}, {"cell", h.cell}, {"origin", vec(h.origin)}, {"heights", h.heights}});
+    scene["heightfields"].push_back({{"name", h.name},
+                                     {"nx", h.nx},
+                                     {"ny", h.ny},
+                                     {"cell", h.cell},
+                                     {"origin", vec(h.origin)},
+                                     {"heights", h.heights}});
   scene["branches"] = json::array();
   for (const auto& b : r.scene.branches)
     scene["branches"].push_back({{"name", b.name},
@@ -132,13 +155,15 @@ json replayData(const world::Recording& r) {
     for (const auto& p : f.bodies) {
       for (int k = 0; k < 3; ++k) appendFloat(values, p.position[k]);
       const auto& q = p.orientation;
-      appendFloat(values, q.x()), appendFloat(values, q.y()), appendFloat(values, q.z()), appendFloat(values, q.w());
+      appendFloat(values, q.x()), appendFloat(values, q.y()), appendFloat(values, q.z()),
+          appendFloat(values, q.w());
     }
     for (const auto& m : f.markers)
       for (int k = 0; k < 3; ++k) appendFloat(values, m[k]);
   }
   json events = json::array();
-  for (const auto& e : r.events) events.push_back({{"time", e.time}, {"kind", world::eventKindName(e.kind)}, {"text", e.text}});
+  for (const auto& e : r.events)
+    events.push_back({{"time", e.time}, {"kind", world::eventKindName(e.kind)}, {"text", e.text}});
   json modes = json::array();
   for (const auto& m : r.modes) modes.push_back({{"time", m.time}, {"mode", m.mode}});
   return {{"format", "mloco-replay"},
@@ -165,7 +190,8 @@ std::string replayHtml(const world::Recording& r) {
   html.reserve(viewer.size() + data.size() + 1024);
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>mloco replay: " + htmlEscape(r.robot_name) + " in " + htmlEscape(r.world_name) + "</title>\n";
+  html +=
+      "<title>mloco replay: " + htmlEscape(r.robot_name) + " in " + htmlEscape(r.world_name) + "</title>\n";
   html += "</head>\n<body>\n<script type=\"application/json\" id=\"mloco-data\">";
   html += scriptSafe(data);
   html += "</script>\n<script>\n";

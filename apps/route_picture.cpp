@@ -17,11 +17,16 @@ using world::TerrainClass;
 Rgb classColour(TerrainClass c, bool known) {
   if (!known) return {0.55, 0.55, 0.55};
   switch (c) {
-    case TerrainClass::Ground: return {0.86, 0.90, 0.78};
-    case TerrainClass::Rough: return {0.72, 0.60, 0.42};
-    case TerrainClass::Water: return {0.40, 0.62, 0.90};
-    case TerrainClass::Obstacle: return {0.20, 0.20, 0.22};
-    case TerrainClass::OutOfBounds: return {0.05, 0.05, 0.05};
+    case TerrainClass::Ground:
+      return {0.86, 0.90, 0.78};
+    case TerrainClass::Rough:
+      return {0.72, 0.60, 0.42};
+    case TerrainClass::Water:
+      return {0.40, 0.62, 0.90};
+    case TerrainClass::Obstacle:
+      return {0.20, 0.20, 0.22};
+    case TerrainClass::OutOfBounds:
+      return {0.05, 0.05, 0.05};
   }
   return {1, 0, 1};
 }
@@ -56,7 +61,8 @@ cairo_surface_t* terrainRaster(const world::EnvironmentMap& map) {
         col = {std::min(1.0, col.r * shade), std::min(1.0, col.g * shade), std::min(1.0, col.b * shade)};
       }
       auto* p = reinterpret_cast<std::uint32_t*>(data + std::size_t(map.sizeY() - 1 - iy) * stride) + ix;
-      *p = (std::uint32_t(col.r * 255) << 16) | (std::uint32_t(col.g * 255) << 8) | std::uint32_t(col.b * 255);
+      *p =
+          (std::uint32_t(col.r * 255) << 16) | (std::uint32_t(col.g * 255) << 8) | std::uint32_t(col.b * 255);
     }
   cairo_surface_mark_dirty(raster);
   return raster;
@@ -142,7 +148,8 @@ void writeRoutePicture(const world::EnvironmentMap& map, const planner::Route* r
     cairo_stroke(cr);
   }
   setColour(cr, kStart);
-  cairo_rectangle(cr, X(markers.start.x()) - 2.5 * line, Y(markers.start.y()) - 2.5 * line, 5 * line, 5 * line);
+  cairo_rectangle(cr, X(markers.start.x()) - 2.5 * line, Y(markers.start.y()) - 2.5 * line, 5 * line,
+                  5 * line);
   cairo_fill(cr);
   setColour(cr, kGoal);
   cairo_arc(cr, X(markers.goal.x()), Y(markers.goal.y()), 2.8 * line, 0, 2 * M_PI);

@@ -14,9 +14,9 @@ namespace mloco::apps {
 
 /// Points marked on the picture whether or not there is a route [m] in W.
 struct RouteMarkers {
-  Eigen::Vector2d start{0.0, 0.0};          ///< green square
-  Eigen::Vector2d goal{0.0, 0.0};           ///< red disc
-  std::optional<Eigen::Vector2d> closest;   ///< orange ring: nearest point reached (unreachable goal)
+  Eigen::Vector2d start{0.0, 0.0};         ///< green square
+  Eigen::Vector2d goal{0.0, 0.0};          ///< red disc
+  std::optional<Eigen::Vector2d> closest;  ///< orange ring: nearest point reached (unreachable goal)
 };
 
 /// Writes a PNG (`.png`) or SVG (`.svg`) picture of `map` with `route` (may be null) and `markers` to

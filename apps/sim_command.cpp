@@ -4,9 +4,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.hpp"
@@ -26,8 +26,8 @@ namespace {
 struct SimOptions {
   std::string world;
   std::string robot;
-  std::string start;       ///< "", "hang" or "stand"
-  std::string hands;       ///< "", "left", "right", "both"
+  std::string start;  ///< "", "hang" or "stand"
+  std::string hands;  ///< "", "left", "right", "both"
   std::string branch;
   double duration = 10.0;
   double release_at = -1.0;
@@ -65,8 +65,8 @@ int runSim(const SimOptions& o) {
   const robots::StartPose pose = robots::resolveStart(model, spec, start);
   robots::RobotSimulation sim(spec, model, pose, robots::SimulationOptions{o.seed});
   // Hold the start posture; --release-at opens every hook at that time.
-  locomotion::hold::HoldPosture hold(pose.q, pose.holding,
-                                     o.release_at >= 0.0 ? o.release_at : std::numeric_limits<double>::infinity());
+  locomotion::hold::HoldPosture hold(
+      pose.q, pose.holding, o.release_at >= 0.0 ? o.release_at : std::numeric_limits<double>::infinity());
   locomotion::ModeContext context{&model, &spec, sim.timestep()};
   hold.configure(context);
   locomotion::ControlLoop loop(sim);
@@ -103,37 +103,39 @@ int runSim(const SimOptions& o) {
   for (int g = 0; g < sim.world().gripperCount(); ++g) holding += sim.world().holding(g) ? 1 : 0;
   double foot_load = 0.0;
   for (const auto& e : loop.state().end_effectors)
-    if (e.effector->kind == robots::EndEffectorKind::Sole) foot_load += sim.robot().contactForce(*e.effector).z();
+    if (e.effector->kind == robots::EndEffectorKind::Sole)
+      foot_load += sim.robot().contactForce(*e.effector).z();
   const bool hang = start.mode == world::StartSpec::Mode::Hang;
-  const bool held = !result.diverged && (hang ? holding == static_cast<int>(pose.holding.size()) &&
-                                                    std::abs(z - z0) < 0.1
-                                              : z > z0 - 0.1 && foot_load > 0.5 * model.totalMass() * 9.81);
+  const bool held =
+      !result.diverged && (hang ? holding == static_cast<int>(pose.holding.size()) && std::abs(z - z0) < 0.1
+                                : z > z0 - 0.1 && foot_load > 0.5 * model.totalMass() * 9.81);
   const std::string outcome = result.diverged ? "diverged"
                               : held          ? (hang ? "still hanging" : "still standing")
                                               : (hang ? "fell from the branch" : "fell over");
   if (recorder) {
-    if (result.diverged) recorder->addEvent(sim.time(), world::EventKind::Diverged, result.message);
-    else if (!held) recorder->addEvent(sim.time(), world::EventKind::Fall, outcome);
+    if (result.diverged)
+      recorder->addEvent(sim.time(), world::EventKind::Diverged, result.message);
+    else if (!held)
+      recorder->addEvent(sim.time(), world::EventKind::Fall, outcome);
     recorder->write(o.record);
   }
 
-  nlohmann::json report = {
-      {"world", spec.source.empty() ? spec.name : spec.source},
-      {"robot", model.source()},
-      {"start", hang ? "hang" : "stand"},
-      {"seed", o.seed},
-      {"simulated_time", sim.time()},
-      {"outcome", outcome},
-      {"held", held},
-      {"grippers_holding", holding},
-      {"base_height_change", z - z0},
-      {"max_joint_error_after_1s", max_error},
-      {"max_torque_ratio", sim.maxEffortRatio()},
-      {"max_torque_joint", sim.maxEffortJoint()},
-      {"foot_load", foot_load},
-      {"real_time_factor", wall > 0 ? sim.time() / wall : 0.0},
-      {"diverged", result.diverged},
-      {"message", result.message}};
+  nlohmann::json report = {{"world", spec.source.empty() ? spec.name : spec.source},
+                           {"robot", model.source()},
+                           {"start", hang ? "hang" : "stand"},
+                           {"seed", o.seed},
+                           {"simulated_time", sim.time()},
+                           {"outcome", outcome},
+                           {"held", held},
+                           {"grippers_holding", holding},
+                           {"base_height_change", z - z0},
+                           {"max_joint_error_after_1s", max_error},
+                           {"max_torque_ratio", sim.maxEffortRatio()},
+                           {"max_torque_joint", sim.maxEffortJoint()},
+                           {"foot_load", foot_load},
+                           {"real_time_factor", wall > 0 ? sim.time() / wall : 0.0},
+                           {"diverged", result.diverged},
+                           {"message", result.message}};
   if (!o.record.empty()) report["recording"] = o.record;
   if (o.json) {
     std::cout << report.dump(2) << "\n";
@@ -181,8 +183,7 @@ void addSimCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--hands", options->hands, "hands on the branch when hanging")
       ->check(CLI::IsMember({"left", "right", "both"}));
   sub->add_option("--branch", options->branch, "branch to hang from");
-  sub->add_option("--duration", options->duration, "simulated time [s]")
-      ->check(CLI::Range(0.0, 3600.0));
+  sub->add_option("--duration", options->duration, "simulated time [s]")->check(CLI::Range(0.0, 3600.0));
   sub->add_option("--release-at", options->release_at, "open every gripper at this time [s]");
   sub->add_option("--seed", options->seed, "random seed of the episode");
   sub->add_option("--record", options->record, "write a recording of the episode");

@@ -30,21 +30,24 @@ std::vector<Eigen::Vector3d> silhouettePoints(world::RecordedShape::Kind kind, c
   std::vector<Eigen::Vector3d> points;
   if (kind == world::RecordedShape::Kind::Box) {
     for (int i = 0; i < 8; ++i)
-      points.push_back(X_WS * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+      points.push_back(X_WS * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * size.x(),
+                                              (i & 2 ? 0.5 : -0.5) * size.y(),
                                               (i & 4 ? 0.5 : -0.5) * size.z()));
   } else if (kind == world::RecordedShape::Kind::Cylinder) {
     const int n = 24;
     for (int end = -1; end <= 1; end += 2)
       for (int i = 0; i < n; ++i) {
         const double a = 2 * M_PI * i / n;
-        points.push_back(X_WS * Eigen::Vector3d(size.x() * std::cos(a), size.x() * std::sin(a), 0.5 * end * size.y()));
+        points.push_back(
+            X_WS * Eigen::Vector3d(size.x() * std::cos(a), size.x() * std::sin(a), 0.5 * end * size.y()));
       }
   }
   return points;
 }
 
 std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   if (p.size() < 3) return p;
   const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -115,8 +118,8 @@ std::string formatTime(double t) {
   return buffer;
 }
 
-void fillPolygon(cairo_t* cr, const Axes& axes, const std::vector<Eigen::Vector2d>& uv, const Rgb& fill, double alpha,
-                 const Rgb& line, double line_width) {
+void fillPolygon(cairo_t* cr, const Axes& axes, const std::vector<Eigen::Vector2d>& uv, const Rgb& fill,
+                 double alpha, const Rgb& line, double line_width) {
   if (uv.empty()) return;
   for (std::size_t i = 0; i < uv.size(); ++i) {
     const Eigen::Vector2d q = axes.toPixel(uv[i]);
@@ -139,16 +142,21 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
   const double bottom = axes.y().min - 1.0;
   if (s.ground_enabled) {
     const double g = s.ground_height;
-    fillPolygon(cr, axes, {{axes.x().min - 1, g}, {axes.x().max + 1, g}, {axes.x().max + 1, bottom}, {axes.x().min - 1, bottom}},
+    fillPolygon(cr, axes,
+                {{axes.x().min - 1, g},
+                 {axes.x().max + 1, g},
+                 {axes.x().max + 1, bottom},
+                 {axes.x().min - 1, bottom}},
                 soil, 1.0, soil_line, 0.0);
     for (const auto& w : s.water) {
       const double lo = proj.view == StrobeView::Side ? w.area.min.x() : w.area.min.y();
       const double hi = proj.view == StrobeView::Side ? w.area.max.x() : w.area.max.y();
       const bool water = w.kind == world::WaterSpec::Kind::Water;
-      fillPolygon(cr, axes, {{lo, g}, {hi, g}, {hi, g - w.depth}, {lo, g - w.depth}}, {1, 1, 1}, 1.0, {1, 1, 1}, 0.0);
+      fillPolygon(cr, axes, {{lo, g}, {hi, g}, {hi, g - w.depth}, {lo, g - w.depth}}, {1, 1, 1}, 1.0,
+                  {1, 1, 1}, 0.0);
       if (water)
-        fillPolygon(cr, axes, {{lo, g - 0.03}, {hi, g - 0.03}, {hi, g - w.depth}, {lo, g - w.depth}}, {0.55, 0.75, 0.95}, 1.0,
-                    {0.25, 0.45, 0.75}, 1.0);
+        fillPolygon(cr, axes, {{lo, g - 0.03}, {hi, g - 0.03}, {hi, g - w.depth}, {lo, g - w.depth}},
+                    {0.55, 0.75, 0.95}, 1.0, {0.25, 0.45, 0.75}, 1.0);
       cairo_set_source_rgb(cr, 0.25, 0.35, 0.6);
       drawText(cr, w.name + (water ? " (water)" : " (gap)"), axes.toPixel(0.5 * (lo + hi), g).x(),
                axes.toPixel(0, g - 0.06).y(), 11, 0.5, 0.0);
@@ -167,7 +175,8 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
     const double base = s.ground_height;
     for (int i = 0; i < n; ++i) {
       double top = -std::numeric_limits<double>::infinity();
-      for (int j = 0; j < m; ++j) top = std::max(top, double(along_x ? h.heights[j * h.nx + i] : h.heights[i * h.nx + j]));
+      for (int j = 0; j < m; ++j)
+        top = std::max(top, double(along_x ? h.heights[j * h.nx + i] : h.heights[i * h.nx + j]));
       const double u = (along_x ? h.origin.x() : h.origin.y()) + i * h.cell;
       outline.push_back({u, top});
     }
@@ -180,9 +189,11 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
     X.translate(b.center);
     X.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
     std::vector<Eigen::Vector2d> uv;
-    for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X)) uv.push_back(proj.uv(p));
+    for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X))
+      uv.push_back(proj.uv(p));
     const bool wall = b.kind == world::RecordedBox::Kind::Wall;
-    fillPolygon(cr, axes, convexHull(uv), wall ? Rgb{0.62, 0.62, 0.66} : Rgb{0.78, 0.72, 0.60}, 1.0, {0.3, 0.3, 0.3}, 1.0);
+    fillPolygon(cr, axes, convexHull(uv), wall ? Rgb{0.62, 0.62, 0.66} : Rgb{0.78, 0.72, 0.60}, 1.0,
+                {0.3, 0.3, 0.3}, 1.0);
   }
   std::vector<std::pair<Eigen::Vector2d, std::string>> labels;
   for (const auto& b : s.branches) {
@@ -217,8 +228,8 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
   for (const auto& l : labels) drawText(cr, l.second, l.first.x() + 9, l.first.y() - 9, 12, 0.0, 1.0, true);
 }
 
-void drawRobot(cairo_t* cr, const Axes& axes, const Recording& r, const Projection& proj, const world::RecordingFrame& f,
-               double shade) {
+void drawRobot(cairo_t* cr, const Axes& axes, const Recording& r, const Projection& proj,
+               const world::RecordingFrame& f, double shade) {
   struct Item {
     double depth;
     std::vector<Eigen::Vector2d> hull;
@@ -231,7 +242,11 @@ void drawRobot(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
     const Eigen::Isometry3d X_WB = isometry(f.bodies[b]);
     for (const auto& s : r.bodies[b].shapes) {
       const Eigen::Isometry3d X_WS = X_WB * isometry(s.X_BS);
-      Item item{proj.depth(X_WS.translation()), {}, proj.uv(X_WS.translation()), 0.0, {s.colour.r, s.colour.g, s.colour.b}};
+      Item item{proj.depth(X_WS.translation()),
+                {},
+                proj.uv(X_WS.translation()),
+                0.0,
+                {s.colour.r, s.colour.g, s.colour.b}};
       if (s.kind == world::RecordedShape::Kind::Sphere) {
         item.radius = s.size.x();
       } else {
@@ -301,8 +316,8 @@ void drawMarkerLegend(cairo_t* cr, const Axes& axes, const Recording& r) {
 }
 
 // The strip below the picture: modes, strobe instants (shaded like the robot) and events over time.
-void drawTimeBar(cairo_t* cr, const Recording& r, const std::vector<std::size_t>& shown, double left, double top,
-                 double width) {
+void drawTimeBar(cairo_t* cr, const Recording& r, const std::vector<std::size_t>& shown, double left,
+                 double top, double width) {
   const double t0 = r.startTime(), t1 = std::max(r.endTime(), t0 + 1e-6);
   const auto px = [&](double t) { return left + (t - t0) / (t1 - t0) * width; };
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
@@ -354,7 +369,8 @@ void drawTimeBar(cairo_t* cr, const Recording& r, const std::vector<std::size_t>
     cairo_move_to(cr, x, y - 6), cairo_line_to(cr, x + 6, y + 5), cairo_line_to(cr, x - 6, y + 5);
     cairo_close_path(cr);
     cairo_fill(cr);
-    const std::string label = std::string(world::eventKindName(e.kind)) + ": " + e.text + " (" + formatTime(e.time) + ")";
+    const std::string label =
+        std::string(world::eventKindName(e.kind)) + ": " + e.text + " (" + formatTime(e.time) + ")";
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, 11);
     cairo_text_extents_t te;
@@ -384,8 +400,9 @@ std::vector<std::size_t> strobeFrames(const Recording& r, int instants) {
   for (int k = 0; k < instants; ++k) {
     const double t = instants == 1 ? t1 : t0 + (t1 - t0) * k / (instants - 1);
     // The frame nearest to t.
-    const auto it = std::lower_bound(r.frames.begin(), r.frames.end(), t,
-                                     [](const world::RecordingFrame& f, double time) { return f.time < time; });
+    const auto it =
+        std::lower_bound(r.frames.begin(), r.frames.end(), t,
+                         [](const world::RecordingFrame& f, double time) { return f.time < time; });
     std::size_t i = static_cast<std::size_t>(it - r.frames.begin());
     if (i == r.frames.size() || (i > 0 && t - r.frames[i - 1].time < r.frames[i].time - t)) --i;
     if (shown.empty() || shown.back() != i) shown.push_back(i);
@@ -405,9 +422,10 @@ std::string renderStrobe(const Recording& r, const StrobeOptions& o, ImageFormat
   Layout layout(r, o);
   const double period = shown.size() > 1 ? r.frames[shown[1]].time - r.frames[shown[0]].time : 0.0;
   char title[256];
-  std::snprintf(title, sizeof title, "%s in %s: %s view, %zu instants every %.2f s (%.2f-%.2f s), later = darker",
-                r.robot_name.c_str(), r.world_name.c_str(), o.view == StrobeView::Side ? "side (x-z)" : "front (y-z)",
-                shown.size(), period, r.startTime(), r.endTime());
+  std::snprintf(
+      title, sizeof title, "%s in %s: %s view, %zu instants every %.2f s (%.2f-%.2f s), later = darker",
+      r.robot_name.c_str(), r.world_name.c_str(), o.view == StrobeView::Side ? "side (x-z)" : "front (y-z)",
+      shown.size(), period, r.startTime(), r.endTime());
   layout.axes.title = title;
   Canvas canvas(o.width, o.height, format);
   cairo_t* cr = canvas.cr();

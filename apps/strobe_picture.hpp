@@ -31,7 +31,8 @@ struct StrobeOptions {
 std::vector<std::size_t> strobeFrames(const world::Recording& recording, int instants);
 
 /// Where a point of W lands in the picture [px] (the same layout renderStrobe uses).
-Eigen::Vector2d strobePixel(const world::Recording& recording, const StrobeOptions& options, const Eigen::Vector3d& p_W);
+Eigen::Vector2d strobePixel(const world::Recording& recording, const StrobeOptions& options,
+                            const Eigen::Vector3d& p_W);
 
 std::string renderStrobe(const world::Recording& recording, const StrobeOptions& options, ImageFormat format);
 /// Renders and writes atomically to `path` (.png or .svg).

@@ -163,7 +163,8 @@ void BM_HeuristicMixed200m(benchmark::State& state) {
   const auto cs = f.map.cellAt(from);
   const auto cg = f.map.cellAt(to);
   for (auto _ : state)
-    benchmark::DoNotOptimize(heuristic.compute(f.map.linear(cg->x(), cg->y()), f.map.linear(cs->x(), cs->y()), [] { return false; }));
+    benchmark::DoNotOptimize(heuristic.compute(f.map.linear(cg->x(), cg->y()), f.map.linear(cs->x(), cs->y()),
+                                               [] { return false; }));
   state.counters["settled"] = double(heuristic.settled());
 }
 BENCHMARK(BM_HeuristicMixed200m)
@@ -191,7 +192,8 @@ void BM_FclFootprintChecks(benchmark::State& state) {
   std::vector<Eigen::Vector3d> poses;
   for (const auto& w : f.map.walls())
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector2d p = w.from + u(rng) * (w.to - w.from) + Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5);
+      const Eigen::Vector2d p =
+          w.from + u(rng) * (w.to - w.from) + Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5);
       poses.emplace_back(p.x(), p.y(), 2 * M_PI * u(rng));
     }
   std::size_t i = 0, hits = 0;
@@ -225,7 +227,8 @@ modes:
     footprint: {shape: cylinder, radius: 0.1, height: 1.0}
     speed: {ground: 1.0, rough: 1.0}
     max_step: 0.5
-)", "<walker>");
+)",
+                                 "<walker>");
 }
 
 struct Problem {
@@ -239,7 +242,8 @@ Problem& problem(int index) {
     const std::string name = kMaps[index];
     auto scenarios = world::loadMovingAiScenarios(kDir + name + ".map.scen");
     std::vector<world::MovingAiScenario> picked;
-    for (int k = 0; k < kQueries; ++k) picked.push_back(scenarios[(scenarios.size() - 1) * (k + 1) / kQueries]);
+    for (int k = 0; k < kQueries; ++k)
+      picked.push_back(scenarios[(scenarios.size() - 1) * (k + 1) / kQueries]);
     cache[index] = std::make_unique<Problem>(Problem{world::loadMovingAiMap(kDir + name + ".map"), picked});
   }
   return *cache[index];
@@ -252,7 +256,8 @@ class GridAStar {
     const auto codes = map.classCodes();
     passable_.resize(codes.size());
     for (std::size_t i = 0; i < codes.size(); ++i)
-      passable_[i] = codes[i] == int(world::TerrainClass::Ground) || codes[i] == int(world::TerrainClass::Rough);
+      passable_[i] =
+          codes[i] == int(world::TerrainClass::Ground) || codes[i] == int(world::TerrainClass::Rough);
     g_.assign(codes.size(), 0.0);
     parent_.assign(codes.size(), -1);
     stamp_.assign(codes.size(), 0);
@@ -346,7 +351,8 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-void report(benchmark::State& state, const std::vector<double>& ms, const std::vector<double>& ratio, int found) {
+void report(benchmark::State& state, const std::vector<double>& ms, const std::vector<double>& ratio,
+            int found) {
   state.counters["found"] = found;
   state.counters["median_ms"] = median(ms);
   state.counters["p95_ms"] = ms.empty() ? 0.0 : percentile95(ms);
@@ -386,8 +392,10 @@ void BM_MovingAiPlan(benchmark::State& state) {
   static const char* const kWho[] = {"mloco", "A*", "A*+pull"};
   std::unique_ptr<planner::RoutePlanner> mloco;
   std::unique_ptr<GridAStar> astar;
-  if (who == 0) mloco = std::make_unique<planner::RoutePlanner>(p.map, walker());
-  else astar = std::make_unique<GridAStar>(p.map);
+  if (who == 0)
+    mloco = std::make_unique<planner::RoutePlanner>(p.map, walker());
+  else
+    astar = std::make_unique<GridAStar>(p.map);
   std::vector<double> ms, ratio, search;
   int found = 0;
   for (auto _ : state) {

@@ -32,9 +32,13 @@ void runEpisode(benchmark::State& state, const world::StartSpec& start, world::W
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
-world::StartSpec hang(std::vector<world::Hand> hands) { return world::StartSpec::hang("bar1", std::move(hands)); }
+world::StartSpec hang(std::vector<world::Hand> hands) {
+  return world::StartSpec::hang("bar1", std::move(hands));
+}
 
-world::StartSpec stand() { return world::StartSpec::stand({-1.0, 0.0}); }
+world::StartSpec stand() {
+  return world::StartSpec::stand({-1.0, 0.0});
+}
 
 void BM_HangOneHand(benchmark::State& state) {
   runEpisode(state, hang({world::Hand::Right}), static_cast<world::WorldSpec::Solver>(state.range(0)));
@@ -69,8 +73,6 @@ void BM_StepVersusContacts(benchmark::State& state) {
   for (auto _ : state) w.step();
   state.counters["contacts"] = w.contactCount();
 }
-BENCHMARK(BM_StepVersusContacts)
-    ->ArgsProduct({{1, 5, 10, 20, 40}, {0, 1}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepVersusContacts)->ArgsProduct({{1, 5, 10, 20, 40}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -44,9 +44,9 @@ class Evaluator {
       try {
         const Eigen::VectorXd p = trial_(points[i], c);
         if (p.size() != target_.size())
-          throw internalError("performance",
-                           "trial returned " + std::to_string(p.size()) +
-                               " indices, the target has " + std::to_string(target_.size()));
+          throw internalError("performance", "trial returned " + std::to_string(p.size()) +
+                                                 " indices, the target has " +
+                                                 std::to_string(target_.size()));
         if (p.allFinite()) {
           vectors[i] = (target_ - p).cwiseQuotient(scales_);
           errors[i] = vectors[i].norm();
@@ -149,8 +149,7 @@ BaselineResult evolutionStrategy(const Eigen::VectorXd& r0, const Eigen::VectorX
     const auto errors = ev.evaluate(generation, points);
     std::vector<int> order(o.lambda);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return errors[a] < errors[b]; });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return errors[a] < errors[b]; });
     if (!std::isfinite(errors[order[0]])) continue;  // a whole generation failed: resample
     Eigen::VectorXd next = Eigen::VectorXd::Zero(n);
     double log_sigma = 0.0;

@@ -15,11 +15,10 @@ void validateActivation(const Activation& a, const std::string& behaviour) {
     throw internalError(field, "start time or timing coefficient is not finite");
   if (!(a.phase_duration > 0.0)) throw internalError(field, "phase duration must be positive");
   if (!(a.windowEnd() > a.windowStart()))
-    throw internalError(field,
-                     "timing coefficients collapse the window (start shift " +
-                         std::to_string(a.shift.start) + " s, end shift " +
-                         std::to_string(a.shift.end) + " s, duration " +
-                         std::to_string(a.phase_duration) + " s)");
+    throw internalError(field, "timing coefficients collapse the window (start shift " +
+                                   std::to_string(a.shift.start) + " s, end shift " +
+                                   std::to_string(a.shift.end) + " s, duration " +
+                                   std::to_string(a.phase_duration) + " s)");
 }
 
 Setpoint shapePrimitive(const CubicSpline& primitive, const Activation& a, double t) {
@@ -39,10 +38,14 @@ Setpoint shapePrimitive(const CubicSpline& primitive, const Activation& a, doubl
 
 const char* toString(BehaviourStatus status) {
   switch (status) {
-    case BehaviourStatus::Idle: return "idle";
-    case BehaviourStatus::Running: return "running";
-    case BehaviourStatus::Finished: return "finished";
-    case BehaviourStatus::Halted: return "halted";
+    case BehaviourStatus::Idle:
+      return "idle";
+    case BehaviourStatus::Running:
+      return "running";
+    case BehaviourStatus::Finished:
+      return "finished";
+    case BehaviourStatus::Halted:
+      return "halted";
   }
   return "unknown";
 }
@@ -63,11 +66,10 @@ void Behaviour::halt(double t) {
 
 void BehaviourController::addPrimitive(int actuator, CubicSpline primitive) {
   if (actuator < 0)
-    throw internalError("behaviour " + name(),
-                     "negative actuator index " + std::to_string(actuator));
+    throw internalError("behaviour " + name(), "negative actuator index " + std::to_string(actuator));
   if (drives(actuator))
     throw internalError("behaviour " + name(),
-                     "actuator " + std::to_string(actuator) + " has two primitives");
+                        "actuator " + std::to_string(actuator) + " has two primitives");
   primitives_.push_back({actuator, std::move(primitive)});
   setpoints_.emplace_back();
 }

@@ -21,15 +21,13 @@ BehaviourController& BehaviourCoordinator::drive(std::unique_ptr<BehaviourContro
     throw internalError(field, "behaviour '" + behaviour->name() + "' added twice");
   for (const auto& p : behaviour->primitives()) {
     if (p.actuator >= actuator_count_)
-      throw internalError(field,
-                       "behaviour '" + behaviour->name() + "' drives actuator " +
-                           std::to_string(p.actuator) + " of only " +
-                           std::to_string(actuator_count_));
+      throw internalError(field, "behaviour '" + behaviour->name() + "' drives actuator " +
+                                     std::to_string(p.actuator) + " of only " +
+                                     std::to_string(actuator_count_));
     for (const auto& other : links_)
       if (other.behaviour && other.behaviour->drives(p.actuator))
-        throw internalError(field,
-                         "behaviours '" + other.name + "' and '" + behaviour->name() +
-                             "' both drive actuator " + std::to_string(p.actuator));
+        throw internalError(field, "behaviours '" + other.name + "' and '" + behaviour->name() +
+                                       "' both drive actuator " + std::to_string(p.actuator));
   }
   Link l;
   l.name = behaviour->name();
@@ -59,8 +57,7 @@ const BehaviourCoordinator::Link& BehaviourCoordinator::link(const std::string& 
 
 void BehaviourCoordinator::setActivation(const std::string& behaviour, double r) {
   if (!std::isfinite(r))
-    throw internalError("coordinator " + name_ + ": " + behaviour,
-                     "activation coefficient is not finite");
+    throw internalError("coordinator " + name_ + ": " + behaviour, "activation coefficient is not finite");
   link(behaviour).r = r;
 }
 
@@ -72,7 +69,7 @@ void BehaviourCoordinator::setTiming(const std::string& behaviour, const TimingS
   Link& l = link(behaviour);
   if (!l.behaviour)
     throw internalError("coordinator " + name_ + ": " + behaviour,
-                     "timing applies only to behaviours this coordinator drives");
+                        "timing applies only to behaviours this coordinator drives");
   Activation probe;
   probe.phase_duration = duration_;
   probe.shift = shift;
@@ -117,9 +114,9 @@ BehaviourController* BehaviourCoordinator::find(const std::string& behaviour) co
 void applyCoefficients(BehaviourCoordinator& coordinator, const std::vector<CoefficientRef>& refs,
                        const Eigen::VectorXd& values) {
   if (static_cast<std::size_t>(values.size()) != refs.size())
-    throw internalError("coordinator " + coordinator.name(),
-                     std::to_string(values.size()) + " coefficients for " +
-                         std::to_string(refs.size()) + " entries");
+    throw internalError(
+        "coordinator " + coordinator.name(),
+        std::to_string(values.size()) + " coefficients for " + std::to_string(refs.size()) + " entries");
   for (std::size_t i = 0; i < refs.size(); ++i) {
     if (refs[i].kind == CoefficientRef::Kind::Activation)
       coordinator.setActivation(refs[i].behaviour, values[i]);

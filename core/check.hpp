@@ -12,14 +12,12 @@ namespace mloco::core {
 /// core::Error(Internal) reading "internal error: FIELD: REASON".
 Error internalError(const std::string& field, const std::string& reason);
 
-[[noreturn]] void failedCheck(const char* condition, const char* file, int line,
-                              const std::string& message);
+[[noreturn]] void failedCheck(const char* condition, const char* file, int line, const std::string& message);
 
 }  // namespace mloco::core
 
 /// Throws core::Error(Internal) unless `condition` holds; `message` says what the caller got wrong.
-#define MLOCO_DEMAND(condition, message)                                         \
-  do {                                                                           \
-    if (!(condition)) ::mloco::core::failedCheck(#condition, __FILE__, __LINE__, \
-                                                 (message));                     \
+#define MLOCO_DEMAND(condition, message)                                                     \
+  do {                                                                                       \
+    if (!(condition)) ::mloco::core::failedCheck(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

@@ -14,19 +14,16 @@ void CubicSpline::validate(const std::vector<double>& t, const std::vector<doubl
                      "times and values differ in length (" + std::to_string(t.size()) + " vs " +
                          std::to_string(y.size()) + ")");
   if (t.size() < 2)
-    throw InputError(source, "knots",
-                     "a spline needs at least 2 knots, got " + std::to_string(t.size()));
+    throw InputError(source, "knots", "a spline needs at least 2 knots, got " + std::to_string(t.size()));
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i]) || !std::isfinite(y[i]))
       throw InputError(source, "knots", "knot " + std::to_string(i) + " is not finite");
     if (i > 0 && !(t[i] > t[i - 1]))
-      throw InputError(source, "knots",
-                       "knot times must increase strictly (knot " + std::to_string(i) + ")");
+      throw InputError(source, "knots", "knot times must increase strictly (knot " + std::to_string(i) + ")");
   }
 }
 
-CubicSpline CubicSpline::natural(std::vector<double> t, std::vector<double> y,
-                                 const std::string& source) {
+CubicSpline CubicSpline::natural(std::vector<double> t, std::vector<double> y, const std::string& source) {
   validate(t, y, source);
   auto m = solveMoments(t, y, false, 0.0, 0.0);
   return CubicSpline(std::move(t), std::move(y), std::move(m));
@@ -41,9 +38,8 @@ CubicSpline CubicSpline::clamped(std::vector<double> t, std::vector<double> y, d
   return CubicSpline(std::move(t), std::move(y), std::move(m));
 }
 
-std::vector<double> CubicSpline::solveMoments(const std::vector<double>& t,
-                                              const std::vector<double>& y, bool clamped,
-                                              double slope_start, double slope_end) {
+std::vector<double> CubicSpline::solveMoments(const std::vector<double>& t, const std::vector<double>& y,
+                                              bool clamped, double slope_start, double slope_end) {
   // Tridiagonal system a_i M_{i-1} + b_i M_i + c_i M_{i+1} = d_i for the knot moments M_i
   // (second derivatives), solved by the Thomas algorithm (diagonally dominant, no pivoting).
   const std::size_t n = t.size();
@@ -86,8 +82,8 @@ double CubicSpline::value(double t) const {
   if (t >= t_.back()) return y_.back();
   const std::size_t i = interval(t);
   const double h = t_[i + 1] - t_[i], a = t_[i + 1] - t, b = t - t_[i];
-  return (m_[i] * a * a * a + m_[i + 1] * b * b * b) / (6.0 * h) +
-         (y_[i] / h - m_[i] * h / 6.0) * a + (y_[i + 1] / h - m_[i + 1] * h / 6.0) * b;
+  return (m_[i] * a * a * a + m_[i + 1] * b * b * b) / (6.0 * h) + (y_[i] / h - m_[i] * h / 6.0) * a +
+         (y_[i + 1] / h - m_[i + 1] * h / 6.0) * b;
 }
 
 double CubicSpline::derivative(double t) const {

@@ -12,8 +12,7 @@ class CubicSpline {
  public:
   /// Natural spline: zero second derivative at both ends. Needs >= 2 knots with strictly
   /// increasing, finite times. `source` names the input in error messages (file or field).
-  static CubicSpline natural(std::vector<double> t, std::vector<double> y,
-                             const std::string& source = "");
+  static CubicSpline natural(std::vector<double> t, std::vector<double> y, const std::string& source = "");
   /// Clamped spline: first derivatives `slope_start`, `slope_end` [unit/s] at the ends.
   static CubicSpline clamped(std::vector<double> t, std::vector<double> y, double slope_start,
                              double slope_end, const std::string& source = "");
@@ -32,11 +31,9 @@ class CubicSpline {
  private:
   CubicSpline(std::vector<double> t, std::vector<double> y, std::vector<double> m)
       : t_(std::move(t)), y_(std::move(y)), m_(std::move(m)) {}
-  static std::vector<double> solveMoments(const std::vector<double>& t,
-                                          const std::vector<double>& y, bool clamped,
-                                          double slope_start, double slope_end);
-  static void validate(const std::vector<double>& t, const std::vector<double>& y,
-                       const std::string& source);
+  static std::vector<double> solveMoments(const std::vector<double>& t, const std::vector<double>& y,
+                                          bool clamped, double slope_start, double slope_end);
+  static void validate(const std::vector<double>& t, const std::vector<double>& y, const std::string& source);
   /// Index i of the interval [t_i, t_{i+1}] holding t (t inside the knot range).
   std::size_t interval(double t) const;
 

@@ -31,8 +31,7 @@ class Error : public std::runtime_error {
 /// An input file is missing or holds something invalid. what() reads "FILE: FIELD: REASON".
 class InputError : public Error {
  public:
-  InputError(std::string file, std::string field, std::string reason,
-             ExitCode code = ExitCode::BadInput)
+  InputError(std::string file, std::string field, std::string reason, ExitCode code = ExitCode::BadInput)
       : Error(code, compose(file, field, reason)),
         file_(std::move(file)),
         field_(std::move(field)),
@@ -43,8 +42,7 @@ class InputError : public Error {
   const std::string& reason() const { return reason_; }
 
  private:
-  static std::string compose(const std::string& file, const std::string& field,
-                             const std::string& reason) {
+  static std::string compose(const std::string& file, const std::string& field, const std::string& reason) {
     std::string out = file.empty() ? std::string("<input>") : file;
     if (!field.empty()) out += ": " + field;
     return out + ": " + reason;

@@ -15,12 +15,10 @@ HierarchicalController::HierarchicalController(Eigen::VectorXd initial)
     : desired_position_(std::move(initial)),
       desired_velocity_(Eigen::VectorXd::Zero(desired_position_.size())),
       last_time_(-std::numeric_limits<double>::infinity()) {
-  if (!desired_position_.allFinite())
-    throw internalError("initial desired positions", "not finite");
+  if (!desired_position_.allFinite()) throw internalError("initial desired positions", "not finite");
 }
 
-BehaviourCoordinator& HierarchicalController::addCoordinator(const std::string& name,
-                                                             double duration) {
+BehaviourCoordinator& HierarchicalController::addCoordinator(const std::string& name, double duration) {
   for (const auto& p : phases_)
     if (p.coordinator->name() == name) throw internalError("coordinator " + name, "added twice");
   Phase p;
@@ -63,12 +61,11 @@ void HierarchicalController::checkNames() const {
     for (const auto& m : p.coordinator->modulated())
       if (!driven.count(m))
         throw internalError("coordinator " + p.coordinator->name(),
-                         "modulates '" + m + "', which no coordinator drives");
+                            "modulates '" + m + "', which no coordinator drives");
 }
 
 void HierarchicalController::startCoordinator(const std::string& name, double t_start) {
-  if (!std::isfinite(t_start))
-    throw internalError("coordinator " + name, "start time is not finite");
+  if (!std::isfinite(t_start)) throw internalError("coordinator " + name, "start time is not finite");
   checkNames();
   Phase& p = phase(name);
   p.pending = true;
@@ -113,8 +110,7 @@ void HierarchicalController::activate(Phase& p, double t) {
       if (ob->status() != BehaviourStatus::Running) continue;
       bool shared = false;
       for (const auto& prim : ob->primitives())
-        for (const auto* b : p.coordinator->behaviours())
-          shared = shared || b->drives(prim.actuator);
+        for (const auto* b : p.coordinator->behaviours()) shared = shared || b->drives(prim.actuator);
       if (shared) ob->halt(t);
     }
   }

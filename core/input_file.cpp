@@ -44,13 +44,14 @@ std::string readInputFile(const std::string& path, std::uint64_t max_bytes, cons
   const Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY));
   if (fd.get() < 0) {
     const int e = errno;
-    throw InputError(path, "",
-                     e == ENOENT ? "file does not exist" : std::string("cannot be opened: ") + std::strerror(e),
-                     ExitCode::MissingFile);
+    throw InputError(
+        path, "", e == ENOENT ? "file does not exist" : std::string("cannot be opened: ") + std::strerror(e),
+        ExitCode::MissingFile);
   }
   struct stat st {};
   if (::fstat(fd.get(), &st) != 0)
-    throw InputError(path, "", std::string("cannot be examined: ") + std::strerror(errno), ExitCode::MissingFile);
+    throw InputError(path, "", std::string("cannot be examined: ") + std::strerror(errno),
+                     ExitCode::MissingFile);
   if (!S_ISREG(st.st_mode))
     throw InputError(path, "", "is " + kindOf(st.st_mode) + ", not a regular file", ExitCode::MissingFile);
   const auto tooLarge = [&](const std::string& size) {
@@ -72,7 +73,8 @@ std::string readInputFile(const std::string& path, std::uint64_t max_bytes, cons
       throw InputError(path, "", std::string("read error: ") + std::strerror(errno), ExitCode::MissingFile);
     }
     // A file in /proc reports size 0 and may be longer; one that grows while read is cut here.
-    if (bytes.size() + static_cast<std::size_t>(n) > max_bytes) throw tooLarge("more than " + std::to_string(max_bytes));
+    if (bytes.size() + static_cast<std::size_t>(n) > max_bytes)
+      throw tooLarge("more than " + std::to_string(max_bytes));
     bytes.append(buffer, static_cast<std::size_t>(n));
   }
   return bytes;

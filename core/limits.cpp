@@ -22,8 +22,7 @@ Limits& limits() {
 }
 
 void requireWithinBudget(std::uint64_t value, std::uint64_t budget, const std::string& what,
-                         const std::string& option, const std::string& source,
-                         const std::string& field) {
+                         const std::string& option, const std::string& source, const std::string& field) {
   if (value <= budget) return;
   throw InputError(source, field,
                    std::to_string(value) + " " + what + " exceed the budget of " + std::to_string(budget) +
@@ -38,10 +37,9 @@ void requireStepBudget(double duration, double timestep, const std::string& sour
   const double steps = std::ceil(duration / timestep);
   if (!(steps <= static_cast<double>(limits().steps)))
     throw InputError(source, "timestep",
-                     "an episode of " + number(duration) + " s at a timestep of " +
-                         number(timestep) + " s needs " + number(steps) +
-                         " steps, more than the budget of " + std::to_string(limits().steps) +
-                         " (raise it with `mloco --limit-steps N ...`)");
+                     "an episode of " + number(duration) + " s at a timestep of " + number(timestep) +
+                         " s needs " + number(steps) + " steps, more than the budget of " +
+                         std::to_string(limits().steps) + " (raise it with `mloco --limit-steps N ...`)");
 }
 
 }  // namespace mloco::core

@@ -28,8 +28,7 @@ Limits& limits();
 /// Throws InputError(source, field, "... exceeds the budget ...", BadInput) if `value` > `budget`;
 /// `what` names the counted thing ("links", "branches"), `option` the override ("--limit-links").
 void requireWithinBudget(std::uint64_t value, std::uint64_t budget, const std::string& what,
-                         const std::string& option, const std::string& source,
-                         const std::string& field);
+                         const std::string& option, const std::string& source, const std::string& field);
 
 /// The step budget: refuses an episode of `duration` [s] at `timestep` [s] beyond limits().steps
 /// (or with a non-finite or non-positive ratio), naming `source`.

@@ -15,22 +15,32 @@ namespace mloco::core {
 
 const char* toString(TrialKind kind) {
   switch (kind) {
-    case TrialKind::Base: return "base";
-    case TrialKind::Perturbation: return "perturbation";
-    case TrialKind::Broyden: return "broyden";
+    case TrialKind::Base:
+      return "base";
+    case TrialKind::Perturbation:
+      return "perturbation";
+    case TrialKind::Broyden:
+      return "broyden";
   }
   return "unknown";
 }
 
 const char* toString(LearningStatus status) {
   switch (status) {
-    case LearningStatus::Converged: return "converged";
-    case LearningStatus::MaxSteps: return "max-steps";
-    case LearningStatus::BaseTrialFailed: return "base-trial-failed";
-    case LearningStatus::PerturbationFailed: return "perturbation-failed";
-    case LearningStatus::NoSensitivity: return "no-sensitivity";
-    case LearningStatus::SingularExploration: return "singular-exploration";
-    case LearningStatus::Stalled: return "stalled";
+    case LearningStatus::Converged:
+      return "converged";
+    case LearningStatus::MaxSteps:
+      return "max-steps";
+    case LearningStatus::BaseTrialFailed:
+      return "base-trial-failed";
+    case LearningStatus::PerturbationFailed:
+      return "perturbation-failed";
+    case LearningStatus::NoSensitivity:
+      return "no-sensitivity";
+    case LearningStatus::SingularExploration:
+      return "singular-exploration";
+    case LearningStatus::Stalled:
+      return "stalled";
   }
   return "unknown";
 }
@@ -103,9 +113,8 @@ void Run::runTrials(std::vector<TrialRecord>& trials) {
     try {
       Eigen::VectorXd p = trial_(t.r, t.context);
       if (p.size() != m)
-        throw internalError("performance",
-                         "trial returned " + std::to_string(p.size()) +
-                             " indices, the target has " + std::to_string(m));
+        throw internalError("performance", "trial returned " + std::to_string(p.size()) +
+                                               " indices, the target has " + std::to_string(m));
       if (!p.allFinite()) {
         t.failed = true;
         t.failure = "non-finite performance";
@@ -150,8 +159,8 @@ bool Run::explore(StepRecord& rec, std::vector<TrialRecord> pert, LearningResult
     rj[j] -= (t.r[j] - rec.r[j]);
     const bool inside =
         !(o_.lower.size() && rj[j] < o_.lower[j]) && !(o_.upper.size() && rj[j] > o_.upper[j]);
-    rec.messages.push_back("perturbation of coefficient " + std::to_string(j) + " failed (" +
-                           t.failure + ")" + (inside ? ": retrying the other direction" : ""));
+    rec.messages.push_back("perturbation of coefficient " + std::to_string(j) + " failed (" + t.failure +
+                           ")" + (inside ? ": retrying the other direction" : ""));
     if (!inside) return fail(result, LearningStatus::PerturbationFailed, rec.messages.back());
     retries.push_back(makeTrial(rec.step, TrialKind::Perturbation, j, rj));
   }
@@ -173,8 +182,7 @@ bool Run::explore(StepRecord& rec, std::vector<TrialRecord> pert, LearningResult
   return buildModel(rec, pert, result);
 }
 
-bool Run::buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert,
-                     LearningResult& result) {
+bool Run::buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert, LearningResult& result) {
   const auto n = rec.r.size(), m = rec.p.size();
   if (o_.model == GradientModel::Paper) {
     // Eq. (7)-(9): columns are the trials; W = P R^-1.
@@ -211,8 +219,7 @@ void Run::broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p) {
     if (r.squaredNorm() > 0.0) model_ += (p - model_ * r) * r.transpose() / r.squaredNorm();
   } else {
     const Eigen::VectorXd dr = r - model_r_;
-    if (dr.squaredNorm() > 0.0)
-      model_ += ((p - model_p_) - model_ * dr) * dr.transpose() / dr.squaredNorm();
+    if (dr.squaredNorm() > 0.0) model_ += ((p - model_p_) - model_ * dr) * dr.transpose() / dr.squaredNorm();
   }
   model_r_ = r;
   model_p_ = p;
@@ -236,22 +243,20 @@ bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
     const double lambda = smax * smax / o_.max_condition;
     for (int i = 0; i < sigma.size(); ++i) gain[i] = sigma[i] / (sigma[i] * sigma[i] + lambda);
     rec.damped = true;
-    rec.messages.push_back(format(
-        "gradient matrix ill-conditioned (condition %.3g > %.3g): damped least-squares step, "
-        "lambda %.3g",
-        rec.condition, o_.max_condition, lambda));
+    rec.messages.push_back(
+        format("gradient matrix ill-conditioned (condition %.3g > %.3g): damped least-squares step, "
+               "lambda %.3g",
+               rec.condition, o_.max_condition, lambda));
   } else {
     gain = sigma.cwiseInverse();  // eq. (10): Delta r = W^-1 e
   }
-  Eigen::VectorXd dr =
-      svd.matrixV() * (gain.asDiagonal() * (svd.matrixU().transpose() * rec.scaled_error));
+  Eigen::VectorXd dr = svd.matrixV() * (gain.asDiagonal() * (svd.matrixU().transpose() * rec.scaled_error));
   const double largest = dr.cwiseAbs().maxCoeff();
   if (radius > 0.0 && largest > radius) {
     dr *= radius / largest;
     rec.clipped = true;
     rec.messages.push_back(
-        format("step shortened to the trust region (largest component %.3g > %.3g)", largest,
-               radius));
+        format("step shortened to the trust region (largest component %.3g > %.3g)", largest, radius));
   }
   Eigen::VectorXd next = rec.r + dr;  // eq. (11)
   for (int j = 0; j < next.size(); ++j) {
@@ -265,8 +270,7 @@ bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
   }
   rec.delta_r = next - rec.r;
   if (!(rec.delta_r.cwiseAbs().maxCoeff() > 0.0))
-    return fail(result, LearningStatus::Stalled,
-                "the bounds on the coefficients leave no room for the step");
+    return fail(result, LearningStatus::Stalled, "the bounds on the coefficients leave no room for the step");
   return true;
 }
 
@@ -350,9 +354,9 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
     };
     if (rec.error_norm < o_.tolerance) {
       close();
-      finish(result, LearningStatus::Converged,
-             format("converged after %.0f steps, %.0f trials (error %.3g)", step, next_trial_,
-                    rec.error_norm));
+      finish(
+          result, LearningStatus::Converged,
+          format("converged after %.0f steps, %.0f trials (error %.3g)", step, next_trial_, rec.error_norm));
       break;
     }
     if (step >= o_.max_steps) {
@@ -364,8 +368,8 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
     bool ok = true;
     if (explore_now || rec.error_norm >= last_error) {
       if (!explore_now)
-        rec.messages.push_back(format("error did not decrease (%.3g -> %.3g): re-exploring",
-                                      last_error, rec.error_norm));
+        rec.messages.push_back(
+            format("error did not decrease (%.3g -> %.3g): re-exploring", last_error, rec.error_norm));
       std::vector<TrialRecord> pert = perturbations(step, r);  // independent: in parallel
       runTrials(pert);
       rec.trials.insert(rec.trials.end(), pert.begin(), pert.end());
@@ -409,8 +413,7 @@ NewtonRaphsonLearner::NewtonRaphsonLearner(LearnerOptions options) : options_(st
 }
 
 LearningResult NewtonRaphsonLearner::learn(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
-                                           const TrialFunction& trial,
-                                           const TrialProgress& progress) const {
+                                           const TrialFunction& trial, const TrialProgress& progress) const {
   const auto& o = options_;
   auto bad = [](const std::string& field, const std::string& reason) {
     throw internalError(std::string(kField) + "." + field, reason);

@@ -72,9 +72,9 @@ struct StepRecord {
 };
 
 enum class LearningStatus {
-  Converged,        ///< |scaled error| < tolerance
-  MaxSteps,         ///< max_steps updates without converging
-  BaseTrialFailed,  ///< the trial at the current coefficients failed and backtracking did not help
+  Converged,            ///< |scaled error| < tolerance
+  MaxSteps,             ///< max_steps updates without converging
+  BaseTrialFailed,      ///< the trial at the current coefficients failed and backtracking did not help
   PerturbationFailed,   ///< a perturbed trial failed in both directions
   NoSensitivity,        ///< the performance does not respond to any coefficient (W = 0)
   SingularExploration,  ///< Paper model: R is singular (last coefficient zero)
@@ -111,7 +111,7 @@ struct LearnerOptions {
   /// halved (up to max_backtracks times) instead of accepted, so the error never rises while a
   /// shorter step may still help.
   bool backtrack_on_increase = false;
-  int jobs = 1;                  ///< worker threads for the trials of a step
+  int jobs = 1;  ///< worker threads for the trials of a step
 };
 
 class NewtonRaphsonLearner {
@@ -123,8 +123,8 @@ class NewtonRaphsonLearner {
   /// Learns from r0 toward the target p*; throws InputError for inconsistent sizes or a trial
   /// returning the wrong number of indices. Exceptions other than TrialFailed from the callback
   /// propagate once the running trials have finished.
-  LearningResult learn(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
-                       const TrialFunction& trial, const TrialProgress& progress = {}) const;
+  LearningResult learn(const Eigen::VectorXd& r0, const Eigen::VectorXd& target, const TrialFunction& trial,
+                       const TrialProgress& progress = {}) const;
 
  private:
   LearnerOptions options_;

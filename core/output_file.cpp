@@ -25,7 +25,9 @@ namespace fs = std::filesystem;
   throw InputError(path, field, reason, ExitCode::BadInput);
 }
 
-std::string errnoText(int e) { return std::strerror(e); }
+std::string errnoText(int e) {
+  return std::strerror(e);
+}
 
 std::string kindOf(mode_t mode) {
   if (S_ISDIR(mode)) return "a directory";
@@ -88,8 +90,9 @@ Target resolveTarget(const std::string& path, const std::string& field) {
     struct stat st {};
     if (::stat(resolved, &st) != 0) fail(path, field, "is a dangling symbolic link");
     if (!S_ISREG(st.st_mode))
-      fail(path, field, std::string("is a symbolic link to ") + resolved + ", which is " + kindOf(st.st_mode) +
-                            "; only regular files are replaced");
+      fail(path, field,
+           std::string("is a symbolic link to ") + resolved + ", which is " + kindOf(st.st_mode) +
+               "; only regular files are replaced");
     t.path = resolved;
     t.exists = true;
     t.st = st;
@@ -134,7 +137,8 @@ int createTemporary(const std::string& dir, const std::string& name, std::string
 }
 
 bool sameFile(const std::string& a, const std::string& b) {
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
@@ -153,8 +157,10 @@ void checkTarget(const std::string& path, const std::vector<std::string>& inputs
                  bool probe) {
   const Target t = resolveTarget(path, field);
   for (const auto& input : inputs)
-    if (!input.empty() && (sameFile(path, input) || fs::path(path).lexically_normal() == fs::path(input).lexically_normal()))
-      fail(path, field, "is also an input of this command (" + input + "); writing it would destroy that input");
+    if (!input.empty() &&
+        (sameFile(path, input) || fs::path(path).lexically_normal() == fs::path(input).lexically_normal()))
+      fail(path, field,
+           "is also an input of this command (" + input + "); writing it would destroy that input");
   if (probe) probeDirectory(t.dir, path, field);
 }
 
@@ -202,7 +208,8 @@ void writeOutputFile(const std::string& path, const std::string& bytes) {
   }
 }
 
-void checkOutputFile(const std::string& path, const std::vector<std::string>& inputs, const std::string& field) {
+void checkOutputFile(const std::string& path, const std::vector<std::string>& inputs,
+                     const std::string& field) {
   checkTarget(path, inputs, field, true);
 }
 
@@ -212,7 +219,8 @@ void checkOutputDirectory(const std::string& dir, const std::vector<std::string>
   struct stat st {};
   if (::stat(dir.c_str(), &st) == 0) {
     if (!S_ISDIR(st.st_mode)) fail(dir, field, "is " + kindOf(st.st_mode) + ", not a directory");
-    if (pseudoFileSystem(dir)) fail(dir, field, "lies on a kernel pseudo file system (such as /proc or /sys)");
+    if (pseudoFileSystem(dir))
+      fail(dir, field, "lies on a kernel pseudo file system (such as /proc or /sys)");
     probeDirectory(dir, dir, field);
     for (const auto& name : names) checkTarget((fs::path(dir) / name).string(), inputs, field, false);
     return;
@@ -229,7 +237,8 @@ void checkOutputDirectory(const std::string& dir, const std::vector<std::string>
       fail(dir, field, "cannot examine " + ancestor.string() + ": " + errnoText(errno));
     }
     if (!S_ISDIR(ast.st_mode))
-      fail(dir, field, ancestor.string() + " is " + kindOf(ast.st_mode) + ", so the directory cannot be created");
+      fail(dir, field,
+           ancestor.string() + " is " + kindOf(ast.st_mode) + ", so the directory cannot be created");
     if (pseudoFileSystem(ancestor.string()))
       fail(dir, field, "lies on a kernel pseudo file system (such as /proc or /sys)");
     probeDirectory(ancestor.string(), dir, field);

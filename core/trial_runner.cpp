@@ -63,7 +63,8 @@ bool unframe(const std::string& bytes, std::vector<double>& values, std::string&
   std::int64_t n = 0;
   if (bytes.size() < sizeof n) return false;
   std::memcpy(&n, bytes.data(), sizeof n);
-  const std::size_t body = n >= 0 ? static_cast<std::size_t>(n) * sizeof(double) : static_cast<std::size_t>(-n - 1);
+  const std::size_t body =
+      n >= 0 ? static_cast<std::size_t>(n) * sizeof(double) : static_cast<std::size_t>(-n - 1);
   if (bytes.size() != sizeof n + body) return false;
   if (n >= 0) {
     values.resize(static_cast<std::size_t>(n));
@@ -126,8 +127,10 @@ std::string readToEnd(int fd) {
           ::_exit(0);
         }
         ::close(pipe_fds[1]);
-        if (pid < 0) ::close(pipe_fds[0]);
-        else children.push_back({pid, id, pipe_fds[0], {}});
+        if (pid < 0)
+          ::close(pipe_fds[0]);
+        else
+          children.push_back({pid, id, pipe_fds[0], {}});
       }
     }
     for (std::size_t c = 0; c < children.size(); ++k) {

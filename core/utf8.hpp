@@ -10,6 +10,8 @@ namespace mloco::core {
 /// surrogates and code points above U+10FFFF are ill-formed), or std::string::npos if `text` is valid.
 std::size_t invalidUtf8Offset(const std::string& text);
 
-inline bool isValidUtf8(const std::string& text) { return invalidUtf8Offset(text) == std::string::npos; }
+inline bool isValidUtf8(const std::string& text) {
+  return invalidUtf8Offset(text) == std::string::npos;
+}
 
 }  // namespace mloco::core

@@ -54,8 +54,8 @@ YamlNode YamlNode::parse(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     std::string reason = "YAML syntax error";
     if (!e.mark.is_null())
-      reason += " at line " + std::to_string(e.mark.line + 1) + ", column " +
-                std::to_string(e.mark.column + 1);
+      reason +=
+          " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
     throw InputError(source, "", reason + ": " + e.msg);
   }
 }
@@ -67,8 +67,7 @@ int YamlNode::line() const {
 
 void YamlNode::fail(const std::string& reason) const {
   const int at_line = line();
-  throw InputError(source_, path_,
-                   at_line > 0 ? reason + " (line " + std::to_string(at_line) + ")" : reason);
+  throw InputError(source_, path_, at_line > 0 ? reason + " (line " + std::to_string(at_line) + ")" : reason);
 }
 
 YamlNode YamlNode::child(const YAML::Node& node, const std::string& path) const {
@@ -100,9 +99,9 @@ YamlNode YamlNode::at(const std::string& key) const {
     // The missing field is the path in the message; the line is that of the enclosing map.
     const int at_line = line();
     throw InputError(source_, childPath(key),
-                     at_line > 0 ? "missing required field (in the map at line " +
-                                       std::to_string(at_line) + ")"
-                                 : "missing required field");
+                     at_line > 0
+                         ? "missing required field (in the map at line " + std::to_string(at_line) + ")"
+                         : "missing required field");
   }
   return child(value, childPath(key));
 }
@@ -151,8 +150,7 @@ double YamlNode::asNumber() const {
   const auto [end, ec] = std::from_chars(first, last, value);
   if (ec == std::errc::result_out_of_range && end == last)
     fail("expected a finite number, got '" + text + "' (out of range)");
-  if (ec != std::errc() || end != last || first == last)
-    fail("expected a number, got '" + text + "'");
+  if (ec != std::errc() || end != last || first == last) fail("expected a number, got '" + text + "'");
   if (!std::isfinite(value)) fail("expected a finite number, got '" + text + "'");
   return value;
 }
@@ -178,8 +176,7 @@ long YamlNode::asInteger() const {
   long value = 0;
   const auto [end, ec] = std::from_chars(first, last, value);
   if (ec == std::errc::result_out_of_range) fail("integer out of range: '" + text + "'");
-  if (ec != std::errc() || end != last || first == last)
-    fail("expected an integer, got '" + text + "'");
+  if (ec != std::errc() || end != last || first == last) fail("expected an integer, got '" + text + "'");
   return value;
 }
 

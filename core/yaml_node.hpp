@@ -4,8 +4,8 @@
 // names the file, the field and the reason. Numbers must be finite (.nan/.inf are refused), unknown keys
 // are refused with a spelling suggestion, and where yaml-cpp knows it the reason ends with the line
 // (" (line 12)", 1-based).
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include <initializer_list>
 #include <optional>

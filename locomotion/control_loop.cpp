@@ -32,8 +32,8 @@ void ControlLoop::record(world::Recorder& recorder) {
 }
 
 void ControlLoop::switchTo(ModeController& mode) {
-  MLOCO_DEMAND(mode.lifecycle() == ModeLifecycle::Inactive, "switch to mode '" + mode.name() +
-                                                                "', which is not configured and inactive");
+  MLOCO_DEMAND(mode.lifecycle() == ModeLifecycle::Inactive,
+               "switch to mode '" + mode.name() + "', which is not configured and inactive");
   pending_ = &mode;
   pending_handover_given_ = false;
 }

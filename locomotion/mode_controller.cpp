@@ -103,12 +103,12 @@ const ModeResult& ModeController::update(const ControlInput& input, ControlOutpu
   MLOCO_DEMAND(out.q_des.size() == dof && out.qd_des.size() == dof && out.tau_ff.size() == dof &&
                    out.gain_scale.size() == dof,
                "mode '" + name_ + "' resized its output");
-  const bool finite = out.q_des.allFinite() && out.qd_des.allFinite() && out.tau_ff.allFinite() &&
-                      out.gain_scale.allFinite();
+  const bool finite =
+      out.q_des.allFinite() && out.qd_des.allFinite() && out.tau_ff.allFinite() && out.gain_scale.allFinite();
   if (!finite) {
-    result_ = ModeResult::failed(FailureReason::Diverged,
-                                 "mode '" + name_ + "' commanded a non-finite value at t = " +
-                                     std::to_string(input.t) + " s");
+    result_ = ModeResult::failed(
+        FailureReason::Diverged,
+        "mode '" + name_ + "' commanded a non-finite value at t = " + std::to_string(input.t) + " s");
     out.q_des = last_.q_des;
     out.qd_des.setZero();
     out.tau_ff.setZero();

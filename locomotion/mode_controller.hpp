@@ -38,7 +38,9 @@ struct ModeResult {
   std::string message;  ///< why it succeeded or failed
 
   static ModeResult running() { return {}; }
-  static ModeResult succeeded(std::string why) { return {ModeStatus::Succeeded, FailureReason::None, std::move(why)}; }
+  static ModeResult succeeded(std::string why) {
+    return {ModeStatus::Succeeded, FailureReason::None, std::move(why)};
+  }
   static ModeResult failed(FailureReason reason, std::string why) {
     return {ModeStatus::Failed, reason, std::move(why)};
   }

@@ -16,10 +16,10 @@ namespace mloco::locomotion {
 struct ModeGoal {
   const robots::RobotModel* model = nullptr;
   const world::WorldSpec* world = nullptr;
-  std::vector<int> branches;   ///< branch modes: world branch indices to visit, the held one first
+  std::vector<int> branches;  ///< branch modes: world branch indices to visit, the held one first
   robots::Side first_free = robots::Side::Left;  ///< branch modes: the hand that reaches first
-  std::string posture = "stand";  ///< hold: the named posture of the robot's semantics
-  std::string style;              ///< a mode's variant ("overhand", "sidehand"); "" = its default
+  std::string posture = "stand";                 ///< hold: the named posture of the robot's semantics
+  std::string style;  ///< a mode's variant ("overhand", "sidehand"); "" = its default
 };
 
 class ModeRegistry {

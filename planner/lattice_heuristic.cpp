@@ -24,7 +24,9 @@ float roundDown(double x) {
   return double(f) > x ? std::nextafter(f, -kInfF) : f;
 }
 
-double headingOf(const Eigen::Vector2d& d) { return d.norm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0; }
+double headingOf(const Eigen::Vector2d& d) {
+  return d.norm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
+}
 
 // Headings a lattice move along `d` may have: its direction, or any of the eight without one.
 std::vector<double> headingsOf(const Eigen::Vector2d& d) {
@@ -255,7 +257,8 @@ bool LatticeHeuristic::compute(int goal_cell, int start_cell, const std::functio
           if (cost[k] != kNoStep) relax(y + offset[k], double(d) + cost[k] * step_unit_);
         if (has_grasp_[y]) {
           auto it = std::lower_bound(cell_grasps_.begin(), cell_grasps_.end(), std::make_pair(y, 0));
-          for (; it != cell_grasps_.end() && it->first == y; ++it) relax(it->second, double(d) + off_cost_[it->second - cells_]);
+          for (; it != cell_grasps_.end() && it->first == y; ++it)
+            relax(it->second, double(d) + off_cost_[it->second - cells_]);
         }
       } else {
         const int g = y - cells_;

@@ -55,17 +55,20 @@ class LatticeHeuristic {
   double bucket_ = 1.0;  ///< bucket width [s]: the cheapest step between cells
   double inv_bucket_ = 1.0;
   double step_unit_ = 1.0;  ///< [s] per unit of step_cost_
-  std::vector<std::uint16_t> step_cost_;  ///< per cell x 8 neighbours: cheapest lattice step, rounded down; 0xffff: none
-  std::vector<int> grasp_base_;     ///< first grasp index of each branch mode slot
-  std::vector<int> grasp_cell_;     ///< per grasp: the cell the lattice can get on at it from, else -1
-  std::vector<double> on_cost_;     ///< per grasp: cheapest lattice edge from that cell onto it [s] (inf: none)
-  std::vector<double> off_cost_;    ///< per grasp: cheapest lattice edge off it to the cell below [s] (inf: none)
-  std::vector<std::vector<std::pair<int, double>>> grasp_links_;  ///< per grasp: (other grasp's node, time [s])
-  std::vector<std::uint8_t> has_grasp_;          ///< per cell: some grasp can be left to it
+  std::vector<std::uint16_t>
+      step_cost_;  ///< per cell x 8 neighbours: cheapest lattice step, rounded down; 0xffff: none
+  std::vector<int> grasp_base_;  ///< first grasp index of each branch mode slot
+  std::vector<int> grasp_cell_;  ///< per grasp: the cell the lattice can get on at it from, else -1
+  std::vector<double> on_cost_;  ///< per grasp: cheapest lattice edge from that cell onto it [s] (inf: none)
+  std::vector<double>
+      off_cost_;  ///< per grasp: cheapest lattice edge off it to the cell below [s] (inf: none)
+  std::vector<std::vector<std::pair<int, double>>>
+      grasp_links_;                               ///< per grasp: (other grasp's node, time [s])
+  std::vector<std::uint8_t> has_grasp_;           ///< per cell: some grasp can be left to it
   std::vector<std::pair<int, int>> cell_grasps_;  ///< (cell, grasp node) of those, sorted by cell
 
   // Per query.
-  std::vector<float> dist_;  ///< [s], rounded down
+  std::vector<float> dist_;                                  ///< [s], rounded down
   std::vector<std::vector<std::pair<float, int>>> buckets_;  ///< a ring of (distance, node) buckets
   float frontier_ = std::numeric_limits<float>::infinity();
   std::size_t settled_ = 0;

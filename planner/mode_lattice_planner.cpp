@@ -29,7 +29,9 @@ int dirOf(double yaw) {
   return ((d % 8) + 8) % 8;
 }
 
-bool sameYaw(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)) < 1e-9; }
+bool sameYaw(double a, double b) {
+  return std::abs(std::remainder(a - b, 2.0 * M_PI)) < 1e-9;
+}
 
 // Open-list entry: lowest f first; among equal f the one nearer the goal (lower h), so that with a
 // tight heuristic the search runs down one of the many equally fast lattice routes; then node index.
@@ -95,10 +97,13 @@ double ModeLattice::heuristicAt(int node) const {
   const int dx = std::abs(cell % map_.sizeX() - goal_x_);
   const int dy = std::abs(cell / map_.sizeX() - goal_y_);
   // A relative 1e-12 down keeps rounding from lifting it above the lattice's own sums.
-  return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * (map_.resolution() * inv_top_speed_ * (1.0 - 1e-12));
+  return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) *
+         (map_.resolution() * inv_top_speed_ * (1.0 - 1e-12));
 }
 
-bool ModeLattice::headingFree(int node, int dir) const { return steps_[node] & (1u << (8 + dir % 4)); }
+bool ModeLattice::headingFree(int node, int dir) const {
+  return steps_[node] & (1u << (8 + dir % 4));
+}
 
 Eigen::Vector2d ModeLattice::nodePosition(int node) const {
   if (node < int(ground_modes_.size()) * cells_) {
@@ -188,7 +193,8 @@ void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu)
     const int dx = std::abs(x - goal_x_), dy = std::abs(y - goal_y_);
     return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
   };
-  if (cell == q.goal_cell && q.goal_link[gi] < kInf) relax(q, q.goal_node, g_[u] + q.goal_link[gi], u, in_dir_[u]);
+  if (cell == q.goal_cell && q.goal_link[gi] < kInf)
+    relax(q, q.goal_node, g_[u] + q.goal_link[gi], u, in_dir_[u]);
   const unsigned steps = steps_[u];
   for (int d = 0; d < 8; ++d) {
     if (!(steps & (1u << d))) continue;
@@ -207,8 +213,9 @@ void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu)
     if (!t || cls < 0 || !t->on[cls] || stamp_[v] == q.closed || !headingFree(v, in_dir_[u])) continue;
     relax(q, v, g_[u] + t->time, u, in_dir_[u]);
   }
-  const auto grasps = std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
-                                       [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
+  const auto grasps =
+      std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
+                       [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
   for (auto g = grasps.first; g != grasps.second; ++g) {
     const int bi = (*g)[1];
     const int k = (*g)[2];
@@ -340,8 +347,10 @@ std::vector<PlanState> ModeLattice::statesOf(const std::vector<int>& nodes, cons
     const int mb = nodeMode(b);
     const Eigen::Vector2d pb = nodePosition(b);
     if (a < ground_nodes && b < ground_nodes) {
-      if (ma == mb) moveTo(pb, mb, b);
-      else push({states.back().x, states.back().y, states.back().yaw, mb}, b);
+      if (ma == mb)
+        moveTo(pb, mb, b);
+      else
+        push({states.back().x, states.back().y, states.back().yaw, mb}, b);
     } else if (a < ground_nodes) {
       moveTo(pb, ma, a);
       push({pb.x(), pb.y(), states.back().yaw, mb}, b);
@@ -423,7 +432,8 @@ ompl::base::PlannerStatus ModeLatticePlanner::solve(const ompl::base::PlannerTer
   const auto* goal = pdef_->getGoal()->as<ompl::base::GoalState>();
   const PlanState s = fromOmpl(start);
   const PlanState g = fromOmpl(goal->getState());
-  last_ = lattice_.search(s.position(), g.position(), [&ptc] { return ptc(); }, weight_);
+  last_ = lattice_.search(
+      s.position(), g.position(), [&ptc] { return ptc(); }, weight_);
   switch (last_.status) {
     case ModeLattice::Status::Found: {
       auto path = std::make_shared<ompl::geometric::PathGeometric>(toOmplPath(si_, last_.states));

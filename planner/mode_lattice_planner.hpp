@@ -27,8 +27,8 @@ class ModeLattice {
   enum class Status { Found, Unreachable, Timeout };
   struct Result {
     Status status = Status::Unreachable;
-    std::vector<PlanState> states;  ///< start .. goal, every motion valid, when Found
-    double cost = 0.0;              ///< [s]
+    std::vector<PlanState> states;      ///< start .. goal, every motion valid, when Found
+    double cost = 0.0;                  ///< [s]
     Eigen::Vector2d closest{0.0, 0.0};  ///< reached point nearest to the goal [m]
     double closest_distance = 0.0;      ///< [m]
     std::size_t expansions = 0;
@@ -51,7 +51,9 @@ class ModeLattice {
   Eigen::Vector2d nodePosition(int node) const;
   int nodeMode(int node) const;
   /// The heuristic's node for lattice node `node` (its cell, or its grasp point).
-  int heuristicNode(int node) const { return node < ground_nodes_ ? node % cells_ : node - ground_nodes_ + cells_; }
+  int heuristicNode(int node) const {
+    return node < ground_nodes_ ? node % cells_ : node - ground_nodes_ + cells_;
+  }
   /// One query's constants: the goal node, the stamps of this generation, the goal cell and links.
   struct Query {
     int goal_node = 0;
@@ -84,8 +86,8 @@ class ModeLattice {
   std::vector<std::uint16_t> steps_;  ///< per ground node: latticeSteps()
   std::vector<std::uint8_t> forbidden_;
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
-  std::vector<float> inv_speed_;  ///< per ground node, 1/speed [s/m]
-  std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
+  std::vector<float> inv_speed_;                   ///< per ground node, 1/speed [s/m]
+  std::vector<std::int8_t> class_;                 ///< terrain class code per cell, -1 unknown
   /// The tight heuristic, for maps with mode changes; null where a single ground mode and no branch
   /// mode make the lattice a plain 8-connected grid, whose octile distance / top speed is tight enough
   /// and needs no per-query search.
@@ -94,7 +96,7 @@ class ModeLattice {
   int goal_x_ = 0;              ///< goal cell of the current query (octile heuristic)
   int goal_y_ = 0;
   double heuristicAt(int node) const;
-  int heuristic_goal_ = -1;   ///< cells the heuristic was last computed for
+  int heuristic_goal_ = -1;  ///< cells the heuristic was last computed for
   int heuristic_start_ = -1;
   // Search state, kept between queries; a node's entries are current only where stamp_ says so
   // (2 x generation: reached, + 1: closed), so a query needs no clearing pass.
@@ -108,7 +110,9 @@ class ModeLattice {
     std::uint64_t key;
   };
   std::vector<OpenSlot> open_;  ///< the open list's heap, reused across queries
-  static bool openLater(const OpenSlot& a, const OpenSlot& b) { return a.f != b.f ? a.f > b.f : a.key > b.key; }
+  static bool openLater(const OpenSlot& a, const OpenSlot& b) {
+    return a.f != b.f ? a.f > b.f : a.key > b.key;
+  }
 };
 
 /// OMPL face of ModeLattice: reads start and goal from the problem definition, adds an exact solution

@@ -60,14 +60,17 @@ Footprint parseFootprint(const core::YamlNode& node) {
 }
 
 ModeModel parseMode(const core::YamlNode& node) {
-  node.allowKeys({"name", "kind", "footprint", "margin", "speed", "max_slope", "max_step", "branch_speed", "reach",
-                  "grasp_height", "grasp_spacing"});
+  node.allowKeys({"name", "kind", "footprint", "margin", "speed", "max_slope", "max_step", "branch_speed",
+                  "reach", "grasp_height", "grasp_spacing"});
   ModeModel m;
   m.name = node.at("name").asString();
   const std::string kind = node.at("kind").asString();
-  if (kind == "ground") m.kind = ModeModel::Kind::Ground;
-  else if (kind == "branch") m.kind = ModeModel::Kind::Branch;
-  else node.at("kind").fail("expected 'ground' or 'branch', found '" + kind + "'");
+  if (kind == "ground")
+    m.kind = ModeModel::Kind::Ground;
+  else if (kind == "branch")
+    m.kind = ModeModel::Kind::Branch;
+  else
+    node.at("kind").fail("expected 'ground' or 'branch', found '" + kind + "'");
   m.footprint = parseFootprint(node.at("footprint"));
   m.margin = ranged(node, "margin", node.nonNegative("margin", 0.05), 0.0, 10.0, "m");
   if (m.kind == ModeModel::Kind::Ground) {
@@ -85,8 +88,8 @@ ModeModel parseMode(const core::YamlNode& node) {
   } else {
     for (const char* key : {"speed", "max_slope", "max_step"})
       if (node.has(key)) node.at(key).fail("a branch mode has branch_speed and reach instead");
-    m.branch_speed =
-        checkRange(node.at("branch_speed"), node.at("branch_speed").asPositive(), kMinSpeed, kMaxSpeed, "m/s");
+    m.branch_speed = checkRange(node.at("branch_speed"), node.at("branch_speed").asPositive(), kMinSpeed,
+                                kMaxSpeed, "m/s");
     m.reach = checkRange(node.at("reach"), node.at("reach").asPositive(), kMinLength, kMaxLength, "m");
     const core::YamlNode range = node.at("grasp_height");
     const Eigen::Vector2d g = range.asVec2();
@@ -186,9 +189,13 @@ ModeSet ModeSet::parse(const std::string& yaml_text, const std::string& source) 
   return fromYaml(core::YamlNode::parse(yaml_text, source));
 }
 
-ModeSet ModeSet::loadFile(const std::string& path) { return fromYaml(core::YamlNode::loadFile(path)); }
+ModeSet ModeSet::loadFile(const std::string& path) {
+  return fromYaml(core::YamlNode::loadFile(path));
+}
 
-ModeSet ModeSet::defaults() { return parse(defaultModesText(), "<default modes>"); }
+ModeSet ModeSet::defaults() {
+  return parse(defaultModesText(), "<default modes>");
+}
 
 ModeSet ModeSet::subset(const std::vector<std::string>& names) const {
   ModeSet out;

@@ -44,11 +44,11 @@ struct ModeModel {
   /// Clearance a route keeps from obstacles and walls [m]: the footprint is grown by it when checked.
   double margin = 0.05;
   // Branch modes:
-  double branch_speed = 0.0;   ///< along the branch network [m/s]
-  double reach = 0.0;          ///< largest distance between consecutive grasps [m]
-  double grasp_min = 0.0;      ///< lowest branch height above ground graspable from the ground [m]
-  double grasp_max = 0.0;      ///< highest [m]
-  double grasp_spacing = 0.25; ///< grasp points along a branch [m]
+  double branch_speed = 0.0;    ///< along the branch network [m/s]
+  double reach = 0.0;           ///< largest distance between consecutive grasps [m]
+  double grasp_min = 0.0;       ///< lowest branch height above ground graspable from the ground [m]
+  double grasp_max = 0.0;       ///< highest [m]
+  double grasp_spacing = 0.25;  ///< grasp points along a branch [m]
 
   double speedOn(world::TerrainClass c) const { return speed[static_cast<int>(c)]; }
   /// Fastest speed of this mode anywhere [m/s].

@@ -57,7 +57,8 @@ ob::SpaceInformationPtr makeSpaceInformation(const ValidityChecker& checker) {
   bounds.setHigh(1, b.max.y());
   se2->setBounds(bounds);
   // OMPL needs a non-empty range; an index without a mode is never valid.
-  auto modes = std::make_shared<ob::DiscreteStateSpace>(0, std::max(1, int(checker.modes().modes.size()) - 1));
+  auto modes =
+      std::make_shared<ob::DiscreteStateSpace>(0, std::max(1, int(checker.modes().modes.size()) - 1));
   auto space = std::make_shared<ob::CompoundStateSpace>();
   space->addSubspace(se2, 1.0);
   space->addSubspace(modes, 1.0);
@@ -96,7 +97,8 @@ void toOmpl(const PlanState& s, ob::State* state) {
   c->as<ob::DiscreteStateSpace::StateType>(1)->value = s.mode;
 }
 
-ompl::geometric::PathGeometric toOmplPath(const ob::SpaceInformationPtr& si, const std::vector<PlanState>& states) {
+ompl::geometric::PathGeometric toOmplPath(const ob::SpaceInformationPtr& si,
+                                          const std::vector<PlanState>& states) {
   ompl::geometric::PathGeometric path(si);
   ob::State* s = si->allocState();
   for (const auto& p : states) {

@@ -30,7 +30,7 @@ struct Route {
   double travelTime() const;      ///< sum of segment times [s]
   double transitionTime() const;  ///< sum of transition times [s]
   double totalTime() const { return travelTime() + transitionTime(); }
-  double length() const;          ///< [m]
+  double length() const;  ///< [m]
   /// Length [m] covered in `mode`.
   double lengthIn(const std::string& mode) const;
 };

@@ -23,7 +23,8 @@ namespace {
 // OMPL's simplifier with its random stream seeded per query, so that a seed fixes the result.
 class SeededSimplifier : public og::PathSimplifier {
  public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::OptimizationObjectivePtr& obj, std::uint32_t seed)
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::OptimizationObjectivePtr& obj,
+                   std::uint32_t seed)
       : og::PathSimplifier(si, ob::GoalPtr(), obj) {
     rng_.setLocalSeed(seed);
   }
@@ -35,15 +36,20 @@ std::string point(const Eigen::Vector2d& p) {
   return ss.str();
 }
 
-bool samePosition(const PlanState& a, const PlanState& b) { return (a.position() - b.position()).norm() < 1e-12; }
+bool samePosition(const PlanState& a, const PlanState& b) {
+  return (a.position() - b.position()).norm() < 1e-12;
+}
 
 }  // namespace
 
 const char* statusName(PlanResult::Status s) {
   switch (s) {
-    case PlanResult::Status::Found: return "found";
-    case PlanResult::Status::Unreachable: return "unreachable";
-    case PlanResult::Status::Timeout: return "timeout";
+    case PlanResult::Status::Found:
+      return "found";
+    case PlanResult::Status::Unreachable:
+      return "unreachable";
+    case PlanResult::Status::Timeout:
+      return "timeout";
   }
   return "?";
 }
@@ -64,7 +70,8 @@ RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& mode
 
 RoutePlanner::~RoutePlanner() = default;
 
-void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p, const std::string& field) {
+void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p,
+                         const std::string& field) {
   const auto cell = map.cellAt(p);
   if (!cell) {
     const world::Rect b = map.bounds();
@@ -77,8 +84,9 @@ void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d
   const world::TerrainClass c = map.terrainClass(cell->x(), cell->y(), &known);
   if (!known) throw core::InputError(map.source, field, "point " + point(p) + " lies on an unknown cell");
   if (c == world::TerrainClass::Obstacle || c == world::TerrainClass::OutOfBounds)
-    throw core::InputError(map.source, field,
-                           "point " + point(p) + " lies in an obstacle (" + world::terrainClassName(c) + " cell)");
+    throw core::InputError(
+        map.source, field,
+        "point " + point(p) + " lies in an obstacle (" + world::terrainClassName(c) + " cell)");
 }
 
 void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
@@ -91,7 +99,8 @@ void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& fi
       if (checker_->isValid({p.x(), p.y(), d * M_PI / 4, m})) return;
   }
   throw core::InputError(map.source, field,
-                         "no ground mode can stand at " + point(p) + " (terrain: " + world::terrainClassName(c) +
+                         "no ground mode can stand at " + point(p) +
+                             " (terrain: " + world::terrainClassName(c) +
                              "; too close to an obstacle, too steep, or a class every mode avoids)");
 }
 
@@ -169,12 +178,15 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
       }
       while (hi - lo > 1) {
         const std::size_t mid = (lo + hi) / 2;
-        if (ok(i, mid)) lo = mid;
-        else hi = mid;
+        if (ok(i, mid))
+          lo = mid;
+        else
+          hi = mid;
       }
       const Eigen::Vector2d d = pts[lo] - pts[i];
       const double h = std::atan2(d.y(), d.x());
-      if (std::abs(std::remainder(h - yaw, 2.0 * M_PI)) > 1e-9) run.push_back({pts[i].x(), pts[i].y(), h, mode});
+      if (std::abs(std::remainder(h - yaw, 2.0 * M_PI)) > 1e-9)
+        run.push_back({pts[i].x(), pts[i].y(), h, mode});
       run.push_back({pts[lo].x(), pts[lo].y(), h, mode});
       yaw = h;
       i = lo;
@@ -201,8 +213,10 @@ Route RoutePlanner::toRoute(const std::vector<PlanState>& states) const {
       route.segments.back().length += (s.position() - states[i - 1].position()).norm();
     }
     auto& w = route.segments.back().waypoints;
-    if (!w.empty() && (w.back().head<2>() - s.position()).norm() < 1e-12) w.back().z() = s.yaw;
-    else w.emplace_back(s.x, s.y, s.yaw);
+    if (!w.empty() && (w.back().head<2>() - s.position()).norm() < 1e-12)
+      w.back().z() = s.yaw;
+    else
+      w.emplace_back(s.x, s.y, s.yaw);
   }
   return route;
 }

@@ -20,7 +20,7 @@ struct PlanRequest {
   Eigen::Vector2d to{0.0, 0.0};    ///< [m] in W
   double time_budget = 1.0;        ///< wall-clock limit for search plus refinement [s]
   std::uint32_t seed = 1;
-  bool refine = true;              ///< shorten the lattice route (string pulling, OMPL shortcutting)
+  bool refine = true;  ///< shorten the lattice route (string pulling, OMPL shortcutting)
   /// Anytime schedule of heuristic weights: each pass that finishes within the budget replaces the
   /// route if cheaper; a final weight of 1 makes the last pass optimal on the lattice.
   std::vector<double> weights{2.0, 1.0};
@@ -29,15 +29,15 @@ struct PlanRequest {
 struct PlanResult {
   enum class Status { Found, Unreachable, Timeout };
   Status status = Status::Unreachable;
-  Route route;                      ///< when Found
-  std::vector<PlanState> states;    ///< the route as OMPL states (every motion valid), when Found
-  double cost = 0.0;                ///< objective value of `states` [s]
-  double lattice_cost = 0.0;        ///< objective value of the unrefined lattice route [s]
-  double lattice_weight = 0.0;      ///< heuristic weight of the pass that found it (1 = lattice optimum)
-  double first_solution_time = 0.0; ///< wall clock to the first lattice route [s]
+  Route route;                        ///< when Found
+  std::vector<PlanState> states;      ///< the route as OMPL states (every motion valid), when Found
+  double cost = 0.0;                  ///< objective value of `states` [s]
+  double lattice_cost = 0.0;          ///< objective value of the unrefined lattice route [s]
+  double lattice_weight = 0.0;        ///< heuristic weight of the pass that found it (1 = lattice optimum)
+  double first_solution_time = 0.0;   ///< wall clock to the first lattice route [s]
   Eigen::Vector2d closest{0.0, 0.0};  ///< reached point nearest to the goal [m] (Unreachable)
-  double closest_distance = 0.0;    ///< [m]
-  double planning_time = 0.0;       ///< wall clock [s]
+  double closest_distance = 0.0;      ///< [m]
+  double planning_time = 0.0;         ///< wall clock [s]
   std::size_t expansions = 0;
 };
 
@@ -45,7 +45,8 @@ const char* statusName(PlanResult::Status s);
 
 /// The cheap endpoint checks, for use before any preparation: throws core::InputError(map.source,
 /// field, reason) for a point outside the map, on an unknown cell or in an obstacle cell.
-void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p, const std::string& field);
+void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d& p,
+                         const std::string& field);
 
 class RoutePlanner {
  public:

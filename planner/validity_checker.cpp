@@ -61,7 +61,8 @@ namespace {
 
 // Whether the footprint f at (x, y) with heading (c, s) = (cos, sin) overlaps the axis-aligned square
 // of half-width h about (qx, qy) with positive area (separating axes; a circle by its distance).
-bool overlapsSquare(const Footprint& f, double x, double y, double c, double s, double qx, double qy, double h) {
+bool overlapsSquare(const Footprint& f, double x, double y, double c, double s, double qx, double qy,
+                    double h) {
   constexpr double kTouch = 1e-9;  // touching is not overlapping
   const double dx = qx - x;
   const double dy = qy - y;
@@ -89,7 +90,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   for (const auto& m : modes_.modes) layers += m.kind == ModeModel::Kind::Ground;
   if (layers * map.cellCount() > double(world::limits::kMaxCellsLimit))
     throw core::InputError(map.source, "modes",
-                           std::to_string(int(layers)) + " ground modes x " + std::to_string(map.cellCount()) +
+                           std::to_string(int(layers)) + " ground modes x " +
+                               std::to_string(map.cellCount()) +
                                " cells are more lattice nodes than the limit of " +
                                std::to_string(world::limits::kMaxCellsLimit));
   const int n = map.cellCount();
@@ -124,7 +126,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   std::vector<std::int8_t>& cls = class_;
   std::vector<bool> blocked(n, false);
   for (int i = 0; i < n; ++i)
-    blocked[i] = cls[i] < 0 || cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
+    blocked[i] =
+        cls[i] < 0 || cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
   geometry_->clearance = world::distanceTransform(blocked, map.sizeX(), map.sizeY(), true);
   for (auto& v : geometry_->clearance) v = float(std::max(0.0, (v - kHalfDiagonal) * r));
 
@@ -141,8 +144,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
     // Ground the mode cannot stand on, apart from solid obstacles (those are FCL geometry).
     std::vector<bool> unsupported(n, false);
-    for (int i = 0; i < n; ++i)
-      unsupported[i] = cls[i] < 0 || (!blocked[i] && m.speed[cls[i]] <= 0.0);
+    for (int i = 0; i < n; ++i) unsupported[i] = cls[i] < 0 || (!blocked[i] && m.speed[cls[i]] <= 0.0);
     std::vector<float> support = world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false);
     auto& pass = passable_[mi];
     pass.assign(n, 0);
@@ -159,7 +161,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   auto& kind = geometry_->kind;
   kind.assign(n, Geometry::kFree);
   for (int i = 0; i < n; ++i)
-    if (cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds)) kind[i] = Geometry::kSolid;
+    if (cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds))
+      kind[i] = Geometry::kSolid;
   for (const auto& w : map.walls()) {
     pollStop(stop);
     markWallCells(w);
@@ -262,8 +265,10 @@ CellStencil ValidityChecker::stencil(int mode, const Eigen::Vector2d& offset, do
   const double r = map_.resolution();
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double reach = f.circumRadius();
-  const int x0 = int(std::floor((offset.x() - reach) / r + 0.5)), x1 = int(std::floor((offset.x() + reach) / r + 0.5));
-  const int y0 = int(std::floor((offset.y() - reach) / r + 0.5)), y1 = int(std::floor((offset.y() + reach) / r + 0.5));
+  const int x0 = int(std::floor((offset.x() - reach) / r + 0.5)),
+            x1 = int(std::floor((offset.x() + reach) / r + 0.5));
+  const int y0 = int(std::floor((offset.y() - reach) / r + 0.5)),
+            y1 = int(std::floor((offset.y() + reach) / r + 0.5));
   for (int j = y0; j <= y1; ++j)
     for (int i = x0; i <= x1; ++i)
       if (overlapsSquare(f, offset.x(), offset.y(), c, s, i * r, j * r, 0.5 * r)) st.cells.emplace_back(i, j);
@@ -303,7 +308,8 @@ void ValidityChecker::buildReference() const {
     const auto& box = static_cast<const fcl::Boxd&>(*w->collisionGeometry());
     const Eigen::Vector3d t = w->getTranslation();
     const double yaw = std::atan2(w->getRotation()(1, 0), w->getRotation()(0, 0));
-    g.reference_objects.push_back(Geometry::box(t.x(), t.y(), t.z(), yaw, box.side.x(), box.side.y(), box.side.z()));
+    g.reference_objects.push_back(
+        Geometry::box(t.x(), t.y(), t.z(), yaw, box.side.x(), box.side.y(), box.side.z()));
   }
   for (int iy = 0; iy < map_.sizeY(); ++iy) {
     int ix = 0;
@@ -316,7 +322,8 @@ void ValidityChecker::buildReference() const {
       while (end < map_.sizeX() && g.kind[map_.linear(end, iy)] == Geometry::kSolid) ++end;
       const Eigen::Vector2d lo = map_.cellCenter(ix, iy) - Eigen::Vector2d(0.5 * r, 0.5 * r);
       const double len = (end - ix) * r;
-      g.reference_objects.push_back(Geometry::box(lo.x() + 0.5 * len, lo.y() + 0.5 * r, 0.0, 0.0, len, r, kColumnHeight));
+      g.reference_objects.push_back(
+          Geometry::box(lo.x() + 0.5 * len, lo.y() + 0.5 * r, 0.0, 0.0, len, r, kColumnHeight));
       ix = end;
     }
   }
@@ -348,12 +355,15 @@ bool ValidityChecker::referenceCollides(int mode, double x, double y, double yaw
   return data.result.isCollision();
 }
 
-float ValidityChecker::clearance(int ix, int iy) const { return geometry_->clearance[map_.linear(ix, iy)]; }
+float ValidityChecker::clearance(int ix, int iy) const {
+  return geometry_->clearance[map_.linear(ix, iy)];
+}
 
 bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw) const {
   const auto cell = map_.cellAt({x, y});
   if (!cell) return true;
-  const double free = geometry_->clearance[map_.linear(cell->x(), cell->y())] - kHalfDiagonal * map_.resolution();
+  const double free =
+      geometry_->clearance[map_.linear(cell->x(), cell->y())] - kHalfDiagonal * map_.resolution();
   if (free >= shapes_[mode].circumRadius()) return false;
   bool near_wall = false;
   if (cellsCollide(mode, x, y, yaw, &near_wall)) return true;

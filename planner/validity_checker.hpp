@@ -38,8 +38,8 @@ using world::pollStop;
 /// poses repeat on every cell, so their cell tests reduce to a list of neighbour offsets.
 struct CellStencil {
   int mode = 0;
-  Eigen::Vector2d offset{0.0, 0.0};  ///< footprint centre relative to the cell centre [m]
-  double yaw = 0.0;                  ///< [rad]
+  Eigen::Vector2d offset{0.0, 0.0};    ///< footprint centre relative to the cell centre [m]
+  double yaw = 0.0;                    ///< [rad]
   std::vector<Eigen::Vector2i> cells;  ///< neighbour offsets whose square the footprint overlaps
 };
 

@@ -53,8 +53,7 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
     const Inertial& in = body.inertial;
     if (!(in.mass > 0.0) || !std::isfinite(in.mass))
       throw core::InputError(model.source(), "link " + body.name,
-                             "body mass must be positive to simulate, got " +
-                                 std::to_string(in.mass));
+                             "body mass must be positive to simulate, got " + std::to_string(in.mass));
     dBodyID id = dBodyCreate(world.ode());
     // ODE puts a body's origin at its COM: the ODE frame C is the model body frame B shifted to
     // the COM (same axes); geoms and poses carry that offset.
@@ -75,8 +74,7 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
       Eigen::Isometry3d X_CS = s.pose;
       X_CS.translation() -= in.com;
       const Eigen::Quaterniond qs(X_CS.rotation());
-      dGeomSetOffsetPosition(g, X_CS.translation().x(), X_CS.translation().y(),
-                             X_CS.translation().z());
+      dGeomSetOffsetPosition(g, X_CS.translation().x(), X_CS.translation().y(), X_CS.translation().z());
       const dQuaternion dq = {qs.w(), qs.x(), qs.y(), qs.z()};
       dGeomSetOffsetQuaternion(g, dq);
     }
@@ -184,8 +182,8 @@ Eigen::VectorXd OdeRobot::applyTorques(const Eigen::VectorXd& tau) {
   const Eigen::VectorXd qd = velocities();
   for (int k = 0; k < dof(); ++k) {
     const Joint& j = model_.joints()[model_.movableJoints()[k]];
-    const double motor =
-        j.actuated ? std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort) : 0.0;  // passive: none
+    const double motor = j.actuated ? std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort)
+                                    : 0.0;  // passive: none
     applied[k] = motor;
     double passive = -j.damping * qd[k];
     if (explicit_stops_[k]) {

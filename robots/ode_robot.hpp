@@ -1,8 +1,8 @@
 #pragma once
 // A RobotModel instantiated in a World: one ODE body per model body, hinge/slider joints, collision
-// geoms, a gripper at each hook end effector of the model's semantics. The robot moves only by the torques given to
-// applyTorques (clamped at the URDF effort limits); joint damping and mechanical end stops act as the
-// hardware would. Joint angles are unwrapped every step, so revolute joints may exceed +-pi.
+// geoms, a gripper at each hook end effector of the model's semantics. The robot moves only by the torques
+// given to applyTorques (clamped at the URDF effort limits); joint damping and mechanical end stops act as
+// the hardware would. Joint angles are unwrapped every step, so revolute joints may exceed +-pi.
 #include <ode/ode.h>
 
 #include <Eigen/Core>
@@ -53,7 +53,7 @@ class OdeRobot {
   /// Pose of a model link in W.
   Eigen::Isometry3d linkPose(int link) const;
   std::vector<Eigen::Isometry3d> linkPoses() const;
-  Eigen::Vector3d centreOfMass() const;  ///< [m] in W
+  Eigen::Vector3d centreOfMass() const;          ///< [m] in W
   Eigen::Vector3d centreOfMassVelocity() const;  ///< [m/s] in W
 
   /// World gripper index of the hook on `side`, or -1 when that side has none.
@@ -72,7 +72,7 @@ class OdeRobot {
   const RobotModel& model_;
   world::World& world_;
   std::vector<int> world_bodies_;
-  std::vector<dJointID> joints_;  ///< per q index
+  std::vector<dJointID> joints_;      ///< per q index
   std::vector<bool> explicit_stops_;  ///< end stops that ODE cannot represent, as springs
   std::vector<double> stop_stiffness_, stop_damping_;
   dJointID weld_ = nullptr;

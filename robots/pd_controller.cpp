@@ -71,18 +71,16 @@ PdController PdController::fromModel(const RobotModel& model, double dt, double 
 }
 
 Eigen::VectorXd PdController::torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                      const Eigen::VectorXd& q_des,
-                                      const Eigen::VectorXd& qd_des) const {
+                                      const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) const {
   Eigen::VectorXd tau(q.size());
   for (int k = 0; k < q.size(); ++k)
     tau[k] = gains_[k].kp * (q_des[k] - q[k]) + gains_[k].kd * (qd_des[k] - qd[k]);
   return tau;
 }
 
-void PdController::torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                           const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des,
-                           const Eigen::VectorXd& gain_scale, const Eigen::VectorXd& tau_ff,
-                           Eigen::VectorXd& tau) const {
+void PdController::torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_des,
+                           const Eigen::VectorXd& qd_des, const Eigen::VectorXd& gain_scale,
+                           const Eigen::VectorXd& tau_ff, Eigen::VectorXd& tau) const {
   for (int k = 0; k < q.size(); ++k) {
     const double s = gain_scale[k];
     tau[k] = (s * gains_[k].kp) * (q_des[k] - q[k]) + (s * gains_[k].kd) * (qd_des[k] - qd[k]) + tau_ff[k];

@@ -28,8 +28,8 @@ class PdController {
   void setGains(int q_index, const PdGains& gains) { gains_.at(q_index) = gains; }
 
   /// Torques before the effort clamp.
-  Eigen::VectorXd torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                          const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) const;
+  Eigen::VectorXd torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_des,
+                          const Eigen::VectorXd& qd_des) const;
   /// The same with each joint's gains scaled by `gain_scale` and `tau_ff` added, into `tau`
   /// (sized like q; no allocation).
   void torques(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_des,

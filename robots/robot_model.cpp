@@ -37,23 +37,25 @@ std::string num(double v) {
   return out.str();
 }
 
-std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+std::string vec(const Eigen::Vector3d& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
 
 // Physical ranges of the values a URDF gives (README.md, "Limits"): beyond them a value is a mistake,
 // and magnitudes such as 1e300 would overflow the checks below or make ODE assert.
-constexpr double kMaxLength = 1e3;       // [m]: |origin xyz| components, shape sizes
-constexpr double kMinSize = 1e-6;        // [m]: shape sizes
-constexpr double kMinMass = 1e-6;        // [kg] of a link that has mass
-constexpr double kMaxMass = 1e6;         // [kg]
-constexpr double kMinInertia = 1e-12;    // [kg m^2]: largest principal moment of a link with mass
-constexpr double kMaxInertia = 1e6;      // [kg m^2]
-constexpr double kMinAxis = 1e-6;        // length of an axis vector before normalising
+constexpr double kMaxLength = 1e3;     // [m]: |origin xyz| components, shape sizes
+constexpr double kMinSize = 1e-6;      // [m]: shape sizes
+constexpr double kMinMass = 1e-6;      // [kg] of a link that has mass
+constexpr double kMaxMass = 1e6;       // [kg]
+constexpr double kMinInertia = 1e-12;  // [kg m^2]: largest principal moment of a link with mass
+constexpr double kMaxInertia = 1e6;    // [kg m^2]
+constexpr double kMinAxis = 1e-6;      // length of an axis vector before normalising
 constexpr double kMaxAxis = 1e6;
-constexpr double kMaxLimit = 1e4;        // [rad] or [m]: |lower|, |upper|
-constexpr double kMaxEffort = 1e7;       // [N m] or [N]
-constexpr double kMaxVelocity = 1e6;     // [rad/s] or [m/s]
-constexpr double kMaxDamping = 1e6;      // [N m s/rad], and friction [N m]
-constexpr int kMaxXmlDepth = 64;         // nesting of XML elements (a URDF needs about 6)
+constexpr double kMaxLimit = 1e4;     // [rad] or [m]: |lower|, |upper|
+constexpr double kMaxEffort = 1e7;    // [N m] or [N]
+constexpr double kMaxVelocity = 1e6;  // [rad/s] or [m/s]
+constexpr double kMaxDamping = 1e6;   // [N m s/rad], and friction [N m]
+constexpr int kMaxXmlDepth = 64;      // nesting of XML elements (a URDF needs about 6)
 
 std::string linkField(const std::string& link, const std::string& what) {
   return "link '" + link + "' " + what;
@@ -121,7 +123,8 @@ void prescanXml(const std::string& xml, const std::string& source) {
     } else {
       std::size_t j = lt + 1;
       const std::size_t name_begin = j;
-      while (j < n && !std::isspace(static_cast<unsigned char>(xml[j])) && xml[j] != '>' && xml[j] != '/') ++j;
+      while (j < n && !std::isspace(static_cast<unsigned char>(xml[j])) && xml[j] != '>' && xml[j] != '/')
+        ++j;
       const std::string name = xml.substr(name_begin, j - name_begin);
       // To the end of the tag, skipping quoted attribute values (they may hold '>').
       char quote = 0;
@@ -191,9 +194,8 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
 }
 
 bool finitePose(const urdf::Pose& pose) {
-  return std::isfinite(pose.position.x) && std::isfinite(pose.position.y) &&
-         std::isfinite(pose.position.z) && std::isfinite(pose.rotation.x) &&
-         std::isfinite(pose.rotation.y) && std::isfinite(pose.rotation.z) &&
+  return std::isfinite(pose.position.x) && std::isfinite(pose.position.y) && std::isfinite(pose.position.z) &&
+         std::isfinite(pose.rotation.x) && std::isfinite(pose.rotation.y) && std::isfinite(pose.rotation.z) &&
          std::isfinite(pose.rotation.w);
 }
 
@@ -202,8 +204,9 @@ void checkPose(const urdf::Pose& pose, const std::string& source, const std::str
   if (!finitePose(pose)) throw InputError(source, field, "origin must be finite");
   const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
   if (p.cwiseAbs().maxCoeff() > kMaxLength)
-    throw InputError(source, field,
-                     "origin xyz " + vec(p) + " lies beyond +-" + num(kMaxLength) + " m (the physical range)");
+    throw InputError(
+        source, field,
+        "origin xyz " + vec(p) + " lies beyond +-" + num(kMaxLength) + " m (the physical range)");
   const double q = std::sqrt(pose.rotation.x * pose.rotation.x + pose.rotation.y * pose.rotation.y +
                              pose.rotation.z * pose.rotation.z + pose.rotation.w * pose.rotation.w);
   if (!(std::abs(q - 1.0) < 1e-6)) throw InputError(source, field, "origin rotation is not a valid rotation");
@@ -222,8 +225,8 @@ void checkInertia(const Eigen::Matrix3d& inertia, const std::string& source, con
                      "inertia must be positive definite (principal moments " + vec(moments) + ")");
   if (moments.maxCoeff() < kMinInertia)
     throw InputError(source, field,
-                     "inertia is implausibly small (principal moments " + vec(moments) + ", the largest must be >= " +
-                         num(kMinInertia) + " kg m^2)");
+                     "inertia is implausibly small (principal moments " + vec(moments) +
+                         ", the largest must be >= " + num(kMinInertia) + " kg m^2)");
   // Lenient enough for third-party values rounded to a few digits (a thin plate sits on the bound).
   const double tolerance = 1e-3 * scale;
   for (int i = 0; i < 3; ++i) {
@@ -260,11 +263,12 @@ Inertial combine(const Inertial& sum, const Inertial& part, const Eigen::Isometr
   out.com = (sum.mass * sum.com + part.mass * com_part) / out.mass;
   auto shifted = [&](const Inertial& in, const Eigen::Vector3d& com_B, const Eigen::Matrix3d& I_B) {
     const Eigen::Vector3d r = com_B - out.com;
-    return Eigen::Matrix3d(I_B + in.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
+    return Eigen::Matrix3d(I_B +
+                           in.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
   };
   const Eigen::Matrix3d R = X_BP.linear();
-  out.inertia = shifted(sum, sum.com, sum.inertia) +
-                shifted(part, com_part, R * part.inertia * R.transpose());
+  out.inertia =
+      shifted(sum, sum.com, sum.inertia) + shifted(part, com_part, R * part.inertia * R.transpose());
   return out;
 }
 
@@ -272,10 +276,14 @@ Inertial combine(const Inertial& sum, const Inertial& part, const Eigen::Isometr
 
 const char* jointTypeName(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Fixed: return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
   }
   return "fixed";
 }
@@ -306,8 +314,8 @@ class RobotModelBuilder {
                          "link '" + child->child_link_name + "' does not exist");
       if (!visited.insert(child_link.get()).second)
         throw InputError(source_, jointField(child->name, "child"),
-                         "link '" + child_link->name + "' is reached a second time (through joint '" + child->name +
-                             "' from link '" + model_.links_[parent_index].name +
+                         "link '" + child_link->name + "' is reached a second time (through joint '" +
+                             child->name + "' from link '" + model_.links_[parent_index].name +
                              "'): the joints form a kinematic cycle or give the link two parents");
       const int joint_index = addJoint(*child, parent_index);
       model_.links_[parent_index].child_joints.push_back(joint_index);
@@ -325,7 +333,8 @@ class RobotModelBuilder {
       if (cut_off.size() > 10) list += " and " + std::to_string(cut_off.size() - 10) + " more";
       throw InputError(source_, "link " + list,
                        std::to_string(cut_off.size()) + " link(s) not connected to the root link '" +
-                           urdf_.getRoot()->name + "' (their joints form a kinematic cycle cut off from the root)");
+                           urdf_.getRoot()->name +
+                           "' (their joints form a kinematic cycle cut off from the root)");
     }
     buildBodies();
     return std::move(model_);
@@ -336,19 +345,23 @@ class RobotModelBuilder {
   void checkTopology() {
     for (const auto& [name, joint] : urdf_.joints_) {
       if (!joint) continue;
-      if (!core::isValidUtf8(name)) throw InputError(source_, "joint", "a joint name is not valid UTF-8 text");
+      if (!core::isValidUtf8(name))
+        throw InputError(source_, "joint", "a joint name is not valid UTF-8 text");
       if (joint->parent_link_name == joint->child_link_name)
-        throw InputError(source_, jointField(name, "parent"),
-                         "link '" + joint->child_link_name + "' is both the parent and the child of the joint");
+        throw InputError(
+            source_, jointField(name, "parent"),
+            "link '" + joint->child_link_name + "' is both the parent and the child of the joint");
     }
     for (const auto& [name, link] : urdf_.links_)
       if (!core::isValidUtf8(name)) throw InputError(source_, "link", "a link name is not valid UTF-8 text");
   }
 
   /// Pushes the child joints of `in` so that they pop in alphabetical order of their names.
-  static void pushChildren(const urdf::Link& in, int index, std::vector<std::pair<urdf::JointSharedPtr, int>>& pending) {
+  static void pushChildren(const urdf::Link& in, int index,
+                           std::vector<std::pair<urdf::JointSharedPtr, int>>& pending) {
     std::vector<urdf::JointSharedPtr> children(in.child_joints.begin(), in.child_joints.end());
-    std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name > b->name; });
+    std::sort(children.begin(), children.end(),
+              [](const auto& a, const auto& b) { return a->name > b->name; });
     for (const auto& child : children) pending.emplace_back(child, index);
   }
 
@@ -360,7 +373,8 @@ class RobotModelBuilder {
     link.inertial = readInertial(in);
     for (const auto& collision : in.collision_array) {
       if (!collision) continue;
-      link.collisions.push_back(readShape(in.name, "collision", collision->geometry, collision->origin, index));
+      link.collisions.push_back(
+          readShape(in.name, "collision", collision->geometry, collision->origin, index));
     }
     for (const auto& visual : in.visual_array) {
       if (!visual || !visual->geometry) continue;
@@ -380,12 +394,14 @@ class RobotModelBuilder {
     if (!in.inertial) return out;
     const urdf::Inertial& src = *in.inertial;
     const std::string field = linkField(in.name, "mass");
-    if (!std::isfinite(src.mass)) throw InputError(source_, field, "mass must be finite (got " + num(src.mass) + ")");
-    if (src.mass < 0.0) throw InputError(source_, field, "mass must be positive (got " + num(src.mass) + " kg)");
+    if (!std::isfinite(src.mass))
+      throw InputError(source_, field, "mass must be finite (got " + num(src.mass) + ")");
+    if (src.mass < 0.0)
+      throw InputError(source_, field, "mass must be positive (got " + num(src.mass) + " kg)");
     if (src.mass > 0.0 && !(src.mass >= kMinMass && src.mass <= kMaxMass))
       throw InputError(source_, field,
-                       "mass must be 0 (a frame link) or in [" + num(kMinMass) + ", " + num(kMaxMass) + "] kg (got " +
-                           num(src.mass) + ")");
+                       "mass must be 0 (a frame link) or in [" + num(kMinMass) + ", " + num(kMaxMass) +
+                           "] kg (got " + num(src.mass) + ")");
     checkPose(src.origin, source_, linkField(in.name, "inertial origin"));
     Eigen::Matrix3d I;
     I << src.ixx, src.ixy, src.ixz, src.ixy, src.iyy, src.iyz, src.ixz, src.iyz, src.izz;
@@ -410,10 +426,12 @@ class RobotModelBuilder {
     shape.link = link_index;
     auto positive = [&](double v, const std::string& name) {
       if (!std::isfinite(v) || v <= 0.0)
-        throw InputError(source_, linkField(link, what + " " + name), name + " must be positive (got " + num(v) + ")");
-      if (!(v >= kMinSize && v <= kMaxLength))
         throw InputError(source_, linkField(link, what + " " + name),
-                         name + " must be in [" + num(kMinSize) + ", " + num(kMaxLength) + "] m (got " + num(v) + ")");
+                         name + " must be positive (got " + num(v) + ")");
+      if (!(v >= kMinSize && v <= kMaxLength))
+        throw InputError(
+            source_, linkField(link, what + " " + name),
+            name + " must be in [" + num(kMinSize) + ", " + num(kMaxLength) + "] m (got " + num(v) + ")");
     };
     switch (geometry->type) {
       case urdf::Geometry::BOX: {
@@ -450,14 +468,24 @@ class RobotModelBuilder {
     joint.name = in.name;
     joint.parent_link = parent_link;
     switch (in.type) {
-      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+      case urdf::Joint::REVOLUTE:
+        joint.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::FIXED:
+        joint.type = JointType::Fixed;
+        break;
       default:
         throw InputError(source_, jointField(in.name, "type"),
                          std::string("joint type '") +
-                             (in.type == urdf::Joint::FLOATING ? "floating" : in.type == urdf::Joint::PLANAR ? "planar" : "unknown") +
+                             (in.type == urdf::Joint::FLOATING ? "floating"
+                              : in.type == urdf::Joint::PLANAR ? "planar"
+                                                               : "unknown") +
                              "' not supported; use revolute, continuous, prismatic or fixed");
     }
     checkPose(in.parent_to_joint_origin_transform, source_, jointField(in.name, "origin"));
@@ -470,23 +498,26 @@ class RobotModelBuilder {
       // The length is computed from the scaled vector, so components near 1e308 cannot overflow it.
       const double largest = axis.cwiseAbs().maxCoeff();
       if (!axis.allFinite() || !(largest > 0.0))
-        throw InputError(source_, jointField(in.name, "axis"), "axis must be a nonzero vector (got " + vec(axis) + ")");
+        throw InputError(source_, jointField(in.name, "axis"),
+                         "axis must be a nonzero vector (got " + vec(axis) + ")");
       const double length = largest * (axis / largest).norm();
       if (!(length >= kMinAxis && length <= kMaxAxis))
-        throw InputError(source_, jointField(in.name, "axis"),
-                         "axis length must be in [" + num(kMinAxis) + ", " + num(kMaxAxis) + "] (got " + vec(axis) + ")");
+        throw InputError(
+            source_, jointField(in.name, "axis"),
+            "axis length must be in [" + num(kMinAxis) + ", " + num(kMaxAxis) + "] (got " + vec(axis) + ")");
       joint.axis = (axis / largest).normalized();
       if (!in.limits)
         throw InputError(source_, jointField(in.name, "limit"),
-                         "a movable joint needs <limit effort=... velocity=...> (the PD layer clamps at the effort limit)");
+                         "a movable joint needs <limit effort=... velocity=...> (the PD layer clamps at the "
+                         "effort limit)");
       const urdf::JointLimits& limits = *in.limits;
       if (joint.type != JointType::Continuous) {
         if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper))
           throw InputError(source_, jointField(in.name, "limit"), "lower and upper must be finite");
         if (std::abs(limits.lower) > kMaxLimit || std::abs(limits.upper) > kMaxLimit)
           throw InputError(source_, jointField(in.name, "limit"),
-                           "lower and upper must be within +-" + num(kMaxLimit) + " (got lower " + num(limits.lower) +
-                               ", upper " + num(limits.upper) + ")");
+                           "lower and upper must be within +-" + num(kMaxLimit) + " (got lower " +
+                               num(limits.lower) + ", upper " + num(limits.upper) + ")");
         if (!(limits.lower < limits.upper))
           throw InputError(source_, jointField(in.name, "limit"),
                            "lower must be less than upper (got lower " + num(limits.lower) + ", upper " +
@@ -497,8 +528,8 @@ class RobotModelBuilder {
       // effort="0" is how URDFs declare a passive (unactuated) joint: no motor torque ever.
       if (!std::isfinite(limits.effort) || limits.effort < 0.0 || limits.effort > kMaxEffort)
         throw InputError(source_, jointField(in.name, "limit effort"),
-                         "effort must be 0 (a passive joint) or positive up to " + num(kMaxEffort) + " (got " +
-                             num(limits.effort) + ")");
+                         "effort must be 0 (a passive joint) or positive up to " + num(kMaxEffort) +
+                             " (got " + num(limits.effort) + ")");
       joint.actuated = limits.effort > 0.0;
       const bool velocity_ok = joint.actuated ? limits.velocity > 0.0 : limits.velocity >= 0.0;
       if (!std::isfinite(limits.velocity) || !velocity_ok || limits.velocity > kMaxVelocity)
@@ -508,10 +539,12 @@ class RobotModelBuilder {
       joint.effort = limits.effort;
       joint.velocity = limits.velocity;
       if (in.dynamics) {
-        if (!std::isfinite(in.dynamics->damping) || in.dynamics->damping < 0.0 || in.dynamics->damping > kMaxDamping)
+        if (!std::isfinite(in.dynamics->damping) || in.dynamics->damping < 0.0 ||
+            in.dynamics->damping > kMaxDamping)
           throw InputError(source_, jointField(in.name, "dynamics damping"),
                            "damping must be finite and >= 0 (got " + num(in.dynamics->damping) + ")");
-        if (!std::isfinite(in.dynamics->friction) || in.dynamics->friction < 0.0 || in.dynamics->friction > kMaxDamping)
+        if (!std::isfinite(in.dynamics->friction) || in.dynamics->friction < 0.0 ||
+            in.dynamics->friction > kMaxDamping)
           throw InputError(source_, jointField(in.name, "dynamics friction"),
                            "friction must be finite and >= 0 (got " + num(in.dynamics->friction) + ")");
         joint.damping = in.dynamics->damping;
@@ -575,7 +608,8 @@ class RobotModelBuilder {
                              "' moves links without mass: a moving body needs positive mass");
     }
     if (model_.bodies_[0].inertial.mass <= 0.0 && !model_.bodies_[0].collisions.empty())
-      throw InputError(source_, linkField(model_.bodies_[0].name, "mass"), "root body has collision geometry but no mass");
+      throw InputError(source_, linkField(model_.bodies_[0].name, "mass"),
+                       "root body has collision geometry but no mass");
   }
 
   const urdf::ModelInterface& urdf_;
@@ -594,7 +628,8 @@ RobotModel RobotModel::parse(const std::string& xml, const std::string& source) 
 }
 
 RobotModel RobotModel::loadFile(const std::string& path) {
-  RobotModel model = parse(core::readInputFile(path, core::limits().text_bytes, "URDF", "--limit-text-mb"), path);
+  RobotModel model =
+      parse(core::readInputFile(path, core::limits().text_bytes, "URDF", "--limit-text-mb"), path);
   attachSemanticsFile(model, semanticsPathFor(path));
   return model;
 }
@@ -661,7 +696,8 @@ Eigen::AlignedBox3d shapeBounds(const Shape& shape, const Eigen::Isometry3d& X_W
     case Shape::Cylinder: {
       const Eigen::Vector3d a = R.col(2);
       for (int i = 0; i < 3; ++i)
-        half[i] = shape.size[0] * std::sqrt(std::max(0.0, 1.0 - a[i] * a[i])) + 0.5 * shape.size[1] * std::abs(a[i]);
+        half[i] = shape.size[0] * std::sqrt(std::max(0.0, 1.0 - a[i] * a[i])) +
+                  0.5 * shape.size[1] * std::abs(a[i]);
       break;
     }
     case Shape::Sphere:
@@ -689,7 +725,8 @@ Eigen::Vector3d RobotModel::centreOfMass(const std::vector<Eigen::Isometry3d>& l
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t l = 0; l < links_.size(); ++l)
     sum += links_[l].inertial.mass * (link_poses.at(l) * links_[l].inertial.com);
-  return total_mass_ > 0.0 ? Eigen::Vector3d(sum / total_mass_) : Eigen::Vector3d(link_poses.at(0).translation());
+  return total_mass_ > 0.0 ? Eigen::Vector3d(sum / total_mass_)
+                           : Eigen::Vector3d(link_poses.at(0).translation());
 }
 
 RobotModel defaultRobot() {

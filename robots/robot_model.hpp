@@ -42,9 +42,9 @@ struct Shape {
 
 /// Mass properties. A link without <inertial> has mass 0 (allowed only for frame links, see parse()).
 struct Inertial {
-  double mass = 0.0;                                        ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();            ///< centre of mass in the owner frame [m]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();        ///< about the COM, owner axes [kg m^2]
+  double mass = 0.0;                                  ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass in the owner frame [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the COM, owner axes [kg m^2]
 };
 
 struct Link {
@@ -84,11 +84,11 @@ struct Joint {
 /// anchor is the child body origin and the axis is joints()[j].axis in child body axes (see
 /// RobotModel::jointAnchorInParentBody for the parent side).
 struct Body {
-  std::string name;   ///< name of the root link
+  std::string name;  ///< name of the root link
   int root_link = -1;
-  std::vector<int> links;                                    ///< root link first
+  std::vector<int> links;                                      ///< root link first
   std::vector<std::pair<int, Eigen::Isometry3d>> link_frames;  ///< (link, X_BL) for each link
-  Inertial inertial;              ///< combined, in the body frame
+  Inertial inertial;                                           ///< combined, in the body frame
   std::vector<Shape> collisions;  ///< poses in the body frame; Shape::link names the source link
   std::vector<Shape> visuals;     ///< poses in the body frame
   int parent_joint = -1;          ///< movable joint whose child is this body; -1 for body 0
@@ -154,8 +154,7 @@ class RobotModel {
   Eigen::Isometry3d jointFrameInParentBody(int joint) const;
 
   /// Forward kinematics: pose of every link in W given the root link pose and q (size dof()).
-  std::vector<Eigen::Isometry3d> linkPoses(const Eigen::Isometry3d& X_WRoot,
-                                           const Eigen::VectorXd& q) const;
+  std::vector<Eigen::Isometry3d> linkPoses(const Eigen::Isometry3d& X_WRoot, const Eigen::VectorXd& q) const;
   /// Pose of every body frame in W (taken from the link poses of body root links).
   std::vector<Eigen::Isometry3d> bodyPoses(const std::vector<Eigen::Isometry3d>& link_poses) const;
   /// World axis-aligned bounds of all collision shapes; empty box if there are none.

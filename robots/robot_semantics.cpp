@@ -39,7 +39,9 @@ int jointQ(const std::string& name, const core::YamlNode& n, const RobotModel& m
   return q;
 }
 
-int readJoint(const core::YamlNode& n, const RobotModel& model) { return jointQ(n.asString(), n, model); }
+int readJoint(const core::YamlNode& n, const RobotModel& model) {
+  return jointQ(n.asString(), n, model);
+}
 
 EndEffectorKind readKind(const core::YamlNode& n) {
   const std::string s = n.asString();
@@ -58,9 +60,13 @@ int markerIndex(const core::YamlNode& n, const std::vector<Marker>& markers) {
 
 }  // namespace
 
-const char* sideName(Side side) { return side == Side::Left ? "left" : "right"; }
+const char* sideName(Side side) {
+  return side == Side::Left ? "left" : "right";
+}
 
-const char* roleName(JointRole role) { return kRoleNames[static_cast<int>(role)]; }
+const char* roleName(JointRole role) {
+  return kRoleNames[static_cast<int>(role)];
+}
 
 const char* toString(EndEffectorKind kind) {
   switch (kind) {
@@ -228,9 +234,9 @@ void attachSemanticsFile(RobotModel& model, const std::string& path) {
 }
 
 void attachDefaultSemantics(RobotModel& model) {
-  model.setSemantics(RobotSemantics::parse(
-      std::string(embedded::gorilla2_semantics, embedded::gorilla2_semantics_size),
-      "<gorilla2.semantics.yaml>", model));
+  model.setSemantics(
+      RobotSemantics::parse(std::string(embedded::gorilla2_semantics, embedded::gorilla2_semantics_size),
+                            "<gorilla2.semantics.yaml>", model));
 }
 
 const RobotSemantics& RobotModel::semantics() const {

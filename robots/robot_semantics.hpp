@@ -24,15 +24,27 @@ namespace mloco::robots {
 /// Left or right (world::Hand names the arms; legs use the same two sides).
 using Side = world::Hand;
 /// 0 for left, 1 for right: the index of a side in per-side arrays.
-inline int sideIndex(Side side) { return side == Side::Left ? 0 : 1; }
-inline Side otherSide(Side side) { return side == Side::Left ? Side::Right : Side::Left; }
+inline int sideIndex(Side side) {
+  return side == Side::Left ? 0 : 1;
+}
+inline Side otherSide(Side side) {
+  return side == Side::Left ? Side::Right : Side::Left;
+}
 /// "left" or "right".
 const char* sideName(Side side);
 
 /// The joints a locomotion mode addresses by role.
 enum class JointRole {
-  ShoulderYaw, ShoulderPitch, ShoulderRoll, Elbow, Gripper,
-  HipRoll, HipPitch, Knee, AnklePitch, AnkleRoll,
+  ShoulderYaw,
+  ShoulderPitch,
+  ShoulderRoll,
+  Elbow,
+  Gripper,
+  HipRoll,
+  HipPitch,
+  Knee,
+  AnklePitch,
+  AnkleRoll,
 };
 constexpr int kJointRoleCount = 10;
 /// The role's key in the semantics file ("shoulder_yaw", ...).

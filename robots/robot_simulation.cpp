@@ -26,15 +26,13 @@ double groundHeightAt(const world::WorldSpec& w, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
-                       const world::StartSpec& start) {
+StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const world::StartSpec& start) {
   StartPose pose;
   pose.q = Eigen::VectorXd::Zero(model.dof());
   const RobotSemantics& sem = model.semantics();
   if (start.mode == world::StartSpec::Mode::Stand) {
     if (sem.posture("stand")) pose.q = sem.apply("stand", pose.q);
-    pose.X_WRoot.linear() =
-        Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    pose.X_WRoot.linear() = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);
     const double lowest = model.collisionBounds(links).min().z();
     const double ground = groundHeightAt(w, start.position);
@@ -43,8 +41,7 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
     return pose;
   }
   const world::BranchSpec* branch = w.findBranch(start.branch);
-  if (!branch)
-    throw core::InputError(w.source, "start.branch", "no branch named '" + start.branch + "'");
+  if (!branch) throw core::InputError(w.source, "start.branch", "no branch named '" + start.branch + "'");
   const world::BranchSpec* second = branch;
   if (!start.second_branch.empty()) {
     second = w.findBranch(start.second_branch);
@@ -85,10 +82,12 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w,
   // Re-centre the grip point(s) on the branch axis after the turns.
   links = model.linkPoses(pose.X_WRoot, pose.q);
   Eigen::Vector3d grip = links[grip0].translation();
-  Eigen::Vector3d on_axis = branch->center + (grip - branch->center).dot(branch->direction) * branch->direction;
+  Eigen::Vector3d on_axis =
+      branch->center + (grip - branch->center).dot(branch->direction) * branch->direction;
   if (sides.size() > 1 && second != branch) {
     const Eigen::Vector3d g1 = links[grips[1]].translation();
-    const Eigen::Vector3d a1 = second->center + (g1 - second->center).dot(second->direction) * second->direction;
+    const Eigen::Vector3d a1 =
+        second->center + (g1 - second->center).dot(second->direction) * second->direction;
     grip = 0.5 * (grip + g1);
     on_axis = 0.5 * (on_axis + a1);
   }

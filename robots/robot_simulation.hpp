@@ -17,9 +17,9 @@ namespace mloco::robots {
 
 struct SimulationOptions {
   std::uint32_t seed = 1;
-  double mocap_rate = 60.0;   ///< [Hz], the paper's tracker
-  double mocap_noise = 0.0;   ///< std deviation per axis [m]
-  bool fixed_base = false;    ///< weld the root body to the world (test rigs)
+  double mocap_rate = 60.0;  ///< [Hz], the paper's tracker
+  double mocap_noise = 0.0;  ///< std deviation per axis [m]
+  bool fixed_base = false;   ///< weld the root body to the world (test rigs)
 };
 
 /// Where and how the robot starts: root pose, joint positions, and which grippers hold at t = 0.
@@ -34,8 +34,7 @@ struct StartPose {
 /// posture and the grip point(s) on the branch axis, the body turned so that its COM hangs below
 /// the grip. Throws InputError for a branch that does not exist, or a robot without hooks or those
 /// postures.
-StartPose resolveStart(const RobotModel& model, const world::WorldSpec& world,
-                       const world::StartSpec& start);
+StartPose resolveStart(const RobotModel& model, const world::WorldSpec& world, const world::StartSpec& start);
 
 /// The markers of the simulated tracker (paper Fig. 13) as the model's semantics name them.
 std::vector<world::Marker> defaultMarkers(const RobotModel& model, const OdeRobot& robot);
@@ -80,9 +79,7 @@ class RobotSimulation {
   const std::string& maxEffortJoint() const { return max_effort_joint_; }
 
   /// Called after every step (recorders, probes).
-  void setObserver(std::function<void(const RobotSimulation&)> observer) {
-    observer_ = std::move(observer);
-  }
+  void setObserver(std::function<void(const RobotSimulation&)> observer) { observer_ = std::move(observer); }
 
   SimulationSnapshot snapshot() const { return {world_->snapshot(), robot_->snapshot()}; }
   void restore(const SimulationSnapshot& s);

@@ -27,8 +27,7 @@ std::string formatNumber(double v) {
 
 /// Multiplies the numeric value of attribute `attr` inside every element matching `element`.
 std::string scaleAttributes(const std::string& text, const std::string& element,
-                            const std::vector<std::string>& attrs, double factor,
-                            const std::string& source) {
+                            const std::vector<std::string>& attrs, double factor, const std::string& source) {
   const std::regex tag("<" + element + "\\b[^>]*>");
   std::string out;
   auto begin = std::sregex_iterator(text.begin(), text.end(), tag);

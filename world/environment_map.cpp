@@ -88,8 +88,7 @@ void rasteriseWall(EnvironmentMap& map, const WallSpec& wall, std::vector<float>
       const double wy = hl * std::abs(u.y()) + hw * std::abs(n.y());
       const bool sep_x = std::abs(d.x()) >= half + wx;
       const bool sep_y = std::abs(d.y()) >= half + wy;
-      if (!(sep_u || sep_n || sep_x || sep_y))
-        cls[map.linear(ix, iy)] = float(TerrainClass::Obstacle);
+      if (!(sep_u || sep_n || sep_x || sep_y)) cls[map.linear(ix, iy)] = float(TerrainClass::Obstacle);
     }
 }
 
@@ -136,11 +135,16 @@ void fillRough(const EnvironmentMap& map, const WorldSpec& world, const RoughSpe
 
 const char* terrainClassName(TerrainClass c) {
   switch (c) {
-    case TerrainClass::Ground: return "ground";
-    case TerrainClass::Rough: return "rough";
-    case TerrainClass::Water: return "water";
-    case TerrainClass::Obstacle: return "obstacle";
-    case TerrainClass::OutOfBounds: return "out_of_bounds";
+    case TerrainClass::Ground:
+      return "ground";
+    case TerrainClass::Rough:
+      return "rough";
+    case TerrainClass::Water:
+      return "water";
+    case TerrainClass::Obstacle:
+      return "obstacle";
+    case TerrainClass::OutOfBounds:
+      return "out_of_bounds";
   }
   return "unknown";
 }
@@ -155,7 +159,8 @@ void requireCellBudget(const std::string& source, const std::string& field, doub
                        std::int64_t max_cells) {
   const std::string size = number(size_x) + " x " + number(size_y) + " cells";
   if (!(size_x >= 1.0 && size_y >= 1.0))
-    throw core::InputError(source, field, "the map would be " + size + ": it needs at least one cell each way");
+    throw core::InputError(source, field,
+                           "the map would be " + size + ": it needs at least one cell each way");
   const double cells = size_x * size_y;
   if (!(cells <= double(max_cells)))
     throw core::InputError(source, field,
@@ -166,8 +171,9 @@ void requireCellBudget(const std::string& source, const std::string& field, doub
 void requireResolution(const std::string& source, const std::string& field, double resolution) {
   if (!(resolution >= limits::kMinResolution && resolution <= limits::kMaxResolution))
     throw core::InputError(source, field,
-                           "resolution " + number(resolution) + " m is outside [" + number(limits::kMinResolution) +
-                               ", " + number(limits::kMaxResolution) + "] m");
+                           "resolution " + number(resolution) + " m is outside [" +
+                               number(limits::kMinResolution) + ", " + number(limits::kMaxResolution) +
+                               "] m");
 }
 
 EnvironmentMap::EnvironmentMap(double resolution, const Eigen::Vector2d& origin, int size_x, int size_y,
@@ -236,7 +242,8 @@ void EnvironmentMap::updateClearance(const StopFn& stop) {
   const std::vector<std::int8_t> codes = classCodes();
   std::vector<bool> blocked(codes.size(), false);
   for (std::size_t i = 0; i < codes.size(); ++i)
-    blocked[i] = codes[i] < 0 || codes[i] == int(TerrainClass::Obstacle) || codes[i] == int(TerrainClass::OutOfBounds);
+    blocked[i] =
+        codes[i] < 0 || codes[i] == int(TerrainClass::Obstacle) || codes[i] == int(TerrainClass::OutOfBounds);
   std::vector<float> d = distanceTransform(blocked, size_x_, size_y_, true, stop);
   const float shift = float(0.5 * std::sqrt(2.0));
   for (auto& v : d) v = std::max(0.0f, (v - shift) * float(resolution_));
@@ -247,9 +254,11 @@ void EnvironmentMap::validate() const {
   for (const char* required : {layers::kElevation, layers::kTerrainClass})
     if (!hasLayer(required)) throw core::InputError(source, std::string("layers.") + required, "missing");
   for (const auto& kv : layers_) {
-    const bool any_known = std::any_of(kv.second.begin(), kv.second.end(), [](float v) { return !std::isnan(v); });
+    const bool any_known =
+        std::any_of(kv.second.begin(), kv.second.end(), [](float v) { return !std::isnan(v); });
     if (!any_known)
-      throw core::InputError(source, "layers." + kv.first, "every cell is unknown (NaN): the layer holds no data");
+      throw core::InputError(source, "layers." + kv.first,
+                             "every cell is unknown (NaN): the layer holds no data");
   }
   for (float c : layer(layers::kTerrainClass))
     if (!std::isnan(c) && (c < 0.0f || c >= float(kTerrainClassCount) || c != std::floor(c)))
@@ -268,7 +277,8 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
     for (int ix = 0; ix < wx; ++ix) {
       const int x = ix - pad;
       const int y = iy - pad;
-      const bool b = (x < 0 || y < 0 || x >= size_x || y >= size_y) ? true : bool(blocked[std::size_t(y) * size_x + x]);
+      const bool b =
+          (x < 0 || y < 0 || x >= size_x || y >= size_y) ? true : bool(blocked[std::size_t(y) * size_x + x]);
       if (b) grid[std::size_t(iy) * wx + ix] = 0.0f;
     }
   const int n = std::max(wx, wy);
@@ -394,10 +404,12 @@ BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, doub
   using Key = std::tuple<int, int, int, int, int>;  // branch a, cross?, branch b, point i, point j
   std::vector<Key> keys;
   for (int b = 0; b < int(range.size()); ++b)
-    for (int k = 0; k + 1 < range[b].second; ++k) keys.emplace_back(b, 0, b, range[b].first + k, range[b].first + k + 1);
+    for (int k = 0; k + 1 < range[b].second; ++k)
+      keys.emplace_back(b, 0, b, range[b].first + k, range[b].first + k + 1);
   const double cell = std::max(reach, 1e-6);
   auto key2 = [&](const Eigen::Vector3d& p, int dx, int dy) {
-    return (std::int64_t(std::floor(p.x() / cell)) + dx) * 73856093LL ^ (std::int64_t(std::floor(p.y() / cell)) + dy);
+    return (std::int64_t(std::floor(p.x() / cell)) + dx) * 73856093LL ^
+           (std::int64_t(std::floor(p.y() / cell)) + dy);
   };
   std::unordered_map<std::int64_t, std::vector<int>> grid;
   for (int i = 0; i < int(net.points.size()); ++i) grid[key2(net.points[i].position, 0, 0)].push_back(i);

@@ -24,7 +24,9 @@ using StopFn = std::function<bool()>;
 /// Thrown when a StopFn fires: no result within the time budget (exit code 1).
 class Cancelled : public core::Error {
  public:
-  Cancelled() : core::Error(core::ExitCode::Failure, "no route within the time budget: map preparation did not finish") {}
+  Cancelled()
+      : core::Error(core::ExitCode::Failure,
+                    "no route within the time budget: map preparation did not finish") {}
 };
 
 /// Throws Cancelled if `stop` is set and fires.
@@ -54,9 +56,9 @@ namespace limits {
 constexpr std::int64_t kDefaultMaxCells = std::int64_t(1) << 22;
 /// The largest budget that may be asked for: every cell and lattice node index stays an int.
 constexpr std::int64_t kMaxCellsLimit = std::int64_t(1) << 28;
-constexpr double kMinResolution = 1e-3;  ///< [m]
-constexpr double kMaxResolution = 1e3;   ///< [m]
-constexpr double kMaxCoordinate = 1e6;   ///< largest |coordinate| of a map corner [m]
+constexpr double kMinResolution = 1e-3;           ///< [m]
+constexpr double kMaxResolution = 1e3;            ///< [m]
+constexpr double kMaxCoordinate = 1e6;            ///< largest |coordinate| of a map corner [m]
 constexpr std::int64_t kMaxGraspPoints = 200000;  ///< grasp points of one branch network
 }  // namespace limits
 
@@ -158,10 +160,10 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
 /// Where the branches can be held, and which holds reach which. Built for one brachiation reach.
 struct BranchNetwork {
   struct GraspPoint {
-    int branch = 0;               ///< index into EnvironmentMap::branches()
-    Eigen::Vector3d position;     ///< on the branch axis [m] in W
+    int branch = 0;                    ///< index into EnvironmentMap::branches()
+    Eigen::Vector3d position;          ///< on the branch axis [m] in W
     double height_above_ground = 0.0;  ///< [m]; NaN over unknown ground
-    bool from_ground = false;     ///< grasp height within range: can be grasped standing below it
+    bool from_ground = false;          ///< grasp height within range: can be grasped standing below it
   };
   struct Link {
     int from = 0;
@@ -169,15 +171,15 @@ struct BranchNetwork {
     double distance = 0.0;  ///< [m], 3D
   };
   std::vector<GraspPoint> points;
-  std::vector<Link> links;                      ///< both directions listed
-  std::vector<std::vector<int>> links_from;     ///< indices into links, per point
+  std::vector<Link> links;                   ///< both directions listed
+  std::vector<std::vector<int>> links_from;  ///< indices into links, per point
 
   /// Grasp points every `spacing` [m] along each branch (at least its centre); links between points no
   /// farther apart than `reach` [m] (on the same branch: neighbours only); `from_ground` where the branch
   /// is between grasp_min and grasp_max [m] above the map's elevation. More than
   /// limits::kMaxGraspPoints points are refused (core::InputError) before they are made.
-  static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min,
-                             double grasp_max, double spacing);
+  static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min, double grasp_max,
+                             double spacing);
 };
 
 /// Horizontal distance [m] from `p` to the axis segment of `branch`.

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -23,12 +23,14 @@ std::string readAll(const std::string& path, std::int64_t max_bytes) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec) &&
       !std::filesystem::is_regular_file(path, ec))
-    throw core::InputError(path, "", "is not a regular file (a device, FIFO or socket cannot be read as a map)");
+    throw core::InputError(path, "",
+                           "is not a regular file (a device, FIFO or socket cannot be read as a map)");
   core::requireReadableFile(path);
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && std::int64_t(size) > max_bytes)
-    throw core::InputError(path, "", "is " + std::to_string(size) + " bytes, more than the " +
-                                         std::to_string(max_bytes) + " read for the cell budget (--max-cells)");
+    throw core::InputError(path, "",
+                           "is " + std::to_string(size) + " bytes, more than the " +
+                               std::to_string(max_bytes) + " read for the cell budget (--max-cells)");
   std::ifstream in(path, std::ios::binary);
   std::string out(std::size_t(ec ? 0 : size), '\0');
   in.read(out.data(), std::streamsize(out.size()));
@@ -55,7 +57,8 @@ std::string printable(const std::string& text) {
 
 // A decimal count of at most 15 digits (so that it converts to double exactly), or -1.
 double parseCount(const std::string& t) {
-  if (t.empty() || t.size() > 15 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  if (t.empty() || t.size() > 15 ||
+      !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return -1.0;
   return std::stod(t);
 }
@@ -78,7 +81,9 @@ double headerNumber(const std::string& source, const std::string& line, const st
 
 }  // namespace
 
-std::int64_t maxFileBytes(std::int64_t max_cells) { return 8 * max_cells + (std::int64_t(1) << 20); }
+std::int64_t maxFileBytes(std::int64_t max_cells) {
+  return 8 * max_cells + (std::int64_t(1) << 20);
+}
 
 EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& source, double resolution,
                                 const Eigen::Vector2d& origin, std::int64_t max_cells) {
@@ -90,7 +95,8 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
   };
   next("the 'type' line");
   if (line.rfind("type ", 0) != 0)
-    throw core::InputError(source, "header", "first line must be 'type octile', found '" + printable(line) + "'");
+    throw core::InputError(source, "header",
+                           "first line must be 'type octile', found '" + printable(line) + "'");
   next("the 'height' line");
   const double h = headerNumber(source, line, "height");
   next("the 'width' line");
@@ -120,14 +126,27 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
     for (int x = 0; x < width; ++x) {
       TerrainClass c;
       switch (line[x]) {
-        case '.': case 'G': c = TerrainClass::Ground; break;
-        case 'S': c = TerrainClass::Rough; break;
-        case 'W': c = TerrainClass::Water; break;
-        case 'T': c = TerrainClass::Obstacle; break;
-        case '@': case 'O': c = TerrainClass::OutOfBounds; break;
+        case '.':
+        case 'G':
+          c = TerrainClass::Ground;
+          break;
+        case 'S':
+          c = TerrainClass::Rough;
+          break;
+        case 'W':
+          c = TerrainClass::Water;
+          break;
+        case 'T':
+          c = TerrainClass::Obstacle;
+          break;
+        case '@':
+        case 'O':
+          c = TerrainClass::OutOfBounds;
+          break;
         default:
-          throw core::InputError(source, "row " + std::to_string(row + 1) + " column " + std::to_string(x + 1),
-                                 "unknown symbol '" + printable(std::string(1, line[x])) + "' (expected . G S W T @ O)");
+          throw core::InputError(
+              source, "row " + std::to_string(row + 1) + " column " + std::to_string(x + 1),
+              "unknown symbol '" + printable(std::string(1, line[x])) + "' (expected . G S W T @ O)");
       }
       cls[map.linear(x, iy)] = float(c);
       if (c == TerrainClass::Water) elevation[map.linear(x, iy)] = -1.0f;
@@ -164,7 +183,8 @@ std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path) {
     MovingAiScenario s;
     if (!(ss >> s.bucket >> s.map >> s.width >> s.height >> s.start.x() >> s.start.y() >> s.goal.x() >>
           s.goal.y() >> s.optimal_length))
-      throw core::InputError(path, "line " + std::to_string(n), "expected 9 fields: bucket map width height sx sy gx gy length");
+      throw core::InputError(path, "line " + std::to_string(n),
+                             "expected 9 fields: bucket map width height sx sy gx gy length");
     out.push_back(s);
   }
   return out;
@@ -190,7 +210,8 @@ PgmImage loadPgm(const std::string& path, std::int64_t max_pixels) {
   auto number = [&](const char* what) {
     const std::string t = token();
     const double v = parseCount(t);
-    if (v < 0.0) throw core::InputError(path, "header", std::string("bad ") + what + " '" + printable(t) + "'");
+    if (v < 0.0)
+      throw core::InputError(path, "header", std::string("bad ") + what + " '" + printable(t) + "'");
     return v;
   };
   const std::string magic = token();
@@ -203,7 +224,8 @@ PgmImage loadPgm(const std::string& path, std::int64_t max_pixels) {
   requireCellBudget(path, "header", w, h, max_pixels);
   const double max_value = number("maximum value");
   if (max_value <= 0.0 || max_value > 65535.0)
-    throw core::InputError(path, "header", "the maximum value must be 1..65535, found " + std::to_string(max_value));
+    throw core::InputError(path, "header",
+                           "the maximum value must be 1..65535, found " + std::to_string(max_value));
   img.width = int(w);
   img.height = int(h);
   img.max_value = int(max_value);
@@ -213,11 +235,13 @@ PgmImage loadPgm(const std::string& path, std::int64_t max_pixels) {
     for (std::size_t i = 0; i < count; ++i) {
       const std::string t = token();
       if (t.empty())
-        throw core::InputError(path, "pixels", "ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
+        throw core::InputError(
+            path, "pixels", "ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
       const double v = parseCount(t);
       if (v < 0.0 || v > 65535.0)
-        throw core::InputError(path, "pixels", "value " + std::to_string(i + 1) + " is '" + printable(t) +
-                                                   "', not a whole number 0..65535");
+        throw core::InputError(
+            path, "pixels",
+            "value " + std::to_string(i + 1) + " is '" + printable(t) + "', not a whole number 0..65535");
       img.pixels[i] = int(v);
     }
   } else {
@@ -234,7 +258,9 @@ PgmImage loadPgm(const std::string& path, std::int64_t max_pixels) {
   }
   for (int v : img.pixels)
     if (v > img.max_value)
-      throw core::InputError(path, "pixels", "value " + std::to_string(v) + " exceeds the maximum " + std::to_string(img.max_value));
+      throw core::InputError(
+          path, "pixels",
+          "value " + std::to_string(v) + " exceeds the maximum " + std::to_string(img.max_value));
   return img;
 }
 
@@ -266,7 +292,8 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
     }
   }
   const core::YamlNode layer_nodes = root.at("layers");
-  if (!layer_nodes.isMap() || layer_nodes.size() == 0) layer_nodes.fail("expected a map of layer name -> image");
+  if (!layer_nodes.isMap() || layer_nodes.size() == 0)
+    layer_nodes.fail("expected a map of layer name -> image");
   const std::filesystem::path folder = std::filesystem::path(yaml_path).parent_path();
 
   struct Loaded {
@@ -290,8 +317,8 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
   for (const auto& l : loaded)
     if (l.image.width != width || l.image.height != height)
       l.node.at("image").fail("is " + std::to_string(l.image.width) + "x" + std::to_string(l.image.height) +
-                              " pixels, layer '" + loaded.front().name + "' is " + std::to_string(width) + "x" +
-                              std::to_string(height));
+                              " pixels, layer '" + loaded.front().name + "' is " + std::to_string(width) +
+                              "x" + std::to_string(height));
   bool has_class = false;
   for (const auto& l : loaded) has_class |= (l.name == "terrain_class" || l.name == "occupancy");
   if (!has_class) layer_nodes.fail("needs a 'terrain_class' or an 'occupancy' layer");
@@ -300,7 +327,9 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
   auto& cls = map.addLayer(layers::kTerrainClass, kNaN);
   bool has_elevation = false;
   for (const auto& l : loaded) {
-    const auto pixel = [&](int ix, int iy) { return l.image.pixels[std::size_t(height - 1 - iy) * width + ix]; };
+    const auto pixel = [&](int ix, int iy) {
+      return l.image.pixels[std::size_t(height - 1 - iy) * width + ix];
+    };
     const long unknown = l.node.integer("unknown", -1);
     if (l.name == "terrain_class") {
       for (int iy = 0; iy < height; ++iy)
@@ -309,11 +338,13 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
           if (v == unknown) continue;
           if (v >= kTerrainClassCount)
             l.node.at("image").fail("pixel (" + std::to_string(ix) + ", " + std::to_string(height - 1 - iy) +
-                                    ") holds " + std::to_string(v) + ", which is no terrain class code (0..4)");
+                                    ") holds " + std::to_string(v) +
+                                    ", which is no terrain class code (0..4)");
           cls[map.linear(ix, iy)] = float(v);
         }
     } else if (l.name == "occupancy") {
-      if (loaded.end() != std::find_if(loaded.begin(), loaded.end(), [](const Loaded& o) { return o.name == "terrain_class"; }))
+      if (loaded.end() != std::find_if(loaded.begin(), loaded.end(),
+                                       [](const Loaded& o) { return o.name == "terrain_class"; }))
         l.node.fail("give either 'occupancy' or 'terrain_class', not both");
       const bool negate = l.node.flag("negate", false);
       const double occupied = l.node.nonNegative("occupied_thresh", 0.65);
@@ -324,8 +355,10 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
           const double v = double(pixel(ix, iy)) / l.image.max_value;
           const double p = negate ? v : 1.0 - v;  // probability occupied, as map_server reads it
           float c = kNaN;
-          if (p > occupied) c = float(TerrainClass::Obstacle);
-          else if (p < free) c = float(TerrainClass::Ground);
+          if (p > occupied)
+            c = float(TerrainClass::Obstacle);
+          else if (p < free)
+            c = float(TerrainClass::Ground);
           cls[map.linear(ix, iy)] = c;
         }
     } else {
@@ -358,7 +391,8 @@ EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells, doub
   pollStop(stop);
   if (ext == ".map") return loadMovingAiMap(path, movingai_resolution, Eigen::Vector2d::Zero(), max_cells);
   if (ext == ".yaml" || ext == ".yml") return loadRasterMap(path, max_cells);
-  throw core::InputError(path, "", "unknown map format: expected a Moving AI '.map' or a raster '.yaml' header");
+  throw core::InputError(path, "",
+                         "unknown map format: expected a Moving AI '.map' or a raster '.yaml' header");
 }
 
 }  // namespace mloco::world

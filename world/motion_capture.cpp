@@ -6,8 +6,7 @@
 
 namespace mloco::world {
 
-MotionCapture::MotionCapture(std::vector<Marker> markers, double rate, double noise,
-                             std::uint32_t seed)
+MotionCapture::MotionCapture(std::vector<Marker> markers, double rate, double noise, std::uint32_t seed)
     : markers_(std::move(markers)), rate_(rate), noise_(noise), seed_(seed) {
   if (!(rate_ > 0.0)) throw core::Error(core::ExitCode::Usage, "motion capture rate must be > 0");
   if (!(noise_ >= 0.0)) throw core::Error(core::ExitCode::Usage, "motion capture noise must be >= 0");

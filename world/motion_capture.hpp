@@ -1,7 +1,7 @@
 #pragma once
 // A simulated motion-capture system (the paper's 60 Hz video tracker): named marker points fixed on
-// bodies, sampled at a fixed rate with Gaussian position noise that depends only on the seed and the frame index (so a restored
-// episode sees the same noise).
+// bodies, sampled at a fixed rate with Gaussian position noise that depends only on the seed and the frame
+// index (so a restored episode sees the same noise).
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
@@ -14,7 +14,7 @@ namespace mloco::world {
 
 struct Marker {
   std::string name;
-  int body = -1;                                  ///< World body index
+  int body = -1;                                      ///< World body index
   Eigen::Vector3d point_B = Eigen::Vector3d::Zero();  ///< [m] in the body frame
 };
 
@@ -27,8 +27,7 @@ struct MocapFrame {
 class MotionCapture {
  public:
   /// `rate` [Hz], `noise` standard deviation per axis [m].
-  MotionCapture(std::vector<Marker> markers, double rate = 60.0, double noise = 0.0,
-                std::uint32_t seed = 1);
+  MotionCapture(std::vector<Marker> markers, double rate = 60.0, double noise = 0.0, std::uint32_t seed = 1);
 
   const std::vector<Marker>& markers() const { return markers_; }
   int markerIndex(const std::string& name) const;  ///< -1 when absent

@@ -46,7 +46,9 @@ constexpr std::array<SectionName, 7> kSections{{{"HEAD", "header"},
 enum Section { Head, Scene, Bodies, Markers, Frames, Events, Modes };
 
 // Bytes of one frame in the FRAM section: time, 7 float32 per body, 3 float32 per marker.
-std::size_t frameBytes(std::size_t bodies, std::size_t markers) { return 8 + 28 * bodies + 12 * markers; }
+std::size_t frameBytes(std::size_t bodies, std::size_t markers) {
+  return 8 + 28 * bodies + 12 * markers;
+}
 
 std::uint32_t crc32(const std::string& data) {
   static const std::array<std::uint32_t, 256> table = [] {
@@ -114,8 +116,8 @@ class Reader {
   std::size_t position() const { return pos_; }
   void need(std::size_t n, const std::string& what) const {
     if (remaining() < n)
-      fail("truncated: " + what + " needs " + std::to_string(n) + " bytes at offset " +
-           std::to_string(pos_) + ", only " + std::to_string(remaining()) + " left");
+      fail("truncated: " + what + " needs " + std::to_string(n) + " bytes at offset " + std::to_string(pos_) +
+           ", only " + std::to_string(remaining()) + " left");
   }
   std::uint8_t u8(const std::string& what) {
     need(1, what);
@@ -154,7 +156,8 @@ class Reader {
   }
   std::string str(const std::string& what) {
     const std::uint32_t n = u32(what + " length");
-    if (n > kMaxString) fail(what + ": string length " + std::to_string(n) + " exceeds " + std::to_string(kMaxString));
+    if (n > kMaxString)
+      fail(what + ": string length " + std::to_string(n) + " exceeds " + std::to_string(kMaxString));
     need(n, what);
     std::string s = data_.substr(pos_, n);
     pos_ += n;
@@ -166,7 +169,8 @@ class Reader {
     const std::uint32_t n = u32(what + " count");
     if (min_bytes > 0 && n > remaining() / min_bytes)
       fail("truncated or corrupt: " + what + " count " + std::to_string(n) + " needs at least " +
-           std::to_string(std::uint64_t(n) * min_bytes) + " bytes, only " + std::to_string(remaining()) + " left");
+           std::to_string(std::uint64_t(n) * min_bytes) + " bytes, only " + std::to_string(remaining()) +
+           " left");
     return n;
   }
   void expectEnd() const {
@@ -180,7 +184,9 @@ class Reader {
   std::size_t pos_ = 0;
 };
 
-std::string indexed(const std::string& name, std::size_t i) { return name + "[" + std::to_string(i) + "]"; }
+std::string indexed(const std::string& name, std::size_t i) {
+  return name + "[" + std::to_string(i) + "]";
+}
 
 template <typename E>
 E enumValue(std::uint8_t v, std::uint8_t max, Reader& reader, const std::string& what) {
@@ -199,7 +205,8 @@ class Checker {
   // in absolute value (docs/recording-format.md), so that pictures and the viewer get sane numbers.
   void finite(double v, const std::string& field) const {
     if (!std::isfinite(v)) fail(field, "not a finite number");
-    if (std::abs(v) > kMaxMagnitude) fail(field, "magnitude " + number(v) + " exceeds " + number(kMaxMagnitude));
+    if (std::abs(v) > kMaxMagnitude)
+      fail(field, "magnitude " + number(v) + " exceeds " + number(kMaxMagnitude));
   }
   void finite(const Eigen::Vector3d& v, const std::string& field) const {
     if (!v.allFinite()) fail(field, "not a finite vector");
@@ -218,7 +225,8 @@ class Checker {
   }
   void unit(const Eigen::Quaterniond& q, const std::string& field) const {
     if (!q.coeffs().allFinite()) fail(field, "not a finite quaternion");
-    if (std::abs(q.norm() - 1.0) > 1e-3) fail(field, "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
+    if (std::abs(q.norm() - 1.0) > 1e-3)
+      fail(field, "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
   }
 
  private:
@@ -249,7 +257,8 @@ void checkScene(const RecordedScene& scene, const Checker& c) {
     const auto& h = scene.heightfields[i];
     const std::string f = indexed("scene.heightfields", i);
     c.name(h.name, f + ".name");
-    if (h.nx < 2 || h.ny < 2) c.fail(f, "needs at least 2 x 2 samples, has " + std::to_string(h.nx) + " x " + std::to_string(h.ny));
+    if (h.nx < 2 || h.ny < 2)
+      c.fail(f, "needs at least 2 x 2 samples, has " + std::to_string(h.nx) + " x " + std::to_string(h.ny));
     if (h.heights.size() != std::size_t(h.nx) * std::size_t(h.ny))
       c.fail(f + ".heights", "has " + std::to_string(h.heights.size()) + " values, expected nx * ny = " +
                                  std::to_string(std::size_t(h.nx) * std::size_t(h.ny)));
@@ -257,7 +266,8 @@ void checkScene(const RecordedScene& scene, const Checker& c) {
     if (!h.origin.allFinite() || h.origin.cwiseAbs().maxCoeff() > kMaxMagnitude)
       c.fail(f + ".origin", "not finite or beyond " + number(kMaxMagnitude));
     for (float v : h.heights)
-      if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) c.fail(f + ".heights", "holds a non-finite or absurd height");
+      if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude)
+        c.fail(f + ".heights", "holds a non-finite or absurd height");
   }
   for (std::size_t i = 0; i < scene.branches.size(); ++i) {
     const auto& b = scene.branches[i];
@@ -278,7 +288,9 @@ void checkBodies(const std::vector<RecordedBody>& bodies, const Checker& c) {
     for (std::size_t k = 0; k < bodies[i].shapes.size(); ++k) {
       const auto& s = bodies[i].shapes[k];
       const std::string g = f + "." + indexed("shapes", k);
-      const int used = s.kind == RecordedShape::Kind::Box ? 3 : s.kind == RecordedShape::Kind::Cylinder ? 2 : 1;
+      const int used = s.kind == RecordedShape::Kind::Box        ? 3
+                       : s.kind == RecordedShape::Kind::Cylinder ? 2
+                                                                 : 1;
       for (int d = 0; d < used; ++d) c.positive(s.size[d], g + ".size");
       c.finite(s.size, g + ".size");
       c.finite(s.X_BS.position, g + ".X_BS.position");
@@ -298,7 +310,8 @@ void checkFrames(const Recording& r, const Checker& c) {
       c.fail(f + ".time", "times must increase strictly (" + std::to_string(fr.time) + " after " +
                               std::to_string(r.frames[i - 1].time) + ")");
     if (fr.bodies.size() != r.bodies.size())
-      c.fail(f + ".bodies", "has " + std::to_string(fr.bodies.size()) + " poses for " + std::to_string(r.bodies.size()) + " bodies");
+      c.fail(f + ".bodies", "has " + std::to_string(fr.bodies.size()) + " poses for " +
+                                std::to_string(r.bodies.size()) + " bodies");
     if (fr.markers.size() != r.marker_names.size())
       c.fail(f + ".markers", "has " + std::to_string(fr.markers.size()) + " positions for " +
                                  std::to_string(r.marker_names.size()) + " markers");
@@ -306,7 +319,8 @@ void checkFrames(const Recording& r, const Checker& c) {
       c.finite(fr.bodies[b].position, f + "." + indexed("bodies", b) + ".position");
       c.unit(fr.bodies[b].orientation, f + "." + indexed("bodies", b) + ".orientation");
     }
-    for (std::size_t m = 0; m < fr.markers.size(); ++m) c.finite(fr.markers[m], f + "." + indexed("markers", m));
+    for (std::size_t m = 0; m < fr.markers.size(); ++m)
+      c.finite(fr.markers[m], f + "." + indexed("markers", m));
   }
 }
 
@@ -314,7 +328,8 @@ template <typename T>
 void checkTimeline(const std::vector<T>& entries, const std::string& name, const Checker& c) {
   for (std::size_t i = 0; i < entries.size(); ++i) {
     c.finite(entries[i].time, indexed(name, i) + ".time");
-    if (i > 0 && entries[i].time < entries[i - 1].time) c.fail(indexed(name, i) + ".time", "times must not decrease");
+    if (i > 0 && entries[i].time < entries[i - 1].time)
+      c.fail(indexed(name, i) + ".time", "times must not decrease");
   }
 }
 
@@ -458,7 +473,8 @@ void decodeSection(int section, Reader& in, Recording& r) {
         h.name = in.str(f + ".name");
         const std::uint32_t nx = in.u32(f + ".nx");
         const std::uint32_t ny = in.u32(f + ".ny");
-        if (nx > 1000000 || ny > 1000000) in.fail(f + ": grid size " + std::to_string(nx) + " x " + std::to_string(ny) + " is implausible");
+        if (nx > 1000000 || ny > 1000000)
+          in.fail(f + ": grid size " + std::to_string(nx) + " x " + std::to_string(ny) + " is implausible");
         h.nx = static_cast<int>(nx);
         h.ny = static_cast<int>(ny);
         h.cell = in.f64(f + ".cell");
@@ -507,22 +523,25 @@ void decodeSection(int section, Reader& in, Recording& r) {
       break;
     case Markers:
       r.marker_names.resize(in.count("markers", 4));
-      for (std::size_t i = 0; i < r.marker_names.size(); ++i) r.marker_names[i] = in.str(indexed("markers", i));
+      for (std::size_t i = 0; i < r.marker_names.size(); ++i)
+        r.marker_names[i] = in.str(indexed("markers", i));
       break;
     case Frames: {
       const std::size_t bodies = in.u32("body count");
       const std::size_t markers = in.u32("marker count");
       if (bodies != r.bodies.size())
-        in.fail("body count " + std::to_string(bodies) + " differs from the " + std::to_string(r.bodies.size()) + " bodies declared");
+        in.fail("body count " + std::to_string(bodies) + " differs from the " +
+                std::to_string(r.bodies.size()) + " bodies declared");
       if (markers != r.marker_names.size())
-        in.fail("marker count " + std::to_string(markers) + " differs from the " + std::to_string(r.marker_names.size()) +
-                " markers declared");
+        in.fail("marker count " + std::to_string(markers) + " differs from the " +
+                std::to_string(r.marker_names.size()) + " markers declared");
       const std::size_t per_frame = frameBytes(bodies, markers);
       const std::size_t count = in.u32("frame count");
       // Division, not count * per_frame: the product of two counts read from the file may overflow.
       if (in.remaining() % per_frame != 0 || in.remaining() / per_frame != count)
-        in.fail("holds " + std::to_string(in.remaining()) + " bytes of frame data, expected " + std::to_string(count) +
-                " frames x " + std::to_string(per_frame) + " bytes = " + std::to_string(count * per_frame));
+        in.fail("holds " + std::to_string(in.remaining()) + " bytes of frame data, expected " +
+                std::to_string(count) + " frames x " + std::to_string(per_frame) +
+                " bytes = " + std::to_string(count * per_frame));
       r.frames.resize(count);
       for (auto& f : r.frames) {
         f.time = in.f64("time");
@@ -568,12 +587,18 @@ void decodeSection(int section, Reader& in, Recording& r) {
 
 const char* eventKindName(EventKind kind) {
   switch (kind) {
-    case EventKind::Grasp: return "grasp";
-    case EventKind::Release: return "release";
-    case EventKind::ModeChange: return "mode_change";
-    case EventKind::Fall: return "fall";
-    case EventKind::Diverged: return "diverged";
-    case EventKind::Note: return "note";
+    case EventKind::Grasp:
+      return "grasp";
+    case EventKind::Release:
+      return "release";
+    case EventKind::ModeChange:
+      return "mode_change";
+    case EventKind::Fall:
+      return "fall";
+    case EventKind::Diverged:
+      return "diverged";
+    case EventKind::Note:
+      return "note";
   }
   return "note";
 }
@@ -685,7 +710,8 @@ std::string encodeRecording(const Recording& r) {
 Recording decodeRecording(const std::string& bytes, const std::string& source) {
   Reader file(bytes, source, "header");
   file.need(8, "magic");
-  if (bytes.compare(0, 8, kMagic, 8) != 0) file.fail("not an mloco recording (bad magic; expected \"MLOCOREC\")");
+  if (bytes.compare(0, 8, kMagic, 8) != 0)
+    file.fail("not an mloco recording (bad magic; expected \"MLOCOREC\")");
   file.u64("magic");
   const std::uint32_t version = file.u32("version");
   if (version != kVersion)
@@ -693,7 +719,8 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
               std::to_string(kVersion) + ")");
   const std::uint32_t sections = file.u32("section count");
   if (sections != kSections.size())
-    file.fail("has " + std::to_string(sections) + " sections, version 1 has " + std::to_string(kSections.size()));
+    file.fail("has " + std::to_string(sections) + " sections, version 1 has " +
+              std::to_string(kSections.size()));
 
   Recording r;
   std::size_t pos = file.position();
@@ -706,7 +733,8 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
     if (bytes.compare(pos, 4, kSections[s].tag, 4) != 0)
       fail("missing: found tag \"" + bytes.substr(pos, 4) + "\" at offset " + std::to_string(pos));
     std::uint64_t size = 0;
-    for (int i = 0; i < 8; ++i) size |= std::uint64_t(static_cast<unsigned char>(bytes[pos + 4 + i])) << (8 * i);
+    for (int i = 0; i < 8; ++i)
+      size |= std::uint64_t(static_cast<unsigned char>(bytes[pos + 4 + i])) << (8 * i);
     pos += 12;
     if (size > bytes.size() - pos || bytes.size() - pos - size < 4)
       fail("truncated: declares " + std::to_string(size) + " bytes plus a 4-byte checksum, only " +
@@ -714,21 +742,26 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
     const std::string payload = bytes.substr(pos, size);
     pos += size;
     std::uint32_t stored = 0;
-    for (int i = 0; i < 4; ++i) stored |= std::uint32_t(static_cast<unsigned char>(bytes[pos + i])) << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      stored |= std::uint32_t(static_cast<unsigned char>(bytes[pos + i])) << (8 * i);
     pos += 4;
     const std::uint32_t computed = crc32(payload);
     if (stored != computed)
-      fail("checksum mismatch (stored " + hex(stored) + ", computed " + hex(computed) + "): the file is corrupt");
+      fail("checksum mismatch (stored " + hex(stored) + ", computed " + hex(computed) +
+           "): the file is corrupt");
     Reader in(payload, source, field);
     decodeSection(static_cast<int>(s), in, r);
   }
   if (pos != bytes.size())
-    throw InputError(source, "end", std::to_string(bytes.size() - pos) + " unexpected bytes after the last section");
+    throw InputError(source, "end",
+                     std::to_string(bytes.size() - pos) + " unexpected bytes after the last section");
   validateRecording(r, source);
   return r;
 }
 
-void writeFileAtomically(const std::string& path, const std::string& bytes) { core::writeOutputFile(path, bytes); }
+void writeFileAtomically(const std::string& path, const std::string& bytes) {
+  core::writeOutputFile(path, bytes);
+}
 
 void writeRecording(const Recording& recording, const std::string& path) {
   std::string bytes;
@@ -759,15 +792,17 @@ bool Recorder::due(double t) const {
   return t >= next - 1e-9 && t > recording_.frames.back().time;
 }
 
-void Recorder::addFrame(double t, const std::vector<Pose>& X_WB, const std::vector<Eigen::Vector3d>& markers) {
+void Recorder::addFrame(double t, const std::vector<Pose>& X_WB,
+                        const std::vector<Eigen::Vector3d>& markers) {
   using core::Error;
   using core::ExitCode;
   if (X_WB.size() != recording_.bodies.size())
     throw Error(ExitCode::Internal, "Recorder::addFrame: " + std::to_string(X_WB.size()) + " poses for " +
                                         std::to_string(recording_.bodies.size()) + " bodies");
   if (markers.size() != recording_.marker_names.size())
-    throw Error(ExitCode::Internal, "Recorder::addFrame: " + std::to_string(markers.size()) + " markers for " +
-                                        std::to_string(recording_.marker_names.size()) + " names");
+    throw Error(ExitCode::Internal, "Recorder::addFrame: " + std::to_string(markers.size()) +
+                                        " markers for " + std::to_string(recording_.marker_names.size()) +
+                                        " names");
   if (!recording_.frames.empty() && !(t > recording_.frames.back().time))
     throw Error(ExitCode::Internal, "Recorder::addFrame: time " + std::to_string(t) + " does not increase");
   if (recording_.frames.empty()) first_time_ = t;
@@ -781,7 +816,8 @@ void Recorder::addEvent(double t, EventKind kind, const std::string& text) {
 void Recorder::setMode(double t, const std::string& mode) {
   if (!recording_.modes.empty() && recording_.modes.back().mode == mode) return;
   if (!recording_.modes.empty())
-    recording_.events.push_back(RecordedEvent{t, EventKind::ModeChange, recording_.modes.back().mode + " -> " + mode});
+    recording_.events.push_back(
+        RecordedEvent{t, EventKind::ModeChange, recording_.modes.back().mode + " -> " + mode});
   recording_.modes.push_back(ModeEntry{t, mode});
 }
 

@@ -51,7 +51,7 @@ struct RecordedHeightfield {
   std::string name;
   int nx = 0;
   int ny = 0;
-  double cell = 0.1;  ///< [m]
+  double cell = 0.1;                                 ///< [m]
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< [m]
   std::vector<float> heights;                        ///< [m], nx * ny values
 };
@@ -59,10 +59,10 @@ struct RecordedHeightfield {
 /// A branch: a cylinder in W.
 struct RecordedBranch {
   std::string name;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();     ///< [m]
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitY(); ///< unit axis
-  double length = 1.0;                                  ///< [m]
-  double radius = 0.02;                                 ///< [m]
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();      ///< [m]
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();  ///< unit axis
+  double length = 1.0;                                   ///< [m]
+  double radius = 0.02;                                  ///< [m]
 };
 
 /// The world's static geometry.
@@ -94,8 +94,8 @@ struct RecordedBody {
 
 /// Poses of every body and positions of every marker at one instant.
 struct RecordingFrame {
-  double time = 0.0;               ///< [s]
-  std::vector<Pose> bodies;        ///< X_WB, in the order of Recording::bodies
+  double time = 0.0;                     ///< [s]
+  std::vector<Pose> bodies;              ///< X_WB, in the order of Recording::bodies
   std::vector<Eigen::Vector3d> markers;  ///< [m] in W, in the order of Recording::marker_names
 };
 
@@ -149,8 +149,9 @@ struct Recording {
 RecordedScene sceneFromWorld(const WorldSpec& spec);
 
 /// Writes `recording` to `path` (docs/recording-format.md) with core::writeOutputFile: into a
-/// temporary file beside it, renamed over `path` only when complete; only a regular file is replaced. Throws core::InputError if the recording is inconsistent (frame
-/// sizes, times, non-finite values) or the file cannot be written.
+/// temporary file beside it, renamed over `path` only when complete; only a regular file is replaced. Throws
+/// core::InputError if the recording is inconsistent (frame sizes, times, non-finite values) or the file
+/// cannot be written.
 void writeRecording(const Recording& recording, const std::string& path);
 
 /// Reads and validates a recording. Throws core::InputError (file, section, reason) for a missing,

@@ -24,7 +24,9 @@ double latticeValue(std::uint32_t seed, int octave, long i, long j) {
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);  // 53 random bits
 }
 
-double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
+double smoothstep(double t) {
+  return t * t * (3.0 - 2.0 * t);
+}
 
 /// Smoothly interpolated lattice noise in [0, 1) at (u, v) in lattice units.
 double valueNoise(std::uint32_t seed, int octave, double u, double v) {

@@ -12,11 +12,11 @@ namespace mloco::world {
 
 /// A regular grid of heights above the ground plane.
 struct HeightGrid {
-  int nx = 0;                                     ///< samples along x
-  int ny = 0;                                     ///< samples along y
-  double cell = 0.0;                              ///< sample spacing [m]
-  Eigen::Vector2d origin{0.0, 0.0};               ///< = area.min; sample (ix, iy) is at origin + cell*(ix, iy)
-  std::vector<double> heights;                    ///< row-major, index iy*nx+ix, [m] above the ground, >= 0
+  int nx = 0;                        ///< samples along x
+  int ny = 0;                        ///< samples along y
+  double cell = 0.0;                 ///< sample spacing [m]
+  Eigen::Vector2d origin{0.0, 0.0};  ///< = area.min; sample (ix, iy) is at origin + cell*(ix, iy)
+  std::vector<double> heights;       ///< row-major, index iy*nx+ix, [m] above the ground, >= 0
 
   /// Size of the covered rectangle [m] (cell*(n-1) per axis; at most the spec's area).
   Eigen::Vector2d extent() const;

@@ -15,12 +15,16 @@ namespace {
 constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
 constexpr double kBranchFriction = 0.9;
-constexpr double kLandThickness = 0.5;  // [m] of the land boxes around water
+constexpr double kLandThickness = 0.5;      // [m] of the land boxes around water
 constexpr double kReleaseClearance = 0.08;  // [m] from a released branch's surface to its grip point
 
-Eigen::Vector3d toEigen(const dReal* v) { return {v[0], v[1], v[2]}; }
+Eigen::Vector3d toEigen(const dReal* v) {
+  return {v[0], v[1], v[2]};
+}
 
-Eigen::Quaterniond toEigenQuat(const dReal* q) { return {q[0], q[1], q[2], q[3]}; }
+Eigen::Quaterniond toEigenQuat(const dReal* q) {
+  return {q[0], q[1], q[2], q[3]};
+}
 
 void setQuat(dGeomID geom, const Eigen::Quaterniond& q) {
   const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
@@ -51,8 +55,7 @@ void writeBody(dBodyID body, const BodyState& s) {
   auto* R = const_cast<dReal*>(dBodyGetRotation(body));
   std::copy(s.ode_rotation.begin(), s.ode_rotation.end(), R);
   dBodySetLinearVel(body, s.linear_velocity.x(), s.linear_velocity.y(), s.linear_velocity.z());
-  dBodySetAngularVel(body, s.angular_velocity.x(), s.angular_velocity.y(),
-                     s.angular_velocity.z());
+  dBodySetAngularVel(body, s.angular_velocity.x(), s.angular_velocity.y(), s.angular_velocity.z());
 }
 
 /// Closest point of the branch's axis segment to `p`.
@@ -191,8 +194,7 @@ void World::buildTerrain() {
     const Eigen::Vector2d c = 0.5 * (w.from + w.to);
     dGeomID box = dCreateBox(env_space_, d.norm() + w.thickness, w.thickness, w.height);
     dGeomSetPosition(box, c.x(), c.y(), g + 0.5 * w.height);
-    setQuat(box, Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()),
-                                                      Eigen::Vector3d::UnitZ())));
+    setQuat(box, Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ())));
     addStaticGeom(box, GeomTag::Terrain, -1);
   }
   for (const auto& r : spec_.rough) {
@@ -207,17 +209,23 @@ void World::buildTerrain() {
     const double width = grid.cell * (grid.nx - 1);
     const double depth = grid.cell * (grid.ny - 1);
     dHeightfieldDataID data = dGeomHeightfieldDataCreate();
-    dGeomHeightfieldDataBuildDouble(data, heightfield_samples_.back().data(), 0, width, depth,
-                                    grid.nx, grid.ny, 1.0, 0.0, 0.2, 0);
+    dGeomHeightfieldDataBuildDouble(data, heightfield_samples_.back().data(), 0, width, depth, grid.nx,
+                                    grid.ny, 1.0, 0.0, 0.2, 0);
     heightfields_.push_back(data);
     dGeomID hf = dCreateHeightfield(env_space_, data, 1);
     dGeomSetPosition(hf, grid.origin.x() + 0.5 * width, grid.origin.y() + 0.5 * depth, g);
     dMatrix3 R;
     dRSetIdentity(R);
     // Columns: local x -> world x, local y -> world z, local z -> world -y.
-    R[0] = 1; R[1] = 0; R[2] = 0;
-    R[4] = 0; R[5] = 0; R[6] = -1;
-    R[8] = 0; R[9] = 1; R[10] = 0;
+    R[0] = 1;
+    R[1] = 0;
+    R[2] = 0;
+    R[4] = 0;
+    R[5] = 0;
+    R[6] = -1;
+    R[8] = 0;
+    R[9] = 1;
+    R[10] = 0;
     dGeomSetRotation(hf, R);
     addStaticGeom(hf, GeomTag::Terrain, -1);
   }
@@ -238,15 +246,16 @@ int World::addBody(dBodyID body, const std::string& name) {
   return static_cast<int>(bodies_.size()) - 1;
 }
 
-BodyState World::bodyState(int index) const { return readBody(body(index)); }
+BodyState World::bodyState(int index) const {
+  return readBody(body(index));
+}
 
 void World::addRobotGeom(dGeomID geom, int body_index, int link) {
   tags_.push_back(std::make_unique<GeomTag>(GeomTag{GeomTag::Robot, body_index, link}));
   dGeomSetData(geom, tags_.back().get());
   dGeomSetBody(geom, body(body_index));
   dSpaceAdd(robot_space_, geom);
-  if (link >= static_cast<int>(link_forces_.size()))
-    link_forces_.resize(link + 1, Eigen::Vector3d::Zero());
+  if (link >= static_cast<int>(link_forces_.size())) link_forces_.resize(link + 1, Eigen::Vector3d::Zero());
 }
 
 int World::addGripper(const std::string& name, int body_index, const Eigen::Vector3d& grip_point_B,
@@ -339,7 +348,9 @@ void World::releaseGrasp(int gripper) {
     if (other.grasp > removed) --other.grasp;
 }
 
-bool World::closeGripper(int gripper) { return tryGrasp(gripper); }
+bool World::closeGripper(int gripper) {
+  return tryGrasp(gripper);
+}
 
 void World::armGripper(int gripper) {
   auto& g = grippers_.at(gripper);
@@ -405,8 +416,8 @@ void World::collide(dGeomID o1, dGeomID o2) {
       // ODE's normal points into the first geom: into the robot when it is o1.
       const Eigen::Vector3d n = toEigen(contact[i].geom.normal);
       contact_points_.push_back(ContactPoint{robot->link, other->kind == GeomTag::Branch,
-                                       toEigen(contact[i].geom.pos), robot == t1 ? n : Eigen::Vector3d(-n),
-                                       Eigen::Vector3d::Zero()});
+                                             toEigen(contact[i].geom.pos),
+                                             robot == t1 ? n : Eigen::Vector3d(-n), Eigen::Vector3d::Zero()});
     }
   }
   last_contact_count_ += n;
@@ -419,8 +430,8 @@ StepResult World::step() {
   contact_links_.clear();
   contact_points_.clear();
   last_contact_count_ = 0;
-  dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(env_space_),
-                 this, &World::nearCallback);
+  dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(env_space_), this,
+                 &World::nearCallback);
   if (spec_.solver == WorldSpec::Solver::Direct)
     dWorldStep(world_, spec_.timestep);
   else
@@ -460,8 +471,8 @@ StepResult World::checkBodies() const {
       problem = "flown off beyond the world";
     if (problem) {
       std::ostringstream msg;
-      msg << "diverged at step " << steps_ << " (t = " << time_ << " s): body '" << b.name
-          << "' has " << problem;
+      msg << "diverged at step " << steps_ << " (t = " << time_ << " s): body '" << b.name << "' has "
+          << problem;
       return StepResult{true, msg.str()};
     }
   }

@@ -19,10 +19,10 @@ namespace mloco::world {
 
 /// Pose and twist of one body in W.
 struct BodyState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< [m]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero(); ///< [rad/s]
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   ///< [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< [rad/s]
   /// ODE's own rotation matrix (3x4, row-major) kept beside the quaternion so that a restore puts
   /// back the exact bits: ODE would renormalise a quaternion set through its API.
   std::array<double, 12> ode_rotation{};
@@ -55,8 +55,8 @@ struct Snapshot {
 
 /// One contact between a robot link and the environment in the last step.
 struct ContactPoint {
-  int link = -1;                                   ///< the caller's link id of the robot geom
-  bool branch = false;                             ///< against a branch (else terrain)
+  int link = -1;                                       ///< the caller's link id of the robot geom
+  bool branch = false;                                 ///< against a branch (else terrain)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] in W
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit, from the environment into the link
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on the robot link [N] in W
@@ -83,8 +83,8 @@ class World {
 
   const WorldSpec& spec() const { return spec_; }
   dWorldID ode() const { return world_; }
-  double time() const { return time_; }              ///< simulated time [s]
-  double timestep() const { return spec_.timestep; } ///< [s]
+  double time() const { return time_; }               ///< simulated time [s]
+  double timestep() const { return spec_.timestep; }  ///< [s]
   std::uint64_t steps() const { return steps_; }
 
   // --- bodies ---------------------------------------------------------------------------------
@@ -194,7 +194,8 @@ class World {
   std::vector<std::unique_ptr<Grasp>> grasps_;  ///< live grasps in creation order
   std::vector<dJointFeedback> contact_feedback_;
   std::vector<std::pair<int, int>> contact_links_;  ///< per contact: robot link, 1 or 2 (which side)
-  std::vector<ContactPoint> contact_points_;  ///< per contact with feedback: geometry now, force after the step
+  std::vector<ContactPoint>
+      contact_points_;  ///< per contact with feedback: geometry now, force after the step
   std::vector<Eigen::Vector3d> link_forces_;
   int last_contact_count_ = 0;
   DivergenceLimits limits_;

@@ -114,16 +114,15 @@ bool rectInside(const Rect& inner, const Rect& outer) {
 
 void requireInside(const Rect& bounds, const Rect& area, const YamlNode& where) {
   if (!rectInside(area, bounds))
-    where.fail("area " + formatVec(area.min) + ".." + formatVec(area.max) +
-               " is outside the world bounds " + formatVec(bounds.min) + ".." +
-               formatVec(bounds.max));
+    where.fail("area " + formatVec(area.min) + ".." + formatVec(area.max) + " is outside the world bounds " +
+               formatVec(bounds.min) + ".." + formatVec(bounds.max));
 }
 
 void requireInside(const Rect& bounds, const Eigen::Vector2d& point, const YamlNode& where,
                    const std::string& what) {
   if (!bounds.contains(point))
-    where.fail(what + " " + formatVec(point) + " is outside the world bounds " +
-               formatVec(bounds.min) + ".." + formatVec(bounds.max));
+    where.fail(what + " " + formatVec(point) + " is outside the world bounds " + formatVec(bounds.min) +
+               ".." + formatVec(bounds.max));
 }
 
 /// A non-zero vector, normalised. Its length (computed without overflow) must lie in
@@ -134,8 +133,8 @@ Eigen::Vector3d readDirection(const YamlNode& node) {
   if (!(largest > 0.0)) node.fail("direction must not be the zero vector");
   const double norm = largest * (v / largest).norm();
   if (!(norm >= kMinDirection && norm <= kMaxDirection))
-    node.fail("direction length must be in [" + format(kMinDirection) + ", " + format(kMaxDirection) + "], got " +
-              format(norm));
+    node.fail("direction length must be in [" + format(kMinDirection) + ", " + format(kMaxDirection) +
+              "], got " + format(norm));
   return (v / largest).normalized();
 }
 
@@ -158,10 +157,9 @@ void requireBranchInside(const Rect& bounds, const BranchSpec& branch, const Yam
     where.fail("branch '" + branch.name + "' height " + format(branch.center.z()) + " m is beyond +-" +
                format(kMaxCoordinate) + " m");
   const Eigen::Vector3d half = 0.5 * branch.length * branch.direction;
-  for (const Eigen::Vector3d& end : {Eigen::Vector3d(branch.center - half),
-                                     Eigen::Vector3d(branch.center + half)})
-    requireInside(bounds, Eigen::Vector2d(end.x(), end.y()), where,
-                  "branch '" + branch.name + "' end");
+  for (const Eigen::Vector3d& end :
+       {Eigen::Vector3d(branch.center - half), Eigen::Vector3d(branch.center + half)})
+    requireInside(bounds, Eigen::Vector2d(end.x(), end.y()), where, "branch '" + branch.name + "' end");
 }
 
 void readGround(const YamlNode& node, GroundSpec& ground) {
@@ -211,8 +209,8 @@ void readRough(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
           .fail("the area needs " + format(samples) + " heightfield samples at cell " + format(rough.cell) +
                 " m, more than the limit of " + format(kMaxRoughSamples) + "; use a coarser cell");
     if (size.minCoeff() < 2.0 * rough.cell)
-      (item.has("cell") ? item.at("cell") : item).fail("cell " + format(rough.cell) +
-                           " is too coarse: the area needs at least 2 cells per side");
+      (item.has("cell") ? item.at("cell") : item)
+          .fail("cell " + format(rough.cell) + " is too coarse: the area needs at least 2 cells per side");
     if (const auto seed = item.find("seed")) {
       const long value = seed->asInteger();
       if (value < 0 || value > static_cast<long>(std::numeric_limits<std::uint32_t>::max()))
@@ -300,15 +298,14 @@ void requireLadderBudget(const YamlNode& node, std::uint64_t rungs) {
 std::vector<double> readLadderGaps(const YamlNode& item) {
   const bool even = item.has("count") || item.has("spacing");
   if (item.has("spacings")) {
-    if (even)
-      item.fail("give either 'count' and 'spacing' (even ladder) or 'spacings' (uneven), not both");
+    if (even) item.fail("give either 'count' and 'spacing' (even ladder) or 'spacings' (uneven), not both");
     std::vector<double> gaps;
-    for (const auto& gap : item.at("spacings").items()) gaps.push_back(inRange(gap, gap.asPositive(), 0.0, kMaxLength, "m"));
+    for (const auto& gap : item.at("spacings").items())
+      gaps.push_back(inRange(gap, gap.asPositive(), 0.0, kMaxLength, "m"));
     if (gaps.empty()) item.at("spacings").fail("needs at least one gap");
     return gaps;
   }
-  if (!item.has("count"))
-    item.fail("a ladder needs 'count' and 'spacing', or a list 'spacings' of gaps");
+  if (!item.has("count")) item.fail("a ladder needs 'count' and 'spacing', or a list 'spacings' of gaps");
   const YamlNode count_node = item.at("count");
   const long count = count_node.asInteger();
   if (count < 1) count_node.fail("count must be at least 1");
@@ -326,14 +323,13 @@ void readLadders(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
   const auto items = listOf(root, "ladders");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const YamlNode& item = items[i];
-    item.allowKeys({"name", "start", "step", "count", "spacing", "spacings", "rise", "heights",
-                    "direction", "length", "radius"});
+    item.allowKeys({"name", "start", "step", "count", "spacing", "spacings", "rise", "heights", "direction",
+                    "length", "radius"});
     const std::string prefix = item.at("name").asString();
     if (prefix.empty()) item.at("name").fail("name must not be empty");
     if (!core::isValidUtf8(prefix)) item.at("name").fail("name is not valid UTF-8 text");
     const Eigen::Vector3d start = point3(item.at("start"));
-    const Eigen::Vector3d step =
-        item.has("step") ? readDirection(item.at("step")) : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d step = item.has("step") ? readDirection(item.at("step")) : Eigen::Vector3d::UnitX();
     const std::vector<double> gaps = readLadderGaps(item);
     const std::size_t count = gaps.size() + 1;
 
@@ -344,7 +340,8 @@ void readLadders(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
       if (list.size() != count)
         item.at("heights").fail("has " + std::to_string(list.size()) + " entries but the ladder has " +
                                 std::to_string(count) + " branches");
-      for (std::size_t k = 0; k < count; ++k) heights[k] = number(list[k], -kMaxCoordinate, kMaxCoordinate, "m");
+      for (std::size_t k = 0; k < count; ++k)
+        heights[k] = number(list[k], -kMaxCoordinate, kMaxCoordinate, "m");
     } else {
       const double rise = optional(item, "rise", 0.0, -kMaxLength, kMaxLength, "m");
       for (std::size_t k = 0; k < count; ++k) heights[k] = rise * static_cast<double>(k);
@@ -378,8 +375,7 @@ void requireBranchExists(const WorldSpec& world, const YamlNode& node) {
   std::string known;
   for (const auto& b : world.branches) known += (known.empty() ? "" : ", ") + b.name;
   node.fail("no branch named '" + name + "'" +
-            (known.empty() ? std::string(" (the world has no branches)")
-                           : " (branches: " + known + ")"));
+            (known.empty() ? std::string(" (the world has no branches)") : " (branches: " + known + ")"));
 }
 
 StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
@@ -397,8 +393,7 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
   // Fields of the other mode would be silently ignored, so refuse them.
   const bool hang = start.mode == StartSpec::Mode::Hang;
   for (const char* key : {"branch", "second_branch", "hands"})
-    if (!hang && node.has(key))
-      node.at(key).fail(std::string("'") + key + "' applies to mode hang only");
+    if (!hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode hang only");
   for (const char* key : {"position", "yaw"})
     if (hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode stand only");
 
@@ -429,8 +424,7 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
       for (const auto& water : world.water)
         if (water.area.contains(start.position))
           position->fail("start position " + formatVec(start.position) + " is in " +
-                         (water.kind == WaterSpec::Kind::Gap ? "gap" : "water") + " '" +
-                         water.name + "'");
+                         (water.kind == WaterSpec::Kind::Gap ? "gap" : "water") + " '" + water.name + "'");
     }
     start.yaw = optional(node, "yaw", start.yaw, -kMaxAngle, kMaxAngle, "rad");
   }
@@ -455,8 +449,8 @@ void requireBranchBudget(const YamlNode& root) {
 
 WorldSpec readWorld(const YamlNode& root) {
   if (!root.isMap()) root.fail("a world file must be a map of fields (name, bounds, branches, ...)");
-  root.allowKeys({"name", "bounds", "gravity", "timestep", "solver", "quick_iterations", "ground", "patches", "rough", "walls",
-                  "water", "branches", "ladders", "start"});
+  root.allowKeys({"name", "bounds", "gravity", "timestep", "solver", "quick_iterations", "ground", "patches",
+                  "rough", "walls", "water", "branches", "ladders", "start"});
   WorldSpec world;
   world.source = root.source();
   world.name = root.string("name", world.name);
@@ -466,9 +460,12 @@ WorldSpec readWorld(const YamlNode& root) {
     world.gravity = inRange(*gravity, gravity->asNonNegative(), 0.0, kMaxGravity, "m/s^2");
   if (const auto solver = root.find("solver")) {
     const std::string name = solver->asString();
-    if (name == "direct") world.solver = WorldSpec::Solver::Direct;
-    else if (name == "quick") world.solver = WorldSpec::Solver::Quick;
-    else solver->fail("solver must be 'direct' or 'quick', got '" + name + "'");
+    if (name == "direct")
+      world.solver = WorldSpec::Solver::Direct;
+    else if (name == "quick")
+      world.solver = WorldSpec::Solver::Quick;
+    else
+      solver->fail("solver must be 'direct' or 'quick', got '" + name + "'");
   }
   if (const auto iterations = root.find("quick_iterations")) {
     const long n = iterations->asInteger();
@@ -478,8 +475,8 @@ WorldSpec readWorld(const YamlNode& root) {
   if (const auto timestep = root.find("timestep")) {
     world.timestep = timestep->asNumber();
     if (!(world.timestep >= kMinTimestep && world.timestep <= kMaxTimestep))
-      timestep->fail("timestep must be in [" + format(kMinTimestep) + ", " + format(kMaxTimestep) + "] s, got " +
-                     format(world.timestep));
+      timestep->fail("timestep must be in [" + format(kMinTimestep) + ", " + format(kMaxTimestep) +
+                     "] s, got " + format(world.timestep));
   }
   if (const auto ground = root.find("ground")) readGround(*ground, world.ground);
 
@@ -498,7 +495,8 @@ WorldSpec readWorld(const YamlNode& root) {
 }  // namespace
 
 WorldSpec loadWorldFile(const std::string& path) {
-  return readWorld(YamlNode::parse(core::readInputFile(path, core::limits().text_bytes, "world", "--limit-text-mb"), path));
+  return readWorld(YamlNode::parse(
+      core::readInputFile(path, core::limits().text_bytes, "world", "--limit-text-mb"), path));
 }
 
 WorldSpec parseWorld(const std::string& yaml_text, const std::string& source) {
@@ -509,6 +507,8 @@ std::string defaultWorldText() {
   return std::string(embedded::default_world, embedded::default_world_size);
 }
 
-WorldSpec defaultWorld() { return parseWorld(defaultWorldText(), "<default>"); }
+WorldSpec defaultWorld() {
+  return parseWorld(defaultWorldText(), "<default>");
+}
 
 }  // namespace mloco::world

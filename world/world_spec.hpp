@@ -103,10 +103,10 @@ struct StartSpec {
 
 struct WorldSpec {
   std::string name = "world";
-  std::string source;  ///< file it was read from, or "<default>" for the embedded world
+  std::string source;                     ///< file it was read from, or "<default>" for the embedded world
   Rect bounds{{-5.0, -5.0}, {5.0, 5.0}};  ///< extent of the world in the ground plane [m]
-  double gravity = 9.81;                   ///< magnitude, pointing to -z [m/s^2]
-  double timestep = 0.001;                 ///< simulation step [s]
+  double gravity = 9.81;                  ///< magnitude, pointing to -z [m/s^2]
+  double timestep = 0.001;                ///< simulation step [s]
   /// ODE's solver: Direct (dWorldStep, exact LCP: accurate for the robot's long chains) or Quick
   /// (dWorldQuickStep, iterative: faster with many contacts, softer joints).
   enum class Solver { Direct, Quick };

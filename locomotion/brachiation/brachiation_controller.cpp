@@ -31,10 +31,14 @@ core::CubicSpline knots(double duration, const std::vector<double>& fractions,
   return core::CubicSpline::clamped(t, values, 0.0, 0.0, source);
 }
 
-std::string suffix(int gap) { return gap == 0 ? "" : "#" + std::to_string(gap + 1); }
+std::string suffix(int gap) {
+  return gap == 0 ? "" : "#" + std::to_string(gap + 1);
+}
 
 /// +1 for the left side, -1 for the right one: yaw and roll mirror between the sides.
-double sign(Side side) { return side == Side::Left ? 1.0 : -1.0; }
+double sign(Side side) {
+  return side == Side::Left ? 1.0 : -1.0;
+}
 
 }  // namespace
 
@@ -71,7 +75,8 @@ BrachiationController::BrachiationController(Style style, std::vector<Gap> gaps,
   MLOCO_DEMAND(!gaps_.empty(), "a brachiation controller needs at least one gap");
   coefficients_.resize(gaps_.size(), Eigen::VectorXd::Ones(kCoefficientCount));
   for (const auto& r : coefficients_)
-    MLOCO_DEMAND(r.size() == kCoefficientCount && r.allFinite(), "six finite coefficients per gap are needed");
+    MLOCO_DEMAND(r.size() == kCoefficientCount && r.allFinite(),
+                 "six finite coefficients per gap are needed");
 }
 
 void BrachiationController::onConfigure(const ModeContext& context) {
@@ -79,8 +84,8 @@ void BrachiationController::onConfigure(const ModeContext& context) {
   world_ = context.world;
   const int branches = static_cast<int>(world_->branches.size());
   for (const auto& g : gaps_)
-    MLOCO_DEMAND(g.support != g.free && g.from_branch >= 0 && g.from_branch < branches &&
-                     g.to_branch >= 0 && g.to_branch < branches,
+    MLOCO_DEMAND(g.support != g.free && g.from_branch >= 0 && g.from_branch < branches && g.to_branch >= 0 &&
+                     g.to_branch < branches,
                  "a gap needs two sides and two branches of the world");
   for (Side side : {Side::Left, Side::Right}) {
     for (JointRole role : {JointRole::ShoulderYaw, JointRole::ShoulderPitch, JointRole::ShoulderRoll,
@@ -88,7 +93,8 @@ void BrachiationController::onConfigure(const ModeContext& context) {
       semantics_->requireQ(side, role, "brachiation");
     const robots::EndEffector* hook = semantics_->find(robots::EndEffectorKind::Hook, side);
     if (!hook)
-      throw core::InputError(semantics_->source(), std::string("end_effectors (") + robots::sideName(side) + " hook)",
+      throw core::InputError(semantics_->source(),
+                             std::string("end_effectors (") + robots::sideName(side) + " hook)",
                              "brachiation needs a hook on each arm");
     hand_marker_[robots::sideIndex(side)] = semantics_->requireMarker("hand", side, "brachiation");
   }
@@ -157,7 +163,8 @@ void BrachiationController::buildSwing(const std::string& name, int gap, bool se
     const double s = static_cast<double>(i) / n;
     f.push_back(s);
     const double ph = 2.0 * kPi * s;
-    hip.push_back(-sp.hip_amplitude * std::sin(ph + sp.hip_phase) - sp.hip_lift * 0.5 * (1.0 - std::cos(2.0 * ph)));
+    hip.push_back(-sp.hip_amplitude * std::sin(ph + sp.hip_phase) -
+                  sp.hip_lift * 0.5 * (1.0 - std::cos(2.0 * ph)));
     knee.push_back(sp.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
   }
   for (Side side : {Side::Left, Side::Right}) {
@@ -184,9 +191,10 @@ void BrachiationController::buildArmReturn(int gap) {
   auto arms = std::make_unique<SplineBehaviour>("arm_return" + suffix(gap));
   const double T = sp.arm_return_time;
   for (Side side : {Side::Left, Side::Right}) {
-    for (const auto& [role, target] : {std::pair<JointRole, double>{JointRole::ShoulderPitch, sp.return_shoulder_pitch},
-                                       {JointRole::ShoulderRoll, sp.return_shoulder_roll},
-                                       {JointRole::Elbow, sp.return_elbow}}) {
+    for (const auto& [role, target] :
+         {std::pair<JointRole, double>{JointRole::ShoulderPitch, sp.return_shoulder_pitch},
+          {JointRole::ShoulderRoll, sp.return_shoulder_roll},
+          {JointRole::Elbow, sp.return_elbow}}) {
       const int j = q(side, role);
       arms->addPrimitive(j, knots(T, {0, 1}, {now[j], target}, "arm return"));
     }
@@ -207,7 +215,9 @@ void BrachiationController::buildLocomotion(int gap) {
       const Side one = p.limb == Limb::Support ? g.support : g.free;
       const std::array<Side, 2> both{Side::Left, Side::Right};
       const std::size_t count = p.limb == Limb::Both ? 2 : 1;
-      const double m = p.mirror == Mirror::Support ? sign(g.support) : p.mirror == Mirror::Free ? sign(g.free) : 1.0;
+      const double m = p.mirror == Mirror::Support ? sign(g.support)
+                       : p.mirror == Mirror::Free  ? sign(g.free)
+                                                   : 1.0;
       for (std::size_t k = 0; k < count; ++k) {
         const Side side = p.limb == Limb::Both ? both[k] : one;
         const int j = q(side, p.joint);
@@ -279,8 +289,9 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
     } else if (cycles_ > sp.max_cycles) {
       phase_ = Phase::Failed;
       return ModeResult::failed(FailureReason::Timeout,
-                                "the swing did not reach the required amplitude (gap " + std::to_string(gap_ + 1) +
-                                    ", last back extreme " + std::to_string(amp).substr(0, 5) + " rad)");
+                                "the swing did not reach the required amplitude (gap " +
+                                    std::to_string(gap_ + 1) + ", last back extreme " +
+                                    std::to_string(amp).substr(0, 5) + " rad)");
     } else {
       restartSwing();
     }
@@ -305,7 +316,8 @@ ModeResult BrachiationController::updateLocomotion(Tick& tick) {
   const Eigen::Vector3d& grip = tick.state().hook(g.free).grip_point_W;
   bool clear = world::branchSurfaceDistance(world_->branches[g.from_branch], grip) > gp.arm_clearance;
   if (gap_ > 0)
-    clear = clear && world::branchSurfaceDistance(world_->branches[gaps_[gap_ - 1].from_branch], grip) > gp.arm_clearance;
+    clear = clear && world::branchSurfaceDistance(world_->branches[gaps_[gap_ - 1].from_branch], grip) >
+                         gp.arm_clearance;
   if (!armed_ && !tick.holds(g.free) && clear) {
     tick.out.gripper(g.free, GripperCommand::Arm);
     armed_ = true;

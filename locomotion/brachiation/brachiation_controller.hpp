@@ -32,10 +32,10 @@ struct Gap {
 
 /// Events of one episode, in simulated time [s] (NaN when it did not happen).
 struct BrachiationEvents {
-  std::vector<double> release;       ///< free hand opened, per gap
-  std::vector<double> catch_time;    ///< free hand closed on the target, per gap
-  std::vector<double> confirmed;     ///< force sensor confirmed, trailing hand opened, per gap
-  double locomotion_start = 0.0;     ///< first locomotion coordinator start
+  std::vector<double> release;     ///< free hand opened, per gap
+  std::vector<double> catch_time;  ///< free hand closed on the target, per gap
+  std::vector<double> confirmed;   ///< force sensor confirmed, trailing hand opened, per gap
+  double locomotion_start = 0.0;   ///< first locomotion coordinator start
 };
 
 class BrachiationController : public ModeController {

@@ -19,8 +19,7 @@ PerformanceGoal performanceGoal(const Eigen::VectorXd& designed, const Brachiati
 }
 
 LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& options,
-                                const Eigen::VectorXd& r0, const core::TrialProgress& progress,
-                                int gap) {
+                                const Eigen::VectorXd& r0, const core::TrialProgress& progress, int gap) {
   const auto one = [&run, gap](const Eigen::VectorXd& r) { return run.trial({r}, 1, {}, nullptr, gap); };
   const TrialResult designed = one(r0);
   const PerformanceGoal goal = performanceGoal(designed.performance.p, run.setup().params);

@@ -21,23 +21,31 @@ PrimitiveSpec readPrimitive(const core::YamlNode& n) {
   n.allowKeys({"side", "joint", "at", "value", "mirror"});
   PrimitiveSpec p;
   const std::string side = n.at("side").asString();
-  if (side == "support") p.limb = Limb::Support;
-  else if (side == "free") p.limb = Limb::Free;
-  else if (side == "both") p.limb = Limb::Both;
-  else n.at("side").fail("expected support, free or both, got '" + side + "'");
+  if (side == "support")
+    p.limb = Limb::Support;
+  else if (side == "free")
+    p.limb = Limb::Free;
+  else if (side == "both")
+    p.limb = Limb::Both;
+  else
+    n.at("side").fail("expected support, free or both, got '" + side + "'");
   p.joint = readRole(n.at("joint"));
   for (const auto& a : n.at("at").items()) p.at.push_back(a.asNumber());
   for (const auto& v : n.at("value").items())
-    p.value.push_back(v.isScalar() && v.asString() == "from" ? std::nullopt : std::optional<double>(v.asNumber()));
+    p.value.push_back(v.isScalar() && v.asString() == "from" ? std::nullopt
+                                                             : std::optional<double>(v.asNumber()));
   if (p.at.size() < 2 || p.at.size() != p.value.size())
     n.fail("'at' and 'value' need the same number of knots, at least 2");
   if (p.at.front() != 0.0 || p.at.back() != 1.0 || !std::is_sorted(p.at.begin(), p.at.end()) ||
       std::adjacent_find(p.at.begin(), p.at.end()) != p.at.end())
     n.at("at").fail("knot fractions must rise strictly from 0 to 1");
   const std::string mirror = n.string("mirror", "none");
-  if (mirror == "support") p.mirror = Mirror::Support;
-  else if (mirror == "free") p.mirror = Mirror::Free;
-  else if (mirror != "none") n.at("mirror").fail("expected support, free or none, got '" + mirror + "'");
+  if (mirror == "support")
+    p.mirror = Mirror::Support;
+  else if (mirror == "free")
+    p.mirror = Mirror::Free;
+  else if (mirror != "none")
+    n.at("mirror").fail("expected support, free or none, got '" + mirror + "'");
   return p;
 }
 
@@ -101,28 +109,38 @@ void readCoefficients(const core::YamlNode& n, std::vector<CoefficientSpec>& out
     spec.name = c.at("name").asString();
     spec.behaviour = c.at("behaviour").asString();
     const std::string kind = c.at("kind").asString();
-    if (kind == "activation") spec.kind = core::CoefficientRef::Kind::Activation;
-    else if (kind == "timing") spec.kind = core::CoefficientRef::Kind::RelativeTiming;
-    else c.at("kind").fail("expected activation or timing, got '" + kind + "'");
+    if (kind == "activation")
+      spec.kind = core::CoefficientRef::Kind::Activation;
+    else if (kind == "timing")
+      spec.kind = core::CoefficientRef::Kind::RelativeTiming;
+    else
+      c.at("kind").fail("expected activation or timing, got '" + kind + "'");
     out.push_back(spec);
   }
 }
 
 void readLearning(const core::YamlNode& n, LearningOptions& l) {
-  n.allowKeys({"method", "model", "broyden", "backtrack", "max_steps", "max_step", "alpha",
-               "max_trials", "lower", "upper", "tolerance"});
+  n.allowKeys({"method", "model", "broyden", "backtrack", "max_steps", "max_step", "alpha", "max_trials",
+               "lower", "upper", "tolerance"});
   if (auto m = n.find("method")) {
     const std::string s = m->asString();
-    if (s == "newton") l.method = LearningMethod::Newton;
-    else if (s == "fd") l.method = LearningMethod::FiniteDifference;
-    else if (s == "es") l.method = LearningMethod::Evolution;
-    else m->fail("expected newton, fd or es, got '" + s + "'");
+    if (s == "newton")
+      l.method = LearningMethod::Newton;
+    else if (s == "fd")
+      l.method = LearningMethod::FiniteDifference;
+    else if (s == "es")
+      l.method = LearningMethod::Evolution;
+    else
+      m->fail("expected newton, fd or es, got '" + s + "'");
   }
   if (auto m = n.find("model")) {
     const std::string s = m->asString();
-    if (s == "affine") l.model = core::GradientModel::Affine;
-    else if (s == "paper") l.model = core::GradientModel::Paper;
-    else m->fail("expected affine or paper, got '" + s + "'");
+    if (s == "affine")
+      l.model = core::GradientModel::Affine;
+    else if (s == "paper")
+      l.model = core::GradientModel::Paper;
+    else
+      m->fail("expected affine or paper, got '" + s + "'");
   }
   l.broyden = n.flag("broyden", l.broyden);
   l.backtrack = n.flag("backtrack", l.backtrack);
@@ -139,8 +157,8 @@ void readLearning(const core::YamlNode& n, LearningOptions& l) {
 }
 
 BrachiationParams read(const core::YamlNode& root, BrachiationParams p) {
-  root.allowKeys({"swing", "grasp", "overhand", "sidehand", "coefficients", "trial",
-                  "performance_scales", "learning"});
+  root.allowKeys(
+      {"swing", "grasp", "overhand", "sidehand", "coefficients", "trial", "performance_scales", "learning"});
   if (auto n = root.find("swing")) readSwing(*n, p.swing);
   if (auto n = root.find("grasp")) readGrasp(*n, p.grasp);
   if (auto n = root.find("overhand")) readDesign(*n, p.overhand);
@@ -161,15 +179,19 @@ BrachiationParams read(const core::YamlNode& root, BrachiationParams p) {
 
 }  // namespace
 
-const char* toString(Style style) { return style == Style::Overhand ? "overhand" : "sidehand"; }
+const char* toString(Style style) {
+  return style == Style::Overhand ? "overhand" : "sidehand";
+}
 
-double BrachiationParams::longestWindow() const { return std::max(overhand.duration, sidehand.duration); }
+double BrachiationParams::longestWindow() const {
+  return std::max(overhand.duration, sidehand.duration);
+}
 
 const BrachiationParams& BrachiationParams::defaults() {
-  static const BrachiationParams params = read(
-      core::YamlNode::parse(std::string(embedded::brachiation_params, embedded::brachiation_params_size),
-                            "<brachiation_params.yaml>"),
-      BrachiationParams{});
+  static const BrachiationParams params =
+      read(core::YamlNode::parse(std::string(embedded::brachiation_params, embedded::brachiation_params_size),
+                                 "<brachiation_params.yaml>"),
+           BrachiationParams{});
   return params;
 }
 

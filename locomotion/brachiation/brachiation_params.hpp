@@ -22,12 +22,12 @@ enum class Style { Overhand, Sidehand };
 const char* toString(Style style);
 
 struct SwingParams {
-  double period = 0.0;          ///< primitive period of one leg-swing cycle [s]
-  double hip_amplitude = 0.0;   ///< hip pitch amplitude at the swing frequency [rad]
-  double hip_phase = 0.0;       ///< its phase after the back extreme [rad]
-  double hip_lift = 0.0;        ///< extra hip flexion at the bottoms (twice the frequency) [rad]
-  double knee_amplitude = 0.0;  ///< knee flexion at the bottoms (twice the frequency) [rad]
-  int knots = 0;                ///< spline knots per cycle
+  double period = 0.0;              ///< primitive period of one leg-swing cycle [s]
+  double hip_amplitude = 0.0;       ///< hip pitch amplitude at the swing frequency [rad]
+  double hip_phase = 0.0;           ///< its phase after the back extreme [rad]
+  double hip_lift = 0.0;            ///< extra hip flexion at the bottoms (twice the frequency) [rad]
+  double knee_amplitude = 0.0;      ///< knee flexion at the bottoms (twice the frequency) [rad]
+  int knots = 0;                    ///< spline knots per cycle
   double required_amplitude = 0.0;  ///< back-extreme swing angle that starts locomotion [rad]
   double secondary_required = 0.0;  ///< the same for the secondary swing (one hand) [rad]
   int max_cycles = 0;               ///< swing cycles before giving up
@@ -83,7 +83,7 @@ struct BrachiationParams {
   GraspParams grasp;
   LocomotionDesign overhand, sidehand;
   std::vector<CoefficientSpec> coefficients;
-  double settle = 0.0;                      ///< trial: hold the last branch this long [s]
+  double settle = 0.0;                     ///< trial: hold the last branch this long [s]
   std::vector<double> performance_scales;  ///< per index
   LearningOptions learning;
 

@@ -28,15 +28,15 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& m
   if (i0 + branches > static_cast<int>(w.branches.size()))
     throw core::InputError(src, "branches",
                            "only " + std::to_string(w.branches.size() - i0) +
-                               " branches from the start branch, " + std::to_string(branches) +
-                               " requested");
+                               " branches from the start branch, " + std::to_string(branches) + " requested");
   const auto& sem = model.semantics();
   for (robots::Side side : {robots::Side::Left, robots::Side::Right})
     if (sem.armLength(model, side) <= 0.0)
-      throw core::InputError(sem.source().empty() ? model.source() : sem.source(),
-                             std::string("end_effectors (") + robots::sideName(side) + " hook)",
-                             "brachiation needs a hook and a shoulder_yaw joint on each arm (the robot's semantics "
-                             "file names them; see robots/gorilla2/README.md)");
+      throw core::InputError(
+          sem.source().empty() ? model.source() : sem.source(),
+          std::string("end_effectors (") + robots::sideName(side) + " hook)",
+          "brachiation needs a hook and a shoulder_yaw joint on each arm (the robot's semantics "
+          "file names them; see robots/gorilla2/README.md)");
   const double span = sem.armLength(model, robots::Side::Left) + sem.armLength(model, robots::Side::Right);
   const double graspable = std::min(sem.graspableRadius(model, robots::Side::Left),
                                     sem.graspableRadius(model, robots::Side::Right));
@@ -55,12 +55,12 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& m
     const double horizontal = std::hypot(d.x(), d.y());
     if (horizontal > span)
       throw core::Error(core::ExitCode::Unreachable,
-                        src + ": branch " + b.name + " is " + std::to_string(horizontal) +
-                            " m from " + a.name + ", beyond the arm span (" + std::to_string(span) + " m)");
+                        src + ": branch " + b.name + " is " + std::to_string(horizontal) + " m from " +
+                            a.name + ", beyond the arm span (" + std::to_string(span) + " m)");
     if (std::abs(d.z()) > 0.3)
-      throw core::Error(core::ExitCode::Unreachable,
-                        src + ": branch " + b.name + " is " + std::to_string(d.z()) +
-                            " m above " + a.name + ", outside +-0.3 m");
+      throw core::Error(core::ExitCode::Unreachable, src + ": branch " + b.name + " is " +
+                                                         std::to_string(d.z()) + " m above " + a.name +
+                                                         ", outside +-0.3 m");
     Gap g;
     g.from_branch = i0 + k;
     g.to_branch = i0 + k + 1;
@@ -97,8 +97,8 @@ PerformanceGeometry BrachiationRun::geometry(int gap) const {
   return g;
 }
 
-std::unique_ptr<BrachiationController> BrachiationRun::controller(int end,
-                                                                  const std::vector<Eigen::VectorXd>& r) const {
+std::unique_ptr<BrachiationController> BrachiationRun::controller(
+    int end, const std::vector<Eigen::VectorXd>& r) const {
   auto c = std::make_unique<BrachiationController>(
       setup_.style, std::vector<Gap>(gaps_.begin(), gaps_.begin() + end), r, setup_.params);
   ModeContext context;
@@ -111,7 +111,8 @@ std::unique_ptr<BrachiationController> BrachiationRun::controller(int end,
 
 double BrachiationRun::limit(double start, int gaps) const {
   const auto& p = setup_.params;
-  return start + gaps * (p.longestWindow() + p.grasp.give_up_after + p.swing.period * (p.swing.max_cycles + 1)) + 1.0;
+  return start +
+         gaps * (p.longestWindow() + p.grasp.give_up_after + p.swing.period * (p.swing.max_cycles + 1)) + 1.0;
 }
 
 void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
@@ -130,7 +131,8 @@ void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
   const SwingParams& sp = setup_.params.swing;
   const LoopResult end = loop.run(sp.period * (sp.max_cycles + 2), hooks);
   if (end.end == LoopEnd::Stopped) return;
-  if (end.end == LoopEnd::Diverged) throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + end.message);
+  if (end.end == LoopEnd::Diverged)
+    throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + end.message);
   if (end.end == LoopEnd::ModeFailed) {
     std::string amps;
     for (double a : c->swingAmplitudes()) amps += " " + std::to_string(a).substr(0, 5);
@@ -237,8 +239,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   const Gap& last = c->gaps()[end - 1];
   res.held_at_end =
       res.caught && sim_->world().heldBranch(sim_->robot().gripper(last.free)) == last.to_branch;
-  for (int g = first_gap; g < end; ++g)
-    res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
+  for (int g = first_gap; g < end; ++g) res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
   res.locomotion_time = res.locomotion_times.front();
   res.max_effort_ratio = effort;
   if (res.message.empty() && !res.caught) res.message = "did not catch every branch in time";
@@ -252,7 +253,8 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   for (const auto& f : frames)
     if (f.time >= start.time - 1e-9 && f.time <= end0) first.push_back(f);
   if (first.empty()) first = frames;
-  res.performance = measurePerformance(setup_.model->semantics(), first, geometry(first_gap), ev.catch_time[first_gap]);
+  res.performance =
+      measurePerformance(setup_.model->semantics(), first, geometry(first_gap), ev.catch_time[first_gap]);
   return res;
 }
 

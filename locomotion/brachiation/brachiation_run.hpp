@@ -36,12 +36,12 @@ struct TrialResult {
   bool caught = false;       ///< every gap caught and confirmed
   bool held_at_end = false;  ///< the last caught branch still held at the end of the trial
   int gaps_done = 0;
-  double locomotion_time = 0.0;  ///< release to catch of the first gap [s] (NaN: no catch)
+  double locomotion_time = 0.0;          ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
   double max_effort_ratio = 0.0;
   double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit over joints and steps
   std::string max_speed_joint;   ///< where it happened
-  bool diverged = false;  ///< the episode ended because the simulation diverged (see message)
+  bool diverged = false;         ///< the episode ended because the simulation diverged (see message)
   std::string message;
 };
 

@@ -14,8 +14,8 @@ std::vector<std::string> performanceNames() {
 }
 
 Performance measurePerformance(const robots::RobotSemantics& semantics,
-                               const std::vector<world::MocapFrame>& frames,
-                               const PerformanceGeometry& g, double catch_time) {
+                               const std::vector<world::MocapFrame>& frames, const PerformanceGeometry& g,
+                               double catch_time) {
   MLOCO_DEMAND(!frames.empty(), "no tracker frames to evaluate");
   const char* who = "the brachiation indices";
   const int hand = semantics.requireMarker("hand", g.free_side, who);

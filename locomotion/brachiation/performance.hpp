@@ -26,9 +26,9 @@ struct PerformanceGeometry {
 };
 
 struct Performance {
-  Eigen::VectorXd p;       ///< (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
-  int grasp_frame = -1;    ///< tracker frame of the grasp moment (a miss: the frame ending its interval)
-  double grasp_time = 0.0; ///< [s]
+  Eigen::VectorXd p;        ///< (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+  int grasp_frame = -1;     ///< tracker frame of the grasp moment (a miss: the frame ending its interval)
+  double grasp_time = 0.0;  ///< [s]
 };
 
 /// The indices over frames [first, end): the grasp moment is the first frame at or after

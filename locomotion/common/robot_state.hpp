@@ -31,7 +31,7 @@ struct ContactState {
 };
 
 struct EndEffectorState {
-  const robots::EndEffector* effector = nullptr;  ///< from the model's semantics
+  const robots::EndEffector* effector = nullptr;           ///< from the model's semantics
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  ///< pose of its link in W
   ContactState contact;
 };
@@ -39,21 +39,21 @@ struct EndEffectorState {
 /// A hook (gripper) of one side.
 struct HookState {
   bool present = false;
-  int held_branch = -1;  ///< world branch index, -1 when open
-  bool armed = false;    ///< the grasp reflex waits for a branch
+  int held_branch = -1;                                    ///< world branch index, -1 when open
+  bool armed = false;                                      ///< the grasp reflex waits for a branch
   Eigen::Vector3d grip_point_W = Eigen::Vector3d::Zero();  ///< [m]
   Eigen::Vector3d grasp_force = Eigen::Vector3d::Zero();   ///< branch on hand, last step [N] in W
   bool holding() const { return held_branch >= 0; }
 };
 
 struct RobotState {
-  double t = 0.0;           ///< simulated time [s]
-  std::uint64_t step = 0;   ///< world steps so far
-  Eigen::VectorXd q, qd;    ///< joints [rad], [rad/s] in q order
+  double t = 0.0;                                             ///< simulated time [s]
+  std::uint64_t step = 0;                                     ///< world steps so far
+  Eigen::VectorXd q, qd;                                      ///< joints [rad], [rad/s] in q order
   Eigen::Isometry3d X_WBase = Eigen::Isometry3d::Identity();  ///< root link
-  Eigen::Vector3d v_WBase = Eigen::Vector3d::Zero();  ///< its COM's velocity [m/s]
-  Eigen::Vector3d w_WBase = Eigen::Vector3d::Zero();  ///< [rad/s]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< whole robot [m] in W
+  Eigen::Vector3d v_WBase = Eigen::Vector3d::Zero();          ///< its COM's velocity [m/s]
+  Eigen::Vector3d w_WBase = Eigen::Vector3d::Zero();          ///< [rad/s]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();              ///< whole robot [m] in W
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();
   std::vector<EndEffectorState> end_effectors;  ///< in the semantics' order
   std::array<HookState, 2> hooks;               ///< per side (robots::sideIndex)

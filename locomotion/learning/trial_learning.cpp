@@ -44,9 +44,10 @@ core::LearnerOptions learnerOptions(const LearningOptions& o, const Eigen::Vecto
 }
 
 /// A reference optimiser on the learner's trials, its result in the learner's terms.
-core::LearningResult runBaseline(LearningMethod method, const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
-                                 const core::TrialFunction& trial, const core::TrialProgress& progress,
-                                 const core::LearnerOptions& lo, int max_trials, std::uint64_t seed) {
+core::LearningResult runBaseline(LearningMethod method, const Eigen::VectorXd& r0,
+                                 const Eigen::VectorXd& target, const core::TrialFunction& trial,
+                                 const core::TrialProgress& progress, const core::LearnerOptions& lo,
+                                 int max_trials, std::uint64_t seed) {
   core::BaselineOptions bo;
   bo.tolerance = lo.tolerance;
   bo.error_scales = lo.error_scales;
@@ -99,7 +100,8 @@ SearchResult learnFromTrials(const Eigen::VectorXd& r0, const Eigen::VectorXd& t
       return encode(run(Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()))));
     });
   const auto trial = [&](const Eigen::VectorXd& r, const core::TrialContext& ctx) {
-    const TrialOutcome res = server ? decode(server->call(std::vector<double>(r.data(), r.data() + r.size()))) : run(r);
+    const TrialOutcome res =
+        server ? decode(server->call(std::vector<double>(r.data(), r.data() + r.size()))) : run(r);
     {
       std::lock_guard<std::mutex> lock(mutex);
       out.rows.push_back({ctx, r, res.p, res.success, res.failed});
@@ -120,7 +122,8 @@ SearchResult learnFromTrials(const Eigen::VectorXd& r0, const Eigen::VectorXd& t
   std::sort(out.rows.begin(), out.rows.end(),
             [](const TrialRow& a, const TrialRow& b) { return a.context.trial < b.context.trial; });
   // Parallel trials may run past the first success; what counts ends there, as in a serial run.
-  const auto first = std::find_if(out.rows.begin(), out.rows.end(), [](const TrialRow& r) { return r.success; });
+  const auto first =
+      std::find_if(out.rows.begin(), out.rows.end(), [](const TrialRow& r) { return r.success; });
   if (first != out.rows.end()) out.rows.erase(first + 1, out.rows.end());
   return out;
 }

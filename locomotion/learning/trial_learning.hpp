@@ -26,14 +26,14 @@ struct LearningOptions {
   bool broyden = false;    ///< learner's rank-one updates between explorations
   bool backtrack = false;  ///< reject steps that raise the error (core::LearnerOptions)
   int max_steps = 0;
-  double max_step = 0.0;   ///< trust region per coefficient and step
+  double max_step = 0.0;  ///< trust region per coefficient and step
   double alpha = 0.0;
-  int max_trials = 0;      ///< trial budget of the reference optimisers
+  int max_trials = 0;               ///< trial budget of the reference optimisers
   double lower = 0.0, upper = 0.0;  ///< coefficient bounds
   /// The learner's own guard; learning ends at the first successful trial, so a small error
   /// without success is no success.
   double tolerance = 0.0;
-  int jobs = 1;            ///< trials in parallel (processes)
+  int jobs = 1;  ///< trials in parallel (processes)
 };
 
 /// What one trial gives the learner.
@@ -61,7 +61,7 @@ struct SearchResult {
 
 /// Learns from r0 towards `target` with error `scales`; `seed` seeds the evolution strategy.
 SearchResult learnFromTrials(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
-                             const Eigen::VectorXd& scales, const LearningOptions& options, const Trial& trial,
-                             const core::TrialProgress& progress, std::uint64_t seed);
+                             const Eigen::VectorXd& scales, const LearningOptions& options,
+                             const Trial& trial, const core::TrialProgress& progress, std::uint64_t seed);
 
 }  // namespace mloco::locomotion::learning

@@ -79,7 +79,8 @@ std::vector<Case> readManifest() {
 std::string generate(const std::string& kind, int n) {
   std::ostringstream out;
   const char* inertial =
-      "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>"
+      "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/>"
       "</inertial>";
   if (kind == "deep_xml") {
     out << "<robot name=\"deep\"><link name=\"a\">";
@@ -192,7 +193,8 @@ TEST(BadInputCorpus, EveryCaseExitsCleanlyWithItsMessageAndQuickly) {
     SCOPED_TRACE("MANIFEST line " + std::to_string(c.line) + ": " + c.name + ": mloco " + args);
     EXPECT_EQ(r.code, c.exit_code) << r.output;
     EXPECT_LT(r.code, 128) << "killed by a signal";
-    EXPECT_NE(r.output.find(c.fragment), std::string::npos) << "expected \"" << c.fragment << "\" in:\n" << r.output;
+    EXPECT_NE(r.output.find(c.fragment), std::string::npos) << "expected \"" << c.fragment << "\" in:\n"
+                                                            << r.output;
     EXPECT_LT(r.seconds, bound) << "took " << r.seconds << " s";
     EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
   }

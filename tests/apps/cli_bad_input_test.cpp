@@ -114,9 +114,9 @@ TEST_F(CliBadInput, UnknownOptionIsAUsageError) {
 }
 
 TEST_F(CliBadInput, BrachiateRefusesMalformedCoefficientsAndMethods) {
-  for (const char* args : {"--coefficients 1,1,1", "--coefficients 1,1,1,1,1,9",
-                           "--coefficients 1,1,1,1,1,1 --r0 0.8", "--method cmaes",
-                           "--alpha 0", "--max-trials 0"}) {
+  for (const char* args :
+       {"--coefficients 1,1,1", "--coefficients 1,1,1,1,1,9", "--coefficients 1,1,1,1,1,1 --r0 0.8",
+        "--method cmaes", "--alpha 0", "--max-trials 0"}) {
     const CliRun r = mloco(std::string("brachiate --no-learn ") + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_EQ(r.output.find("caught bar"), std::string::npos) << args;  // no trial ran
@@ -129,13 +129,15 @@ TEST_F(CliBadInput, BrachiateRefusesABadParameterFileBeforeAnyTrial) {
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_NE(r.output.find("p.yaml: swing.period"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("caught bar"), std::string::npos);  // no trial ran
-  EXPECT_EQ(mloco("brachiate --no-learn --params " + write("q.yaml", "swing: {period: 2}\nswng: {}\n")).code, 4);
+  EXPECT_EQ(mloco("brachiate --no-learn --params " + write("q.yaml", "swing: {period: 2}\nswng: {}\n")).code,
+            4);
   EXPECT_EQ(mloco("brachiate --no-learn --params /nonexistent/p.yaml").code, 3);
 }
 
 TEST_F(CliBadInput, BrachiateWithARobotWithoutArmsIsAClearError) {
   // The acrobot has no semantics file: no hooks to hang from, no arm joints by role.
-  const CliRun r = mloco(std::string("brachiate --no-learn --robot ") + MLOCO_SOURCE_DIR + "/robots/acrobot/acrobot.urdf");
+  const CliRun r =
+      mloco(std::string("brachiate --no-learn --robot ") + MLOCO_SOURCE_DIR + "/robots/acrobot/acrobot.urdf");
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_NE(r.output.find("hook"), std::string::npos) << r.output;
 }

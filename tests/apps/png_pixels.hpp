@@ -11,7 +11,9 @@ namespace mloco::apps::testing {
 
 struct Pixel {
   int r = 0, g = 0, b = 0;
-  bool nearWhite(int tolerance = 12) const { return r > 255 - tolerance && g > 255 - tolerance && b > 255 - tolerance; }
+  bool nearWhite(int tolerance = 12) const {
+    return r > 255 - tolerance && g > 255 - tolerance && b > 255 - tolerance;
+  }
   int sum() const { return r + g + b; }
 };
 
@@ -45,7 +47,9 @@ class PngPixels {
     int n = 0;
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx)
-        if (x + dx >= 0 && x + dx < width_ && y + dy >= 0 && y + dy < height_ && !at(x + dx, y + dy).nearWhite()) ++n;
+        if (x + dx >= 0 && x + dx < width_ && y + dy >= 0 && y + dy < height_ &&
+            !at(x + dx, y + dy).nearWhite())
+          ++n;
     return n;
   }
 

@@ -33,7 +33,8 @@ TEST_F(StrobePicture, PicksEvenlySpacedInstants) {
   ASSERT_EQ(shown.size(), 9u);
   EXPECT_EQ(shown.front(), 0u);
   EXPECT_EQ(shown.back(), recording().frames.size() - 1);
-  for (std::size_t k = 0; k < shown.size(); ++k) EXPECT_NEAR(recording().frames[shown[k]].time, 0.5 * k, 0.01);
+  for (std::size_t k = 0; k < shown.size(); ++k)
+    EXPECT_NEAR(recording().frames[shown[k]].time, 0.5 * k, 0.01);
   EXPECT_EQ(strobeFrames(recording(), 1000).size(), recording().frames.size());
   EXPECT_THROW(strobeFrames(world::Recording{}, 3), core::InputError);
 }
@@ -54,7 +55,8 @@ TEST_F(StrobePicture, SideViewDrawsTheRobotAtEveryInstantLaterDarker) {
     const Eigen::Vector2d px = strobePixel(recording(), o, recording().frames[i].bodies[trunk].position);
     ASSERT_GT(px.x(), 80);
     ASSERT_LT(px.x(), o.width - 30);
-    EXPECT_GT(png.inkAround(int(px.x()), int(px.y()), 3), 40) << "no robot drawn at t = " << recording().frames[i].time;
+    EXPECT_GT(png.inkAround(int(px.x()), int(px.y()), 3), 40)
+        << "no robot drawn at t = " << recording().frames[i].time;
     darkness.push_back(765 - png.at(int(px.x()), int(px.y())).sum());
   }
   // The robot at t = 0 (swung back) and at the end (on the ground) do not overlap: the later is darker.
@@ -99,8 +101,10 @@ TEST_F(StrobePicture, FrontViewAndSvg) {
   const Eigen::Vector2d px = strobePixel(recording(), o, recording().frames[0].bodies[head].position);
   EXPECT_GT(png.inkAround(int(px.x()), int(px.y()), 3), 40);
   // Front view puts y to the right: the left hand (larger y) lies right of the right hand.
-  const Eigen::Vector2d l = strobePixel(recording(), o, recording().frames[0].bodies[recording().findBody("left_hand")].position);
-  const Eigen::Vector2d r = strobePixel(recording(), o, recording().frames[0].bodies[recording().findBody("right_hand")].position);
+  const Eigen::Vector2d l =
+      strobePixel(recording(), o, recording().frames[0].bodies[recording().findBody("left_hand")].position);
+  const Eigen::Vector2d r =
+      strobePixel(recording(), o, recording().frames[0].bodies[recording().findBody("right_hand")].position);
   EXPECT_GT(l.x(), r.x());
 
   const std::string svg = renderStrobe(recording(), o, ImageFormat::Svg);

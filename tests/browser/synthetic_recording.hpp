@@ -2,7 +2,8 @@
 // A synthetic recording for the replay tests: an ape-like robot of 14 rigid bodies hangs by its right
 // hand from branch "b1", swings as a rigid pendulum (analytic small-angle motion), releases the grip
 // at `release_time`, flies ballistically (rotating at its release rate) until its lowest point reaches
-// the ground, then topples about that point until it lies flat. Shared by the C++ tests and the browser-test fixture.
+// the ground, then topples about that point until it lies flat. Shared by the C++ tests and the browser-test
+// fixture.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,11 @@
 namespace mloco::testing {
 
 struct SyntheticApe {
-  double duration = 4.0;      ///< [s]
-  double release_time = 2.0;  ///< [s]; beyond `duration` for an episode that never lets go
-  double frame_rate = 60.0;   ///< [Hz]
-  double amplitude = 0.6;     ///< swing amplitude [rad]
-  double branch_height = 2.2; ///< [m]
+  double duration = 4.0;       ///< [s]
+  double release_time = 2.0;   ///< [s]; beyond `duration` for an episode that never lets go
+  double frame_rate = 60.0;    ///< [Hz]
+  double amplitude = 0.6;      ///< swing amplitude [rad]
+  double branch_height = 2.2;  ///< [m]
 };
 
 /// The robot's shapes in the hanging frame H (origin at the grip, z up), one entry per body.
@@ -67,7 +68,8 @@ inline world::Recording syntheticApe(const SyntheticApe& p = {}) {
   hf.cell = 0.2;
   hf.origin = {-2.6, -0.4};
   for (int iy = 0; iy < hf.ny; ++iy)
-    for (int ix = 0; ix < hf.nx; ++ix) hf.heights.push_back(0.04f * static_cast<float>((ix * 7 + iy * 3) % 5) / 4.0f);
+    for (int ix = 0; ix < hf.nx; ++ix)
+      hf.heights.push_back(0.04f * static_cast<float>((ix * 7 + iy * 3) % 5) / 4.0f);
   s.heightfields.push_back(hf);
 
   const auto layout = apeLayout();
@@ -89,7 +91,9 @@ inline world::Recording syntheticApe(const SyntheticApe& p = {}) {
   const double omega = std::sqrt(9.81 / com_H.norm());
   const auto swing = [&](double t) { return p.amplitude * std::cos(omega * t); };
   const auto swingRate = [&](double t) { return -p.amplitude * omega * std::sin(omega * t); };
-  const auto rotation = [](double theta) { return Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY())); };
+  const auto rotation = [](double theta) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()));
+  };
 
   // State at release: the COM's position and velocity and the swing angle and rate.
   const double tr = p.release_time;

@@ -13,7 +13,9 @@ namespace mloco::core {
 namespace {
 
 // Primitive (0,0), (1,2), (2,1), natural: M1 = -4.5, so y(0.5) = 1.28125, y'(0.5) = 2.1875.
-CubicSpline bumpPrimitive() { return CubicSpline::natural({0.0, 1.0, 2.0}, {0.0, 2.0, 1.0}); }
+CubicSpline bumpPrimitive() {
+  return CubicSpline::natural({0.0, 1.0, 2.0}, {0.0, 2.0, 1.0});
+}
 
 Activation activation(double start, double duration, double r, TimingShift shift = {}) {
   Activation a;
@@ -97,13 +99,10 @@ TEST(ShapePrimitiveTest, VelocityIsTheDerivativeOfPosition) {
 }
 
 TEST(ShapePrimitiveTest, CollapsedWindowIsRejected) {
-  EXPECT_THROW(validateActivation(activation(0.0, 1.0, 1.0, TimingShift::absolute(0.5, -0.5)), "x"),
+  EXPECT_THROW(validateActivation(activation(0.0, 1.0, 1.0, TimingShift::absolute(0.5, -0.5)), "x"), Error);
+  EXPECT_THROW(validateActivation(activation(0.0, 1.0, std::numeric_limits<double>::quiet_NaN()), "x"),
                Error);
-  EXPECT_THROW(
-      validateActivation(activation(0.0, 1.0, std::numeric_limits<double>::quiet_NaN()), "x"),
-      Error);
-  EXPECT_NO_THROW(
-      validateActivation(activation(0.0, 1.0, -0.5, TimingShift::relative(0.2, 1.0)), "x"));
+  EXPECT_NO_THROW(validateActivation(activation(0.0, 1.0, -0.5, TimingShift::relative(0.2, 1.0)), "x"));
 }
 
 /// Counts the hook calls.
@@ -124,8 +123,7 @@ class CountingBehaviour : public BehaviourController {
   void onHalted(double) override { ++halts; }
 };
 
-std::unique_ptr<CountingBehaviour> behaviour(const std::string& name, int actuator,
-                                             CubicSpline primitive) {
+std::unique_ptr<CountingBehaviour> behaviour(const std::string& name, int actuator, CubicSpline primitive) {
   auto b = std::make_unique<CountingBehaviour>(name);
   b->addPrimitive(actuator, std::move(primitive));
   return b;
@@ -177,10 +175,8 @@ TEST(HierarchicalControllerTest, CoefficientsOfSeveralCoordinatorsMultiply) {
 TEST(HierarchicalControllerTest, EventStartPreemptsSharedActuatorsAndShiftsWindow) {
   HierarchicalController c(Eigen::VectorXd::Zero(2));
   auto& swing = c.addCoordinator("swing", 2.0);
-  auto& leg =
-      static_cast<CountingBehaviour&>(swing.drive(behaviour("leg_swing", 0, bumpPrimitive())));
-  auto& arm =
-      static_cast<CountingBehaviour&>(swing.drive(behaviour("arm_hold", 1, bumpPrimitive())));
+  auto& leg = static_cast<CountingBehaviour&>(swing.drive(behaviour("leg_swing", 0, bumpPrimitive())));
+  auto& arm = static_cast<CountingBehaviour&>(swing.drive(behaviour("arm_hold", 1, bumpPrimitive())));
   auto& loco = c.addCoordinator("locomotion", 1.0);
   loco.drive(behaviour("leg_stretch", 0, CubicSpline::natural({0.0, 1.0}, {5.0, 6.0})));
   loco.setRelativeTiming("leg_stretch", 1.2);  // window [t_st + 0.2, t_st + 1.2]
@@ -231,9 +227,8 @@ TEST(HierarchicalControllerTest, LearnerVectorMapsOntoCoordinatorCoefficients) {
   loco.drive(behaviour("leg_stretch", 0, bumpPrimitive()));
   loco.drive(behaviour("arm_reaching", 1, bumpPrimitive()));
   using K = CoefficientRef::Kind;
-  const std::vector<CoefficientRef> refs{{"leg_stretch", K::Activation},
-                                         {"arm_reaching", K::Activation},
-                                         {"leg_stretch", K::RelativeTiming}};
+  const std::vector<CoefficientRef> refs{
+      {"leg_stretch", K::Activation}, {"arm_reaching", K::Activation}, {"leg_stretch", K::RelativeTiming}};
   applyCoefficients(loco, refs, Eigen::Vector3d(2.0, 0.5, 1.25));
   EXPECT_DOUBLE_EQ(loco.activation("leg_stretch"), 2.0);
   EXPECT_DOUBLE_EQ(loco.activation("arm_reaching"), 0.5);

@@ -22,8 +22,7 @@ Eigen::Matrix3d wellConditioned() {
 
 // Smooth nonlinear map with a known root r* = (1.2, 0.8, 1.1).
 Eigen::Vector3d nonlinear(const Eigen::VectorXd& r) {
-  return {r[0] * r[0] + r[1] + 0.5 * r[2], r[0] + r[1] * r[1] * r[1] - r[2],
-          r[0] * r[1] + r[2] * r[2]};
+  return {r[0] * r[0] + r[1] + 0.5 * r[2], r[0] + r[1] * r[1] * r[1] - r[2], r[0] * r[1] + r[2] * r[2]};
 }
 Eigen::Matrix3d nonlinearJacobian(const Eigen::VectorXd& r) {
   Eigen::Matrix3d j;
@@ -41,9 +40,7 @@ LearnerOptions options(GradientModel model, double tolerance) {
 }
 
 TrialFunction linearTrial(const Eigen::MatrixXd& w, const Eigen::VectorXd& c) {
-  return [w, c](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd {
-    return w * r + c;
-  };
+  return [w, c](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd { return w * r + c; };
 }
 
 TEST(NewtonRaphsonLearnerTest, PaperModelSolvesAnExactlyLinearMapInOneStep) {
@@ -78,15 +75,14 @@ TEST(NewtonRaphsonLearnerTest, AffineModelSolvesAnAffineMapInOneStep) {
   const Eigen::Vector3d small_c = 0.2 * c;
   auto o = options(GradientModel::Paper, 1e-8);
   o.max_steps = 30;
-  const auto paper = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), a * r_star + small_c,
-                                                   linearTrial(a, small_c));
+  const auto paper =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), a * r_star + small_c, linearTrial(a, small_c));
   ASSERT_TRUE(paper.converged()) << paper.message;
   EXPECT_GT(paper.steps, 3);
 }
 
 /// Exact-Jacobian Newton from r0: the errors |p* - p| before each step, until below tol.
-std::vector<double> exactNewtonErrors(Eigen::VectorXd r, const Eigen::Vector3d& target,
-                                      double tol) {
+std::vector<double> exactNewtonErrors(Eigen::VectorXd r, const Eigen::Vector3d& target, double tol) {
   std::vector<double> errors;
   for (int k = 0; k < 50; ++k) {
     const Eigen::Vector3d e = target - nonlinear(r);
@@ -98,8 +94,7 @@ std::vector<double> exactNewtonErrors(Eigen::VectorXd r, const Eigen::Vector3d& 
 }
 
 TrialFunction nonlinearTrial() {
-  return
-      [](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd { return nonlinear(r); };
+  return [](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd { return nonlinear(r); };
 }
 
 TEST(NewtonRaphsonLearnerTest, AffineModelMatchesNewtonOnANonlinearMap) {
@@ -111,8 +106,7 @@ TEST(NewtonRaphsonLearnerTest, AffineModelMatchesNewtonOnANonlinearMap) {
 
   auto o = options(GradientModel::Affine, tol);
   o.alpha = 1e-7;  // forward differences close to the exact Jacobian
-  const auto result =
-      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
+  const auto result = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
   ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_LE(result.steps, newton_steps + 1);
   EXPECT_GE(result.steps, newton_steps - 1);
@@ -147,8 +141,8 @@ TEST(NewtonRaphsonLearnerTest, PaperModelIsAChordMethodThroughTheOrigin) {
     return w * r + 0.05 * r.cwiseProduct(r);
   };
   const Eigen::VectorXd target = w * kRoot + 0.05 * kRoot.cwiseProduct(kRoot);
-  const auto result = NewtonRaphsonLearner(options(GradientModel::Paper, 1e-8))
-                          .learn(Eigen::Vector3d::Ones(), target, mild);
+  const auto result =
+      NewtonRaphsonLearner(options(GradientModel::Paper, 1e-8)).learn(Eigen::Vector3d::Ones(), target, mild);
   ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_TRUE(result.r.isApprox(kRoot, 1e-6));
   EXPECT_EQ(result.trials, result.steps * 3 + 1);  // n trials per step, as in the paper
@@ -167,11 +161,9 @@ TEST(NewtonRaphsonLearnerTest, BroydenNeedsFewerTrialsThanReExploring) {
   const Eigen::Vector3d target = nonlinear(kRoot);
   {
     auto o = options(GradientModel::Affine, tol);
-    const auto full =
-        NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
+    const auto full = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
     o.broyden = true;
-    const auto broyden =
-        NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
+    const auto broyden = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
     ASSERT_TRUE(full.converged()) << full.message;
     ASSERT_TRUE(broyden.converged()) << broyden.message;
     EXPECT_LT(broyden.trials, full.trials);
@@ -189,9 +181,8 @@ TEST(NewtonRaphsonLearnerTest, IllConditionedGradientIsDampedNotNaN) {
     w << 1.0, 1.0, 1.0, 1.0 + eps;
     auto o = options(GradientModel::Affine, 1e-6);
     o.max_steps = 3;
-    const auto result =
-        NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(3.0, 2.0),
-                                      linearTrial(w, Eigen::Vector2d::Zero()));
+    const auto result = NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(3.0, 2.0),
+                                                      linearTrial(w, Eigen::Vector2d::Zero()));
     ASSERT_FALSE(result.history.empty());
     const auto& first = result.history[0];
     EXPECT_TRUE(first.damped) << eps;
@@ -218,8 +209,8 @@ TEST(NewtonRaphsonLearnerTest, TrustRegionAndBoundsLimitTheStep) {
   const Eigen::Matrix2d w = Eigen::Matrix2d::Identity();
   auto o = options(GradientModel::Affine, 1e-9);
   o.max_step = 0.25;
-  const auto clipped = NewtonRaphsonLearner(o).learn(
-      Eigen::Vector2d::Ones(), Eigen::Vector2d(2.0, 1.5), linearTrial(w, Eigen::Vector2d::Zero()));
+  const auto clipped = NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(2.0, 1.5),
+                                                     linearTrial(w, Eigen::Vector2d::Zero()));
   ASSERT_TRUE(clipped.converged());
   EXPECT_TRUE(clipped.history[0].clipped);
   EXPECT_NEAR(clipped.history[0].delta_r[0], 0.25, 1e-9);
@@ -229,8 +220,8 @@ TEST(NewtonRaphsonLearnerTest, TrustRegionAndBoundsLimitTheStep) {
   o.max_step = 0.0;
   o.lower = Eigen::Vector2d(0.0, 0.0);
   o.upper = Eigen::Vector2d(1.5, 1.5);
-  const auto bounded = NewtonRaphsonLearner(o).learn(
-      Eigen::Vector2d::Ones(), Eigen::Vector2d(2.0, 1.2), linearTrial(w, Eigen::Vector2d::Zero()));
+  const auto bounded = NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(2.0, 1.2),
+                                                     linearTrial(w, Eigen::Vector2d::Zero()));
   EXPECT_EQ(bounded.status, LearningStatus::Stalled);
   EXPECT_TRUE(bounded.history[0].bounded);
   EXPECT_DOUBLE_EQ(bounded.r[0], 1.5);
@@ -240,9 +231,9 @@ TEST(NewtonRaphsonLearnerTest, TrustRegionAndBoundsLimitTheStep) {
 TEST(NewtonRaphsonLearnerTest, PerturbationNearTheUpperBoundGoesDown) {
   auto o = options(GradientModel::Affine, 1e-9);
   o.upper = Eigen::Vector2d(1.02, 5.0);
-  const auto result = NewtonRaphsonLearner(o).learn(
-      Eigen::Vector2d::Ones(), Eigen::Vector2d(0.5, 1.0),
-      linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero()));
+  const auto result =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(0.5, 1.0),
+                                    linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero()));
   ASSERT_TRUE(result.converged());
   EXPECT_DOUBLE_EQ(result.history[0].trials[1].r[0], 0.95);
 }
@@ -250,8 +241,7 @@ TEST(NewtonRaphsonLearnerTest, PerturbationNearTheUpperBoundGoesDown) {
 TEST(NewtonRaphsonLearnerTest, FailedTrialsAreHandled) {
   const Eigen::Vector3d target = nonlinear(kRoot);
   // The +alpha perturbation of coefficient 1 at the start "falls": retried with -alpha.
-  const TrialFunction flaky = [](const Eigen::VectorXd& r,
-                                 const TrialContext& c) -> Eigen::VectorXd {
+  const TrialFunction flaky = [](const Eigen::VectorXd& r, const TrialContext& c) -> Eigen::VectorXd {
     if (c.step == 0 && c.perturbed == 1 && r[1] > 1.0) throw TrialFailed("robot fell");
     return nonlinear(r);
   };
@@ -286,8 +276,7 @@ TEST(NewtonRaphsonLearnerTest, FailedTrialsAreHandled) {
   const TrialFunction never = [](const Eigen::VectorXd&, const TrialContext&) -> Eigen::VectorXd {
     throw TrialFailed("fell at once");
   };
-  const auto failed =
-      NewtonRaphsonLearner(lin).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(1, 1), never);
+  const auto failed = NewtonRaphsonLearner(lin).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(1, 1), never);
   EXPECT_EQ(failed.status, LearningStatus::BaseTrialFailed);
   EXPECT_NE(failed.message.find("fell at once"), std::string::npos);
 }
@@ -313,8 +302,7 @@ void expectSameHistory(const LearningResult& a, const LearningResult& b) {
 
 TEST(NewtonRaphsonLearnerTest, ParallelTrialsGiveTheSerialHistory) {
   // Deterministic in (r, trial index), with a failure and thread interleaving.
-  const TrialFunction trial = [](const Eigen::VectorXd& r,
-                                 const TrialContext& c) -> Eigen::VectorXd {
+  const TrialFunction trial = [](const Eigen::VectorXd& r, const TrialContext& c) -> Eigen::VectorXd {
     std::this_thread::yield();
     if (c.trial == 2) throw TrialFailed("seeded fall");
     Eigen::VectorXd p = nonlinear(r);
@@ -326,8 +314,7 @@ TEST(NewtonRaphsonLearnerTest, ParallelTrialsGiveTheSerialHistory) {
     o.broyden = broyden;
     std::atomic<int> reports{0};
     const TrialProgress count = [&](const TrialRecord&) { ++reports; };
-    const auto serial =
-        NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), nonlinear(kRoot), trial);
+    const auto serial = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), nonlinear(kRoot), trial);
     o.jobs = 2;
     const auto parallel =
         NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), nonlinear(kRoot), trial, count);
@@ -341,9 +328,9 @@ TEST(NewtonRaphsonLearnerTest, ScalesWeighIndicesOfDifferentUnits) {
   // Index 0 in metres (tolerance 1 cm), index 1 in radians (tolerance 0.1 rad).
   auto o = options(GradientModel::Affine, 1.0);
   o.error_scales = Eigen::Vector2d(0.01, 0.1);
-  const auto result = NewtonRaphsonLearner(o).learn(
-      Eigen::Vector2d::Ones(), Eigen::Vector2d(1.005, 1.05),
-      linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero()));
+  const auto result =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(1.005, 1.05),
+                                    linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero()));
   EXPECT_TRUE(result.converged());
   EXPECT_EQ(result.steps, 0);  // 0.5 cm and 0.05 rad: norm of (0.5, 0.5) < 1
   EXPECT_NEAR(result.error_norm, std::sqrt(0.5), 1e-9);
@@ -359,15 +346,12 @@ TEST(NewtonRaphsonLearnerTest, RejectsBadInput) {
   o = LearnerOptions();
   o.error_scales = Eigen::Vector3d(1, 1, 1);
   const auto trial = linearTrial(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero());
-  EXPECT_THROW(
-      NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), trial),
-      Error);
+  EXPECT_THROW(NewtonRaphsonLearner(o).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), trial), Error);
   const TrialFunction wrong = [](const Eigen::VectorXd&, const TrialContext&) -> Eigen::VectorXd {
     return Eigen::VectorXd::Zero(5);
   };
   try {
-    NewtonRaphsonLearner(LearnerOptions())
-        .learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), wrong);
+    NewtonRaphsonLearner(LearnerOptions()).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones(), wrong);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::Internal);
@@ -381,8 +365,7 @@ TEST(BaselineOptimisersTest, ConvergeButNeedMoreTrialsThanNewtonRaphson) {
   BaselineOptions b;
   b.tolerance = tol;
   b.max_trials = 3000;
-  const auto descent =
-      finiteDifferenceDescent(Eigen::Vector3d::Ones(), target, nonlinearTrial(), b);
+  const auto descent = finiteDifferenceDescent(Eigen::Vector3d::Ones(), target, nonlinearTrial(), b);
   const auto es = evolutionStrategy(Eigen::Vector3d::Ones(), target, nonlinearTrial(), b);
   ASSERT_TRUE(descent.converged) << descent.message;
   ASSERT_TRUE(es.converged) << es.message;
@@ -393,8 +376,7 @@ TEST(BaselineOptimisersTest, ConvergeButNeedMoreTrialsThanNewtonRaphson) {
 
   auto o = options(GradientModel::Affine, tol);
   o.broyden = true;
-  const auto newton =
-      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
+  const auto newton = NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), target, nonlinearTrial());
   ASSERT_TRUE(newton.converged());
   EXPECT_LT(3 * newton.trials, descent.trials);
   EXPECT_LT(10 * newton.trials, es.trials);
@@ -417,15 +399,15 @@ TEST(NewtonRaphsonLearnerTest, BacktrackingRejectsStepsThatRaiseTheError) {
   LearnerOptions o = options(GradientModel::Affine, 1e-6);
   o.alpha = 1e-4;
   o.max_steps = 12;
-  const auto plain = NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5),
-                                                   Eigen::VectorXd::Zero(1), atan1);
+  const auto plain =
+      NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5), Eigen::VectorXd::Zero(1), atan1);
   EXPECT_NE(plain.status, LearningStatus::Converged);  // diverged until atan is flat
   EXPECT_GT(std::abs(plain.r[0]), 10.0);
   for (bool broyden : {false, true}) {
     o.backtrack_on_increase = true;
     o.broyden = broyden;
-    const auto safe = NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5),
-                                                    Eigen::VectorXd::Zero(1), atan1);
+    const auto safe =
+        NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5), Eigen::VectorXd::Zero(1), atan1);
     EXPECT_EQ(safe.status, LearningStatus::Converged) << safe.message;
     EXPECT_NEAR(safe.r[0], 0.0, 1e-5);
     // Every accepted step lowered the error.

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 #include "core/errors.hpp"
 
@@ -53,7 +53,9 @@ TEST(TrialRunner, RefusesToForkFromAMultiThreadedProcess) {
 
 TEST(TrialServer, ServesSeveralThreadsAtOnceFromTheMemoryItWasForkedWith) {
   double base = 1.5;  // the server sees this value as it was when it was forked
-  TrialServer server([&base](const std::vector<double>& r) { return std::vector<double>{r[0] * base, -r[0]}; });
+  TrialServer server([&base](const std::vector<double>& r) {
+    return std::vector<double>{r[0] * base, -r[0]};
+  });
   base = 100.0;
   std::vector<double> out(8, 0.0);
   std::vector<std::thread> threads;

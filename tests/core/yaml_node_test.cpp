@@ -106,27 +106,22 @@ TEST(YamlNode, SignChecks) {
   EXPECT_DOUBLE_EQ(root.at("zero").asNonNegative(), 0.0);
   EXPECT_DOUBLE_EQ(root.at("pos").asPositive(), 0.1);
   EXPECT_THAT(expectInputError([&] { root.at("zero").asPositive(); }).reason(), HasSubstr("> 0"));
-  EXPECT_THAT(expectInputError([&] { root.at("neg").asNonNegative(); }).reason(),
-              HasSubstr(">= 0"));
+  EXPECT_THAT(expectInputError([&] { root.at("neg").asNonNegative(); }).reason(), HasSubstr(">= 0"));
   EXPECT_EQ(expectInputError([&] { root.positive("neg", 1.0); }).field(), "neg");
 }
 
 TEST(YamlNode, RejectsBadIntegersBoolsAndStrings) {
   const auto root = YamlNode::parse("f: 7.5\nb: maybe\nm: {a: 1}\nn:\n", "i.yaml");
-  EXPECT_THAT(expectInputError([&] { root.at("f").asInteger(); }).reason(),
-              HasSubstr("expected an integer"));
-  EXPECT_THAT(expectInputError([&] { root.at("b").asBool(); }).reason(),
-              HasSubstr("true or false"));
+  EXPECT_THAT(expectInputError([&] { root.at("f").asInteger(); }).reason(), HasSubstr("expected an integer"));
+  EXPECT_THAT(expectInputError([&] { root.at("b").asBool(); }).reason(), HasSubstr("true or false"));
   EXPECT_THAT(expectInputError([&] { root.at("m").asString(); }).reason(), HasSubstr("a map"));
   EXPECT_THAT(expectInputError([&] { root.at("n").asString(); }).reason(), HasSubstr("nothing"));
 }
 
 TEST(YamlNode, RejectsWrongVectorShape) {
   const auto root = YamlNode::parse("two: [1, 2]\nthree: [1, 2, .nan]\nscalar: 3\n", "v.yaml");
-  EXPECT_THAT(expectInputError([&] { root.at("two").asVec3(); }).reason(),
-              HasSubstr("3 numbers"));
-  EXPECT_THAT(expectInputError([&] { root.at("scalar").asVec2(); }).reason(),
-              HasSubstr("2 numbers"));
+  EXPECT_THAT(expectInputError([&] { root.at("two").asVec3(); }).reason(), HasSubstr("3 numbers"));
+  EXPECT_THAT(expectInputError([&] { root.at("scalar").asVec2(); }).reason(), HasSubstr("2 numbers"));
   EXPECT_EQ(expectInputError([&] { root.at("three").asVec3(); }).field(), "three[2]");
 }
 
@@ -154,8 +149,7 @@ TEST(YamlNode, UnknownKeyFarFromAllListsAllowed) {
   EXPECT_THAT(e.reason(), HasSubstr("allowed: name, radius"));
   EXPECT_THAT(expectInputError([] { YamlNode::parse("foo: 1\n", "k").allowKeys({"top"}); }).reason(),
               HasSubstr("allowed: top"));
-  EXPECT_THAT(expectInputError([] { YamlNode::parse("Radius: 1\n", "k").allowKeys({"radius"}); })
-                  .reason(),
+  EXPECT_THAT(expectInputError([] { YamlNode::parse("Radius: 1\n", "k").allowKeys({"radius"}); }).reason(),
               HasSubstr("did you mean 'radius'?"));
   EXPECT_NO_THROW(YamlNode::parse("name: a\n", "k").allowKeys({"name", "radius"}));
 }

@@ -48,13 +48,17 @@ TEST(BrachiationParams, BadValuesNameTheFileAndTheField) {
       {"learning: {method: sgd}", "learning.method"},
       {"learning: {max_steps: 0}", "learning.max_steps"},
       {"learning: {lower: 3, upper: 2}", "learning"},
-      {"overhand: {behaviours: [{name: b, primitives: [{side: up, joint: elbow, at: [0, 1], value: [0, 1]}]}]}",
+      {"overhand: {behaviours: [{name: b, primitives: [{side: up, joint: elbow, at: [0, 1], value: [0, "
+       "1]}]}]}",
        "overhand.behaviours[0].primitives[0].side"},
-      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: wrist, at: [0, 1], value: [0, 1]}]}]}",
+      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: wrist, at: [0, 1], value: [0, "
+       "1]}]}]}",
        "overhand.behaviours[0].primitives[0].joint"},
-      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: elbow, at: [0, 0.5], value: [0, 1]}]}]}",
+      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: elbow, at: [0, 0.5], value: [0, "
+       "1]}]}]}",
        "overhand.behaviours[0].primitives[0].at"},
-      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: elbow, at: [0, 1], value: [0]}]}]}",
+      {"overhand: {behaviours: [{name: b, primitives: [{side: free, joint: elbow, at: [0, 1], value: "
+       "[0]}]}]}",
        "overhand.behaviours[0].primitives[0]"},
       {"coefficients: [{name: a, behaviour: b, kind: activation}]", "coefficients"},
       {"performance_scales: [1, 2]", "performance_scales"},

@@ -210,8 +210,8 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
   struct Variation {
     double spacing, dz, mass;
   };
-  const std::vector<Variation> set = {{0.85, 0.0, 1.0}, {1.15, 0.0, 1.0}, {1.0, 0.05, 1.0},
-                                      {1.0, -0.05, 1.0}, {1.0, 0.0, 0.9}, {1.0, 0.0, 1.1}};
+  const std::vector<Variation> set = {{0.85, 0.0, 1.0},  {1.15, 0.0, 1.0}, {1.0, 0.05, 1.0},
+                                      {1.0, -0.05, 1.0}, {1.0, 0.0, 0.9},  {1.0, 0.0, 1.1}};
   int learned = 0;
   for (const auto& v : set) {
     RunSetup s;
@@ -229,8 +229,7 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
   EXPECT_GE(learned, 5);
 }
 
-INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations,
-                         ::testing::Values(Style::Overhand, Style::Sidehand),
+INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations, ::testing::Values(Style::Overhand, Style::Sidehand),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
 /// Learning from a miss: starts whose motion misses the branch (every coefficient 0.6, arm

@@ -30,7 +30,9 @@ struct Episode {
   ModeContext context() const { return {&model, &world, sim->timestep()}; }
 };
 
-world::StartSpec hangStart(std::vector<world::Hand> hands) { return world::StartSpec::hang("bar1", std::move(hands)); }
+world::StartSpec hangStart(std::vector<world::Hand> hands) {
+  return world::StartSpec::hang("bar1", std::move(hands));
+}
 
 /// Holds the start pose through the loop for `seconds`.
 struct HoldResult {
@@ -56,7 +58,8 @@ HoldResult hold(const world::StartSpec& start, double seconds) {
   TickHooks hooks;
   hooks.after_step = [&](const world::StepResult&) {
     if (e.sim->time() > 1.0)
-      r.max_joint_error = std::max(r.max_joint_error, (e.sim->robot().positions() - e.pose.q).cwiseAbs().maxCoeff());
+      r.max_joint_error =
+          std::max(r.max_joint_error, (e.sim->robot().positions() - e.pose.q).cwiseAbs().maxCoeff());
     lowest = std::min(lowest, e.sim->robot().linkPose(0).translation().z());
   };
   r.diverged = loop.run(seconds, hooks).end == LoopEnd::Diverged;
@@ -186,7 +189,7 @@ TEST(ModeContract, AFailureIsFinalAndStopsTheLoopBeforeItsStep) {
   const LoopResult r = loop.run(1.0);
   EXPECT_EQ(r.end, LoopEnd::ModeFailed);
   EXPECT_EQ(mode.result().reason, FailureReason::Timeout);
-  EXPECT_NEAR(e.sim->time(), 0.05, 1e-9);  // the failing tick did not step
+  EXPECT_NEAR(e.sim->time(), 0.05, 1e-9);                    // the failing tick did not step
   EXPECT_EQ(loop.control().reason, FailureReason::Timeout);  // and stays failed
 }
 
@@ -216,7 +219,7 @@ TEST(ModeContract, ASwitchHandsOverTheCommandsWithoutAJump) {
   loop.run(1.4, hooks);
   EXPECT_EQ(loop.mode(), &second);
   EXPECT_EQ(first.lifecycle(), ModeLifecycle::Inactive);
-  EXPECT_NEAR(last, e.pose.q[elbow], 1e-9);  // it arrived
+  EXPECT_NEAR(last, e.pose.q[elbow], 1e-9);           // it arrived
   EXPECT_LT(largest_change, 0.6 * 2.0 / 0.5 * 1e-3);  // at most twice the mean rate of the ramp per tick
 }
 

@@ -11,8 +11,8 @@
 namespace mloco::locomotion::brachiation {
 namespace {
 
-const std::vector<std::string> kNames = {"l_hand",  "r_hand", "l_elbow", "r_elbow", "l_shoulder",
-                                         "r_shoulder", "neck", "pelvis", "l_ankle", "r_ankle"};
+const std::vector<std::string> kNames = {"l_hand",     "r_hand", "l_elbow", "r_elbow", "l_shoulder",
+                                         "r_shoulder", "neck",   "pelvis",  "l_ankle", "r_ankle"};
 
 /// The gorilla2 semantics: its markers are kNames, in this order.
 const robots::RobotSemantics& tracker() {
@@ -25,15 +25,15 @@ world::MocapFrame frame(double t, double cx, const Eigen::Vector3d& hand) {
   world::MocapFrame f;
   f.time = t;
   f.positions = {hand,
-                 {cx, -0.155, 1.68},       // r_hand
-                 {cx, 0.155, 1.2},         // l_elbow
-                 {cx, -0.155, 1.1},        // r_elbow
-                 {cx, 0.155, 1.0},         // l_shoulder
-                 {cx, -0.155, 1.0},        // r_shoulder
-                 {cx, 0.0, 1.03},          // neck
-                 {cx, 0.0, 0.63},          // pelvis
-                 {cx, 0.08, 0.23},         // l_ankle
-                 {cx, -0.08, 0.23}};       // r_ankle
+                 {cx, -0.155, 1.68},  // r_hand
+                 {cx, 0.155, 1.2},    // l_elbow
+                 {cx, -0.155, 1.1},   // r_elbow
+                 {cx, 0.155, 1.0},    // l_shoulder
+                 {cx, -0.155, 1.0},   // r_shoulder
+                 {cx, 0.0, 1.03},     // neck
+                 {cx, 0.0, 0.63},     // pelvis
+                 {cx, 0.08, 0.23},    // l_ankle
+                 {cx, -0.08, 0.23}};  // r_ankle
   return f;
 }
 
@@ -81,12 +81,10 @@ TEST(Performance, TwoPassesTradingPlacesMoveTheIndicesContinuously) {
   // Two passes 5 cm from the branch (short, then beyond it): when the second comes 0.1 mm
   // closer, the indices change a little, not from one pass to the other.
   const auto run = [&](double second_z) {
-    std::vector<world::MocapFrame> frames = {frame(0.0, 0.0, {0.55, 0.155, 1.8}),
-                                             frame(0.1, 0.0, {0.55, 0.155, 2.0}),
-                                             frame(0.2, 0.0, {0.55, 0.155, 1.8}),
-                                             frame(0.3, 0.0, {0.65, 0.155, 1.8}),
-                                             frame(0.4, 0.0, {0.65, 0.155, second_z}),
-                                             frame(0.5, 0.0, {0.65, 0.155, 1.8})};
+    std::vector<world::MocapFrame> frames = {
+        frame(0.0, 0.0, {0.55, 0.155, 1.8}),      frame(0.1, 0.0, {0.55, 0.155, 2.0}),
+        frame(0.2, 0.0, {0.55, 0.155, 1.8}),      frame(0.3, 0.0, {0.65, 0.155, 1.8}),
+        frame(0.4, 0.0, {0.65, 0.155, second_z}), frame(0.5, 0.0, {0.65, 0.155, 1.8})};
     return measurePerformance(mc, frames, geometry(), kMiss).p;
   };
   const Eigen::VectorXd a = run(2.0), b = run(2.0001);
@@ -126,7 +124,7 @@ TEST(Performance, GraspMomentIsTheFirstFrameAfterTheCatch) {
 TEST(Performance, BodyTiltAndShoulderTurnHaveTheirSigns) {
   const auto& mc = tracker();
   auto f = frame(0.0, 0.0, {0.6, 0.155, 2.0});
-  f.positions[6] = {0.4, 0.0, 1.03};  // neck leans toward the travel direction
+  f.positions[6] = {0.4, 0.0, 1.03};    // neck leans toward the travel direction
   f.positions[4] = {-0.155, 0.0, 1.0};  // l_shoulder behind, r_shoulder ahead: turned
   f.positions[5] = {0.155, 0.0, 1.0};
   const auto p = measurePerformance(mc, {f}, geometry(), 0.0);

@@ -18,7 +18,8 @@ world::EnvironmentMap clutteredMap(std::uint32_t seed) {
   for (int i = 0; i < 12; ++i) {  // walls at all angles, some low enough to pass over
     const Eigen::Vector2d c(x(rng), y(rng));
     const Eigen::Vector2d d(std::cos(a(rng)), std::sin(a(rng)));
-    w.walls.push_back({"w" + std::to_string(i), c - 0.6 * d, c + 0.6 * d, 0.05 + 0.1 * (i % 3), i % 4 ? 1.2 : 0.01});
+    w.walls.push_back(
+        {"w" + std::to_string(i), c - 0.6 * d, c + 0.6 * d, 0.05 + 0.1 * (i % 3), i % 4 ? 1.2 : 0.01});
   }
   world::EnvironmentMap map = world::EnvironmentMap::fromWorld(w, 0.1);
   auto& cls = map.layer(world::layers::kTerrainClass);
@@ -44,7 +45,8 @@ TEST(Footprint, RasterTestAgreesWithFclEverywhere) {
         if (map.branches().empty() && modes.modes[m].kind == ModeModel::Kind::Branch) continue;
         const bool fast = checker.footprintCollides(m, px, py, yaw);
         const bool reference = checker.referenceCollides(m, px, py, yaw);
-        ASSERT_EQ(fast, reference) << "mode " << modes.modes[m].name << " at (" << px << ", " << py << ", " << yaw << ")";
+        ASSERT_EQ(fast, reference) << "mode " << modes.modes[m].name << " at (" << px << ", " << py << ", "
+                                   << yaw << ")";
         collisions += reference;
         ++checked;
       }
@@ -68,7 +70,8 @@ TEST(Footprint, StencilsAgreeWithTheFootprintTest) {
         for (int ix = 0; ix < map.sizeX(); ix += 3) {
           const Eigen::Vector2d p = map.cellCenter(ix, iy) + offset;
           const bool expected = checker.footprintCollides(m, p.x(), p.y(), h * M_PI / 4);
-          ASSERT_EQ(checker.stencilCollides(st, ix, iy), expected) << "mode " << m << " cell " << ix << ", " << iy;
+          ASSERT_EQ(checker.stencilCollides(st, ix, iy), expected)
+              << "mode " << m << " cell " << ix << ", " << iy;
           collisions += expected;
           ++checked;
         }
@@ -80,12 +83,14 @@ TEST(Footprint, MarginIsKept) {
   world::EnvironmentMap map(0.05, Eigen::Vector2d::Zero(), 40, 20, "<margin>");
   map.addLayer(world::layers::kElevation, 0.0f);
   auto& cls = map.addLayer(world::layers::kTerrainClass, float(world::TerrainClass::Ground));
-  for (int iy = 0; iy < 20; ++iy) cls[map.linear(30, iy)] = float(world::TerrainClass::Obstacle);  // x in [1.5, 1.55)
+  for (int iy = 0; iy < 20; ++iy)
+    cls[map.linear(30, iy)] = float(world::TerrainClass::Obstacle);  // x in [1.5, 1.55)
   map.updateClearance();
   const ModeSet modes = ModeSet::parse(R"(
 modes:
   - {name: w, kind: ground, footprint: {shape: cylinder, radius: 0.2}, speed: {ground: 1}, margin: 0.1}
-)", "<m>");
+)",
+                                       "<m>");
   const ValidityChecker checker(map, modes);
   EXPECT_FALSE(checker.footprintCollides(0, 1.5 - 0.31, 0.5, 0.0));
   EXPECT_TRUE(checker.footprintCollides(0, 1.5 - 0.29, 0.5, 0.0));  // within radius + margin

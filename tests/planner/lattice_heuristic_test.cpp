@@ -41,7 +41,7 @@ TEST(LatticeHeuristic, LowerBoundAndTightOnTheCourse) {
   ASSERT_EQ(r.status, PlanResult::Status::Found);
   const double lower = h.at(cellOf(map, from));
   EXPECT_LE(lower, r.lattice_cost + 1e-9);  // admissible
-  EXPECT_GE(lower, 0.8 * r.lattice_cost);  // mode changes on the ground are free in the relaxation
+  EXPECT_GE(lower, 0.8 * r.lattice_cost);   // mode changes on the ground are free in the relaxation
   EXPECT_LT(18.0 / ck.modes().topSpeed(), 0.6 * lower);  // far tighter than distance / top speed
 
   // Consistent: across every lattice step, the bound drops by no more than the step costs.

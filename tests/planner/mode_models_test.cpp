@@ -38,21 +38,34 @@ void expectBad(const std::string& yaml, const std::string& field, const std::str
 
 TEST(ModeModels, StrictValidation) {
   const std::string walker =
-      "modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: 1}}\n";
+      "modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: "
+      "1}}\n";
   EXPECT_NO_THROW(ModeSet::parse(walker, "modes.yaml"));
-  expectBad("modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: 1}, "
-            "speeed: 2}\n", "modes[0]", "speeed");
-  expectBad("modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: 0}}\n",
-            "speed", "speed > 0");
-  expectBad("modes:\n  - {name: w, kind: ground, footprint: {shape: blob}, speed: {ground: 1}}\n", "shape", "box");
-  expectBad("modes:\n  - {name: w, kind: ground, footprint: {shape: cylinder, radius: -1}, speed: {ground: 1}}\n",
-            "radius", "");
-  expectBad(walker + "transitions:\n  - {from: w, to: v, time: 1, on: [ground]}\n", "to", "no mode named 'v'");
-  expectBad(walker + "  - {name: v, kind: ground, footprint: {shape: cylinder, radius: 0.1}, speed: {rough: 1}}\n"
-                     "transitions:\n  - {from: w, to: v, time: 1, on: [obstacle]}\n",
+  expectBad(
+      "modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: "
+      "1}, "
+      "speeed: 2}\n",
+      "modes[0]", "speeed");
+  expectBad(
+      "modes:\n  - {name: w, kind: ground, footprint: {shape: box, length: 0.5, width: 0.3}, speed: {ground: "
+      "0}}\n",
+      "speed", "speed > 0");
+  expectBad("modes:\n  - {name: w, kind: ground, footprint: {shape: blob}, speed: {ground: 1}}\n", "shape",
+            "box");
+  expectBad(
+      "modes:\n  - {name: w, kind: ground, footprint: {shape: cylinder, radius: -1}, speed: {ground: 1}}\n",
+      "radius", "");
+  expectBad(walker + "transitions:\n  - {from: w, to: v, time: 1, on: [ground]}\n", "to",
+            "no mode named 'v'");
+  expectBad(walker +
+                "  - {name: v, kind: ground, footprint: {shape: cylinder, radius: 0.1}, speed: {rough: 1}}\n"
+                "transitions:\n  - {from: w, to: v, time: 1, on: [obstacle]}\n",
             "on[0]", "terrain class");
-  expectBad("modes:\n  - {name: b, kind: branch, footprint: {shape: cylinder, radius: 0.1}, branch_speed: 1, reach: 1, "
-            "grasp_height: [1, 2]}\n", "modes", "ground mode");
+  expectBad(
+      "modes:\n  - {name: b, kind: branch, footprint: {shape: cylinder, radius: 0.1}, branch_speed: 1, "
+      "reach: 1, "
+      "grasp_height: [1, 2]}\n",
+      "modes", "ground mode");
 }
 
 TEST(ModeModels, SubsetKeepsTransitionsAmongChosenModes) {

@@ -21,7 +21,8 @@ modes:
     speed: {ground: 1.0, rough: 1.0}
     max_slope: 0.5
     max_step: 0.5
-)", "<walker>");
+)",
+                        "<walker>");
 }
 
 void checkMap(const std::string& map_file, const std::string& scen_file, int samples) {
@@ -51,11 +52,21 @@ void checkMap(const std::string& map_file, const std::string& scen_file, int sam
   EXPECT_EQ(checked, samples);
 }
 
-TEST(MovingAi, Arena) { checkMap("arena.map", "arena.map.scen", 8); }
-TEST(MovingAi, Den520d) { checkMap("den520d.map", "den520d.map.scen", 5); }
-TEST(MovingAi, Boston) { checkMap("Boston_0_256.map", "Boston_0_256.map.scen", 5); }
-TEST(MovingAi, Maze32) { checkMap("maze-32-32-2.map", "maze-32-32-2-even-1.scen", 6); }
-TEST(MovingAi, Random512) { checkMap("random512-10-0.map", "random512-10-0.map.scen", 3); }
+TEST(MovingAi, Arena) {
+  checkMap("arena.map", "arena.map.scen", 8);
+}
+TEST(MovingAi, Den520d) {
+  checkMap("den520d.map", "den520d.map.scen", 5);
+}
+TEST(MovingAi, Boston) {
+  checkMap("Boston_0_256.map", "Boston_0_256.map.scen", 5);
+}
+TEST(MovingAi, Maze32) {
+  checkMap("maze-32-32-2.map", "maze-32-32-2-even-1.scen", 6);
+}
+TEST(MovingAi, Random512) {
+  checkMap("random512-10-0.map", "random512-10-0.map.scen", 3);
+}
 
 }  // namespace
 }  // namespace mloco::planner

@@ -31,7 +31,8 @@ double oracle(const ValidityChecker& ck, const Eigen::Vector2d& from, const Eige
   const int goal = n;
   auto stateOf = [&](int id) -> PlanState {
     for (int m = 0; m < nm; ++m)
-      if (branch_base[m] >= 0 && id >= branch_base[m] && id < branch_base[m] + int(ck.network(m).points.size())) {
+      if (branch_base[m] >= 0 && id >= branch_base[m] &&
+          id < branch_base[m] + int(ck.network(m).points.size())) {
         const auto& p = ck.network(m).points[id - branch_base[m]].position;
         return {p.x(), p.y(), 0.0, m};
       }
@@ -78,7 +79,8 @@ double oracle(const ValidityChecker& ck, const Eigen::Vector2d& from, const Eige
       const int h = (u / cells) % 8;
       const int ix = c % map.sizeX(), iy = c / map.sizeX();
       const int dx[8] = {1, 1, 0, -1, -1, -1, 0, 1}, dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-      for (int dh : {1, 7}) tryMove({s.x, s.y, ((h + dh) % 8) * M_PI / 4, s.mode}, groundId(c, (h + dh) % 8, s.mode));
+      for (int dh : {1, 7})
+        tryMove({s.x, s.y, ((h + dh) % 8) * M_PI / 4, s.mode}, groundId(c, (h + dh) % 8, s.mode));
       if (map.inside(ix + dx[h], iy + dy[h])) {
         const int nc = map.linear(ix + dx[h], iy + dy[h]);
         // No corner cutting, as in the planner's lattice and the Moving AI rules.
@@ -98,7 +100,8 @@ double oracle(const ValidityChecker& ck, const Eigen::Vector2d& from, const Eige
             const PlanState at{p.x(), p.y(), std::atan2(p.y() - s.y, p.x() - s.x), s.mode};
             if ((p - s.position()).norm() < 1e-12) {
               tryMove({p.x(), p.y(), s.yaw, m}, branch_base[m] + k);
-            } else if (ck.motionValid({s.x, s.y, at.yaw, s.mode}, at) && ck.motionValid(s, {s.x, s.y, at.yaw, s.mode}) &&
+            } else if (ck.motionValid({s.x, s.y, at.yaw, s.mode}, at) &&
+                       ck.motionValid(s, {s.x, s.y, at.yaw, s.mode}) &&
                        ck.motionValid(at, {p.x(), p.y(), at.yaw, m})) {
               relax(branch_base[m] + k, g[u] + ck.motionCost(s, at) + ck.modes().transition(s.mode, m)->time);
             }
@@ -120,12 +123,14 @@ double oracle(const ValidityChecker& ck, const Eigen::Vector2d& from, const Eige
         const auto cell = map.cellAt(s.position());
         const Eigen::Vector2d centre = map.cellCenter(cell->x(), cell->y());
         for (int m = 0; m < nm; ++m) {
-          if (ck.modes().modes[m].kind != ModeModel::Kind::Ground || !ck.modes().transition(s.mode, m)) continue;
+          if (ck.modes().modes[m].kind != ModeModel::Kind::Ground || !ck.modes().transition(s.mode, m))
+            continue;
           for (int h = 0; h < 8; ++h) {
             const PlanState sg{s.x, s.y, h * M_PI / 4, m};
             const PlanState sc{centre.x(), centre.y(), h * M_PI / 4, m};
             if (ck.motionValid({s.x, s.y, sg.yaw, s.mode}, sg) && ck.motionValid(sg, sc))
-              relax(groundId(map.linear(cell->x(), cell->y()), h, m), g[u] + ck.motionCost(s, sg) + ck.motionCost(sg, sc));
+              relax(groundId(map.linear(cell->x(), cell->y()), h, m),
+                    g[u] + ck.motionCost(s, sg) + ck.motionCost(sg, sc));
           }
         }
       }
@@ -188,8 +193,10 @@ TEST(PlannerOracle, RouteTimeWithinFivePercentOnRandomMaps) {
     const PlanResult r = planner.plan(req);
     const double best = oracle(planner.checker(), req.from, req.to);
     if (!std::isfinite(best)) {
-      if (r.status == PlanResult::Status::Unreachable) ++unreachable_agree;
-      else ++disagreements;
+      if (r.status == PlanResult::Status::Unreachable)
+        ++unreachable_agree;
+      else
+        ++disagreements;
       continue;
     }
     ++compared;

@@ -180,7 +180,6 @@ TEST(Route, Json) {
   EXPECT_EQ(j["segments"][0]["mode"], r.route.segments[0].mode);
   EXPECT_EQ(j["transitions"].size(), r.route.transitions.size());
   EXPECT_EQ(j["segments"][0]["waypoints"][0].size(), 3u);
-
 }
 
 }  // namespace

@@ -57,8 +57,8 @@ TEST(OdeRobot, ModelKinematicsReproduceOdeLinkPoses) {
     target[k] = std::clamp(0.4 * ((k % 3) - 1.0) + 0.2, j.lower + 0.05, j.upper - 0.05);
   }
   for (int i = 0; i < 800; ++i) {
-    robot.applyTorques(pd.torques(robot.positions(), robot.velocities(), target,
-                                  Eigen::VectorXd::Zero(model.dof())));
+    robot.applyTorques(
+        pd.torques(robot.positions(), robot.velocities(), target, Eigen::VectorXd::Zero(model.dof())));
     ASSERT_FALSE(world.step().diverged);
     robot.sense();
   }
@@ -67,8 +67,7 @@ TEST(OdeRobot, ModelKinematicsReproduceOdeLinkPoses) {
   const auto expected = model.linkPoses(robot.linkPose(0), robot.positions());
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const Eigen::Isometry3d actual = robot.linkPose(static_cast<int>(l));
-    EXPECT_LT((actual.translation() - expected[l].translation()).norm(), 2e-3)
-        << model.links()[l].name;
+    EXPECT_LT((actual.translation() - expected[l].translation()).norm(), 2e-3) << model.links()[l].name;
     EXPECT_LT(Eigen::AngleAxisd(actual.rotation().transpose() * expected[l].rotation()).angle(), 5e-3)
         << model.links()[l].name;
   }
@@ -87,8 +86,8 @@ TEST(OdeRobot, JointAnglesUnwrapBeyondPi) {
   Eigen::VectorXd target = q0;
   target[k] = -3.35;  // past -pi, inside the joint's range
   for (int i = 0; i < 1500; ++i) {
-    robot.applyTorques(pd.torques(robot.positions(), robot.velocities(), target,
-                                  Eigen::VectorXd::Zero(model.dof())));
+    robot.applyTorques(
+        pd.torques(robot.positions(), robot.velocities(), target, Eigen::VectorXd::Zero(model.dof())));
     world.step();
     robot.sense();
   }
@@ -129,8 +128,8 @@ TEST(OdeRobot, PassiveArmSwingsWithThePendulumPeriodItsInertiaPredicts) {
   std::vector<double> crossings;
   double previous = robot.positions()[k];
   for (int i = 0; i < 6000; ++i) {
-    robot.applyTorques(pd.torques(robot.positions(), robot.velocities(), target,
-                                  Eigen::VectorXd::Zero(model.dof())));
+    robot.applyTorques(
+        pd.torques(robot.positions(), robot.velocities(), target, Eigen::VectorXd::Zero(model.dof())));
     ASSERT_FALSE(world.step().diverged);
     robot.sense();
     const double now = robot.positions()[k];
@@ -212,7 +211,8 @@ TEST(RobotSimulation, SnapshotRestoreReplaysTheRobotIdentically) {
 }
 
 TEST(RobotSimulation, ThirdPartyAcrobotLoadsAndSwingsConservingEnergy) {
-  const RobotModel model = RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/robots/acrobot/acrobot.urdf");
+  const RobotModel model =
+      RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/robots/acrobot/acrobot.urdf");
   world::World world(noGround(), 1);
   Eigen::Isometry3d X_WRoot = Eigen::Isometry3d::Identity();
   X_WRoot.translation() = Eigen::Vector3d(0, 0, 3);

@@ -51,9 +51,9 @@ TEST(Gorilla2Model, LoadsWithTheDocumentedCounts) {
   EXPECT_EQ(model.links()[0].name, "base_link");
   for (int j : model.movableJoints()) EXPECT_EQ(model.joints()[j].type, JointType::Revolute);
   for (const char* side : {"l_", "r_"}) {
-    for (const char* name : {"shoulder_yaw_joint", "shoulder_pitch_joint", "shoulder_roll_joint", "elbow_joint",
-                             "gripper_joint", "hip_roll_joint", "hip_pitch_joint", "knee_joint",
-                             "ankle_pitch_joint", "ankle_roll_joint"}) {
+    for (const char* name :
+         {"shoulder_yaw_joint", "shoulder_pitch_joint", "shoulder_roll_joint", "elbow_joint", "gripper_joint",
+          "hip_roll_joint", "hip_pitch_joint", "knee_joint", "ankle_pitch_joint", "ankle_roll_joint"}) {
       const std::string joint = std::string(side) + name;
       EXPECT_GE(model.qIndex(joint), 0) << joint;
     }
@@ -88,9 +88,11 @@ TEST(Gorilla2Model, ArmsAreLongerThanLegs) {
   const auto poses = zeroPoses(gorilla());
   for (const char* side : {"l_", "r_"}) {
     const std::string s(side);
-    const double arm = (linkOrigin(gorilla(), poses, s + "shoulder_yaw_link") -
-                        linkOrigin(gorilla(), poses, s + "gripper")).norm();
-    const double leg = (linkOrigin(gorilla(), poses, s + "hip_link") - linkOrigin(gorilla(), poses, s + "sole")).norm();
+    const double arm =
+        (linkOrigin(gorilla(), poses, s + "shoulder_yaw_link") - linkOrigin(gorilla(), poses, s + "gripper"))
+            .norm();
+    const double leg =
+        (linkOrigin(gorilla(), poses, s + "hip_link") - linkOrigin(gorilla(), poses, s + "sole")).norm();
     EXPECT_NEAR(arm, 0.68, 0.02) << side;
     EXPECT_NEAR(leg, 0.43, 0.02) << side;
     EXPECT_GT(arm, 1.3 * leg) << side;
@@ -168,9 +170,12 @@ TEST(Gorilla2Model, JointFramesInBodiesForTheSimulator) {
   EXPECT_EQ(model.bodies()[joint.parent_body].name, "l_forearm");
   EXPECT_EQ(model.bodies()[joint.child_body].name, "l_gripper_finger");
   EXPECT_EQ(model.bodies()[joint.child_body].parent_joint, gripper);
-  EXPECT_TRUE(model.jointFrameInParentBody(gripper).translation().isApprox(Eigen::Vector3d(0.035, 0, -0.31), 1e-12));
+  EXPECT_TRUE(
+      model.jointFrameInParentBody(gripper).translation().isApprox(Eigen::Vector3d(0.035, 0, -0.31), 1e-12));
   EXPECT_EQ(model.bodyOfLink(model.linkIndex("l_gripper")), joint.parent_body);
-  EXPECT_TRUE(model.linkInBody(model.linkIndex("l_gripper")).translation().isApprox(Eigen::Vector3d(0, 0, -0.36), 1e-12));
+  EXPECT_TRUE(model.linkInBody(model.linkIndex("l_gripper"))
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0, 0, -0.36), 1e-12));
   // Body poses agree with link poses, and each movable joint's parent body precedes its child.
   const auto poses = zeroPoses(model);
   const auto bodies = model.bodyPoses(poses);
@@ -209,7 +214,9 @@ TEST(RobotModel, MergesFixedLinksIntoOneBody) {
   EXPECT_TRUE(bc.axis.isApprox(Eigen::Vector3d(0, 0, 1)));
   EXPECT_EQ(bc.parent_body, 0);
   EXPECT_EQ(bc.child_body, 1);
-  EXPECT_TRUE(model.jointFrameInParentBody(model.jointIndex("bc")).translation().isApprox(Eigen::Vector3d(1, 0, 1), 1e-12));
+  EXPECT_TRUE(model.jointFrameInParentBody(model.jointIndex("bc"))
+                  .translation()
+                  .isApprox(Eigen::Vector3d(1, 0, 1), 1e-12));
   EXPECT_NEAR(model.totalMass(), 3.5, 1e-12);
   const Eigen::Vector3d com = model.centreOfMass(zeroPoses(model));
   EXPECT_TRUE(com.isApprox(Eigen::Vector3d((0.5 + 0.5 * 1.0) / 3.5, 0, 0.5 / 3.5), 1e-12));
@@ -245,10 +252,11 @@ std::string robot(const std::string& mass = "1", const std::string& box = "0.1 0
                   const std::string& geometry = "") {
   return R"(<robot name="bad"><link name="arm"><inertial><mass value=")" + mass +
          R"("/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
-           <collision><geometry>)" + (geometry.empty() ? "<box size=\"" + box + "\"/>" : geometry) +
+           <collision><geometry>)" +
+         (geometry.empty() ? "<box size=\"" + box + "\"/>" : geometry) +
          R"(</geometry></collision></link>
-         <joint name="elbow" type="revolute"><parent link="arm"/><child link="hand"/><axis xyz=")" + axis +
-         R"("/><limit lower=")" + lower + R"(" upper="1" effort="10" velocity="5"/></joint>
+         <joint name="elbow" type="revolute"><parent link="arm"/><child link="hand"/><axis xyz=")" +
+         axis + R"("/><limit lower=")" + lower + R"(" upper="1" effort="10" velocity="5"/></joint>
          <link name="hand"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
          </robot>)";
 }
@@ -267,15 +275,21 @@ void expectInputError(const std::string& xml, const std::string& field, const st
   }
 }
 
-TEST(RobotModelBadInput, ValidTemplateLoads) { EXPECT_EQ(RobotModel::parse(robot(), "ok.urdf").dof(), 1); }
+TEST(RobotModelBadInput, ValidTemplateLoads) {
+  EXPECT_EQ(RobotModel::parse(robot(), "ok.urdf").dof(), 1);
+}
 
 TEST(RobotModelBadInput, MalformedXml) {
   expectInputError("<robot name=\"bad\"><link name=\"arm\"></robot>", "xml", "end tag");
 }
 
-TEST(RobotModelBadInput, NanMass) { expectInputError(robot("nan"), "link 'arm'", "mass [nan] is not a float"); }
+TEST(RobotModelBadInput, NanMass) {
+  expectInputError(robot("nan"), "link 'arm'", "mass [nan] is not a float");
+}
 
-TEST(RobotModelBadInput, ZeroMass) { expectInputError(robot("0"), "link 'arm' mass", "mass must be positive"); }
+TEST(RobotModelBadInput, ZeroMass) {
+  expectInputError(robot("0"), "link 'arm' mass", "mass must be positive");
+}
 
 TEST(RobotModelBadInput, NegativeMass) {
   expectInputError(robot("-2"), "link 'arm' mass", "mass must be positive (got -2 kg)");
@@ -335,28 +349,34 @@ TEST(RobotModelBadInput, MasslessMovingBody) {
 const std::string kLinkBody =
     R"(<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>)";
 
-std::string link(const std::string& name) { return "<link name=\"" + name + "\">" + kLinkBody + "</link>\n"; }
+std::string link(const std::string& name) {
+  return "<link name=\"" + name + "\">" + kLinkBody + "</link>\n";
+}
 
 std::string joint(const std::string& name, const std::string& parent, const std::string& child,
                   const std::string& limit = R"(lower="-1" upper="1" effort="5" velocity="2")",
                   const std::string& extra = "") {
-  return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent + "\"/><child link=\"" + child +
-         "\"/><axis xyz=\"0 1 0\"/><limit " + limit + "/>" + extra + "</joint>\n";
+  return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent + "\"/><child link=\"" +
+         child + "\"/><axis xyz=\"0 1 0\"/><limit " + limit + "/>" + extra + "</joint>\n";
 }
 
 TEST(RobotModelHardening, PassiveJointWithZeroEffortLoadsUnactuated) {
-  const RobotModel model = RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/acrobot_passive.urdf");
+  const RobotModel model =
+      RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/acrobot_passive.urdf");
   ASSERT_EQ(model.dof(), 2);
   int actuated = 0;
   for (int j : model.movableJoints()) actuated += model.joints()[j].actuated ? 1 : 0;
   EXPECT_EQ(actuated, 1);
   EXPECT_FALSE(model.joints()[model.jointIndex("shoulder")].actuated);
   EXPECT_TRUE(model.joints()[model.jointIndex("elbow")].actuated);
-  EXPECT_TRUE(RobotModel::loadFile(kAcrobot).joints()[RobotModel::loadFile(kAcrobot).jointIndex("shoulder")].actuated);
+  EXPECT_TRUE(RobotModel::loadFile(kAcrobot)
+                  .joints()[RobotModel::loadFile(kAcrobot).jointIndex("shoulder")]
+                  .actuated);
   // velocity 0 is allowed on a passive joint only; a negative effort is still refused.
-  EXPECT_NO_THROW(RobotModel::parse("<robot name=\"p\">" + link("a") + link("b") +
-                                        joint("j", "a", "b", R"(lower="-1" upper="1" effort="0" velocity="0")") + "</robot>",
-                                    "p.urdf"));
+  EXPECT_NO_THROW(RobotModel::parse(
+      "<robot name=\"p\">" + link("a") + link("b") +
+          joint("j", "a", "b", R"(lower="-1" upper="1" effort="0" velocity="0")") + "</robot>",
+      "p.urdf"));
   expectInputError("<robot name=\"bad\">" + link("a") + link("b") +
                        joint("j", "a", "b", R"(lower="-1" upper="1" effort="5" velocity="0")") + "</robot>",
                    "joint 'j' limit velocity", "velocity must be positive");
@@ -369,8 +389,8 @@ TEST(RobotModelHardening, CyclesSelfParentsAndCutOffLinksAreRefusedByName) {
   expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("b") + joint("j0", "base", "a") +
                        joint("j1", "a", "b") + joint("j2", "b", "a") + "</robot>",
                    "joint 'j2' child", "link 'a' is reached a second time");
-  expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("x") + link("y") + joint("j0", "base", "a") +
-                       joint("jx", "x", "y") + joint("jy", "y", "x") + "</robot>",
+  expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("x") + link("y") +
+                       joint("j0", "base", "a") + joint("jx", "x", "y") + joint("jy", "y", "x") + "</robot>",
                    "link 'x', 'y'", "2 link(s) not connected to the root link 'base'");
   expectInputError("<robot name=\"bad\">" + link("base") + link("a") + link("s") + joint("j0", "base", "a") +
                        joint("js", "s", "s") + "</robot>",
@@ -410,8 +430,9 @@ TEST(RobotModelHardening, LongChainsLoadWithoutRecursion) {
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
     chain << "<link name=\"l" << i << "\">" << kLinkBody << "</link>";
-    if (i) chain << "<joint name=\"j" << i << "\" type=\"fixed\"><parent link=\"l" << i - 1 << "\"/><child link=\"l" << i
-                 << "\"/></joint>";
+    if (i)
+      chain << "<joint name=\"j" << i << "\" type=\"fixed\"><parent link=\"l" << i - 1
+            << "\"/><child link=\"l" << i << "\"/></joint>";
   }
   chain << "</robot>";
   const RobotModel model = RobotModel::parse(chain.str(), "chain.urdf");
@@ -424,18 +445,24 @@ TEST(RobotModelHardening, LongChainsLoadWithoutRecursion) {
 
 TEST(RobotModelHardening, MagnitudesBeyondThePhysicalRangesAreRefused) {
   expectInputError(robot("1", "0.1 0.1 0.1", "1e308 0 0"), "joint 'elbow' axis", "axis length must be in");
-  expectInputError(robot("1", "0.1 0.1 0.1", "1e155 1e155 0"), "joint 'elbow' axis", "axis length must be in");
+  expectInputError(robot("1", "0.1 0.1 0.1", "1e155 1e155 0"), "joint 'elbow' axis",
+                   "axis length must be in");
   expectInputError(robot("1", "0.1 0.1 0.1", "1e-300 0 0"), "joint 'elbow' axis", "axis length must be in");
-  EXPECT_NEAR(RobotModel::parse(robot("1", "0.1 0.1 0.1", "0 0 5e5"), "ok.urdf").joints()[0].axis.z(), 1.0, 1e-15);
-  expectInputError(robot("1e-12"), "link 'arm' mass", "mass must be 0 (a frame link) or in [1e-06, 1e+06] kg");
+  EXPECT_NEAR(RobotModel::parse(robot("1", "0.1 0.1 0.1", "0 0 5e5"), "ok.urdf").joints()[0].axis.z(), 1.0,
+              1e-15);
+  expectInputError(robot("1e-12"), "link 'arm' mass",
+                   "mass must be 0 (a frame link) or in [1e-06, 1e+06] kg");
   expectInputError(robot("1e300"), "link 'arm' mass", "mass must be 0 (a frame link) or in");
-  expectInputError(robot("1", "1e300 0.1 0.1"), "link 'arm' collision box size", "must be in [1e-06, 1000] m");
-  const std::string far = "<robot name=\"bad\">" + link("a") + link("b") +
-                          joint("j", "a", "b", R"(lower="-1" upper="1" effort="5" velocity="2")",
-                                "<origin xyz=\"1e300 0 0\"/>") + "</robot>";
+  expectInputError(robot("1", "1e300 0.1 0.1"), "link 'arm' collision box size",
+                   "must be in [1e-06, 1000] m");
+  const std::string far =
+      "<robot name=\"bad\">" + link("a") + link("b") +
+      joint("j", "a", "b", R"(lower="-1" upper="1" effort="5" velocity="2")", "<origin xyz=\"1e300 0 0\"/>") +
+      "</robot>";
   expectInputError(far, "joint 'j' origin", "lies beyond +-1000 m");
   expectInputError("<robot name=\"bad\">" + link("a") + link("b") +
-                       joint("j", "a", "b", R"(lower="-1e300" upper="1" effort="5" velocity="2")") + "</robot>",
+                       joint("j", "a", "b", R"(lower="-1e300" upper="1" effort="5" velocity="2")") +
+                       "</robot>",
                    "joint 'j' limit", "within +-10000");
 }
 

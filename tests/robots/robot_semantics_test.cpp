@@ -37,7 +37,6 @@ TEST(RobotSemantics, ArmLengthIsDerivedFromTheModel) {
   EXPECT_NEAR(model.semantics().armLength(model, Side::Right), 0.68, 1e-9);
 }
 
-
 core::InputError parseError(const std::string& yaml) {
   const RobotModel model = defaultRobot();
   try {
@@ -64,12 +63,17 @@ TEST(RobotSemantics, BadFilesNameTheFieldAndTheReason) {
     const char* reason;
   };
   const Case cases[] = {
-      {"limbs: {left_arm: {side: left, joints: {elbow: no_such_joint}}}", "limbs.left_arm.joints.elbow", "no joint"},
+      {"limbs: {left_arm: {side: left, joints: {elbow: no_such_joint}}}", "limbs.left_arm.joints.elbow",
+       "no joint"},
       {"limbs: {left_arm: {side: up, joints: {}}}", "limbs.left_arm.side", "left or right"},
-      {"limbs: {left_arm: {side: left, joints: {wrist: l_elbow_joint}}}", "limbs.left_arm.joints.wrist", "unknown joint role"},
-      {"limbs: {left_arm: {side: left, joints: {elbow: head_fixed_joint}}}", "limbs.left_arm.joints.elbow", "fixed"},
-      {"end_effectors: [{name: h, kind: claw, side: left, link: l_gripper}]", "end_effectors[0].kind", "hook"},
-      {"end_effectors: [{name: h, kind: hook, side: left, link: nowhere}]", "end_effectors[0].link", "no link"},
+      {"limbs: {left_arm: {side: left, joints: {wrist: l_elbow_joint}}}", "limbs.left_arm.joints.wrist",
+       "unknown joint role"},
+      {"limbs: {left_arm: {side: left, joints: {elbow: head_fixed_joint}}}", "limbs.left_arm.joints.elbow",
+       "fixed"},
+      {"end_effectors: [{name: h, kind: claw, side: left, link: l_gripper}]", "end_effectors[0].kind",
+       "hook"},
+      {"end_effectors: [{name: h, kind: hook, side: left, link: nowhere}]", "end_effectors[0].link",
+       "no link"},
       {"postures: {stand: {l_knee_joint: .nan}}", "postures.stand.l_knee_joint", "finite"},
       {"tracker: {markers: [{name: m, link: head}], cog: [{fraction: 1, segments: [[m, x]]}]}",
        "tracker.cog[0].segments[0][1]", "no tracker marker"},

@@ -87,7 +87,8 @@ TEST(EnvironmentMap, ClearanceIsALowerBoundOfTheObstacleDistance) {
       double best = std::numeric_limits<double>::infinity();
       for (auto [x, y] : blocked) best = std::min(best, std::hypot(ix - x, iy - y));
       // the map edge counts as blocked, one cell outside
-      best = std::min({best, double(ix + 1), double(iy + 1), double(map.sizeX() - ix), double(map.sizeY() - iy)});
+      best = std::min(
+          {best, double(ix + 1), double(iy + 1), double(map.sizeX() - ix), double(map.sizeY() - iy)});
       const double expect = std::max(0.0, (best - std::sqrt(0.5)) * 0.5);
       ASSERT_NEAR(clr[map.linear(ix, iy)], expect, 1e-4) << ix << "," << iy;
     }
@@ -145,7 +146,8 @@ TEST(EnvironmentMap, WorldSizesAreCheckedBeforeAllocation) {
   WorldSpec w;
   w.name = "w";
   w.bounds = {{0.0, 0.0}, {65536.0, 65537.0}};  // 65536 x 65537 cells overflow a 32-bit count
-  auto refused = [&](double resolution, const std::string& words, std::int64_t budget = limits::kDefaultMaxCells) {
+  auto refused = [&](double resolution, const std::string& words,
+                     std::int64_t budget = limits::kDefaultMaxCells) {
     try {
       EnvironmentMap::fromWorld(w, resolution, budget);
       ADD_FAILURE() << "accepted at resolution " << resolution;

@@ -140,8 +140,10 @@ TEST_F(RasterMap, BadRastersGetClearErrors) {
       EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
     }
   };
-  expectBad("resolution: 1\nlayers:\n  elevation: {image: nan.pgm, unknown: 9}\n  terrain_class: {image: cls.pgm}\n",
-            "layers.elevation", "every cell is unknown");
+  expectBad(
+      "resolution: 1\nlayers:\n  elevation: {image: nan.pgm, unknown: 9}\n  terrain_class: {image: "
+      "cls.pgm}\n",
+      "layers.elevation", "every cell is unknown");
   expectBad("resolution: 1\nlayers:\n  terrain_class: {image: cls.pgm}\n  elevation: {image: small.pgm}\n",
             "elevation.image", "1x2 pixels");
   expectBad("resolution: 1\nlayers:\n  elevation: {image: cls.pgm}\n", "layers", "terrain_class");
@@ -176,12 +178,14 @@ TEST(MovingAiMap, HeaderSizesAreCheckedAgainstTheCellBudget) {
       EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
     }
   };
-  refused("type octile\nheight 100000\nwidth 100000\nmap\n", limits::kDefaultMaxCells, "100000 x 100000 cells");
+  refused("type octile\nheight 100000\nwidth 100000\nmap\n", limits::kDefaultMaxCells,
+          "100000 x 100000 cells");
   refused("type octile\nheight 1\nwidth 2000000000\nmap\n", limits::kDefaultMaxCells, "budget");
   refused("type octile\nheight 1\nwidth 99999999999999999999\nmap\n", limits::kDefaultMaxCells, "whole N");
   refused("type octile\nheight 2\nwidth 2\nmap\n..\n..\n", 3, "2 x 2 cells");
   refused("type octile\nheight \x01\xff\nwidth 2\nmap\n", 3, "\\x01\\xff");
-  EXPECT_EQ(parseMovingAiMap("type octile\nheight 2\nwidth 2\nmap\n..\n..\n", "<t>", 1.0, Eigen::Vector2d::Zero(), 4)
+  EXPECT_EQ(parseMovingAiMap("type octile\nheight 2\nwidth 2\nmap\n..\n..\n", "<t>", 1.0,
+                             Eigen::Vector2d::Zero(), 4)
                 .cellCount(),
             4);
 }

@@ -68,7 +68,8 @@ TEST(Recording, RoundTripKeepsEverything) {
     EXPECT_DOUBLE_EQ(back.frames[i].time, r.frames[i].time);
     for (std::size_t b = 0; b < r.bodies.size(); ++b) {
       EXPECT_LT((back.frames[i].bodies[b].position - r.frames[i].bodies[b].position).norm(), 1e-6);
-      EXPECT_LT(back.frames[i].bodies[b].orientation.angularDistance(r.frames[i].bodies[b].orientation), 1e-5);
+      EXPECT_LT(back.frames[i].bodies[b].orientation.angularDistance(r.frames[i].bodies[b].orientation),
+                1e-5);
     }
     EXPECT_LT((back.frames[i].markers[1] - r.frames[i].markers[1]).norm(), 1e-6);
   }
@@ -167,7 +168,8 @@ TEST(Recording, MissingFileIsMissingFileError) {
 
 TEST(Recording, BadMagicAndVersionAreNamed) {
   const std::string good = encodeRecording(testing::syntheticApe());
-  EXPECT_NE(readError("hello world, not a recording", "text.bin").find("not an mloco recording"), std::string::npos);
+  EXPECT_NE(readError("hello world, not a recording", "text.bin").find("not an mloco recording"),
+            std::string::npos);
   std::string v = good;
   v[8] = 9;
   EXPECT_NE(readError(v, "version.bin").find("unsupported format version 9"), std::string::npos);
@@ -193,7 +195,8 @@ TEST(Recording, FlippedBytesAreChecksumErrorsNamingTheSection) {
   const std::string message = readError(bad, "flipped.bin");
   EXPECT_NE(message.find("section FRAM (frames)"), std::string::npos) << message;
   EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << message;
-  EXPECT_NE(readError(good + "x", "trailing.bin").find("unexpected bytes after the last section"), std::string::npos);
+  EXPECT_NE(readError(good + "x", "trailing.bin").find("unexpected bytes after the last section"),
+            std::string::npos);
 }
 
 TEST(Recording, InconsistentRecordingIsRejectedBeforeWriting) {
@@ -252,14 +255,15 @@ TEST(Recording, NamesMustBeUtf8AndValuesSane) {
   far.frames[1].markers[0].x() = 1e30;
   EXPECT_THROW(encodeRecording(far), core::InputError);
   Recording huge = testing::syntheticApe();
-  huge.scene.branches.push_back(RecordedBranch{"b", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 1e300, 0.02});
+  huge.scene.branches.push_back(
+      RecordedBranch{"b", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 1e300, 0.02});
   EXPECT_THROW(encodeRecording(huge), core::InputError);
 }
 
 TEST(Recording, CorpusFilesAreRefusedBeforeAllocating) {
   const std::string bad = std::string(MLOCO_SOURCE_DIR) + "/tests/data/bad/";
-  for (const char* name : {"recording_invalid_utf8_name.bin", "recording_frame_count_huge.bin",
-                           "recording_body_count_huge.bin"})
+  for (const char* name :
+       {"recording_invalid_utf8_name.bin", "recording_frame_count_huge.bin", "recording_body_count_huge.bin"})
     EXPECT_THROW(readRecording(bad + name), core::InputError) << name;
   EXPECT_NO_THROW(readRecording(std::string(MLOCO_SOURCE_DIR) + "/tests/data/small_recording.bin"));
   try {

@@ -260,23 +260,23 @@ TEST(WorldFile, MisspeltKey) {
 }
 
 TEST(WorldFile, ZeroBranchRadius) {
-  expectNames(parseError("branches: [{name: a, center: [0, 0, 1], radius: 0}]\n"),
-              "branches[0].radius", "must be > 0");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 1], radius: 0}]\n"), "branches[0].radius",
+              "must be > 0");
 }
 
 TEST(WorldFile, NegativeSizes) {
-  expectNames(parseError("branches: [{name: a, center: [0, 0, 1], length: -1}]\n"),
-              "branches[0].length", "must be > 0");
-  expectNames(parseError("walls: [{from: [0, 0], to: [1, 0], thickness: -0.1}]\n"),
-              "walls[0].thickness", "must be > 0");
-  expectNames(parseError("rough: [{area: {min: [0, 0], max: [1, 1]}, cell: -0.1}]\n"),
-              "rough[0].cell", "must be > 0");
+  expectNames(parseError("branches: [{name: a, center: [0, 0, 1], length: -1}]\n"), "branches[0].length",
+              "must be > 0");
+  expectNames(parseError("walls: [{from: [0, 0], to: [1, 0], thickness: -0.1}]\n"), "walls[0].thickness",
+              "must be > 0");
+  expectNames(parseError("rough: [{area: {min: [0, 0], max: [1, 1]}, cell: -0.1}]\n"), "rough[0].cell",
+              "must be > 0");
   expectNames(parseError("rough: [{area: {min: [0, 0], max: [1, 1]}, amplitude: -0.01}]\n"),
               "rough[0].amplitude", "must be >= 0");
   expectNames(parseError("rough: [{area: {min: [0, 0], max: [1, 0.15]}}]\n"), "rough[0]",
               "cell 0.1 is too coarse");
-  expectNames(parseError("water: [{area: {min: [0, 0], max: [1, 1]}, depth: 0}]\n"),
-              "water[0].depth", "must be > 0");
+  expectNames(parseError("water: [{area: {min: [0, 0], max: [1, 1]}, depth: 0}]\n"), "water[0].depth",
+              "must be > 0");
 }
 
 TEST(WorldFile, ZeroDirection) {
@@ -285,8 +285,8 @@ TEST(WorldFile, ZeroDirection) {
 }
 
 TEST(WorldFile, InvertedRect) {
-  expectNames(parseError("patches: [{area: {min: [1, 0], max: [0, 1]}, top: 0.1}]\n"),
-              "patches[0].area", "must be below max");
+  expectNames(parseError("patches: [{area: {min: [1, 0], max: [0, 1]}, top: 0.1}]\n"), "patches[0].area",
+              "must be below max");
   expectNames(parseError("bounds: {min: [0, 0], max: [1, 0]}\n"), "bounds", "must be below max");
 }
 
@@ -310,8 +310,7 @@ TEST(WorldFile, OtherStartErrors) {
   expectNames(parseError("branches: [{name: a, center: [0, 0, 1]}]\n"
                          "start: {mode: hang, branch: a, hands: [left, left]}\n"),
               "start.hands", "twice");
-  expectNames(parseError("start: {mode: stand, branch: a}\n"), "start.branch",
-              "applies to mode hang only");
+  expectNames(parseError("start: {mode: stand, branch: a}\n"), "start.branch", "applies to mode hang only");
   expectNames(parseError("start: {mode: fly}\n"), "start.mode", "must be 'hang' or 'stand'");
   expectNames(parseError("water: [{name: r, area: {min: [0, 0], max: [1, 1]}}]\n"
                          "start: {mode: stand, position: [0.5, 0.5]}\n"),
@@ -388,7 +387,8 @@ TEST(WorldFile, BranchBudgetIsCheckedBeforeTheBranchesAreBuilt) {
   const auto saved = limits.branches;
   limits.branches = 600;
   EXPECT_EQ(parseWorld("ladders: [{name: l, start: [0, 0, 2], count: 300, spacing: 0.01},\n"
-                       "          {name: m, start: [0, 0, 3], count: 300, spacing: 0.01}]\n", kFile)
+                       "          {name: m, start: [0, 0, 3], count: 300, spacing: 0.01}]\n",
+                       kFile)
                 .branches.size(),
             600u);
   limits.branches = saved;
@@ -410,7 +410,8 @@ TEST(WorldFile, InputsThatAreNotRegularFilesAreRefusedWithoutBlocking) {
 
 TEST(WorldFile, NamesMustBeUtf8) {
   expectNames(parseError("name: \"caf\xe9\"\n"), "name", "not valid UTF-8");
-  expectNames(parseError("branches: [{name: \"b\xff\", center: [0, 0, 2]}]\n"), "branches[0].name", "not valid UTF-8");
+  expectNames(parseError("branches: [{name: \"b\xff\", center: [0, 0, 2]}]\n"), "branches[0].name",
+              "not valid UTF-8");
   EXPECT_EQ(parseWorld("name: \"caf\xc3\xa9\"\n", kFile).name, "caf\xc3\xa9");
 }
 

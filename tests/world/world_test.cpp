@@ -19,8 +19,7 @@ WorldSpec emptySpec() {
 }
 
 /// Adds a dynamic box of mass `mass` [kg] and size `size` [m] at `p`, with a collision geom.
-int addBox(World& world, const Eigen::Vector3d& p, double mass, const Eigen::Vector3d& size,
-           int link) {
+int addBox(World& world, const Eigen::Vector3d& p, double mass, const Eigen::Vector3d& size, int link) {
   dBodyID b = dBodyCreate(world.ode());
   dMass m;
   dMassSetBoxTotal(&m, mass, size.x(), size.y(), size.z());
@@ -141,8 +140,7 @@ std::vector<BodyState> runPile(World& world, int steps) {
 
 void buildPile(World& world) {
   for (int i = 0; i < 6; ++i) {
-    const int b = addBox(world, {0.03 * i, 0.02 * i, 0.2 + 0.15 * i}, 1.0 + 0.1 * i,
-                         {0.1, 0.12, 0.08}, i);
+    const int b = addBox(world, {0.03 * i, 0.02 * i, 0.2 + 0.15 * i}, 1.0 + 0.1 * i, {0.1, 0.12, 0.08}, i);
     dBodySetAngularVel(world.body(b), 0.3 * i, 1.0, -0.2 * i);
   }
 }

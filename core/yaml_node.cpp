@@ -1,6 +1,8 @@
 #include "core/yaml_node.hpp"
 
 #include "core/errors.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -40,12 +42,8 @@ YamlNode::YamlNode(YAML::Node node, std::string source, std::string path)
     : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {}
 
 YamlNode YamlNode::loadFile(const std::string& path) {
-  requireReadableFile(path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "cannot be read", ExitCode::MissingFile);
-  return parse(text.str(), path);
+  // Regular files only, with a size limit: a FIFO or /dev/zero is refused at once.
+  return parse(readInputFile(path, limits().text_bytes, "YAML file", "--limit-text-mb"), path);
 }
 
 YamlNode YamlNode::parse(const std::string& text, const std::string& source) {

@@ -3,9 +3,11 @@
 // `mloco` binary and must exit with its expected code, print its message fragment and finish within a
 // few seconds (MLOCO_CORPUS_SECONDS overrides the bound, e.g. for sanitizer builds).
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_run.hpp"
 
 #include <array>
 #include <chrono>
@@ -144,26 +146,10 @@ std::string expand(std::string args, const fs::path& tmp) {
   return args;
 }
 
-struct CliResult {
-  int code = -1;
-  std::string output;
-  double seconds = 0.0;
-};
+using CliResult = mloco::testing::CliRun;
 
 CliResult runMloco(const std::string& args) {
-  // `timeout` turns a hang into exit 124 instead of a stuck test; stdin is closed.
-  const std::string command =
-      "timeout -s KILL 60 " + std::string(MLOCO_BINARY_DIR) + "/bin/mloco " + args + " </dev/null 2>&1";
-  CliResult run;
-  const auto start = std::chrono::steady_clock::now();
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe)) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
+  return mloco::testing::runMloco(args, true, 60);
 }
 
 TEST(BadInputCorpus, ManifestListsEveryFileOfTheCorpus) {

@@ -1,7 +1,9 @@
 // The `mloco` binary on bad input: a one-line error naming the file, the field and the reason, the
 // exit code of that error class, and no output file left behind.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_run.hpp"
 
 #include <array>
 #include <cstdio>
@@ -13,21 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
+using mloco::testing::CliRun;
 CliRun mloco(const std::string& args) {
-  const std::string command = std::string(MLOCO_BINARY_DIR) + "/bin/mloco " + args + " 2>&1";
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe)) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
+  return mloco::testing::runMloco(args);
 }
 
 class CliBadInput : public ::testing::Test {

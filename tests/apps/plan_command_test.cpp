@@ -2,8 +2,10 @@
 // and expects an exit code and a message fragment, within seconds (the sizes here would take minutes
 // and gigabytes if they were allocated). Then the many-query modes and the timeout's JSON.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_run.hpp"
 
 #include <array>
 #include <cstdio>
@@ -17,22 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
+using mloco::testing::CliRun;
 CliRun mloco(const std::string& args, bool with_stderr = true) {
-  const std::string command =
-      std::string(MLOCO_BINARY_DIR) + "/bin/mloco " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe)) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
+  return mloco::testing::runMloco(args, with_stderr);
 }
 
 struct File {

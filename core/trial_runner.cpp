@@ -48,7 +48,7 @@ std::string frame(const std::function<std::vector<double>()>& work) {
     const std::vector<double> v = work();
     const std::int64_t n = static_cast<std::int64_t>(v.size());
     put(&n, sizeof n);
-    put(v.data(), v.size() * sizeof(double));
+    if (!v.empty()) put(v.data(), v.size() * sizeof(double));
   } catch (const std::exception& e) {
     const std::string msg = e.what();
     const std::int64_t n = -static_cast<std::int64_t>(msg.size()) - 1;
@@ -68,7 +68,7 @@ bool unframe(const std::string& bytes, std::vector<double>& values, std::string&
   if (bytes.size() != sizeof n + body) return false;
   if (n >= 0) {
     values.resize(static_cast<std::size_t>(n));
-    std::memcpy(values.data(), bytes.data() + sizeof n, body);
+    if (body > 0) std::memcpy(values.data(), bytes.data() + sizeof n, body);
   } else {
     error.assign(bytes.data() + sizeof n, body);
     if (error.empty()) error = "trial failed";
@@ -108,8 +108,26 @@ std::string readToEnd(int fd) {
       if (errno == EINTR) continue;
       ::_exit(1);
     }
-    std::size_t k = 0;
-    if (open && (fds[k++].revents & (POLLIN | POLLHUP))) {
+    std::size_t k = open ? 1 : 0;  // the children follow the request pipe in `fds`
+    for (std::size_t c = 0; c < children.size(); ++k) {
+      if (!(fds[k].revents & (POLLIN | POLLHUP))) {
+        ++c;
+        continue;
+      }
+      Child& child = children[c];
+      child.bytes += readToEnd(child.fd);  // the child writes its whole result, then exits
+      ::close(child.fd);
+      int status = 0;
+      while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      const std::uint64_t length = child.bytes.size();
+      writeAll(replies, &child.id, sizeof child.id);
+      writeAll(replies, &length, sizeof length);
+      writeAll(replies, child.bytes.data(), child.bytes.size());
+      children.erase(children.begin() + static_cast<std::ptrdiff_t>(c));
+    }
+    // Requests after the children: a child forked now has no entry in this poll.
+    if (open && (fds[0].revents & (POLLIN | POLLHUP))) {
       std::uint64_t id = 0;
       std::int64_t n = 0;
       if (!readAll(requests, &id, sizeof id) || !readAll(requests, &n, sizeof n) || n < 0) {
@@ -132,23 +150,6 @@ std::string readToEnd(int fd) {
         else
           children.push_back({pid, id, pipe_fds[0], {}});
       }
-    }
-    for (std::size_t c = 0; c < children.size(); ++k) {
-      if (!(fds[k].revents & (POLLIN | POLLHUP))) {
-        ++c;
-        continue;
-      }
-      Child& child = children[c];
-      child.bytes += readToEnd(child.fd);  // the child writes its whole result, then exits
-      ::close(child.fd);
-      int status = 0;
-      while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      const std::uint64_t length = child.bytes.size();
-      writeAll(replies, &child.id, sizeof child.id);
-      writeAll(replies, &length, sizeof length);
-      writeAll(replies, child.bytes.data(), child.bytes.size());
-      children.erase(children.begin() + static_cast<std::ptrdiff_t>(c));
     }
   }
   ::_exit(0);

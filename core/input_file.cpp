@@ -8,18 +8,10 @@
 #include <cstring>
 
 #include "core/errors.hpp"
+#include "core/file_kind.hpp"
 
 namespace mloco::core {
 namespace {
-
-std::string kindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 class Fd {
  public:
@@ -53,7 +45,7 @@ std::string readInputFile(const std::string& path, std::uint64_t max_bytes, cons
     throw InputError(path, "", std::string("cannot be examined: ") + std::strerror(errno),
                      ExitCode::MissingFile);
   if (!S_ISREG(st.st_mode))
-    throw InputError(path, "", "is " + kindOf(st.st_mode) + ", not a regular file", ExitCode::MissingFile);
+    throw InputError(path, "", "is " + fileKind(st.st_mode) + ", not a regular file", ExitCode::MissingFile);
   const auto tooLarge = [&](const std::string& size) {
     return InputError(path, "",
                       "the " + what + " file holds " + size + " bytes, more than the limit of " +

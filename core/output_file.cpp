@@ -15,6 +15,7 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "core/file_kind.hpp"
 
 namespace mloco::core {
 namespace {
@@ -27,17 +28,6 @@ namespace fs = std::filesystem;
 
 std::string errnoText(int e) {
   return std::strerror(e);
-}
-
-std::string kindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-  if (S_ISSOCK(mode)) return "a socket";
-  if (S_ISLNK(mode)) return "a symbolic link";
-  if (S_ISREG(mode)) return "a regular file";
-  return "not a regular file";
 }
 
 /// Kernel pseudo file systems whose "files" are interfaces, never outputs.
@@ -91,13 +81,13 @@ Target resolveTarget(const std::string& path, const std::string& field) {
     if (::stat(resolved, &st) != 0) fail(path, field, "is a dangling symbolic link");
     if (!S_ISREG(st.st_mode))
       fail(path, field,
-           std::string("is a symbolic link to ") + resolved + ", which is " + kindOf(st.st_mode) +
+           std::string("is a symbolic link to ") + resolved + ", which is " + fileKind(st.st_mode) +
                "; only regular files are replaced");
     t.path = resolved;
     t.exists = true;
     t.st = st;
   } else if (!S_ISREG(lst.st_mode)) {
-    fail(path, field, "is " + kindOf(lst.st_mode) + "; only regular files are replaced by an output");
+    fail(path, field, "is " + fileKind(lst.st_mode) + "; only regular files are replaced by an output");
   } else {
     t.exists = true;
     t.st = lst;
@@ -199,7 +189,7 @@ void writeOutputFile(const std::string& path, const std::string& bytes) {
   struct stat now {};
   if (::lstat(t.path.c_str(), &now) == 0 && !S_ISREG(now.st_mode)) {
     ::unlink(temp.c_str());
-    fail(path, "", "became " + kindOf(now.st_mode) + " while it was written; left untouched");
+    fail(path, "", "became " + fileKind(now.st_mode) + " while it was written; left untouched");
   }
   if (::rename(temp.c_str(), t.path.c_str()) != 0) {
     const int e = errno;
@@ -218,7 +208,7 @@ void checkOutputDirectory(const std::string& dir, const std::vector<std::string>
   if (dir.empty()) fail(dir, field, "no output directory given");
   struct stat st {};
   if (::stat(dir.c_str(), &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) fail(dir, field, "is " + kindOf(st.st_mode) + ", not a directory");
+    if (!S_ISDIR(st.st_mode)) fail(dir, field, "is " + fileKind(st.st_mode) + ", not a directory");
     if (pseudoFileSystem(dir))
       fail(dir, field, "lies on a kernel pseudo file system (such as /proc or /sys)");
     probeDirectory(dir, dir, field);
@@ -238,7 +228,7 @@ void checkOutputDirectory(const std::string& dir, const std::vector<std::string>
     }
     if (!S_ISDIR(ast.st_mode))
       fail(dir, field,
-           ancestor.string() + " is " + kindOf(ast.st_mode) + ", so the directory cannot be created");
+           ancestor.string() + " is " + fileKind(ast.st_mode) + ", so the directory cannot be created");
     if (pseudoFileSystem(ancestor.string()))
       fail(dir, field, "lies on a kernel pseudo file system (such as /proc or /sys)");
     probeDirectory(ancestor.string(), dir, field);

@@ -85,7 +85,6 @@ class ControlLoop {
   Handover pending_handover_;
   ModeResult result_;
   world::Recorder* recorder_ = nullptr;
-  ModeContext context_;
 };
 
 }  // namespace mloco::locomotion

@@ -2,6 +2,7 @@
 // Which controller runs which mode: a registry of factories by mode name. Route modes are the
 // planner's (planner::ModeSet) and must each have a controller before a route is run; checkPlannerModes
 // reports those that do not. Modes that are no planner mode (e.g. "hold") are registered as such.
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -20,6 +21,14 @@ struct ModeGoal {
   robots::Side first_free = robots::Side::Left;  ///< branch modes: the hand that reaches first
   std::string posture = "stand";                 ///< hold: the named posture of the robot's semantics
   std::string style;  ///< a mode's variant ("overhand", "sidehand"); "" = its default
+
+  // Ground modes (biped, quadruped): where to walk, in the world frame.
+  bool has_target = false;                     ///< walk to `target`; false = walk along `heading`
+  Eigen::Vector2d target{0.0, 0.0};            ///< [m] a point on the ground
+  double heading = 0.0;                        ///< [rad] direction of travel when there is no target
+  double distance = 0.0;                       ///< [m] how far along `heading` (no target); 0 = no end
+  double final_heading = std::nan("");         ///< [rad] heading to turn to at the goal; NaN = any
+  double speed = 0.0;                          ///< [m/s] desired speed; 0 = the mode's default
 };
 
 class ModeRegistry {

@@ -297,6 +297,11 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["max_speed_joint"] = outcome.final_trial.max_speed_ratio > continuous.max_speed_ratio
                                   ? outcome.final_trial.max_speed_joint
                                   : continuous.max_speed_joint;
+  const bool final_deeper = outcome.final_trial.max_self_penetration > continuous.max_self_penetration;
+  report["max_self_penetration"] =
+      final_deeper ? outcome.final_trial.max_self_penetration : continuous.max_self_penetration;
+  report["max_self_penetration_links"] =
+      final_deeper ? outcome.final_trial.max_self_penetration_pair : continuous.max_self_penetration_pair;
   report["wall_time"] = wall;
   report["message"] = runMessage(l, continuous);
   report["first_gap_message"] = outcome.final_trial.message;
@@ -352,6 +357,9 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
   std::printf("%-28s %.3f (%s)\n", "max joint rate / limit", report["max_speed_ratio"].get<double>(),
               report["max_speed_joint"].get<std::string>().c_str());
+  std::printf("%-28s %.1f mm (%s)\n", "deepest self-contact",
+              1000.0 * report["max_self_penetration"].get<double>(),
+              report["max_self_penetration_links"].get<std::string>().c_str());
   std::printf("%-28s %.1f s\n", "wall time", report["wall_time"].get<double>());
   if (!ok && !outcome.final_trial.message.empty())
     std::printf("%-28s %s\n", "message", outcome.final_trial.message.c_str());

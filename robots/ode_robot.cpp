@@ -39,15 +39,29 @@ dGeomID createGeom(const Shape& s) {
   return nullptr;
 }
 
+/// The reflected inertia of the motor that drives body `b` (the joint whose child it is) about that
+/// joint's axis, in the body frame. ODE has no joint-space armature: adding it to the child body is
+/// exact for motion relative to a still parent and adds I_m * w^2 / 2 of the body's absolute rate
+/// about the axis otherwise (under 1 % of a whole-body swing's inertia for gorilla2).
+Eigen::Matrix3d motorInertia(const RobotModel& model, int b) {
+  for (int index : model.movableJoints()) {
+    const Joint& j = model.joints()[index];
+    if (j.child_body != b || j.type == JointType::Prismatic) continue;
+    const double motor = model.semantics().reflectedInertia(j.q_index);
+    const Eigen::Vector3d axis_B = model.linkInBody(j.child_link).rotation() * j.axis.normalized();
+    return motor * axis_B * axis_B.transpose();
+  }
+  return Eigen::Matrix3d::Zero();
+}
+
 }  // namespace
 
 OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Isometry3d& X_WRoot,
-                   const Eigen::VectorXd& q0, bool fixed_base)
+                   const Eigen::VectorXd& q0, bool fixed_base, bool self_collision)
     : model_(model), world_(world) {
   if (q0.size() != model.dof())
     throw core::Error(core::ExitCode::Internal, "initial joint vector has the wrong size");
   const auto link_poses = model.linkPoses(X_WRoot, q0);
-  const auto body_poses = model.bodyPoses(link_poses);
   for (std::size_t b = 0; b < model.bodies().size(); ++b) {
     const Body& body = model.bodies()[b];
     const Inertial& in = body.inertial;
@@ -57,15 +71,12 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
     dBodyID id = dBodyCreate(world.ode());
     // ODE puts a body's origin at its COM: the ODE frame C is the model body frame B shifted to
     // the COM (same axes); geoms and poses carry that offset.
+    const Eigen::Matrix3d I = in.inertia + motorInertia(model, static_cast<int>(b));
     dMass m;
-    dMassSetParameters(&m, in.mass, 0, 0, 0, in.inertia(0, 0), in.inertia(1, 1), in.inertia(2, 2),
-                       in.inertia(0, 1), in.inertia(0, 2), in.inertia(1, 2));
+    dMassSetParameters(&m, in.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
     if (!dMassCheck(&m))
       throw core::InputError(model.source(), "link " + body.name, "inertia rejected by ODE");
     dBodySetMass(id, &m);
-    Eigen::Isometry3d X_WC = body_poses[b];
-    X_WC.translation() += body_poses[b].rotation() * in.com;
-    setBodyPose(id, X_WC);
     const int index = world.addBody(id, body.name);
     world_bodies_.push_back(index);
     for (const Shape& s : body.collisions) {
@@ -79,6 +90,8 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
       dGeomSetOffsetQuaternion(g, dq);
     }
   }
+  const std::vector<std::pair<int, int>> excluded = pairsTouchingInNamedPostures(X_WRoot);
+  placeBodies(X_WRoot, q0);
   if (fixed_base) {
     weld_ = dJointCreateFixed(world.ode(), nullptr);
     dJointAttach(weld_, world.body(world_bodies_[0]), nullptr);
@@ -107,6 +120,14 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
       dJointSetHingeAxis(id, axis_W.x(), axis_W.y(), axis_W.z());
     }
     joints_[k] = id;
+    // The motor's drag on its torque-speed line (used while the line decides, see applyTorques).
+    if (j.actuated && j.velocity > 0.0 && std::isfinite(j.velocity)) {
+      const double drag_cfm = j.velocity / j.effort;
+      if (j.type == JointType::Prismatic)
+        dJointSetSliderParam(id, dParamCFM, drag_cfm);
+      else
+        dJointSetHingeParam(id, dParamCFM, drag_cfm);
+    }
     // End stops: ODE's implicit ones where the range (relative to the creation angle, which is
     // ODE's zero) fits inside (-pi, pi); an explicit spring sized to the distal inertia elsewhere.
     const double lo = j.lower - q0[k], hi = j.upper - q0[k];
@@ -122,12 +143,42 @@ OdeRobot::OdeRobot(const RobotModel& model, world::World& world, const Eigen::Is
     }
     explicit_stops_.push_back(!ode_stops);
     const double inertia = std::max(distalInertia(model, movable[k]), 1e-6);
+    rigid_inertia_.push_back(std::max(
+        immediateInertia(model, movable[k]) + model.semantics().reflectedInertia(static_cast<int>(k)), 1e-6));
     stop_stiffness_.push_back(std::min(kStopStiffness, inertia * std::pow(0.2 / world.timestep(), 2)));
     stop_damping_.push_back(std::min(kStopDamping, 0.3 * inertia / world.timestep()));
   }
   q_ = q0;
   raw_prev_.assign(movable.size(), 0.0);
   addGrippers();
+  if (self_collision) world_.enableSelfCollision(excluded);
+}
+
+void OdeRobot::placeBodies(const Eigen::Isometry3d& X_WRoot, const Eigen::VectorXd& q) {
+  const auto body_poses = model_.bodyPoses(model_.linkPoses(X_WRoot, q));
+  for (std::size_t b = 0; b < model_.bodies().size(); ++b) {
+    Eigen::Isometry3d X_WC = body_poses[b];
+    X_WC.translation() += body_poses[b].rotation() * model_.bodies()[b].inertial.com;
+    setBodyPose(world_.body(world_bodies_[b]), X_WC);
+  }
+}
+
+std::vector<std::pair<int, int>> OdeRobot::pairsTouchingInNamedPostures(const Eigen::Isometry3d& X_WRoot) {
+  // The links that touch in the zero posture or in a named posture of the semantics are built to
+  // (shoulder and hip assemblies, covers that overlap): they never make contacts, as a URDF
+  // toolchain's "disable collisions" list would say. Every other non-adjacent pair collides.
+  std::vector<Eigen::VectorXd> postures{Eigen::VectorXd::Zero(dof())};
+  for (const Posture& p : model_.semantics().postures())
+    postures.push_back(model_.semantics().apply(p.name, Eigen::VectorXd::Zero(dof())));
+  std::vector<std::pair<int, int>> pairs;
+  for (const Eigen::VectorXd& q : postures) {
+    placeBodies(X_WRoot, q);
+    const auto touching = world_.touchingBodyPairs();
+    pairs.insert(pairs.end(), touching.begin(), touching.end());
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
 }
 
 void OdeRobot::addGrippers() {
@@ -177,14 +228,61 @@ void OdeRobot::velocities(Eigen::VectorXd& qd) const {
   }
 }
 
+MotorTorque motorTorque(double effort, double velocity_limit, double tau, double qd) {
+  MotorTorque out;
+  const double wanted = std::clamp(std::isfinite(tau) ? tau : 0.0, -effort, effort);
+  if (!(velocity_limit > 0.0) || !std::isfinite(velocity_limit)) {
+    out.torque = wanted;
+    return out;
+  }
+  // The line tau = effort (u - qd / v), u in [-1, 1] the drive's share of its supply voltage.
+  const double back_emf = effort * qd / velocity_limit;
+  const double upper = std::min(effort, effort - back_emf), lower = std::max(-effort, -effort - back_emf);
+  if (wanted > upper) {
+    out.saturated = 1;
+    out.torque = std::max(upper, -effort);
+  } else if (wanted < lower) {
+    out.saturated = -1;
+    out.torque = std::min(lower, effort);
+  } else {
+    out.torque = wanted;
+  }
+  return out;
+}
+
+void OdeRobot::setMotor(int k, double velocity, double max_torque) {
+  if (model_.joints()[model_.movableJoints()[k]].type == JointType::Prismatic) {
+    dJointSetSliderParam(joints_[k], dParamVel, velocity);
+    dJointSetSliderParam(joints_[k], dParamFMax, max_torque);
+  } else {
+    dJointSetHingeParam(joints_[k], dParamVel, velocity);
+    dJointSetHingeParam(joints_[k], dParamFMax, max_torque);
+  }
+}
+
 Eigen::VectorXd OdeRobot::applyTorques(const Eigen::VectorXd& tau) {
   Eigen::VectorXd applied(dof());
   const Eigen::VectorXd qd = velocities();
   for (int k = 0; k < dof(); ++k) {
     const Joint& j = model_.joints()[model_.movableJoints()[k]];
-    const double motor = j.actuated ? std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -j.effort, j.effort)
-                                    : 0.0;  // passive: none
-    applied[k] = motor;
+    double motor = 0.0;  // passive joints have none
+    if (j.actuated) {
+      const MotorTorque m = motorTorque(j.effort, j.velocity, tau[k], qd[k]);
+      applied[k] = m.torque;
+      // Where the line decides now or would by the end of the step (the rate this torque reaches
+      // on the joint's own inertia), the motor's drag effort/v towards the no-load speed of its
+      // drive voltage is integrated implicitly by ODE's joint motor (stable for light links at any
+      // step); elsewhere the torque is applied as it is.
+      const double predicted = qd[k] + m.torque * world_.timestep() / rigid_inertia_[k];
+      if (m.saturated != 0 || motorTorque(j.effort, j.velocity, m.torque, predicted).saturated != 0) {
+        setMotor(k, qd[k] + m.torque * j.velocity / j.effort, j.effort);
+      } else {
+        setMotor(k, 0.0, 0.0);
+        motor = m.torque;
+      }
+    } else {
+      applied[k] = 0.0;
+    }
     double passive = -j.damping * qd[k];
     if (explicit_stops_[k]) {
       if (q_[k] > j.upper) passive += -stop_stiffness_[k] * (q_[k] - j.upper) - stop_damping_[k] * qd[k];

@@ -1,7 +1,8 @@
 #pragma once
 // A RobotModel instantiated in a World: one ODE body per model body, hinge/slider joints, collision
 // geoms, a gripper at each hook end effector of the model's semantics. The robot moves only by the torques
-// given to applyTorques (clamped at the URDF effort limits); joint damping and mechanical end stops act as
+// given to applyTorques (within the URDF effort limits, on a torque-speed line that falls to zero at
+// the URDF velocity limit); joint damping and mechanical end stops act as
 // the hardware would. Joint angles are unwrapped every step, so revolute joints may exceed +-pi.
 #include <ode/ode.h>
 
@@ -22,13 +23,25 @@ struct RobotSnapshot {
   Eigen::VectorXd q;
 };
 
+/// What a motor gives for a wanted torque `tau` at rate `qd`: at most `effort` (the current limit),
+/// and on the torque-speed line effort * (u - qd / velocity_limit), u in [-1, 1] (the drive's supply
+/// voltage): the torque falls to zero at the velocity limit and brakes beyond it. `saturated` is +1
+/// or -1 when the line, not the wish, decides (the torque is then the line's at `qd`).
+struct MotorTorque {
+  double torque = 0.0;
+  int saturated = 0;
+};
+MotorTorque motorTorque(double effort, double velocity_limit, double tau, double qd);
+
 class OdeRobot {
  public:
   /// Builds the robot with its root link at X_WRoot and joint positions q0 (size model.dof()), at
-  /// rest. With `fixed_base` the root body is welded to the world. Checks every mass before it
+  /// rest. With `fixed_base` the root body is welded to the world. With `self_collision` its
+  /// links collide with each other (World::enableSelfCollision), except the pairs that touch in
+  /// the zero posture or a named posture of the semantics. Checks every mass before it
   /// reaches ODE (ODE aborts on non-positive masses).
   OdeRobot(const RobotModel& model, world::World& world, const Eigen::Isometry3d& X_WRoot,
-           const Eigen::VectorXd& q0, bool fixed_base = false);
+           const Eigen::VectorXd& q0, bool fixed_base = false, bool self_collision = true);
   ~OdeRobot();
   OdeRobot(const OdeRobot&) = delete;
   OdeRobot& operator=(const OdeRobot&) = delete;
@@ -42,8 +55,10 @@ class OdeRobot {
   /// The same into `qd` (sized dof(); no allocation).
   void velocities(Eigen::VectorXd& qd) const;
 
-  /// Applies motor torques for the coming step, each clamped to +-effort. Returns the clamped
-  /// torques. Joint damping and end stops are added on top (they are not motors).
+  /// Applies motor torques for the coming step through the motor model (motorTorque: the effort
+  /// limit and the torque-speed line; on the line the drag is integrated implicitly by ODE's joint
+  /// motor). Returns the torques the motors give at the current rates. Joint damping and end
+  /// stops are added on top (they are not motors).
   Eigen::VectorXd applyTorques(const Eigen::VectorXd& tau);
 
   /// Reads the joints after a world step (call once per step).
@@ -67,6 +82,10 @@ class OdeRobot {
 
  private:
   double rawPosition(int q_index) const;
+  void setMotor(int q_index, double velocity, double max_torque);
+  /// Puts every body where joint positions `q` place it (construction only: before the joints).
+  void placeBodies(const Eigen::Isometry3d& X_WRoot, const Eigen::VectorXd& q);
+  std::vector<std::pair<int, int>> pairsTouchingInNamedPostures(const Eigen::Isometry3d& X_WRoot);
   void addGrippers();
 
   const RobotModel& model_;
@@ -75,6 +94,7 @@ class OdeRobot {
   std::vector<dJointID> joints_;      ///< per q index
   std::vector<bool> explicit_stops_;  ///< end stops that ODE cannot represent, as springs
   std::vector<double> stop_stiffness_, stop_damping_;
+  std::vector<double> rigid_inertia_;  ///< per q index: what the joint turns rigidly, motor included
   dJointID weld_ = nullptr;
   Eigen::VectorXd q_;
   std::vector<double> raw_prev_;

@@ -1,5 +1,7 @@
 #include "robots/pd_controller.hpp"
 
+#include "robots/robot_semantics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -56,10 +58,12 @@ PdController PdController::fromModel(const RobotModel& model, double dt, double 
   std::vector<PdGains> gains;
   for (int index : model.movableJoints()) {
     const Joint& j = model.joints()[index];
-    const double inertia = std::max(distalInertia(model, index), 1e-6);
+    const double motor = model.semantics().reflectedInertia(j.q_index);
+    const double inertia = std::max(distalInertia(model, index) + motor, 1e-6);
     // The explicit step is stable only if omega*dt and kd*dt/I stay small for the inertia that the
-    // joint moves before the next compliant joint about the same axis takes over.
-    const double rigid = std::max(immediateInertia(model, index), 1e-6);
+    // joint moves before the next compliant joint about the same axis takes over (its motor's
+    // reflected inertia included).
+    const double rigid = std::max(immediateInertia(model, index) + motor, 1e-6);
     const double omega_max = 0.25 / dt;
     double kp = j.effort / full_effort_error;
     kp = std::min(kp, rigid * omega_max * omega_max);

@@ -91,9 +91,22 @@ RobotSemantics RobotSemantics::loadFile(const std::string& path, const RobotMode
 
 RobotSemantics RobotSemantics::read(const core::YamlNode& root, const RobotModel& model) {
   const std::string& source = root.source();
-  root.allowKeys({"robot", "limbs", "end_effectors", "postures", "tracker"});
+  root.allowKeys({"robot", "limbs", "end_effectors", "postures", "motors", "tracker"});
   RobotSemantics s;
   s.source_ = source;
+  s.reflected_inertia_.assign(static_cast<std::size_t>(model.dof()), 0.0);
+  if (auto motors = root.find("motors"))
+    for (const auto& m : motors->items()) {
+      m.allowKeys({"joints", "reflected_inertia"});
+      const core::YamlNode& value = m.at("reflected_inertia");
+      const double inertia = value.asNumber();
+      if (!(inertia >= 0.0 && inertia <= 100.0)) value.fail("must be in [0, 100] kg m^2");
+      for (const auto& j : m.at("joints").items()) {
+        const int q = readJoint(j, model);
+        if (s.reflected_inertia_[q] > 0.0) j.fail("this joint's motor is given twice");
+        s.reflected_inertia_[q] = inertia;
+      }
+    }
   for (auto& side : s.roles_) side.fill(-1);
   if (auto limbs = root.find("limbs")) {
     for (const auto& [name, limb] : limbs->entries()) {
@@ -168,6 +181,10 @@ int RobotSemantics::requireQ(Side side, JointRole role, const std::string& who) 
                            std::string("limbs.") + sideName(side) + "." + roleName(role),
                            who + " needs this joint, and the robot's semantics do not name it");
   return index;
+}
+
+double RobotSemantics::reflectedInertia(int q) const {
+  return q >= 0 && q < static_cast<int>(reflected_inertia_.size()) ? reflected_inertia_[q] : 0.0;
 }
 
 const EndEffector* RobotSemantics::find(EndEffectorKind kind, Side side) const {

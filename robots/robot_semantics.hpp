@@ -124,6 +124,10 @@ class RobotSemantics {
   int requireMarker(const std::string& role, Side side, const std::string& who) const;
   const std::vector<CogGroup>& cogGroups() const { return cog_; }
 
+  /// The inertia of joint q's motor as the joint sees it (gear ratio squared times the rotor's)
+  /// [kg m^2]; 0 when the semantics give none.
+  double reflectedInertia(int q) const;
+
   /// Shoulder (the arm's first joint) to the hook's grip point at q = 0 [m]; 0 without that arm.
   double armLength(const RobotModel& model, Side side) const;
   /// The largest branch radius the hook of `side` can enclose [m]: half the opening, along the grip
@@ -141,6 +145,7 @@ class RobotSemantics {
   std::vector<Posture> postures_;
   std::vector<Marker> markers_;
   std::vector<CogGroup> cog_;
+  std::vector<double> reflected_inertia_;  ///< per q index
 };
 
 /// Attaches the semantics file at `path` to `model` when the file exists (nothing otherwise).

@@ -113,7 +113,8 @@ RobotSimulation::RobotSimulation(const world::WorldSpec& spec, const RobotModel&
     : model_(model),
       world_(std::make_unique<world::World>(spec, options.seed)),
       pd_(PdController::fromModel(model, spec.timestep)) {
-  robot_ = std::make_unique<OdeRobot>(model, *world_, start.X_WRoot, start.q, options.fixed_base);
+  robot_ = std::make_unique<OdeRobot>(model, *world_, start.X_WRoot, start.q, options.fixed_base,
+                                      options.self_collision);
   for (Side side : start.holding) {
     const int g = robot_->gripper(side);
     if (g < 0 || !world_->closeGripper(g))

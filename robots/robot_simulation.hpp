@@ -17,9 +17,10 @@ namespace mloco::robots {
 
 struct SimulationOptions {
   std::uint32_t seed = 1;
-  double mocap_rate = 60.0;  ///< [Hz], the paper's tracker
-  double mocap_noise = 0.0;  ///< std deviation per axis [m]
-  bool fixed_base = false;   ///< weld the root body to the world (test rigs)
+  double mocap_rate = 60.0;    ///< [Hz], the paper's tracker
+  double mocap_noise = 0.0;    ///< std deviation per axis [m]
+  bool fixed_base = false;     ///< weld the root body to the world (test rigs)
+  bool self_collision = true;  ///< links collide with each other (OdeRobot); off for test rigs only
 };
 
 /// Where and how the robot starts: root pose, joint positions, and which grippers hold at t = 0.

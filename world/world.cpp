@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/check.hpp"
 #include "core/errors.hpp"
 #include "world/ode_runtime.hpp"
 #include "world/rough_terrain.hpp"
@@ -15,6 +16,7 @@ namespace {
 constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
 constexpr double kBranchFriction = 0.9;
+constexpr double kSelfFriction = 0.5;       // link against link (painted aluminium / plastic covers)
 constexpr double kLandThickness = 0.5;      // [m] of the land boxes around water
 constexpr double kReleaseClearance = 0.08;  // [m] from a released branch's surface to its grip point
 
@@ -373,6 +375,71 @@ Eigen::Vector3d World::linkContactForce(int link) const {
   return link_forces_[link];
 }
 
+void World::enableSelfCollision(const std::vector<std::pair<int, int>>& excluded) {
+  const int n = bodyCount();
+  self_excluded_.assign(static_cast<std::size_t>(n) * n, 0);
+  const auto exclude = [&](int a, int b) {
+    MLOCO_DEMAND(a >= 0 && a < n && b >= 0 && b < n, "self-collision pair of unknown bodies");
+    self_excluded_[static_cast<std::size_t>(a) * n + b] = 1;
+    self_excluded_[static_cast<std::size_t>(b) * n + a] = 1;
+  };
+  for (const auto& [a, b] : excluded) exclude(a, b);
+  for (const auto& g : grippers_)
+    for (int f : g.fingers) {
+      exclude(g.body, f);
+      for (int f2 : g.fingers) exclude(f, f2);
+    }
+  self_collision_ = true;
+}
+
+bool World::selfPairAllowed(int a, int b) const {
+  if (a == b) return false;
+  if (dAreConnectedExcluding(body(a), body(b), dJointTypeContact)) return false;
+  const std::size_t n = bodies_.size();
+  return self_excluded_.size() != n * n || !self_excluded_[static_cast<std::size_t>(a) * n + b];
+}
+
+std::vector<std::pair<int, int>> World::touchingBodyPairs() {
+  std::vector<std::pair<int, int>> pairs;
+  touching_ = &pairs;
+  dSpaceCollide(robot_space_, this, &World::selfNearCallback);
+  touching_ = nullptr;
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+void World::selfNearCallback(void* data, dGeomID o1, dGeomID o2) {
+  static_cast<World*>(data)->collideSelf(o1, o2);
+}
+
+void World::collideSelf(dGeomID o1, dGeomID o2) {
+  const auto* t1 = static_cast<const GeomTag*>(dGeomGetData(o1));
+  const auto* t2 = static_cast<const GeomTag*>(dGeomGetData(o2));
+  if (!t1 || !t2 || t1->kind != GeomTag::Robot || t2->kind != GeomTag::Robot) return;
+  const int a = t1->index, b = t2->index;
+  if (a == b || dAreConnectedExcluding(body(a), body(b), dJointTypeContact)) return;
+  if (!touching_ && !selfPairAllowed(a, b)) return;
+  dContact contact[kMaxContactsPerPair];
+  const int n = dCollide(o1, o2, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
+  if (n == 0) return;
+  if (touching_) {
+    touching_->emplace_back(std::min(a, b), std::max(a, b));
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (contact[i].geom.depth > last_self_contact_.depth)
+      last_self_contact_ = SelfContact{contact[i].geom.depth, std::min(a, b), std::max(a, b)};
+    contact[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    contact[i].surface.mu = kSelfFriction;
+    contact[i].surface.soft_erp = 0.2;
+    contact[i].surface.soft_cfm = 1e-5;
+    dJointID j = dJointCreateContact(world_, contacts_, &contact[i]);
+    dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+  }
+  last_contact_count_ += n;
+}
+
 void World::nearCallback(void* data, dGeomID o1, dGeomID o2) {
   auto* self = static_cast<World*>(data);
   if (dGeomIsSpace(o1) || dGeomIsSpace(o2)) {
@@ -432,6 +499,8 @@ StepResult World::step() {
   last_contact_count_ = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(env_space_), this,
                  &World::nearCallback);
+  last_self_contact_ = SelfContact{};
+  if (self_collision_) dSpaceCollide(robot_space_, this, &World::selfNearCallback);
   if (spec_.solver == WorldSpec::Solver::Direct)
     dWorldStep(world_, spec_.timestep);
   else

@@ -66,6 +66,12 @@ struct ContactPoint {
 double branchSurfaceDistance(const BranchSpec& b, const Eigen::Vector3d& p);
 
 /// Limits of the divergence check.
+/// The deepest robot-robot contact of a step: its depth [m] and the two bodies (addBody indices).
+struct SelfContact {
+  double depth = 0.0;
+  int body_a = -1, body_b = -1;
+};
+
 struct DivergenceLimits {
   double max_speed = 50.0;           ///< [m/s]
   double max_angular_speed = 300.0;  ///< [rad/s]
@@ -95,9 +101,20 @@ class World {
   const std::string& bodyName(int index) const { return bodies_.at(index).name; }
   BodyState bodyState(int index) const;
   /// Adds a collision geom of robot body `body` (index from addBody) that belongs to URDF link
-  /// `link` (any caller-chosen id, reported back by linkContactForce). Robot geoms do not collide
-  /// with each other.
+  /// `link` (any caller-chosen id, reported back by linkContactForce). Robot geoms collide with
+  /// each other only once enableSelfCollision is called.
   void addRobotGeom(dGeomID geom, int body, int link);
+
+  // --- self-collision ---------------------------------------------------------------------------
+  /// From now on robot bodies collide with each other, except bodies a joint connects (adjacent
+  /// links), the bodies of one gripper (the parts of a hand) and the `excluded` pairs (body
+  /// indices, either order).
+  void enableSelfCollision(const std::vector<std::pair<int, int>>& excluded);
+  /// The pairs of robot bodies, no joint between them, whose geoms touch in the current poses (a
+  /// query: no contact is made). Each pair once, the lower index first.
+  std::vector<std::pair<int, int>> touchingBodyPairs();
+  /// The deepest contact between two robot bodies in the last step (depth 0 when none).
+  const SelfContact& lastSelfContact() const { return last_self_contact_; }
 
   // --- grippers and grasps ----------------------------------------------------------------------
   /// A gripper on body `body` whose grip point sits at `grip_point_B` in the body frame. It can
@@ -178,6 +195,9 @@ class World {
   void releaseGrasp(int gripper);
   static void nearCallback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID o1, dGeomID o2);
+  static void selfNearCallback(void* data, dGeomID o1, dGeomID o2);
+  void collideSelf(dGeomID o1, dGeomID o2);
+  bool selfPairAllowed(int a, int b) const;
   StepResult checkBodies() const;
 
   WorldSpec spec_;
@@ -198,6 +218,10 @@ class World {
       contact_points_;  ///< per contact with feedback: geometry now, force after the step
   std::vector<Eigen::Vector3d> link_forces_;
   int last_contact_count_ = 0;
+  bool self_collision_ = false;
+  std::vector<char> self_excluded_;                       ///< bodyCount()^2, 1 = no contacts between the pair
+  std::vector<std::pair<int, int>>* touching_ = nullptr;  ///< set during touchingBodyPairs
+  SelfContact last_self_contact_;
   DivergenceLimits limits_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

@@ -221,6 +221,12 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
         res.max_speed_joint = j.name;
       }
     }
+    const world::SelfContact& self = sim_->world().lastSelfContact();
+    if (self.depth > res.max_self_penetration) {
+      res.max_self_penetration = self.depth;
+      res.max_self_penetration_pair =
+          sim_->world().bodyName(self.body_a) + "/" + sim_->world().bodyName(self.body_b);
+    }
     if (step.diverged || !hand) return;
     const auto& frames = sim_->mocap().frames();
     for (; hand_frames < frames.size(); ++hand_frames)

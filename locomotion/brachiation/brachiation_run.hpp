@@ -39,9 +39,11 @@ struct TrialResult {
   double locomotion_time = 0.0;          ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
   double max_effort_ratio = 0.0;
-  double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit over joints and steps
-  std::string max_speed_joint;   ///< where it happened
-  bool diverged = false;         ///< the episode ended because the simulation diverged (see message)
+  double max_speed_ratio = 0.0;           ///< largest |qd| / velocity limit over joints and steps
+  std::string max_speed_joint;            ///< where it happened
+  double max_self_penetration = 0.0;      ///< [m] deepest contact between two of the robot's links
+  std::string max_self_penetration_pair;  ///< "link_a/link_b" of it
+  bool diverged = false;                  ///< the episode ended because the simulation diverged (see message)
   std::string message;
 };
 

@@ -33,6 +33,20 @@ end_effectors:
   - {name: l_sole, kind: sole, side: left, link: l_sole, contact_links: [l_ankle_link, l_foot]}
   - {name: r_sole, kind: sole, side: right, link: r_sole, contact_links: [r_ankle_link, r_foot]}
 
+# Motors as the joints see them: the reflected inertia of each geared motor (gear ratio squared
+# times the rotor's inertia) [kg m^2]. Assumed, not measured on the robot: geared servo motors of
+# these torque classes (ratios of about 100-150 on rotors of about 1e-6 kg m^2); a joint not
+# listed has none. docs/brachiation.md shows how the results depend on them.
+motors:
+  - {joints: [l_shoulder_pitch_joint, r_shoulder_pitch_joint, l_shoulder_roll_joint, r_shoulder_roll_joint],
+     reflected_inertia: 0.02}
+  - {joints: [l_hip_roll_joint, r_hip_roll_joint, l_hip_pitch_joint, r_hip_pitch_joint, l_knee_joint,
+              r_knee_joint], reflected_inertia: 0.02}
+  - {joints: [l_elbow_joint, r_elbow_joint], reflected_inertia: 0.015}
+  - {joints: [l_shoulder_yaw_joint, r_shoulder_yaw_joint, l_ankle_pitch_joint, r_ankle_pitch_joint,
+              l_ankle_roll_joint, r_ankle_roll_joint], reflected_inertia: 0.01}
+  - {joints: [l_gripper_joint, r_gripper_joint], reflected_inertia: 0.001}
+
 # Named postures: the joints each sets [rad]; the others keep the value they are applied to.
 # stand is q = 0; hang_left/hang_right put that arm straight overhead (shoulder pitch -pi).
 postures:

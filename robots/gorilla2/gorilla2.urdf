@@ -19,8 +19,10 @@
       <material name="body"/>
     </visual>
     <collision>
-      <origin xyz="0 0 0.18" rpy="0 0 0"/>
-      <geometry><box size="0.16 0.22 0.44"/></geometry>
+      <!-- The trunk's shell stops above the hip joints (z = -0.02) and the thighs' upper ends
+           (0.05 m from them), so the legs flex through their whole range. -->
+      <origin xyz="0 0 0.2225" rpy="0 0 0"/>
+      <geometry><box size="0.16 0.22 0.355"/></geometry>
     </collision>
   </link>
   <joint name="head_fixed_joint" type="fixed">

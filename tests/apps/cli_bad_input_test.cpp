@@ -135,7 +135,7 @@ TEST_F(CliBadInput, BrachiateWithARobotWithoutArmsIsAClearError) {
 TEST(Cli, BrachiateParameterFileChangesTheLearnerDefaults) {
   const std::string path = (fs::temp_directory_path() / "mloco_params_test.yaml").string();
   std::ofstream(path) << "learning: {model: paper, broyden: false}\n";
-  const CliRun r = mloco("brachiate --no-learn --json --params " + path);
+  const CliRun r = mloco("brachiate --style sidehand --no-learn --json --params " + path);
   fs::remove(path);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("\"model\": \"paper\""), std::string::npos) << r.output;
@@ -147,12 +147,12 @@ TEST(Cli, BrachiateParameterFileChangesTheLearnerDefaults) {
   EXPECT_NE(f.output.find("\"model\": \"affine\""), std::string::npos) << f.output;
 }
 
-TEST(Cli, BrachiationThatDivergesExitsWithDivergedAndNamesTheBody) {
-  // Arm reaching and body lift at 2.4x drive the light shoulder-yaw link unstable in ODE.
-  const CliRun r = mloco("brachiate --no-learn --coefficients 1,1,2.4,2.4,1,1");
-  EXPECT_EQ(r.code, 5) << r.output;
-  EXPECT_NE(r.output.find("diverged at step"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("shoulder_yaw_link"), std::string::npos) << r.output;
+TEST(Cli, BrachiationWhereTheLightYawLinkDivergedNoLongerDiverges) {
+  // Arm reaching and body lift at 2.4x drove the light shoulder-yaw link unstable in ODE before
+  // the motors carried their rotors' reflected inertia (robots/gorilla2 semantics, `motors`).
+  const CliRun r = mloco("brachiate --no-learn --json --coefficients 1,1,2.4,2.4,1,1");
+  EXPECT_NE(r.code, 5) << r.output;
+  EXPECT_EQ(r.output.find("diverged at step"), std::string::npos) << r.output;
 }
 
 TEST(Cli, SimHoldsTheDefaultHangAndReportsJson) {

@@ -38,6 +38,8 @@ const char* boxKind(world::RecordedBox::Kind k) {
       return "wall";
     case world::RecordedBox::Kind::Land:
       return "land";
+    case world::RecordedBox::Kind::Ramp:
+      return "ramp";
   }
   return "patch";
 }
@@ -111,7 +113,8 @@ json replayData(const world::Recording& r) {
                               {"kind", boxKind(b.kind)},
                               {"center", vec(b.center)},
                               {"size", vec(b.size)},
-                              {"yaw", b.yaw}});
+                              {"yaw", b.yaw},
+                              {"pitch", b.pitch}});
   scene["water"] = json::array();
   for (const auto& w : r.scene.water)
     scene["water"].push_back({{"name", w.name},

@@ -136,6 +136,28 @@ void fillPolygon(cairo_t* cr, const Axes& axes, const std::vector<Eigen::Vector2
   cairo_stroke(cr);
 }
 
+// A box's silhouette. A ramp's slab reaches below the ground, so it is drawn above the ground only.
+void drawBox(cairo_t* cr, const Axes& axes, const world::RecordedScene& s, const Projection& proj,
+             const world::RecordedBox& b) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translate(b.center);
+  X.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
+  X.rotate(Eigen::AngleAxisd(b.pitch, Eigen::Vector3d::UnitY()));
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X)) uv.push_back(proj.uv(p));
+  const bool wall = b.kind == world::RecordedBox::Kind::Wall;
+  const bool ramp = b.kind == world::RecordedBox::Kind::Ramp;
+  const Rgb fill = wall ? Rgb{0.62, 0.62, 0.66} : ramp ? Rgb{0.70, 0.62, 0.46} : Rgb{0.78, 0.72, 0.60};
+  cairo_save(cr);
+  if (ramp && s.ground_enabled) {
+    const double ground_y = axes.toPixel(0.0, s.ground_height).y();
+    cairo_rectangle(cr, -1e4, -1e4, 2e4, ground_y + 1e4);
+    cairo_clip(cr);
+  }
+  fillPolygon(cr, axes, convexHull(uv), fill, 1.0, {0.3, 0.3, 0.3}, 1.0);
+  cairo_restore(cr);
+}
+
 void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projection& proj) {
   const auto& s = r.scene;
   const Rgb soil{0.87, 0.80, 0.66}, soil_line{0.45, 0.35, 0.2};
@@ -184,17 +206,7 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
     outline.push_back({outline.front().x(), base});
     fillPolygon(cr, axes, outline, {0.72, 0.64, 0.50}, 1.0, soil_line, 1.0);
   }
-  for (const auto& b : s.boxes) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translate(b.center);
-    X.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
-    std::vector<Eigen::Vector2d> uv;
-    for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X))
-      uv.push_back(proj.uv(p));
-    const bool wall = b.kind == world::RecordedBox::Kind::Wall;
-    fillPolygon(cr, axes, convexHull(uv), wall ? Rgb{0.62, 0.62, 0.66} : Rgb{0.78, 0.72, 0.60}, 1.0,
-                {0.3, 0.3, 0.3}, 1.0);
-  }
+  for (const auto& b : s.boxes) drawBox(cr, axes, s, proj, b);
   std::vector<std::pair<Eigen::Vector2d, std::string>> labels;
   for (const auto& b : s.branches) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/errors.hpp"
+#include "world/ramp_geometry.hpp"
 #include "world/rough_terrain.hpp"
 
 namespace mloco::world {
@@ -119,7 +120,8 @@ std::string number(double v) {
 // Heights from the same heightfield the simulation uses; roughness is the local standard deviation of
 // the heights over a disc about a footprint's size.
 void fillRough(const EnvironmentMap& map, const WorldSpec& world, const RoughSpec& rough,
-               std::vector<float>& elevation, std::vector<float>& roughness, std::vector<float>& cls) {
+               std::vector<float>& elevation, std::vector<float>& roughness, std::vector<float>& slope,
+               std::vector<float>& cls) {
   constexpr double kRoughnessRadius = 0.25;  // [m]
   const HeightGrid heights = makeRoughHeights(rough);
   forCellsIn(map, rough.area, [&](int ix, int iy) {
@@ -127,7 +129,39 @@ void fillRough(const EnvironmentMap& map, const WorldSpec& world, const RoughSpe
     const int i = map.linear(ix, iy);
     elevation[i] = float(world.ground.height + heights.at(p.x(), p.y()));
     roughness[i] = float(heights.roughnessAt(p.x(), p.y(), kRoughnessRadius));
+    slope[i] = float(std::atan(heights.slopeAt(p.x(), p.y())));
     cls[i] = float(TerrainClass::Rough);
+  });
+}
+
+// A ramp's slab where its upper surface is above what the cell already holds (or the cell is water):
+// its height and slope, class Ground, no roughness.
+void fillRamp(const EnvironmentMap& map, const WorldSpec& world, const RampSpec& ramp,
+              std::vector<float>& elevation, std::vector<float>& roughness, std::vector<float>& slope,
+              std::vector<float>& cls) {
+  const double base = rampBase(world, ramp);
+  const RampSlab slab = rampSlab(ramp, base);
+  // Bounding rectangle of the slab's footprint: the top face and the bank beyond the higher end.
+  const RampFrame f = rampFrame(ramp);
+  const double reach = slab.size.z() * std::sin(f.grade);
+  Rect area{Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()),
+            Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity())};
+  for (const Eigen::Vector3d& corner : rampCorners(ramp))
+    for (double out : {0.0, reach}) {
+      const Eigen::Vector2d p = corner.head<2>() + out * f.along;
+      area.min = area.min.cwiseMin(p);
+      area.max = area.max.cwiseMax(p);
+    }
+  forCellsIn(map, area, [&](int ix, int iy) {
+    const auto surface = rampSurfaceAt(ramp, base, map.cellCenter(ix, iy));
+    const int i = map.linear(ix, iy);
+    if (!surface) return;
+    const bool water = !std::isnan(cls[i]) && cls[i] == float(TerrainClass::Water);
+    if (!(water || std::isnan(elevation[i]) || surface->height >= elevation[i])) return;
+    elevation[i] = float(surface->height);
+    slope[i] = float(surface->slope);
+    roughness[i] = 0.0f;
+    cls[i] = float(TerrainClass::Ground);
   });
 }
 
@@ -325,6 +359,7 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
   const float ground = world.ground.enabled ? float(world.ground.height) : kNaN;
   auto& elevation = map.addLayer(layers::kElevation, ground);
   auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN);
+  auto& slope = map.addLayer(layers::kSlope, world.ground.enabled ? 0.0f : kNaN);
   auto& cls = map.addLayer(layers::kTerrainClass,
                            world.ground.enabled ? float(TerrainClass::Ground) : float(TerrainClass::Water));
   pollStop(stop);
@@ -333,11 +368,12 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
       const int i = map.linear(ix, iy);
       elevation[i] = float(patch.top);
       roughness[i] = 0.0f;
+      slope[i] = 0.0f;
       cls[i] = float(TerrainClass::Ground);
     });
   for (const auto& rough : world.rough) {
     pollStop(stop);
-    fillRough(map, world, rough, elevation, roughness, cls);
+    fillRough(map, world, rough, elevation, roughness, slope, cls);
   }
   pollStop(stop);
   for (const auto& water : world.water)
@@ -345,8 +381,13 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
       const int i = map.linear(ix, iy);
       elevation[i] = float(world.ground.height - water.depth);
       roughness[i] = 0.0f;
+      slope[i] = 0.0f;
       cls[i] = float(TerrainClass::Water);
     });
+  for (const auto& ramp : world.ramps) {
+    pollStop(stop);
+    fillRamp(map, world, ramp, elevation, roughness, slope, cls);
+  }
   pollStop(stop);
   for (const auto& wall : world.walls) rasteriseWall(map, wall, cls);
   map.walls_ = world.walls;

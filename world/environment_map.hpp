@@ -2,8 +2,9 @@
 // The environment as a layered 2.5D grid (in the manner of ETH's grid_map) plus the branch network.
 // Cell (ix, iy) covers [origin + (ix, iy) * resolution, origin + (ix + 1, iy + 1) * resolution) in the
 // ground plane of W. Layers are named float grids; NaN means unknown, and unknown is never traversable.
-// Standard layers: "elevation" [m], "roughness" [m], "terrain_class" (a TerrainClass code),
-// "clearance" [m] (distance to the nearest obstacle, out-of-bounds or unknown cell). See docs/map-format.md.
+// Standard layers: "elevation" [m], "roughness" [m], "slope" [rad] (of the surface, from the world),
+// "terrain_class" (a TerrainClass code), "clearance" [m] (distance to the nearest obstacle, out-of-bounds or
+// unknown cell). See docs/map-format.md.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -46,6 +47,7 @@ std::optional<TerrainClass> terrainClassFromName(const std::string& name);
 namespace layers {
 constexpr const char* kElevation = "elevation";
 constexpr const char* kRoughness = "roughness";
+constexpr const char* kSlope = "slope";
 constexpr const char* kTerrainClass = "terrain_class";
 constexpr const char* kClearance = "clearance";
 }  // namespace layers
@@ -80,11 +82,13 @@ class EnvironmentMap {
                  const std::string& source = "");
 
   /// Rasterises a world: patches and ground set elevation, rough areas get class Rough and the
-  /// heights and roughness of their heightfield, water/gaps class Water, walls class Obstacle (every
-  /// cell a wall overlaps) and are kept as geometry; branches are copied. Ends with updateClearance().
-  /// A resolution outside the limits, bounds of zero extent or a raster above `max_cells` cells are
-  /// refused (core::InputError) before anything is allocated.
-  /// `stop` is polled between features and during the clearance transform (Cancelled).
+  /// heights, roughness and slope of their heightfield, water/gaps class Water, ramps (after water: a
+  /// ramp over water is a bridge) the height and grade of their slab's top where it is the highest
+  /// surface (class Ground), walls class Obstacle (every cell a wall overlaps) and are kept as
+  /// geometry; branches are copied. The "slope" layer holds the surface's slope at each cell centre. Ends
+  /// with updateClearance(). A resolution outside the limits, bounds of zero extent or a raster above
+  /// `max_cells` cells are refused (core::InputError) before anything is allocated. `stop` is polled between
+  /// features and during the clearance transform (Cancelled).
   static EnvironmentMap fromWorld(const WorldSpec& world, double resolution,
                                   std::int64_t max_cells = limits::kDefaultMaxCells, const StopFn& stop = {});
 

@@ -14,6 +14,7 @@
 #include "core/limits.hpp"
 #include "core/output_file.hpp"
 #include "core/utf8.hpp"
+#include "world/ramp_geometry.hpp"
 
 namespace mloco::world {
 namespace {
@@ -21,7 +22,8 @@ namespace {
 using core::InputError;
 
 constexpr char kMagic[8] = {'M', 'L', 'O', 'C', 'O', 'R', 'E', 'C'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // written; version 1 (boxes without pitch) is still read
+constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::size_t kMaxString = 65535;
 constexpr double kMaxMagnitude = 1e6;  // [m], [s], [rad]: bound of every stored coordinate, size, time
 
@@ -242,6 +244,7 @@ void checkScene(const RecordedScene& scene, const Checker& c) {
     c.finite(b.center, f + ".center");
     for (int k = 0; k < 3; ++k) c.positive(b.size[k], f + ".size");
     c.finite(b.yaw, f + ".yaw");
+    c.finite(b.pitch, f + ".pitch");
   }
   for (std::size_t i = 0; i < scene.water.size(); ++i) {
     const auto& w = scene.water[i];
@@ -353,6 +356,7 @@ std::string encodeSection(int section, const Recording& r) {
         w.vec3(b.center);
         w.vec3(b.size);
         w.f64(b.yaw);
+        w.f64(b.pitch);
       }
       w.count(s.water.size());
       for (const auto& x : s.water) {
@@ -433,7 +437,7 @@ std::string encodeSection(int section, const Recording& r) {
 }
 
 // ---- decoding ------------------------------------------------------------------------------------
-void decodeSection(int section, Reader& in, Recording& r) {
+void decodeSection(int section, Reader& in, Recording& r, std::uint32_t version) {
   switch (section) {
     case Head:
       r.frame_rate = in.f64("frame_rate");
@@ -444,15 +448,16 @@ void decodeSection(int section, Reader& in, Recording& r) {
       auto& s = r.scene;
       s.ground_enabled = in.u8("ground_enabled") != 0;
       s.ground_height = in.f64("ground_height");
-      s.boxes.resize(in.count("boxes", 4 + 1 + 56));
+      s.boxes.resize(in.count("boxes", 4 + 1 + (version >= 2 ? 64 : 56)));
       for (std::size_t i = 0; i < s.boxes.size(); ++i) {
         auto& b = s.boxes[i];
         const std::string f = indexed("boxes", i);
         b.name = in.str(f + ".name");
-        b.kind = enumValue<RecordedBox::Kind>(in.u8(f + ".kind"), 2, in, f + ".kind");
+        b.kind = enumValue<RecordedBox::Kind>(in.u8(f + ".kind"), 3, in, f + ".kind");
         b.center = in.vec3(f + ".center");
         b.size = in.vec3(f + ".size");
         b.yaw = in.f64(f + ".yaw");
+        if (version >= 2) b.pitch = in.f64(f + ".pitch");
       }
       s.water.resize(in.count("water", 4 + 1 + 40));
       for (std::size_t i = 0; i < s.water.size(); ++i) {
@@ -651,6 +656,17 @@ RecordedScene sceneFromWorld(const WorldSpec& spec) {
     box.yaw = std::atan2(d.y(), d.x());
     scene.boxes.push_back(box);
   }
+  for (const auto& ramp : spec.ramps) {
+    const RampSlab slab = rampSlab(ramp, rampBase(spec, ramp));
+    RecordedBox box;
+    box.name = ramp.name;
+    box.kind = RecordedBox::Kind::Ramp;
+    box.center = slab.center;
+    box.size = slab.size;
+    box.yaw = slab.yaw;
+    box.pitch = slab.pitch;
+    scene.boxes.push_back(box);
+  }
   for (const auto& w : spec.water) {
     RecordedWater water;
     water.name = w.name;
@@ -714,12 +730,12 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
     file.fail("not an mloco recording (bad magic; expected \"MLOCOREC\")");
   file.u64("magic");
   const std::uint32_t version = file.u32("version");
-  if (version != kVersion)
-    file.fail("unsupported format version " + std::to_string(version) + " (this mloco reads version " +
-              std::to_string(kVersion) + ")");
+  if (version < kOldestVersion || version > kVersion)
+    file.fail("unsupported format version " + std::to_string(version) + " (this mloco reads versions " +
+              std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
   const std::uint32_t sections = file.u32("section count");
   if (sections != kSections.size())
-    file.fail("has " + std::to_string(sections) + " sections, version 1 has " +
+    file.fail("has " + std::to_string(sections) + " sections, version " + std::to_string(version) + " has " +
               std::to_string(kSections.size()));
 
   Recording r;
@@ -750,7 +766,7 @@ Recording decodeRecording(const std::string& bytes, const std::string& source) {
       fail("checksum mismatch (stored " + hex(stored) + ", computed " + hex(computed) +
            "): the file is corrupt");
     Reader in(payload, source, field);
-    decodeSection(static_cast<int>(s), in, r);
+    decodeSection(static_cast<int>(s), in, r, version);
   }
   if (pos != bytes.size())
     throw InputError(source, "end",

@@ -27,14 +27,16 @@ struct Colour {
   float b = 0.6f;
 };
 
-/// A box of static geometry (raised patch, wall, block of land): centre, full extents, yaw about z.
+/// A box of static geometry (raised patch, wall, block of land, ramp slab): centre, full extents, yaw
+/// about z, then pitch about the box's own y axis: orientation Rz(yaw) * Ry(pitch).
 struct RecordedBox {
-  enum class Kind : std::uint8_t { Patch = 0, Wall = 1, Land = 2 };
+  enum class Kind : std::uint8_t { Patch = 0, Wall = 1, Land = 2, Ramp = 3 };
   std::string name;
   Kind kind = Kind::Patch;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< [m] in W
   Eigen::Vector3d size = Eigen::Vector3d::Ones();    ///< full extents along the box axes [m]
   double yaw = 0.0;                                  ///< rotation about z [rad]
+  double pitch = 0.0;                                ///< then about the box's y axis [rad]
 };
 
 /// A region of the ground plane without support: water or a gap, `depth` below the ground.

@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "world/ode_runtime.hpp"
+#include "world/ramp_geometry.hpp"
 #include "world/rough_terrain.hpp"
 
 namespace mloco::world {
@@ -133,6 +134,7 @@ World::World(const WorldSpec& spec, std::uint32_t seed) : spec_(spec) {
     contact_feedback_.reserve(kMaxFeedback);
     contact_points_.reserve(kMaxFeedback);
     buildTerrain();
+    buildRamps();
     buildBranches();
   } catch (...) {
     // The destructor does not run for a constructor that throws: release the ODE objects here
@@ -228,6 +230,20 @@ void World::buildTerrain() {
     R[10] = 0;
     dGeomSetRotation(hf, R);
     addStaticGeom(hf, GeomTag::Terrain, -1);
+  }
+}
+
+// Each ramp is its slab (ramp_geometry.hpp), terrain with the ground's contact parameters. Its lower
+// edge lies in the incline's plane at the lower end's height and the slab recedes beneath it, so a foot
+// meets a change of grade there, not an edge.
+void World::buildRamps() {
+  for (const auto& ramp : spec_.ramps) {
+    const RampSlab slab = rampSlab(ramp, rampBase(spec_, ramp));
+    dGeomID box = dCreateBox(env_space_, slab.size.x(), slab.size.y(), slab.size.z());
+    dGeomSetPosition(box, slab.center.x(), slab.center.y(), slab.center.z());
+    setQuat(box, Eigen::Quaterniond(Eigen::AngleAxisd(slab.yaw, Eigen::Vector3d::UnitZ()) *
+                                    Eigen::AngleAxisd(slab.pitch, Eigen::Vector3d::UnitY())));
+    addStaticGeom(box, GeomTag::Terrain, -1);
   }
 }
 

@@ -171,6 +171,7 @@ class World {
   };
 
   void buildTerrain();
+  void buildRamps();
   void buildBranches();
   dGeomID addStaticGeom(dGeomID geom, int kind, int index);
   void createGraspJoint(Grasp& grasp);

@@ -5,6 +5,7 @@
 #include "core/limits.hpp"
 #include "core/utf8.hpp"
 #include "core/yaml_node.hpp"
+#include "world/ramp_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,9 @@ constexpr double kMinCell = 1e-3;         // [m]: rough-ground cell
 constexpr double kMaxRoughSamples = 4e6;  // heightfield samples of one rough area (2000 x 2000)
 constexpr double kMinDirection = 1e-6;    // length of a direction vector before normalising
 constexpr double kMaxDirection = 1e6;
+constexpr double kMinRampRun = 0.01;           // [m]: horizontal length of a ramp
+constexpr double kMaxRampGrade = 0.25 * M_PI;  // [rad]: 45 degrees
+constexpr std::size_t kMaxRamps = 500;         // ramps of one world
 
 std::string format(double value) {
   std::ostringstream out;
@@ -264,6 +268,46 @@ void readWater(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
   }
 }
 
+/// A ramp's ends: a run of at least kMinRampRun, a grade of at most kMaxRampGrade, the lower end not
+/// below the ground, the top face's corners inside the bounds.
+void checkRamp(const YamlNode& item, const WorldSpec& world, const RampSpec& ramp) {
+  const double run = rampRun(ramp);
+  if (!(run >= kMinRampRun && run <= kMaxLength))
+    item.at("to").fail("the ramp's horizontal run from 'from' to 'to' must be in [" + format(kMinRampRun) +
+                       ", " + format(kMaxLength) + "] m, got " + format(run));
+  const double grade = rampGrade(ramp);
+  if (!(grade <= kMaxRampGrade))
+    item.at("to").fail("the ramp's grade atan(rise / run) must be at most 45 degrees, got " +
+                       format(grade * 180.0 / M_PI) + " degrees (rise " +
+                       format(std::abs(ramp.to.z() - ramp.from.z())) + " m over " + format(run) + " m)");
+  const double low = std::min(ramp.from.z(), ramp.to.z());
+  if (world.ground.enabled && low < world.ground.height)
+    item.at(ramp.from.z() <= ramp.to.z() ? "from" : "to")
+        .fail("the ramp's lower end at z = " + format(low) + " m is below the ground height " +
+              format(world.ground.height) + " m");
+  for (const Eigen::Vector3d& corner : rampCorners(ramp))
+    requireInside(world.bounds, Eigen::Vector2d(corner.head<2>()), item, "ramp '" + ramp.name + "' corner");
+}
+
+void readRamps(const YamlNode& root, WorldSpec& world, NameRegistry& names) {
+  const auto items = listOf(root, "ramps");
+  if (items.size() > kMaxRamps)
+    root.at("ramps").fail("has " + std::to_string(items.size()) + " ramps, more than the limit of " +
+                          std::to_string(kMaxRamps));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlNode& item = items[i];
+    item.allowKeys({"name", "from", "to", "width"});
+    RampSpec ramp;
+    ramp.name = readName(item, "ramp", i);
+    names.add(ramp.name, item);
+    ramp.from = point3(item.at("from"));
+    ramp.to = point3(item.at("to"));
+    ramp.width = optional(item, "width", ramp.width, 0.0, kMaxLength, "m", true);
+    checkRamp(item, world, ramp);
+    world.ramps.push_back(ramp);
+  }
+}
+
 /// The direction/length/radius fields shared by branches and ladders.
 void readBranchShape(const YamlNode& item, BranchSpec& branch) {
   if (const auto direction = item.find("direction")) branch.direction = readDirection(*direction);
@@ -431,6 +475,15 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
   return start;
 }
 
+/// The stand start puts the robot's lowest point on the ground or a patch, not on an incline.
+void refuseStandOnRamp(const YamlNode& where, const WorldSpec& world) {
+  if (world.start->mode != StartSpec::Mode::Stand) return;
+  for (const auto& ramp : world.ramps)
+    if (rampSurfaceAt(ramp, rampBase(world, ramp), world.start->position))
+      where.fail("a stand start at " + formatVec(world.start->position) + " is on ramp '" + ramp.name +
+                 "'; start on flat ground or a patch");
+}
+
 /// Counts branches and ladder rungs before any is built, against core::limits().branches.
 void requireBranchBudget(const YamlNode& root) {
   std::uint64_t total = listOf(root, "branches").size();
@@ -450,7 +503,7 @@ void requireBranchBudget(const YamlNode& root) {
 WorldSpec readWorld(const YamlNode& root) {
   if (!root.isMap()) root.fail("a world file must be a map of fields (name, bounds, branches, ...)");
   root.allowKeys({"name", "bounds", "gravity", "timestep", "solver", "quick_iterations", "ground", "patches",
-                  "rough", "walls", "water", "branches", "ladders", "start"});
+                  "rough", "walls", "water", "ramps", "branches", "ladders", "start"});
   WorldSpec world;
   world.source = root.source();
   world.name = root.string("name", world.name);
@@ -486,9 +539,13 @@ WorldSpec readWorld(const YamlNode& root) {
   readRough(root, world, names);
   readWalls(root, world, names);
   readWater(root, world, names);
+  readRamps(root, world, names);
   readBranches(root, world, names);
   readLadders(root, world, names);
-  if (const auto start = root.find("start")) world.start = readStart(*start, world);
+  if (const auto start = root.find("start")) {
+    world.start = readStart(*start, world);
+    refuseStandOnRamp(start->has("position") ? start->at("position") : *start, world);
+  }
   return world;
 }
 

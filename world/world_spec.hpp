@@ -60,6 +60,16 @@ struct WaterSpec {
   double depth = 1.0;  ///< [m] below the ground to the bed
 };
 
+/// A ramp: a flat incline of `width` [m] whose top face runs straight from `from` to `to` (points in W,
+/// [m]; the centre line of the top face). Its grade is atan(|to.z - from.z| / horizontal run). Built as a
+/// solid slab (world/ramp_geometry.hpp) with the ground's contact parameters.
+struct RampSpec {
+  std::string name;
+  Eigen::Vector3d from{0.0, 0.0, 0.0};
+  Eigen::Vector3d to{1.0, 0.0, 0.0};
+  double width = 1.0;  ///< [m], across the run
+};
+
 /// A branch: a solid cylinder the grippers can hook onto.
 struct BranchSpec {
   std::string name;
@@ -117,6 +127,7 @@ struct WorldSpec {
   std::vector<RoughSpec> rough;
   std::vector<WallSpec> walls;
   std::vector<WaterSpec> water;
+  std::vector<RampSpec> ramps;
   std::vector<BranchSpec> branches;
   std::optional<StartSpec> start;
 

@@ -34,11 +34,13 @@ export function buildWorld(data) {
     mesh.name = w.name;
     group.add(mesh);
   }
+  const boxColours = { wall: 0x9e9ea8, ramp: 0xb39e75 };
   for (const b of scene.boxes) {
-    const colour = b.kind === 'wall' ? 0x9e9ea8 : 0xc7b899;
+    const colour = boxColours[b.kind] ?? 0xc7b899;
     const mesh = new THREE.Mesh(new THREE.BoxGeometry(...b.size), new THREE.MeshStandardMaterial({ color: colour }));
     mesh.position.copy(vec3(b.center));
-    mesh.rotation.z = b.yaw;
+    // Rz(yaw) * Ry(pitch): a ramp's slab is tilted about its own y axis after the yaw.
+    mesh.rotation.set(0, b.pitch ?? 0, b.yaw, 'ZYX');
     mesh.name = b.name;
     group.add(mesh);
   }

@@ -74,10 +74,33 @@ Eigen::Isometry3d isometry(const world::Pose& pose) {
 }
 
 // The picture's data box: the robot over the whole episode, nearby branches and the ground.
+Eigen::Isometry3d boxPose(const world::RecordedBox& b) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translate(b.center);
+  X.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
+  X.rotate(Eigen::AngleAxisd(b.pitch, Eigen::Vector3d::UnitY()));
+  return X;
+}
+
 struct Layout {
   Projection projection;
   AxesSpec axes;
   double left = kLeft, top = kTop, width = 0, height = 0;
+
+  // A ramp within 1 m of the robot's extent is shown whole (its slab's top corners), so that a walk
+  // on it shows where it starts and ends.
+  void includeRamp(const world::RecordedBox& b, const Range& u0, std::vector<double>& us,
+                   std::vector<double>& vs) const {
+    const Eigen::Isometry3d X = boxPose(b);
+    std::vector<Eigen::Vector2d> top;
+    for (double sx : {-0.5, 0.5})
+      for (double sy : {-0.5, 0.5})
+        top.push_back(projection.uv(X * Eigen::Vector3d(sx * b.size.x(), sy * b.size.y(), 0.5 * b.size.z())));
+    double lo = top[0].x(), hi = top[0].x();
+    for (const auto& q : top) lo = std::min(lo, q.x()), hi = std::max(hi, q.x());
+    if (hi < u0.min - 1.0 || lo > u0.max + 1.0) return;
+    for (const auto& q : top) us.push_back(q.x()), vs.push_back(q.y());
+  }
 
   Layout(const Recording& r, const StrobeOptions& o) : projection{o.view} {
     width = o.width - kLeft - kRight;
@@ -99,6 +122,8 @@ struct Layout {
       if (q.x() > u0.min - 1.0 && q.x() < u0.max + 1.0 && q.y() > v0.min - 1.0 && q.y() < v0.max + 1.0)
         us.push_back(q.x()), vs.push_back(q.y() + 3 * b.radius);
     }
+    for (const auto& b : r.scene.boxes)
+      if (b.kind == world::RecordedBox::Kind::Ramp) includeRamp(b, u0, us, vs);
     if (r.scene.ground_enabled) vs.push_back(r.scene.ground_height - 0.15);
     axes.x = extent(us, 0.08);
     axes.y = extent(vs, 0.06);
@@ -139,10 +164,7 @@ void fillPolygon(cairo_t* cr, const Axes& axes, const std::vector<Eigen::Vector2
 // A box's silhouette. A ramp's slab reaches below the ground, so it is drawn above the ground only.
 void drawBox(cairo_t* cr, const Axes& axes, const world::RecordedScene& s, const Projection& proj,
              const world::RecordedBox& b) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translate(b.center);
-  X.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
-  X.rotate(Eigen::AngleAxisd(b.pitch, Eigen::Vector3d::UnitY()));
+  const Eigen::Isometry3d X = boxPose(b);
   std::vector<Eigen::Vector2d> uv;
   for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X)) uv.push_back(proj.uv(p));
   const bool wall = b.kind == world::RecordedBox::Kind::Wall;

@@ -633,6 +633,18 @@ RecordedScene sceneFromWorld(const WorldSpec& spec) {
   RecordedScene scene;
   scene.ground_enabled = spec.ground.enabled;
   scene.ground_height = spec.ground.height;
+  // Ramps first: a patch drawn after them hides the part of a slab that reaches into it.
+  for (const auto& ramp : spec.ramps) {
+    const RampSlab slab = rampSlab(ramp, rampBase(spec, ramp));
+    RecordedBox box;
+    box.name = ramp.name;
+    box.kind = RecordedBox::Kind::Ramp;
+    box.center = slab.center;
+    box.size = slab.size;
+    box.yaw = slab.yaw;
+    box.pitch = slab.pitch;
+    scene.boxes.push_back(box);
+  }
   for (const auto& p : spec.patches) {
     RecordedBox box;
     box.name = p.name;
@@ -654,17 +666,6 @@ RecordedScene sceneFromWorld(const WorldSpec& spec) {
     box.center = {c.x(), c.y(), spec.ground.height + 0.5 * w.height};
     box.size = {std::max(d.norm(), 1e-3), w.thickness, w.height};
     box.yaw = std::atan2(d.y(), d.x());
-    scene.boxes.push_back(box);
-  }
-  for (const auto& ramp : spec.ramps) {
-    const RampSlab slab = rampSlab(ramp, rampBase(spec, ramp));
-    RecordedBox box;
-    box.name = ramp.name;
-    box.kind = RecordedBox::Kind::Ramp;
-    box.center = slab.center;
-    box.size = slab.size;
-    box.yaw = slab.yaw;
-    box.pitch = slab.pitch;
     scene.boxes.push_back(box);
   }
   for (const auto& w : spec.water) {

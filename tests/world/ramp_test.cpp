@@ -142,6 +142,13 @@ TEST(Ramp, BoxStaysWithFrictionAndSlidesOnIce) {
   EXPECT_GT(slideInOneSecond(0.05), 0.3);
 }
 
+TEST(Ramp, FrictionThresholdIsTheTangentOfTheGrade) {
+  // tan(10 deg) = 0.176: just above it the box holds, for every friction of the test range; just below
+  // it slides at g (sin - mu cos) = 0.25 m/s^2 (mu 0.15), about 0.18 m in the measured second.
+  for (double mu : {0.2, 0.6, 1.2}) EXPECT_LT(slideInOneSecond(mu), 0.002) << mu;
+  EXPECT_GT(slideInOneSecond(0.15), 0.1);
+}
+
 TEST(Ramp, DroppedBoxLandsOnTheIncline) {
   // A descending, diagonal ramp: its geometry goes through yaw and the swap of its ends.
   const WorldSpec spec =

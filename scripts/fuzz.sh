@@ -1,11 +1,25 @@
 #!/usr/bin/env bash
-# Fuzz smoke job: builds the libFuzzer harnesses (fuzz/*_fuzzer.cpp, clang with ASan + UBSan) into
-# build-fuzz/ and runs each for SECONDS (default 20) on a scratch copy of its seed corpus
-# (fuzz/corpus/NAME/). A crash, leak, timeout or out-of-memory fails the job and leaves the input in
-# build-fuzz/findings/; add it to tests/data/bad/ with a MANIFEST line once fixed.
+# Fuzzing the input readers: builds the libFuzzer harnesses (fuzz/*_fuzzer.cpp, clang with ASan +
+# UBSan) into build-fuzz/ and runs them.
+#   bash scripts/fuzz.sh                  CI gate: every input of each harness's corpus
+#                                         (fuzz/corpus/NAME/: seeds and every earlier finding)
+#                                         once; deterministic, a crash, leak or timeout fails.
+#   bash scripts/fuzz.sh --explore [S]    a search for new findings, S seconds per harness (60).
+#                                         Its mutations follow the coverage of each run, which
+#                                         differs between machines, so it is not a merge gate;
+#                                         a finding is left in build-fuzz/findings/: fix it and
+#                                         add it to fuzz/corpus/NAME/ (and to tests/data/bad/).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${1:-20}"
+mode="ci"
+seconds=60
+if [ "${1:-}" = "--explore" ]; then
+  mode="explore"
+  seconds="${2:-60}"
+elif [ -n "${1:-}" ]; then
+  echo "usage: scripts/fuzz.sh [--explore [SECONDS]]" >&2
+  exit 2
+fi
 jobs="${MLOCO_JOBS:-$(nproc)}"
 build="$root/build-fuzz"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMLOCO_FUZZ=ON >/dev/null
@@ -17,10 +31,17 @@ for name in urdf world recording; do
   work="$build/corpus/$name"
   rm -rf "$work" && mkdir -p "$work"
   cp "$root/fuzz/corpus/$name/"* "$work/"
-  echo "fuzzing $name for $seconds s"
-  "$build/bin/mloco_${name}_fuzzer" "$work" -seed=1 -max_total_time="$seconds" -max_len=65536 -timeout=10 \
-    -rss_limit_mb=2048 -artifact_prefix="$build/findings/${name}-" -print_final_stats=1 \
-    >"$build/${name}.log" 2>&1 || { status=1; tail -40 "$build/${name}.log"; }
-  grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "$build/${name}.log" | tail -2 || true
+  common=(-max_len=65536 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$build/findings/${name}-"
+          -print_final_stats=1)
+  if [ "$mode" = "ci" ]; then
+    echo "fuzz corpus of $name: $(ls "$work" | wc -l) inputs"
+    "$build/bin/mloco_${name}_fuzzer" "${common[@]}" -runs=0 "$work" >"$build/${name}.log" 2>&1 ||
+      { status=1; tail -60 "$build/${name}.log"; }
+  else
+    echo "fuzzing $name for $seconds s"
+    "$build/bin/mloco_${name}_fuzzer" "${common[@]}" -max_total_time="$seconds" "$work" \
+      >"$build/${name}.log" 2>&1 || { status=1; tail -60 "$build/${name}.log"; }
+  fi
+  grep -E "^stat::number_of_executed_units|^#[0-9]+.*(DONE|INITED)" "$build/${name}.log" | tail -2 || true
 done
 exit "$status"

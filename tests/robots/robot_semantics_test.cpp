@@ -78,6 +78,14 @@ TEST(RobotSemantics, BadFilesNameTheFieldAndTheReason) {
       {"tracker: {markers: [{name: m, link: head}], cog: [{fraction: 1, segments: [[m, x]]}]}",
        "tracker.cog[0].segments[0][1]", "no tracker marker"},
       {"limbz: {}", "limbz", "did you mean 'limbs'"},
+      {"motors: [{joints: [l_elbow_joint], reflected_inertia: -0.1}]", "motors[0].reflected_inertia",
+       "[0, 100]"},
+      {"motors: [{joints: [l_elbow_joint], reflected_inertia: .inf}]", "motors[0].reflected_inertia",
+       "finite"},
+      {"motors: [{joints: [no_such_joint], reflected_inertia: 0.1}]", "motors[0].joints[0]", "no joint"},
+      {"motors: [{joints: [l_elbow_joint, l_elbow_joint], reflected_inertia: 0.1}]", "motors[0].joints[1]",
+       "given twice"},
+      {"motors: [{joints: [l_elbow_joint], inertia: 0.1}]", "motors[0].inertia", "unknown"},
   };
   for (const auto& c : cases) {
     const core::InputError e = parseError(c.yaml);

@@ -190,6 +190,11 @@ void OdeRobot::addGrippers() {
     const int g = world_.addGripper(model_.links()[hook.link].name, world_bodies_[body], grip_B);
     if (hook.finger_link >= 0 && model_.bodyOfLink(hook.finger_link) != body)
       world_.addGripperBody(g, world_bodies_[model_.bodyOfLink(hook.finger_link)]);
+    world::HookGeometry geometry = model_.semantics().hookGeometry(model_, hook.side);
+    if (geometry.valid) {
+      geometry.R_BG = model_.linkInBody(hook.link).rotation();
+      world_.setGripperHook(g, geometry);
+    }
     grippers_[sideIndex(hook.side)] = g;
   }
 }

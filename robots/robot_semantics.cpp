@@ -265,23 +265,44 @@ void RobotModel::setSemantics(RobotSemantics semantics) {
   semantics_ = std::make_shared<const RobotSemantics>(std::move(semantics));
 }
 
-double RobotSemantics::graspableRadius(const RobotModel& model, Side side) const {
-  const EndEffector* hook = find(EndEffectorKind::Hook, side);
-  if (!hook) return 0.0;
+world::HookGeometry RobotSemantics::hookGeometry(const RobotModel& model, Side side) const {
+  world::HookGeometry hook;
+  const EndEffector* e = find(EndEffectorKind::Hook, side);
+  if (!e) return hook;
   const auto poses = model.linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.dof()));
-  const Eigen::Isometry3d X_GW = poses[hook->link].inverse();
-  std::vector<int> links = hook->contact_links;
-  if (hook->finger_link >= 0) links.push_back(hook->finger_link);
-  double behind = -std::numeric_limits<double>::infinity(), ahead = std::numeric_limits<double>::infinity();
+  const Eigen::Isometry3d X_GW = poses[e->link].inverse();
+  std::vector<int> links = e->contact_links;
+  if (e->finger_link >= 0) links.push_back(e->finger_link);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double behind = -inf, ahead = inf, floor = -inf, behind_top = inf, ahead_top = inf;
   for (int l : links)
     for (const Shape& shape : model.links()[l].collisions) {
       const Eigen::AlignedBox3d b = shapeBounds(shape, X_GW * poses[l] * shape.pose);
-      if (b.min().y() > 0.0 || b.max().y() < 0.0 || b.min().z() > 0.0 || b.max().z() < 0.0) continue;
-      if (b.max().x() <= 0.0) behind = std::max(behind, b.max().x());
-      if (b.min().x() >= 0.0) ahead = std::min(ahead, b.min().x());
+      if (b.min().y() > 0.0 || b.max().y() < 0.0) continue;
+      const bool spans_z = b.min().z() <= 0.0 && b.max().z() >= 0.0;
+      if (spans_z && b.max().x() <= 0.0 && b.max().x() > behind) {
+        behind = b.max().x();
+        behind_top = b.max().z();
+      }
+      if (spans_z && b.min().x() >= 0.0 && b.min().x() < ahead) {
+        ahead = b.min().x();
+        ahead_top = b.max().z();
+      }
+      if (b.min().x() <= 0.0 && b.max().x() >= 0.0 && b.max().z() <= 0.0)
+        floor = std::max(floor, b.max().z());
     }
-  if (!std::isfinite(behind) || !std::isfinite(ahead)) return 0.0;
-  return 0.5 * (ahead - behind);
+  if (!std::isfinite(behind) || !std::isfinite(ahead)) return hook;
+  hook.valid = true;
+  hook.behind = behind;
+  hook.ahead = ahead;
+  hook.floor = std::isfinite(floor) ? floor : -inf;
+  hook.mouth = std::min(behind_top, ahead_top);
+  return hook;
+}
+
+double RobotSemantics::graspableRadius(const RobotModel& model, Side side) const {
+  const world::HookGeometry hook = hookGeometry(model, side);
+  return hook.valid ? 0.5 * (hook.ahead - hook.behind) : 0.0;
 }
 
 std::string semanticsPathFor(const std::string& urdf_path) {

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "world/hook_geometry.hpp"
 #include "world/world_spec.hpp"
 
 namespace mloco::robots {
@@ -135,6 +136,12 @@ class RobotSemantics {
   /// and in front of it (the open finger), among the shapes that span the grip point in y and z.
   /// 0 when the side has no hook or the hook has no shape on one side of the grip point.
   double graspableRadius(const RobotModel& model, Side side) const;
+  /// The hook of `side` as the world's grasp test sees it (world::HookGeometry, in the grip frame
+  /// at q = 0): the palm's face behind the grip point and the open finger's in front of it along x
+  /// (among the hand's shapes that span the grip point in y and z), the floor below it along z
+  /// (the highest top of the shapes that span it in x), and the mouth (the lower top of the two
+  /// walls). Not valid when the side has no hook or a wall is missing.
+  world::HookGeometry hookGeometry(const RobotModel& model, Side side) const;
 
  private:
   static RobotSemantics read(const core::YamlNode& root, const RobotModel& model);

@@ -17,9 +17,12 @@ namespace {
 constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
 constexpr double kBranchFriction = 0.9;
-constexpr double kSelfFriction = 0.5;       // link against link (painted aluminium / plastic covers)
-constexpr double kLandThickness = 0.5;      // [m] of the land boxes around water
-constexpr double kReleaseClearance = 0.08;  // [m] from a released branch's surface to its grip point
+constexpr double kSelfFriction = 0.5;
+constexpr double kHookTolerance = 0.003;  // [m] contacts are soft: a branch may press this far into a wall
+const double kHookMaxAxisCos = std::cos(30.0 * 3.14159265358979323846 /
+                                        180.0);  // link against link (painted aluminium / plastic covers)
+constexpr double kLandThickness = 0.5;           // [m] of the land boxes around water
+constexpr double kReleaseClearance = 0.08;       // [m] from a released branch's surface to its grip point
 
 Eigen::Vector3d toEigen(const dReal* v) {
   return {v[0], v[1], v[2]};
@@ -311,9 +314,27 @@ int World::heldBranch(int gripper) const {
   return grasp < 0 ? -1 : grasps_[grasp]->state.branch;
 }
 
+bool World::encloses(const Gripper& g, int b) const {
+  const BranchSpec& branch = spec_.branches.at(b);
+  const Eigen::Matrix3d R_WG = readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG;
+  const Eigen::Vector3d p = gripPoint(static_cast<int>(&g - grippers_.data()));
+  const Eigen::Vector3d c_G = R_WG.transpose() * (closestOnAxis(branch, p) - p);
+  const Eigen::Vector3d d_G = R_WG.transpose() * branch.direction.normalized();
+  const double r = branch.radius;
+  if (std::abs(d_G.y()) < kHookMaxAxisCos) return false;
+  return c_G.x() >= g.hook.behind + r - kHookTolerance && c_G.x() <= g.hook.ahead - r + kHookTolerance &&
+         c_G.z() >= g.hook.floor + r - kHookTolerance && c_G.z() <= g.hook.mouth - r;
+}
+
 bool World::tryGrasp(int gripper) {
   auto& g = grippers_.at(gripper);
   if (g.grasp >= 0) return true;
+  if (g.hook.valid) {
+    // A hook holds a branch whose cross-section has come inside it, where the hand is now.
+    for (int b = 0; b < static_cast<int>(spec_.branches.size()); ++b)
+      if (encloses(g, b)) return formGrasp(gripper, b);
+    return false;
+  }
   int best = -1;
   double best_distance = std::numeric_limits<double>::infinity();
   for (int b = 0; b < static_cast<int>(spec_.branches.size()); ++b) {
@@ -324,6 +345,11 @@ bool World::tryGrasp(int gripper) {
     }
   }
   if (best < 0 || best_distance > g.capture_distance) return false;
+  return formGrasp(gripper, best);
+}
+
+bool World::formGrasp(int gripper, int best) {
+  auto& g = grippers_.at(gripper);
   auto grasp = std::make_unique<Grasp>();
   grasp->state.gripper = gripper;
   grasp->state.branch = best;

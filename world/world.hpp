@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "world/hook_geometry.hpp"
 #include "world/world_spec.hpp"
 
 namespace mloco::world {
@@ -121,6 +122,10 @@ class World {
   /// hold a branch whose surface is within `capture_distance` [m] of the grip point.
   int addGripper(const std::string& name, int body, const Eigen::Vector3d& grip_point_B,
                  double capture_distance = 0.03);
+  /// Gives the gripper a hook: from now on it holds a branch only when the branch's cross-section
+  /// is inside `hook` (HookGeometry; G has the axes of the body frame), at the pose the hand has
+  /// reached, instead of within the capture distance.
+  void setGripperHook(int gripper, const HookGeometry& hook) { grippers_.at(gripper).hook = hook; }
   /// Another body of the same hand (a finger): it shares the hook's contact rules with the branch.
   void addGripperBody(int gripper, int body) { grippers_.at(gripper).fingers.push_back(body); }
   int gripperCount() const { return static_cast<int>(grippers_.size()); }
@@ -177,6 +182,7 @@ class World {
     /// slides off, so contacts with that branch stay off until the grip point is clear of it.
     int releasing = -1;
     std::vector<int> fingers;  ///< other bodies of the hand
+    HookGeometry hook;         ///< the enclosure test, when valid
     bool owns(int b) const {
       return b == body || std::find(fingers.begin(), fingers.end(), b) != fingers.end();
     }
@@ -193,6 +199,9 @@ class World {
   dGeomID addStaticGeom(dGeomID geom, int kind, int index);
   void createGraspJoint(Grasp& grasp);
   bool tryGrasp(int gripper);
+  /// Whether branch `b` lies inside the hook of gripper `g` now.
+  bool encloses(const Gripper& g, int b) const;
+  bool formGrasp(int gripper, int branch);
   void releaseGrasp(int gripper);
   static void nearCallback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID o1, dGeomID o2);

@@ -1,0 +1,21 @@
+#pragma once
+// What the world needs to know of a hook to decide a grasp (robots::RobotSemantics::hookGeometry
+// computes it from a hand's collision shapes).
+
+#include <Eigen/Core>
+
+namespace mloco::world {
+
+/// A hook's enclosure in its grip frame G (origin at the grip point; x from the palm towards the
+/// finger, z from the floor towards the mouth, y along the hook) [m]. A branch is held only when
+/// its cross-section lies inside: between palm and finger, above the floor, below the mouth, its
+/// axis within 30 deg of y.
+struct HookGeometry {
+  bool valid = false;
+  double behind = 0.0, ahead = 0.0;                    ///< x of the palm's and the finger's faces
+  double floor = 0.0;                                  ///< z of the floor (-inf: none)
+  double mouth = 0.0;                                  ///< z of the mouth (the lower wall's top)
+  Eigen::Matrix3d R_BG = Eigen::Matrix3d::Identity();  ///< G's axes in the hand body's frame
+};
+
+}  // namespace mloco::world

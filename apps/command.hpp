@@ -21,5 +21,6 @@ void addSimCommand(CLI::App& app, CommandList& commands);
 void addReplayCommand(CLI::App& app, CommandList& commands);
 void addPlanCommand(CLI::App& app, CommandList& commands);
 void addBrachiateCommand(CLI::App& app, CommandList& commands);
+void addWalkCommand(CLI::App& app, CommandList& commands);
 
 }  // namespace mloco::apps

@@ -4,6 +4,7 @@
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_controller.hpp"
 #include "locomotion/hold/hold_posture.hpp"
+#include "locomotion/quadruped/quadruped_controller.hpp"
 
 namespace mloco::locomotion {
 
@@ -77,6 +78,7 @@ ModeRegistry ModeRegistry::builtIn() {
   ModeRegistry r;
   r.add("hold", false, makeHold);
   r.add("brachiation", true, makeBrachiation);
+  r.add("quadruped", true, [](const ModeGoal& g) { return std::make_unique<quadruped::QuadrupedController>(g); });
   return r;
 }
 

@@ -1,6 +1,8 @@
 #include "robots/robot_simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/errors.hpp"
 
@@ -24,6 +26,60 @@ double groundHeightAt(const world::WorldSpec& w, const Eigen::Vector2d& p) {
   return h;
 }
 
+/// The lowest point [m] of the collision shapes of `links` (boxes and cylinders by their corners).
+double lowestPoint(const RobotModel& model, const std::vector<Eigen::Isometry3d>& poses,
+                   const std::vector<int>& links) {
+  double low = std::numeric_limits<double>::infinity();
+  for (int l : links)
+    for (const Shape& shape : model.links()[l].collisions) {
+      const Eigen::Isometry3d X = poses[l] * shape.pose;
+      if (shape.kind == Shape::Sphere) {
+        low = std::min(low, X.translation().z() - shape.size.x());
+        continue;
+      }
+      const Eigen::Vector3d half = shape.kind == Shape::Box
+                                       ? Eigen::Vector3d(0.5 * shape.size)
+                                       : Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
+                                     (c & 4 ? 1 : -1) * half.z());
+        low = std::min(low, (X * corner).z());
+      }
+    }
+  return low;
+}
+
+std::vector<int> contactLinksOf(const RobotSemantics& sem, EndEffectorKind kind) {
+  std::vector<int> links;
+  for (const EndEffector& e : sem.endEffectors())
+    if (e.kind == kind) links.insert(links.end(), e.contact_links.begin(), e.contact_links.end());
+  return links;
+}
+
+/// The root pitch [rad] about the (yawed) y axis that levels the knuckle pads with the soles in
+/// posture q (the hands with every link their knuckle or hook senses): bisection on the height
+/// difference (0 when the robot has not both).
+double levellingPitch(const RobotModel& model, const Eigen::Isometry3d& X_yaw, const Eigen::VectorXd& q) {
+  std::vector<int> hands = contactLinksOf(model.semantics(), EndEffectorKind::Knuckle);
+  const std::vector<int> hooks = contactLinksOf(model.semantics(), EndEffectorKind::Hook);
+  if (!hands.empty()) hands.insert(hands.end(), hooks.begin(), hooks.end());  // a closed finger may hang lower
+  const std::vector<int> feet = contactLinksOf(model.semantics(), EndEffectorKind::Sole);
+  if (hands.empty() || feet.empty()) return 0.0;
+  auto difference = [&](double pitch) {
+    Eigen::Isometry3d X = X_yaw;
+    X.linear() = X_yaw.linear() * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const auto poses = model.linkPoses(X, q);
+    return lowestPoint(model, poses, hands) - lowestPoint(model, poses, feet);
+  };
+  double lo = -1.5, hi = 1.5;  // hands rise as the root pitches back (negative pitch)
+  if (difference(lo) * difference(hi) > 0.0) return 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (difference(mid) * difference(lo) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const world::StartSpec& start) {
@@ -33,6 +89,15 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const
   if (start.mode == world::StartSpec::Mode::Stand) {
     if (sem.posture("stand")) pose.q = sem.apply("stand", pose.q);
     pose.X_WRoot.linear() = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    if (!start.posture.empty()) {
+      if (!sem.posture(start.posture))
+        throw core::InputError(w.source, "start.posture",
+                               "the robot has no posture named '" + start.posture + "'");
+      pose.q = sem.apply(start.posture, pose.q);
+      const double pitch = levellingPitch(model, pose.X_WRoot, pose.q);
+      pose.X_WRoot.linear() =
+          pose.X_WRoot.linear() * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    }
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);
     const double lowest = model.collisionBounds(links).min().z();
     const double ground = groundHeightAt(w, start.position);

@@ -84,6 +84,9 @@ struct StartSpec {
   // Stand: base position in the ground plane [m] and yaw [rad].
   Eigen::Vector2d position{0.0, 0.0};
   double yaw = 0.0;
+  // Stand: a named posture of the robot's semantics to start in ("" = `stand`). The root is
+  // pitched so that its knuckle pads and soles (those on the ground in that posture) are level.
+  std::string posture;
 
   static StartSpec hang(const std::string& branch_name, std::vector<Hand> holding_hands) {
     StartSpec s;

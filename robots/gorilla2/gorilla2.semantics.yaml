@@ -39,6 +39,15 @@ postures:
   stand: {}
   hang_left: {l_shoulder_pitch_joint: -3.141592653589793}
   hang_right: {r_shoulder_pitch_joint: -3.141592653589793}
+  # The quadruped's knuckle stance, as locomotion/quadruped/knuckle_stance.hpp computes it from the
+  # limb lengths (tests/locomotion/quadruped_test.cpp checks the two agree); the start of `mloco walk`.
+  knuckle_stance: {l_hip_roll_joint: 0.1175, l_hip_pitch_joint: -0.9985, l_knee_joint: 1.0488,
+                   l_ankle_pitch_joint: -0.4813, l_ankle_roll_joint: -0.1175, l_shoulder_yaw_joint: 0.0,
+                   l_shoulder_pitch_joint: -0.4790, l_shoulder_roll_joint: 0.0545, l_elbow_joint: 0.0600,
+                   l_gripper_joint: 1.2000, r_hip_roll_joint: -0.1175, r_hip_pitch_joint: -0.9985,
+                   r_knee_joint: 1.0488, r_ankle_pitch_joint: -0.4813, r_ankle_roll_joint: 0.1175,
+                   r_shoulder_yaw_joint: 0.0, r_shoulder_pitch_joint: -0.4790, r_shoulder_roll_joint: -0.0545,
+                   r_elbow_joint: 0.0600, r_gripper_joint: 1.2000}
 
 # The tracker (paper Fig. 13): a marker at each link's origin, in this order; `role` (hand, elbow,
 # shoulder, neck, pelvis, ankle) and `side` say what a measurement uses it for.

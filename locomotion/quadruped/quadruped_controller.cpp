@@ -1,0 +1,228 @@
+#include "locomotion/quadruped/quadruped_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "core/check.hpp"
+#include "core/errors.hpp"
+
+namespace mloco::locomotion::quadruped {
+namespace {
+
+const char* kPhase[2] = {"pair_a", "pair_b"};
+/// Per phase: the swinging pair and the standing pair (limb indices).
+constexpr std::array<std::array<int, 2>, 2> kSwing{{{LeftFore, RightHind}, {RightFore, LeftHind}}};
+const char* kLift[2] = {"a_lift", "b_lift"};
+const char* kStride[2] = {"a_stride", "b_stride"};
+const char* kStance[2] = {"a_stance", "b_stance"};
+
+int strideActuator(int limb) { return 2 * limb; }
+int liftActuator(int limb) { return 2 * limb + 1; }
+
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+double approach(double value, double target, double step) {
+  return value + std::clamp(target - value, -step, step);
+}
+
+}  // namespace
+
+QuadrupedController::QuadrupedController(const ModeGoal& goal, QuadrupedParams params,
+                                         Eigen::VectorXd coefficients)
+    : ModeController("quadruped"), goal_(goal), params_(params), coefficients_(std::move(coefficients)) {
+  speed_ = goal.speed > 0.0 ? goal.speed : params_.gait.speed;
+  if (!(speed_ <= params_.gait.max_speed))
+    throw core::InputError("", "speed", "the quadruped walks at most " + std::to_string(params_.gait.max_speed) +
+                                            " m/s");
+  if (coefficients_.size() != kCoefficients || !coefficients_.allFinite())
+    throw core::InputError("", "coefficients", "the quadruped gait has 3 finite coefficients");
+}
+
+Stance QuadrupedController::defaultStance(const robots::RobotModel& model) {
+  return QuadrupedKinematics(model).stance(QuadrupedParams::defaults().stance);
+}
+
+void QuadrupedController::onConfigure(const ModeContext& context) {
+  kin_ = std::make_unique<QuadrupedKinematics>(*context.model);
+  stance_ = kin_->stance(params_.stance);
+  fall_ = std::make_unique<walking::FallDetector>(*context.model);
+  buildGait();
+  if (std::getenv("MLOCO_QDEBUG"))
+    std::fprintf(stderr, "stance pitch %.3f height %.3f com (%.3f %.3f) hand (%.3f %.3f) foot (%.3f %.3f)\n", stance_.pitch, stance_.base_height, stance_.com.x(), stance_.com.y(), stance_.contact[0].x(), stance_.contact[0].y(), stance_.contact[2].x(), stance_.contact[2].y());
+}
+
+void QuadrupedController::buildGait() {
+  const GaitParams& g = params_.gait;
+  const double d = 0.5 * g.period, t_stance = g.duty * g.period, t_swing = g.period - t_stance;
+  const double slope = -2.0 / t_stance;
+  const double s_other = 1.0 + slope * (d - t_swing);  // the standing pair's stride at a phase start
+  Eigen::VectorXd initial = Eigen::VectorXd::Zero(2 * kLimbs);
+  for (int l : kSwing[0]) initial[strideActuator(l)] = -1.0;
+  for (int l : kSwing[1]) initial[strideActuator(l)] = s_other;
+  gait_ = std::make_unique<core::HierarchicalController>(initial);
+  const auto stride = core::CubicSpline::clamped({0.0, 0.5 * t_swing, t_swing, d}, {-1.0, 0.0, 1.0, s_other},
+                                                 slope, slope, "quadruped stride");
+  const auto lift = core::CubicSpline::clamped({0.0, 0.5 * d, d}, {0.0, g.step_height, 0.0}, 0.0, 0.0,
+                                               "quadruped lift");
+  const auto stance = core::CubicSpline::natural({0.0, d}, {s_other, -1.0}, "quadruped stance");
+  const double tau = coefficients_[2];
+  for (int p = 0; p < 2; ++p) {
+    core::BehaviourCoordinator& c = gait_->addCoordinator(kPhase[p], d);
+    auto lift_b = std::make_unique<core::BehaviourController>(kLift[p]);
+    auto stride_b = std::make_unique<core::BehaviourController>(kStride[p]);
+    auto stance_b = std::make_unique<core::BehaviourController>(kStance[1 - p]);
+    for (int l : kSwing[p]) {
+      lift_b->addPrimitive(liftActuator(l), lift);
+      stride_b->addPrimitive(strideActuator(l), stride);
+    }
+    for (int l : kSwing[1 - p]) stance_b->addPrimitive(strideActuator(l), stance);
+    c.drive(std::move(lift_b));
+    c.drive(std::move(stride_b));
+    c.drive(std::move(stance_b));
+    c.setActivation(kLift[p], coefficients_[0]);
+    c.setActivation(kStride[p], coefficients_[1]);
+    const double shift = (tau - 1.0) * t_swing;
+    c.setTiming(kLift[p], core::TimingShift::absolute(shift, t_swing - d + shift));
+  }
+}
+
+Precondition QuadrupedController::onCanActivate(const RobotState& state) const {
+  if (auto fall = fall_->checkTilt(state)) return Precondition::no(fall->cause);
+  return Precondition::yes();
+}
+
+void QuadrupedController::onActivate(const RobotState& state, const Handover& handover) {
+  from_ = handover;
+  gait_start_ = state.t + params_.gait.ramp_time;
+  phase_start_ = gait_start_;
+  phase_ = 0;
+  gait_->startCoordinator(kPhase[0], gait_start_);
+  v_ = w_ = 0.0;
+  has_prev_ = false;
+  filter_started_ = false;
+  origin_ = state.com.head<2>();
+  arrived_ = done_ = false;
+  q_gait_ = stance_.q;
+}
+
+void QuadrupedController::schedule(double t) {
+  const double d = 0.5 * params_.gait.period;
+  while (t >= phase_start_ + d) {
+    phase_start_ += d;
+    phase_ ^= 1;
+    gait_->startCoordinator(kPhase[phase_], phase_start_);
+  }
+}
+
+void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
+  const SteeringParams& p = params_.steering;
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Vector2d pos = state.com.head<2>();
+  double error = 0.0, remaining = std::numeric_limits<double>::infinity();
+  if (goal_.has_target) {
+    const Eigen::Vector2d e = goal_.target - pos;
+    remaining = e.norm();
+    if (remaining < p.goal_tolerance) arrived_ = true;
+    error = wrap(std::atan2(e.y(), e.x()) - yaw);
+  } else {
+    const Eigen::Vector2d dir(std::cos(goal_.heading), std::sin(goal_.heading));
+    const Eigen::Vector2d rel = pos - origin_;
+    const double cross = rel.dot(Eigen::Vector2d(-dir.y(), dir.x()));
+    if (goal_.distance > 0.0) {
+      remaining = goal_.distance - rel.dot(dir);
+      if (remaining <= 0.0) arrived_ = true;
+    }
+    error = wrap(goal_.heading - std::atan(p.cross_track_gain * cross) - yaw);
+  }
+  v = w = 0.0;
+  if (!arrived_) {
+    if (std::abs(error) < p.walk_heading_error)
+      v = speed_ * std::cos(error) * std::clamp(remaining / p.slow_radius, 0.3, 1.0);
+    w = std::clamp(p.heading_gain * error, -params_.gait.turn_rate, params_.gait.turn_rate);
+    return;
+  }
+  bool turned = true;
+  if (std::isfinite(goal_.final_heading)) {
+    const double e = wrap(goal_.final_heading - yaw);
+    turned = std::abs(e) < p.heading_tolerance;
+    if (!turned) w = std::clamp(p.heading_gain * e, -params_.gait.turn_rate, params_.gait.turn_rate);
+  }
+  if (turned && std::abs(v_) < 1e-3 && std::abs(w_) < 1e-3) done_ = true;
+}
+
+void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q) {
+  const BalanceParams& b = params_.balance;
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double a = filter_started_ ? dt / (b.attitude_filter + dt) : 1.0;
+  filter_started_ = true;
+  roll_ += a * (roll - roll_);
+  pitch_ += a * (pitch - pitch_);
+  const double t_stance = params_.gait.duty * params_.gait.period;
+  const Eigen::Matrix3d R_des_T =
+      Eigen::AngleAxisd(stance_.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
+  const Eigen::VectorXd& act = gait_->desiredPositions();
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector3d& p0 = stance_.contact[l];
+    const Eigen::Vector2d half_stride = 0.5 * t_stance * Eigen::Vector2d(v_ - w_ * p0.y(), w_ * p0.x());
+    Eigen::Vector3d target = p0;
+    target.head<2>() += act[strideActuator(l)] * half_stride;
+    target.z() += act[liftActuator(l)];
+    const double level = b.attitude_gain * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
+    target.z() += std::clamp(level, -0.05, 0.05);
+    kin_->solve(l, R_des_T * target, stance_.pitch, q);
+  }
+}
+
+ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& out) {
+  const RobotState& state = *in.state;
+  if (auto fall = fall_->checkTilt(state)) return ModeResult::failed(FailureReason::Fell, fall->cause);
+  double v = 0.0, w = 0.0;
+  if (in.t >= gait_start_) steer(state, v, w);
+  v_ = approach(v_, v, params_.gait.acceleration * in.dt);
+  w_ = approach(w_, w, params_.gait.yaw_acceleration * in.dt);
+  schedule(in.t);
+  gait_->update(in.t);
+  limbTargets(state, in.dt, q_gait_);
+  // Blend from the handed-over posture into the gait (quintic, zero rate at both ends).
+  const double s = std::clamp((in.t - from_.t) / params_.gait.ramp_time, 0.0, 1.0);
+  const double h = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+  out.q_des = from_.q_des + h * (q_gait_ - from_.q_des);
+  out.qd_des = has_prev_ && in.dt > 0.0 ? Eigen::VectorXd((out.q_des - q_prev_) / in.dt)
+                                        : Eigen::VectorXd::Zero(out.q_des.size());
+  q_prev_ = out.q_des;
+  has_prev_ = true;
+  out.gain_scale.setConstant(params_.balance.gain_scale);
+  for (int l = LeftHind; l <= RightHind; ++l)
+    for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= params_.balance.ankle_gain_scale;
+  static const double yaw_scale = std::getenv("QYAW") ? std::atof(std::getenv("QYAW")) : 1.0;
+  static const double roll_scale = std::getenv("QROLL") ? std::atof(std::getenv("QROLL")) : 1.0;
+  static const double lp_tau = std::getenv("QLP") ? std::atof(std::getenv("QLP")) : 0.0;
+  if (qd_lp_.size() != state.qd.size()) qd_lp_ = state.qd;
+  const double alpha = lp_tau > 0.0 ? in.dt / (lp_tau + in.dt) : 1.0;
+  qd_lp_ += alpha * (state.qd - qd_lp_);
+  for (int l = LeftFore; l <= RightFore; ++l) {
+    out.gain_scale[kin_->limb(l).q[0]] *= yaw_scale;
+    out.gain_scale[kin_->limb(l).q[2]] *= roll_scale;
+    for (int k : {0, 2}) {
+      const int j = kin_->limb(l).q[k];
+      out.qd_des[j] += state.qd[j] - qd_lp_[j];  // damp only the low-frequency rate (a filtered D term)
+    }
+  }
+  if (std::getenv("MLOCO_QDEBUG2") && in.t > 0.78 && in.t < 0.80) {
+    std::fprintf(stderr, "t=%.3f", in.t);
+    for (int k = 0; k < 5; ++k) std::fprintf(stderr, " %+.4f(%+.1f)", state.q[kin_->limb(0).q[k]], state.qd[kin_->limb(0).q[k]]);
+    const auto* e = state.endEffector(robots::EndEffectorKind::Knuckle, robots::Side::Left);
+    const auto* h = state.endEffector(robots::EndEffectorKind::Hook, robots::Side::Left);
+    std::fprintf(stderr, " knuckle %.0f hook %.0f pts %d\n", e->contact.normal_force, h->contact.normal_force, h->contact.points);
+  }
+  if (done_) return ModeResult::succeeded("reached the goal");
+  return ModeResult::running();
+}
+
+}  // namespace mloco::locomotion::quadruped

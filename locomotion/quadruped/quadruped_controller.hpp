@@ -1,0 +1,81 @@
+#pragma once
+// Mode "quadruped": knuckle-walking on both knuckles and both soles, by joint torques through the
+// PD layer only. Built from core's hierarchical behaviour controller: one behaviour coordinator per
+// gait phase of a trot ("pair_a": left fore and right hind swing, "pair_b": right fore and left
+// hind), behaviours per limb group (the swinging pair's lift and stride, the standing pair's
+// stance), each a cubic-spline primitive shaped by its activation and timing coefficients (paper
+// eq. 1-4). The primitives give each limb a normalised stride position and a lift; the controller
+// scales them into knuckle and sole positions about the knuckle stance (knuckle_stance.hpp) for
+// the commanded speed and yaw rate, adds balance feedback from the RobotState (the trunk's
+// measured tilt levels it by lengthening the limbs on the low side; the stance puts the COM on the
+// support diagonals), and solves each limb's inverse kinematics. Steering: to a goal point (turn
+// on the spot when it lies far off the heading, then along an arc), or along a heading for a
+// distance, then an optional final heading. Fails with Fell when the trunk tilts too far.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/hierarchical_controller.hpp"
+#include "locomotion/mode_controller.hpp"
+#include "locomotion/mode_registry.hpp"
+#include "locomotion/quadruped/knuckle_stance.hpp"
+#include "locomotion/quadruped/quadruped_params.hpp"
+#include "locomotion/walking/fall_detector.hpp"
+
+namespace mloco::locomotion::quadruped {
+
+/// The learnable coefficients of the gait (paper: activation r and relative timing tau), in this
+/// order: swing lift r, swing stride r, swing lift tau. 1 = as designed.
+constexpr int kCoefficients = 3;
+
+class QuadrupedController : public ModeController {
+ public:
+  /// Walks to the ground goal of `goal` (has_target/target, or heading/distance; final_heading;
+  /// speed, 0 = the params' default). InputError for a speed beyond the params' max_speed.
+  explicit QuadrupedController(const ModeGoal& goal, QuadrupedParams params = QuadrupedParams::defaults(),
+                               Eigen::VectorXd coefficients = Eigen::VectorXd::Ones(kCoefficients));
+
+  /// The knuckle stance of `model` for the default params (the start posture of the mode).
+  static Stance defaultStance(const robots::RobotModel& model);
+  const Stance& stance() const { return stance_; }
+  /// The commanded forward speed [m/s] and yaw rate [rad/s] of the latest update.
+  double commandedSpeed() const { return v_; }
+  double commandedYawRate() const { return w_; }
+
+ protected:
+  void onConfigure(const ModeContext& context) override;
+  Precondition onCanActivate(const RobotState& state) const override;
+  void onActivate(const RobotState& state, const Handover& handover) override;
+  ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
+
+ private:
+  void buildGait();
+  void schedule(double t);
+  /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
+  void steer(const RobotState& state, double& v, double& w);
+  void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
+
+  ModeGoal goal_;
+  QuadrupedParams params_;
+  Eigen::VectorXd coefficients_;
+  double speed_ = 0.0;
+  std::unique_ptr<QuadrupedKinematics> kin_;
+  std::unique_ptr<walking::FallDetector> fall_;
+  std::unique_ptr<core::HierarchicalController> gait_;
+  Stance stance_;
+  Handover from_;
+  Eigen::VectorXd q_gait_, q_prev_;
+  Eigen::VectorXd qd_lp_;  ///< low-passed measured joint rates
+  bool has_prev_ = false;
+  double gait_start_ = 0.0, phase_start_ = 0.0;
+  int phase_ = 0;
+  double v_ = 0.0, w_ = 0.0;
+  double roll_ = 0.0, pitch_ = 0.0;
+  bool filter_started_ = false;
+  Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
+  bool arrived_ = false;               ///< at the goal point or distance: turning or stopping
+  bool done_ = false;
+};
+
+}  // namespace mloco::locomotion::quadruped

@@ -1,0 +1,62 @@
+#pragma once
+// The tunables of the quadruped knuckle-walking mode, read from the embedded, strictly validated
+// locomotion/quadruped/quadruped_params.yaml (unknown keys are refused).
+namespace mloco::core {
+class YamlNode;
+}
+
+namespace mloco::locomotion::quadruped {
+
+/// How the knuckle stance is shaped (the stance itself is computed from the model's geometry).
+struct StanceParams {
+  double leg_extension = 0.86;  ///< hip-to-ankle distance / (thigh + shank), in (0, 1)
+  double elbow_flex = 0.06;     ///< [rad]
+  double hand_out = 0.04;       ///< knuckles outside the shoulders [m]
+  double arm_forward = 0.06;    ///< knuckles ahead of the shoulders [m]
+  double foot_forward = 0.04;   ///< soles ahead of the hips [m]
+  double min_foot_width = 0.09;  ///< [m] half distance between the soles, bounds
+  double max_foot_width = 0.15;
+};
+
+struct GaitParams {
+  double period = 0.8;     ///< [s]
+  double duty = 0.6;       ///< stance share, in (0.5, 1)
+  double step_height = 0.05;  ///< [m]
+  double speed = 0.3;      ///< default [m/s]
+  double max_speed = 0.45;  ///< [m/s]
+  double turn_rate = 0.5;  ///< [rad/s]
+  double acceleration = 0.4;  ///< [m/s^2]
+  double yaw_acceleration = 1.0;  ///< [rad/s^2]
+  double ramp_time = 0.5;  ///< [s]
+};
+
+struct BalanceParams {
+  double attitude_gain = 0.8;
+  double attitude_filter = 0.03;  ///< [s]
+  double ankle_gain_scale = 0.6;
+  double gain_scale = 0.4;  ///< on every joint's PD gains: compliance among the four contacts
+};
+
+struct SteeringParams {
+  double heading_gain = 1.5;        ///< [1/s]
+  double walk_heading_error = 0.8;  ///< [rad]
+  double slow_radius = 0.4;         ///< [m]
+  double cross_track_gain = 1.0;    ///< [rad/m]
+  double goal_tolerance = 0.08;     ///< [m]
+  double heading_tolerance = 0.08;  ///< [rad]
+};
+
+struct QuadrupedParams {
+  StanceParams stance;
+  GaitParams gait;
+  BalanceParams balance;
+  SteeringParams steering;
+
+  /// The embedded quadruped_params.yaml.
+  static QuadrupedParams defaults();
+  /// `base` with the keys of `node` (the `quadruped:` map) applied; InputError naming the key for
+  /// an unknown key or a value out of range.
+  static QuadrupedParams read(const core::YamlNode& node, QuadrupedParams base);
+};
+
+}  // namespace mloco::locomotion::quadruped

@@ -1,0 +1,34 @@
+# Tunables of the quadruped knuckle-walking mode (locomotion/quadruped/quadruped_controller.hpp),
+# documented in docs/walking.md. Lengths [m], angles [rad], times [s], rates [/s]. The stance itself
+# is computed from the model's limb lengths (knuckle_stance.hpp); these only shape it.
+quadruped:
+  stance:
+    leg_extension: 0.86   # hip-to-ankle distance over thigh + shank: how much the legs flex
+    elbow_flex: 0.40      # the arms stay almost straight (away from the singular elbow)
+    hand_out: 0.04        # knuckles this far outside the shoulders
+    arm_forward: 0.10     # knuckles this far ahead of the shoulders
+    foot_forward: -0.02   # soles this far ahead of the hips
+    min_foot_width: 0.09  # half distance between the soles, lower and upper bound of the value
+    max_foot_width: 0.15  #   derived from the COM (the support diagonals pass through it)
+  gait:                   # a trot: diagonal pairs, left fore with right hind
+    period: 0.8           # one cycle of both pairs
+    duty: 0.6             # the stance share of a limb's cycle (> 0.5: both pairs down in between)
+    step_height: 0.05     # lift of a swinging knuckle or sole
+    speed: 0.3            # default walking speed
+    max_speed: 0.45
+    turn_rate: 0.5        # largest yaw rate
+    acceleration: 0.4     # of the commanded speed [m/s^2]
+    yaw_acceleration: 1.0 # of the commanded yaw rate [rad/s^2]
+    ramp_time: 0.5        # from the handed-over posture into the stance, before the first step
+  balance:
+    attitude_gain: 0.8    # limb length change per trunk tilt error, per metre of lever
+    attitude_filter: 0.03 # time constant of the measured tilt
+    ankle_gain_scale: 0.6 # softer ankles, so the soles settle on the ground
+    gain_scale: 0.4       # on every joint's PD gains: compliance among the four contacts
+  steering:
+    heading_gain: 1.5     # yaw rate per heading error
+    walk_heading_error: 0.8  # beyond this heading error turn on the spot
+    slow_radius: 0.4      # slow down within this distance of the goal point
+    cross_track_gain: 1.0 # heading correction per metre off the line (heading goals)
+    goal_tolerance: 0.08  # the goal point is reached within this distance
+    heading_tolerance: 0.08

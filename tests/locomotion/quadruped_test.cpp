@@ -1,0 +1,156 @@
+// The quadruped knuckle-walking mode: the stance computed from the model's geometry, the start on
+// the ground in it, the parameters, and short walks in physics over a fixed seed set.
+#include "locomotion/quadruped/quadruped_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "core/yaml_node.hpp"
+#include "locomotion/walking/walk_run.hpp"
+#include "robots/robot_simulation.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::quadruped {
+namespace {
+
+const robots::RobotModel& model() {
+  static const robots::RobotModel m = robots::defaultRobot();
+  return m;
+}
+
+world::WorldSpec flatWorld() {
+  return world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/flat_world.yaml");
+}
+
+/// The lowest point of the collision shapes of `link` [m] (boxes and cylinders by their corners).
+double lowest(const std::vector<Eigen::Isometry3d>& poses, int link) {
+  double low = 1e9;
+  for (const auto& shape : model().links()[link].collisions) {
+    const Eigen::Isometry3d X = poses[link] * shape.pose;
+    const Eigen::Vector3d half =
+        shape.kind == robots::Shape::Box ? Eigen::Vector3d(0.5 * shape.size) : Eigen::Vector3d::Constant(shape.size.x());
+    for (int c = 0; c < 8; ++c)
+      low = std::min(low, (X * Eigen::Vector3d((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
+                                               (c & 4 ? 1 : -1) * half.z()))
+                              .z());
+  }
+  return low;
+}
+
+TEST(KnuckleStance, IsDerivedFromTheLimbLengths) {
+  const QuadrupedKinematics kin(model());
+  // gorilla2: shoulder-elbow 0.32 m, hip-knee and knee-ankle 0.19 m.
+  EXPECT_NEAR(kin.limb(LeftFore).upper, 0.32, 1e-9);
+  EXPECT_NEAR(kin.limb(LeftHind).upper, 0.19, 1e-9);
+  EXPECT_NEAR(kin.limb(RightHind).lower, 0.19, 1e-9);
+  EXPECT_GT(kin.limb(LeftFore).lower, 0.28);  // forearm + hand to the pad
+  const Stance s = kin.stance(QuadrupedParams::defaults().stance);
+  EXPECT_GT(s.pitch, 0.2);  // the trunk leans forward
+  EXPECT_LT(s.pitch, 1.0);
+  // Knuckles and soles on one ground plane, the arms almost straight, the knees flexed.
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(s.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0, 0, s.base_height);
+  const auto poses = model().linkPoses(X, s.q);
+  const auto& sem = model().semantics();
+  for (auto side : {robots::Side::Left, robots::Side::Right}) {
+    const auto* sole = sem.find(robots::EndEffectorKind::Sole, side);
+    const auto* hook = sem.find(robots::EndEffectorKind::Hook, side);
+    const auto* knuckle = sem.find(robots::EndEffectorKind::Knuckle, side);
+    EXPECT_NEAR(poses[sole->link].translation().z(), 0.0, 2e-3);
+    EXPECT_NEAR(std::min(lowest(poses, knuckle->link), lowest(poses, hook->finger_link)), 0.0, 8e-3);
+    EXPECT_LT(s.q[sem.q(side, robots::JointRole::Elbow)], 0.15);
+    EXPECT_GT(s.q[sem.q(side, robots::JointRole::Knee)], 0.3);
+  }
+  // The COM lies inside the support rectangle of the four contacts.
+  EXPECT_GT(s.com.x(), s.contact[LeftHind].x());
+  EXPECT_LT(s.com.x(), s.contact[LeftFore].x());
+  EXPECT_NEAR(s.com.y(), 0.0, 0.01);
+}
+
+TEST(KnuckleStance, TheSemanticsPostureIsTheComputedStance) {
+  const Stance s = QuadrupedController::defaultStance(model());
+  std::string yaml;  // what the posture should say, for the message
+  for (int k = 0; k < model().dof(); ++k) {
+    char entry[96];
+    std::snprintf(entry, sizeof entry, "%s: %.4f, ", model().joints()[model().movableJoints()[k]].name.c_str(), s.q[k]);
+    yaml += entry;
+  }
+  ASSERT_NE(model().semantics().posture("knuckle_stance"), nullptr) << "knuckle_stance: {" << yaml << "}";
+  const Eigen::VectorXd q = model().semantics().apply("knuckle_stance", Eigen::VectorXd::Zero(model().dof()));
+  EXPECT_LT((q - s.q).cwiseAbs().maxCoeff(), 2e-3) << "knuckle_stance: {" << yaml << "}";
+}
+
+TEST(KnuckleStance, TheRobotStartsInItOnTheGround) {
+  const world::WorldSpec w = flatWorld();
+  world::StartSpec start = world::StartSpec::stand({1.0, 2.0}, 0.5);
+  start.posture = "knuckle_stance";
+  const robots::StartPose pose = robots::resolveStart(model(), w, start);
+  const Stance s = QuadrupedController::defaultStance(model());
+  const Eigen::Matrix3d R = pose.X_WRoot.linear();
+  EXPECT_NEAR(std::asin(-R(2, 0)), s.pitch, 0.03);  // levelled on the lowest points
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 0.5, 1e-6);
+  EXPECT_NEAR(pose.X_WRoot.translation().z(), s.base_height, 0.01);
+  start.posture = "no_such_posture";
+  EXPECT_THROW(robots::resolveStart(model(), w, start), core::InputError);
+}
+
+TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
+  const auto unknown = core::YamlNode::parse("gait: {period: 0.8, cadence: 2}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(unknown, QuadrupedParams::defaults()), core::InputError);
+  const auto duty = core::YamlNode::parse("gait: {duty: 0.4}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(duty, QuadrupedParams::defaults()), core::InputError);
+  const auto fine = core::YamlNode::parse("gait: {period: 1.0}", "<test>");
+  EXPECT_DOUBLE_EQ(QuadrupedParams::read(fine, QuadrupedParams::defaults()).gait.period, 1.0);
+  ModeGoal goal;
+  goal.speed = 5.0;
+  EXPECT_THROW(QuadrupedController{goal}, core::InputError);
+}
+
+walking::WalkSetup walkSetup(std::uint32_t seed, double seconds) {
+  walking::WalkSetup s;
+  s.world = flatWorld();
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.mode = "quadruped";
+  s.posture = "knuckle_stance";
+  s.goal.heading = 0.0;
+  s.duration = seconds;
+  s.seed = seed;
+  return s;
+}
+
+// Statistical over a fixed seed set: 4 seeds x 3 s, friction and tracker noise varied per seed.
+TEST(QuadrupedWalk, WalksForwardWithoutFallingOverFourSeeds) {
+  const double friction[4] = {0.6, 0.8, 1.0, 1.2};
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    walking::WalkSetup s = walkSetup(seed, 3.0);
+    s.friction_scale = friction[seed - 1];
+    s.tracker_noise = 0.002;
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_FALSE(r.diverged) << "seed " << seed;
+    EXPECT_GT(r.final_position.x(), 0.35) << "seed " << seed;  // ramp, acceleration, then >= 0.25 m/s
+    EXPECT_LT(std::abs(r.final_position.y()), 0.15) << "seed " << seed;
+    EXPECT_GE(r.footsteps, 8) << "seed " << seed;
+    EXPECT_LE(r.max_torque_ratio, 1.0);
+    EXPECT_LT(r.max_speed_ratio, 1.0) << r.max_speed_joint;
+  }
+}
+
+TEST(QuadrupedWalk, TurnsOnTheSpot) {
+  walking::WalkSetup s = walkSetup(1, 4.0);
+  s.goal.has_target = true;
+  s.goal.target = Eigen::Vector2d(-0.05, 1e-3);  // just behind: turn about
+  s.goal.final_heading = M_PI / 2;
+  const walking::WalkResult r = walking::runWalk(s);
+  EXPECT_FALSE(r.fell) << r.message;
+  EXPECT_GT(std::abs(r.heading_change), 0.8);
+  EXPECT_LT(r.distance, 0.25);
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::quadruped

@@ -107,6 +107,7 @@ nlohmann::json makeReport(const WalkOptions& o, const wk::WalkSetup& s, const wk
   j["max_torque_joint"] = r.max_torque_joint;
   j["max_speed_ratio"] = r.max_speed_ratio;
   j["max_speed_joint"] = r.max_speed_joint;
+  j["over_speed_share"] = r.over_speed_share;
   j["footsteps"] = r.footsteps;
   j["final_position"] = xy(r.final_position);
   j["final_heading"] = r.final_heading;
@@ -144,6 +145,7 @@ void printTable(const nlohmann::json& j) {
   row("cost of transport", j["cost_of_transport"].is_null() ? "-" : num(j["cost_of_transport"], ""));
   row("max torque / effort", num(j["max_torque_ratio"], " (") + j["max_torque_joint"].get<std::string>() + ")");
   row("max rate / limit", num(j["max_speed_ratio"], " (") + j["max_speed_joint"].get<std::string>() + ")");
+  row("steps over a rate limit", num(100.0 * j["over_speed_share"].get<double>(), " %"));
   row("footsteps", std::to_string(j["footsteps"].get<int>()));
   const auto& p = j["final_position"];
   row("final position", num(p[0], ", ") + num(p[1], " m"));
@@ -223,6 +225,7 @@ int runWalkCommand(const WalkOptions& o) {
   writeOutputs(o, setup, r, samples, report);
   if (r.diverged) return static_cast<int>(core::ExitCode::Diverged);
   if (!r.reached) {
+    std::fflush(stdout);
     std::cerr << "mloco walk: " << r.message << "\n";
     return static_cast<int>(core::ExitCode::Failure);
   }

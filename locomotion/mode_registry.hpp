@@ -49,7 +49,7 @@ class ModeRegistry {
   /// does not know, as one message each ("" when both agree).
   std::vector<std::string> checkPlannerModes(const planner::ModeSet& modes) const;
 
-  /// The modes mloco ships: "hold" (keep a posture) and "brachiation".
+  /// The modes mloco ships: "hold" (keep a posture), "brachiation" and "quadruped".
   static ModeRegistry builtIn();
 
  private:

@@ -76,7 +76,7 @@ QuadrupedKinematics::QuadrupedKinematics(const robots::RobotModel& model) : mode
       requireBelow(elbow, wrist, "elbow to knuckle");
       // The pad: the lowest point of the hand with its finger closed (folded under the hand).
       const robots::Joint& grip = model.joints()[model.movableJoints()[g.q[4]]];
-      g.gripper_closed = grip.upper;
+      g.gripper_closed = grip.upper - 0.05;  // just off the stop: the ground folds it the rest
       Eigen::VectorXd closed = zero;
       closed[g.q[4]] = g.gripper_closed;
       const auto closed_poses = model.linkPoses(Eigen::Isometry3d::Identity(), closed);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "core/check.hpp"
@@ -35,8 +34,11 @@ QuadrupedController::QuadrupedController(const ModeGoal& goal, QuadrupedParams p
     : ModeController("quadruped"), goal_(goal), params_(params), coefficients_(std::move(coefficients)) {
   speed_ = goal.speed > 0.0 ? goal.speed : params_.gait.speed;
   if (!(speed_ <= params_.gait.max_speed))
-    throw core::InputError("", "speed", "the quadruped walks at most " + std::to_string(params_.gait.max_speed) +
-                                            " m/s");
+  {
+    char why[80];
+    std::snprintf(why, sizeof why, "the quadruped walks at most %.2f m/s (gait.max_speed)", params_.gait.max_speed);
+    throw core::InputError("", "speed", why);
+  }
   if (coefficients_.size() != kCoefficients || !coefficients_.allFinite())
     throw core::InputError("", "coefficients", "the quadruped gait has 3 finite coefficients");
 }
@@ -50,8 +52,6 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   stance_ = kin_->stance(params_.stance);
   fall_ = std::make_unique<walking::FallDetector>(*context.model);
   buildGait();
-  if (std::getenv("MLOCO_QDEBUG"))
-    std::fprintf(stderr, "stance pitch %.3f height %.3f com (%.3f %.3f) hand (%.3f %.3f) foot (%.3f %.3f)\n", stance_.pitch, stance_.base_height, stance_.com.x(), stance_.com.y(), stance_.contact[0].x(), stance_.contact[0].y(), stance_.contact[2].x(), stance_.contact[2].y());
 }
 
 void QuadrupedController::buildGait() {
@@ -172,10 +172,29 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     const Eigen::Vector2d half_stride = 0.5 * t_stance * Eigen::Vector2d(v_ - w_ * p0.y(), w_ * p0.x());
     Eigen::Vector3d target = p0;
     target.head<2>() += act[strideActuator(l)] * half_stride;
-    target.z() += act[liftActuator(l)];
+    target.z() += act[liftActuator(l)] * (isFore(l) ? params_.gait.fore_lift : 1.0);
     const double level = b.attitude_gain * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
     target.z() += std::clamp(level, -0.05, 0.05);
     kin_->solve(l, R_des_T * target, stance_.pitch, q);
+  }
+}
+
+void QuadrupedController::gains(const RobotState& state, double dt, ControlOutput& out) {
+  const BalanceParams& b = params_.balance;
+  out.gain_scale.setConstant(b.gain_scale);
+  for (int l = LeftHind; l <= RightHind; ++l)
+    for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= b.ankle_gain_scale;
+  // The shoulder's yaw and roll axes share a component once the arm pitches forward, and the two
+  // light links between them make a fast mode that the PD layer's damping (designed at q = 0)
+  // excites: those joints damp only their rates below the filter's corner (a filtered D term).
+  if (qd_lp_.size() != state.qd.size()) qd_lp_ = state.qd;
+  qd_lp_ += dt / (b.rate_filter + dt) * (state.qd - qd_lp_);
+  for (int l = LeftFore; l <= RightFore; ++l) {
+    out.gain_scale[kin_->limb(l).q[2]] *= b.shoulder_roll_gain_scale;
+    for (int k : {0, 2}) {
+      const int j = kin_->limb(l).q[k];
+      out.qd_des[j] += state.qd[j] - qd_lp_[j];
+    }
   }
 }
 
@@ -197,30 +216,7 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
                                         : Eigen::VectorXd::Zero(out.q_des.size());
   q_prev_ = out.q_des;
   has_prev_ = true;
-  out.gain_scale.setConstant(params_.balance.gain_scale);
-  for (int l = LeftHind; l <= RightHind; ++l)
-    for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= params_.balance.ankle_gain_scale;
-  static const double yaw_scale = std::getenv("QYAW") ? std::atof(std::getenv("QYAW")) : 1.0;
-  static const double roll_scale = std::getenv("QROLL") ? std::atof(std::getenv("QROLL")) : 1.0;
-  static const double lp_tau = std::getenv("QLP") ? std::atof(std::getenv("QLP")) : 0.0;
-  if (qd_lp_.size() != state.qd.size()) qd_lp_ = state.qd;
-  const double alpha = lp_tau > 0.0 ? in.dt / (lp_tau + in.dt) : 1.0;
-  qd_lp_ += alpha * (state.qd - qd_lp_);
-  for (int l = LeftFore; l <= RightFore; ++l) {
-    out.gain_scale[kin_->limb(l).q[0]] *= yaw_scale;
-    out.gain_scale[kin_->limb(l).q[2]] *= roll_scale;
-    for (int k : {0, 2}) {
-      const int j = kin_->limb(l).q[k];
-      out.qd_des[j] += state.qd[j] - qd_lp_[j];  // damp only the low-frequency rate (a filtered D term)
-    }
-  }
-  if (std::getenv("MLOCO_QDEBUG2") && in.t > 0.78 && in.t < 0.80) {
-    std::fprintf(stderr, "t=%.3f", in.t);
-    for (int k = 0; k < 5; ++k) std::fprintf(stderr, " %+.4f(%+.1f)", state.q[kin_->limb(0).q[k]], state.qd[kin_->limb(0).q[k]]);
-    const auto* e = state.endEffector(robots::EndEffectorKind::Knuckle, robots::Side::Left);
-    const auto* h = state.endEffector(robots::EndEffectorKind::Hook, robots::Side::Left);
-    std::fprintf(stderr, " knuckle %.0f hook %.0f pts %d\n", e->contact.normal_force, h->contact.normal_force, h->contact.points);
-  }
+  gains(state, in.dt, out);
   if (done_) return ModeResult::succeeded("reached the goal");
   return ModeResult::running();
 }

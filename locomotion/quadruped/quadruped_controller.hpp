@@ -55,6 +55,8 @@ class QuadrupedController : public ModeController {
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
+  /// Gain scales, and the filtered damping of the shoulders' yaw and roll.
+  void gains(const RobotState& state, double dt, ControlOutput& out);
 
   ModeGoal goal_;
   QuadrupedParams params_;

@@ -22,6 +22,7 @@ struct GaitParams {
   double period = 0.8;     ///< [s]
   double duty = 0.6;       ///< stance share, in (0.5, 1)
   double step_height = 0.05;  ///< [m]
+  double fore_lift = 0.6;     ///< the knuckles lift this share of step_height (the elbow is fast)
   double speed = 0.3;      ///< default [m/s]
   double max_speed = 0.45;  ///< [m/s]
   double turn_rate = 0.5;  ///< [rad/s]
@@ -35,6 +36,8 @@ struct BalanceParams {
   double attitude_filter = 0.03;  ///< [s]
   double ankle_gain_scale = 0.6;
   double gain_scale = 0.4;  ///< on every joint's PD gains: compliance among the four contacts
+  double shoulder_roll_gain_scale = 0.3;  ///< and on the shoulder rolls'
+  double rate_filter = 0.005;  ///< [s] time constant of the shoulder yaw/roll rates that are damped
 };
 
 struct SteeringParams {

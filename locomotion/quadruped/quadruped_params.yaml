@@ -4,7 +4,7 @@
 quadruped:
   stance:
     leg_extension: 0.86   # hip-to-ankle distance over thigh + shank: how much the legs flex
-    elbow_flex: 0.40      # the arms stay almost straight (away from the singular elbow)
+    elbow_flex: 0.40      # the arms stay nearly straight (off the elbow's stop and singularity)
     hand_out: 0.04        # knuckles this far outside the shoulders
     arm_forward: 0.10     # knuckles this far ahead of the shoulders
     foot_forward: -0.02   # soles this far ahead of the hips
@@ -13,9 +13,10 @@ quadruped:
   gait:                   # a trot: diagonal pairs, left fore with right hind
     period: 0.8           # one cycle of both pairs
     duty: 0.6             # the stance share of a limb's cycle (> 0.5: both pairs down in between)
-    step_height: 0.05     # lift of a swinging knuckle or sole
-    speed: 0.3            # default walking speed
-    max_speed: 0.45
+    step_height: 0.04     # lift of a swinging sole
+    fore_lift: 1.0        # a knuckle lifts this share of it (lifting the hand bends the elbow fast)
+    speed: 0.4            # default walking speed (the robot makes about 2/3 of it good)
+    max_speed: 0.5
     turn_rate: 0.5        # largest yaw rate
     acceleration: 0.4     # of the commanded speed [m/s^2]
     yaw_acceleration: 1.0 # of the commanded yaw rate [rad/s^2]
@@ -25,6 +26,8 @@ quadruped:
     attitude_filter: 0.03 # time constant of the measured tilt
     ankle_gain_scale: 0.6 # softer ankles, so the soles settle on the ground
     gain_scale: 0.4       # on every joint's PD gains: compliance among the four contacts
+    shoulder_roll_gain_scale: 0.6  # and on the shoulder rolls' (the arms yield sideways)
+    rate_filter: 0.005    # shoulder yaw and roll damp only their rates below 1/(2 pi this) Hz
   steering:
     heading_gain: 1.5     # yaw rate per heading error
     walk_heading_error: 0.8  # beyond this heading error turn on the spot

@@ -77,21 +77,26 @@ struct JointMeter {
   double max_ratio = 0.0;
   int max_joint = -1;
   double work = 0.0;  ///< sum |tau qd| dt [J]
+  long steps = 0, over = 0;  ///< steps, and those with a joint beyond its rate limit
   Eigen::VectorXd qd;
   void update(const robots::RobotSimulation& sim) {
     sim.robot().velocities(qd);
     const auto& model = sim.model();
     const Eigen::VectorXd& tau = sim.lastTorques();
+    bool beyond = false;
+    ++steps;
     for (int k = 0; k < model.dof(); ++k) {
       const robots::Joint& j = model.joints()[model.movableJoints()[k]];
       work += std::abs(tau[k] * qd[k]) * sim.timestep();
       if (j.velocity <= 0.0) continue;
       const double r = std::abs(qd[k]) / j.velocity;
+      beyond = beyond || r > 1.0;
       if (r > max_ratio) {
         max_ratio = r;
         max_joint = k;
       }
     }
+    if (beyond) ++over;
   }
 };
 
@@ -211,6 +216,7 @@ WalkResult runWalk(const WalkSetup& setup, std::vector<WalkSample>* samples,
   r.max_torque_ratio = sim.maxEffortRatio();
   r.max_torque_joint = sim.maxEffortJoint();
   r.max_speed_ratio = joints.max_ratio;
+  r.over_speed_share = joints.steps > 0 ? static_cast<double>(joints.over) / joints.steps : 0.0;
   if (joints.max_joint >= 0) r.max_speed_joint = model.joints()[model.movableJoints()[joints.max_joint]].name;
   r.footsteps = steps.count();
   if (setup.goal.has_target) r.goal_error = (setup.goal.target - r.final_position).norm();

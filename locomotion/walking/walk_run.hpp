@@ -65,6 +65,7 @@ struct WalkResult {
   std::string max_torque_joint;
   double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit
   std::string max_speed_joint;
+  double over_speed_share = 0.0;  ///< share of the steps with some joint beyond its rate limit
   int footsteps = 0;  ///< touch-downs of the soles and knuckles
   Eigen::Vector2d final_position{0.0, 0.0};  ///< COM [m]
   double final_heading = 0.0;                ///< [rad]

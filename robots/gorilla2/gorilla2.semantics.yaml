@@ -41,13 +41,14 @@ postures:
   hang_right: {r_shoulder_pitch_joint: -3.141592653589793}
   # The quadruped's knuckle stance, as locomotion/quadruped/knuckle_stance.hpp computes it from the
   # limb lengths (tests/locomotion/quadruped_test.cpp checks the two agree); the start of `mloco walk`.
-  knuckle_stance: {l_hip_roll_joint: 0.1175, l_hip_pitch_joint: -0.9985, l_knee_joint: 1.0488,
-                   l_ankle_pitch_joint: -0.4813, l_ankle_roll_joint: -0.1175, l_shoulder_yaw_joint: 0.0,
-                   l_shoulder_pitch_joint: -0.4790, l_shoulder_roll_joint: 0.0545, l_elbow_joint: 0.0600,
-                   l_gripper_joint: 1.2000, r_hip_roll_joint: -0.1175, r_hip_pitch_joint: -0.9985,
-                   r_knee_joint: 1.0488, r_ankle_pitch_joint: -0.4813, r_ankle_roll_joint: 0.1175,
-                   r_shoulder_yaw_joint: 0.0, r_shoulder_pitch_joint: -0.4790, r_shoulder_roll_joint: -0.0545,
-                   r_elbow_joint: 0.0600, r_gripper_joint: 1.2000}
+  knuckle_stance: {l_hip_roll_joint: 0.1977, l_hip_pitch_joint: -0.8792, l_knee_joint: 0.9780,
+                   l_ankle_pitch_joint: -0.6328, l_ankle_roll_joint: -0.1977,
+                   l_shoulder_yaw_joint: 0.0, l_shoulder_pitch_joint: -0.4469,
+                   l_shoulder_roll_joint: 0.0570, l_elbow_joint: 0.4000, l_gripper_joint: 1.1500,
+                   r_hip_roll_joint: -0.1977, r_hip_pitch_joint: -0.8792, r_knee_joint: 0.9780,
+                   r_ankle_pitch_joint: -0.6328, r_ankle_roll_joint: 0.1977, r_shoulder_yaw_joint: 0.0,
+                   r_shoulder_pitch_joint: -0.4469, r_shoulder_roll_joint: -0.0570,
+                   r_elbow_joint: 0.4000, r_gripper_joint: 1.1500}
 
 # The tracker (paper Fig. 13): a marker at each link's origin, in this order; `role` (hand, elbow,
 # shoulder, neck, pelvis, ankle) and `side` say what a measurement uses it for.

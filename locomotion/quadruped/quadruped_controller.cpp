@@ -51,6 +51,9 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   kin_ = std::make_unique<QuadrupedKinematics>(*context.model);
   stance_ = kin_->stance(params_.stance);
   fall_ = std::make_unique<walking::FallDetector>(*context.model);
+  rough_.clear();
+  if (context.world)
+    for (const auto& r : context.world->rough) rough_.push_back(r.area);
   buildGait();
 }
 
@@ -106,6 +109,8 @@ void QuadrupedController::onActivate(const RobotState& state, const Handover& ha
   origin_ = state.com.head<2>();
   arrived_ = done_ = false;
   q_gait_ = stance_.q;
+  on_rough_ = roughAhead(state);
+  attitude_gain_ = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
 }
 
 void QuadrupedController::schedule(double t) {
@@ -113,8 +118,20 @@ void QuadrupedController::schedule(double t) {
   while (t >= phase_start_ + d) {
     phase_start_ += d;
     phase_ ^= 1;
+    // The step height changes only between steps: through the lift's activation coefficient.
+    const double lift = on_rough_ ? params_.terrain.rough_step_height / params_.gait.step_height : 1.0;
+    gait_->coordinator(kPhase[phase_]).setActivation(kLift[phase_], coefficients_[0] * lift);
     gait_->startCoordinator(kPhase[phase_], phase_start_);
   }
+}
+
+bool QuadrupedController::roughAhead(const RobotState& state) const {
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const Eigen::Vector2d heading = Eigen::Vector2d(R(0, 0), R(1, 0)).normalized();
+  const Eigen::Vector2d here = state.com.head<2>(), ahead = here + params_.terrain.look_ahead * heading;
+  for (const auto& r : rough_)
+    if (r.contains(here) || r.contains(ahead)) return true;
+  return false;
 }
 
 void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
@@ -173,7 +190,7 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     Eigen::Vector3d target = p0;
     target.head<2>() += act[strideActuator(l)] * half_stride;
     target.z() += act[liftActuator(l)] * (isFore(l) ? params_.gait.fore_lift : 1.0);
-    const double level = b.attitude_gain * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
+    const double level = attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
     target.z() += std::clamp(level, -0.05, 0.05);
     kin_->solve(l, R_des_T * target, stance_.pitch, q);
   }
@@ -203,8 +220,12 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
   if (auto fall = fall_->checkTilt(state)) return ModeResult::failed(FailureReason::Fell, fall->cause);
   double v = 0.0, w = 0.0;
   if (in.t >= gait_start_) steer(state, v, w);
+  if (on_rough_) v = std::min(v, params_.terrain.rough_speed);
   v_ = approach(v_, v, params_.gait.acceleration * in.dt);
   w_ = approach(w_, w, params_.gait.yaw_acceleration * in.dt);
+  on_rough_ = roughAhead(state);
+  const double gain = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
+  attitude_gain_ = approach(attitude_gain_, gain, in.dt / params_.terrain.blend_time);
   schedule(in.t);
   gait_->update(in.t);
   limbTargets(state, in.dt, q_gait_);

@@ -52,6 +52,8 @@ class QuadrupedController : public ModeController {
  private:
   void buildGait();
   void schedule(double t);
+  /// Whether the ground at and `look_ahead` ahead of the COM is rough by the map.
+  bool roughAhead(const RobotState& state) const;
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
@@ -74,6 +76,9 @@ class QuadrupedController : public ModeController {
   int phase_ = 0;
   double v_ = 0.0, w_ = 0.0;
   double roll_ = 0.0, pitch_ = 0.0;
+  std::vector<world::Rect> rough_;  ///< the map's rough areas
+  bool on_rough_ = false;           ///< the robot is on (or about to be on) rough ground
+  double attitude_gain_ = 0.0;      ///< in force, blended between flat and rough
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;               ///< at the goal point or distance: turning or stopping

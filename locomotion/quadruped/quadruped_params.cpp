@@ -72,6 +72,16 @@ SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
   return p;
 }
 
+TerrainParams readTerrain(const core::YamlNode& n, TerrainParams p) {
+  n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "look_ahead", "blend_time"});
+  p.rough_speed = n.positive("rough_speed", p.rough_speed);
+  p.rough_step_height = n.positive("rough_step_height", p.rough_step_height);
+  p.rough_attitude_gain = n.nonNegative("rough_attitude_gain", p.rough_attitude_gain);
+  p.look_ahead = n.nonNegative("look_ahead", p.look_ahead);
+  p.blend_time = n.positive("blend_time", p.blend_time);
+  return p;
+}
+
 }  // namespace
 
 QuadrupedParams QuadrupedParams::defaults() {
@@ -82,11 +92,12 @@ QuadrupedParams QuadrupedParams::defaults() {
 }
 
 QuadrupedParams QuadrupedParams::read(const core::YamlNode& node, QuadrupedParams base) {
-  node.allowKeys({"stance", "gait", "balance", "steering"});
+  node.allowKeys({"stance", "gait", "balance", "steering", "terrain"});
   if (auto n = node.find("stance")) base.stance = readStance(*n, base.stance);
   if (auto n = node.find("gait")) base.gait = readGait(*n, base.gait);
   if (auto n = node.find("balance")) base.balance = readBalance(*n, base.balance);
   if (auto n = node.find("steering")) base.steering = readSteering(*n, base.steering);
+  if (auto n = node.find("terrain")) base.terrain = readTerrain(*n, base.terrain);
   return base;
 }
 

@@ -49,8 +49,19 @@ struct SteeringParams {
   double heading_tolerance = 0.08;  ///< [rad]
 };
 
+/// On rough ground (the world map's rough areas, ahead by `look_ahead`) the gait steps higher and
+/// lets the limbs conform instead of levelling the trunk.
+struct TerrainParams {
+  double rough_step_height = 0.07;    ///< [m]
+  double rough_attitude_gain = 0.0;
+  double rough_speed = 0.3;           ///< [m/s] at most
+  double look_ahead = 0.3;            ///< [m]
+  double blend_time = 0.5;            ///< [s] of the attitude gain's change
+};
+
 struct QuadrupedParams {
   StanceParams stance;
+  TerrainParams terrain;
   GaitParams gait;
   BalanceParams balance;
   SteeringParams steering;

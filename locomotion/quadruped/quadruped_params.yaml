@@ -35,3 +35,9 @@ quadruped:
     cross_track_gain: 1.0 # heading correction per metre off the line (heading goals)
     goal_tolerance: 0.08  # the goal point is reached within this distance
     heading_tolerance: 0.08
+  terrain:                # on the world map's rough areas (looking `look_ahead` ahead):
+    rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)
+    rough_attitude_gain: 0.0  # and let the limbs conform instead of levelling the trunk
+    rough_speed: 0.2      # and walk at most this fast
+    look_ahead: 0.0
+    blend_time: 0.1       # the attitude gain changes over this time

@@ -28,9 +28,9 @@ namespace wk = locomotion::walking;
 struct WalkOptions {
   std::string mode = "quadruped";
   std::string world;
-  std::vector<double> start;     ///< X,Y[,HEADING]
-  std::vector<double> to;        ///< X,Y
-  double distance = -1.0;        ///< < 0: not given
+  std::vector<double> start;  ///< X,Y[,HEADING]
+  std::vector<double> to;     ///< X,Y
+  double distance = -1.0;     ///< < 0: not given
   double heading = std::nan("");
   double final_heading = std::nan("");
   double speed = 0.0;
@@ -46,7 +46,9 @@ struct WalkOptions {
 };
 
 /// The posture each ground mode starts in (a named posture of the robot's semantics).
-std::string startPosture(const std::string& mode) { return mode == "quadruped" ? "knuckle_stance" : ""; }
+std::string startPosture(const std::string& mode) {
+  return mode == "quadruped" ? "knuckle_stance" : "";
+}
 
 wk::WalkSetup makeSetup(const WalkOptions& o) {
   if (o.to.empty() && o.distance < 0.0)
@@ -56,11 +58,12 @@ wk::WalkSetup makeSetup(const WalkOptions& o) {
   if (o.start.size() == 1 || o.start.size() > 3)
     throw core::Error(core::ExitCode::Usage, "--start expects X,Y or X,Y,HEADING");
   if (!o.push.empty() && (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0)))
-    throw core::Error(core::ExitCode::Usage, "--push expects FORCE,DURATION,AT with DURATION > 0 and AT >= 0");
+    throw core::Error(core::ExitCode::Usage,
+                      "--push expects FORCE,DURATION,AT with DURATION > 0 and AT >= 0");
   wk::WalkSetup s;
   s.world = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
-  s.model = std::make_shared<robots::RobotModel>(o.mass_scale != 1.0 ? robots::scaledDefaultRobot(o.mass_scale)
-                                                                     : robots::defaultRobot());
+  s.model = std::make_shared<robots::RobotModel>(
+      o.mass_scale != 1.0 ? robots::scaledDefaultRobot(o.mass_scale) : robots::defaultRobot());
   s.mode = o.mode;
   s.posture = startPosture(o.mode);
   if (s.world.start && s.world.start->mode == world::StartSpec::Mode::Stand) {
@@ -84,9 +87,13 @@ wk::WalkSetup makeSetup(const WalkOptions& o) {
   return s;
 }
 
-nlohmann::json xy(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+nlohmann::json xy(const Eigen::Vector2d& p) {
+  return {p.x(), p.y()};
+}
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 nlohmann::json makeReport(const WalkOptions& o, const wk::WalkSetup& s, const wk::WalkResult& r) {
   nlohmann::json j;
@@ -127,7 +134,9 @@ nlohmann::json makeReport(const WalkOptions& o, const wk::WalkSetup& s, const wk
 }
 
 void printTable(const nlohmann::json& j) {
-  auto row = [](const char* name, const std::string& value) { std::printf("%-22s %s\n", name, value.c_str()); };
+  auto row = [](const char* name, const std::string& value) {
+    std::printf("%-22s %s\n", name, value.c_str());
+  };
   auto num = [](double v, const char* unit) {
     char text[64];
     std::snprintf(text, sizeof text, "%.3f%s", v, unit);
@@ -135,15 +144,16 @@ void printTable(const nlohmann::json& j) {
   };
   row("mode", j["mode"].get<std::string>());
   row("reached", j["reached"].get<bool>() ? "yes" : "no");
-  row("fell", j["fell"].get<bool>() ? "yes at " + num(j["fall_time"].get<double>(), " s: ") +
-                                          j["fall_cause"].get<std::string>()
-                                    : "no");
+  row("fell", j["fell"].get<bool>()
+                  ? "yes at " + num(j["fall_time"].get<double>(), " s: ") + j["fall_cause"].get<std::string>()
+                  : "no");
   row("distance", num(j["distance"], " m"));
   row("duration", num(j["duration"], " s"));
   row("mean speed", num(j["mean_speed"], " m/s"));
   row("turn rate", num(j["turn_rate"], " rad/s"));
   row("cost of transport", j["cost_of_transport"].is_null() ? "-" : num(j["cost_of_transport"], ""));
-  row("max torque / effort", num(j["max_torque_ratio"], " (") + j["max_torque_joint"].get<std::string>() + ")");
+  row("max torque / effort",
+      num(j["max_torque_ratio"], " (") + j["max_torque_joint"].get<std::string>() + ")");
   row("max rate / limit", num(j["max_speed_ratio"], " (") + j["max_speed_joint"].get<std::string>() + ")");
   row("steps over a rate limit", num(100.0 * j["over_speed_share"].get<double>(), " %"));
   row("footsteps", std::to_string(j["footsteps"].get<int>()));
@@ -208,9 +218,9 @@ void writeOutputs(const WalkOptions& o, const wk::WalkSetup& s, const wk::WalkRe
 int runWalkCommand(const WalkOptions& o) {
   if (!o.record.empty()) core::checkOutputFile(o.record, {o.world}, "--record");
   if (!o.out.empty())
-    core::checkOutputDirectory(o.out, {"report.json", "walk.bin", "strobe.png", "replay.html", "com_cop.png",
-                                       "torques.png"},
-                               {o.world, o.record}, "--out");
+    core::checkOutputDirectory(
+        o.out, {"report.json", "walk.bin", "strobe.png", "replay.html", "com_cop.png", "torques.png"},
+        {o.world, o.record}, "--out");
   const wk::WalkSetup setup = makeSetup(o);
   Progress progress("simulated s", static_cast<long>(std::ceil(setup.duration)));
   std::vector<wk::WalkSample> samples;
@@ -236,7 +246,8 @@ int runWalkCommand(const WalkOptions& o) {
 
 void addWalkCommand(CLI::App& app, CommandList& commands) {
   auto o = std::make_shared<WalkOptions>();
-  CLI::App* sub = app.add_subcommand("walk", "walk on the ground (biped or quadruped) to a point or along a heading");
+  CLI::App* sub =
+      app.add_subcommand("walk", "walk on the ground (biped or quadruped) to a point or along a heading");
   sub->add_option("--mode", o->mode, "biped or quadruped")->check(CLI::IsMember({"biped", "quadruped"}));
   sub->add_option("--world", o->world, "world file (YAML); default: the embedded world");
   sub->add_option("--start", o->start, "X,Y[,HEADING] [m, m, rad]; default: the world's stand start or 0,0")
@@ -249,17 +260,21 @@ void addWalkCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::Range(-7.0, 7.0));
   sub->add_option("--final-heading", o->final_heading, "turn to this heading at the goal [rad]")
       ->check(CLI::Range(-7.0, 7.0));
-  sub->add_option("--speed", o->speed, "desired speed [m/s] (default: the mode's)")->check(CLI::Range(0.01, 2.0));
+  sub->add_option("--speed", o->speed, "desired speed [m/s] (default: the mode's)")
+      ->check(CLI::Range(0.01, 2.0));
   sub->add_option("--duration", o->duration, "simulated time at most [s]")->check(CLI::Range(0.01, 3600.0));
   sub->add_option("--seed", o->seed, "random seed of the episode");
-  sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")->check(CLI::Range(0.5, 2.0));
+  sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")
+      ->check(CLI::Range(0.5, 2.0));
   sub->add_option("--friction", o->friction, "scale the ground friction")->check(CLI::Range(0.05, 5.0));
-  sub->add_option("--tracker-noise", o->tracker_noise, "tracker noise per axis [m]")->check(CLI::Range(0.0, 0.1));
+  sub->add_option("--tracker-noise", o->tracker_noise, "tracker noise per axis [m]")
+      ->check(CLI::Range(0.0, 0.1));
   sub->add_option("--push", o->push, "lateral push at the trunk: FORCE,DURATION,AT [N, s, s]")
       ->delimiter(',')
       ->expected(3);
   sub->add_option("--record", o->record, "write a recording of the episode");
-  sub->add_option("--out", o->out, "write the recording, a strobe, a replay page and plots into this directory");
+  sub->add_option("--out", o->out,
+                  "write the recording, a strobe, a replay page and plots into this directory");
   sub->add_flag("--json", o->json, "print the report as JSON");
   commands.push_back({sub, [o] { return runWalkCommand(*o); }});
 }

@@ -37,9 +37,9 @@ double lowestPoint(const RobotModel& model, const std::vector<Eigen::Isometry3d>
         low = std::min(low, X.translation().z() - shape.size.x());
         continue;
       }
-      const Eigen::Vector3d half = shape.kind == Shape::Box
-                                       ? Eigen::Vector3d(0.5 * shape.size)
-                                       : Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
+      const Eigen::Vector3d half =
+          shape.kind == Shape::Box ? Eigen::Vector3d(0.5 * shape.size)
+                                   : Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
       for (int c = 0; c < 8; ++c) {
         const Eigen::Vector3d corner((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
                                      (c & 4 ? 1 : -1) * half.z());
@@ -62,7 +62,8 @@ std::vector<int> contactLinksOf(const RobotSemantics& sem, EndEffectorKind kind)
 double levellingPitch(const RobotModel& model, const Eigen::Isometry3d& X_yaw, const Eigen::VectorXd& q) {
   std::vector<int> hands = contactLinksOf(model.semantics(), EndEffectorKind::Knuckle);
   const std::vector<int> hooks = contactLinksOf(model.semantics(), EndEffectorKind::Hook);
-  if (!hands.empty()) hands.insert(hands.end(), hooks.begin(), hooks.end());  // a closed finger may hang lower
+  if (!hands.empty())
+    hands.insert(hands.end(), hooks.begin(), hooks.end());  // a closed finger may hang lower
   const std::vector<int> feet = contactLinksOf(model.semantics(), EndEffectorKind::Sole);
   if (hands.empty() || feet.empty()) return 0.0;
   auto difference = [&](double pitch) {

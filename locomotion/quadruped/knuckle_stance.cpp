@@ -25,9 +25,8 @@ double lowestZ(const robots::RobotModel& model, const std::vector<Eigen::Isometr
   double low = std::numeric_limits<double>::infinity();
   for (const robots::Shape& shape : model.links()[link].collisions) {
     const Eigen::Isometry3d X = poses[link] * shape.pose;
-    const Eigen::Vector3d half = shape.kind == robots::Shape::Box
-                                     ? Eigen::Vector3d(0.5 * shape.size)
-                                     : Eigen::Vector3d::Constant(shape.size.x());
+    const Eigen::Vector3d half = shape.kind == robots::Shape::Box ? Eigen::Vector3d(0.5 * shape.size)
+                                                                  : Eigen::Vector3d::Constant(shape.size.x());
     for (int c = 0; c < 8; ++c) {
       const Eigen::Vector3d corner((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
                                    (c & 4 ? 1 : -1) * half.z());
@@ -43,8 +42,8 @@ int childLink(const robots::RobotModel& model, int q_index) {
 
 void requireBelow(const Eigen::Vector3d& top, const Eigen::Vector3d& bottom, const std::string& what) {
   if ((bottom - top).head<2>().norm() > 1e-3 || bottom.z() >= top.z())
-    throw core::InputError("", "limbs", std::string(kWho) + " needs limbs hanging straight down at q = 0 (" +
-                                            what + ")");
+    throw core::InputError("", "limbs",
+                           std::string(kWho) + " needs limbs hanging straight down at q = 0 (" + what + ")");
 }
 
 double cosineLaw(double reach, double a, double b) {
@@ -67,8 +66,8 @@ QuadrupedKinematics::QuadrupedKinematics(const robots::RobotModel& model) : mode
       const robots::EndEffector* knuckle = sem.find(EndEffectorKind::Knuckle, side);
       const robots::EndEffector* hook = sem.find(EndEffectorKind::Hook, side);
       if (!knuckle)
-        throw core::InputError(sem.source(), "end_effectors", std::string(kWho) + " needs a " +
-                                                                  robots::sideName(side) + " knuckle");
+        throw core::InputError(sem.source(), "end_effectors",
+                               std::string(kWho) + " needs a " + robots::sideName(side) + " knuckle");
       g.root = poses[childLink(model, g.q[1])].translation();
       const Eigen::Vector3d elbow = poses[childLink(model, g.q[3])].translation();
       const Eigen::Vector3d wrist = poses[knuckle->link].translation();
@@ -81,17 +80,18 @@ QuadrupedKinematics::QuadrupedKinematics(const robots::RobotModel& model) : mode
       closed[g.q[4]] = g.gripper_closed;
       const auto closed_poses = model.linkPoses(Eigen::Isometry3d::Identity(), closed);
       double pad = lowestZ(model, closed_poses, knuckle->link);
-      if (hook && hook->finger_link >= 0) pad = std::min(pad, lowestZ(model, closed_poses, hook->finger_link));
+      if (hook && hook->finger_link >= 0)
+        pad = std::min(pad, lowestZ(model, closed_poses, hook->finger_link));
       g.upper = (elbow - g.root).norm();
       g.lower = elbow.z() - pad;
     } else {
-      const JointRole roles[5] = {JointRole::HipRoll, JointRole::HipPitch, JointRole::Knee, JointRole::AnklePitch,
-                                  JointRole::AnkleRoll};
+      const JointRole roles[5] = {JointRole::HipRoll, JointRole::HipPitch, JointRole::Knee,
+                                  JointRole::AnklePitch, JointRole::AnkleRoll};
       for (int k = 0; k < 5; ++k) g.q[k] = sem.requireQ(side, roles[k], kWho);
       const robots::EndEffector* sole = sem.find(EndEffectorKind::Sole, side);
       if (!sole)
-        throw core::InputError(sem.source(), "end_effectors", std::string(kWho) + " needs a " +
-                                                                  robots::sideName(side) + " sole");
+        throw core::InputError(sem.source(), "end_effectors",
+                               std::string(kWho) + " needs a " + robots::sideName(side) + " sole");
       g.root = poses[childLink(model, g.q[1])].translation();
       const Eigen::Vector3d knee = poses[childLink(model, g.q[2])].translation();
       const Eigen::Vector3d ankle = poses[childLink(model, g.q[3])].translation();
@@ -104,7 +104,8 @@ QuadrupedKinematics::QuadrupedKinematics(const robots::RobotModel& model) : mode
   }
 }
 
-void QuadrupedKinematics::solveArm(const LimbGeometry& g, const Eigen::Vector3d& d, Eigen::VectorXd& q) const {
+void QuadrupedKinematics::solveArm(const LimbGeometry& g, const Eigen::Vector3d& d,
+                                   Eigen::VectorXd& q) const {
   // Hand = Ry(pitch) Rx(roll) u, u = (l2 sin e, 0, -(l1 + l2 cos e)): e from the reach, the roll
   // from the lateral offset, the pitch from the remaining sagittal angle.
   const double l1 = g.upper, l2 = g.lower;
@@ -140,7 +141,8 @@ void QuadrupedKinematics::solveLeg(const LimbGeometry& g, const Eigen::Vector3d&
   q[g.q[4]] = -roll;
 }
 
-void QuadrupedKinematics::solve(int l, const Eigen::Vector3d& target, double pitch, Eigen::VectorXd& q) const {
+void QuadrupedKinematics::solve(int l, const Eigen::Vector3d& target, double pitch,
+                                Eigen::VectorXd& q) const {
   const LimbGeometry& g = limbs_[l];
   if (isFore(l))
     solveArm(g, target - g.root, q);
@@ -154,8 +156,8 @@ Stance QuadrupedKinematics::stance(const StanceParams& p) const {
   const LimbGeometry& leg = limbs_[LeftHind];
   const double arm_reach = std::sqrt(arm.upper * arm.upper + arm.lower * arm.lower +
                                      2.0 * arm.upper * arm.lower * std::cos(p.elbow_flex));
-  const double shoulder_height =
-      std::sqrt(std::max(arm_reach * arm_reach - p.arm_forward * p.arm_forward - p.hand_out * p.hand_out, 1e-6));
+  const double shoulder_height = std::sqrt(
+      std::max(arm_reach * arm_reach - p.arm_forward * p.arm_forward - p.hand_out * p.hand_out, 1e-6));
   const double hip_height = p.leg_extension * (leg.upper + leg.lower) - leg.foot_offset.z();
   // Pitch the trunk until the shoulders stand `shoulder_height - hip_height` above the hips.
   const Eigen::Vector3d spine = arm.root - leg.root;

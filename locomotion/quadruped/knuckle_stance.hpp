@@ -18,25 +18,29 @@ namespace mloco::locomotion::quadruped {
 /// The four limbs, in this order everywhere: left fore, right fore, left hind, right hind.
 enum Limb { LeftFore = 0, RightFore = 1, LeftHind = 2, RightHind = 3 };
 constexpr int kLimbs = 4;
-inline bool isFore(int limb) { return limb < 2; }
-inline robots::Side limbSide(int limb) { return limb % 2 == 0 ? robots::Side::Left : robots::Side::Right; }
+inline bool isFore(int limb) {
+  return limb < 2;
+}
+inline robots::Side limbSide(int limb) {
+  return limb % 2 == 0 ? robots::Side::Left : robots::Side::Right;
+}
 
 /// One limb's joints (q indices) and geometry in the trunk (root link) frame.
 struct LimbGeometry {
   // Arms: yaw, pitch, roll, elbow, gripper. Legs: roll, pitch, knee, ankle pitch, ankle roll.
   std::array<int, 5> q{-1, -1, -1, -1, -1};
-  Eigen::Vector3d root = Eigen::Vector3d::Zero();  ///< shoulder or hip joint centre [m]
-  double upper = 0.0;                              ///< shoulder-elbow or hip-knee [m]
-  double lower = 0.0;                              ///< elbow-knuckle pad or knee-ankle [m]
+  Eigen::Vector3d root = Eigen::Vector3d::Zero();         ///< shoulder or hip joint centre [m]
+  double upper = 0.0;                                     ///< shoulder-elbow or hip-knee [m]
+  double lower = 0.0;                                     ///< elbow-knuckle pad or knee-ankle [m]
   Eigen::Vector3d foot_offset = Eigen::Vector3d::Zero();  ///< legs: ankle to sole point, foot frame
-  double gripper_closed = 0.0;                     ///< arms: the closed finger (folded under the hand)
+  double gripper_closed = 0.0;                            ///< arms: the closed finger (folded under the hand)
 };
 
 /// The knuckle stance: joint positions and where the trunk and the contacts are.
 struct Stance {
   Eigen::VectorXd q;
-  double pitch = 0.0;         ///< trunk pitch forward [rad]
-  double base_height = 0.0;   ///< root link origin above the ground [m]
+  double pitch = 0.0;        ///< trunk pitch forward [rad]
+  double base_height = 0.0;  ///< root link origin above the ground [m]
   /// Per limb: the knuckle pad or sole point [m] in the level frame (origin below... at the root
   /// link origin, x forward along the heading, z up).
   std::array<Eigen::Vector3d, kLimbs> contact;

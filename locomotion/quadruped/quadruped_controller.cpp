@@ -18,10 +18,16 @@ const char* kLift[2] = {"a_lift", "b_lift"};
 const char* kStride[2] = {"a_stride", "b_stride"};
 const char* kStance[2] = {"a_stance", "b_stance"};
 
-int strideActuator(int limb) { return 2 * limb; }
-int liftActuator(int limb) { return 2 * limb + 1; }
+int strideActuator(int limb) {
+  return 2 * limb;
+}
+int liftActuator(int limb) {
+  return 2 * limb + 1;
+}
 
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2.0 * M_PI);
+}
 
 double approach(double value, double target, double step) {
   return value + std::clamp(target - value, -step, step);
@@ -33,10 +39,10 @@ QuadrupedController::QuadrupedController(const ModeGoal& goal, QuadrupedParams p
                                          Eigen::VectorXd coefficients)
     : ModeController("quadruped"), goal_(goal), params_(params), coefficients_(std::move(coefficients)) {
   speed_ = goal.speed > 0.0 ? goal.speed : params_.gait.speed;
-  if (!(speed_ <= params_.gait.max_speed))
-  {
+  if (!(speed_ <= params_.gait.max_speed)) {
     char why[80];
-    std::snprintf(why, sizeof why, "the quadruped walks at most %.2f m/s (gait.max_speed)", params_.gait.max_speed);
+    std::snprintf(why, sizeof why, "the quadruped walks at most %.2f m/s (gait.max_speed)",
+                  params_.gait.max_speed);
     throw core::InputError("", "speed", why);
   }
   if (coefficients_.size() != kCoefficients || !coefficients_.allFinite())
@@ -68,8 +74,8 @@ void QuadrupedController::buildGait() {
   gait_ = std::make_unique<core::HierarchicalController>(initial);
   const auto stride = core::CubicSpline::clamped({0.0, 0.5 * t_swing, t_swing, d}, {-1.0, 0.0, 1.0, s_other},
                                                  slope, slope, "quadruped stride");
-  const auto lift = core::CubicSpline::clamped({0.0, 0.5 * d, d}, {0.0, g.step_height, 0.0}, 0.0, 0.0,
-                                               "quadruped lift");
+  const auto lift =
+      core::CubicSpline::clamped({0.0, 0.5 * d, d}, {0.0, g.step_height, 0.0}, 0.0, 0.0, "quadruped lift");
   const auto stance = core::CubicSpline::natural({0.0, d}, {s_other, -1.0}, "quadruped stance");
   const double tau = coefficients_[2];
   for (int p = 0; p < 2; ++p) {
@@ -190,7 +196,8 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     Eigen::Vector3d target = p0;
     target.head<2>() += act[strideActuator(l)] * half_stride;
     target.z() += act[liftActuator(l)] * (isFore(l) ? params_.gait.fore_lift : 1.0);
-    const double level = attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
+    const double level =
+        attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
     target.z() += std::clamp(level, -0.05, 0.05);
     kin_->solve(l, R_des_T * target, stance_.pitch, q);
   }

@@ -81,7 +81,7 @@ class QuadrupedController : public ModeController {
   double attitude_gain_ = 0.0;      ///< in force, blended between flat and rough
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
-  bool arrived_ = false;               ///< at the goal point or distance: turning or stopping
+  bool arrived_ = false;              ///< at the goal point or distance: turning or stopping
   bool done_ = false;
 };
 

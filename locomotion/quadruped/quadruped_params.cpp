@@ -31,8 +31,8 @@ StanceParams readStance(const core::YamlNode& n, StanceParams p) {
 }
 
 GaitParams readGait(const core::YamlNode& n, GaitParams p) {
-  n.allowKeys({"period", "duty", "step_height", "fore_lift", "speed", "max_speed", "turn_rate", "acceleration",
-               "yaw_acceleration", "ramp_time"});
+  n.allowKeys({"period", "duty", "step_height", "fore_lift", "speed", "max_speed", "turn_rate",
+               "acceleration", "yaw_acceleration", "ramp_time"});
   p.period = n.positive("period", p.period);
   p.duty = n.positive("duty", p.duty);
   p.step_height = n.positive("step_height", p.step_height);
@@ -49,8 +49,8 @@ GaitParams readGait(const core::YamlNode& n, GaitParams p) {
 }
 
 BalanceParams readBalance(const core::YamlNode& n, BalanceParams p) {
-  n.allowKeys({"attitude_gain", "attitude_filter", "ankle_gain_scale", "gain_scale", "shoulder_roll_gain_scale",
-               "rate_filter"});
+  n.allowKeys({"attitude_gain", "attitude_filter", "ankle_gain_scale", "gain_scale",
+               "shoulder_roll_gain_scale", "rate_filter"});
   p.gain_scale = n.positive("gain_scale", p.gain_scale);
   p.shoulder_roll_gain_scale = n.positive("shoulder_roll_gain_scale", p.shoulder_roll_gain_scale);
   p.rate_filter = n.positive("rate_filter", p.rate_filter);

@@ -9,33 +9,33 @@ namespace mloco::locomotion::quadruped {
 
 /// How the knuckle stance is shaped (the stance itself is computed from the model's geometry).
 struct StanceParams {
-  double leg_extension = 0.86;  ///< hip-to-ankle distance / (thigh + shank), in (0, 1)
-  double elbow_flex = 0.06;     ///< [rad]
-  double hand_out = 0.04;       ///< knuckles outside the shoulders [m]
-  double arm_forward = 0.06;    ///< knuckles ahead of the shoulders [m]
-  double foot_forward = 0.04;   ///< soles ahead of the hips [m]
+  double leg_extension = 0.86;   ///< hip-to-ankle distance / (thigh + shank), in (0, 1)
+  double elbow_flex = 0.06;      ///< [rad]
+  double hand_out = 0.04;        ///< knuckles outside the shoulders [m]
+  double arm_forward = 0.06;     ///< knuckles ahead of the shoulders [m]
+  double foot_forward = 0.04;    ///< soles ahead of the hips [m]
   double min_foot_width = 0.09;  ///< [m] half distance between the soles, bounds
   double max_foot_width = 0.15;
 };
 
 struct GaitParams {
-  double period = 0.8;     ///< [s]
-  double duty = 0.6;       ///< stance share, in (0.5, 1)
-  double step_height = 0.05;  ///< [m]
-  double fore_lift = 0.6;     ///< the knuckles lift this share of step_height (the elbow is fast)
-  double speed = 0.3;      ///< default [m/s]
-  double max_speed = 0.45;  ///< [m/s]
-  double turn_rate = 0.5;  ///< [rad/s]
-  double acceleration = 0.4;  ///< [m/s^2]
+  double period = 0.8;            ///< [s]
+  double duty = 0.6;              ///< stance share, in (0.5, 1)
+  double step_height = 0.05;      ///< [m]
+  double fore_lift = 0.6;         ///< the knuckles lift this share of step_height (the elbow is fast)
+  double speed = 0.3;             ///< default [m/s]
+  double max_speed = 0.45;        ///< [m/s]
+  double turn_rate = 0.5;         ///< [rad/s]
+  double acceleration = 0.4;      ///< [m/s^2]
   double yaw_acceleration = 1.0;  ///< [rad/s^2]
-  double ramp_time = 0.5;  ///< [s]
+  double ramp_time = 0.5;         ///< [s]
 };
 
 struct BalanceParams {
   double attitude_gain = 0.8;
   double attitude_filter = 0.03;  ///< [s]
   double ankle_gain_scale = 0.6;
-  double gain_scale = 0.4;  ///< on every joint's PD gains: compliance among the four contacts
+  double gain_scale = 0.4;                ///< on every joint's PD gains: compliance among the four contacts
   double shoulder_roll_gain_scale = 0.3;  ///< and on the shoulder rolls'
   double rate_filter = 0.005;  ///< [s] time constant of the shoulder yaw/roll rates that are damped
 };
@@ -52,11 +52,11 @@ struct SteeringParams {
 /// On rough ground (the world map's rough areas, ahead by `look_ahead`) the gait steps higher and
 /// lets the limbs conform instead of levelling the trunk.
 struct TerrainParams {
-  double rough_step_height = 0.07;    ///< [m]
+  double rough_step_height = 0.07;  ///< [m]
   double rough_attitude_gain = 0.0;
-  double rough_speed = 0.3;           ///< [m/s] at most
-  double look_ahead = 0.3;            ///< [m]
-  double blend_time = 0.5;            ///< [s] of the attitude gain's change
+  double rough_speed = 0.3;  ///< [m/s] at most
+  double look_ahead = 0.3;   ///< [m]
+  double blend_time = 0.5;   ///< [s] of the attitude gain's change
 };
 
 struct QuadrupedParams {

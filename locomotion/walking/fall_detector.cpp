@@ -10,8 +10,8 @@
 namespace mloco::locomotion::walking {
 
 FallLimits FallLimits::defaults() {
-  const auto root = core::YamlNode::parse(std::string(embedded::walking_params, embedded::walking_params_size),
-                                          "<walking_params.yaml>");
+  const auto root = core::YamlNode::parse(
+      std::string(embedded::walking_params, embedded::walking_params_size), "<walking_params.yaml>");
   root.allowKeys({"walking"});
   const auto walking = root.at("walking");
   walking.allowKeys({"fall"});
@@ -40,7 +40,8 @@ std::optional<Fall> FallDetector::checkTilt(const RobotState& state) const {
   const double a = tilt(state);
   if (a <= limits_.max_tilt) return std::nullopt;
   char text[80];
-  std::snprintf(text, sizeof text, "the trunk tilted %.2f rad from vertical (limit %.2f)", a, limits_.max_tilt);
+  std::snprintf(text, sizeof text, "the trunk tilted %.2f rad from vertical (limit %.2f)", a,
+                limits_.max_tilt);
   return Fall{state.t, text};
 }
 

@@ -12,7 +12,9 @@
 namespace mloco::locomotion::walking {
 namespace {
 
-double headingOf(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
+double headingOf(const Eigen::Isometry3d& X) {
+  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+}
 
 /// Counts touch-downs: an end effector (sole or knuckle; a hand's hook counts with its knuckle)
 /// coming into contact after at least `min_air` [s] off the ground.
@@ -76,7 +78,7 @@ world::WorldSpec variedWorld(const WalkSetup& setup) {
 struct JointMeter {
   double max_ratio = 0.0;
   int max_joint = -1;
-  double work = 0.0;  ///< sum |tau qd| dt [J]
+  double work = 0.0;         ///< sum |tau qd| dt [J]
   long steps = 0, over = 0;  ///< steps, and those with a joint beyond its rate limit
   Eigen::VectorXd qd;
   void update(const robots::RobotSimulation& sim) {

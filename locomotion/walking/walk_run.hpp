@@ -37,7 +37,7 @@ struct WalkSetup {
   double start_yaw = 0.0;
   /// The goal (ground fields of ModeGoal; the model and world are filled in by the run).
   ModeGoal goal;
-  double duration = 60.0;       ///< [s] simulated, at most
+  double duration = 60.0;  ///< [s] simulated, at most
   std::uint32_t seed = 1;
   double friction_scale = 1.0;  ///< on the ground's friction (and so every terrain's)
   double tracker_noise = 0.0;   ///< [m] per axis
@@ -48,30 +48,30 @@ struct WalkSetup {
 
 struct WalkResult {
   std::string mode;
-  bool reached = false;   ///< the mode reached its goal
+  bool reached = false;  ///< the mode reached its goal
   bool fell = false;
   double fall_time = std::nan("");
   std::string fall_cause;
   bool diverged = false;
-  std::string message;    ///< why it did not reach its goal ("" when it did)
-  double distance = 0.0;  ///< [m] start to end of the COM in the ground plane
-  double path_length = 0.0;  ///< [m] along the COM's ground track
-  double duration = 0.0;  ///< [s] simulated
-  double mean_speed = 0.0;   ///< distance / duration [m/s]
-  double turn_rate = 0.0;    ///< |heading change| / duration [rad/s]
-  double heading_change = 0.0;  ///< [rad] unwrapped, end minus start
+  std::string message;             ///< why it did not reach its goal ("" when it did)
+  double distance = 0.0;           ///< [m] start to end of the COM in the ground plane
+  double path_length = 0.0;        ///< [m] along the COM's ground track
+  double duration = 0.0;           ///< [s] simulated
+  double mean_speed = 0.0;         ///< distance / duration [m/s]
+  double turn_rate = 0.0;          ///< |heading change| / duration [rad/s]
+  double heading_change = 0.0;     ///< [rad] unwrapped, end minus start
   double cost_of_transport = 0.0;  ///< sum |tau qd| dt / (m g distance)
   double max_torque_ratio = 0.0;
   std::string max_torque_joint;
   double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit
   std::string max_speed_joint;
-  double over_speed_share = 0.0;  ///< share of the steps with some joint beyond its rate limit
-  int footsteps = 0;  ///< touch-downs of the soles and knuckles
-  Eigen::Vector2d final_position{0.0, 0.0};  ///< COM [m]
-  double final_heading = 0.0;                ///< [rad]
-  double goal_error = std::nan("");          ///< [m] to a target point, when there is one
-  double max_tilt = 0.0;                     ///< [rad] trunk from vertical, largest
-  double wall_time = 0.0;                    ///< [s] of the episode
+  double over_speed_share = 0.0;              ///< share of the steps with some joint beyond its rate limit
+  int footsteps = 0;                          ///< touch-downs of the soles and knuckles
+  Eigen::Vector2d final_position{0.0, 0.0};   ///< COM [m]
+  double final_heading = 0.0;                 ///< [rad]
+  double goal_error = std::nan("");           ///< [m] to a target point, when there is one
+  double max_tilt = 0.0;                      ///< [rad] trunk from vertical, largest
+  double wall_time = 0.0;                     ///< [s] of the episode
   std::shared_ptr<world::Recorder> recorder;  ///< when WalkSetup::record
 };
 

@@ -22,12 +22,13 @@ nlohmann::json jsonOf(const std::string& output) {
 }
 
 TEST(WalkCommand, ReachesAShortDistanceAndReportsEveryField) {
-  const auto run = runMloco("walk --mode quadruped --world " + kFlat + " --distance 0.4 --duration 6 --json", false);
+  const auto run =
+      runMloco("walk --mode quadruped --world " + kFlat + " --distance 0.4 --duration 6 --json", false);
   ASSERT_EQ(run.code, 0) << run.output;
   const auto j = jsonOf(run.output);
-  for (const char* key : {"mode", "reached", "fell", "distance", "duration", "mean_speed", "turn_rate",
-                          "cost_of_transport", "max_torque_ratio", "max_speed_ratio", "footsteps", "final_position",
-                          "final_heading", "wall_time"})
+  for (const char* key :
+       {"mode", "reached", "fell", "distance", "duration", "mean_speed", "turn_rate", "cost_of_transport",
+        "max_torque_ratio", "max_speed_ratio", "footsteps", "final_position", "final_heading", "wall_time"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["mode"], "quadruped");
   EXPECT_TRUE(j["reached"].get<bool>());

@@ -31,8 +31,8 @@ double lowest(const std::vector<Eigen::Isometry3d>& poses, int link) {
   double low = 1e9;
   for (const auto& shape : model().links()[link].collisions) {
     const Eigen::Isometry3d X = poses[link] * shape.pose;
-    const Eigen::Vector3d half =
-        shape.kind == robots::Shape::Box ? Eigen::Vector3d(0.5 * shape.size) : Eigen::Vector3d::Constant(shape.size.x());
+    const Eigen::Vector3d half = shape.kind == robots::Shape::Box ? Eigen::Vector3d(0.5 * shape.size)
+                                                                  : Eigen::Vector3d::Constant(shape.size.x());
     for (int c = 0; c < 8; ++c)
       low = std::min(low, (X * Eigen::Vector3d((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
                                                (c & 4 ? 1 : -1) * half.z()))
@@ -62,7 +62,8 @@ TEST(KnuckleStance, IsDerivedFromTheLimbLengths) {
     const auto* hook = sem.find(robots::EndEffectorKind::Hook, side);
     const auto* knuckle = sem.find(robots::EndEffectorKind::Knuckle, side);
     EXPECT_NEAR(poses[sole->link].translation().z(), 0.0, 2e-3);
-    EXPECT_NEAR(std::min(lowest(poses, knuckle->link), lowest(poses, hook->finger_link)), 0.0, 0.015);  // a tilted hand's corner
+    EXPECT_NEAR(std::min(lowest(poses, knuckle->link), lowest(poses, hook->finger_link)), 0.0,
+                0.015);  // a tilted hand's corner
     EXPECT_LT(s.q[sem.q(side, robots::JointRole::Elbow)], 0.5);
     EXPECT_GT(s.q[sem.q(side, robots::JointRole::Knee)], 0.3);
   }
@@ -77,7 +78,8 @@ TEST(KnuckleStance, TheSemanticsPostureIsTheComputedStance) {
   std::string yaml;  // what the posture should say, for the message
   for (int k = 0; k < model().dof(); ++k) {
     char entry[96];
-    std::snprintf(entry, sizeof entry, "%s: %.4f, ", model().joints()[model().movableJoints()[k]].name.c_str(), s.q[k]);
+    std::snprintf(entry, sizeof entry, "%s: %.4f, ",
+                  model().joints()[model().movableJoints()[k]].name.c_str(), s.q[k]);
     yaml += entry;
   }
   ASSERT_NE(model().semantics().posture("knuckle_stance"), nullptr) << "knuckle_stance: {" << yaml << "}";

@@ -16,6 +16,7 @@
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
 #include "core/output_file.hpp"
+#include "locomotion/quadruped/quadruped_learning.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
@@ -43,6 +44,9 @@ struct WalkOptions {
   std::string record;
   std::string out;
   bool json = false;
+  bool learn = false;
+  double target_speed = 0.25;
+  double r0 = 1.0;
 };
 
 /// The posture each ground mode starts in (a named posture of the robot's semantics).
@@ -215,23 +219,81 @@ void writeOutputs(const WalkOptions& o, const wk::WalkSetup& s, const wk::WalkRe
   writePlots(dir, samples, *s.model);
 }
 
+namespace qd = locomotion::quadruped;
+
+/// --learn: the quadruped's lift activation learned from short straight trials (the paper's
+/// Newton-Raphson learner) until the speed made good reaches --target-speed.
+qd::GaitLearningResult learnGait(const WalkOptions& o, const wk::WalkSetup& setup) {
+  qd::GaitLearningSetup g;
+  g.walk = setup;
+  g.target_speed = o.target_speed;
+  Progress progress("trials", 0);
+  const qd::GaitLearningResult r =
+      qd::learnGait(g, Eigen::VectorXd::Constant(1, o.r0), [&](const core::TrialRecord& t) {
+        char line[120];
+        std::snprintf(line, sizeof line, "learning step %d trial %d (%s)", t.context.step,
+                      t.context.trial + 1, core::toString(t.context.kind));
+        progress.message(line);
+      });
+  progress.finish();
+  return r;
+}
+
+nlohmann::json learningReport(const WalkOptions& o, const qd::GaitLearningResult& r) {
+  nlohmann::json j;
+  j["start"] = o.r0;
+  j["target_speed"] = o.target_speed;
+  j["status"] = core::toString(r.search.learning.status);
+  j["succeeded"] = r.search.succeeded;
+  j["steps"] = r.search.learning.steps;
+  j["trials"] = r.search.rows.size();
+  j["coefficient"] = r.learned[0];
+  j["speed"] = r.speed;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& row : r.search.rows)
+    rows.push_back({{"step", row.context.step},
+                    {"r", row.r.size() ? row.r[0] : 0.0},
+                    {"speed", row.p.size() ? row.p[0] : 0.0},
+                    {"success", row.success}});
+  j["trials_table"] = rows;
+  return j;
+}
+
 int runWalkCommand(const WalkOptions& o) {
   if (!o.record.empty()) core::checkOutputFile(o.record, {o.world}, "--record");
   if (!o.out.empty())
     core::checkOutputDirectory(
         o.out, {"report.json", "walk.bin", "strobe.png", "replay.html", "com_cop.png", "torques.png"},
         {o.world, o.record}, "--out");
-  const wk::WalkSetup setup = makeSetup(o);
+  wk::WalkSetup setup = makeSetup(o);
+  nlohmann::json learned;
+  if (o.learn) {
+    if (o.mode != "quadruped")
+      throw core::Error(core::ExitCode::Usage, "--learn is implemented for --mode quadruped only");
+    const qd::GaitLearningResult r = learnGait(o, setup);
+    learned = learningReport(o, r);
+    const Eigen::VectorXd c = r.coefficients;
+    setup.factory = [c](const locomotion::ModeGoal& goal) {
+      return std::make_unique<qd::QuadrupedController>(goal, qd::QuadrupedParams::defaults(), c);
+    };
+  }
   Progress progress("simulated s", static_cast<long>(std::ceil(setup.duration)));
   std::vector<wk::WalkSample> samples;
   const wk::WalkResult r = wk::runWalk(setup, o.out.empty() ? nullptr : &samples,
                                        [&](double t) { progress.update(static_cast<long>(t)); });
   progress.finish();
-  const nlohmann::json report = makeReport(o, setup, r);
-  if (o.json)
+  nlohmann::json report = makeReport(o, setup, r);
+  if (o.learn) report["learning"] = learned;
+  if (o.json) {
     std::cout << report.dump(2) << "\n";
-  else
+  } else {
+    if (o.learn)
+      for (const auto& row : learned["trials_table"])
+        std::printf("learning step %d: lift r %.3f -> speed made good %.3f m/s%s\n", row["step"].get<int>(),
+                    row["r"].get<double>(), row["speed"].get<double>(),
+                    row["success"].get<bool>() ? " (target)" : "");
     printTable(report);
+  }
   writeOutputs(o, setup, r, samples, report);
   if (r.diverged) return static_cast<int>(core::ExitCode::Diverged);
   if (!r.reached) {
@@ -276,6 +338,13 @@ void addWalkCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--out", o->out,
                   "write the recording, a strobe, a replay page and plots into this directory");
   sub->add_flag("--json", o->json, "print the report as JSON");
+  sub->add_flag(
+      "--learn", o->learn,
+      "quadruped: first learn the gait's lift activation from 6 s trials until --target-speed is made good");
+  sub->add_option("--target-speed", o->target_speed, "speed the learning aims for [m/s]")
+      ->check(CLI::Range(0.05, 1.0));
+  sub->add_option("--r0", o->r0, "the lift activation learning starts from (1 = as designed)")
+      ->check(CLI::Range(0.1, 3.0));
   commands.push_back({sub, [o] { return runWalkCommand(*o); }});
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/check.hpp"
 #include "core/errors.hpp"
 #include "locomotion/control_loop.hpp"
 #include "robots/episode_recording.hpp"
@@ -120,7 +121,8 @@ WalkResult runWalk(const WalkSetup& setup, std::vector<WalkSample>* samples,
   ModeGoal goal = setup.goal;
   goal.model = &model;
   goal.world = &world;
-  auto mode = ModeRegistry::builtIn().create(setup.mode, goal);
+  auto mode = setup.factory ? setup.factory(goal) : ModeRegistry::builtIn().create(setup.mode, goal);
+  MLOCO_DEMAND(mode, "the walk's mode factory made no mode");
   ModeContext context;
   context.model = &model;
   context.world = &world;

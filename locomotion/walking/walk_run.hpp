@@ -44,6 +44,9 @@ struct WalkSetup {
   std::optional<Push> push;
   FallLimits fall = FallLimits::defaults();
   bool record = false;  ///< keep a recording (WalkResult::recorder)
+  /// Makes the mode instead of ModeRegistry::builtIn() (e.g. with learned coefficients); unset =
+  /// the registry's mode `mode`.
+  std::function<std::unique_ptr<ModeController>(const ModeGoal&)> factory;
 };
 
 struct WalkResult {

@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
+#include "locomotion/quadruped/quadruped_learning.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_simulation.hpp"
 #include "world/world_file.hpp"
@@ -153,6 +154,22 @@ TEST(QuadrupedWalk, TurnsOnTheSpot) {
   EXPECT_FALSE(r.fell) << r.message;
   EXPECT_GT(r.heading_change, 0.5);  // a quarter turn to the left, under way
   EXPECT_LT(r.distance, 0.25);
+}
+
+// The paper's learner on the gait: from a detuned lift (the knuckles and soles scuff) to the
+// target speed within a few learning steps.
+TEST(QuadrupedLearning, FromADetunedLiftToTheTargetSpeed) {
+  GaitLearningSetup g;
+  g.walk = walkSetup(1, 4.0);
+  g.trial_time = 4.0;
+  g.target_speed = 0.22;
+  const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.3));
+  ASSERT_FALSE(r.search.rows.empty());
+  EXPECT_LT(r.search.rows.front().p[0], 0.15);  // the detuned start is slow
+  EXPECT_TRUE(r.search.succeeded);
+  EXPECT_GE(r.speed, 0.22);
+  EXPECT_GT(r.learned[0], 0.3);
+  EXPECT_LE(r.search.rows.size(), 8u);
 }
 
 }  // namespace

@@ -243,9 +243,10 @@ nlohmann::json learningReport(const WalkOptions& o, const qd::GaitLearningResult
   nlohmann::json j;
   j["start"] = o.r0;
   j["target_speed"] = o.target_speed;
-  j["status"] = core::toString(r.search.learning.status);
+  // Learning ends at the first trial that makes the target good (a base or an exploring trial).
+  j["status"] = r.search.succeeded ? "target reached" : core::toString(r.search.learning.status);
   j["succeeded"] = r.search.succeeded;
-  j["steps"] = r.search.learning.steps;
+  j["steps"] = r.search.rows.empty() ? 0 : r.search.rows.back().context.step;
   j["trials"] = r.search.rows.size();
   j["coefficient"] = r.learned[0];
   j["speed"] = r.speed;

@@ -78,7 +78,8 @@ ModeRegistry ModeRegistry::builtIn() {
   ModeRegistry r;
   r.add("hold", false, makeHold);
   r.add("brachiation", true, makeBrachiation);
-  r.add("quadruped", true, [](const ModeGoal& g) { return std::make_unique<quadruped::QuadrupedController>(g); });
+  r.add("quadruped", true,
+        [](const ModeGoal& g) { return std::make_unique<quadruped::QuadrupedController>(g); });
   return r;
 }
 

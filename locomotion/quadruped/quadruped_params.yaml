@@ -1,0 +1,43 @@
+# Tunables of the quadruped knuckle-walking mode (locomotion/quadruped/quadruped_controller.hpp),
+# documented in docs/walking.md. Lengths [m], angles [rad], times [s], rates [/s]. The stance itself
+# is computed from the model's limb lengths (knuckle_stance.hpp); these only shape it.
+quadruped:
+  stance:
+    leg_extension: 0.86   # hip-to-ankle distance over thigh + shank: how much the legs flex
+    elbow_flex: 0.40      # the arms stay nearly straight (off the elbow's stop and singularity)
+    hand_out: 0.04        # knuckles this far outside the shoulders
+    arm_forward: 0.10     # knuckles this far ahead of the shoulders
+    foot_forward: -0.02   # soles this far ahead of the hips
+    min_foot_width: 0.09  # half distance between the soles, lower and upper bound of the value
+    max_foot_width: 0.15  #   derived from the COM (the support diagonals pass through it)
+  gait:                   # a trot: diagonal pairs, left fore with right hind
+    period: 0.8           # one cycle of both pairs
+    duty: 0.6             # the stance share of a limb's cycle (> 0.5: both pairs down in between)
+    step_height: 0.04     # lift of a swinging sole
+    fore_lift: 1.0        # a knuckle lifts this share of it (lifting the hand bends the elbow fast)
+    speed: 0.4            # default walking speed (the robot makes about 2/3 of it good)
+    max_speed: 0.5
+    turn_rate: 0.5        # largest yaw rate
+    acceleration: 0.4     # of the commanded speed [m/s^2]
+    yaw_acceleration: 1.0 # of the commanded yaw rate [rad/s^2]
+    ramp_time: 0.5        # from the handed-over posture into the stance, before the first step
+  balance:
+    attitude_gain: 0.8    # limb length change per trunk tilt error, per metre of lever
+    attitude_filter: 0.03 # time constant of the measured tilt
+    ankle_gain_scale: 0.6 # softer ankles, so the soles settle on the ground
+    gain_scale: 0.4       # on every joint's PD gains: compliance among the four contacts
+    shoulder_roll_gain_scale: 0.6  # and on the shoulder rolls' (the arms yield sideways)
+    rate_filter: 0.005    # shoulder yaw and roll damp only their rates below 1/(2 pi this) Hz
+  steering:
+    heading_gain: 1.5     # yaw rate per heading error
+    walk_heading_error: 0.8  # beyond this heading error turn on the spot
+    slow_radius: 0.4      # slow down within this distance of the goal point
+    cross_track_gain: 1.0 # heading correction per metre off the line (heading goals)
+    goal_tolerance: 0.08  # the goal point is reached within this distance
+    heading_tolerance: 0.08
+  terrain:                # on the world map's rough areas (looking `look_ahead` ahead):
+    rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)
+    rough_attitude_gain: 0.0  # and let the limbs conform instead of levelling the trunk
+    rough_speed: 0.2      # and walk at most this fast
+    look_ahead: 0.0
+    blend_time: 0.1       # the attitude gain changes over this time

@@ -80,6 +80,7 @@ mloco_embed(mloco_planner default_modes ${CMAKE_CURRENT_SOURCE_DIR}/planner/defa
 mloco_library(locomotion mloco::planner)
 mloco_embed(mloco_locomotion hold_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/hold/hold_params.yaml)
 mloco_embed(mloco_locomotion brachiation_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/brachiation/brachiation_params.yaml)
+mloco_embed(mloco_locomotion biped_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/biped/biped_params.yaml)
 
 file(GLOB_RECURSE app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 list(FILTER app_sources EXCLUDE REGEX "/apps/main\\.cpp$")

@@ -2,6 +2,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "locomotion/biped/biped_controller.hpp"
 #include "locomotion/brachiation/brachiation_controller.hpp"
 #include "locomotion/hold/hold_posture.hpp"
 
@@ -71,12 +72,29 @@ std::unique_ptr<ModeController> makeBrachiation(const ModeGoal& goal) {
   return std::make_unique<br::BrachiationController>(style, gaps, std::vector<Eigen::VectorXd>{});
 }
 
+std::unique_ptr<ModeController> makeBiped(const ModeGoal& goal) {
+  biped::WalkGoal walk;
+  walk.has_target = goal.has_target;
+  walk.target = goal.target;
+  walk.heading = goal.heading;
+  walk.distance = goal.distance;
+  walk.speed = goal.speed;
+  if (!goal.target.allFinite() || !std::isfinite(goal.heading))
+    throw core::InputError("", goal.has_target ? "target" : "heading", "must be finite");
+  if (!(goal.distance >= 0.0) || !std::isfinite(goal.distance))
+    throw core::InputError("", "distance", "must be finite and >= 0");
+  if (!(goal.speed >= 0.0) || !std::isfinite(goal.speed))
+    throw core::InputError("", "speed", "must be finite and >= 0");
+  return std::make_unique<biped::BipedController>(walk);
+}
+
 }  // namespace
 
 ModeRegistry ModeRegistry::builtIn() {
   ModeRegistry r;
   r.add("hold", false, makeHold);
   r.add("brachiation", true, makeBrachiation);
+  r.add("biped", true, makeBiped);
   return r;
 }
 

@@ -242,10 +242,10 @@ TEST(ModeRegistry, BuiltInModesAndThePlannersModeSet) {
   EXPECT_TRUE(r.has("hold"));
   EXPECT_TRUE(r.has("brachiation"));
   const auto problems = r.checkPlannerModes(planner::ModeSet::defaults());
-  // Biped and quadruped have no controller yet; brachiation is known to both sides.
-  ASSERT_EQ(problems.size(), 2u);
-  EXPECT_NE(problems[0].find("biped"), std::string::npos);
-  EXPECT_NE(problems[1].find("quadruped"), std::string::npos);
+  // Quadruped has no controller yet; biped and brachiation are known to both sides.
+  EXPECT_TRUE(r.has("biped"));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("quadruped"), std::string::npos);
   const robots::RobotModel model = robots::defaultRobot();
   const world::WorldSpec world = world::defaultWorld();
   ModeGoal goal;

@@ -1,0 +1,424 @@
+#include "locomotion/biped/biped_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/check.hpp"
+#include "core/cubic_spline.hpp"
+#include "core/errors.hpp"
+#include "locomotion/biped/dcm.hpp"
+
+namespace mloco::locomotion::biped {
+namespace {
+
+using robots::JointRole;
+using robots::Side;
+
+// Actuators of the hierarchical controller: task coordinates, not joints.
+constexpr int kPosture = 0;           ///< blend from the handed-over to the walking posture
+constexpr int kProgress[2] = {1, 3};  ///< swing progress along the step, 0..1, per side
+constexpr int kLift[2] = {2, 4};      ///< swing sole height above the ground [m], per side
+constexpr int kActuators = 5;
+const char* const kSwing[2] = {"swing_left", "swing_right"};
+const char* const kLeg[2] = {"left_leg", "right_leg"};
+
+constexpr double kAdjustFilter = 0.03;  ///< [s] time constant of the step adjustment
+constexpr double kOffsetFilter = 0.05;  ///< [s] of the measured COM-root offset
+constexpr double kRateFilter = 0.02;    ///< [s] of the desired joint rates
+constexpr double kWeightFilter = 0.5;   ///< [s] of the weight measured by the soles
+constexpr double kShareFilter = 0.03;   ///< [s] of the load hand-over between the soles
+constexpr double kFootMargin = 0.7;     ///< of the foot's half length and width the CoP may use
+
+Side sideOf(int index) {
+  return index == 0 ? Side::Left : Side::Right;
+}
+
+/// A smooth 0 -> 1 over [0, T] with zero end slopes.
+core::CubicSpline rise(double T, const std::string& source) {
+  return core::CubicSpline::clamped({0.0, 0.5 * T, T}, {0.0, 0.5, 1.0}, 0.0, 0.0, source);
+}
+
+Eigen::Vector2d clampNorm(const Eigen::Vector2d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector2d(v * (limit / n)) : v;
+}
+
+double yawOf(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d R = X.rotation();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+}  // namespace
+
+BipedController::BipedController(WalkGoal goal, BipedParams params)
+    : ModeController("biped"), goal_(goal), params_(params) {}
+
+void BipedController::checkParams() const {
+  const auto bad = [](const char* field, const std::string& why) {
+    throw core::InputError("<biped params>", std::string("biped.") + field, why);
+  };
+  if (!(params_.ramp_time > 0.0)) bad("ramp_time", "must be positive");
+  if (!(params_.step_time > 0.0)) bad("step_time", "must be positive");
+  if (!(params_.leg_extension > 0.5 && params_.leg_extension <= 0.99))
+    bad("leg_extension", "must be in (0.5, 0.99]");
+  if (!(params_.lift_height > 0.0 && params_.lift_height < 0.5 * geo_.legLength()))
+    bad("lift_height", "must be positive and below half the leg length");
+  if (!(params_.max_step_length > 0.0 && params_.max_step_length < geo_.legLength()))
+    bad("max_step_length", "must be positive and shorter than the leg");
+  if (!(params_.freeze_fraction > 0.0 && params_.freeze_fraction <= 1.0))
+    bad("freeze_fraction", "must be in (0, 1]");
+  if (!(params_.speed > 0.0)) bad("speed", "must be positive");
+  if (!(goal_.speed >= 0.0) || !std::isfinite(goal_.speed))
+    throw core::InputError("", "speed", "must be finite and >= 0");
+}
+
+void BipedController::onConfigure(const ModeContext& context) {
+  model_ = context.model;
+  dt_ = context.dt;
+  geo_ = BipedGeometry::fromModel(*model_);
+  checkParams();
+  const LegGeometry& l = geo_.legs[0];
+  const double reach = params_.leg_extension * geo_.legLength();
+  pelvis_height_ = -l.sole.z() + reach - l.hip.z();
+  // The COM of the walking posture: each ankle straight below its hip.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model_->dof());
+  for (const auto& leg : geo_.legs) writeLeg(leg.joints, solveLeg(leg, {0.0, 0.0, -reach}), q);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation().z() = pelvis_height_;
+  z_c_ = model_->centreOfMass(model_->linkPoses(X, q)).z();
+  omega_ = std::sqrt(context.world->gravity / z_c_);
+  decay_ = std::exp(-omega_ * params_.step_time);
+  width_ = geo_.legs[0].hip.y() - geo_.legs[1].hip.y();
+  min_width_ = std::max(geo_.legs[0].foot_width, geo_.legs[1].foot_width) + params_.foot_gap;
+  if (!(width_ > 0.0)) throw core::InputError("", "biped", "the left hip is not left of the right hip");
+  buildBehaviours();
+}
+
+void BipedController::buildBehaviours() {
+  hc_ = std::make_unique<core::HierarchicalController>(Eigen::VectorXd::Zero(kActuators));
+  const double ramp = params_.ramp_time, T = params_.step_time;
+  auto posture = std::make_unique<core::BehaviourController>("posture");
+  posture->addPrimitive(kPosture, rise(ramp, "biped posture"));
+  hc_->addCoordinator("stand_up", ramp).drive(std::move(posture));
+  for (int side = 0; side < 2; ++side) {
+    auto leg = std::make_unique<core::BehaviourController>(kLeg[side]);
+    leg->addPrimitive(kProgress[side], rise(T, "biped swing progress"));
+    leg->addPrimitive(kLift[side],
+                      core::CubicSpline::clamped({0.0, 0.5 * T, T}, {0.0, params_.lift_height, 0.0}, 0.0, 0.0,
+                                                 "biped swing lift"));
+    hc_->addCoordinator(kSwing[side], T).drive(std::move(leg));
+  }
+}
+
+Precondition BipedController::onCanActivate(const RobotState& state) const {
+  // Standing: trunk near upright, no hook holding, both soles the lowest points of the legs.
+  if (std::acos(std::clamp(state.X_WBase.rotation()(2, 2), -1.0, 1.0)) > params_.fall_tilt)
+    return Precondition::no("the trunk is not upright");
+  for (Side side : {Side::Left, Side::Right}) {
+    if (state.hook(side).holding())
+      return Precondition::no(std::string("the ") + robots::sideName(side) + " hook holds a branch");
+    const EndEffectorState* sole = state.endEffector(robots::EndEffectorKind::Sole, side);
+    if (!sole) return Precondition::no("the robot has no soles");
+    if (sole->X_WE.translation().z() > state.com.z() - 0.8 * z_c_)
+      return Precondition::no(std::string("the ") + robots::sideName(side) + " sole is not under the body");
+  }
+  return Precondition::yes();
+}
+
+void BipedController::onActivate(const RobotState& s, const Handover& handover) {
+  from_ = handover;
+  ground_ = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    const auto& X = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE;
+    feet_[side] = X.translation().head<2>();
+    ground_ += 0.5 * X.translation().z();
+  }
+  start_height_ = s.X_WBase.translation().z();
+  com_start_ = s.com.head<2>();
+  x_ref_ = x_cmd_ = xi_ref_ = com_start_;
+  com_offset_ = (s.com - s.X_WBase.translation()).head<2>();
+  cop_des_ = com_start_;
+  weight_ = 0.0;
+  for (const auto& e : s.end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole) weight_ += e.contact.normal_force;
+  share_ = 0.5;
+  yaw_ = yawOf(s.X_WBase);
+  has_end_ = goal_.has_target || goal_.distance > 0.0;
+  goal_point_ = goal_.has_target
+                    ? goal_.target
+                    : Eigen::Vector2d(com_start_ + goal_.distance * Eigen::Vector2d(std::cos(goal_.heading),
+                                                                                    std::sin(goal_.heading)));
+  phase_ = Phase::StandUp;
+  phase_start_ = s.t;
+  stance_ = -1;
+  step_.setZero();
+  stopping_ = false;
+  stats_ = WalkStats{};
+  ik_start_.resize(0);
+  q_prev_ = from_.q_des;
+  qd_filt_ = Eigen::VectorXd::Zero(from_.q_des.size());
+  hc_->startCoordinator("stand_up", s.t);
+}
+
+ModeResult BipedController::fallCheck(const RobotState& s) {
+  const double tilt = std::acos(std::clamp(s.X_WBase.rotation()(2, 2), -1.0, 1.0));
+  stats_.max_tilt = std::max(stats_.max_tilt, tilt);
+  if (tilt > params_.fall_tilt)
+    return ModeResult::failed(FailureReason::Fell,
+                              "the trunk tilted " + std::to_string(tilt) + " rad from upright");
+  if (s.com.z() - ground_ < params_.fall_height * z_c_)
+    return ModeResult::failed(
+        FailureReason::Fell,
+        "the COM dropped to " + std::to_string(s.com.z() - ground_) + " m above the ground");
+  return ModeResult::running();
+}
+
+Eigen::Vector2d BipedController::toBody(const Eigen::Vector2d& v) const {
+  return Eigen::Rotation2Dd(-yaw_) * v;
+}
+
+Eigen::Vector2d BipedController::toWorld(const Eigen::Vector2d& v) const {
+  return Eigen::Rotation2Dd(yaw_) * v;
+}
+
+Eigen::Vector2d BipedController::desiredStep(const RobotState& s) const {
+  const double T = params_.step_time;
+  const double speed = goal_.speed > 0.0 ? goal_.speed : params_.speed;
+  Eigen::Vector2d world{std::cos(goal_.heading), std::sin(goal_.heading)};
+  double length = speed * T;
+  if (has_end_) {
+    const Eigen::Vector2d to_goal = goal_point_ - s.com.head<2>();
+    if (stopping_ || to_goal.norm() < params_.goal_tolerance) return Eigen::Vector2d::Zero();
+    world = to_goal.normalized();
+    length = std::min(length, 0.5 * to_goal.norm());
+  }
+  Eigen::Vector2d b = toBody(world * length);
+  const double scale = std::min({1.0, params_.max_step_length / std::max(std::abs(b.x()), 1e-9),
+                                 params_.max_side_step / std::max(std::abs(b.y()), 1e-9)});
+  return b * scale;
+}
+
+Eigen::Vector2d BipedController::foothold(int side, const Eigen::Vector2d& stance,
+                                          const Eigen::Vector2d& step) const {
+  const double sign = side == 0 ? 1.0 : -1.0;
+  double y = sign * width_ + step.y();
+  y = sign * std::clamp(sign * y, min_width_, width_ + 2.0 * params_.max_side_step);
+  return stance + toWorld({step.x(), y});
+}
+
+void BipedController::planStep(const RobotState& s) {
+  const Eigen::Vector2d want = desiredStep(s);
+  if (has_end_ && (goal_point_ - s.com.head<2>()).norm() < params_.goal_tolerance) stopping_ = true;
+  step_ += clampNorm(want - step_, params_.max_step_change);
+  if (step_.norm() < 1e-3) step_.setZero();
+}
+
+void BipedController::beginPhase(double t, const RobotState& s) {
+  yaw_ = yawOf(s.X_WBase);
+  const bool was_swing = phase_ == Phase::Walk && stance_ >= 0;
+  if (was_swing) feet_[1 - stance_] = swing_target_;
+  const bool closed = was_swing && step_.isZero();
+  planStep(s);
+  phase_start_ = t;
+  if (closed && step_.isZero()) {  // feet side by side and nowhere to go: come to rest
+    phase_ = Phase::Settle;
+    stance_ = -1;
+    plan_ = {0.5 * (feet_[0] + feet_[1])};
+    xi_end_ = plan_[0];
+    return;
+  }
+  if (phase_ == Phase::StandUp) {  // shift onto the first stance foot over one phase
+    phase_ = Phase::Walk;
+    stance_ = -1;
+    last_stance_ = step_.y() < 0.0 ? 0 : 1;  // step first with the foot on the side of travel
+    plan_ = {0.5 * (feet_[0] + feet_[1]), feet_[last_stance_]};
+  } else {
+    phase_ = Phase::Walk;
+    stance_ = stance_ < 0 ? last_stance_ : 1 - stance_;
+    last_stance_ = stance_;
+    plan_ = {feet_[stance_]};
+    ++stats_.steps;
+    if (stats_.walking_since < 0.0) stats_.walking_since = t;
+    hc_->startCoordinator(kSwing[1 - stance_], t);
+  }
+  // The coming footholds, alternating, with the step vector held; a zero step closes the feet.
+  int side = stance_ < 0 ? 1 - last_stance_ : 1 - stance_;
+  for (int k = 0; k < 3; ++k) {
+    plan_.push_back(foothold(side, plan_.back(), step_));
+    if (k == 0 && stance_ >= 0) swing_nominal_ = swing_target_ = plan_.back();
+    if (step_.isZero()) {
+      plan_.push_back(0.5 * (plan_[plan_.size() - 1] + plan_[plan_.size() - 2]));
+      break;
+    }
+    side = 1 - side;
+  }
+  adjust_.setZero();
+  xi_end_ = endOfPhaseDcm(plan_, decay_);
+}
+
+Eigen::Vector2d BipedController::measuredCop(const RobotState& s) const {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double force = 0.0;
+  for (const auto& e : s.end_effectors) {
+    if (e.effector->kind != robots::EndEffectorKind::Sole || !e.contact.in_contact) continue;
+    sum += e.contact.normal_force * e.contact.cop.head<2>();
+    force += e.contact.normal_force;
+  }
+  return force > 0.0 ? Eigen::Vector2d(sum / force) : plan_.front();
+}
+
+void BipedController::adjustSwing(double left, const RobotState& s, const Eigen::Vector2d& xi) {
+  const Eigen::Vector2d predicted = predictDcm(xi, measuredCop(s), omega_, left);
+  Eigen::Vector2d raw = params_.step_gain * (predicted - xi_end_);
+  raw = raw.cwiseMax(-params_.max_step_adjust).cwiseMin(params_.max_step_adjust);
+  adjust_ += std::min(1.0, dt_ / kAdjustFilter) * (raw - adjust_);
+  // Keep the soles apart: the swing foot stays on its side of the stance foot.
+  Eigen::Vector2d rel = toBody(swing_nominal_ + adjust_ - feet_[stance_]);
+  const double sign = stance_ == 0 ? -1.0 : 1.0;  // the swing foot's side
+  rel.y() = sign * std::max(sign * rel.y(), min_width_);
+  swing_target_ = feet_[stance_] + toWorld(rel);
+}
+
+void BipedController::balance(const ControlInput& in, const RobotState& s) {
+  const double T = params_.step_time;
+  const double elapsed = in.t - phase_start_;
+  const double left = std::max(0.0, T - elapsed);
+  xi_ref_ = phase_ == Phase::Settle ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
+  x_ref_ += in.dt * omega_ * (xi_ref_ - x_ref_);
+  const Eigen::Vector2d xi = s.com.head<2>() + s.com_velocity.head<2>() / omega_;
+  const Eigen::Vector2d err = xi - xi_ref_;
+  stats_.max_dcm_error = std::max(stats_.max_dcm_error, err.norm());
+  const double foot = std::min(geo_.legs[0].foot_length, geo_.legs[0].foot_width);
+  x_cmd_ = x_ref_ + clampNorm(-params_.ankle_gain * err, 0.25 * foot);
+  // The CoP that returns the DCM to its reference (xi_dot = omega (xi - p)), within the support.
+  cop_des_ = plan_.front() + (1.0 + params_.cop_gain / omega_) * err;
+  if (phase_ == Phase::Walk && stance_ >= 0 && elapsed < params_.freeze_fraction * T)
+    adjustSwing(left, s, xi);
+}
+
+Eigen::Vector2d BipedController::clampToFoot(int side, const Eigen::Vector2d& p) const {
+  const LegGeometry& leg = geo_.legs[side];
+  Eigen::Vector2d rel = toBody(p - feet_[side]);
+  const double half_l = 0.5 * leg.foot_length * kFootMargin, half_w = 0.5 * leg.foot_width * kFootMargin;
+  rel.x() = std::clamp(rel.x(), leg.foot_centre_x - half_l, leg.foot_centre_x + half_l);
+  rel.y() = std::clamp(rel.y(), -half_w, half_w);
+  return feet_[side] + toWorld(rel);
+}
+
+void BipedController::legTorques(int side, const std::vector<Eigen::Isometry3d>& X,
+                                 const Eigen::Vector2d& cop, const Eigen::Vector3d& force,
+                                 ControlOutput& out) const {
+  // Static torques that carry the ground force at `cop` through the leg to the body.
+  const Eigen::Vector3d p(cop.x(), cop.y(), ground_);
+  const LegJoints& j = geo_.legs[side].joints;
+  for (int q : {j.hip_roll, j.hip_pitch, j.knee, j.ankle_pitch, j.ankle_roll}) {
+    const robots::Joint& joint = model_->joints()[model_->movableJoints()[q]];
+    const Eigen::Isometry3d& L = X[joint.child_link];
+    const Eigen::Vector3d axis = L.rotation() * joint.axis;
+    out.tau_ff[q] = -axis.dot((p - L.translation()).cross(force));
+  }
+}
+
+void BipedController::supportTorques(const RobotState& s, ControlOutput& out) {
+  // The weight from the soles' load, filtered slowly (no feedback from bounces into the torques).
+  double normal = 0.0;
+  for (int side = 0; side < 2; ++side)
+    normal += s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->contact.normal_force;
+  weight_ += std::min(1.0, dt_ / kWeightFilter) * (normal - weight_);
+  const bool single = phase_ == Phase::Walk && stance_ >= 0;
+  if (phase_ == Phase::StandUp) cop_des_ = x_cmd_;  // static: the CoP under the COM
+  // The plan shares the load: the stance sole alone, or both by where the CoP lies between them,
+  // handed from sole to sole smoothly.
+  const Eigen::Vector2d mid = 0.5 * (feet_[0] + feet_[1]);
+  double left_share = 0.0;
+  if (single) {
+    left_share = stance_ == 0 ? 1.0 : 0.0;
+  } else {
+    const Eigen::Vector2d line = feet_[0] - feet_[1];
+    left_share = std::clamp((cop_des_ - feet_[1]).dot(line) / line.squaredNorm(), 0.0, 1.0);
+  }
+  share_ += std::min(1.0, dt_ / kShareFilter) * (left_share - share_);
+  // The LIPM's ground force points from the CoP to the COM.
+  const Eigen::Vector2d push = weight_ / z_c_ * (x_cmd_ - cop_des_);
+  const auto X = model_->linkPoses(s.X_WBase, s.q);
+  for (int side = 0; side < 2; ++side) {
+    const double part = side == 0 ? share_ : 1.0 - share_;
+    if (part <= 0.0) continue;
+    const Eigen::Vector2d along = toWorld({toBody(cop_des_ - mid).x(), 0.0});
+    const Eigen::Vector2d p = clampToFoot(side, single ? cop_des_ : Eigen::Vector2d(feet_[side] + along));
+    Eigen::Vector3d force(0.0, 0.0, part * weight_);
+    force.head<2>() = part * push;
+    legTorques(side, X, p, force, out);
+  }
+}
+
+Eigen::Vector3d BipedController::soleTarget(int side) const {
+  if (phase_ != Phase::Walk || stance_ < 0 || side == stance_)
+    return {feet_[side].x(), feet_[side].y(), ground_};
+  const Eigen::VectorXd& task = hc_->desiredPositions();
+  const Eigen::Vector2d xy = feet_[side] + task[kProgress[side]] * (swing_target_ - feet_[side]);
+  return {xy.x(), xy.y(), ground_ + task[kLift[side]]};
+}
+
+void BipedController::legs(double blend, Eigen::VectorXd& q) const {
+  const double height = ground_ + pelvis_height_;
+  Eigen::Vector3d pelvis;
+  pelvis.head<2>() = x_cmd_ - com_offset_;
+  pelvis.z() = start_height_ + blend * (height - start_height_);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int side = 0; side < 2; ++side) {
+    const LegGeometry& leg = geo_.legs[side];
+    const Eigen::Vector3d ankle = soleTarget(side) - R * leg.sole;
+    const Eigen::Vector3d hip = pelvis + R * leg.hip;
+    writeLeg(leg.joints, solveLeg(leg, R.transpose() * (ankle - hip)), q);
+  }
+}
+
+void BipedController::arms(double blend, Eigen::VectorXd& q) const {
+  const robots::RobotSemantics& sem = model_->semantics();
+  const Eigen::Vector3d l = soleTarget(0), r = soleTarget(1);
+  const double reach = toBody((l - r).head<2>()).x();
+  const double swing = params_.arm_swing * std::clamp(reach / params_.max_step_length, -1.0, 1.0);
+  for (int side = 0; side < 2; ++side) {
+    const Side sd = sideOf(side);
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const int pitch = sem.q(sd, JointRole::ShoulderPitch), roll = sem.q(sd, JointRole::ShoulderRoll);
+    if (pitch >= 0) q[pitch] = from_.q_des[pitch] + blend * sign * swing;
+    if (roll >= 0) q[roll] = from_.q_des[roll] + blend * sign * params_.arm_abduction;
+  }
+}
+
+ModeResult BipedController::onUpdate(const ControlInput& in, ControlOutput& out) {
+  const RobotState& s = *in.state;
+  const ModeResult fall = fallCheck(s);
+  if (fall.failed()) return fall;
+  yaw_ = yawOf(s.X_WBase);
+  const double a = std::min(1.0, in.dt / kOffsetFilter);
+  com_offset_ += a * ((s.com - s.X_WBase.translation()).head<2>() - com_offset_);
+  // Phase changes first, so the coordinator a new phase starts drives this tick already.
+  if (phase_ == Phase::StandUp && hc_->coordinatorFinished("stand_up")) beginPhase(in.t, s);
+  if (phase_ == Phase::Walk && in.t - phase_start_ >= params_.step_time) beginPhase(in.t, s);
+  hc_->update(in.t);
+  double blend = 1.0;
+  if (phase_ == Phase::StandUp) {
+    blend = std::clamp(hc_->desiredPositions()[kPosture], 0.0, 1.0);
+    x_ref_ = x_cmd_ = com_start_ + blend * (0.5 * (feet_[0] + feet_[1]) - com_start_);
+  } else {
+    balance(in, s);
+    if (phase_ == Phase::Settle && in.t - phase_start_ >= params_.settle_time)
+      return ModeResult::succeeded("stood at the goal after " + std::to_string(stats_.steps) + " steps");
+  }
+  Eigen::VectorXd q = from_.q_des;
+  legs(blend, q);
+  arms(blend, q);
+  if (ik_start_.size() == 0) ik_start_ = q - from_.q_des;  // the first solution: blend from the handover
+  out.q_des = q - (1.0 - blend) * ik_start_;
+  qd_filt_ += std::min(1.0, in.dt / kRateFilter) * ((out.q_des - q_prev_) / in.dt - qd_filt_);
+  q_prev_ = out.q_des;
+  out.qd_des = qd_filt_;
+  supportTorques(s, out);
+  return ModeResult::running();
+}
+
+}  // namespace mloco::locomotion::biped

@@ -1,0 +1,125 @@
+#pragma once
+// Mode "biped": walks on the two soles to a point on the ground (or along a heading) and stops.
+//
+// Built like the brachiation controller on core's hierarchical behaviour framework: a coordinator
+// per gait phase ("stand_up", "swing_left", "swing_right") sends activation and timing to one
+// behaviour per limb group ("posture", "left_leg", "right_leg") whose cubic-spline primitives shape
+// the posture blend and each swing foot's progress and lift. Under it a dynamic balance layer
+// plans the COM as a linear inverted pendulum through its divergent component of motion (DCM, the
+// capture point) over the coming footholds, and closes the loop on the measured COM, its velocity
+// and the soles' measured centre of pressure: the ankle strategy shifts the commanded COM against
+// the DCM error, and the swing foot lands where the predicted end-of-step DCM asks (step
+// adjustment). Closed-form leg kinematics turn the commanded pelvis and soles into joint angles;
+// the arms swing against the legs. Every length comes from the model (leg lengths, hip spacing,
+// foot size, COM height); the tunables are the embedded biped_params.yaml.
+//
+// The model has no hip yaw: the soles always share the pelvis's yaw, so the mode walks in any
+// direction in the ground plane (forward, backward, sideways, diagonally) without turning.
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/hierarchical_controller.hpp"
+#include "locomotion/biped/biped_params.hpp"
+#include "locomotion/biped/leg_kinematics.hpp"
+#include "locomotion/mode_controller.hpp"
+
+namespace mloco::locomotion::biped {
+
+/// Where to walk: a point, or a direction (and how far; 0 = no end).
+struct WalkGoal {
+  bool has_target = false;
+  Eigen::Vector2d target{0.0, 0.0};  ///< [m] in W, the COM's goal
+  double heading = 0.0;              ///< [rad] in W, without a target
+  double distance = 0.0;             ///< [m] along heading; 0 = walk on
+  double speed = 0.0;                ///< [m/s]; 0 = params.speed
+};
+
+/// Figures of the walk so far.
+struct WalkStats {
+  int steps = 0;                ///< swing phases started
+  double max_dcm_error = 0.0;   ///< [m] |measured - reference DCM|
+  double max_tilt = 0.0;        ///< [rad] of the trunk from upright
+  double walking_since = -1.0;  ///< [s] time the first step started (-1: not yet)
+};
+
+class BipedController : public ModeController {
+ public:
+  explicit BipedController(WalkGoal goal, BipedParams params = BipedParams::defaults());
+
+  const WalkStats& stats() const { return stats_; }
+  /// COM height of the walking posture [m] and the pendulum's omega [1/s] (after configure).
+  double comHeight() const { return z_c_; }
+  double omega() const { return omega_; }
+  const BipedParams& params() const { return params_; }
+
+ protected:
+  void onConfigure(const ModeContext& context) override;
+  Precondition onCanActivate(const RobotState& state) const override;
+  void onActivate(const RobotState& state, const Handover& handover) override;
+  ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
+
+ private:
+  enum class Phase { StandUp, Walk, Settle };
+
+  void buildBehaviours();
+  void checkParams() const;
+  ModeResult fallCheck(const RobotState& s);
+  void beginPhase(double t, const RobotState& s);
+  void planStep(const RobotState& s);
+  Eigen::Vector2d desiredStep(const RobotState& s) const;
+  Eigen::Vector2d foothold(int side, const Eigen::Vector2d& stance, const Eigen::Vector2d& step) const;
+  void balance(const ControlInput& in, const RobotState& s);
+  void adjustSwing(double left, const RobotState& s, const Eigen::Vector2d& xi);
+  Eigen::Vector2d measuredCop(const RobotState& s) const;
+  Eigen::Vector3d soleTarget(int side) const;
+  void legs(double blend, Eigen::VectorXd& q) const;
+  void arms(double blend, Eigen::VectorXd& q) const;
+  void supportTorques(const RobotState& s, ControlOutput& out);
+  void legTorques(int side, const std::vector<Eigen::Isometry3d>& X, const Eigen::Vector2d& cop,
+                  const Eigen::Vector3d& force, ControlOutput& out) const;
+  Eigen::Vector2d clampToFoot(int side, const Eigen::Vector2d& p) const;
+  Eigen::Vector2d toBody(const Eigen::Vector2d& v) const;
+  Eigen::Vector2d toWorld(const Eigen::Vector2d& v) const;
+
+  WalkGoal goal_;
+  BipedParams params_;
+  const robots::RobotModel* model_ = nullptr;
+  BipedGeometry geo_;
+  double dt_ = 0.001;
+  double z_c_ = 0.0, omega_ = 0.0, decay_ = 0.0;  ///< COM height, sqrt(g/z_c), e^{-omega T}
+  double width_ = 0.0, min_width_ = 0.0;          ///< nominal and least sole spacing [m]
+  double pelvis_height_ = 0.0;                    ///< root above the ground, walking [m]
+  std::unique_ptr<core::HierarchicalController> hc_;
+  WalkStats stats_;
+
+  // Activation state.
+  Handover from_;
+  Eigen::VectorXd ik_start_;   ///< the legs' first IK solution (blend offset)
+  double ground_ = 0.0;        ///< [m]
+  double start_height_ = 0.0;  ///< root height at the handover [m]
+  Eigen::Vector2d com_start_{0.0, 0.0};
+  Eigen::Vector2d goal_point_{0.0, 0.0};
+  bool has_end_ = false;
+
+  // Gait state.
+  Phase phase_ = Phase::StandUp;
+  double phase_start_ = 0.0;
+  double yaw_ = 0.0;  ///< pelvis yaw, measured [rad]
+  int stance_ = -1;   ///< side index on the ground alone, -1 both
+  int last_stance_ = 1;
+  std::array<Eigen::Vector2d, 2> feet_;  ///< planted (or lift-off) sole points in W
+  Eigen::Vector2d swing_nominal_{0.0, 0.0}, swing_target_{0.0, 0.0}, adjust_{0.0, 0.0};
+  Eigen::Vector2d step_{0.0, 0.0};     ///< the step vector in body axes [m]
+  std::vector<Eigen::Vector2d> plan_;  ///< CoP points: this phase, then the coming ones
+  Eigen::Vector2d xi_end_{0.0, 0.0}, xi_ref_{0.0, 0.0}, x_ref_{0.0, 0.0}, x_cmd_{0.0, 0.0};
+  Eigen::Vector2d com_offset_{0.0, 0.0};  ///< COM minus root, horizontal, filtered
+  Eigen::Vector2d cop_des_{0.0, 0.0};     ///< the CoP the support torques ask for [m] in W
+  double weight_ = 0.0;                   ///< the soles' total load, slowly filtered [N]
+  double share_ = 0.5;                    ///< of the load on the left sole
+  bool stopping_ = false;
+  Eigen::VectorXd q_prev_, qd_filt_;
+};
+
+}  // namespace mloco::locomotion::biped

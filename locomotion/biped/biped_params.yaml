@@ -1,0 +1,24 @@
+# Tunables of the biped walking mode (locomotion/biped/biped_controller.hpp; docs/biped-walking.md).
+# Lengths [m], times [s], angles [rad], speeds [m/s]. Everything else (leg lengths, hip spacing,
+# foot size, COM height, mass) is read from the robot model.
+biped:
+  ramp_time: 1.5          # from the handed-over posture into the walking posture (knees bent)
+  leg_extension: 0.88     # hip-to-ankle distance in the walking posture / (thigh + shank), in (0.5, 0.99)
+  step_time: 0.4          # one single-support phase
+  lift_height: 0.035      # swing sole clearance at mid-swing
+  speed: 0.25             # walking speed when the goal gives none
+  max_step_length: 0.13   # forward/backward reach of one step (sole to sole, along the heading)
+  max_side_step: 0.05     # sideways displacement of the body per step
+  max_step_change: 0.04   # change of the step vector from one step to the next (acceleration)
+  foot_gap: 0.04          # least lateral gap between the two soles' edges
+  ankle_gain: 0.6         # COM shift per unit of DCM error (ankle strategy), >= 0
+  cop_gain: 2.0           # [1/s] DCM error fed back into the desired centre of pressure (ankle torques)
+  step_gain: 1.0          # swing target shift per unit of predicted end-of-step DCM error, >= 0
+  max_step_adjust: 0.06   # largest swing target shift from the plan, per axis
+  freeze_fraction: 0.7    # of the swing after which its target no longer moves
+  arm_swing: 0.15         # shoulder pitch amplitude swung against the legs
+  arm_abduction: 0.12     # shoulder roll out from the body, keeps the hands off the thighs
+  goal_tolerance: 0.08    # distance to the goal at which the robot stops stepping
+  settle_time: 1.0        # standing still after the last step before the mode succeeds
+  fall_tilt: 0.6          # trunk tilt from upright at which the mode fails (fell)
+  fall_height: 0.6        # COM height / walking COM height below which the mode fails (fell)

@@ -1,0 +1,303 @@
+// The biped walking mode through the one control loop on flat ground: standing, walking forward
+// over a fixed set of seeded variations (mass, friction, tracker noise), walking to a point aside,
+// and the parameters' bad-input cases. Long measurements are the DISABLED_ tests (run them with
+// --gtest_also_run_disabled_tests; docs/biped-walking.md lists the figures they print).
+#include "locomotion/biped/biped_controller.hpp"
+
+#include <gtest/gtest.h>
+#include <ode/ode.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/errors.hpp"
+#include "locomotion/biped/dcm.hpp"
+#include "locomotion/biped/leg_kinematics.hpp"
+#include "locomotion/control_loop.hpp"
+#include "locomotion/mode_registry.hpp"
+#include "robots/robot_simulation.hpp"
+#include "robots/robot_variants.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::biped {
+namespace {
+
+/// One seeded variation of the robot and the ground.
+struct Variation {
+  std::uint32_t seed = 1;
+  double mass_scale = 1.0;
+  double friction = 1.0;
+  double tracker_noise = 0.0;  ///< [m]
+};
+
+/// The variation of `seed`: mass x0.9-1.1, friction 0.6-1.2, tracker noise 0-5 mm (a fixed hash).
+Variation variation(std::uint32_t seed) {
+  auto unit = [&](std::uint32_t salt) {
+    std::uint32_t h = seed * 2654435761u + salt * 40503u;
+    h ^= h >> 15;
+    h *= 2246822519u;
+    h ^= h >> 13;
+    return (h % 10000u) / 9999.0;
+  };
+  return {seed, 0.9 + 0.2 * unit(1), 0.6 + 0.6 * unit(2), 0.005 * unit(3)};
+}
+
+world::WorldSpec flatWorld(double friction) {
+  world::WorldSpec w;
+  w.name = "flat";
+  w.source = "<biped test>";
+  w.bounds = {{-30.0, -30.0}, {30.0, 30.0}};
+  w.ground.friction = friction;
+  w.start = world::StartSpec::stand({0.0, 0.0});
+  return w;
+}
+
+struct WalkResult {
+  LoopEnd end = LoopEnd::Limit;
+  ModeResult mode;
+  Eigen::Vector2d com_start{0.0, 0.0}, com_end{0.0, 0.0};
+  double walking_time = 0.0;  ///< [s] from the first step to the end
+  double max_effort_ratio = 0.0;
+  double max_speed_ratio = 0.0;
+  std::string max_speed_joint;
+  WalkStats stats;
+  double wall_seconds = 0.0;
+  double sim_seconds = 0.0;
+};
+
+/// A sideways shove of the trunk: `impulse` [N s] spread over `duration` [s] from `at` [s].
+struct Push {
+  double at = -1.0;
+  double impulse = 0.0;
+  double duration = 0.1;
+};
+
+/// Stands the robot on flat ground and runs the biped mode towards `goal` for `seconds`.
+WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds,
+                BipedParams params = BipedParams::defaults(), const Push& push = {}) {
+  const robots::RobotModel model = robots::scaledDefaultRobot(v.mass_scale);  // the simulated robot
+  const robots::RobotModel nominal = robots::defaultRobot();                  // what the controller knows
+  const world::WorldSpec world = flatWorld(v.friction);
+  const robots::StartPose pose = robots::resolveStart(model, world, *world.start);
+  robots::SimulationOptions options;
+  options.seed = v.seed;
+  options.mocap_noise = v.tracker_noise;
+  robots::RobotSimulation sim(world, model, pose, options);
+  BipedController mode(goal, params);
+  mode.configure({&nominal, &world, sim.timestep()});
+  ControlLoop loop(sim);
+  loop.switchTo(mode);
+  WalkResult r;
+  Eigen::VectorXd qd(model.dof());
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult& m) {
+    const double t = sim.time();
+    if (push.at >= 0.0 && t >= push.at && t < push.at + push.duration)  // the disturbance, not the controller
+      dBodyAddForce(sim.world().body(sim.robot().worldBody(0)), 0.0, push.impulse / push.duration, 0.0);
+    return m.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
+  };
+  static const bool trace = std::getenv("MLOCO_BIPED_TRACE") != nullptr;
+  hooks.after_step = [&](const world::StepResult&) {
+    if (trace && sim.world().steps() % 20 == 0) {
+      const RobotState& st = loop.state();
+      const Eigen::Matrix3d R = st.X_WBase.rotation();
+      const auto& l = st.endEffector(robots::EndEffectorKind::Sole, robots::Side::Left)->contact;
+      const auto& rr = st.endEffector(robots::EndEffectorKind::Sole, robots::Side::Right)->contact;
+      std::printf(
+          "t %.3f com %.3f %.3f %.3f v %.3f %.3f pitch %.3f roll %.3f L %d %.0f (%.3f %.3f) R %d %.0f (%.3f "
+          "%.3f) tau %.2f\n",
+          st.t, st.com.x(), st.com.y(), st.com.z(), st.com_velocity.x(), st.com_velocity.y(),
+          std::atan2(-R(2, 0), R(2, 2)), std::atan2(R(2, 1), R(2, 2)), l.in_contact, l.normal_force,
+          l.cop.x(), l.cop.y(), rr.in_contact, rr.normal_force, rr.cop.x(), rr.cop.y(),
+          sim.lastTorques().cwiseAbs().maxCoeff());
+      const Eigen::Matrix3d F =
+          st.endEffector(robots::EndEffectorKind::Sole, robots::Side::Left)->X_WE.rotation();
+      const Eigen::VectorXd e = loop.output().q_des - st.q;
+      std::printf("   footL pitch %.3f roll %.3f  err", std::atan2(-F(2, 0), F(2, 2)),
+                  std::atan2(F(2, 1), F(2, 2)));
+      for (int k = 0; k < e.size(); ++k) std::printf(" %.3f", e[k]);
+      std::printf("\n   ff");
+      for (int k = 0; k < e.size(); ++k) std::printf(" %.2f", loop.output().tau_ff[k]);
+      std::printf("\n");
+    }
+    sim.robot().velocities(qd);
+    for (int k = 0; k < qd.size(); ++k) {
+      const robots::Joint& j = model.joints()[model.movableJoints()[k]];
+      const double ratio = std::abs(qd[k]) / j.velocity;
+      if (trace && ratio > 1.0) std::printf("   speed %s %.2f at %.3f\n", j.name.c_str(), ratio, sim.time());
+      if (ratio > r.max_speed_ratio) {
+        r.max_speed_ratio = ratio;
+        r.max_speed_joint = j.name;
+      }
+    }
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  loop.control();
+  r.com_start = loop.state().com.head<2>();
+  const LoopResult lr = loop.run(seconds, hooks);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.sim_seconds = sim.time();
+  r.end = lr.end;
+  r.mode = mode.result();
+  if (r.mode.message.empty()) r.mode.message = lr.message;
+  r.com_end = loop.state().com.head<2>();
+  r.stats = mode.stats();
+  r.walking_time = r.stats.walking_since >= 0.0 ? sim.time() - r.stats.walking_since : 0.0;
+  r.max_effort_ratio = sim.maxEffortRatio();
+  return r;
+}
+
+WalkGoal ahead(double distance, double speed = 0.0) {
+  WalkGoal g;
+  g.heading = 0.0;
+  g.distance = distance;
+  g.speed = speed;
+  return g;
+}
+
+void print(const char* what, const Variation& v, const WalkResult& r) {
+  std::printf(
+      "%s seed %u mass x%.3f friction %.2f noise %.4f: end %s (%s) moved %.3f m (x %.3f y %.3f) walking %.2f "
+      "s "
+      "speed %.3f m/s steps %d max_dcm_err %.3f max_tilt %.3f effort %.2f speed_ratio %.2f (%s) rtf %.2f\n",
+      what, v.seed, v.mass_scale, v.friction, v.tracker_noise, toString(r.end), r.mode.message.c_str(),
+      (r.com_end - r.com_start).norm(), r.com_end.x() - r.com_start.x(), r.com_end.y() - r.com_start.y(),
+      r.walking_time, r.walking_time > 0 ? (r.com_end.x() - r.com_start.x()) / r.walking_time : 0.0,
+      r.stats.steps, r.stats.max_dcm_error, r.stats.max_tilt, r.max_effort_ratio, r.max_speed_ratio,
+      r.max_speed_joint.c_str(), r.sim_seconds / r.wall_seconds);
+}
+
+TEST(BipedGeometry, LengthsAndFeetComeFromTheModel) {
+  const robots::RobotModel model = robots::defaultRobot();
+  const BipedGeometry g = BipedGeometry::fromModel(model);
+  EXPECT_NEAR(g.legs[0].thigh, 0.19, 1e-9);
+  EXPECT_NEAR(g.legs[0].shank, 0.19, 1e-9);
+  EXPECT_NEAR(g.legs[0].hip.y() - g.legs[1].hip.y(), 0.16, 1e-9);
+  EXPECT_NEAR(g.legs[0].foot_length, 0.18, 1e-9);
+  EXPECT_NEAR(g.legs[0].foot_width, 0.09, 1e-9);
+  EXPECT_NEAR(g.legs[0].sole.z(), -0.05, 1e-9);
+  // The leg's IK reaches the ankle it is asked for (forward kinematics of the solution).
+  const Eigen::Vector3d target{0.06, 0.02, -0.33};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof());
+  writeLeg(g.legs[0].joints, solveLeg(g.legs[0], target), q);
+  const auto X = model.linkPoses(Eigen::Isometry3d::Identity(), q);
+  const int ankle = model.joints()[model.movableJoints()[g.legs[0].joints.ankle_roll]].child_link;
+  EXPECT_LT((X[ankle].translation() - g.legs[0].hip - target).norm(), 1e-6);
+  EXPECT_LT((X[ankle].rotation() - Eigen::Matrix3d::Identity()).norm(), 1e-6);  // sole parallel
+}
+
+TEST(BipedDcm, EndOfPhaseDcmComesToRestOverTheLastSupport) {
+  const std::vector<Eigen::Vector2d> still{{0.0, 0.0}, {0.0, 0.0}};
+  EXPECT_LT(endOfPhaseDcm(still, 0.2).norm(), 1e-12);
+  // Two supports: the DCM ends the first phase where the second starts, at rest.
+  const std::vector<Eigen::Vector2d> step{{0.0, 0.0}, {0.1, 0.0}};
+  EXPECT_NEAR(endOfPhaseDcm(step, 0.2).x(), 0.1, 1e-12);
+  const std::vector<Eigen::Vector2d> three{{0.0, 0.0}, {0.1, 0.0}, {0.2, 0.0}};
+  EXPECT_NEAR(endOfPhaseDcm(three, 0.2).x(), 0.1 + 0.1 * 0.2, 1e-12);
+  const Eigen::Vector2d xi_end{0.1, 0.0};
+  EXPECT_NEAR(predictDcm(dcmBefore({0.0, 0.0}, xi_end, 4.0, 0.3), {0.0, 0.0}, 4.0, 0.3).x(), 0.1, 1e-12);
+}
+
+TEST(BipedParams, DefaultsAreValidAndBadValuesAreRefusedByName) {
+  const BipedParams p = BipedParams::defaults();
+  EXPECT_GT(p.step_time, 0.0);
+  const auto refused = [](const std::string& text, const std::string& field) {
+    try {
+      BipedParams::parse(text, "params.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_EQ(e.code(), core::ExitCode::BadInput);
+    }
+  };
+  refused("biped: {step_time: -0.4}", "step_time");
+  refused("biped: {leg_extension: 1.2}", "leg_extension");
+  refused("biped: {stride: 0.3}", "stride");
+  refused("walk: {}", "walk");
+  refused("biped: {fall_tilt: 2.0}", "fall_tilt");
+  refused("biped: {speed: abc}", "speed");
+  EXPECT_NEAR(BipedParams::parse("biped: {speed: 0.2}", "p.yaml").speed, 0.2, 1e-12);
+}
+
+TEST(BipedMode, TheRegistryMakesItFromAGroundGoalAndRefusesABadOne) {
+  const ModeRegistry r = ModeRegistry::builtIn();
+  const robots::RobotModel model = robots::defaultRobot();
+  const world::WorldSpec world = flatWorld(1.0);
+  ModeGoal goal;
+  goal.model = &model;
+  goal.world = &world;
+  goal.heading = 0.3;
+  goal.distance = 2.0;
+  EXPECT_EQ(r.create("biped", goal)->name(), "biped");
+  goal.speed = -1.0;
+  EXPECT_THROW(r.create("biped", goal), core::InputError);
+  goal.speed = 0.0;
+  goal.distance = std::nan("");
+  EXPECT_THROW(r.create("biped", goal), core::InputError);
+}
+
+TEST(BipedMode, StandsUpIntoTheWalkingPostureAndStaysUpWhenTheGoalIsReached) {
+  // A goal where it stands: it bends its knees, shifts, closes its feet and settles.
+  WalkGoal here;
+  here.has_target = true;
+  here.target = {0.0, 0.0};
+  const WalkResult r = walk(variation(1), here, 6.0);
+  print("stand", variation(1), r);
+  EXPECT_EQ(r.mode.status, ModeStatus::Succeeded) << r.mode.message;
+  EXPECT_LT((r.com_end - r.com_start).norm(), 0.05);
+  EXPECT_LT(r.max_effort_ratio, 1.0);
+  EXPECT_LT(r.max_speed_ratio, 1.0);
+}
+
+TEST(BipedMode, WalksForwardOverAFixedSetOfVariations) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const Variation v = variation(seed);
+    const WalkResult r = walk(v, ahead(0.0), 6.0);
+    print("forward", v, r);
+    EXPECT_NE(r.end, LoopEnd::ModeFailed) << r.mode.message;
+    EXPECT_NE(r.end, LoopEnd::Diverged);
+    EXPECT_GT(r.com_end.x() - r.com_start.x(), 0.5) << "seed " << seed;
+    EXPECT_LT(std::abs(r.com_end.y() - r.com_start.y()), 0.2) << "seed " << seed;
+    EXPECT_LT(r.max_speed_ratio, 1.0);
+  }
+}
+
+// ---- Measurements (long; run with --gtest_also_run_disabled_tests) ----
+
+TEST(BipedMeasure, DISABLED_TenMetresOverTwentyVariations) {
+  int reached = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    const Variation v = variation(seed);
+    const WalkResult r = walk(v, ahead(10.0), 80.0);
+    print("10m", v, r);
+    if (r.mode.status == ModeStatus::Succeeded && r.com_end.x() - r.com_start.x() > 9.8) ++reached;
+  }
+  std::printf("10m: %d/20 reached without a fall\n", reached);
+}
+
+TEST(BipedMeasure, DISABLED_GoalAheadAndAside) {
+  WalkGoal g;
+  g.has_target = true;
+  g.target = {5.0, 3.0};
+  const WalkResult r = walk(variation(1), g, 90.0);
+  print("5m+3m", variation(1), r);
+  std::printf("goal error %.3f m\n", (r.com_end - g.target).norm());
+}
+
+TEST(BipedMeasure, DISABLED_LateralPushWhileWalking) {
+  for (double impulse : {-5.0, 5.0}) {
+    for (std::uint32_t seed : {1u, 2u, 3u, 4u, 5u}) {
+      Push push;
+      push.at = 4.0 + 0.1 * seed;  // at different gait phases
+      push.impulse = impulse;
+      const WalkResult r = walk(variation(seed), ahead(3.0), 30.0, BipedParams::defaults(), push);
+      std::printf("push %+.1f N s: ", impulse);
+      print("push", variation(seed), r);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::biped

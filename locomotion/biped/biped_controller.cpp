@@ -27,6 +27,9 @@ constexpr double kAdjustFilter = 0.03;  ///< [s] time constant of the step adjus
 constexpr double kOffsetFilter = 0.05;  ///< [s] of the measured COM-root offset
 constexpr double kRateFilter = 0.02;    ///< [s] of the desired joint rates
 constexpr double kWeightFilter = 0.5;   ///< [s] of the weight measured by the soles
+constexpr double kJumpFilter = 0.05;    ///< [s] over which a replanned reference DCM blends in
+constexpr double kLand = 0.9;           ///< of the swing phase at which the sole arrives
+constexpr double kPress = 0.004;        ///< [m] it then presses below the ground
 constexpr double kShareFilter = 0.03;   ///< [s] of the load hand-over between the soles
 constexpr double kFootMargin = 0.7;     ///< of the foot's half length and width the CoP may use
 
@@ -103,10 +106,13 @@ void BipedController::buildBehaviours() {
   hc_->addCoordinator("stand_up", ramp).drive(std::move(posture));
   for (int side = 0; side < 2; ++side) {
     auto leg = std::make_unique<core::BehaviourController>(kLeg[side]);
-    leg->addPrimitive(kProgress[side], rise(T, "biped swing progress"));
-    leg->addPrimitive(kLift[side],
-                      core::CubicSpline::clamped({0.0, 0.5 * T, T}, {0.0, params_.lift_height, 0.0}, 0.0, 0.0,
-                                                 "biped swing lift"));
+    // The sole arrives at kLand of the phase and then presses lightly into the ground, so it is
+    // loaded when the next phase hands it the body.
+    const std::vector<double> knots{0.0, 0.5 * kLand * T, kLand * T, T};
+    leg->addPrimitive(kProgress[side], core::CubicSpline::clamped(knots, {0.0, 0.5, 1.0, 1.0}, 0.0, 0.0,
+                                                                  "biped swing progress"));
+    leg->addPrimitive(kLift[side], core::CubicSpline::clamped(knots, {0.0, params_.lift_height, 0.0, -kPress},
+                                                              0.0, 0.0, "biped swing lift"));
     hc_->addCoordinator(kSwing[side], T).drive(std::move(leg));
   }
 }
@@ -139,6 +145,8 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
   x_ref_ = x_cmd_ = xi_ref_ = com_start_;
   com_offset_ = (s.com - s.X_WBase.translation()).head<2>();
   cop_des_ = com_start_;
+  xi_jump_.setZero();
+  replanned_ = false;
   weight_ = 0.0;
   for (const auto& e : s.end_effectors)
     if (e.effector->kind == robots::EndEffectorKind::Sole) weight_ += e.contact.normal_force;
@@ -226,6 +234,7 @@ void BipedController::beginPhase(double t, const RobotState& s) {
     stance_ = -1;
     plan_ = {0.5 * (feet_[0] + feet_[1])};
     xi_end_ = plan_[0];
+    replanned_ = true;
     return;
   }
   if (phase_ == Phase::StandUp) {  // shift onto the first stance foot over one phase
@@ -255,6 +264,7 @@ void BipedController::beginPhase(double t, const RobotState& s) {
   }
   adjust_.setZero();
   xi_end_ = endOfPhaseDcm(plan_, decay_);
+  replanned_ = true;
 }
 
 Eigen::Vector2d BipedController::measuredCop(const RobotState& s) const {
@@ -284,12 +294,19 @@ void BipedController::balance(const ControlInput& in, const RobotState& s) {
   const double T = params_.step_time;
   const double elapsed = in.t - phase_start_;
   const double left = std::max(0.0, T - elapsed);
-  xi_ref_ = phase_ == Phase::Settle ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
+  const Eigen::Vector2d planned =
+      phase_ == Phase::Settle ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
+  // A phase that starts on an adjusted foothold moves the reference DCM; it blends over smoothly.
+  if (replanned_) xi_jump_ = xi_ref_ - planned;
+  replanned_ = false;
+  xi_jump_ *= 1.0 - std::min(1.0, in.dt / kJumpFilter);
+  xi_ref_ = planned + xi_jump_;
   x_ref_ += in.dt * omega_ * (xi_ref_ - x_ref_);
   const Eigen::Vector2d xi = s.com.head<2>() + s.com_velocity.head<2>() / omega_;
   const Eigen::Vector2d err = xi - xi_ref_;
   stats_.max_dcm_error = std::max(stats_.max_dcm_error, err.norm());
   const double foot = std::min(geo_.legs[0].foot_length, geo_.legs[0].foot_width);
+  // Ankle strategy: the COM command moves against the DCM error.
   x_cmd_ = x_ref_ + clampNorm(-params_.ankle_gain * err, 0.25 * foot);
   // The CoP that returns the DCM to its reference (xi_dot = omega (xi - p)), within the support.
   cop_des_ = plan_.front() + (1.0 + params_.cop_gain / omega_) * err;
@@ -339,16 +356,17 @@ void BipedController::supportTorques(const RobotState& s, ControlOutput& out) {
     left_share = std::clamp((cop_des_ - feet_[1]).dot(line) / line.squaredNorm(), 0.0, 1.0);
   }
   share_ += std::min(1.0, dt_ / kShareFilter) * (left_share - share_);
-  // The LIPM's ground force points from the CoP to the COM.
-  const Eigen::Vector2d push = weight_ / z_c_ * (x_cmd_ - cop_des_);
   const auto X = model_->linkPoses(s.X_WBase, s.q);
   for (int side = 0; side < 2; ++side) {
     const double part = side == 0 ? share_ : 1.0 - share_;
     if (part <= 0.0) continue;
     const Eigen::Vector2d along = toWorld({toBody(cop_des_ - mid).x(), 0.0});
-    const Eigen::Vector2d p = clampToFoot(side, single ? cop_des_ : Eigen::Vector2d(feet_[side] + along));
+    // The lifting sole (still handing over its load) keeps its CoP at its centre.
+    const Eigen::Vector2d centre = feet_[side] + toWorld({geo_.legs[side].foot_centre_x, 0.0});
+    const Eigen::Vector2d p = single ? (side == stance_ ? clampToFoot(side, cop_des_) : centre)
+                                     : clampToFoot(side, feet_[side] + along);
     Eigen::Vector3d force(0.0, 0.0, part * weight_);
-    force.head<2>() = part * push;
+    force.head<2>() = part * weight_ / z_c_ * (x_cmd_ - p);  // the LIPM: from the CoP to the COM
     legTorques(side, X, p, force, out);
   }
 }

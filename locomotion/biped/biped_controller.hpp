@@ -115,9 +115,11 @@ class BipedController : public ModeController {
   std::vector<Eigen::Vector2d> plan_;  ///< CoP points: this phase, then the coming ones
   Eigen::Vector2d xi_end_{0.0, 0.0}, xi_ref_{0.0, 0.0}, x_ref_{0.0, 0.0}, x_cmd_{0.0, 0.0};
   Eigen::Vector2d com_offset_{0.0, 0.0};  ///< COM minus root, horizontal, filtered
-  Eigen::Vector2d cop_des_{0.0, 0.0};     ///< the CoP the support torques ask for [m] in W
-  double weight_ = 0.0;                   ///< the soles' total load, slowly filtered [N]
-  double share_ = 0.5;                    ///< of the load on the left sole
+  Eigen::Vector2d xi_jump_{0.0, 0.0};     ///< reference DCM step at a replan, decaying [m]
+  bool replanned_ = false;
+  Eigen::Vector2d cop_des_{0.0, 0.0};  ///< the CoP the support torques ask for [m] in W
+  double weight_ = 0.0;                ///< the soles' total load, slowly filtered [N]
+  double share_ = 0.5;                 ///< of the load on the left sole
   bool stopping_ = false;
   Eigen::VectorXd q_prev_, qd_filt_;
 };

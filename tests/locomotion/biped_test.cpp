@@ -100,7 +100,7 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds,
   };
   static const bool trace = std::getenv("MLOCO_BIPED_TRACE") != nullptr;
   hooks.after_step = [&](const world::StepResult&) {
-    if (trace && sim.world().steps() % 20 == 0) {
+    if (trace && (sim.world().steps() % 20 == 0 || (sim.time() > 2.69 && sim.time() < 2.715))) {
       const RobotState& st = loop.state();
       const Eigen::Matrix3d R = st.X_WBase.rotation();
       const auto& l = st.endEffector(robots::EndEffectorKind::Sole, robots::Side::Left)->contact;

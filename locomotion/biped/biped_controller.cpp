@@ -151,6 +151,7 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
   for (const auto& e : s.end_effectors)
     if (e.effector->kind == robots::EndEffectorKind::Sole) weight_ += e.contact.normal_force;
   share_ = 0.5;
+  landed_at_ = {-1.0, -1.0};
   yaw_ = yawOf(s.X_WBase);
   has_end_ = goal_.has_target || goal_.distance > 0.0;
   goal_point_ = goal_.has_target
@@ -225,7 +226,10 @@ void BipedController::planStep(const RobotState& s) {
 void BipedController::beginPhase(double t, const RobotState& s) {
   yaw_ = yawOf(s.X_WBase);
   const bool was_swing = phase_ == Phase::Walk && stance_ >= 0;
-  if (was_swing) feet_[1 - stance_] = swing_target_;
+  if (was_swing) {
+    feet_[1 - stance_] = swing_target_;
+    landed_at_[1 - stance_] = t;
+  }
   const bool closed = was_swing && step_.isZero();
   planStep(s);
   phase_start_ = t;
@@ -368,7 +372,15 @@ void BipedController::supportTorques(const RobotState& s, ControlOutput& out) {
     Eigen::Vector3d force(0.0, 0.0, part * weight_);
     force.head<2>() = part * weight_ / z_c_ * (x_cmd_ - p);  // the LIPM: from the CoP to the COM
     legTorques(side, X, p, force, out);
+    // Hip strategy: the supporting hips right the trunk (reaction on the pelvis).
+    const LegJoints& j = geo_.legs[side].joints;
+    out.tau_ff[j.hip_pitch] += part * trunkTorque(tilt_.y(), trunk_rate_.y());
+    out.tau_ff[j.hip_roll] += part * trunkTorque(tilt_.x(), trunk_rate_.x());
   }
+}
+
+double BipedController::trunkTorque(double angle, double rate) const {
+  return params_.trunk_stiffness * weight_ * z_c_ * angle + params_.trunk_damping * weight_ * z_c_ * rate;
 }
 
 Eigen::Vector3d BipedController::soleTarget(int side) const {
@@ -379,7 +391,19 @@ Eigen::Vector3d BipedController::soleTarget(int side) const {
   return {xy.x(), xy.y(), ground_ + task[kLift[side]]};
 }
 
-void BipedController::legs(double blend, Eigen::VectorXd& q) const {
+double BipedController::levelling(int side, double t) const {
+  // A swinging sole is levelled against the trunk's tilt (so it lands flat); once it bears the
+  // body the correction fades out and the stance leg rights the trunk.
+  const auto smooth = [](double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+  };
+  const double fade = 0.3 * params_.step_time;
+  if (phase_ == Phase::Walk && stance_ >= 0 && side != stance_) return smooth((t - phase_start_) / fade);
+  return landed_at_[side] < 0.0 ? 0.0 : 1.0 - smooth((t - landed_at_[side]) / fade);
+}
+
+void BipedController::legs(double blend, double t, Eigen::VectorXd& q) const {
   const double height = ground_ + pelvis_height_;
   Eigen::Vector3d pelvis;
   pelvis.head<2>() = x_cmd_ - com_offset_;
@@ -387,9 +411,16 @@ void BipedController::legs(double blend, Eigen::VectorXd& q) const {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (int side = 0; side < 2; ++side) {
     const LegGeometry& leg = geo_.legs[side];
+    const double w = levelling(side, t);
+    const Eigen::Matrix3d P = R * (Eigen::AngleAxisd(w * tilt_.y(), Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(w * tilt_.x(), Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
     const Eigen::Vector3d ankle = soleTarget(side) - R * leg.sole;
-    const Eigen::Vector3d hip = pelvis + R * leg.hip;
-    writeLeg(leg.joints, solveLeg(leg, R.transpose() * (ankle - hip)), q);
+    const Eigen::Vector3d hip = pelvis + P * leg.hip;
+    LegAngles a = solveLeg(leg, P.transpose() * (ankle - hip));
+    a.ankle_pitch -= w * tilt_.y();
+    a.ankle_roll -= w * tilt_.x();
+    writeLeg(leg.joints, a, q);
   }
 }
 
@@ -412,6 +443,16 @@ ModeResult BipedController::onUpdate(const ControlInput& in, ControlOutput& out)
   const ModeResult fall = fallCheck(s);
   if (fall.failed()) return fall;
   yaw_ = yawOf(s.X_WBase);
+  {
+    const Eigen::Matrix3d rel =
+        Eigen::AngleAxisd(-yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.X_WBase.rotation();
+    tilt_ = {std::atan2(rel(2, 1), rel(2, 2)), std::atan2(-rel(2, 0), rel(2, 2))};
+  }
+  {
+    const Eigen::Vector3d w =
+        Eigen::AngleAxisd(-yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.w_WBase;
+    trunk_rate_ = {w.x(), w.y()};
+  }
   const double a = std::min(1.0, in.dt / kOffsetFilter);
   com_offset_ += a * ((s.com - s.X_WBase.translation()).head<2>() - com_offset_);
   // Phase changes first, so the coordinator a new phase starts drives this tick already.
@@ -428,7 +469,7 @@ ModeResult BipedController::onUpdate(const ControlInput& in, ControlOutput& out)
       return ModeResult::succeeded("stood at the goal after " + std::to_string(stats_.steps) + " steps");
   }
   Eigen::VectorXd q = from_.q_des;
-  legs(blend, q);
+  legs(blend, in.t, q);
   arms(blend, q);
   if (ik_start_.size() == 0) ik_start_ = q - from_.q_des;  // the first solution: blend from the handover
   out.q_des = q - (1.0 - blend) * ik_start_;

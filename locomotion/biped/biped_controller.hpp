@@ -74,7 +74,9 @@ class BipedController : public ModeController {
   void adjustSwing(double left, const RobotState& s, const Eigen::Vector2d& xi);
   Eigen::Vector2d measuredCop(const RobotState& s) const;
   Eigen::Vector3d soleTarget(int side) const;
-  void legs(double blend, Eigen::VectorXd& q) const;
+  void legs(double blend, double t, Eigen::VectorXd& q) const;
+  double levelling(int side, double t) const;
+  double trunkTorque(double angle, double rate) const;
   void arms(double blend, Eigen::VectorXd& q) const;
   void supportTorques(const RobotState& s, ControlOutput& out);
   void legTorques(int side, const std::vector<Eigen::Isometry3d>& X, const Eigen::Vector2d& cop,
@@ -117,9 +119,12 @@ class BipedController : public ModeController {
   Eigen::Vector2d com_offset_{0.0, 0.0};  ///< COM minus root, horizontal, filtered
   Eigen::Vector2d xi_jump_{0.0, 0.0};     ///< reference DCM step at a replan, decaying [m]
   bool replanned_ = false;
-  Eigen::Vector2d cop_des_{0.0, 0.0};  ///< the CoP the support torques ask for [m] in W
-  double weight_ = 0.0;                ///< the soles' total load, slowly filtered [N]
-  double share_ = 0.5;                 ///< of the load on the left sole
+  Eigen::Vector2d tilt_{0.0, 0.0};               ///< trunk roll, pitch in the yaw frame [rad]
+  Eigen::Vector2d trunk_rate_{0.0, 0.0};         ///< their rates (approx.) [rad/s]
+  std::array<double, 2> landed_at_{-1.0, -1.0};  ///< [s] when each sole last touched down
+  Eigen::Vector2d cop_des_{0.0, 0.0};            ///< the CoP the support torques ask for [m] in W
+  double weight_ = 0.0;                          ///< the soles' total load, slowly filtered [N]
+  double share_ = 0.5;                           ///< of the load on the left sole
   bool stopping_ = false;
   Eigen::VectorXd q_prev_, qd_filt_;
 };

@@ -38,10 +38,11 @@ BipedParams BipedParams::parse(const std::string& text, const std::string& sourc
 }
 
 BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
-  n.allowKeys({"ramp_time",       "leg_extension",  "step_time",       "lift_height",     "speed",
-               "max_step_length", "max_side_step",  "max_step_change", "foot_gap",        "ankle_gain",
-               "cop_gain",        "step_gain",      "max_step_adjust", "freeze_fraction", "arm_swing",
-               "arm_abduction",   "goal_tolerance", "settle_time",     "fall_tilt",       "fall_height"});
+  n.allowKeys({"ramp_time",       "leg_extension",   "step_time",       "lift_height",    "speed",
+               "max_step_length", "max_side_step",   "max_step_change", "foot_gap",       "ankle_gain",
+               "cop_gain",        "trunk_stiffness", "trunk_damping",   "step_gain",      "max_step_adjust",
+               "freeze_fraction", "arm_swing",       "arm_abduction",   "goal_tolerance", "settle_time",
+               "fall_tilt",       "fall_height"});
   b.ramp_time = n.positive("ramp_time", b.ramp_time);
   b.leg_extension = n.positive("leg_extension", b.leg_extension);
   requireRange(n, "leg_extension", b.leg_extension, 0.5, 0.99, true);
@@ -54,6 +55,8 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   b.foot_gap = n.nonNegative("foot_gap", b.foot_gap);
   b.ankle_gain = n.nonNegative("ankle_gain", b.ankle_gain);
   b.cop_gain = n.nonNegative("cop_gain", b.cop_gain);
+  b.trunk_stiffness = n.nonNegative("trunk_stiffness", b.trunk_stiffness);
+  b.trunk_damping = n.nonNegative("trunk_damping", b.trunk_damping);
   b.step_gain = n.nonNegative("step_gain", b.step_gain);
   b.max_step_adjust = n.nonNegative("max_step_adjust", b.max_step_adjust);
   b.freeze_fraction = n.positive("freeze_fraction", b.freeze_fraction);

@@ -21,6 +21,8 @@ struct BipedParams {
   double foot_gap = 0.0;         ///< [m] least lateral gap between the soles, >= 0
   double ankle_gain = 0.0;       ///< COM shift per DCM error, >= 0
   double cop_gain = 0.0;         ///< [1/s] DCM error feedback into the desired CoP, >= 0
+  double trunk_stiffness = 0.0;  ///< hip torque per trunk tilt, in units of weight x COM height per rad, >= 0
+  double trunk_damping = 0.0;    ///< the same per tilt rate [s], >= 0
   double step_gain = 0.0;        ///< swing target shift per predicted DCM error, >= 0
   double max_step_adjust = 0.0;  ///< [m] per axis, >= 0
   double freeze_fraction = 0.0;  ///< of the swing, in (0, 1]

@@ -12,8 +12,10 @@ biped:
   max_step_change: 0.04   # change of the step vector from one step to the next (acceleration)
   foot_gap: 0.04          # least lateral gap between the two soles' edges
   ankle_gain: 0.6         # COM shift per unit of DCM error (ankle strategy), >= 0
-  cop_gain: 2.0           # [1/s] DCM error fed back into the desired centre of pressure (ankle torques)
-  step_gain: 1.0          # swing target shift per unit of predicted end-of-step DCM error, >= 0
+  cop_gain: 4.0           # [1/s] DCM error fed back into the desired centre of pressure (ankle torques)
+  trunk_stiffness: 1.0    # hip strategy: support-hip torque per trunk tilt [weight x COM height / rad]
+  trunk_damping: 0.1      # ... per tilt rate [weight x COM height x s / rad]
+  step_gain: 0.6          # swing target shift per unit of predicted end-of-step DCM error, >= 0
   max_step_adjust: 0.06   # largest swing target shift from the plan, per axis
   freeze_fraction: 0.7    # of the swing after which its target no longer moves
   arm_swing: 0.15         # shoulder pitch amplitude swung against the legs

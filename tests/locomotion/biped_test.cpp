@@ -74,9 +74,15 @@ struct Push {
   double duration = 0.1;
 };
 
+/// The parameters of the measurements: the defaults, or MLOCO_BIPED_PARAMS (a biped: map) over them.
+BipedParams devParams() {
+  const char* text = std::getenv("MLOCO_BIPED_PARAMS");
+  return text ? BipedParams::parse(text, "MLOCO_BIPED_PARAMS") : BipedParams::defaults();
+}
+
 /// Stands the robot on flat ground and runs the biped mode towards `goal` for `seconds`.
-WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds,
-                BipedParams params = BipedParams::defaults(), const Push& push = {}) {
+WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds, BipedParams params = devParams(),
+                const Push& push = {}) {
   const robots::RobotModel model = robots::scaledDefaultRobot(v.mass_scale);  // the simulated robot
   const robots::RobotModel nominal = robots::defaultRobot();                  // what the controller knows
   const world::WorldSpec world = flatWorld(v.friction);
@@ -100,7 +106,7 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds,
   };
   static const bool trace = std::getenv("MLOCO_BIPED_TRACE") != nullptr;
   hooks.after_step = [&](const world::StepResult&) {
-    if (trace && (sim.world().steps() % 20 == 0 || (sim.time() > 2.69 && sim.time() < 2.715))) {
+    if (trace && (sim.world().steps() % 20 == 0 || false)) {
       const RobotState& st = loop.state();
       const Eigen::Matrix3d R = st.X_WBase.rotation();
       const auto& l = st.endEffector(robots::EndEffectorKind::Sole, robots::Side::Left)->contact;
@@ -118,6 +124,10 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds,
       std::printf("   footL pitch %.3f roll %.3f  err", std::atan2(-F(2, 0), F(2, 2)),
                   std::atan2(F(2, 1), F(2, 2)));
       for (int k = 0; k < e.size(); ++k) std::printf(" %.3f", e[k]);
+      std::printf("\n   qd_des");
+      for (int k = 0; k < e.size(); ++k) std::printf(" %.2f", loop.output().qd_des[k]);
+      std::printf("\n   qd");
+      for (int k = 0; k < e.size(); ++k) std::printf(" %.2f", st.qd[k]);
       std::printf("\n   ff");
       for (int k = 0; k < e.size(); ++k) std::printf(" %.2f", loop.output().tau_ff[k]);
       std::printf("\n");
@@ -277,6 +287,28 @@ TEST(BipedMeasure, DISABLED_TenMetresOverTwentyVariations) {
   std::printf("10m: %d/20 reached without a fall\n", reached);
 }
 
+TEST(BipedMeasure, DISABLED_FallsOverTwentyVariations) {
+  const char* secs = std::getenv("MLOCO_BIPED_SECONDS");
+  const double seconds = secs ? std::atof(secs) : 15.0;
+  int falls = 0;
+  double max_tilt = 0.0, max_speed = 0.0, max_effort = 0.0, distance = 0.0;
+  const char* only = std::getenv("MLOCO_BIPED_SEED");
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    if (only && seed != static_cast<std::uint32_t>(std::atoi(only))) continue;
+    const WalkResult r = walk(variation(seed), ahead(0.0), seconds);
+    if (r.end == LoopEnd::ModeFailed || r.end == LoopEnd::Diverged) {
+      ++falls;
+      std::printf("fell: seed %u at %.2f s (%s)\n", seed, r.sim_seconds, r.mode.message.c_str());
+    }
+    max_tilt = std::max(max_tilt, r.stats.max_tilt);
+    max_speed = std::max(max_speed, r.max_speed_ratio);
+    max_effort = std::max(max_effort, r.max_effort_ratio);
+    distance += r.com_end.x() - r.com_start.x();
+  }
+  std::printf("falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f\n", falls,
+              seconds, distance / 20.0, max_tilt, max_speed, max_effort);
+}
+
 TEST(BipedMeasure, DISABLED_GoalAheadAndAside) {
   WalkGoal g;
   g.has_target = true;
@@ -292,7 +324,7 @@ TEST(BipedMeasure, DISABLED_LateralPushWhileWalking) {
       Push push;
       push.at = 4.0 + 0.1 * seed;  // at different gait phases
       push.impulse = impulse;
-      const WalkResult r = walk(variation(seed), ahead(3.0), 30.0, BipedParams::defaults(), push);
+      const WalkResult r = walk(variation(seed), ahead(3.0), 30.0, devParams(), push);
       std::printf("push %+.1f N s: ", impulse);
       print("push", variation(seed), r);
     }

@@ -317,7 +317,7 @@ TEST(BipedMeasure, DISABLED_FallsOverTwentyVariations) {
   const char* secs = std::getenv("MLOCO_BIPED_SECONDS");
   const double seconds = secs ? std::atof(secs) : 15.0;
   int falls = 0;
-  double max_tilt = 0.0, max_speed = 0.0, max_effort = 0.0, distance = 0.0;
+  double max_tilt = 0.0, max_speed = 0.0, max_effort = 0.0, distance = 0.0, max_yaw = 0.0;
   const char* only = std::getenv("MLOCO_BIPED_SEED");
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     if (only && seed != static_cast<std::uint32_t>(std::atoi(only))) continue;
@@ -330,9 +330,10 @@ TEST(BipedMeasure, DISABLED_FallsOverTwentyVariations) {
     max_speed = std::max(max_speed, r.max_speed_ratio);
     max_effort = std::max(max_effort, r.max_effort_ratio);
     distance += r.com_end.x() - r.com_start.x();
+    max_yaw = std::max(max_yaw, std::abs(r.yaw_end));
   }
-  std::printf("falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f\n",
-              falls, seconds, distance / 20.0, max_tilt, max_speed, max_effort);
+  std::printf("falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f |yaw| %.3f\n",
+              falls, seconds, distance / 20.0, max_tilt, max_speed, max_effort, max_yaw);
 }
 
 TEST(BipedMeasure, DISABLED_GoalAheadAndAside) {

@@ -233,28 +233,41 @@ void BipedController::beginPhase(double t, const RobotState& s) {
   const bool closed = was_swing && step_.isZero();
   planStep(s);
   phase_start_ = t;
-  if (closed && step_.isZero()) {  // feet side by side and nowhere to go: come to rest
-    phase_ = Phase::Settle;
-    stance_ = -1;
-    plan_ = {0.5 * (feet_[0] + feet_[1])};
-    xi_end_ = plan_[0];
-    replanned_ = true;
-    return;
+  if (closed && step_.isZero()) {
+    settle();
+  } else {
+    startSupport(t);
+    planFootholds();
   }
+  xi_end_ = endOfPhaseDcm(plan_, decay_);
+  replanned_ = true;
+}
+
+void BipedController::settle() {
+  // Feet side by side and nowhere to go: come to rest over their middle.
+  phase_ = Phase::Settle;
+  stance_ = -1;
+  plan_ = {0.5 * (feet_[0] + feet_[1])};
+}
+
+void BipedController::startSupport(double t) {
   if (phase_ == Phase::StandUp) {  // shift onto the first stance foot over one phase
     phase_ = Phase::Walk;
     stance_ = -1;
     last_stance_ = step_.y() < 0.0 ? 0 : 1;  // step first with the foot on the side of travel
     plan_ = {0.5 * (feet_[0] + feet_[1]), feet_[last_stance_]};
-  } else {
-    phase_ = Phase::Walk;
-    stance_ = stance_ < 0 ? last_stance_ : 1 - stance_;
-    last_stance_ = stance_;
-    plan_ = {feet_[stance_]};
-    ++stats_.steps;
-    if (stats_.walking_since < 0.0) stats_.walking_since = t;
-    hc_->startCoordinator(kSwing[1 - stance_], t);
+    return;
   }
+  phase_ = Phase::Walk;
+  stance_ = stance_ < 0 ? last_stance_ : 1 - stance_;
+  last_stance_ = stance_;
+  plan_ = {feet_[stance_]};
+  ++stats_.steps;
+  if (stats_.walking_since < 0.0) stats_.walking_since = t;
+  hc_->startCoordinator(kSwing[1 - stance_], t);
+}
+
+void BipedController::planFootholds() {
   // The coming footholds, alternating, with the step vector held; a zero step closes the feet.
   int side = stance_ < 0 ? 1 - last_stance_ : 1 - stance_;
   for (int k = 0; k < 3; ++k) {
@@ -267,8 +280,6 @@ void BipedController::beginPhase(double t, const RobotState& s) {
     side = 1 - side;
   }
   adjust_.setZero();
-  xi_end_ = endOfPhaseDcm(plan_, decay_);
-  replanned_ = true;
 }
 
 Eigen::Vector2d BipedController::measuredCop(const RobotState& s) const {

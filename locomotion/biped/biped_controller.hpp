@@ -67,6 +67,9 @@ class BipedController : public ModeController {
   void checkParams() const;
   ModeResult fallCheck(const RobotState& s);
   void beginPhase(double t, const RobotState& s);
+  void settle();
+  void startSupport(double t);
+  void planFootholds();
   void planStep(const RobotState& s);
   Eigen::Vector2d desiredStep(const RobotState& s) const;
   Eigen::Vector2d foothold(int side, const Eigen::Vector2d& stance, const Eigen::Vector2d& step) const;

@@ -332,8 +332,9 @@ TEST(BipedMeasure, DISABLED_FallsOverTwentyVariations) {
     distance += r.com_end.x() - r.com_start.x();
     max_yaw = std::max(max_yaw, std::abs(r.yaw_end));
   }
-  std::printf("falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f |yaw| %.3f\n",
-              falls, seconds, distance / 20.0, max_tilt, max_speed, max_effort, max_yaw);
+  std::printf(
+      "falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f |yaw| %.3f\n",
+      falls, seconds, distance / 20.0, max_tilt, max_speed, max_effort, max_yaw);
 }
 
 TEST(BipedMeasure, DISABLED_GoalAheadAndAside) {

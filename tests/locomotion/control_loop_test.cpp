@@ -242,9 +242,10 @@ TEST(ModeRegistry, BuiltInModesAndThePlannersModeSet) {
   EXPECT_TRUE(r.has("hold"));
   EXPECT_TRUE(r.has("brachiation"));
   const auto problems = r.checkPlannerModes(planner::ModeSet::defaults());
-  // Biped has no controller yet; brachiation and quadruped are known to both sides.
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("biped"), std::string::npos);
+  // Every planner mode has a controller: brachiation, biped and quadruped.
+  EXPECT_TRUE(r.has("biped"));
+  EXPECT_TRUE(r.has("quadruped"));
+  EXPECT_TRUE(problems.empty()) << problems.front();
   const robots::RobotModel model = robots::defaultRobot();
   const world::WorldSpec world = world::defaultWorld();
   ModeGoal goal;

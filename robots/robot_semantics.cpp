@@ -297,6 +297,13 @@ world::HookGeometry RobotSemantics::hookGeometry(const RobotModel& model, Side s
   hook.ahead = ahead;
   hook.floor = std::isfinite(floor) ? floor : -inf;
   hook.mouth = std::min(behind_top, ahead_top);
+  if (e->finger_link >= 0) {
+    for (const Joint& j : model.joints())
+      if (j.child_link == e->finger_link && j.actuated) {
+        const double lever = (poses[e->link].translation() - poses[j.child_link].translation()).norm();
+        if (lever > 1e-6) hook.finger_pinch = j.effort / lever;
+      }
+  }
   return hook;
 }
 

@@ -9,13 +9,18 @@ namespace mloco::world {
 /// A hook's enclosure in its grip frame G (origin at the grip point; x from the palm towards the
 /// finger, z from the floor towards the mouth, y along the hook) [m]. A branch is held only when
 /// its cross-section lies inside: between palm and finger, above the floor, below the mouth, its
-/// axis within 30 deg of y.
+/// axis within 30 deg of y. Walls and floor bear any load; a pull out through the mouth (the
+/// branch's force on the hand along +z) beyond the finger's friction hold makes it slip.
 struct HookGeometry {
   bool valid = false;
   double behind = 0.0, ahead = 0.0;                    ///< x of the palm's and the finger's faces
   double floor = 0.0;                                  ///< z of the floor (-inf: none)
   double mouth = 0.0;                                  ///< z of the mouth (the lower wall's top)
   Eigen::Matrix3d R_BG = Eigen::Matrix3d::Identity();  ///< G's axes in the hand body's frame
+  /// [N] the pinch of the finger at its effort limit on the branch (effort over the finger's lever
+  /// from its hinge to the grip point); with the branch's friction it is the most the hook holds
+  /// against a pull out through its mouth. 0: no finger, the hook only bears loads into it.
+  double finger_pinch = 0.0;
 };
 
 }  // namespace mloco::world

@@ -18,7 +18,8 @@ constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
 constexpr double kBranchFriction = 0.9;
 constexpr double kSelfFriction = 0.5;
-constexpr double kHookTolerance = 0.003;  // [m] contacts are soft: a branch may press this far into a wall
+constexpr double kSlipTimeConstant = 0.02;  // [s] of the mouth-load filter
+constexpr double kHookTolerance = 0.003;    // [m] contacts are soft: a branch may press this far into a wall
 const double kHookMaxAxisCos = std::cos(30.0 * 3.14159265358979323846 /
                                         180.0);  // link against link (painted aluminium / plastic covers)
 constexpr double kLandThickness = 0.5;           // [m] of the land boxes around water
@@ -314,11 +315,39 @@ int World::heldBranch(int gripper) const {
   return grasp < 0 ? -1 : grasps_[grasp]->state.branch;
 }
 
+void World::releaseSlippingGrasps() {
+  for (int g = 0; g < gripperCount(); ++g) {
+    const Gripper& gripper = grippers_[g];
+    if (gripper.grasp < 0 || !gripper.hook.valid) continue;
+    // The pull out through the mouth, low-passed over the time the branch needs to move out: a
+    // one-step impulse through the rigid joint does not open a real finger.
+    GraspState& state = grasps_[gripper.grasp]->state;
+    const Eigen::Matrix3d R_WG =
+        readBody(body(gripper.body)).orientation.toRotationMatrix() * gripper.hook.R_BG;
+    const double pull = (R_WG.transpose() * graspForce(g)).z();
+    state.mouth_load += (pull - state.mouth_load) * std::min(1.0, spec_.timestep / kSlipTimeConstant);
+    if (state.mouth_load > kBranchFriction * gripper.hook.finger_pinch) {
+      releaseGrasp(g);
+      ++slips_;
+    }
+  }
+}
+
+const GraspState* World::grasp(int gripper) const {
+  const int grasp = grippers_.at(gripper).grasp;
+  return grasp < 0 ? nullptr : &grasps_[grasp]->state;
+}
+
+Eigen::Vector3d World::branchInGrip(const Gripper& g, int b) const {
+  const Eigen::Matrix3d R_WG = readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG;
+  const Eigen::Vector3d p = gripPoint(static_cast<int>(&g - grippers_.data()));
+  return R_WG.transpose() * (closestOnAxis(spec_.branches.at(b), p) - p);
+}
+
 bool World::encloses(const Gripper& g, int b) const {
   const BranchSpec& branch = spec_.branches.at(b);
   const Eigen::Matrix3d R_WG = readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG;
-  const Eigen::Vector3d p = gripPoint(static_cast<int>(&g - grippers_.data()));
-  const Eigen::Vector3d c_G = R_WG.transpose() * (closestOnAxis(branch, p) - p);
+  const Eigen::Vector3d c_G = branchInGrip(g, b);
   const Eigen::Vector3d d_G = R_WG.transpose() * branch.direction.normalized();
   const double r = branch.radius;
   if (std::abs(d_G.y()) < kHookMaxAxisCos) return false;
@@ -354,6 +383,7 @@ bool World::formGrasp(int gripper, int best) {
   grasp->state.gripper = gripper;
   grasp->state.branch = best;
   grasp->state.anchor_W = closestOnAxis(spec_.branches[best], gripPoint(gripper));
+  grasp->state.branch_in_grip = branchInGrip(g, best);
   grasp->state.hand_at_grasp = readBody(body(g.body));
   createGraspJoint(*grasp);
   g.grasp = static_cast<int>(grasps_.size());
@@ -556,6 +586,7 @@ StepResult World::step() {
     link_forces_[link] += f;
   }
   dJointGroupEmpty(contacts_);
+  releaseSlippingGrasps();
   for (int g = 0; g < gripperCount(); ++g) {
     auto& gripper = grippers_[g];
     if (gripper.releasing >= 0 && distanceToBranch(g, gripper.releasing) > kReleaseClearance)

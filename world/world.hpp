@@ -41,6 +41,10 @@ struct GraspState {
   int branch = -1;
   Eigen::Vector3d anchor_W = Eigen::Vector3d::Zero();  ///< hinge anchor on the branch axis [m]
   BodyState hand_at_grasp;  ///< hand state when the grasp formed (recreates the joint bit-exactly)
+  /// The branch axis' point nearest the grip point when the grasp formed, in the grip frame [m]
+  /// (inside the hook's HookGeometry for a hook).
+  Eigen::Vector3d branch_in_grip = Eigen::Vector3d::Zero();
+  double mouth_load = 0.0;  ///< [N] the pull out through a hook's mouth, low-passed (slip test)
 };
 
 /// Everything needed to continue an episode exactly from here (controllers keep their own state).
@@ -139,6 +143,10 @@ class World {
   void openGripper(int gripper);
   bool holding(int gripper) const { return heldBranch(gripper) >= 0; }
   int heldBranch(int gripper) const;  ///< branch index, or -1
+  /// Grasps lost so far because the load pulled the branch out through a hook's mouth.
+  int slips() const { return slips_; }
+  /// The grasp the gripper holds, or nullptr.
+  const GraspState* grasp(int gripper) const;
   bool armed(int gripper) const { return grippers_.at(gripper).armed; }
   Eigen::Vector3d gripPoint(int gripper) const;  ///< in W [m]
   /// Distance from the grip point to the surface of `branch` (negative inside) [m].
@@ -202,6 +210,8 @@ class World {
   /// Whether branch `b` lies inside the hook of gripper `g` now.
   bool encloses(const Gripper& g, int b) const;
   bool formGrasp(int gripper, int branch);
+  Eigen::Vector3d branchInGrip(const Gripper& g, int b) const;
+  void releaseSlippingGrasps();
   void releaseGrasp(int gripper);
   static void nearCallback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID o1, dGeomID o2);
@@ -232,6 +242,7 @@ class World {
   std::vector<char> self_excluded_;                       ///< bodyCount()^2, 1 = no contacts between the pair
   std::vector<std::pair<int, int>>* touching_ = nullptr;  ///< set during touchingBodyPairs
   SelfContact last_self_contact_;
+  int slips_ = 0;
   DivergenceLimits limits_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

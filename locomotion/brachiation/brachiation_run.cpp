@@ -1,6 +1,7 @@
 #include "locomotion/brachiation/brachiation_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -204,6 +205,11 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
     limits[k] = setup_.model->joints()[setup_.model->movableJoints()[k]].effort;
   double effort = 0.0;
   Eigen::VectorXd qd(setup_.model->dof());
+  std::array<int, 2> held_before{-2, -2};  // a grasp held at the start is not formed here
+  for (int side = 0; side < 2; ++side) {
+    const int g = sim_->robot().gripper(side == 0 ? robots::Side::Left : robots::Side::Right);
+    held_before[side] = g < 0 ? -1 : sim_->world().heldBranch(g);
+  }
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& m) {
     const double t = sim_->time();
@@ -220,6 +226,13 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
         res.max_speed_ratio = std::abs(qd[k]) / j.velocity;
         res.max_speed_joint = j.name;
       }
+    }
+    for (int side = 0; side < 2; ++side) {
+      const int g = sim_->robot().gripper(side == 0 ? robots::Side::Left : robots::Side::Right);
+      const int held = g < 0 ? -1 : sim_->world().heldBranch(g);
+      if (held >= 0 && held != held_before[side])
+        res.grasps_in_grip.push_back(sim_->world().grasp(g)->branch_in_grip);
+      held_before[side] = held;
     }
     const world::SelfContact& self = sim_->world().lastSelfContact();
     if (self.depth > res.max_self_penetration) {

@@ -39,8 +39,10 @@ struct TrialResult {
   double locomotion_time = 0.0;          ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
   double max_effort_ratio = 0.0;
-  double max_speed_ratio = 0.0;           ///< largest |qd| / velocity limit over joints and steps
-  std::string max_speed_joint;            ///< where it happened
+  double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit over joints and steps
+  std::string max_speed_joint;   ///< where it happened
+  /// Per grasp formed in the trial: where the branch axis sat in the hook's grip frame [m].
+  std::vector<Eigen::Vector3d> grasps_in_grip;
   double max_self_penetration = 0.0;      ///< [m] deepest contact between two of the robot's links
   std::string max_self_penetration_pair;  ///< "link_a/link_b" of it
   bool diverged = false;                  ///< the episode ended because the simulation diverged (see message)

@@ -67,6 +67,87 @@ WorldSpec branchSpec() {
   return spec;
 }
 
+/// A hook whose grip frame is the body frame: palm face at x = -0.024, finger face at +0.024,
+/// floor at z = -0.03, mouth at z = +0.045 (gorilla2's proportions).
+HookGeometry testHook() {
+  HookGeometry hook;
+  hook.valid = true;
+  hook.behind = -0.024;
+  hook.ahead = 0.024;
+  hook.floor = -0.03;
+  hook.mouth = 0.045;
+  return hook;
+}
+
+/// Whether a hook on a body (no geoms: only the grasp test acts) whose grip point sits at `grip`
+/// holds the branch of `spec` when closed.
+bool hookHolds(const WorldSpec& spec, const Eigen::Vector3d& grip, const Eigen::Quaterniond& q) {
+  World world(spec, 1);
+  dBodyID b = dBodyCreate(world.ode());
+  dMass m;
+  dMassSetBoxTotal(&m, 1.0, 0.05, 0.05, 0.05);
+  dBodySetMass(b, &m);
+  dBodySetPosition(b, grip.x(), grip.y(), grip.z());
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(b, dq);
+  const int hand = world.addBody(b, "hand");
+  const int g = world.addGripper("hand", hand, Eigen::Vector3d::Zero());
+  world.setGripperHook(g, testHook());
+  return world.closeGripper(g);
+}
+
+TEST(World, AHookHoldsOnlyABranchInsideIt) {
+  const Eigen::Quaterniond upright = Eigen::Quaterniond::Identity();
+  const WorldSpec spec = branchSpec();  // radius 0.02 along y at z = 2
+  EXPECT_TRUE(hookHolds(spec, {0, 0, 2}, upright));
+  EXPECT_TRUE(hookHolds(spec, {0, 0, 2.005}, upright));  // resting towards the floor
+  // Within the old 3 cm capture distance of the surface, but not inside: at the mouth, beyond the
+  // finger, behind the palm.
+  EXPECT_FALSE(hookHolds(spec, {0, 0, 1.96}, upright));
+  EXPECT_FALSE(hookHolds(spec, {-0.03, 0, 2}, upright));
+  EXPECT_FALSE(hookHolds(spec, {0.03, 0, 2}, upright));
+  // A branch across the hook (yawed 45 deg) or thicker than the opening.
+  EXPECT_FALSE(
+      hookHolds(spec, {0, 0, 2}, Eigen::Quaterniond(Eigen::AngleAxisd(0.785, Eigen::Vector3d::UnitZ()))));
+  EXPECT_TRUE(
+      hookHolds(spec, {0, 0, 2}, Eigen::Quaterniond(Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitZ()))));
+  WorldSpec thick = branchSpec();
+  thick.branches[0].radius = 0.035;
+  EXPECT_FALSE(hookHolds(thick, {0, 0, 2}, upright));
+}
+
+/// A body of `mass` hanging from the branch by a hook of pinch 100 N with orientation `q`: held
+/// after 0.5 s?
+bool hookStillHolds(double mass, const Eigen::Quaterniond& q) {
+  World world(branchSpec(), 1);
+  dBodyID b = dBodyCreate(world.ode());
+  dMass m;
+  dMassSetBoxTotal(&m, mass, 0.05, 0.05, 0.05);
+  dBodySetMass(b, &m);
+  dBodySetPosition(b, 0, 0, 2);
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(b, dq);
+  const int hand = world.addBody(b, "hand");
+  const int g = world.addGripper("hand", hand, Eigen::Vector3d::Zero());
+  HookGeometry hook = testHook();
+  hook.finger_pinch = 100.0;
+  world.setGripperHook(g, hook);
+  EXPECT_TRUE(world.closeGripper(g));
+  for (int i = 0; i < 500; ++i) EXPECT_FALSE(world.step().diverged);
+  EXPECT_EQ(world.slips(), world.holding(g) ? 0 : 1);
+  return world.holding(g);
+}
+
+TEST(World, AHookSlipsWhenTheLoadPullsTheBranchOutThroughItsMouth) {
+  // Mouth up: the weight pulls the branch out through the mouth; the finger's pinch (100 N, with
+  // the branch's friction 0.9) holds 5 kg but not 15 kg. Mouth down: the floor bears any weight.
+  const Eigen::Quaterniond mouth_up = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond mouth_down(Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(hookStillHolds(5.0, mouth_up));
+  EXPECT_FALSE(hookStillHolds(15.0, mouth_up));
+  EXPECT_TRUE(hookStillHolds(15.0, mouth_down));
+}
+
 TEST(World, GripperHoldsOnlyWithinCaptureDistance) {
   for (double gap : {0.02, 0.15}) {
     World world(branchSpec(), 1);

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The main job on the embedded default world: build; hang the robot from its branch for 10 s; then
-# let it learn over-hand brachiation to the next branch (ES baseline), then side-hand along three
-# branches (the default Newton-Raphson learner).
-# Recordings, a 3D replay page, strobe pictures, plots, CSV and JSON go to out/.
+# The main job: build; hang the robot from its branch of the embedded default world for 10 s; learn
+# side-hand brachiation to the next branch; knuckle-walk as a quadruped across the default world's
+# rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml). Recordings, 3D replay pages, strobe
+# pictures, plots, CSV and JSON go to out/. (Over-hand brachiation is left out: since the motors obey
+# their speed limits and the hook must enclose the branch, no learner finds its catch yet; see
+# docs/brachiation.md.)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/build.sh"
@@ -14,9 +16,9 @@ if [ -f "$root/out/hang.bin" ]; then
   "$mloco" replay "$root/out/hang.bin" --html "$root/out/hang.html" --strobe "$root/out/hang.png"
 fi
 echo
-# Over-hand with the ES baseline: since the motors obey their speed limits the default Newton
-# learner does not find the over-hand catch in the default world yet (docs/brachiation.md).
-"$mloco" brachiate --style overhand --method es --out "$root/out/brachiation" || status=$?
+"$mloco" brachiate --style sidehand --out "$root/out/brachiation" || status=$?
 echo
-"$mloco" brachiate --style sidehand --branches 3 --out "$root/out/sidehand" || status=$?
+"$mloco" walk --mode quadruped --start 2.6,0 --to 6.3,0 --out "$root/out/quadruped" || status=$?
+echo
+"$mloco" walk --mode biped --world "$root/worlds/flat.yaml" --distance 3 --out "$root/out/biped" || status=$?
 exit "$status"

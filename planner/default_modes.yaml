@@ -21,6 +21,7 @@ modes:
     reach: 0.9           # largest distance between two grasps
     grasp_height: [1.6, 2.3]  # branch height above the ground that can be grasped standing below it
     grasp_spacing: 0.25  # grasp points along a branch
+    max_branch_radius: 0.02375  # gorilla2's hook: half its palm-finger opening (mloco info)
 
 # Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A change
 # to or from the branch mode happens below a grasp point that can be reached from the ground.

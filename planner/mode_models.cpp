@@ -61,7 +61,7 @@ Footprint parseFootprint(const core::YamlNode& node) {
 
 ModeModel parseMode(const core::YamlNode& node) {
   node.allowKeys({"name", "kind", "footprint", "margin", "speed", "max_slope", "max_step", "branch_speed",
-                  "reach", "grasp_height", "grasp_spacing"});
+                  "reach", "grasp_height", "grasp_spacing", "max_branch_radius"});
   ModeModel m;
   m.name = node.at("name").asString();
   const std::string kind = node.at("kind").asString();
@@ -74,7 +74,7 @@ ModeModel parseMode(const core::YamlNode& node) {
   m.footprint = parseFootprint(node.at("footprint"));
   m.margin = ranged(node, "margin", node.nonNegative("margin", 0.05), 0.0, 10.0, "m");
   if (m.kind == ModeModel::Kind::Ground) {
-    for (const char* key : {"branch_speed", "reach", "grasp_height", "grasp_spacing"})
+    for (const char* key : {"branch_speed", "reach", "grasp_height", "grasp_spacing", "max_branch_radius"})
       if (node.has(key)) node.at(key).fail("only a branch mode has this field");
     const core::YamlNode speed = node.at("speed");
     speed.allowKeys({"ground", "rough", "water"});
@@ -91,6 +91,9 @@ ModeModel parseMode(const core::YamlNode& node) {
     m.branch_speed = checkRange(node.at("branch_speed"), node.at("branch_speed").asPositive(), kMinSpeed,
                                 kMaxSpeed, "m/s");
     m.reach = checkRange(node.at("reach"), node.at("reach").asPositive(), kMinLength, kMaxLength, "m");
+    if (node.has("max_branch_radius"))
+      m.max_branch_radius = checkRange(node.at("max_branch_radius"), node.at("max_branch_radius").asPositive(),
+                                       1e-4, 10.0, "m");
     const core::YamlNode range = node.at("grasp_height");
     const Eigen::Vector2d g = range.asVec2();
     if (!(g.x() >= 0.0 && g.x() <= g.y() && g.y() <= kMaxLength))

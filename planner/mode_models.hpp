@@ -4,6 +4,7 @@
 // and per pair of modes the time a change takes and where it may happen. Defaults in
 // planner/default_modes.yaml; the format is described in docs/planner.md.
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct ModeModel {
   double grasp_min = 0.0;       ///< lowest branch height above ground graspable from the ground [m]
   double grasp_max = 0.0;       ///< highest [m]
   double grasp_spacing = 0.25;  ///< grasp points along a branch [m]
+  /// Thickest branch the hook holds [m] (`mloco info`: the graspable radius); thicker ones are not
+  /// used. Infinite when the mode model does not say.
+  double max_branch_radius = std::numeric_limits<double>::infinity();
 
   double speedOn(world::TerrainClass c) const { return speed[static_cast<int>(c)]; }
   /// Fastest speed of this mode anywhere [m/s].

@@ -139,7 +139,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     shapes_.push_back(m.footprint.inflated(m.margin));
     geometry_->footprints.push_back(std::make_unique<fcl::CollisionObjectd>(shapeOf(shapes_.back())));
     if (m.kind == ModeModel::Kind::Branch) {
-      networks_[mi] = world::BranchNetwork::build(map, m.reach, m.grasp_min, m.grasp_max, m.grasp_spacing);
+      networks_[mi] = world::BranchNetwork::build(map, m.reach, m.grasp_min, m.grasp_max, m.grasp_spacing,
+                                                  m.max_branch_radius);
       continue;
     }
     // Ground the mode cannot stand on, apart from solid obstacles (those are FCL geometry).

@@ -408,7 +408,7 @@ double horizontalDistanceToBranch(const BranchSpec& branch, const Eigen::Vector2
 }
 
 BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, double grasp_min,
-                                   double grasp_max, double spacing) {
+                                   double grasp_max, double spacing, double max_radius) {
   BranchNetwork net;
   const auto& branches = map.branches();
   double total = 0.0;
@@ -422,7 +422,7 @@ BranchNetwork BranchNetwork::build(const EnvironmentMap& map, double reach, doub
   for (int b = 0; b < int(branches.size()); ++b) {
     const auto& br = branches[b];
     const Eigen::Vector3d dir = br.direction.normalized();
-    const int n = std::max(1, int(std::floor(br.length / spacing)) + 1);
+    const int n = br.radius > max_radius ? 0 : std::max(1, int(std::floor(br.length / spacing)) + 1);
     range.emplace_back(int(net.points.size()), n);
     for (int k = 0; k < n; ++k) {
       const double s = n == 1 ? 0.0 : -0.5 * br.length + br.length * k / (n - 1);

@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -181,9 +182,11 @@ struct BranchNetwork {
   /// Grasp points every `spacing` [m] along each branch (at least its centre); links between points no
   /// farther apart than `reach` [m] (on the same branch: neighbours only); `from_ground` where the branch
   /// is between grasp_min and grasp_max [m] above the map's elevation. More than
-  /// limits::kMaxGraspPoints points are refused (core::InputError) before they are made.
+  /// limits::kMaxGraspPoints points are refused (core::InputError) before they are made. Branches
+  /// thicker than `max_radius` [m] (the hook's largest graspable radius) get no grasp points.
   static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min, double grasp_max,
-                             double spacing);
+                             double spacing,
+                             double max_radius = std::numeric_limits<double>::infinity());
 };
 
 /// Horizontal distance [m] from `p` to the axis segment of `branch`.

@@ -117,6 +117,16 @@ TEST(EnvironmentMap, UnknownCellsAndEmptyLayers) {
   }
 }
 
+TEST(BranchNetwork, BranchesThickerThanTheHookGetNoGraspPoints) {
+  WorldSpec world = smallWorld();
+  world.branches[1].radius = 0.035;  // thicker than gorilla2's hook (0.02375)
+  const EnvironmentMap map = EnvironmentMap::fromWorld(world, 0.1);
+  const BranchNetwork net = BranchNetwork::build(map, 0.9, 1.6, 2.3, 0.5, 0.02375);
+  ASSERT_EQ(net.points.size(), 6u);  // branches 0 and 2 only
+  for (const auto& p : net.points) EXPECT_NE(p.branch, 1);
+  for (const auto& l : net.links) EXPECT_NE(net.points[l.from].branch, 1);
+}
+
 TEST(BranchNetwork, LinksBranchesWithinReachAndGraspsFromGround) {
   const EnvironmentMap map = EnvironmentMap::fromWorld(smallWorld(), 0.1);
   const BranchNetwork net = BranchNetwork::build(map, 0.9, 1.6, 2.3, 0.5);

@@ -447,6 +447,16 @@ Eigen::Vector3d World::linkContactForce(int link) const {
   return link_forces_[link];
 }
 
+dJointID World::addContactJoint(dContact& contact, double mu, dGeomID o1, dGeomID o2) {
+  contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+  contact.surface.mu = mu;
+  contact.surface.soft_erp = 0.2;
+  contact.surface.soft_cfm = 1e-5;
+  dJointID j = dJointCreateContact(world_, contacts_, &contact);
+  dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+  return j;
+}
+
 void World::enableSelfCollision(const std::vector<std::pair<int, int>>& excluded) {
   const int n = bodyCount();
   self_excluded_.assign(static_cast<std::size_t>(n) * n, 0);
@@ -502,12 +512,7 @@ void World::collideSelf(dGeomID o1, dGeomID o2) {
   for (int i = 0; i < n; ++i) {
     if (contact[i].geom.depth > last_self_contact_.depth)
       last_self_contact_ = SelfContact{contact[i].geom.depth, std::min(a, b), std::max(a, b)};
-    contact[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-    contact[i].surface.mu = kSelfFriction;
-    contact[i].surface.soft_erp = 0.2;
-    contact[i].surface.soft_cfm = 1e-5;
-    dJointID j = dJointCreateContact(world_, contacts_, &contact[i]);
-    dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+    addContactJoint(contact[i], kSelfFriction, o1, o2);
   }
   last_contact_count_ += n;
 }
@@ -542,12 +547,7 @@ void World::collide(dGeomID o1, dGeomID o2) {
   const int n = dCollide(o1, o2, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
   const double mu = other->kind == GeomTag::Branch ? kBranchFriction : spec_.ground.friction;
   for (int i = 0; i < n; ++i) {
-    contact[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-    contact[i].surface.mu = mu;
-    contact[i].surface.soft_erp = 0.2;
-    contact[i].surface.soft_cfm = 1e-5;
-    dJointID j = dJointCreateContact(world_, contacts_, &contact[i]);
-    dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+    dJointID j = addContactJoint(contact[i], mu, o1, o2);
     if (contact_feedback_.size() < kMaxFeedback) {
       contact_feedback_.emplace_back();
       dJointSetFeedback(j, &contact_feedback_.back());

@@ -217,6 +217,8 @@ class World {
   void collide(dGeomID o1, dGeomID o2);
   static void selfNearCallback(void* data, dGeomID o1, dGeomID o2);
   void collideSelf(dGeomID o1, dGeomID o2);
+  /// One soft contact joint between the bodies of two geoms with friction `mu`.
+  dJointID addContactJoint(dContact& contact, double mu, dGeomID o1, dGeomID o2);
   bool selfPairAllowed(int a, int b) const;
   StepResult checkBodies() const;
 

@@ -297,6 +297,11 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["max_speed_joint"] = outcome.final_trial.max_speed_ratio > continuous.max_speed_ratio
                                   ? outcome.final_trial.max_speed_joint
                                   : continuous.max_speed_joint;
+  const bool final_faster = outcome.final_trial.max_desired_rate_ratio > continuous.max_desired_rate_ratio;
+  report["max_desired_rate_ratio"] =
+      final_faster ? outcome.final_trial.max_desired_rate_ratio : continuous.max_desired_rate_ratio;
+  report["max_desired_rate_joint"] =
+      final_faster ? outcome.final_trial.max_desired_rate_joint : continuous.max_desired_rate_joint;
   const bool final_deeper = outcome.final_trial.max_self_penetration > continuous.max_self_penetration;
   report["max_self_penetration"] =
       final_deeper ? outcome.final_trial.max_self_penetration : continuous.max_self_penetration;
@@ -357,6 +362,8 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
   std::printf("%-28s %.3f (%s)\n", "max joint rate / limit", report["max_speed_ratio"].get<double>(),
               report["max_speed_joint"].get<std::string>().c_str());
+  std::printf("%-28s %.3f (%s)\n", "max desired rate / limit", report["max_desired_rate_ratio"].get<double>(),
+              report["max_desired_rate_joint"].get<std::string>().c_str());
   std::printf("%-28s %.1f mm (%s)\n", "deepest self-contact",
               1000.0 * report["max_self_penetration"].get<double>(),
               report["max_self_penetration_links"].get<std::string>().c_str());

@@ -101,8 +101,25 @@ void ControlLoop::applyGrippers() {
 world::StepResult ControlLoop::step() {
   MLOCO_DEMAND(mode_ != nullptr, "step without an active mode");
   applyGrippers();
+  watchDesiredRates();
   sim_.pdTorques(out_.q_des, out_.qd_des, out_.gain_scale, out_.tau_ff, tau_);
   return sim_.stepTorques(tau_);
+}
+
+void ControlLoop::watchDesiredRates() {
+  const robots::RobotModel& model = sim_.model();
+  if (last_q_des_.size() == out_.q_des.size()) {
+    for (int k = 0; k < out_.q_des.size(); ++k) {
+      const double limit = model.joints()[model.movableJoints()[k]].velocity;
+      if (!(limit > 0.0)) continue;
+      const double ratio = std::abs(out_.q_des[k] - last_q_des_[k]) / sim_.timestep() / limit;
+      if (ratio > max_desired_rate_ratio_) {
+        max_desired_rate_ratio_ = ratio;
+        max_desired_rate_joint_ = k;
+      }
+    }
+  }
+  last_q_des_ = out_.q_des;
 }
 
 LoopResult ControlLoop::run(double until, const TickHooks& hooks, long max_steps) {

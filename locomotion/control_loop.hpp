@@ -65,6 +65,12 @@ class ControlLoop {
   /// the mode fails, the simulation diverges, or `hooks.before_step` says stop.
   LoopResult run(double until, const TickHooks& hooks = {}, long max_steps = -1);
 
+  /// The fastest change of a desired position between two ticks so far, against its joint's
+  /// velocity limit (a step in a desired trajectory shows as a large ratio), and that joint's q
+  /// index (-1 before two ticks).
+  double maxDesiredRateRatio() const { return max_desired_rate_ratio_; }
+  int maxDesiredRateJoint() const { return max_desired_rate_joint_; }
+
   const RobotState& state() const { return state_; }
   const ControlOutput& output() const { return out_; }
   ModeController* mode() const { return mode_; }
@@ -73,6 +79,7 @@ class ControlLoop {
  private:
   void applySwitch();
   void applyGrippers();
+  void watchDesiredRates();
 
   robots::RobotSimulation& sim_;
   StateEstimator estimator_;
@@ -85,6 +92,9 @@ class ControlLoop {
   Handover pending_handover_;
   ModeResult result_;
   world::Recorder* recorder_ = nullptr;
+  Eigen::VectorXd last_q_des_;
+  double max_desired_rate_ratio_ = 0.0;
+  int max_desired_rate_joint_ = -1;
 };
 
 }  // namespace mloco::locomotion

@@ -246,6 +246,10 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
       hand->push_back({frames[hand_frames].time, frames[hand_frames].positions[hand_marker]});
   };
   const LoopResult ended = loop.run(limit(start.time, gaps), hooks);
+  res.max_desired_rate_ratio = loop.maxDesiredRateRatio();
+  if (loop.maxDesiredRateJoint() >= 0)
+    res.max_desired_rate_joint =
+        setup_.model->joints()[setup_.model->movableJoints()[loop.maxDesiredRateJoint()]].name;
   if (ended.end == LoopEnd::ModeFailed) res.message = ended.message;
   if (ended.end == LoopEnd::Diverged) {
     res.diverged = true;

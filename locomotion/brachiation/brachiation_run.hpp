@@ -43,6 +43,10 @@ struct TrialResult {
   std::string max_speed_joint;   ///< where it happened
   /// Per grasp formed in the trial: where the branch axis sat in the hook's grip frame [m].
   std::vector<Eigen::Vector3d> grasps_in_grip;
+  /// Fastest change of a desired joint position between ticks, against the joint's velocity limit
+  /// (a step in a desired trajectory shows here), and that joint.
+  double max_desired_rate_ratio = 0.0;
+  std::string max_desired_rate_joint;
   double max_self_penetration = 0.0;      ///< [m] deepest contact between two of the robot's links
   std::string max_self_penetration_pair;  ///< "link_a/link_b" of it
   bool diverged = false;                  ///< the episode ended because the simulation diverged (see message)

@@ -38,6 +38,7 @@ double approach(double value, double target, double step) {
 QuadrupedController::QuadrupedController(const ModeGoal& goal, QuadrupedParams params,
                                          Eigen::VectorXd coefficients)
     : ModeController("quadruped"), goal_(goal), params_(params), coefficients_(std::move(coefficients)) {
+  designed_gait_ = params_.gait;
   speed_ = goal.speed > 0.0 ? goal.speed : params_.gait.speed;
   if (!(speed_ <= params_.gait.max_speed)) {
     char why[80];
@@ -60,7 +61,21 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
+  planTiming();
   buildGait();
+}
+
+void QuadrupedController::planTiming() {
+  // Plan for the highest step the episode may take (rough ground by the map) at the full speed.
+  GaitParams& g = params_.gait;
+  g = designed_gait_;
+  double step = g.step_height * coefficients_[0];
+  if (!rough_.empty()) step = std::max(step, params_.terrain.rough_step_height * coefficients_[0]);
+  const double wanted = goal_.speed > 0.0 ? goal_.speed : g.speed;
+  timing_ = planGaitTiming(*kin_, stance_, g, step, wanted);
+  g.period = timing_.period;
+  g.duty = timing_.duty;
+  speed_ = std::min(wanted, timing_.speed);
 }
 
 void QuadrupedController::buildGait() {
@@ -203,23 +218,16 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
   }
 }
 
-void QuadrupedController::gains(const RobotState& state, double dt, ControlOutput& out) {
+void QuadrupedController::gains(ControlOutput& out) const {
   const BalanceParams& b = params_.balance;
-  out.gain_scale.setConstant(b.gain_scale);
+  // Turning on the spot sweeps the feet sideways against each other: softer there, blended to
+  // the walking gains by the share of the walking speed commanded.
+  const double walking = speed_ > 0.0 ? std::clamp(std::abs(v_) / (0.5 * speed_), 0.0, 1.0) : 0.0;
+  out.gain_scale.setConstant(b.turn_gain_scale + walking * (b.gain_scale - b.turn_gain_scale));
   for (int l = LeftHind; l <= RightHind; ++l)
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= b.ankle_gain_scale;
-  // The shoulder's yaw and roll axes share a component once the arm pitches forward, and the two
-  // light links between them make a fast mode that the PD layer's damping (designed at q = 0)
-  // excites: those joints damp only their rates below the filter's corner (a filtered D term).
-  if (qd_lp_.size() != state.qd.size()) qd_lp_ = state.qd;
-  qd_lp_ += dt / (b.rate_filter + dt) * (state.qd - qd_lp_);
-  for (int l = LeftFore; l <= RightFore; ++l) {
+  for (int l = LeftFore; l <= RightFore; ++l)
     out.gain_scale[kin_->limb(l).q[2]] *= b.shoulder_roll_gain_scale;
-    for (int k : {0, 2}) {
-      const int j = kin_->limb(l).q[k];
-      out.qd_des[j] += state.qd[j] - qd_lp_[j];
-    }
-  }
 }
 
 ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& out) {
@@ -244,7 +252,7 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
                                         : Eigen::VectorXd::Zero(out.q_des.size());
   q_prev_ = out.q_des;
   has_prev_ = true;
-  gains(state, in.dt, out);
+  gains(out);
   if (done_) return ModeResult::succeeded("reached the goal");
   return ModeResult::running();
 }

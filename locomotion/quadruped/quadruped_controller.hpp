@@ -21,6 +21,7 @@
 #include "locomotion/mode_registry.hpp"
 #include "locomotion/quadruped/knuckle_stance.hpp"
 #include "locomotion/quadruped/quadruped_params.hpp"
+#include "locomotion/quadruped/swing_timing.hpp"
 #include "locomotion/walking/fall_detector.hpp"
 
 namespace mloco::locomotion::quadruped {
@@ -42,6 +43,8 @@ class QuadrupedController : public ModeController {
   /// The commanded forward speed [m/s] and yaw rate [rad/s] of the latest update.
   double commandedSpeed() const { return v_; }
   double commandedYawRate() const { return w_; }
+  /// The gait timing planned from the joint rate limits at configure (swing_timing.hpp).
+  const GaitTiming& timing() const { return timing_; }
 
  protected:
   void onConfigure(const ModeContext& context) override;
@@ -50,6 +53,8 @@ class QuadrupedController : public ModeController {
   ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
 
  private:
+  /// The period, duty and speed from the joint rate limits (swing_timing.hpp).
+  void planTiming();
   void buildGait();
   void schedule(double t);
   /// Whether the ground at and `look_ahead` ahead of the COM is rough by the map.
@@ -57,8 +62,8 @@ class QuadrupedController : public ModeController {
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
-  /// Gain scales, and the filtered damping of the shoulders' yaw and roll.
-  void gains(const RobotState& state, double dt, ControlOutput& out);
+  /// The gain scales: compliance among the four contacts, softer ankles and shoulder rolls.
+  void gains(ControlOutput& out) const;
 
   ModeGoal goal_;
   QuadrupedParams params_;
@@ -68,9 +73,10 @@ class QuadrupedController : public ModeController {
   std::unique_ptr<walking::FallDetector> fall_;
   std::unique_ptr<core::HierarchicalController> gait_;
   Stance stance_;
+  GaitTiming timing_;
+  GaitParams designed_gait_;  ///< the params' gait, before planTiming
   Handover from_;
   Eigen::VectorXd q_gait_, q_prev_;
-  Eigen::VectorXd qd_lp_;  ///< low-passed measured joint rates
   bool has_prev_ = false;
   double gait_start_ = 0.0, phase_start_ = 0.0;
   int phase_ = 0;

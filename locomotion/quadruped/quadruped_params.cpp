@@ -32,7 +32,7 @@ StanceParams readStance(const core::YamlNode& n, StanceParams p) {
 
 GaitParams readGait(const core::YamlNode& n, GaitParams p) {
   n.allowKeys({"period", "duty", "step_height", "fore_lift", "speed", "max_speed", "turn_rate",
-               "acceleration", "yaw_acceleration", "ramp_time"});
+               "acceleration", "yaw_acceleration", "ramp_time", "rate_budget", "max_period"});
   p.period = n.positive("period", p.period);
   p.duty = n.positive("duty", p.duty);
   p.step_height = n.positive("step_height", p.step_height);
@@ -43,6 +43,10 @@ GaitParams readGait(const core::YamlNode& n, GaitParams p) {
   p.acceleration = n.positive("acceleration", p.acceleration);
   p.yaw_acceleration = n.positive("yaw_acceleration", p.yaw_acceleration);
   p.ramp_time = n.positive("ramp_time", p.ramp_time);
+  p.rate_budget = n.positive("rate_budget", p.rate_budget);
+  p.max_period = n.positive("max_period", p.max_period);
+  require(p.rate_budget <= 1.0, "gait.rate_budget", "must not exceed 1 (the motors stop at the limit)");
+  require(p.max_period >= p.period, "gait.max_period", "must not be below period");
   require(p.duty > 0.5 && p.duty < 1.0, "gait.duty", "must lie in (0.5, 1): both pairs share the ground");
   require(p.speed <= p.max_speed, "gait.speed", "must not exceed max_speed");
   return p;
@@ -50,10 +54,10 @@ GaitParams readGait(const core::YamlNode& n, GaitParams p) {
 
 BalanceParams readBalance(const core::YamlNode& n, BalanceParams p) {
   n.allowKeys({"attitude_gain", "attitude_filter", "ankle_gain_scale", "gain_scale",
-               "shoulder_roll_gain_scale", "rate_filter"});
+               "shoulder_roll_gain_scale", "turn_gain_scale"});
   p.gain_scale = n.positive("gain_scale", p.gain_scale);
+  p.turn_gain_scale = n.positive("turn_gain_scale", p.turn_gain_scale);
   p.shoulder_roll_gain_scale = n.positive("shoulder_roll_gain_scale", p.shoulder_roll_gain_scale);
-  p.rate_filter = n.positive("rate_filter", p.rate_filter);
   p.attitude_gain = n.nonNegative("attitude_gain", p.attitude_gain);
   p.attitude_filter = n.positive("attitude_filter", p.attitude_filter);
   p.ankle_gain_scale = n.positive("ankle_gain_scale", p.ankle_gain_scale);

@@ -29,15 +29,19 @@ struct GaitParams {
   double acceleration = 0.4;      ///< [m/s^2]
   double yaw_acceleration = 1.0;  ///< [rad/s^2]
   double ramp_time = 0.5;         ///< [s]
+  /// Swing timing from the joint rate limits (swing_timing.hpp): the planned joint rates stay
+  /// within rate_budget of the URDF limits; the period grows up to max_period, else the speed falls.
+  double rate_budget = 0.9;
+  double max_period = 1.2;  ///< [s]
 };
 
 struct BalanceParams {
   double attitude_gain = 0.8;
   double attitude_filter = 0.03;  ///< [s]
   double ankle_gain_scale = 0.6;
-  double gain_scale = 0.4;                ///< on every joint's PD gains: compliance among the four contacts
+  double gain_scale = 0.7;                ///< on every joint's PD gains: compliance among the four contacts
+  double turn_gain_scale = 0.4;           ///< instead, when turning on the spot (blended by the speed)
   double shoulder_roll_gain_scale = 0.3;  ///< and on the shoulder rolls'
-  double rate_filter = 0.005;  ///< [s] time constant of the shoulder yaw/roll rates that are damped
 };
 
 struct SteeringParams {

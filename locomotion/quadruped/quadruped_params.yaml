@@ -21,13 +21,15 @@ quadruped:
     acceleration: 0.4     # of the commanded speed [m/s^2]
     yaw_acceleration: 1.0 # of the commanded yaw rate [rad/s^2]
     ramp_time: 0.5        # from the handed-over posture into the stance, before the first step
+    rate_budget: 0.9      # planned joint rates at most this share of the URDF limits (swing_timing.hpp):
+    max_period: 1.2       #   by a longer period, up to this, else by a lower speed
   balance:
     attitude_gain: 0.8    # limb length change per trunk tilt error, per metre of lever
     attitude_filter: 0.03 # time constant of the measured tilt
     ankle_gain_scale: 0.6 # softer ankles, so the soles settle on the ground
-    gain_scale: 0.4       # on every joint's PD gains: compliance among the four contacts
+    gain_scale: 0.7       # on every joint's PD gains while walking (1: as the PD layer designs them)
+    turn_gain_scale: 0.4  # and while turning on the spot (the feet sweep sideways against each other)
     shoulder_roll_gain_scale: 0.6  # and on the shoulder rolls' (the arms yield sideways)
-    rate_filter: 0.005    # shoulder yaw and roll damp only their rates below 1/(2 pi this) Hz
   steering:
     heading_gain: 1.5     # yaw rate per heading error
     walk_heading_error: 0.8  # beyond this heading error turn on the spot

@@ -136,13 +136,36 @@ TEST(QuadrupedWalk, WalksForwardWithoutFallingOverFourSeeds) {
     const walking::WalkResult r = walking::runWalk(s);
     EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
     EXPECT_FALSE(r.diverged) << "seed " << seed;
-    EXPECT_GT(r.final_position.x(), 0.35) << "seed " << seed;  // ramp, acceleration, then >= 0.25 m/s
+    EXPECT_GT(r.final_position.x(), 0.3) << "seed " << seed;  // ramp, acceleration, then ~0.2 m/s
     EXPECT_LT(std::abs(r.final_position.y()), 0.15) << "seed " << seed;
     EXPECT_GE(r.footsteps, 8) << "seed " << seed;
     EXPECT_LE(r.max_torque_ratio, 1.0);
-    // Touch-down impacts spike a few rates past their limits for a few steps (docs/walking.md).
-    EXPECT_LT(r.over_speed_share, 0.2) << r.max_speed_joint;  // a known gap: ~10 % today
+    // The swing is timed within the joint rate limits (swing_timing.hpp); the motors hold them.
+    EXPECT_LT(r.over_speed_share, 0.02) << r.max_speed_joint;
   }
+}
+
+// The swing timing from the joint rate limits: the designed 0.8 s trot at 0.4 m/s plans the
+// elbow beyond its limit; the planned timing keeps every joint within the budget.
+TEST(SwingTiming, KeepsThePlannedJointRatesWithinTheBudget) {
+  const QuadrupedKinematics kin(model());
+  const QuadrupedParams p = QuadrupedParams::defaults();
+  const Stance s = kin.stance(p.stance);
+  const GaitParams& g = p.gait;
+  EXPECT_GT(plannedRateRatio(kin, s, g, g.period, g.duty, g.step_height, 0.4, 0.0), 1.0);
+  // A lower speed slows the planned joints; a longer period lengthens the stride towards the
+  // reach (the elbow straightens), which speeds them.
+  const double fast = plannedRateRatio(kin, s, g, g.period, g.duty, g.step_height, 0.3, 0.0);
+  EXPECT_LT(plannedRateRatio(kin, s, g, g.period, g.duty, g.step_height, 0.2, 0.0), fast);
+  EXPECT_GT(plannedRateRatio(kin, s, g, 1.2, g.duty, g.step_height, 0.3, 0.0), fast);
+  const GaitTiming t = planGaitTiming(kin, s, g, g.step_height, 0.4);
+  EXPECT_LE(t.peak_rate_ratio, g.rate_budget);
+  EXPECT_GT(t.speed, 0.2);
+  EXPECT_LE(t.speed, 0.4);
+  EXPECT_GE(t.period, g.period);
+  EXPECT_LE(t.period, g.max_period + 1e-9);
+  EXPECT_LE(plannedRateRatio(kin, s, g, t.period, t.duty, g.step_height, t.speed, 0.0), g.rate_budget);
+  EXPECT_LE(plannedRateRatio(kin, s, g, t.period, t.duty, g.step_height, 0.0, g.turn_rate), g.rate_budget);
 }
 
 TEST(QuadrupedWalk, TurnsOnTheSpot) {
@@ -162,12 +185,12 @@ TEST(QuadrupedLearning, FromADetunedLiftToTheTargetSpeed) {
   GaitLearningSetup g;
   g.walk = walkSetup(1, 4.0);
   g.trial_time = 4.0;
-  g.target_speed = 0.22;
+  g.target_speed = 0.17;
   const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.3));
   ASSERT_FALSE(r.search.rows.empty());
   EXPECT_LT(r.search.rows.front().p[0], 0.15);  // the detuned start is slow
   EXPECT_TRUE(r.search.succeeded);
-  EXPECT_GE(r.speed, 0.22);
+  EXPECT_GE(r.speed, 0.17);
   EXPECT_GT(r.learned[0], 0.3);
   EXPECT_LE(r.search.rows.size(), 8u);
 }

@@ -7,6 +7,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "world/ramp_geometry.hpp"
 
 namespace mloco::locomotion::quadruped {
 namespace {
@@ -61,6 +62,14 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
+  ground_ = world::GroundSpec{};
+  patches_.clear();
+  ramps_.clear();
+  if (context.world) {
+    ground_ = context.world->ground;
+    patches_ = context.world->patches;
+    for (const auto& r : context.world->ramps) ramps_.emplace_back(r, world::rampBase(*context.world, r));
+  }
   planTiming();
   buildGait();
 }
@@ -192,6 +201,35 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   if (turned && std::abs(v_) < 1e-3 && std::abs(w_) < 1e-3) done_ = true;
 }
 
+std::optional<double> QuadrupedController::groundHeight(const Eigen::Vector2d& p) const {
+  std::optional<double> h;
+  auto raise = [&h](double z) { h = h ? std::max(*h, z) : z; };
+  if (ground_.enabled) raise(ground_.height);
+  for (const auto& patch : patches_)
+    if (patch.area.contains(p)) raise(patch.top);
+  for (const auto& [ramp, base] : ramps_)
+    if (auto surface = world::rampSurfaceAt(ramp, base, p)) raise(surface->height);
+  return h;
+}
+
+std::array<double, kLimbs> QuadrupedController::groundOffsets(const RobotState& state) const {
+  std::array<double, kLimbs> dz{};
+  if (ramps_.empty() && patches_.empty()) return dz;
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Rotation2Dd turn(yaw);
+  const Eigen::Vector2d base = state.X_WBase.translation().head<2>();
+  std::array<double, kLimbs> h{};
+  double mean = 0.0;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector2d p = base + turn * stance_.contact[l].head<2>();
+    h[l] = groundHeight(p).value_or(ground_.height);
+    mean += h[l] / kLimbs;
+  }
+  for (int l = 0; l < kLimbs; ++l) dz[l] = h[l] - mean;
+  return dz;
+}
+
 void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q) {
   const BalanceParams& b = params_.balance;
   const Eigen::Matrix3d& R = state.X_WBase.linear();
@@ -205,6 +243,7 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
   const Eigen::Matrix3d R_des_T =
       Eigen::AngleAxisd(stance_.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
   const Eigen::VectorXd& act = gait_->desiredPositions();
+  const std::array<double, kLimbs> ground = groundOffsets(state);
   for (int l = 0; l < kLimbs; ++l) {
     const Eigen::Vector3d& p0 = stance_.contact[l];
     const Eigen::Vector2d half_stride = 0.5 * t_stance * Eigen::Vector2d(v_ - w_ * p0.y(), w_ * p0.x());
@@ -213,7 +252,7 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     target.z() += act[liftActuator(l)] * (isFore(l) ? params_.gait.fore_lift : 1.0);
     const double level =
         attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
-    target.z() += std::clamp(level, -0.05, 0.05);
+    target.z() += std::clamp(level, -0.05, 0.05) + ground[l];
     kin_->solve(l, R_des_T * target, stance_.pitch, q);
   }
 }

@@ -13,6 +13,7 @@
 // distance, then an optional final heading. Fails with Fell when the trunk tilts too far.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,12 @@ class QuadrupedController : public ModeController {
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
+  /// The height [m] of the ground the world holds at `p` (flat ground, patches, ramps; the
+  /// highest), or nullopt where it holds none.
+  std::optional<double> groundHeight(const Eigen::Vector2d& p) const;
+  /// Per limb, how much higher [m] the ground under it lies than the mean under the four (the
+  /// limbs reach it: slopes and steps of the world).
+  std::array<double, kLimbs> groundOffsets(const RobotState& state) const;
   /// The gain scales: compliance among the four contacts, softer ankles and shoulder rolls.
   void gains(ControlOutput& out) const;
 
@@ -83,8 +90,13 @@ class QuadrupedController : public ModeController {
   double v_ = 0.0, w_ = 0.0;
   double roll_ = 0.0, pitch_ = 0.0;
   std::vector<world::Rect> rough_;  ///< the map's rough areas
-  bool on_rough_ = false;           ///< the robot is on (or about to be on) rough ground
-  double attitude_gain_ = 0.0;      ///< in force, blended between flat and rough
+  /// The world's flat ground, raised patches and ramps (with their footing bases), for the height
+  /// of the ground under each limb.
+  world::GroundSpec ground_;
+  std::vector<world::PatchSpec> patches_;
+  std::vector<std::pair<world::RampSpec, double>> ramps_;
+  bool on_rough_ = false;       ///< the robot is on (or about to be on) rough ground
+  double attitude_gain_ = 0.0;  ///< in force, blended between flat and rough
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping

@@ -168,6 +168,20 @@ TEST(SwingTiming, KeepsThePlannedJointRatesWithinTheBudget) {
   EXPECT_LE(plannedRateRatio(kin, s, g, t.period, t.duty, g.step_height, 0.0, g.turn_rate), g.rate_budget);
 }
 
+// Slopes: 10 degrees up to a 0.15 m landing and 10 degrees down (tests/data/ramp10_world.yaml);
+// the limbs reach the ground the world holds under each of them.
+TEST(QuadrupedWalk, WalksUpAndDownTenDegreeRamps) {
+  walking::WalkSetup s = walkSetup(1, 30.0);
+  s.world = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/ramp10_world.yaml");
+  s.start = Eigen::Vector2d(-0.8, 0.0);
+  s.goal.has_target = true;
+  s.goal.target = Eigen::Vector2d(3.0, 0.0);
+  const walking::WalkResult r = walking::runWalk(s);
+  EXPECT_FALSE(r.fell) << r.message;
+  EXPECT_TRUE(r.reached) << r.message;
+  EXPECT_LT(std::abs(r.final_position.y()), 0.3);
+}
+
 TEST(QuadrupedWalk, TurnsOnTheSpot) {
   walking::WalkSetup s = walkSetup(1, 5.0);
   s.goal.has_target = true;

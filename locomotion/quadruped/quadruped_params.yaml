@@ -15,7 +15,7 @@ quadruped:
     duty: 0.6             # the stance share of a limb's cycle (> 0.5: both pairs down in between)
     step_height: 0.04     # lift of a swinging sole
     fore_lift: 1.0        # a knuckle lifts this share of it (lifting the hand bends the elbow fast)
-    speed: 0.4            # default walking speed (the robot makes about 2/3 of it good)
+    speed: 0.4            # default walking speed asked for (the swing timing lowers it to the rate limits)
     max_speed: 0.5
     turn_rate: 0.5        # largest yaw rate
     acceleration: 0.4     # of the commanded speed [m/s^2]

@@ -107,6 +107,12 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   EXPECT_THROW(QuadrupedParams::read(unknown, QuadrupedParams::defaults()), core::InputError);
   const auto duty = core::YamlNode::parse("gait: {duty: 0.4}", "<test>");
   EXPECT_THROW(QuadrupedParams::read(duty, QuadrupedParams::defaults()), core::InputError);
+  const auto budget = core::YamlNode::parse("gait: {rate_budget: 1.5}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(budget, QuadrupedParams::defaults()), core::InputError);
+  const auto period = core::YamlNode::parse("gait: {period: 1.0, max_period: 0.9}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(period, QuadrupedParams::defaults()), core::InputError);
+  const auto old = core::YamlNode::parse("balance: {rate_filter: 0.005}", "<test>");  // removed
+  EXPECT_THROW(QuadrupedParams::read(old, QuadrupedParams::defaults()), core::InputError);
   const auto fine = core::YamlNode::parse("gait: {period: 1.0}", "<test>");
   EXPECT_DOUBLE_EQ(QuadrupedParams::read(fine, QuadrupedParams::defaults()).gait.period, 1.0);
   ModeGoal goal;

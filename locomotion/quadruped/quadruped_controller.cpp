@@ -7,6 +7,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "world/ramp_geometry.hpp"
 
 namespace mloco::locomotion::quadruped {
 namespace {
@@ -38,6 +39,7 @@ double approach(double value, double target, double step) {
 QuadrupedController::QuadrupedController(const ModeGoal& goal, QuadrupedParams params,
                                          Eigen::VectorXd coefficients)
     : ModeController("quadruped"), goal_(goal), params_(params), coefficients_(std::move(coefficients)) {
+  designed_gait_ = params_.gait;
   speed_ = goal.speed > 0.0 ? goal.speed : params_.gait.speed;
   if (!(speed_ <= params_.gait.max_speed)) {
     char why[80];
@@ -60,7 +62,29 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
+  ground_ = world::GroundSpec{};
+  patches_.clear();
+  ramps_.clear();
+  if (context.world) {
+    ground_ = context.world->ground;
+    patches_ = context.world->patches;
+    for (const auto& r : context.world->ramps) ramps_.emplace_back(r, world::rampBase(*context.world, r));
+  }
+  planTiming();
   buildGait();
+}
+
+void QuadrupedController::planTiming() {
+  // Plan for the highest step the episode may take (rough ground by the map) at the full speed.
+  GaitParams& g = params_.gait;
+  g = designed_gait_;
+  double step = g.step_height * coefficients_[0];
+  if (!rough_.empty()) step = std::max(step, params_.terrain.rough_step_height * coefficients_[0]);
+  const double wanted = goal_.speed > 0.0 ? goal_.speed : g.speed;
+  timing_ = planGaitTiming(*kin_, stance_, g, step, wanted);
+  g.period = timing_.period;
+  g.duty = timing_.duty;
+  speed_ = std::min(wanted, timing_.speed);
 }
 
 void QuadrupedController::buildGait() {
@@ -177,6 +201,35 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   if (turned && std::abs(v_) < 1e-3 && std::abs(w_) < 1e-3) done_ = true;
 }
 
+std::optional<double> QuadrupedController::groundHeight(const Eigen::Vector2d& p) const {
+  std::optional<double> h;
+  auto raise = [&h](double z) { h = h ? std::max(*h, z) : z; };
+  if (ground_.enabled) raise(ground_.height);
+  for (const auto& patch : patches_)
+    if (patch.area.contains(p)) raise(patch.top);
+  for (const auto& [ramp, base] : ramps_)
+    if (auto surface = world::rampSurfaceAt(ramp, base, p)) raise(surface->height);
+  return h;
+}
+
+std::array<double, kLimbs> QuadrupedController::groundOffsets(const RobotState& state) const {
+  std::array<double, kLimbs> dz{};
+  if (ramps_.empty() && patches_.empty()) return dz;
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Rotation2Dd turn(yaw);
+  const Eigen::Vector2d base = state.X_WBase.translation().head<2>();
+  std::array<double, kLimbs> h{};
+  double mean = 0.0;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector2d p = base + turn * stance_.contact[l].head<2>();
+    h[l] = groundHeight(p).value_or(ground_.height);
+    mean += h[l] / kLimbs;
+  }
+  for (int l = 0; l < kLimbs; ++l) dz[l] = h[l] - mean;
+  return dz;
+}
+
 void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q) {
   const BalanceParams& b = params_.balance;
   const Eigen::Matrix3d& R = state.X_WBase.linear();
@@ -190,6 +243,7 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
   const Eigen::Matrix3d R_des_T =
       Eigen::AngleAxisd(stance_.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
   const Eigen::VectorXd& act = gait_->desiredPositions();
+  const std::array<double, kLimbs> ground = groundOffsets(state);
   for (int l = 0; l < kLimbs; ++l) {
     const Eigen::Vector3d& p0 = stance_.contact[l];
     const Eigen::Vector2d half_stride = 0.5 * t_stance * Eigen::Vector2d(v_ - w_ * p0.y(), w_ * p0.x());
@@ -198,28 +252,21 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     target.z() += act[liftActuator(l)] * (isFore(l) ? params_.gait.fore_lift : 1.0);
     const double level =
         attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
-    target.z() += std::clamp(level, -0.05, 0.05);
+    target.z() += std::clamp(level, -0.05, 0.05) + ground[l];
     kin_->solve(l, R_des_T * target, stance_.pitch, q);
   }
 }
 
-void QuadrupedController::gains(const RobotState& state, double dt, ControlOutput& out) {
+void QuadrupedController::gains(ControlOutput& out) const {
   const BalanceParams& b = params_.balance;
-  out.gain_scale.setConstant(b.gain_scale);
+  // Turning on the spot sweeps the feet sideways against each other: softer there, blended to
+  // the walking gains by the share of the walking speed commanded.
+  const double walking = speed_ > 0.0 ? std::clamp(std::abs(v_) / (0.5 * speed_), 0.0, 1.0) : 0.0;
+  out.gain_scale.setConstant(b.turn_gain_scale + walking * (b.gain_scale - b.turn_gain_scale));
   for (int l = LeftHind; l <= RightHind; ++l)
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= b.ankle_gain_scale;
-  // The shoulder's yaw and roll axes share a component once the arm pitches forward, and the two
-  // light links between them make a fast mode that the PD layer's damping (designed at q = 0)
-  // excites: those joints damp only their rates below the filter's corner (a filtered D term).
-  if (qd_lp_.size() != state.qd.size()) qd_lp_ = state.qd;
-  qd_lp_ += dt / (b.rate_filter + dt) * (state.qd - qd_lp_);
-  for (int l = LeftFore; l <= RightFore; ++l) {
+  for (int l = LeftFore; l <= RightFore; ++l)
     out.gain_scale[kin_->limb(l).q[2]] *= b.shoulder_roll_gain_scale;
-    for (int k : {0, 2}) {
-      const int j = kin_->limb(l).q[k];
-      out.qd_des[j] += state.qd[j] - qd_lp_[j];
-    }
-  }
 }
 
 ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& out) {
@@ -244,7 +291,7 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
                                         : Eigen::VectorXd::Zero(out.q_des.size());
   q_prev_ = out.q_des;
   has_prev_ = true;
-  gains(state, in.dt, out);
+  gains(out);
   if (done_) return ModeResult::succeeded("reached the goal");
   return ModeResult::running();
 }

@@ -13,6 +13,7 @@
 // distance, then an optional final heading. Fails with Fell when the trunk tilts too far.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "locomotion/mode_registry.hpp"
 #include "locomotion/quadruped/knuckle_stance.hpp"
 #include "locomotion/quadruped/quadruped_params.hpp"
+#include "locomotion/quadruped/swing_timing.hpp"
 #include "locomotion/walking/fall_detector.hpp"
 
 namespace mloco::locomotion::quadruped {
@@ -42,6 +44,8 @@ class QuadrupedController : public ModeController {
   /// The commanded forward speed [m/s] and yaw rate [rad/s] of the latest update.
   double commandedSpeed() const { return v_; }
   double commandedYawRate() const { return w_; }
+  /// The gait timing planned from the joint rate limits at configure (swing_timing.hpp).
+  const GaitTiming& timing() const { return timing_; }
 
  protected:
   void onConfigure(const ModeContext& context) override;
@@ -50,6 +54,8 @@ class QuadrupedController : public ModeController {
   ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
 
  private:
+  /// The period, duty and speed from the joint rate limits (swing_timing.hpp).
+  void planTiming();
   void buildGait();
   void schedule(double t);
   /// Whether the ground at and `look_ahead` ahead of the COM is rough by the map.
@@ -57,8 +63,14 @@ class QuadrupedController : public ModeController {
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
-  /// Gain scales, and the filtered damping of the shoulders' yaw and roll.
-  void gains(const RobotState& state, double dt, ControlOutput& out);
+  /// The height [m] of the ground the world holds at `p` (flat ground, patches, ramps; the
+  /// highest), or nullopt where it holds none.
+  std::optional<double> groundHeight(const Eigen::Vector2d& p) const;
+  /// Per limb, how much higher [m] the ground under it lies than the mean under the four (the
+  /// limbs reach it: slopes and steps of the world).
+  std::array<double, kLimbs> groundOffsets(const RobotState& state) const;
+  /// The gain scales: compliance among the four contacts, softer ankles and shoulder rolls.
+  void gains(ControlOutput& out) const;
 
   ModeGoal goal_;
   QuadrupedParams params_;
@@ -68,17 +80,23 @@ class QuadrupedController : public ModeController {
   std::unique_ptr<walking::FallDetector> fall_;
   std::unique_ptr<core::HierarchicalController> gait_;
   Stance stance_;
+  GaitTiming timing_;
+  GaitParams designed_gait_;  ///< the params' gait, before planTiming
   Handover from_;
   Eigen::VectorXd q_gait_, q_prev_;
-  Eigen::VectorXd qd_lp_;  ///< low-passed measured joint rates
   bool has_prev_ = false;
   double gait_start_ = 0.0, phase_start_ = 0.0;
   int phase_ = 0;
   double v_ = 0.0, w_ = 0.0;
   double roll_ = 0.0, pitch_ = 0.0;
   std::vector<world::Rect> rough_;  ///< the map's rough areas
-  bool on_rough_ = false;           ///< the robot is on (or about to be on) rough ground
-  double attitude_gain_ = 0.0;      ///< in force, blended between flat and rough
+  /// The world's flat ground, raised patches and ramps (with their footing bases), for the height
+  /// of the ground under each limb.
+  world::GroundSpec ground_;
+  std::vector<world::PatchSpec> patches_;
+  std::vector<std::pair<world::RampSpec, double>> ramps_;
+  bool on_rough_ = false;       ///< the robot is on (or about to be on) rough ground
+  double attitude_gain_ = 0.0;  ///< in force, blended between flat and rough
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping

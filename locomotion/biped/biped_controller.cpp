@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/check.hpp"
 #include "core/cubic_spline.hpp"
 #include "core/errors.hpp"
 #include "locomotion/biped/dcm.hpp"
+#include "locomotion/walking/fall_detector.hpp"
 
 namespace mloco::locomotion::biped {
 namespace {
@@ -32,6 +34,9 @@ constexpr double kLand = 0.9;           ///< of the swing phase at which the sol
 constexpr double kPress = 0.004;        ///< [m] it then presses below the ground
 constexpr double kShareFilter = 0.03;   ///< [s] of the load hand-over between the soles
 constexpr double kFootMargin = 0.7;     ///< of the foot's half length and width the CoP may use
+constexpr double kGroundFilter = 0.2;   ///< [s] of the pelvis's ground height (the soles' mean)
+constexpr double kMaxGrade = 0.2;       ///< largest ground grade estimated from two footholds
+constexpr double kGradeBase = 0.04;     ///< [m] least fore-aft foothold spacing to estimate it from
 
 Side sideOf(int index) {
   return index == 0 ? Side::Left : Side::Right;
@@ -74,6 +79,12 @@ void BipedController::checkParams() const {
   if (!(params_.speed > 0.0)) bad("speed", "must be positive");
   if (!(goal_.speed >= 0.0) || !std::isfinite(goal_.speed))
     throw core::InputError("", "speed", "must be finite and >= 0");
+  const double fastest = params_.max_step_length / params_.step_time;
+  if (goal_.speed > fastest) {
+    char why[96];
+    std::snprintf(why, sizeof why, "the biped walks at most %.2f m/s (max_step_length / step_time)", fastest);
+    throw core::InputError("", "speed", why);
+  }
 }
 
 void BipedController::onConfigure(const ModeContext& context) {
@@ -119,7 +130,7 @@ void BipedController::buildBehaviours() {
 
 Precondition BipedController::onCanActivate(const RobotState& state) const {
   // Standing: trunk near upright, no hook holding, both soles the lowest points of the legs.
-  if (std::acos(std::clamp(state.X_WBase.rotation()(2, 2), -1.0, 1.0)) > params_.fall_tilt)
+  if (walking::FallDetector::tilt(state) > params_.fall_tilt)
     return Precondition::no("the trunk is not upright");
   for (Side side : {Side::Left, Side::Right}) {
     if (state.hook(side).holding())
@@ -134,12 +145,17 @@ Precondition BipedController::onCanActivate(const RobotState& state) const {
 
 void BipedController::onActivate(const RobotState& s, const Handover& handover) {
   from_ = handover;
-  ground_ = 0.0;
   for (int side = 0; side < 2; ++side) {
     const auto& X = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE;
     feet_[side] = X.translation().head<2>();
-    ground_ += 0.5 * X.translation().z();
+    foot_z_[side] = X.translation().z();
+    sole_xy_[side] = feet_[side];
   }
+  ground_ = 0.5 * (foot_z_[0] + foot_z_[1]);
+  grade_ = 0.0;
+  swing_z_ = ground_;
+  foot_pitch_ = {0.0, 0.0};
+  swing_pitch_ = 0.0;
   start_height_ = s.X_WBase.translation().z();
   com_start_ = s.com.head<2>();
   x_ref_ = x_cmd_ = xi_ref_ = com_start_;
@@ -171,7 +187,7 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
 }
 
 ModeResult BipedController::fallCheck(const RobotState& s) {
-  const double tilt = std::acos(std::clamp(s.X_WBase.rotation()(2, 2), -1.0, 1.0));
+  const double tilt = walking::FallDetector::tilt(s);
   stats_.max_tilt = std::max(stats_.max_tilt, tilt);
   if (tilt > params_.fall_tilt)
     return ModeResult::failed(FailureReason::Fell,
@@ -229,6 +245,8 @@ void BipedController::beginPhase(double t, const RobotState& s) {
   if (was_swing) {
     feet_[1 - stance_] = swing_target_;
     landed_at_[1 - stance_] = t;
+    foot_pitch_[1 - stance_] = swing_pitch_;
+    touchDown(1 - stance_, s);
   }
   const bool closed = was_swing && step_.isZero();
   planStep(s);
@@ -241,6 +259,17 @@ void BipedController::beginPhase(double t, const RobotState& s) {
   }
   xi_end_ = endOfPhaseDcm(plan_, decay_);
   replanned_ = true;
+}
+
+void BipedController::touchDown(int side, const RobotState& s) {
+  // The ground is where the sole stopped (sensed, not mapped); two footholds apart along the
+  // heading give the grade that the next swing targets expect.
+  const Eigen::Vector3d sole = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE.translation();
+  foot_z_[side] = sole.z();
+  sole_xy_[side] = sole.head<2>();
+  const double dx = toBody(sole_xy_[side] - sole_xy_[1 - side]).x();
+  if (std::abs(dx) >= kGradeBase)
+    grade_ = std::clamp((foot_z_[side] - foot_z_[1 - side]) / dx, -kMaxGrade, kMaxGrade);
 }
 
 void BipedController::settle() {
@@ -272,7 +301,11 @@ void BipedController::planFootholds() {
   int side = stance_ < 0 ? 1 - last_stance_ : 1 - stance_;
   for (int k = 0; k < 3; ++k) {
     plan_.push_back(foothold(side, plan_.back(), step_));
-    if (k == 0 && stance_ >= 0) swing_nominal_ = swing_target_ = plan_.back();
+    if (k == 0 && stance_ >= 0) {
+      swing_nominal_ = swing_target_ = plan_.back();
+      swing_z_ = foot_z_[stance_] + grade_ * toBody(swing_target_ - feet_[stance_]).x();
+      swing_pitch_ = -std::atan(grade_);  // the sole lands parallel to the ground (toe up uphill)
+    }
     if (step_.isZero()) {
       plan_.push_back(0.5 * (plan_[plan_.size() - 1] + plan_[plan_.size() - 2]));
       break;
@@ -342,7 +375,7 @@ void BipedController::legTorques(int side, const std::vector<Eigen::Isometry3d>&
                                  const Eigen::Vector2d& cop, const Eigen::Vector3d& force,
                                  ControlOutput& out) const {
   // Static torques that carry the ground force at `cop` through the leg to the body.
-  const Eigen::Vector3d p(cop.x(), cop.y(), ground_);
+  const Eigen::Vector3d p(cop.x(), cop.y(), foot_z_[side]);
   const LegJoints& j = geo_.legs[side].joints;
   for (int q : {j.hip_roll, j.hip_pitch, j.knee, j.ankle_pitch, j.ankle_roll}) {
     const robots::Joint& joint = model_->joints()[model_->movableJoints()[q]];
@@ -396,10 +429,17 @@ double BipedController::trunkTorque(double angle, double rate) const {
 
 Eigen::Vector3d BipedController::soleTarget(int side) const {
   if (phase_ != Phase::Walk || stance_ < 0 || side == stance_)
-    return {feet_[side].x(), feet_[side].y(), ground_};
+    return {feet_[side].x(), feet_[side].y(), foot_z_[side]};
   const Eigen::VectorXd& task = hc_->desiredPositions();
-  const Eigen::Vector2d xy = feet_[side] + task[kProgress[side]] * (swing_target_ - feet_[side]);
-  return {xy.x(), xy.y(), ground_ + task[kLift[side]]};
+  const double progress = task[kProgress[side]];
+  const Eigen::Vector2d xy = feet_[side] + progress * (swing_target_ - feet_[side]);
+  return {xy.x(), xy.y(), foot_z_[side] + progress * (swing_z_ - foot_z_[side]) + task[kLift[side]]};
+}
+
+double BipedController::solePitch(int side) const {
+  if (phase_ != Phase::Walk || stance_ < 0 || side == stance_) return foot_pitch_[side];
+  const double progress = hc_->desiredPositions()[kProgress[side]];
+  return foot_pitch_[side] + progress * (swing_pitch_ - foot_pitch_[side]);
 }
 
 double BipedController::levelling(int side, double t) const {
@@ -426,10 +466,13 @@ void BipedController::legs(double blend, double t, Eigen::VectorXd& q) const {
     const Eigen::Matrix3d P = R * (Eigen::AngleAxisd(w * tilt_.y(), Eigen::Vector3d::UnitY()) *
                                    Eigen::AngleAxisd(w * tilt_.x(), Eigen::Vector3d::UnitX()))
                                       .toRotationMatrix();
-    const Eigen::Vector3d ankle = soleTarget(side) - R * leg.sole;
+    const double pitch = solePitch(side);
+    const Eigen::Vector3d ankle =
+        soleTarget(side) -
+        R * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix() * leg.sole;
     const Eigen::Vector3d hip = pelvis + P * leg.hip;
     LegAngles a = solveLeg(leg, P.transpose() * (ankle - hip));
-    a.ankle_pitch -= w * tilt_.y();
+    a.ankle_pitch += pitch - w * tilt_.y();
     a.ankle_roll -= w * tilt_.x();
     writeLeg(leg.joints, a, q);
   }
@@ -466,6 +509,7 @@ ModeResult BipedController::onUpdate(const ControlInput& in, ControlOutput& out)
   }
   const double a = std::min(1.0, in.dt / kOffsetFilter);
   com_offset_ += a * ((s.com - s.X_WBase.translation()).head<2>() - com_offset_);
+  ground_ += std::min(1.0, in.dt / kGroundFilter) * (0.5 * (foot_z_[0] + foot_z_[1]) - ground_);
   // Phase changes first, so the coordinator a new phase starts drives this tick already.
   if (phase_ == Phase::StandUp && hc_->coordinatorFinished("stand_up")) beginPhase(in.t, s);
   if (phase_ == Phase::Walk && in.t - phase_start_ >= params_.step_time) beginPhase(in.t, s);

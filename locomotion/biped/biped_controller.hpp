@@ -67,6 +67,7 @@ class BipedController : public ModeController {
   void checkParams() const;
   ModeResult fallCheck(const RobotState& s);
   void beginPhase(double t, const RobotState& s);
+  void touchDown(int side, const RobotState& s);
   void settle();
   void startSupport(double t);
   void planFootholds();
@@ -78,6 +79,7 @@ class BipedController : public ModeController {
   Eigen::Vector2d measuredCop(const RobotState& s) const;
   Eigen::Vector3d soleTarget(int side) const;
   void legs(double blend, double t, Eigen::VectorXd& q) const;
+  double solePitch(int side) const;
   double levelling(int side, double t) const;
   double trunkTorque(double angle, double rate) const;
   void arms(double blend, Eigen::VectorXd& q) const;
@@ -101,9 +103,15 @@ class BipedController : public ModeController {
 
   // Activation state.
   Handover from_;
-  Eigen::VectorXd ik_start_;   ///< the legs' first IK solution (blend offset)
-  double ground_ = 0.0;        ///< [m]
-  double start_height_ = 0.0;  ///< root height at the handover [m]
+  Eigen::VectorXd ik_start_;                    ///< the legs' first IK solution (blend offset)
+  double ground_ = 0.0;                         ///< [m] under the pelvis: the soles' mean height, filtered
+  std::array<double, 2> foot_z_{0.0, 0.0};      ///< [m] height of each planted sole, sensed at touch-down
+  std::array<Eigen::Vector2d, 2> sole_xy_;      ///< [m] where each sole was sensed at touch-down
+  double grade_ = 0.0;                          ///< ground rise per metre along the heading, estimated
+  double swing_z_ = 0.0;                        ///< [m] the swing sole's target height
+  std::array<double, 2> foot_pitch_{0.0, 0.0};  ///< [rad] of each planted sole about the body's y axis
+  double swing_pitch_ = 0.0;                    ///< [rad] the swing sole's at its target
+  double start_height_ = 0.0;                   ///< root height at the handover [m]
   Eigen::Vector2d com_start_{0.0, 0.0};
   Eigen::Vector2d goal_point_{0.0, 0.0};
   bool has_end_ = false;

@@ -1,0 +1,86 @@
+// `mloco walk --mode biped` as a user runs it (short walks): the JSON report of a reached goal, a
+// push that topples the robot (exit 1, the fall and its cause), a speed the gait cannot make
+// (exit 4), the --out files, and a walk down a 5 degree ramp (tests/data/biped_slope.yaml).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using mloco::testing::runMloco;
+
+const std::string kData = std::string(MLOCO_SOURCE_DIR) + "/tests/data/";
+const std::string kFlat = kData + "flat_world.yaml";
+
+nlohmann::json jsonOf(const std::string& output) {
+  const auto begin = output.find('{');
+  EXPECT_NE(begin, std::string::npos) << output;
+  if (begin == std::string::npos) return {};
+  return nlohmann::json::parse(output.substr(begin, output.rfind('}') - begin + 1));
+}
+
+TEST(WalkBiped, WalksHalfAMetreAndStandsWithinTheMotorLimits) {
+  const auto run =
+      runMloco("walk --mode biped --world " + kFlat + " --distance 0.5 --duration 15 --json", false);
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto j = jsonOf(run.output);
+  EXPECT_EQ(j["mode"], "biped");
+  EXPECT_TRUE(j["reached"].get<bool>());
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_NEAR(j["final_position"][0].get<double>(), 0.5, 0.1);
+  EXPECT_LT(std::abs(j["final_position"][1].get<double>()), 0.1);
+  EXPECT_GE(j["footsteps"].get<int>(), 4);
+  EXPECT_LE(j["max_torque_ratio"].get<double>(), 1.0);
+  EXPECT_LT(j["max_speed_ratio"].get<double>(), 1.2);  // the motor line holds the rates
+  EXPECT_LT(j["max_tilt"].get<double>(), 0.3);
+}
+
+TEST(WalkBiped, AHardPushIsAFallAndExitsOne) {
+  // 60 N s sideways at 3 s, while walking on: far beyond what a step can catch.
+  const auto run =
+      runMloco("walk --mode biped --world " + kFlat + " --distance 0 --duration 8 --push 300,0.2,3 --json");
+  EXPECT_EQ(run.code, 1) << run.output;
+  const auto j = jsonOf(run.output);
+  EXPECT_TRUE(j["fell"].get<bool>());
+  EXPECT_GT(j["fall_time"].get<double>(), 3.0);
+  EXPECT_FALSE(j["fall_cause"].get<std::string>().empty());
+  EXPECT_NE(run.output.find("fell at"), std::string::npos) << run.output;
+}
+
+TEST(WalkBiped, ASpeedBeyondTheStepsIsABadValue) {
+  const auto run = runMloco("walk --mode biped --world " + kFlat + " --distance 1 --speed 0.9");
+  EXPECT_EQ(run.code, 4) << run.output;
+  EXPECT_NE(run.output.find("speed: the biped walks at most"), std::string::npos) << run.output;
+}
+
+TEST(WalkBiped, OutWritesTheStrobeAndPlots) {
+  const fs::path dir = fs::temp_directory_path() / ("mloco_walk_biped_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto run =
+      runMloco("walk --mode biped --world " + kFlat + " --distance 0 --duration 2.5 --out " + dir.string());
+  EXPECT_EQ(run.code, 1) << run.output;  // walking on: the duration ends it, not reached
+  for (const char* f : {"report.json", "walk.bin", "strobe.png", "replay.html", "com_cop.png", "torques.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  fs::remove_all(dir);
+}
+
+TEST(WalkBiped, WalksDownAFiveDegreeRamp) {
+  // From the 0.1 m landing (x 1.64-2.64) onto the ramp (down to x = 3.79): the soles sense the
+  // lower ground at each touch-down.
+  const auto run = runMloco(
+      "walk --mode biped --world " + kData + "biped_slope.yaml --start 2.2,0 --to 3.0,0 --duration 20 --json",
+      false);
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto j = jsonOf(run.output);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_GT(j["final_position"][0].get<double>(), 2.85);  // on the ramp
+  EXPECT_LT(j["goal_error"].get<double>(), 0.2);
+}
+
+}  // namespace

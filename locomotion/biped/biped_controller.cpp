@@ -149,7 +149,6 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
     const auto& X = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE;
     feet_[side] = X.translation().head<2>();
     foot_z_[side] = X.translation().z();
-    sole_xy_[side] = feet_[side];
   }
   ground_ = 0.5 * (foot_z_[0] + foot_z_[1]);
   grade_ = 0.0;
@@ -264,10 +263,9 @@ void BipedController::beginPhase(double t, const RobotState& s) {
 void BipedController::touchDown(int side, const RobotState& s) {
   // The ground is where the sole stopped (sensed, not mapped); two footholds apart along the
   // heading give the grade that the next swing targets expect.
-  const Eigen::Vector3d sole = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE.translation();
-  foot_z_[side] = sole.z();
-  sole_xy_[side] = sole.head<2>();
-  const double dx = toBody(sole_xy_[side] - sole_xy_[1 - side]).x();
+  // (The fore-aft spacing is the planned one: the sensed sole points made a noisier estimate.)
+  foot_z_[side] = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE.translation().z();
+  const double dx = toBody(feet_[side] - feet_[1 - side]).x();
   if (std::abs(dx) >= kGradeBase)
     grade_ = std::clamp((foot_z_[side] - foot_z_[1 - side]) / dx, -kMaxGrade, kMaxGrade);
 }

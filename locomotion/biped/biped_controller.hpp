@@ -106,7 +106,6 @@ class BipedController : public ModeController {
   Eigen::VectorXd ik_start_;                    ///< the legs' first IK solution (blend offset)
   double ground_ = 0.0;                         ///< [m] under the pelvis: the soles' mean height, filtered
   std::array<double, 2> foot_z_{0.0, 0.0};      ///< [m] height of each planted sole, sensed at touch-down
-  std::array<Eigen::Vector2d, 2> sole_xy_;      ///< [m] where each sole was sensed at touch-down
   double grade_ = 0.0;                          ///< ground rise per metre along the heading, estimated
   double swing_z_ = 0.0;                        ///< [m] the swing sole's target height
   std::array<double, 2> foot_pitch_{0.0, 0.0};  ///< [rad] of each planted sole about the body's y axis

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -70,17 +71,23 @@ TEST(WalkBiped, OutWritesTheStrobeAndPlots) {
   fs::remove_all(dir);
 }
 
-TEST(WalkBiped, WalksDownAFiveDegreeRamp) {
-  // From the 0.1 m landing (x 1.64-2.64) onto the ramp (down to x = 3.79): the soles sense the
-  // lower ground at each touch-down.
-  const auto run = runMloco(
-      "walk --mode biped --world " + kData + "biped_slope.yaml --start 2.2,0 --to 3.0,0 --duration 20 --json",
-      false);
-  ASSERT_EQ(run.code, 0) << run.output;
-  const auto j = jsonOf(run.output);
-  EXPECT_FALSE(j["fell"].get<bool>());
-  EXPECT_GT(j["final_position"][0].get<double>(), 2.85);  // on the ramp
-  EXPECT_LT(j["goal_error"].get<double>(), 0.2);
+TEST(WalkBiped, WalksDownAFiveDegreeRampInMostVariations) {
+  // From the 0.1 m landing (x 1.64-2.64) down the ramp (to x = 3.79) onto the ground beyond: the
+  // soles sense the lower ground at each touch-down. Seeded variations 1-4 of docs/walking.md
+  // (mass, friction, tracker noise); in the figures 4 of 5 make it, so 3 of these 4 must.
+  const double mass[4] = {0.9737, 1.0474, 0.9105, 0.9842}, friction[4] = {1.0105, 0.7895, 1.2, 0.9789};
+  int down = 0;
+  for (int s = 0; s < 4; ++s) {
+    char args[200];
+    std::snprintf(args, sizeof args,
+                  " --start 2.2,0 --to 4.4,0 --duration 30 --seed %d --mass-scale %.4f --friction %.4f"
+                  " --tracker-noise 0.002 --json",
+                  s + 1, mass[s], friction[s]);
+    const auto run = runMloco("walk --mode biped --world " + kData + "biped_slope.yaml" + args, false);
+    const auto j = jsonOf(run.output);
+    if (run.code == 0 && !j["fell"].get<bool>() && j["final_position"][0].get<double>() > 4.0) ++down;
+  }
+  EXPECT_GE(down, 3);
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Fuzzing the input readers: builds the libFuzzer harnesses (fuzz/*_fuzzer.cpp, clang with ASan +
 # UBSan) into build-fuzz/ and runs them.
-#   bash scripts/fuzz.sh                  CI gate: every input of each harness's corpus
-#                                         (fuzz/corpus/NAME/: seeds and every earlier finding)
-#                                         once; deterministic, a crash, leak or timeout fails.
-#   bash scripts/fuzz.sh --explore [S]    a search for new findings, S seconds per harness (60).
-#                                         Its mutations follow the coverage of each run, which
-#                                         differs between machines, so it is not a merge gate;
-#                                         a finding is left in build-fuzz/findings/: fix it and
-#                                         add it to fuzz/corpus/NAME/ (and to tests/data/bad/).
+#   bash scripts/fuzz.sh                  CI: every input of each harness's corpus (fuzz/corpus/
+#                                         NAME/: seeds and every earlier finding) once, which is
+#                                         deterministic and gates (a crash, leak or timeout fails);
+#                                         then a 10 s search per harness for new findings, which
+#                                         reports them loudly but does not gate: its mutations
+#                                         follow each run's coverage and corpus order, which differ
+#                                         between machines, so the same commit may find or not.
+#   bash scripts/fuzz.sh --explore [S]    the search alone, S seconds per harness (60); fails on a
+#                                         finding.
+# A finding is left in build-fuzz/findings/: fix it and add it to fuzz/corpus/NAME/ (and to
+# tests/data/bad/ with a MANIFEST line).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mode="ci"
@@ -37,6 +40,10 @@ for name in urdf world recording; do
     echo "fuzz corpus of $name: $(ls "$work" | wc -l) inputs"
     "$build/bin/mloco_${name}_fuzzer" "${common[@]}" -runs=0 "$work" >"$build/${name}.log" 2>&1 ||
       { status=1; tail -60 "$build/${name}.log"; }
+    echo "searching $name for 10 s (reported, not gating)"
+    "$build/bin/mloco_${name}_fuzzer" "${common[@]}" -seed=1 -max_total_time=10 "$work" \
+      >"$build/${name}-search.log" 2>&1 ||
+      { echo "FINDING (not gating) in the $name search, input in $build/findings/:"; tail -60 "$build/${name}-search.log"; }
   else
     echo "fuzzing $name for $seconds s"
     "$build/bin/mloco_${name}_fuzzer" "${common[@]}" -max_total_time="$seconds" "$work" \

@@ -82,9 +82,17 @@ void recordFrameIfDue(world::Recorder& recorder, const RobotSimulation& sim) {
   std::vector<world::Pose> poses;
   for (const auto& X : sim.robot().linkPoses())
     poses.push_back({X.translation(), Eigen::Quaterniond(X.rotation())});
-  // Markers as the tracker last saw them (at 60 Hz they coincide with recorder frames).
+  // Markers as the tracker last saw them (at 60 Hz they coincide with recorder frames); before its
+  // first sample of an episode (or of a restored trial) where they really are, not at the origin.
   std::vector<Eigen::Vector3d> markers;
-  if (const auto* frame = sim.mocap().latest()) markers = frame->positions;
+  if (const auto* frame = sim.mocap().latest()) {
+    markers = frame->positions;
+  } else {
+    for (const auto& m : sim.mocap().markers()) {
+      const world::BodyState b = sim.world().bodyState(m.body);
+      markers.push_back(b.position + b.orientation * m.point_B);
+    }
+  }
   markers.resize(sim.mocap().markers().size(), Eigen::Vector3d::Zero());
   recorder.addFrame(sim.time(), poses, markers);
 }

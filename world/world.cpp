@@ -338,19 +338,21 @@ const GraspState* World::grasp(int gripper) const {
   return grasp < 0 ? nullptr : &grasps_[grasp]->state;
 }
 
-Eigen::Vector3d World::branchInGrip(const Gripper& g, int b) const {
-  const Eigen::Matrix3d R_WG = readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG;
-  const Eigen::Vector3d p = gripPoint(static_cast<int>(&g - grippers_.data()));
-  return R_WG.transpose() * (closestOnAxis(spec_.branches.at(b), p) - p);
+World::GripFrame World::gripFrame(const Gripper& g) const {
+  return {readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG,
+          gripPoint(static_cast<int>(&g - grippers_.data()))};
 }
 
-bool World::encloses(const Gripper& g, int b) const {
+Eigen::Vector3d World::branchInGrip(const GripFrame& f, int b) const {
+  return f.R_WG.transpose() * (closestOnAxis(spec_.branches.at(b), f.p_W) - f.p_W);
+}
+
+bool World::encloses(const Gripper& g, const GripFrame& f, int b) const {
   const BranchSpec& branch = spec_.branches.at(b);
-  const Eigen::Matrix3d R_WG = readBody(body(g.body)).orientation.toRotationMatrix() * g.hook.R_BG;
-  const Eigen::Vector3d c_G = branchInGrip(g, b);
-  const Eigen::Vector3d d_G = R_WG.transpose() * branch.direction.normalized();
-  const double r = branch.radius;
+  const Eigen::Vector3d d_G = f.R_WG.transpose() * branch.direction.normalized();
   if (std::abs(d_G.y()) < kHookMaxAxisCos) return false;
+  const Eigen::Vector3d c_G = branchInGrip(f, b);
+  const double r = branch.radius;
   return c_G.x() >= g.hook.behind + r - kHookTolerance && c_G.x() <= g.hook.ahead - r + kHookTolerance &&
          c_G.z() >= g.hook.floor + r - kHookTolerance && c_G.z() <= g.hook.mouth - r;
 }
@@ -360,8 +362,9 @@ bool World::tryGrasp(int gripper) {
   if (g.grasp >= 0) return true;
   if (g.hook.valid) {
     // A hook holds a branch whose cross-section has come inside it, where the hand is now.
+    const GripFrame frame = gripFrame(g);  // once per step, not per branch
     for (int b = 0; b < static_cast<int>(spec_.branches.size()); ++b)
-      if (encloses(g, b)) return formGrasp(gripper, b);
+      if (encloses(g, frame, b)) return formGrasp(gripper, b);
     return false;
   }
   int best = -1;
@@ -383,7 +386,7 @@ bool World::formGrasp(int gripper, int best) {
   grasp->state.gripper = gripper;
   grasp->state.branch = best;
   grasp->state.anchor_W = closestOnAxis(spec_.branches[best], gripPoint(gripper));
-  grasp->state.branch_in_grip = branchInGrip(g, best);
+  grasp->state.branch_in_grip = branchInGrip(gripFrame(g), best);
   grasp->state.hand_at_grasp = readBody(body(g.body));
   createGraspJoint(*grasp);
   g.grasp = static_cast<int>(grasps_.size());

@@ -207,10 +207,16 @@ class World {
   dGeomID addStaticGeom(dGeomID geom, int kind, int index);
   void createGraspJoint(Grasp& grasp);
   bool tryGrasp(int gripper);
-  /// Whether branch `b` lies inside the hook of gripper `g` now.
-  bool encloses(const Gripper& g, int b) const;
+  /// A hook's grip frame in W now: its axes and the grip point.
+  struct GripFrame {
+    Eigen::Matrix3d R_WG;
+    Eigen::Vector3d p_W;
+  };
+  GripFrame gripFrame(const Gripper& g) const;
+  /// Whether branch `b` lies inside the hook of gripper `g` (grip frame `f`).
+  bool encloses(const Gripper& g, const GripFrame& f, int b) const;
   bool formGrasp(int gripper, int branch);
-  Eigen::Vector3d branchInGrip(const Gripper& g, int b) const;
+  Eigen::Vector3d branchInGrip(const GripFrame& f, int b) const;
   void releaseSlippingGrasps();
   void releaseGrasp(int gripper);
   static void nearCallback(void* data, dGeomID o1, dGeomID o2);

@@ -22,5 +22,7 @@ void addReplayCommand(CLI::App& app, CommandList& commands);
 void addPlanCommand(CLI::App& app, CommandList& commands);
 void addBrachiateCommand(CLI::App& app, CommandList& commands);
 void addWalkCommand(CLI::App& app, CommandList& commands);
+void addCalibrateCommand(CLI::App& app, CommandList& commands);
+void addTraverseCommand(CLI::App& app, CommandList& commands);
 
 }  // namespace mloco::apps

@@ -141,6 +141,16 @@ void writeRoutePicture(const world::EnvironmentMap& map, const planner::Route* r
       cairo_stroke(cr);
     }
   }
+  if (markers.trace.size() > 1) {  // the executed COM track, dashed over the plan
+    const double dash[] = {1.5 * line, 1.0 * line};
+    cairo_set_dash(cr, dash, 2, 0.0);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_set_line_width(cr, 0.5 * line);
+    cairo_move_to(cr, X(markers.trace.front().x()), Y(markers.trace.front().y()));
+    for (const auto& p : markers.trace) cairo_line_to(cr, X(p.x()), Y(p.y()));
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+  }
   if (markers.closest) {
     cairo_arc(cr, X(markers.closest->x()), Y(markers.closest->y()), 2.8 * line, 0, 2 * M_PI);
     setColour(cr, kClosest);
@@ -175,6 +185,7 @@ void writeRoutePicture(const world::EnvironmentMap& map, const planner::Route* r
   entry(kStart, "start");
   entry(kGoal, "goal");
   if (markers.closest) entry(kClosest, "closest reached");
+  if (markers.trace.size() > 1) entry({0.1, 0.1, 0.1}, "executed");
   for (std::size_t i = 0; i < mode_names.size(); ++i) entry(paletteColour(i), mode_names[i]);
   canvas.save(path);
 }

@@ -17,6 +17,7 @@ struct RouteMarkers {
   Eigen::Vector2d start{0.0, 0.0};         ///< green square
   Eigen::Vector2d goal{0.0, 0.0};          ///< red disc
   std::optional<Eigen::Vector2d> closest;  ///< orange ring: nearest point reached (unreachable goal)
+  std::vector<Eigen::Vector2d> trace;      ///< dark dashed line: where the robot went (a traverse)
 };
 
 /// Writes a PNG (`.png`) or SVG (`.svg`) picture of `map` with `route` (may be null) and `markers` to

@@ -80,6 +80,10 @@ std::unique_ptr<ModeController> makeBiped(const ModeGoal& goal) {
   walk.heading = goal.heading;
   walk.distance = goal.distance;
   walk.speed = goal.speed;
+  walk.via = goal.via;
+  walk.via_radius = goal.via_radius;
+  for (const auto& p : goal.via)
+    if (!p.allFinite()) throw core::InputError("", "via", "must be finite");
   if (!goal.target.allFinite() || !std::isfinite(goal.heading))
     throw core::InputError("", goal.has_target ? "target" : "heading", "must be finite");
   if (!(goal.distance >= 0.0) || !std::isfinite(goal.distance))

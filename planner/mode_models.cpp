@@ -82,9 +82,9 @@ ModeModel parseMode(const core::YamlNode& node) {
     m.speed[int(TerrainClass::Rough)] = speedOf(speed, "rough");
     m.speed[int(TerrainClass::Water)] = speedOf(speed, "water");
     if (m.topSpeed() <= 0.0) speed.fail("a ground mode needs a speed > 0 on some terrain class");
-    m.max_slope = node.positive("max_slope", 0.5);
+    m.max_slope = node.nonNegative("max_slope", 0.5);  // 0: level ground only
     if (m.max_slope >= M_PI / 2) node.at("max_slope").fail("must be below pi/2 [rad]");
-    m.max_step = ranged(node, "max_step", node.positive("max_step", 0.1), 0.0, kMaxLength, "m");
+    m.max_step = ranged(node, "max_step", node.nonNegative("max_step", 0.1), 0.0, kMaxLength, "m");
   } else {
     for (const char* key : {"speed", "max_slope", "max_step"})
       if (node.has(key)) node.at(key).fail("a branch mode has branch_speed and reach instead");

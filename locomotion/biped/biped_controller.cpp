@@ -169,6 +169,7 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
   landed_at_ = {-1.0, -1.0};
   yaw_ = yawOf(s.X_WBase);
   has_end_ = goal_.has_target || goal_.distance > 0.0;
+  next_via_ = 0;
   goal_point_ = goal_.has_target
                     ? goal_.target
                     : Eigen::Vector2d(com_start_ + goal_.distance * Eigen::Vector2d(std::cos(goal_.heading),
@@ -211,7 +212,9 @@ Eigen::Vector2d BipedController::desiredStep(const RobotState& s) const {
   const double speed = goal_.speed > 0.0 ? goal_.speed : params_.speed;
   Eigen::Vector2d world{std::cos(goal_.heading), std::sin(goal_.heading)};
   double length = speed * T;
-  if (has_end_) {
+  if (has_end_ && next_via_ < goal_.via.size()) {  // on the way to a via point: no slowing down
+    world = (goal_.via[next_via_] - s.com.head<2>()).normalized();
+  } else if (has_end_) {
     const Eigen::Vector2d to_goal = goal_point_ - s.com.head<2>();
     if (stopping_ || to_goal.norm() < params_.goal_tolerance) return Eigen::Vector2d::Zero();
     world = to_goal.normalized();
@@ -248,6 +251,8 @@ void BipedController::beginPhase(double t, const RobotState& s) {
     touchDown(1 - stance_, s);
   }
   const bool closed = was_swing && step_.isZero();
+  while (next_via_ < goal_.via.size() && (goal_.via[next_via_] - s.com.head<2>()).norm() < goal_.via_radius)
+    ++next_via_;
   planStep(s);
   phase_start_ = t;
   if (closed && step_.isZero()) {

@@ -34,6 +34,8 @@ struct WalkGoal {
   double heading = 0.0;              ///< [rad] in W, without a target
   double distance = 0.0;             ///< [m] along heading; 0 = walk on
   double speed = 0.0;                ///< [m/s]; 0 = params.speed
+  std::vector<Eigen::Vector2d> via;  ///< [m] in W, points passed on the way to the target, in order
+  double via_radius = 0.3;           ///< [m] a via point counts as passed this near the COM
 };
 
 /// Figures of the walk so far.
@@ -114,6 +116,7 @@ class BipedController : public ModeController {
   Eigen::Vector2d com_start_{0.0, 0.0};
   Eigen::Vector2d goal_point_{0.0, 0.0};
   bool has_end_ = false;
+  std::size_t next_via_ = 0;  ///< the goal's first via point not passed yet
 
   // Gait state.
   Phase phase_ = Phase::StandUp;

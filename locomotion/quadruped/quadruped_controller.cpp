@@ -138,6 +138,7 @@ void QuadrupedController::onActivate(const RobotState& state, const Handover& ha
   filter_started_ = false;
   origin_ = state.com.head<2>();
   arrived_ = done_ = false;
+  next_via_ = 0;
   q_gait_ = stance_.q;
   on_rough_ = roughAhead(state);
   attitude_gain_ = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
@@ -171,9 +172,11 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   const Eigen::Vector2d pos = state.com.head<2>();
   double error = 0.0, remaining = std::numeric_limits<double>::infinity();
   if (goal_.has_target) {
-    const Eigen::Vector2d e = goal_.target - pos;
-    remaining = e.norm();
-    if (remaining < p.goal_tolerance) arrived_ = true;
+    while (next_via_ < goal_.via.size() && (goal_.via[next_via_] - pos).norm() < goal_.via_radius) ++next_via_;
+    const bool last = next_via_ >= goal_.via.size();  // past every via point: slow down and stop
+    const Eigen::Vector2d e = (last ? goal_.target : goal_.via[next_via_]) - pos;
+    if (last) remaining = e.norm();
+    if (last && remaining < p.goal_tolerance) arrived_ = true;
     error = wrap(std::atan2(e.y(), e.x()) - yaw);
   } else {
     const Eigen::Vector2d dir(std::cos(goal_.heading), std::sin(goal_.heading));

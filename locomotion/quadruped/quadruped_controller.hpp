@@ -100,6 +100,7 @@ class QuadrupedController : public ModeController {
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping
+  std::size_t next_via_ = 0;          ///< the goal's first via point not passed yet
   bool done_ = false;
 };
 

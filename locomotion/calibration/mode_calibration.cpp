@@ -1,0 +1,535 @@
+#include "locomotion/calibration/mode_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "locomotion/brachiation/brachiation_learning.hpp"
+#include "locomotion/walking/walk_run.hpp"
+#include "robots/robot_variants.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::calibration {
+namespace {
+
+namespace wk = locomotion::walking;
+namespace br = locomotion::brachiation;
+
+/// A figure counts when at least this share of its runs reached their goal.
+constexpr double kPassShare = 0.8;
+
+/// One seeded variation: robot mass, ground friction, tracker noise and the start's offset.
+struct Variation {
+  std::uint32_t seed = 1;
+  double mass_scale = 1.0;
+  double friction = 1.0;
+  double tracker_noise = 0.0;        ///< [m]
+  Eigen::Vector2d offset{0.0, 0.0};  ///< [m] of the start
+  double yaw = 0.0;                  ///< [rad] of the start
+};
+
+/// A number in [0, 1] from a seed and a salt (a fixed integer hash: the same on every machine).
+double unit(std::uint32_t seed, std::uint32_t salt) {
+  std::uint32_t h = seed * 2654435761u + salt * 40503u;
+  h ^= h >> 15;
+  h *= 2246822519u;
+  h ^= h >> 13;
+  return (h % 10000u) / 9999.0;
+}
+
+/// Mass x0.9-1.1, friction 0.6-1.2, tracker noise 0-2 mm, start offset +-5 cm, heading +-10 deg.
+Variation variation(std::uint32_t seed) {
+  Variation v;
+  v.seed = seed;
+  v.mass_scale = 0.9 + 0.2 * unit(seed, 1);
+  v.friction = 0.6 + 0.6 * unit(seed, 2);
+  v.tracker_noise = 0.002 * unit(seed, 3);
+  v.offset = Eigen::Vector2d(0.1 * unit(seed, 4) - 0.05, 0.1 * unit(seed, 5) - 0.05);
+  v.yaw = (20.0 * unit(seed, 6) - 10.0) * M_PI / 180.0;
+  return v;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+bool passes(int succeeded, int runs) {
+  return runs > 0 && succeeded >= kPassShare * runs - 1e-9;
+}
+
+std::string fmt(double x, int digits = 4) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+// ---- the standard patches (world files as text, read by the world parser) ----
+
+std::string worldHead(const std::string& name) {
+  return "name: " + name +
+         "\nbounds: {min: [-4, -4], max: [12, 4]}\ngravity: 9.81\ntimestep: 0.001\n"
+         "ground: {enabled: true, height: 0.0, friction: 1.0}\n";
+}
+
+world::WorldSpec flatPatch() {
+  return world::parseWorld(worldHead("flat"), "<calibration: flat>");
+}
+
+/// Rough ground from x = 1.5 for `length` m, 4 m wide, amplitude 6 cm in 10 cm cells.
+world::WorldSpec roughPatch(double length, std::uint32_t seed) {
+  std::ostringstream s;
+  s << worldHead("rough") << "rough:\n  - {name: rocks, area: {min: [1.5, -2], max: [" << 1.5 + length
+    << ", 2]}, amplitude: 0.06, cell: 0.1, seed: " << seed << "}\n";
+  return world::parseWorld(s.str(), "<calibration: rough>");
+}
+
+/// A ramp of `grade` up from x = 1 over a 1.2 m run, a 0.8 m landing, and a ramp down the same.
+world::WorldSpec slopePatch(double grade) {
+  const double run = 1.2, landing = 0.8, rise = run * std::tan(grade);
+  const double a = 1.0, b = a + run, c = b + landing, d = c + run;
+  std::ostringstream s;
+  s.precision(10);
+  s << worldHead("slope") << "ramps:\n"
+    << "  - {name: up, from: [" << a << ", 0, 0], to: [" << b << ", 0, " << rise << "], width: 1.4}\n"
+    << "  - {name: down, from: [" << c << ", 0, " << rise << "], to: [" << d << ", 0, 0], width: 1.4}\n"
+    << "patches:\n  - {name: landing, area: {min: [" << b << ", -0.7], max: [" << c
+    << ", 0.7]}, top: " << rise << "}\n";
+  return world::parseWorld(s.str(), "<calibration: slope>");
+}
+
+/// A step of `height` up at x = 1.2 and down at x = 2.4 (a raised patch 2 m wide).
+world::WorldSpec stepPatch(double height) {
+  std::ostringstream s;
+  s << worldHead("step")
+    << "patches:\n  - {name: step, area: {min: [1.2, -1], max: [2.4, 1]}, top: " << height << "}\n";
+  return world::parseWorld(s.str(), "<calibration: step>");
+}
+
+/// Two walls from x = 1 to 3 whose inner faces are `width` apart.
+world::WorldSpec passagePatch(double width) {
+  const double t = 0.1, y = 0.5 * width + 0.5 * t;
+  std::ostringstream s;
+  s << worldHead("passage") << "walls:\n"
+    << "  - {name: left, from: [1, " << y << "], to: [3, " << y << "], thickness: " << t << ", height: 1.5}\n"
+    << "  - {name: right, from: [1, " << -y << "], to: [3, " << -y << "], thickness: " << t
+    << ", height: 1.5}\n";
+  return world::parseWorld(s.str(), "<calibration: passage>");
+}
+
+// ---- ground episodes ----
+
+struct Probe {
+  const CalibrationOptions* options = nullptr;
+  std::string mode;
+  Calibration* calibration = nullptr;
+};
+
+std::shared_ptr<const robots::RobotModel> modelFor(const CalibrationOptions& o, double mass_scale) {
+  if (o.robot.empty()) return std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(mass_scale));
+  return std::make_shared<robots::RobotModel>(robots::scaledRobotFile(o.robot, mass_scale));
+}
+
+/// Walks `mode` along +x for `distance` m in `world` in the variation of `seed`.
+wk::WalkResult walk(const Probe& p, const world::WorldSpec& world, std::uint32_t seed, double distance,
+                    std::vector<wk::WalkSample>* samples, const std::string& what) {
+  const Variation v = variation(seed);
+  if (p.options->progress) p.options->progress(p.mode + ": " + what + " (seed " + std::to_string(seed) + ")");
+  wk::WalkSetup s;
+  s.world = world;
+  s.model = modelFor(*p.options, v.mass_scale);
+  s.mode = p.mode;
+  s.posture = p.mode == "quadruped" ? "knuckle_stance" : "";
+  s.start = v.offset;
+  s.start_yaw = v.yaw;
+  s.goal.heading = 0.0;
+  s.goal.distance = distance;
+  s.duration = 20.0 + distance / 0.05;
+  s.seed = seed;
+  s.friction_scale = v.friction;
+  s.tracker_noise = v.tracker_noise;
+  ++p.calibration->episodes;
+  return wk::runWalk(s, samples);
+}
+
+/// The COM's speed along +x between crossing x = a and x = b [m/s]; NaN when it did not cross both.
+double windowSpeed(const std::vector<wk::WalkSample>& samples, double a, double b) {
+  double ta = std::nan(""), tb = std::nan("");
+  for (const auto& s : samples) {
+    if (std::isnan(ta) && s.com.x() >= a) ta = s.t;
+    if (std::isnan(tb) && s.com.x() >= b) tb = s.t;
+  }
+  return tb > ta ? (b - a) / (tb - ta) : std::nan("");
+}
+
+/// Speed between x = a and b over the runs on `make(seed)`; 0 unless most runs reach the end.
+Measure speedOver(const Probe& p, const std::function<world::WorldSpec(std::uint32_t)>& make, double distance,
+                  double a, double b, const std::string& what) {
+  Measure m;
+  std::vector<double> speeds;
+  for (int k = 0; k < p.options->runs; ++k) {
+    const std::uint32_t seed = p.options->seed + k;
+    std::vector<wk::WalkSample> samples;
+    const wk::WalkResult r = walk(p, make(seed), seed, distance, &samples, what);
+    ++m.runs;
+    const double v = windowSpeed(samples, a, b);
+    if (r.reached && std::isfinite(v)) {
+      ++m.succeeded;
+      speeds.push_back(v);
+    }
+  }
+  m.value = passes(m.succeeded, m.runs) ? median(speeds) : 0.0;
+  m.note = what + ": median between x = " + fmt(a) + " and " + fmt(b) + " m, " + std::to_string(m.succeeded) +
+           "/" + std::to_string(m.runs) + " reached";
+  return m;
+}
+
+/// Runs `runs` episodes of `level` on `make(level)`; adds them to `m`'s counts and note.
+bool tryLevel(const Probe& p, double level, const std::function<world::WorldSpec(double)>& make,
+              double distance, const std::function<std::string(double)>& label, Measure& m) {
+  int ok = 0;
+  const world::WorldSpec w = make(level);
+  for (int k = 0; k < p.options->runs; ++k) {
+    const std::uint32_t seed = p.options->seed + k;
+    ok += walk(p, w, seed, distance, nullptr, label(level)).reached ? 1 : 0;
+  }
+  m.runs += p.options->runs;
+  m.succeeded += ok;
+  m.note += (m.note.empty() ? "" : ", ") + label(level) + " " + std::to_string(ok) + "/" +
+            std::to_string(p.options->runs);
+  return passes(ok, p.options->runs);
+}
+
+/// The largest of `levels` (increasing) that most runs pass, stopping at the first that fails.
+Measure largestPassing(const Probe& p, const std::vector<double>& levels,
+                       const std::function<world::WorldSpec(double)>& make, double distance,
+                       const std::function<std::string(double)>& label) {
+  Measure m;
+  for (double level : levels) {
+    if (!tryLevel(p, level, make, distance, label, m)) break;
+    m.value = level;
+  }
+  return m;
+}
+
+/// The smallest of `levels` (increasing) that most runs pass; 0 when none does.
+Measure smallestPassing(const Probe& p, const std::vector<double>& levels,
+                        const std::function<world::WorldSpec(double)>& make, double distance,
+                        const std::function<std::string(double)>& label) {
+  Measure m;
+  for (double level : levels)
+    if (tryLevel(p, level, make, distance, label, m)) {
+      m.value = level;
+      break;
+    }
+  return m;
+}
+
+/// Half a turn on the spot: |heading change| / time; 0 when the mode does not turn.
+Measure turnRate(const Probe& p) {
+  Measure m;
+  std::vector<double> rates;
+  const world::WorldSpec w = flatPatch();
+  for (int k = 0; k < p.options->runs; ++k) {
+    const std::uint32_t seed = p.options->seed + k;
+    const Variation v = variation(seed);
+    if (p.options->progress) p.options->progress(p.mode + ": turn (seed " + std::to_string(seed) + ")");
+    wk::WalkSetup s;
+    s.world = w;
+    s.model = modelFor(*p.options, v.mass_scale);
+    s.mode = p.mode;
+    s.posture = p.mode == "quadruped" ? "knuckle_stance" : "";
+    s.start = v.offset;
+    s.start_yaw = v.yaw;
+    s.goal.has_target = true;
+    s.goal.target = v.offset + Eigen::Vector2d(-0.05, 0.001);
+    s.goal.final_heading = v.yaw + 3.1;
+    s.duration = 40.0;
+    s.seed = seed;
+    s.friction_scale = v.friction;
+    ++p.calibration->episodes;
+    const wk::WalkResult r = wk::runWalk(s);
+    ++m.runs;
+    if (r.reached && std::abs(r.heading_change) > 3.0) {
+      ++m.succeeded;
+      rates.push_back(std::abs(r.heading_change) / r.duration);
+    }
+  }
+  m.value = passes(m.succeeded, m.runs) ? median(rates) : 0.0;
+  m.note = "half a turn on the spot, " + std::to_string(m.succeeded) + "/" + std::to_string(m.runs) +
+           " turned" + (m.value == 0.0 ? " (the mode does not turn in place)" : "");
+  return m;
+}
+
+GroundCalibration calibrateGround(const Probe& p, const planner::ModeModel& designed) {
+  const bool quick = p.options->quick;
+  GroundCalibration g;
+  g.mode = p.mode;
+  const double flat = quick ? 2.5 : 6.0;
+  g.flat_speed = speedOver(
+      p, [](std::uint32_t) { return flatPatch(); }, flat, 1.0, flat - 0.2, "flat");
+  const double rough = quick ? 1.5 : 3.0;
+  g.rough_speed = speedOver(
+      p, [&](std::uint32_t seed) { return roughPatch(rough, seed); }, rough + 2.2, 1.6, 1.4 + rough, "rough");
+  if (quick) return g;
+  g.turn_rate = turnRate(p);
+  const auto deg = [](double r) { return fmt(r * 180.0 / M_PI, 3) + " deg"; };
+  std::vector<double> grades;
+  for (int d = 5; d <= 30; d += 5) grades.push_back(d * M_PI / 180.0);
+  g.max_slope = largestPassing(p, grades, slopePatch, 6.0, deg);
+  const auto cm = [](double h) { return fmt(h * 100.0, 3) + " cm"; };
+  g.max_step = largestPassing(p, {0.02, 0.04, 0.06, 0.08, 0.1, 0.12}, stepPatch, 3.4, cm);
+  // The narrowest passage walked through, from the designed footprint's up in 0.1 m steps.
+  const double width = 2.0 * (designed.footprint.halfWidth() + designed.margin);
+  g.passage = smallestPassing(p, {width, width + 0.1, width + 0.2, width + 0.3, width + 0.4}, passagePatch,
+                              4.0, [](double w) { return fmt(w) + " m"; });
+  g.passage.note = "narrowest passage walked through: " + g.passage.note;
+  return g;
+}
+
+// ---- the branch mode ----
+
+/// Two branches at 2 m, `spacing` apart along +x, the robot hanging from the first with both hands.
+world::WorldSpec gapPatch(double spacing) {
+  std::ostringstream s;
+  s << worldHead("gap")
+    << "ladders:\n  - {name: bar, start: [0, 0, 2.0], step: [1, 0, 0], count: 2, spacing: " << spacing
+    << ", direction: [0, 1, 0], length: 1.0, radius: 0.02}\n"
+    << "start: {mode: hang, branch: bar1, hands: [left, right]}\n";
+  return world::parseWorld(s.str(), "<calibration: gap>");
+}
+
+struct GapRun {
+  bool learned = false;
+  double time = 0.0;  ///< swing-up + locomotion [s]
+  int trials = 0;
+};
+
+GapRun learnGap(const CalibrationOptions& o, Calibration& c, br::Style style, double spacing,
+                std::uint32_t seed) {
+  br::RunSetup setup;
+  setup.world = gapPatch(spacing);
+  setup.model = modelFor(o, variation(seed).mass_scale);
+  setup.style = style;
+  setup.branches = 2;
+  setup.seed = seed;
+  GapRun g;
+  try {
+    br::BrachiationRun run(setup);
+    run.prepare();
+    const br::LearningOutcome out =
+        br::learnLocomotion(run, setup.params.learning, Eigen::VectorXd::Ones(br::kCoefficientCount));
+    g.trials = out.trials;
+    g.learned = out.learned && out.final_trial.caught;
+    g.time = run.readyTime() + out.final_trial.locomotion_time;
+  } catch (const core::Error&) {
+    g.learned = false;  // out of reach, or the swing did not build up
+  }
+  c.episodes += 1 + g.trials;
+  return g;
+}
+
+BranchCalibration calibrateBranch(const CalibrationOptions& o, Calibration& c, br::Style style) {
+  BranchCalibration b;
+  b.style = style == br::Style::Sidehand ? "sidehand" : "overhand";
+  std::vector<double> times, trials, speeds;
+  const int runs = std::max(1, std::min(o.runs, 3));
+  for (double spacing : {0.5, 0.6, 0.7, 0.8}) {
+    int ok = 0;
+    for (int k = 0; k < runs; ++k) {
+      const std::uint32_t seed = o.seed + k;
+      if (o.progress)
+        o.progress("brachiation " + b.style + ": gap " + fmt(spacing) + " m (seed " + std::to_string(seed) +
+                   ")");
+      const GapRun g = learnGap(o, c, style, spacing, seed);
+      trials.push_back(g.trials);
+      if (g.learned) {
+        ++ok;
+        times.push_back(g.time);
+        speeds.push_back(spacing / g.time);
+      }
+    }
+    b.reach.runs += runs;
+    b.reach.succeeded += ok;
+    b.reach.note += (b.reach.note.empty() ? "" : ", ") + fmt(spacing) + " m " + std::to_string(ok) + "/" +
+                    std::to_string(runs);
+    if (!passes(ok, runs)) break;
+    b.reach.value = spacing;
+  }
+  b.gap_time = {median(times), b.reach.runs, int(times.size()),
+                "swing-up from hanging still + release to catch, median of the caught gaps"};
+  b.speed = {median(speeds), b.reach.runs, int(times.size()), "spacing / gap time, median"};
+  b.trials = {median(trials), b.reach.runs, int(times.size()), "learning trials per gap, median"};
+  return b;
+}
+
+// ---- the modes file ----
+
+const BranchCalibration* bestBranch(const Calibration& c) {
+  const BranchCalibration* best = nullptr;
+  for (const auto& b : c.branch)
+    if (b.reach.value > 0.0 && (!best || b.reach.value > best->reach.value ||
+                                (b.reach.value == best->reach.value && b.speed.value > best->speed.value)))
+      best = &b;
+  return best;
+}
+
+/// The footprint's width across the heading made what the narrowest passage walked through allows
+/// (with the mode's margin on each side); unchanged when no passage tried was walked through.
+void applyPassage(const Measure& passage, planner::ModeModel& m) {
+  if (!(passage.value > 0.0)) return;
+  const double half = std::max(0.5 * passage.value - m.margin, 0.05);
+  if (m.footprint.shape == planner::Footprint::Shape::Box)
+    m.footprint.width = 2.0 * half;
+  else
+    m.footprint.radius = half;
+}
+
+void applyGround(const GroundCalibration& g, planner::ModeModel& m) {
+  applyPassage(g.passage, m);
+  if (g.flat_speed.measured()) m.speed[int(world::TerrainClass::Ground)] = g.flat_speed.value;
+  if (g.rough_speed.measured()) m.speed[int(world::TerrainClass::Rough)] = g.rough_speed.value;
+  if (g.max_slope.measured()) m.max_slope = g.max_slope.value;
+  if (g.max_step.measured()) m.max_step = g.max_step.value;
+}
+
+std::string runs(const Measure& m) {
+  return m.measured() ? m.note : "designed, not measured";
+}
+
+void writeFootprint(std::ostringstream& s, const planner::Footprint& f) {
+  if (f.shape == planner::Footprint::Shape::Box)
+    s << "    footprint: {shape: box, length: " << f.length << ", width: " << f.width
+      << ", height: " << f.height << "}";
+  else
+    s << "    footprint: {shape: cylinder, radius: " << f.radius << ", height: " << f.height << "}";
+}
+
+void writeGround(std::ostringstream& s, const planner::ModeModel& m, const GroundCalibration* g) {
+  writeFootprint(s, m.footprint);
+  s << (g && g->passage.measured() ? "  # " + g->passage.note : std::string()) << "\n";
+  s << "    margin: " << m.margin << "\n    speed: {";
+  const char* sep = "";
+  for (auto c : {world::TerrainClass::Ground, world::TerrainClass::Rough})
+    if (m.speedOn(c) > 0.0) {
+      s << sep << world::terrainClassName(c) << ": " << fmt(m.speedOn(c));
+      sep = ", ";
+    }
+  s << "}";
+  if (g) s << "  # " << runs(g->flat_speed) << "; " << runs(g->rough_speed);
+  s << "\n    max_slope: " << fmt(m.max_slope) << (g ? "  # " + runs(g->max_slope) : std::string()) << "\n";
+  s << "    max_step: " << fmt(m.max_step) << (g ? "  # " + runs(g->max_step) : std::string()) << "\n";
+  if (g && g->turn_rate.measured())
+    s << "    # turn rate " << fmt(g->turn_rate.value) << " rad/s (" << g->turn_rate.note
+      << "; the planner does not charge turns)\n";
+}
+
+void writeBranch(std::ostringstream& s, const planner::ModeModel& m, const BranchCalibration* b,
+                 bool measured) {
+  writeFootprint(s, m.footprint);
+  s << "\n    margin: " << m.margin << "\n";
+  s << "    branch_speed: " << fmt(m.branch_speed)
+    << (b ? "  # " + b->style + ": " + b->speed.note + " (" + std::to_string(b->speed.succeeded) +
+                " caught gaps; gap time " + fmt(b->gap_time.value) + " s, " + fmt(b->trials.value) +
+                " learning trials)"
+          : std::string(measured ? "  # designed: no gap was learned" : "  # designed, not measured"))
+    << "\n";
+  s << "    reach: " << fmt(m.reach) << (b ? "  # " + b->style + ": " + b->reach.note : std::string())
+    << "\n";
+  s << "    grasp_height: [" << fmt(m.grasp_min) << ", " << fmt(m.grasp_max)
+    << "]  # designed, not measured\n";
+  s << "    grasp_spacing: " << fmt(m.grasp_spacing) << "\n";
+  s << "    max_branch_radius: " << fmt(m.max_branch_radius, 5) << "  # the hook's geometry (mloco info)\n";
+}
+
+void writeTransitions(std::ostringstream& s, const planner::ModeSet& set) {
+  s << "\n# Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A "
+       "change\n"
+       "# to or from the branch mode happens below a grasp point that can be reached from the ground.\n"
+       "# The times are designed, not measured.\ntransitions:\n";
+  for (const auto& t : set.transitions) {
+    s << "  - {from: " << set.modes[t.from].name << ", to: " << set.modes[t.to].name
+      << ", time: " << fmt(t.time) << ", on: [";
+    const char* sep = "";
+    for (int c = 0; c < world::kTerrainClassCount; ++c)
+      if (t.on[c]) {
+        s << sep << world::terrainClassName(static_cast<world::TerrainClass>(c));
+        sep = ", ";
+      }
+    s << "]}\n";
+  }
+}
+
+}  // namespace
+
+planner::ModeSet apply(const Calibration& calibration, const planner::ModeSet& base) {
+  planner::ModeSet set = base;
+  for (const auto& g : calibration.ground) {
+    const int i = set.index(g.mode);
+    if (i >= 0) applyGround(g, set.modes[i]);
+  }
+  const BranchCalibration* b = bestBranch(calibration);
+  for (auto& m : set.modes)
+    if (m.kind == planner::ModeModel::Kind::Branch && b) {
+      m.branch_speed = b->speed.value;
+      m.reach = b->reach.value;
+      m.max_branch_radius = b->max_branch_radius;
+    }
+  return set;
+}
+
+std::string toModesYaml(const Calibration& calibration, const planner::ModeSet& base,
+                        const std::string& command) {
+  const planner::ModeSet set = apply(calibration, base);
+  std::ostringstream s;
+  s << "# Locomotion modes as the planner sees them (docs/planner.md). Lengths [m], speeds [m/s], angles "
+       "[rad],\n"
+       "# times [s]. Ground modes list a speed per terrain class (missing = 0 = cannot go there); obstacle "
+       "and\n"
+       "# out_of_bounds are never traversable. The branch mode moves along the branch network only.\n"
+       "# Measured by `"
+    << command << "` (docs/calibration.md): " << calibration.episodes
+    << " episodes and trials.\n# Each measured figure's comment says how and over how many runs.\nmodes:\n";
+  for (const auto& m : set.modes) {
+    s << "  - name: " << m.name
+      << "\n    kind: " << (m.kind == planner::ModeModel::Kind::Ground ? "ground" : "branch") << "\n";
+    const GroundCalibration* g = nullptr;
+    for (const auto& c : calibration.ground)
+      if (c.mode == m.name) g = &c;
+    if (m.kind == planner::ModeModel::Kind::Ground)
+      writeGround(s, m, g);
+    else
+      writeBranch(s, m, bestBranch(calibration), !calibration.branch.empty());
+  }
+  writeTransitions(s, set);
+  return s.str();
+}
+
+Calibration calibrate(const CalibrationOptions& options) {
+  if (options.runs < 1) throw core::InputError("--runs", "", "must be at least 1");
+  const planner::ModeSet base = planner::ModeSet::defaults();
+  Calibration c;
+  for (const std::string& mode : options.modes) {
+    const int i = base.index(mode);
+    if (i < 0 || base.modes[i].kind != planner::ModeModel::Kind::Ground)
+      throw core::InputError("--modes", "", "'" + mode + "' is no ground mode of the planner");
+    c.ground.push_back(calibrateGround(Probe{&options, mode, &c}, base.modes[i]));
+  }
+  if (!options.brachiation) return c;
+  const auto model = modelFor(options, 1.0);
+  const auto& sem = model->semantics();
+  const double radius = std::min(sem.graspableRadius(*model, robots::Side::Left),
+                                 sem.graspableRadius(*model, robots::Side::Right));
+  for (br::Style style : {br::Style::Sidehand, br::Style::Overhand}) {
+    BranchCalibration b = calibrateBranch(options, c, style);
+    b.max_branch_radius = radius;
+    c.branch.push_back(b);
+  }
+  return c;
+}
+
+}  // namespace mloco::locomotion::calibration

@@ -1,0 +1,139 @@
+#include "locomotion/supervisor/route_follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/errors.hpp"
+
+namespace mloco::locomotion::supervisor {
+namespace {
+
+bool isGround(const std::string& mode) {
+  return mode == "biped" || mode == "quadruped";
+}
+
+std::string point(const Eigen::Vector2d& p) {
+  char s[64];
+  std::snprintf(s, sizeof s, "(%.2f, %.2f)", p.x(), p.y());
+  return s;
+}
+
+/// Distance in the ground plane from `p` to the branch's axis (a segment of its length).
+double distanceToBranch(const world::BranchSpec& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d c = b.center.head<2>();
+  Eigen::Vector2d d = b.direction.head<2>();
+  const double half = 0.5 * b.length * d.norm();
+  if (d.norm() < 1e-9) return (p - c).norm();  // a vertical branch: its foot
+  d.normalize();
+  const double s = std::clamp((p - c).dot(d), -half, half);
+  return (p - (c + s * d)).norm();
+}
+
+void addGroundLeg(const planner::RouteSegment& seg, int index, std::vector<Leg>& legs) {
+  if (seg.waypoints.size() < 2) return;
+  Leg leg;
+  leg.kind = Leg::Kind::Segment;
+  leg.index = index;
+  leg.controller = seg.mode;
+  leg.from_mode = leg.to_mode = seg.mode;
+  leg.goal.has_target = true;
+  leg.goal.target = seg.waypoints.back().head<2>();
+  for (std::size_t k = 1; k + 1 < seg.waypoints.size(); ++k)
+    leg.goal.via.push_back(seg.waypoints[k].head<2>());
+  leg.planned_time = seg.time;
+  leg.label = seg.mode + " to " + point(leg.goal.target);
+  if (!leg.goal.via.empty()) leg.label += " via " + std::to_string(leg.goal.via.size());
+  legs.push_back(leg);
+}
+
+/// The branches the segment's grasp points lie on, in order, each once.
+std::vector<int> branchesOf(const planner::RouteSegment& seg, const world::WorldSpec& world, int index) {
+  std::vector<int> out;
+  for (const Eigen::Vector3d& w : seg.waypoints) {
+    const int b = nearestBranch(world, w.head<2>());
+    if (b < 0)
+      throw core::Error(core::ExitCode::Unreachable, "segment " + std::to_string(index + 1) +
+                                                         ": the grasp point " + point(w.head<2>()) +
+                                                         " lies on no branch of the world");
+    if (out.empty() || out.back() != b) out.push_back(b);
+  }
+  return out;
+}
+
+void addBranchLeg(const planner::RouteSegment& seg, const world::WorldSpec& world, int index,
+                  std::vector<Leg>& legs) {
+  Leg leg;
+  leg.kind = Leg::Kind::Segment;
+  leg.index = index;
+  leg.controller = seg.mode;
+  leg.from_mode = leg.to_mode = seg.mode;
+  leg.goal.branches = branchesOf(seg, world, index);
+  leg.planned_time = seg.time;
+  leg.label = seg.mode + " along " + std::to_string(leg.goal.branches.size()) + " branches";
+  if (leg.goal.branches.size() >= 2) legs.push_back(leg);
+}
+
+}  // namespace
+
+std::string transitionController(const std::string& from, const std::string& to) {
+  if (from == "biped" && to == "quadruped") return "biped_to_quadruped";
+  if (from == "quadruped" && to == "biped") return "quadruped_to_biped";
+  if (isGround(from) && to == "brachiation") return "ground_to_hang";
+  if (from == "brachiation" && isGround(to)) return "hang_to_" + to;
+  return "";
+}
+
+std::string stancePosture(const std::string& mode) {
+  return mode == "quadruped" ? "knuckle_stance" : "stand";
+}
+
+int nearestBranch(const world::WorldSpec& world, const Eigen::Vector2d& p, double tolerance) {
+  int best = -1;
+  double best_d = tolerance;
+  for (std::size_t i = 0; i < world.branches.size(); ++i) {
+    const double d = distanceToBranch(world.branches[i], p);
+    if (d <= best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& world) {
+  std::vector<Leg> legs;
+  for (std::size_t i = 0; i < route.segments.size(); ++i) {
+    const planner::RouteSegment& seg = route.segments[i];
+    if (isGround(seg.mode))
+      addGroundLeg(seg, static_cast<int>(i), legs);
+    else
+      addBranchLeg(seg, world, static_cast<int>(i), legs);
+    if (i >= route.transitions.size() || i + 1 >= route.segments.size()) continue;
+    const planner::RouteTransition& t = route.transitions[i];
+    Leg leg;
+    leg.kind = Leg::Kind::Transition;
+    leg.index = static_cast<int>(i);
+    leg.controller = transitionController(t.from, t.to);
+    if (leg.controller.empty())
+      throw core::Error(core::ExitCode::Unreachable,
+                        "transition " + t.from + " -> " + t.to + " has no controller");
+    leg.from_mode = t.from;
+    leg.to_mode = t.to;
+    leg.planned_time = t.time;
+    leg.goal.posture = t.from;
+    if (t.to == "brachiation") {
+      const planner::RouteSegment& next = route.segments[i + 1];
+      leg.goal.branches = {nearestBranch(world, next.waypoints.front().head<2>())};
+      if (leg.goal.branches[0] < 0)
+        throw core::Error(core::ExitCode::Unreachable,
+                          "transition at " + point(t.where) + ": no branch above it to hang from");
+    }
+    leg.label = t.from + " -> " + t.to + " at " + point(t.where);
+    legs.push_back(leg);
+  }
+  return legs;
+}
+
+}  // namespace mloco::locomotion::supervisor

@@ -1,0 +1,42 @@
+#pragma once
+// Turns a planned route into legs, each one mode controller's job: a ground segment becomes one leg
+// (walk to its end, passing its corners as via points), a branch segment one leg along the branches its grasp
+// points lie on, and a change of mode one leg of the transition controller for that pair. The legs name their
+// controllers as the mode registry knows them (ModeRegistry::builtIn()).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "locomotion/mode_registry.hpp"
+#include "planner/route.hpp"
+
+namespace mloco::locomotion::supervisor {
+
+struct Leg {
+  enum class Kind { Segment, Transition };
+  Kind kind = Kind::Segment;
+  int index = 0;              ///< the route's segment or transition
+  std::string controller;     ///< registry name
+  std::string from_mode;      ///< the mode the robot is in when the leg starts (the planner's name)
+  std::string to_mode;        ///< and when it ends
+  ModeGoal goal;              ///< model and world are filled in by the supervisor
+  double planned_time = 0.0;  ///< [s] the planner's estimate for this leg
+  std::string label;          ///< for the terminal and the recording, e.g. "quadruped to (2.40, 0.00)"
+};
+
+/// The registry name of the transition controller for a change of planner mode `from` -> `to`
+/// ("biped_to_quadruped", "ground_to_hang", ...), "" when that change has none.
+std::string transitionController(const std::string& from, const std::string& to);
+
+/// The stance posture a ground mode starts and ends in (a named posture of the semantics).
+std::string stancePosture(const std::string& mode);
+
+/// The world branch nearest to `p` in the ground plane (by distance to its axis), -1 when the
+/// world has none within `tolerance` [m].
+int nearestBranch(const world::WorldSpec& world, const Eigen::Vector2d& p, double tolerance = 0.3);
+
+/// The legs of `route`; Error(Unreachable) naming the segment when a branch segment's grasp
+/// points lie on no branch or a change of mode has no controller.
+std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& world);
+
+}  // namespace mloco::locomotion::supervisor

@@ -1,0 +1,274 @@
+#include "locomotion/supervisor/supervisor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "core/errors.hpp"
+#include "locomotion/control_loop.hpp"
+#include "locomotion/supervisor/route_follower.hpp"
+#include "locomotion/walking/fall_detector.hpp"
+#include "planner/route_planner.hpp"
+#include "robots/episode_recording.hpp"
+#include "robots/robot_simulation.hpp"
+#include "world/environment_map.hpp"
+
+namespace mloco::locomotion::supervisor {
+namespace {
+
+bool isGround(const std::string& mode) {
+  return mode == "biped" || mode == "quadruped";
+}
+
+/// Everything one traverse episode holds: the world, the plan, the simulation and the loop.
+class Traverse {
+ public:
+  explicit Traverse(const TraverseSetup& setup)
+      : setup_(setup),
+        world_(variedWorld(setup)),
+        map_(world::EnvironmentMap::fromWorld(world_, setup.resolution)),
+        planner_(map_, setup.modes),
+        registry_(setup.registry ? setup.registry : std::make_shared<ModeRegistry>(ModeRegistry::builtIn())),
+        falls_(*setup.model) {}
+
+  TraverseResult run();
+
+ private:
+  static world::WorldSpec variedWorld(const TraverseSetup& s) {
+    world::WorldSpec w = s.world;
+    w.ground.friction *= s.friction_scale;
+    return w;
+  }
+  /// Plans from `from`; false (with the result's message) when there is no route.
+  bool plan(const Eigen::Vector2d& from);
+  void start(const planner::Route& route);
+  /// Runs one leg to its end; true when it succeeded.
+  bool runLeg(const Leg& leg);
+  /// After a failed leg: get up and replan when that can help; true when the traverse goes on.
+  bool recover(const LegReport& failed);
+  void event(const std::string& what, const std::string& text);
+  double now() const { return sim_ ? sim_->time() : 0.0; }
+  Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
+
+  const TraverseSetup& setup_;
+  world::WorldSpec world_;
+  world::EnvironmentMap map_;
+  planner::RoutePlanner planner_;
+  std::shared_ptr<const ModeRegistry> registry_;
+  walking::FallDetector falls_;
+  std::unique_ptr<robots::RobotSimulation> sim_;
+  std::unique_ptr<ControlLoop> loop_;
+  std::vector<std::unique_ptr<ModeController>> controllers_;  ///< kept alive: the loop points at them
+  std::vector<Leg> legs_;
+  std::string mode_;  ///< the planner mode the robot is in
+  TraverseResult r_;
+  double next_trace_ = 0.0, next_progress_ = 0.0;
+};
+
+void Traverse::event(const std::string& what, const std::string& text) {
+  r_.events.push_back({now(), what, text});
+  if (r_.recorder) {
+    const world::EventKind kind = what == "fall" ? world::EventKind::Fall : world::EventKind::Note;
+    r_.recorder->addEvent(now(), kind, what + ": " + text);
+  }
+}
+
+bool Traverse::plan(const Eigen::Vector2d& from) {
+  planner::PlanRequest request;
+  request.from = from;
+  request.to = setup_.to;
+  request.time_budget = setup_.plan_budget;
+  request.seed = setup_.seed;
+  const planner::PlanResult p = planner_.plan(request);
+  if (p.status != planner::PlanResult::Status::Found) {
+    char why[160];
+    std::snprintf(why, sizeof why, "%s from (%.2f, %.2f): closest reachable point %.2f m from the goal",
+                  planner::statusName(p.status), from.x(), from.y(), p.closest_distance);
+    r_.message = why;
+    r_.unreachable = p.status == planner::PlanResult::Status::Unreachable && r_.plans.empty();
+    return false;
+  }
+  r_.plans.push_back(p.route);
+  legs_ = legsOf(p.route, world_);
+  return true;
+}
+
+void Traverse::start(const planner::Route& route) {
+  const planner::RouteSegment& first = route.segments.front();
+  if (!isGround(first.mode))
+    throw core::Error(core::ExitCode::Unreachable, "the route starts in mode '" + first.mode +
+                                                       "': a traverse starts standing on the ground");
+  mode_ = first.mode;
+  world::StartSpec spec = world::StartSpec::stand(setup_.from, first.waypoints.front().z());
+  spec.posture = stancePosture(mode_) == "stand" ? "" : stancePosture(mode_);
+  const robots::StartPose pose = robots::resolveStart(*setup_.model, world_, spec);
+  robots::SimulationOptions options;
+  options.seed = setup_.seed;
+  options.mocap_noise = setup_.tracker_noise;
+  sim_ = std::make_unique<robots::RobotSimulation>(world_, *setup_.model, pose, options);
+  loop_ = std::make_unique<ControlLoop>(*sim_);
+  if (setup_.record) {
+    r_.recorder = std::make_shared<world::Recorder>(robots::recordingHeader(*sim_));
+    loop_->record(*r_.recorder);
+  }
+}
+
+/// A leg that changes from the robot's mode to the route's first mode, when they differ.
+void prependChange(const std::string& mode, std::vector<Leg>& legs, const Eigen::Vector2d& where) {
+  if (legs.empty() || legs.front().from_mode == mode) return;
+  Leg leg;
+  leg.kind = Leg::Kind::Transition;
+  leg.controller = transitionController(mode, legs.front().from_mode);
+  leg.from_mode = mode;
+  leg.to_mode = legs.front().from_mode;
+  leg.goal.posture = mode;
+  char label[96];
+  std::snprintf(label, sizeof label, "%s -> %s at (%.2f, %.2f)", mode.c_str(), leg.to_mode.c_str(), where.x(),
+                where.y());
+  leg.label = label;
+  legs.insert(legs.begin(), leg);
+}
+
+LegReport reportOf(const Leg& leg, int plan) {
+  LegReport rep;
+  rep.kind = leg.kind == Leg::Kind::Segment ? "segment" : "transition";
+  rep.controller = leg.controller;
+  rep.from = leg.from_mode;
+  rep.to = leg.to_mode;
+  rep.label = leg.label;
+  rep.planned_time = leg.planned_time;
+  rep.plan = plan;
+  return rep;
+}
+
+bool Traverse::runLeg(const Leg& leg) {
+  LegReport rep = reportOf(leg, static_cast<int>(r_.plans.size()) - 1);
+  const double t0 = now();
+  ModeGoal goal = leg.goal;
+  goal.model = setup_.model.get();
+  goal.world = &world_;
+  std::unique_ptr<ModeController> made;
+  try {
+    made = registry_->create(leg.controller, goal);
+  } catch (const core::InputError& e) {
+    rep.message = std::string("cannot run '") + leg.controller + "': " + e.what();
+    r_.legs.push_back(rep);
+    return false;
+  }
+  ModeContext context;
+  context.model = setup_.model.get();
+  context.world = &world_;
+  context.dt = world_.timestep;
+  made->configure(context);
+  ModeController& mode = *made;
+  controllers_.push_back(std::move(made));
+  loop_->switchTo(mode);
+  const bool watch_falls = leg.kind == Leg::Kind::Segment && isGround(leg.to_mode);
+  std::string fall;
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult& result) {
+    const double t = loop_->state().t;
+    if (t >= next_trace_) {
+      r_.trace.push_back(com());
+      next_trace_ = t + 0.1;
+    }
+    if (setup_.progress && t >= next_progress_) {
+      setup_.progress(leg.label, leg.controller, (setup_.to - com()).norm(), t);
+      next_progress_ = t + 0.2;
+    }
+    if (!fall.empty()) return TickAction::Stop;
+    return result.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
+  };
+  hooks.after_step = [&](const world::StepResult&) {
+    if (watch_falls && fall.empty())
+      if (auto f = falls_.check(loop_->state(), sim_->world().contacts())) fall = f->cause;
+  };
+  const LoopResult end = loop_->run(setup_.time_limit, hooks);
+  const ModeResult& result = mode.result();
+  rep.executed_time = now() - t0;
+  rep.succeeded = fall.empty() && result.status == ModeStatus::Succeeded;
+  if (fall.empty() && result.failed() && result.reason == FailureReason::Fell) fall = result.message;
+  if (end.end == LoopEnd::Diverged) {
+    r_.diverged = true;
+    rep.message = "the simulation diverged: " + end.message;
+  } else if (!fall.empty()) {
+    ++r_.falls;
+    rep.message = "fell: " + fall;
+    event("fall", leg.label + ": " + fall);
+  } else if (result.failed()) {
+    if (result.reason == FailureReason::MissedGrasp) ++r_.missed_grasps;
+    rep.message = std::string(toString(result.reason)) + ": " + result.message;
+    if (result.reason == FailureReason::MissedGrasp) event("missed_grasp", leg.label + ": " + result.message);
+  } else if (!rep.succeeded) {
+    rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
+  }
+  r_.legs.push_back(rep);
+  if (rep.succeeded) mode_ = leg.to_mode;
+  return rep.succeeded;
+}
+
+bool Traverse::recover(const LegReport& failed) {
+  if (r_.diverged || now() >= setup_.time_limit) return false;
+  if (failed.message.rfind("fell", 0) != 0 || !registry_->has("get_up")) return false;
+  if (r_.replans >= setup_.max_replans) {
+    r_.message = "fell again after " + std::to_string(r_.replans) + " replans";
+    return false;
+  }
+  Leg up;
+  up.kind = Leg::Kind::Transition;
+  up.controller = "get_up";
+  up.from_mode = "lying";
+  up.to_mode = "quadruped";
+  up.label = "get up";
+  event("get_up", "after the fall");
+  if (!runLeg(up)) return false;
+  ++r_.replans;
+  event("replan", "from where the robot stands up");
+  if (!plan(com())) return false;
+  prependChange(mode_, legs_, com());
+  return true;
+}
+
+TraverseResult Traverse::run() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (plan(setup_.from)) {
+    r_.planned_time = r_.plans.front().totalTime();
+    start(r_.plans.front());
+    std::size_t i = 0;
+    while (i < legs_.size()) {
+      if (runLeg(legs_[i])) {
+        ++i;
+        continue;
+      }
+      const LegReport failed = r_.legs.back();
+      if (!recover(failed)) {
+        if (r_.message.empty()) r_.message = failed.label + ": " + failed.message;
+        break;
+      }
+      i = 0;
+    }
+    r_.final_position = com();
+    r_.executed_time = now();
+    r_.max_torque_ratio = sim_->maxEffortRatio();
+    const double miss = (r_.final_position - setup_.to).norm();
+    r_.reached =
+        i == legs_.size() && !r_.legs.empty() && r_.legs.back().succeeded && miss <= setup_.goal_tolerance;
+    if (!r_.reached && r_.message.empty()) {
+      char why[128];
+      std::snprintf(why, sizeof why, "ended %.2f m from the goal", miss);
+      r_.message = why;
+    }
+  }
+  r_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r_;
+}
+
+}  // namespace
+
+TraverseResult traverse(const TraverseSetup& setup) {
+  if (!setup.model) throw core::Error(core::ExitCode::Internal, "traverse without a robot model");
+  Traverse t(setup);
+  return t.run();
+}
+
+}  // namespace mloco::locomotion::supervisor

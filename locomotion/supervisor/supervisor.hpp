@@ -1,0 +1,85 @@
+#pragma once
+// The locomotion supervisor: plans a route across the world's environment map (planner::RoutePlanner)
+// and runs it in ONE continuous physics episode through the control loop. The route follower turns
+// the route into legs (locomotion/supervisor/route_follower.hpp); each leg's controller comes from
+// the mode registry and takes over at a tick boundary with the handover of the one before. Progress
+// is watched against the plan; a fall is met by the get-up (when the registry has one) and a replan
+// from where the robot lies; every recovery is an event in the recording and the report.
+#include <Eigen/Core>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "locomotion/mode_registry.hpp"
+#include "planner/mode_models.hpp"
+#include "planner/route.hpp"
+#include "robots/robot_model.hpp"
+#include "world/recording.hpp"
+#include "world/world_spec.hpp"
+
+namespace mloco::locomotion::supervisor {
+
+struct TraverseSetup {
+  world::WorldSpec world;
+  std::shared_ptr<const robots::RobotModel> model;
+  Eigen::Vector2d from{0.0, 0.0};  ///< [m] in W
+  Eigen::Vector2d to{0.0, 0.0};    ///< [m] in W
+  planner::ModeSet modes = planner::ModeSet::defaults();
+  std::uint32_t seed = 1;
+  double time_limit = 600.0;    ///< [s] simulated, for the whole traverse
+  double plan_budget = 2.0;     ///< [s] wall clock per plan
+  double resolution = 0.1;      ///< [m] of the environment map
+  double goal_tolerance = 0.3;  ///< [m] the COM this near the goal counts as reached
+  int max_replans = 3;
+  double friction_scale = 1.0;  ///< on the ground's friction
+  double tracker_noise = 0.0;   ///< [m] per axis
+  bool record = false;
+  /// Called about every 0.2 s of simulated time: the leg's label, its mode, the distance to the goal.
+  std::function<void(const std::string& leg, const std::string& mode, double to_go, double t)> progress;
+  /// Makes the controllers (default: ModeRegistry::builtIn()).
+  std::shared_ptr<const ModeRegistry> registry;
+};
+
+struct LegReport {
+  std::string kind;        ///< "segment" or "transition"
+  std::string controller;  ///< the registry name that ran it
+  std::string from, to;    ///< planner modes at its start and end
+  std::string label;
+  double planned_time = 0.0;   ///< [s]
+  double executed_time = 0.0;  ///< [s]
+  bool succeeded = false;
+  std::string message;
+  int plan = 0;  ///< which plan it came from (0 = the first, k = after the k-th replan)
+};
+
+struct TraverseEvent {
+  double time = 0.0;  ///< [s]
+  std::string what;   ///< "fall", "get_up", "replan", "missed_grasp", "stopped"
+  std::string text;
+};
+
+struct TraverseResult {
+  bool reached = false;
+  bool diverged = false;
+  bool unreachable = false;    ///< the planner proved the goal unreachable from the start
+  std::string message;         ///< why not reached ("" when reached)
+  double planned_time = 0.0;   ///< [s] of the first plan
+  double executed_time = 0.0;  ///< [s] simulated
+  double wall_time = 0.0;      ///< [s]
+  int replans = 0, falls = 0, missed_grasps = 0;
+  std::vector<LegReport> legs;
+  std::vector<planner::Route> plans;  ///< the first plan and every replan
+  std::vector<TraverseEvent> events;
+  std::vector<Eigen::Vector2d> trace;  ///< the COM in the ground plane every 0.1 s [m]
+  Eigen::Vector2d final_position{0.0, 0.0};
+  double max_torque_ratio = 0.0;
+  std::shared_ptr<world::Recorder> recorder;  ///< when TraverseSetup::record
+};
+
+/// Plans and runs the traverse. InputError for a start or goal off the map; the planner's proof
+/// of unreachability is a result (unreachable = true), not an exception.
+TraverseResult traverse(const TraverseSetup& setup);
+
+}  // namespace mloco::locomotion::supervisor

@@ -1,0 +1,114 @@
+// The supervisor: routes become legs for the registry's controllers (route_follower), and a planned
+// route is run end to end in one physics episode (supervisor).
+#include <gtest/gtest.h>
+
+#include "core/errors.hpp"
+#include "locomotion/supervisor/route_follower.hpp"
+#include "locomotion/supervisor/supervisor.hpp"
+#include "robots/robot_model.hpp"
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::supervisor {
+namespace {
+
+world::WorldSpec ladderWorld() {
+  return world::parseWorld(
+      "name: t\nbounds: {min: [-4, -4], max: [8, 4]}\nground: {enabled: true}\n"
+      "ladders:\n  - {name: bar, start: [1, 0, 2.0], step: [1, 0, 0], count: 3, spacing: 0.6, "
+      "direction: [0, 1, 0], length: 1.0, radius: 0.02}\n",
+      "<test>");
+}
+
+planner::RouteSegment segment(const std::string& mode, std::vector<Eigen::Vector3d> w, double time) {
+  planner::RouteSegment s;
+  s.mode = mode;
+  s.waypoints = std::move(w);
+  s.time = time;
+  for (std::size_t k = 1; k < s.waypoints.size(); ++k)
+    s.length += (s.waypoints[k] - s.waypoints[k - 1]).head<2>().norm();
+  return s;
+}
+
+planner::Route mixedRoute() {
+  planner::Route r;
+  r.segments.push_back(segment("biped", {{-2, 0, 0}, {0, 0, 0}, {1, 0.2, 0}}, 10.0));
+  r.segments.push_back(segment("brachiation", {{1, 0.2, 0}, {1, 0.0, 0}, {1.6, 0, 0}, {2.2, 0.1, 0}}, 30.0));
+  r.segments.push_back(segment("quadruped", {{2.2, 0.1, 0}, {5, 0, 0}}, 12.0));
+  r.transitions.push_back({{1, 0.2}, "biped", "brachiation", 3.0});
+  r.transitions.push_back({{2.2, 0.1}, "brachiation", "quadruped", 3.0});
+  return r;
+}
+
+TEST(RouteFollower, TurnsARouteIntoLegsForTheRegistrysControllers) {
+  const std::vector<Leg> legs = legsOf(mixedRoute(), ladderWorld());
+  std::vector<std::string> names;
+  for (const Leg& l : legs) names.push_back(l.controller);
+  EXPECT_EQ(names, (std::vector<std::string>{"biped", "ground_to_hang", "brachiation", "hang_to_quadruped",
+                                             "quadruped"}));
+  // A walking leg goes to the segment's end through its corners.
+  EXPECT_TRUE(legs[0].goal.has_target);
+  EXPECT_EQ(legs[0].goal.target, Eigen::Vector2d(1, 0.2));
+  EXPECT_EQ(legs[0].goal.via, std::vector<Eigen::Vector2d>{Eigen::Vector2d(0, 0)});
+  EXPECT_NEAR(legs[0].planned_time, 10.0, 1e-9);
+  // The hang is on the branch under the branch segment's first grasp, and brachiation visits each
+  // branch once, in order, however many grasp points lie on it.
+  EXPECT_EQ(legs[1].goal.branches, std::vector<int>{0});
+  EXPECT_EQ(legs[1].goal.posture, "biped");
+  EXPECT_EQ(legs[2].goal.branches, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(legs[3].to_mode, "quadruped");
+}
+
+TEST(RouteFollower, AGraspPointOnNoBranchIsUnreachable) {
+  planner::Route r = mixedRoute();
+  r.segments[1].waypoints[2] = Eigen::Vector3d(1.3, 2.5, 0);  // beyond every branch's end
+  EXPECT_THROW(legsOf(r, ladderWorld()), core::Error);
+  EXPECT_EQ(nearestBranch(ladderWorld(), {1.1, 0.2}), 0);
+  EXPECT_EQ(nearestBranch(ladderWorld(), {1.5, -0.4}), 1);
+  EXPECT_EQ(nearestBranch(ladderWorld(), {1.3, 2.5}), -1);
+}
+
+TEST(RouteFollower, EveryPlannerModeChangeHasAControllerName) {
+  for (const char* from : {"biped", "quadruped", "brachiation"})
+    for (const char* to : {"biped", "quadruped", "brachiation"})
+      if (std::string(from) != to) {
+        EXPECT_FALSE(transitionController(from, to).empty()) << from << to;
+      }
+}
+
+TEST(Supervisor, TraversesAGroundCourseAroundRocksInOneEpisode) {
+  TraverseSetup s;
+  s.world = world::parseWorld(
+      "name: course\nbounds: {min: [-2, -3], max: [6, 3]}\nground: {enabled: true}\n"
+      "walls:\n  - {name: w, from: [2, -3], to: [2, 0.3], thickness: 0.1, height: 1.5}\n",
+      "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {3.5, 0.0};
+  s.time_limit = 90.0;
+  const TraverseResult r = traverse(s);
+  EXPECT_TRUE(r.reached) << r.message;
+  ASSERT_FALSE(r.plans.empty());
+  ASSERT_EQ(r.legs.size(), 1u);
+  EXPECT_FALSE(r.plans.front().segments.front().waypoints.size() < 3) << "the wall makes the route turn";
+  EXPECT_LE((r.final_position - s.to).norm(), s.goal_tolerance);
+  EXPECT_GT(r.executed_time, 0.5 * r.planned_time);
+  EXPECT_EQ(r.falls, 0);
+}
+
+TEST(Supervisor, AGoalBehindWaterIsProvedUnreachable) {
+  TraverseSetup s;
+  s.world = world::parseWorld(
+      "name: moat\nbounds: {min: [-2, -3], max: [6, 3]}\nground: {enabled: true}\n"
+      "water:\n  - {name: river, area: {min: [2, -3], max: [3, 3]}}\n",
+      "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {4.5, 0.0};
+  const TraverseResult r = traverse(s);
+  EXPECT_FALSE(r.reached);
+  EXPECT_TRUE(r.unreachable) << r.message;
+  EXPECT_TRUE(r.legs.empty()) << "nothing runs without a route";
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::supervisor

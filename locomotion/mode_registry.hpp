@@ -23,16 +23,16 @@ struct ModeGoal {
   std::string style;  ///< a mode's variant ("overhand", "sidehand"); "" = its default
 
   // Ground modes (biped, quadruped): where to walk, in the world frame.
-  bool has_target = false;                     ///< walk to `target`; false = walk along `heading`
-  Eigen::Vector2d target{0.0, 0.0};            ///< [m] a point on the ground
+  bool has_target = false;           ///< walk to `target`; false = walk along `heading`
+  Eigen::Vector2d target{0.0, 0.0};  ///< [m] a point on the ground
   /// [m] points to pass on the way to `target`, in order, without stopping: each counts as passed
   /// once the COM comes within `via_radius` of it (a route's corners).
   std::vector<Eigen::Vector2d> via;
-  double via_radius = 0.3;  ///< [m]
-  double heading = 0.0;                        ///< [rad] direction of travel when there is no target
-  double distance = 0.0;                       ///< [m] how far along `heading` (no target); 0 = no end
-  double final_heading = std::nan("");         ///< [rad] heading to turn to at the goal; NaN = any
-  double speed = 0.0;                          ///< [m/s] desired speed; 0 = the mode's default
+  double via_radius = 0.3;              ///< [m]
+  double heading = 0.0;                 ///< [rad] direction of travel when there is no target
+  double distance = 0.0;                ///< [m] how far along `heading` (no target); 0 = no end
+  double final_heading = std::nan("");  ///< [rad] heading to turn to at the goal; NaN = any
+  double speed = 0.0;                   ///< [m/s] desired speed; 0 = the mode's default
 };
 
 class ModeRegistry {

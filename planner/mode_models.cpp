@@ -92,8 +92,8 @@ ModeModel parseMode(const core::YamlNode& node) {
                                 kMaxSpeed, "m/s");
     m.reach = checkRange(node.at("reach"), node.at("reach").asPositive(), kMinLength, kMaxLength, "m");
     if (node.has("max_branch_radius"))
-      m.max_branch_radius = checkRange(node.at("max_branch_radius"), node.at("max_branch_radius").asPositive(),
-                                       1e-4, 10.0, "m");
+      m.max_branch_radius = checkRange(node.at("max_branch_radius"),
+                                       node.at("max_branch_radius").asPositive(), 1e-4, 10.0, "m");
     const core::YamlNode range = node.at("grasp_height");
     const Eigen::Vector2d g = range.asVec2();
     if (!(g.x() >= 0.0 && g.x() <= g.y() && g.y() <= kMaxLength))

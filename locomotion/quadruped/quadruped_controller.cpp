@@ -172,7 +172,8 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   const Eigen::Vector2d pos = state.com.head<2>();
   double error = 0.0, remaining = std::numeric_limits<double>::infinity();
   if (goal_.has_target) {
-    while (next_via_ < goal_.via.size() && (goal_.via[next_via_] - pos).norm() < goal_.via_radius) ++next_via_;
+    while (next_via_ < goal_.via.size() && (goal_.via[next_via_] - pos).norm() < goal_.via_radius)
+      ++next_via_;
     const bool last = next_via_ >= goal_.via.size();  // past every via point: slow down and stop
     const Eigen::Vector2d e = (last ? goal_.target : goal_.via[next_via_]) - pos;
     if (last) remaining = e.norm();

@@ -1,34 +1,42 @@
 # Locomotion modes as the planner sees them (docs/planner.md). Lengths [m], speeds [m/s], angles [rad],
 # times [s]. Ground modes list a speed per terrain class (missing = 0 = cannot go there); obstacle and
 # out_of_bounds are never traversable. The branch mode moves along the branch network only.
+# Measured by `mloco calibrate --runs 5 --seed 1 --no-brachiation` (docs/calibration.md): 85 episodes and trials.
+# Each measured figure's comment says how and over how many runs.
 modes:
   - name: biped
     kind: ground
-    footprint: {shape: cylinder, radius: 0.18, height: 1.0}
-    speed: {ground: 0.5, rough: 0.12}
-    max_slope: 0.35
-    max_step: 0.08
+    footprint: {shape: cylinder, radius: 0.28, height: 1}  # narrowest passage walked through: 0.46 m 0/5, 0.56 m 1/5, 0.66 m 4/5
+    margin: 0.05
+    speed: {ground: 0.1435}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
+    max_slope: 0  # 5 deg 0/5
+    max_step: 0  # 2 cm 0/5
+    # turn rate 0 rad/s (half a turn on the spot, 0/5 turned (the mode does not turn in place); the planner does not charge turns)
   - name: quadruped
     kind: ground
-    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}
-    speed: {ground: 0.6, rough: 0.4}
-    max_slope: 0.5
-    max_step: 0.12
+    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}  # narrowest passage walked through: 0.7 m 5/5
+    margin: 0.05
+    speed: {ground: 0.218, rough: 0.1634}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 5/5 reached
+    max_slope: 0.1745  # 5 deg 4/5, 10 deg 4/5, 15 deg 0/5
+    max_step: 0.02  # 2 cm 5/5, 4 cm 0/5
+    # turn rate 0.2139 rad/s (half a turn on the spot, 5/5 turned; the planner does not charge turns)
   - name: brachiation
     kind: branch
-    footprint: {shape: cylinder, radius: 0.25, height: 1.0}
-    branch_speed: 0.8
-    reach: 0.9           # largest distance between two grasps
-    grasp_height: [1.6, 2.3]  # branch height above the ground that can be grasped standing below it
-    grasp_spacing: 0.25  # grasp points along a branch
-    max_branch_radius: 0.02375  # gorilla2's hook: half its palm-finger opening (mloco info)
+    footprint: {shape: cylinder, radius: 0.25, height: 1}
+    margin: 0.05
+    branch_speed: 0.8  # designed, not measured
+    reach: 0.9
+    grasp_height: [1.6, 2.3]  # designed, not measured
+    grasp_spacing: 0.25
+    max_branch_radius: 0.02375  # the hook's geometry (mloco info)
 
 # Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A change
 # to or from the branch mode happens below a grasp point that can be reached from the ground.
+# The times are designed, not measured.
 transitions:
-  - {from: biped, to: quadruped, time: 2.0, on: [ground]}
-  - {from: quadruped, to: biped, time: 2.0, on: [ground]}
-  - {from: biped, to: brachiation, time: 3.0, on: [ground]}
-  - {from: brachiation, to: biped, time: 2.0, on: [ground]}
-  - {from: quadruped, to: brachiation, time: 4.0, on: [ground]}
-  - {from: brachiation, to: quadruped, time: 3.0, on: [ground]}
+  - {from: biped, to: quadruped, time: 2, on: [ground]}
+  - {from: quadruped, to: biped, time: 2, on: [ground]}
+  - {from: biped, to: brachiation, time: 3, on: [ground]}
+  - {from: brachiation, to: biped, time: 2, on: [ground]}
+  - {from: quadruped, to: brachiation, time: 4, on: [ground]}
+  - {from: brachiation, to: quadruped, time: 3, on: [ground]}

@@ -225,7 +225,7 @@ class PlanCommand : public ::testing::Test {
 
 TEST_F(PlanCommand, QueriesShareOnePreparation) {
   const std::string q = write("q.txt", "# from to\n-6,0 6,0\n-6,1 -5,1\n\n");
-  const CliRun r = mloco("plan --queries " + q + " --json", false);
+  const CliRun r = mloco("plan --queries " + q + " --modes " MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml --json", false);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   ASSERT_EQ(j["queries"].size(), 2u);

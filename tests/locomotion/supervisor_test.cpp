@@ -2,6 +2,8 @@
 // route is run end to end in one physics episode (supervisor).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 #include "locomotion/supervisor/route_follower.hpp"
 #include "locomotion/supervisor/supervisor.hpp"
@@ -92,6 +94,13 @@ TEST(Supervisor, TraversesAGroundCourseAroundRocksInOneEpisode) {
   EXPECT_FALSE(r.plans.front().segments.front().waypoints.size() < 3) << "the wall makes the route turn";
   EXPECT_LE((r.final_position - s.to).norm(), s.goal_tolerance);
   EXPECT_GT(r.executed_time, 0.5 * r.planned_time);
+  // The route's corners are passed (as via points), not cut.
+  const auto& corners = r.plans.front().segments.front().waypoints;
+  for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
+    double nearest = 1e9;
+    for (const Eigen::Vector2d& p : r.trace) nearest = std::min(nearest, (p - corners[k].head<2>()).norm());
+    EXPECT_LT(nearest, 0.35) << "corner " << k;
+  }
   EXPECT_EQ(r.falls, 0);
 }
 

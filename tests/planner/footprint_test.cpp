@@ -34,7 +34,7 @@ world::EnvironmentMap clutteredMap(std::uint32_t seed) {
 TEST(Footprint, RasterTestAgreesWithFclEverywhere) {
   for (std::uint32_t seed : {1u, 2u}) {
     const world::EnvironmentMap map = clutteredMap(seed);
-    const ModeSet modes = ModeSet::defaults();
+    const ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
     const ValidityChecker checker(map, modes);
     std::mt19937 rng(seed + 10);
     std::uniform_real_distribution<double> x(0.0, 20.0), y(-3.0, 3.0), a(-M_PI, M_PI);
@@ -59,7 +59,7 @@ TEST(Footprint, RasterTestAgreesWithFclEverywhere) {
 
 TEST(Footprint, StencilsAgreeWithTheFootprintTest) {
   const world::EnvironmentMap map = clutteredMap(3);
-  const ModeSet modes = ModeSet::defaults();
+  const ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
   const ValidityChecker checker(map, modes);
   int collisions = 0, checked = 0;
   for (int m = 0; m < 2; ++m)  // the ground modes

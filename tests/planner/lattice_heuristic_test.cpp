@@ -22,7 +22,7 @@ int cellOf(const world::EnvironmentMap& map, const Eigen::Vector2d& p) {
 
 TEST(LatticeHeuristic, LowerBoundAndTightOnTheCourse) {
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(testing::testCourse(), 0.1);
-  RoutePlanner planner(map, ModeSet::defaults());
+  RoutePlanner planner(map, ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml"));
   const ValidityChecker& ck = planner.checker();
   const std::vector<int> ground{0, 1};
   const std::vector<std::uint16_t> steps = latticeSteps(ck, ground);
@@ -71,7 +71,7 @@ TEST(LatticeHeuristic, InfiniteAcrossWaterWithoutBranches) {
   world::WorldSpec w = testing::testCourse();
   w.branches.clear();
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(w, 0.1);
-  RoutePlanner planner(map, ModeSet::defaults());
+  RoutePlanner planner(map, ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml"));
   const std::vector<int> ground{0, 1};
   const std::vector<std::uint16_t> steps = latticeSteps(planner.checker(), ground);
   LatticeHeuristic h(planner.checker(), ground, steps);
@@ -82,7 +82,7 @@ TEST(LatticeHeuristic, InfiniteAcrossWaterWithoutBranches) {
 
 TEST(LatticeHeuristic, StopsWhenAsked) {
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(testing::testCourse(), 0.1);
-  RoutePlanner planner(map, ModeSet::defaults());
+  RoutePlanner planner(map, ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml"));
   const std::vector<int> ground{0, 1};
   const std::vector<std::uint16_t> steps = latticeSteps(planner.checker(), ground);
   LatticeHeuristic h(planner.checker(), ground, steps);

@@ -179,7 +179,7 @@ world::EnvironmentMap randomMap(std::uint32_t seed) {
 }
 
 TEST(PlannerOracle, RouteTimeWithinFivePercentOnRandomMaps) {
-  const ModeSet modes = ModeSet::defaults();
+  const ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
   int compared = 0, within = 0, unreachable_agree = 0, disagreements = 0;
   double worst = 0.0;
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {

@@ -92,7 +92,7 @@ TEST(RampRoute, BipedAvoidsTheSteepRampQuadrupedTakesIt) {
 
 TEST(RampRoute, WithEveryModeTheSteepRampIsClimbedOnFourLimbs) {
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(plateauWorld(), 0.05);
-  const ModeSet modes = ModeSet::defaults();
+  const ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
   const RampUse use = rampUse(planUp(map, modes));
   // The short way (a 2 s change of mode included) beats the detour at biped speed.
   EXPECT_GT(use.steep, 20);

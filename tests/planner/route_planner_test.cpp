@@ -17,7 +17,7 @@ using world::TerrainClass;
 
 struct Course {
   EnvironmentMap map = EnvironmentMap::fromWorld(testing::testCourse(), 0.1);
-  ModeSet modes = ModeSet::defaults();
+  ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
   RoutePlanner planner{map, modes};
 };
 
@@ -108,7 +108,7 @@ TEST(RoutePlanner, GoalBehindAWallIsUnreachable) {
   world::WorldSpec w = testing::testCourse();
   w.walls.push_back({"dam", {8.0, -3.5}, {8.0, 3.5}, 0.2, 2.0});
   const EnvironmentMap map = EnvironmentMap::fromWorld(w, 0.1);
-  RoutePlanner planner(map, ModeSet::defaults());
+  RoutePlanner planner(map, ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml"));
   PlanRequest req;
   req.from = {1.0, 0.0};
   req.to = {12.0, 0.0};
@@ -125,7 +125,7 @@ TEST(RoutePlanner, WaterWithoutBranchesIsUnreachable) {
   world::WorldSpec w = testing::testCourse();
   w.branches.clear();
   const EnvironmentMap map = EnvironmentMap::fromWorld(w, 0.1);
-  RoutePlanner planner(map, ModeSet::defaults());
+  RoutePlanner planner(map, ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml"));
   PlanRequest req;
   req.from = {14.0, 0.0};
   req.to = {19.0, 0.0};

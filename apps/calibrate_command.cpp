@@ -23,6 +23,7 @@ struct CalibrateOptions {
   std::uint32_t seed = 1;
   bool quick = false;
   bool no_brachiation = false;
+  bool no_ground = false;
   std::vector<std::string> modes{"biped", "quadruped"};
   bool json = false;
 };
@@ -83,6 +84,7 @@ std::string commandLine(const CalibrateOptions& o) {
   std::string s = "mloco calibrate --runs " + std::to_string(o.runs) + " --seed " + std::to_string(o.seed);
   if (o.quick) s += " --quick";
   if (o.no_brachiation) s += " --no-brachiation";
+  if (o.no_ground) s += " --no-ground";
   return s;
 }
 
@@ -94,7 +96,7 @@ int runCalibrate(const CalibrateOptions& o) {
   co.seed = o.seed;
   co.quick = o.quick;
   co.brachiation = !o.no_brachiation;
-  co.modes = o.modes;
+  co.modes = o.no_ground ? std::vector<std::string>{} : o.modes;
   Progress progress("calibrating", 0);
   int done = 0;
   co.progress = [&](const std::string& what) {
@@ -132,6 +134,7 @@ void addCalibrateCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::IsMember({"biped", "quadruped"}));
   sub->add_flag("--quick", o->quick, "flat and rough speeds only, on short patches");
   sub->add_flag("--no-brachiation", o->no_brachiation, "do not measure the branch mode");
+  sub->add_flag("--no-ground", o->no_ground, "do not measure the ground modes");
   sub->add_flag("--json", o->json, "print the figures as JSON");
   commands.push_back({sub, [o] { return runCalibrate(*o); }});
 }

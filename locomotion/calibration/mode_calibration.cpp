@@ -338,7 +338,7 @@ BranchCalibration calibrateBranch(const CalibrationOptions& o, Calibration& c, b
   b.style = style == br::Style::Sidehand ? "sidehand" : "overhand";
   std::vector<double> times, trials, speeds;
   const int runs = std::max(1, std::min(o.runs, 3));
-  for (double spacing : {0.5, 0.6, 0.7, 0.8}) {
+  for (double spacing : {0.5, 0.6, 0.7, 0.8, 0.9, 1.0}) {
     int ok = 0;
     for (int k = 0; k < runs; ++k) {
       const std::uint32_t seed = o.seed + k;

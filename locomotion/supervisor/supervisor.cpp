@@ -231,6 +231,7 @@ bool Traverse::recover(const LegReport& failed) {
 
 TraverseResult Traverse::run() {
   const auto wall0 = std::chrono::steady_clock::now();
+  r_.final_position = setup_.from;
   if (plan(setup_.from)) {
     r_.planned_time = r_.plans.front().totalTime();
     start(r_.plans.front());

@@ -307,6 +307,12 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
       final_deeper ? outcome.final_trial.max_self_penetration : continuous.max_self_penetration;
   report["max_self_penetration_links"] =
       final_deeper ? outcome.final_trial.max_self_penetration_pair : continuous.max_self_penetration_pair;
+  // Where the target branch passed the free hook (grip frame) at its closest approach, gap 1.
+  const Eigen::Vector3d& c_G = outcome.final_trial.closest_in_grip;
+  if (c_G.allFinite()) {
+    report["closest_in_grip"] = {c_G.x(), c_G.y(), c_G.z()};
+    report["closest_axis_cos"] = outcome.final_trial.closest_axis_cos;
+  }
   report["wall_time"] = wall;
   report["message"] = runMessage(l, continuous);
   report["first_gap_message"] = outcome.final_trial.message;

@@ -1,5 +1,6 @@
 #include "locomotion/brachiation/brachiation_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -81,6 +82,15 @@ BrachiationController::BrachiationController(Style style, std::vector<Gap> gaps,
 
 void BrachiationController::onConfigure(const ModeContext& context) {
   semantics_ = &context.model->semantics();
+  model_ = context.model;
+  velocity_limit_.resize(model_->dof());
+  for (int k = 0; k < model_->dof(); ++k)
+    velocity_limit_[k] = model_->joints()[model_->movableJoints()[k]].velocity;
+  for (Side side : {Side::Left, Side::Right}) {
+    const robots::EndEffector* e = semantics_->find(robots::EndEffectorKind::Hook, side);
+    hook_link_[robots::sideIndex(side)] = e ? e->link : -1;
+    hooks_[robots::sideIndex(side)] = semantics_->hookGeometry(*model_, side);
+  }
   world_ = context.world;
   const int branches = static_cast<int>(world_->branches.size());
   for (const auto& g : gaps_)
@@ -125,6 +135,9 @@ void BrachiationController::onActivate(const RobotState& state, const Handover& 
   events_.release.assign(gaps_.size(), kNaN);
   events_.catch_time.assign(gaps_.size(), kNaN);
   events_.confirmed.assign(gaps_.size(), kNaN);
+  servo_offset_ = Eigen::VectorXd::Zero(q0_.size());
+  servo_rate_ = Eigen::VectorXd::Zero(q0_.size());
+  fade_start_ = -1.0;
   buildSwing("preliminary_swing", 0, false);
   if (start_pending_) {
     ready_gap_ = gap_;
@@ -347,6 +360,8 @@ void BrachiationController::beginNextGap(double t) {
   hc_->startCoordinator(name, t);
   buildArmReturn(gap_);
   hc_->startCoordinator("arm_return" + suffix(gap_), t);
+  fade_from_ = servo_offset_;  // the reach correction fades out while the arms return
+  fade_start_ = t;
   phase_ = Phase::Swing;
 }
 
@@ -376,6 +391,71 @@ ModeResult BrachiationController::updateCaught(Tick& tick) {
   return ModeResult::running();
 }
 
+Eigen::Vector2d BrachiationController::servoStep(const RobotState& state, const ReachServo& rs) const {
+  const Gap& g = gaps_[gap_];
+  const int side = robots::sideIndex(g.free);
+  const world::HookGeometry& hook = hooks_[side];
+  const world::BranchSpec& branch = world_->branches[g.to_branch];
+  const Eigen::Vector3d axis = branch.direction.normalized();
+  const Eigen::Isometry3d X_WH = model_->linkPoses(state.X_WBase, state.q)[hook_link_[side]];
+  const Eigen::Vector3d p = X_WH.translation();
+  const Eigen::Vector3d on_axis = branch.center + axis * axis.dot(p - branch.center);
+  if ((on_axis - p).norm() > rs.engage) return Eigen::Vector2d::Zero();
+  // The branch in the grip frame, and where it should be: the middle of the enclosure. While it
+  // is outside the mouth and off the middle across the hook, the mouth first stays clear of it.
+  const Eigen::Matrix3d R_WG = X_WH.rotation() * hook.R_BG;
+  const Eigen::Vector3d c = R_WG.transpose() * (on_axis - p);
+  const double r = branch.radius;
+  const double x_mid = 0.5 * (hook.behind + hook.ahead);
+  const double across = 0.5 * (hook.ahead - hook.behind) - r;
+  double z_goal = std::isfinite(hook.floor) ? 0.5 * (hook.floor + hook.mouth) : hook.mouth - 2.0 * r;
+  if (c.z() > hook.mouth - r && std::abs(c.x() - x_mid) > across) z_goal = hook.mouth + r + rs.clearance;
+  Eigen::Vector3d e = R_WG * Eigen::Vector3d(c.x() - x_mid, 0.0, c.z() - z_goal);
+  e -= axis * axis.dot(e);  // along the branch the hook may sit anywhere
+  // Jacobian of the grip point over the free shoulder pitch and elbow, across the branch.
+  const std::array<int, 2> joints{q(g.free, JointRole::ShoulderPitch), q(g.free, JointRole::Elbow)};
+  Eigen::Matrix<double, 3, 2> J;
+  constexpr double h = 1e-4;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::VectorXd qh = state.q;
+    qh[joints[k]] += h;
+    Eigen::Vector3d col = (model_->linkPoses(state.X_WBase, qh)[hook_link_[side]].translation() - p) / h;
+    J.col(k) = col - axis * axis.dot(col);
+  }
+  const Eigen::Matrix2d A = J.transpose() * J + rs.damping * rs.damping * Eigen::Matrix2d::Identity();
+  return A.ldlt().solve(J.transpose() * e);
+}
+
+void BrachiationController::updateServo(const Tick& tick) {
+  servo_rate_.setZero();
+  const double t = tick.in.t;
+  const ReachServo& rs = params_.design(style_).reach_servo;
+  const Gap& g = gaps_[gap_];
+  const bool active = rs.enabled && phase_ == Phase::Locomotion && t >= loco_start_ + rs.start * duration() &&
+                      !tick.holds(g.free) && hook_link_[robots::sideIndex(g.free)] >= 0 &&
+                      hooks_[robots::sideIndex(g.free)].valid;
+  if (active) {
+    fade_start_ = -1.0;
+    const Eigen::Vector2d dq = servoStep(tick.state(), rs);
+    const std::array<int, 2> joints{q(g.free, JointRole::ShoulderPitch), q(g.free, JointRole::Elbow)};
+    for (int k = 0; k < 2; ++k) {
+      const int j = joints[k];
+      const double cap = rs.max_rate * velocity_limit_[j];
+      double rate = std::clamp(rs.gain * dq[k], -cap, cap);
+      const double next = std::clamp(servo_offset_[j] + rate * tick.in.dt, -rs.max_offset, rs.max_offset);
+      rate = (next - servo_offset_[j]) / tick.in.dt;
+      servo_offset_[j] = next;
+      servo_rate_[j] = rate;
+    }
+    return;
+  }
+  if (fade_start_ < 0.0) return;
+  const double T = params_.swing.arm_return_time;
+  const double s = std::min(1.0, (t - fade_start_) / T);
+  servo_offset_ = fade_from_ * (1.0 - s);
+  if (s < 1.0) servo_rate_ = -fade_from_ / T;
+}
+
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
   Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
@@ -387,8 +467,9 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
     result = ModeResult::failed(FailureReason::Fell, "the robot fell");
   }
   hc_->update(in.t);
-  out.q_des = hc_->desiredPositions();
-  out.qd_des = hc_->desiredVelocities();
+  updateServo(tick);
+  out.q_des = hc_->desiredPositions() + servo_offset_;
+  out.qd_des = hc_->desiredVelocities() + servo_rate_;
   if (tick.ready_tick) {
     // The tick a swing becomes ready holds its desired positions: a trial restored from the
     // snapshot taken here starts the same way, so it and a run passing through agree exactly.

@@ -7,11 +7,13 @@
 // sensor confirms the catch. With several gaps a "secondary swing" (the latter half of the
 // preliminary swing) follows each catch. A mode on the locomotion contract (mode_controller.hpp).
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/hierarchical_controller.hpp"
+#include "world/hook_geometry.hpp"
 #include "locomotion/brachiation/brachiation_params.hpp"
 #include "locomotion/mode_controller.hpp"
 
@@ -81,6 +83,10 @@ class BrachiationController : public ModeController {
   ModeResult updateLocomotion(Tick& tick);
   ModeResult updateCaught(Tick& tick);
   void beginNextGap(double t);
+  /// The free arm's inverse-kinematics correction of the reach (ReachServo), or its fade-out.
+  void updateServo(const Tick& tick);
+  /// Joint correction [rad] that moves the target branch toward the middle of the free hook.
+  Eigen::Vector2d servoStep(const RobotState& state, const ReachServo& rs) const;
   int q(robots::Side side, robots::JointRole role) const { return semantics_->q(side, role); }
   double duration() const { return params_.design(style_).duration; }
 
@@ -91,6 +97,13 @@ class BrachiationController : public ModeController {
   const robots::RobotSemantics* semantics_ = nullptr;
   const world::WorldSpec* world_ = nullptr;
   std::array<int, 2> hand_marker_{-1, -1};  ///< tracker marker at each hook
+  const robots::RobotModel* model_ = nullptr;
+  std::array<int, 2> hook_link_{-1, -1};       ///< link of each hook's grip frame
+  std::array<world::HookGeometry, 2> hooks_;  ///< each hook's enclosure
+  Eigen::VectorXd velocity_limit_;            ///< per joint [rad/s]
+  Eigen::VectorXd servo_offset_, servo_rate_;  ///< reach correction added to the desired [rad], [rad/s]
+  Eigen::VectorXd fade_from_;                  ///< offset when its fade-out began
+  double fade_start_ = -1.0;                   ///< [s]; < 0: not fading
   Eigen::VectorXd q0_;
   std::unique_ptr<core::HierarchicalController> hc_;
 

@@ -49,9 +49,24 @@ PrimitiveSpec readPrimitive(const core::YamlNode& n) {
   return p;
 }
 
+void readServo(const core::YamlNode& n, ReachServo& s) {
+  n.allowKeys({"enabled", "start", "gain", "max_rate", "clearance", "engage", "max_offset", "damping"});
+  s.enabled = n.flag("enabled", s.enabled);
+  s.start = n.nonNegative("start", s.start);
+  if (s.start > 1.0) n.at("start").fail("must be a window fraction, 0 ... 1");
+  s.gain = n.positive("gain", s.gain);
+  s.max_rate = n.positive("max_rate", s.max_rate);
+  if (s.max_rate > 1.0) n.at("max_rate").fail("must not exceed the velocity limit (1)");
+  s.clearance = n.nonNegative("clearance", s.clearance);
+  s.engage = n.positive("engage", s.engage);
+  s.max_offset = n.positive("max_offset", s.max_offset);
+  s.damping = n.positive("damping", s.damping);
+}
+
 void readDesign(const core::YamlNode& n, LocomotionDesign& d) {
-  n.allowKeys({"duration", "behaviours"});
+  n.allowKeys({"duration", "behaviours", "reach_servo"});
   d.duration = n.positive("duration", d.duration);
+  if (auto r = n.find("reach_servo")) readServo(*r, d.reach_servo);
   if (auto list = n.find("behaviours")) {
     d.behaviours.clear();
     for (const auto& b : list->items()) {

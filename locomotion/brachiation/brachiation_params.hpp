@@ -63,10 +63,30 @@ struct BehaviourSpec {
   std::vector<PrimitiveSpec> primitives;
 };
 
+/// The hook's closing reach: from `start` (fraction of the locomotion window) the free arm's
+/// shoulder pitch and elbow are corrected by inverse kinematics (damped least squares on the
+/// model's kinematics at the measured posture) so that the target branch moves into the hook's
+/// enclosure (its middle in the grip frame); while the branch is still outside the mouth and off
+/// the enclosure's middle across it, the mouth is first held `clearance` beyond the branch. The
+/// correction is integrated into the desired positions at most `max_rate` x each joint's velocity
+/// limit, so desired trajectories stay continuous; it is held at the catch and faded out while
+/// the arms return.
+struct ReachServo {
+  bool enabled = false;
+  double start = 0.0;       ///< window fraction from which it acts
+  double gain = 0.0;        ///< [1/s] correction rate per unit joint error
+  double max_rate = 0.0;    ///< fraction of the joint velocity limit
+  double clearance = 0.0;   ///< [m] beyond the mouth while aligning across it
+  double engage = 0.0;      ///< [m] acts only when the branch axis is this close to the grip point
+  double max_offset = 0.0;  ///< [rad] largest correction per joint
+  double damping = 0.0;     ///< [m] damped least squares: lambda = damping^2
+};
+
 /// One style's locomotion coordinator.
 struct LocomotionDesign {
   double duration = 0.0;  ///< t_st^{m+1} - t_st^m [s]
   std::vector<BehaviourSpec> behaviours;
+  ReachServo reach_servo;
 };
 
 struct CoefficientSpec {

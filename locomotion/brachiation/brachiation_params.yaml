@@ -50,6 +50,17 @@ overhand:
         - {side: free, joint: shoulder_pitch, at: [0, 0.3, 0.65, 1], value: [from, -1.9, -2.3, -2.7]}
         - {side: free, joint: elbow, at: [0, 0.3, 0.7, 1], value: [from, 0.9, 0.2, 0.0]}
         - {side: free, joint: shoulder_roll, at: [0, 0.5, 1], value: [from, -0.3, -0.5], mirror: free}
+  # The closing reach: inverse kinematics of the free arm brings the branch into the hook
+  # (ReachServo in brachiation_params.hpp; docs/brachiation.md "Reaching into the hook").
+  reach_servo:
+    enabled: true
+    start: 0.5              # window fraction from which it acts
+    gain: 8.0               # [1/s]
+    max_rate: 0.5           # of each joint's velocity limit
+    clearance: 0.01         # [m] beyond the mouth while aligning across the hook
+    engage: 0.15            # [m] only this close to the target branch
+    max_offset: 0.8         # [rad]
+    damping: 0.05           # [m]
 
 sidehand:
   duration: 1.4
@@ -70,6 +81,15 @@ sidehand:
       primitives:
         - {side: free, joint: shoulder_pitch, at: [0, 0.36, 0.9, 1], value: [from, -2.63, -2.83, from]}
         - {side: free, joint: elbow, at: [0, 0.3, 0.65, 1], value: [from, 0.64, 0.2, 0.18]}
+  reach_servo:
+    enabled: false
+    start: 0.5
+    gain: 8.0
+    max_rate: 0.5
+    clearance: 0.01
+    engage: 0.15
+    max_offset: 0.8
+    damping: 0.05
 
 # The learned coefficients (r3, r4, r5, r6, t3, t4): activations of four behaviours and the
 # relative timing of two (a window shift of (tau - 1) x duration).

@@ -210,6 +210,27 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
     const int g = sim_->robot().gripper(side == 0 ? robots::Side::Left : robots::Side::Right);
     held_before[side] = g < 0 ? -1 : sim_->world().heldBranch(g);
   }
+  const robots::Side free_side = gaps_[first_gap].free;
+  const robots::EndEffector* free_hook =
+      setup_.model->semantics().find(robots::EndEffectorKind::Hook, free_side);
+  const world::HookGeometry hook_geometry = setup_.model->semantics().hookGeometry(*setup_.model, free_side);
+  const world::BranchSpec& target = setup_.world.branches[gaps_[first_gap].to_branch];
+  double closest = std::numeric_limits<double>::infinity();
+  const auto watchApproach = [&] {
+    const int g = sim_->robot().gripper(free_side);
+    if (!free_hook || !hook_geometry.valid || g < 0 || sim_->world().heldBranch(g) >= 0 ||
+        c->gapsDone() > first_gap)
+      return;
+    const Eigen::Vector3d p = sim_->world().gripPoint(g);
+    const Eigen::Vector3d a = target.direction.normalized();
+    const Eigen::Vector3d on_axis = target.center + a * a.dot(p - target.center);
+    const double d = (on_axis - p).norm();
+    if (d >= closest) return;
+    closest = d;
+    const Eigen::Matrix3d R_WG = sim_->robot().linkPose(free_hook->link).rotation() * hook_geometry.R_BG;
+    res.closest_in_grip = R_WG.transpose() * (on_axis - p);
+    res.closest_axis_cos = std::abs((R_WG.transpose() * a).y());
+  };
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& m) {
     const double t = sim_->time();
@@ -218,6 +239,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
     return done_at >= 0.0 && t - done_at >= settle ? TickAction::Stop : TickAction::Continue;
   };
   hooks.after_step = [&](const world::StepResult& step) {
+    watchApproach();
     effort = std::max(effort, sim_->lastTorques().cwiseAbs().cwiseQuotient(limits).maxCoeff());
     sim_->robot().velocities(qd);
     for (int k = 0; k < qd.size(); ++k) {

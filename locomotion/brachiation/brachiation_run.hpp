@@ -4,6 +4,7 @@
 // when the swing was ready (bit-exact, so every trial starts from the same state).
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,11 @@ struct TrialResult {
   double max_self_penetration = 0.0;      ///< [m] deepest contact between two of the robot's links
   std::string max_self_penetration_pair;  ///< "link_a/link_b" of it
   bool diverged = false;                  ///< the episode ended because the simulation diverged (see message)
+  /// First gap, before its catch: the target branch's axis in the free hook's grip frame G at the
+  /// step its axis came closest to the grip point [m] (the hook's enclosure in G: HookGeometry),
+  /// and |cos| of the angle between the branch and G's y axis then (the grasp needs >= cos 30 deg).
+  Eigen::Vector3d closest_in_grip = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double closest_axis_cos = std::numeric_limits<double>::quiet_NaN();
   std::string message;
 };
 

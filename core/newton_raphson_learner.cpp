@@ -284,20 +284,78 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
   Eigen::VectorXd r = r0;
   Eigen::VectorXd last_r, last_dr;
   double last_error = std::numeric_limits<double>::infinity();
-  int backtracks = 0;
+  int backtracks = 0, retreats = 0;
+  bool retreat_pending = false;
+  double radius = o_.max_step;
   StepRecord rec;
   for (int step = 0;;) {
     rec.step = step;
     const bool explore_now = !o_.broyden || !have_model_;
     // The base trial runs alone: if it already meets the target, no exploration is spent.
     std::vector<TrialRecord> batch;
-    batch.push_back(makeTrial(step, explore_now ? TrialKind::Base : TrialKind::Broyden, -1, r));
-    runTrials(batch);
-    rec.trials.push_back(batch.front());
+    if (retreat_pending) {
+      // Back at a point measured before: its trial is not run again.
+      TrialRecord known;
+      known.context = {step, history_.back().trials.front().context.trial, TrialKind::Base, -1};
+      known.r = r;
+      known.p = history_.back().p;
+      batch.push_back(known);
+    } else {
+      batch.push_back(makeTrial(step, explore_now ? TrialKind::Base : TrialKind::Broyden, -1, r));
+      runTrials(batch);
+      rec.trials.push_back(batch.front());
+    }
     result.trials = next_trial_;
     const TrialRecord& base = batch.front();
-    if (base.failed) {
-      if (step == 0 || backtracks >= o_.max_backtracks) {
+    if (base.failed && step == 0) {
+      // Nothing has run yet: retry halfway toward coefficients known to run, if any.
+      if (o_.fallback.size() == r.size() && backtracks < o_.max_backtracks && r != o_.fallback) {
+        ++backtracks;
+        rec.messages.push_back("first trial failed (" + base.failure + "): retrying halfway toward the fallback");
+        r = 0.5 * (r + o_.fallback);
+        continue;
+      }
+      rec.messages.push_back("trial at the current coefficients failed: " + base.failure);
+      rec.r = r;
+      rec.trials_so_far = next_trial_;
+      history_.push_back(rec);
+      finish(result, LearningStatus::BaseTrialFailed, rec.messages.back());
+      break;
+    }
+    double jumped = 0.0;
+    if (!base.failed && step > 0 && o_.jump_ratio > 1.0 && backtracks < o_.max_backtracks) {
+      const double norm = (target_ - base.p).cwiseQuotient(scales_).norm();
+      if (norm > o_.jump_ratio * last_error) jumped = norm;
+    }
+    if (base.failed || jumped > 0.0) {
+      const std::string why = base.failed ? "trial failed (" + base.failure + ")"
+                                          : format("error jumped (%.3g -> %.3g)", last_error, jumped);
+      if (backtracks < o_.max_backtracks) {
+        ++backtracks;
+        last_dr *= 0.5;
+        r = last_r + last_dr;
+        history_.back().delta_r = last_dr;
+        history_.back().trials.push_back(base);
+        history_.back().messages.push_back(why + ": halving the step");
+        continue;
+      }
+      if (!base.failed) {
+        // Still jumping after the halvings: accept the trial as the new point.
+      } else if (retreats < o_.max_retreats) {
+        // Back to the last point that ran: explore afresh there, step within a smaller region.
+        ++retreats;
+        radius *= o_.retreat_radius;
+        r = last_r;
+        have_model_ = false;
+        retreat_pending = true;
+        history_.back().trials.push_back(base);
+        history_.back().messages.push_back(why + " after " + std::to_string(backtracks) +
+                                           " halvings: back to this point, exploring afresh");
+        backtracks = 0;
+        --step;
+        rec = StepRecord();
+        continue;
+      } else {
         rec.messages.push_back("trial at the current coefficients failed: " + base.failure);
         rec.r = r;
         rec.trials_so_far = next_trial_;
@@ -305,18 +363,20 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
         finish(result, LearningStatus::BaseTrialFailed, rec.messages.back());
         break;
       }
-      ++backtracks;
-      last_dr *= 0.5;
-      r = last_r + last_dr;
-      history_.back().delta_r = last_dr;
-      rec.messages.push_back("trial failed (" + base.failure + "): halving the previous step");
-      continue;
     }
     rec.r = r;
     rec.p = base.p;
     rec.e = target_ - base.p;  // eq. (6)
     rec.scaled_error = rec.e.cwiseQuotient(scales_);
     rec.error_norm = rec.scaled_error.norm();
+    if (retreat_pending) {
+      // The point was measured before: its record is the previous one, replace it.
+      retreat_pending = false;
+      rec.messages = history_.back().messages;
+      rec.trials = history_.back().trials;
+      history_.pop_back();
+      last_error = std::numeric_limits<double>::infinity();
+    }
     if (o_.backtrack_on_increase && step > 0 && rec.error_norm >= last_error &&
         backtracks < o_.max_backtracks && rec.error_norm >= o_.tolerance) {
       // Reject the step. With Broyden the rejected trial still refines the model (secant
@@ -326,13 +386,13 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       prev.messages.push_back(
           format("error rose (%.3g -> %.3g): step rejected, radius halved", last_error, rec.error_norm));
       prev.trials.push_back(base);
-      const double radius = 0.5 * last_dr.cwiseAbs().maxCoeff();
+      const double rejected = 0.5 * last_dr.cwiseAbs().maxCoeff();
       if (o_.broyden && have_model_) {
         const Eigen::VectorXd anchor_r = model_r_, anchor_p = model_p_;
         broydenUpdate(r, base.p);
         model_r_ = anchor_r;
         model_p_ = anchor_p;
-        if (!solveStep(prev, result, radius)) break;
+        if (!solveStep(prev, result, rejected)) break;
         last_dr = prev.delta_r;
       } else {
         last_dr *= 0.5;
@@ -378,7 +438,7 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       broydenUpdate(r, base.p);
       rec.broyden_update = true;
     }
-    ok = ok && solveStep(rec, result, o_.max_step);
+    ok = ok && solveStep(rec, result, radius);
     close();
     if (!ok) break;
     last_r = r;

@@ -112,6 +112,17 @@ struct LearnerOptions {
   /// shorter step may still help.
   bool backtrack_on_increase = false;
   int jobs = 1;  ///< worker threads for the trials of a step
+  /// Coefficients known to give a usable trial (e.g. a designed motion); empty = none. A failed
+  /// first trial is retried halfway toward them (up to max_backtracks times) instead of ending.
+  Eigen::VectorXd fallback;
+  /// A step whose base trial failed is halved up to max_backtracks times; if it still fails the
+  /// learner goes back to the last point that ran, explores afresh there and takes a step within
+  /// this fraction of the trust region (up to max_retreats times before it gives up).
+  double retreat_radius = 0.25;
+  int max_retreats = 2;
+  /// Beyond the paper: indices that jump (the scaled error grows by more than this factor in one
+  /// step) are treated like a failed base trial: the step is halved. <= 1: off.
+  double jump_ratio = 0.0;
 };
 
 class NewtonRaphsonLearner {

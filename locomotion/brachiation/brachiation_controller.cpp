@@ -402,14 +402,14 @@ Eigen::Vector2d BrachiationController::servoStep(const RobotState& state, const 
   const Eigen::Vector3d on_axis = branch.center + axis * axis.dot(p - branch.center);
   if ((on_axis - p).norm() > rs.engage) return Eigen::Vector2d::Zero();
   // The branch in the grip frame, and where it should be: the middle of the enclosure. While it
-  // is outside the mouth and off the middle across the hook, the mouth first stays clear of it.
+  // is off the middle across the hook, the mouth first stays clear beyond it.
   const Eigen::Matrix3d R_WG = X_WH.rotation() * hook.R_BG;
   const Eigen::Vector3d c = R_WG.transpose() * (on_axis - p);
   const double r = branch.radius;
   const double x_mid = 0.5 * (hook.behind + hook.ahead);
   const double across = 0.5 * (hook.ahead - hook.behind) - r;
   double z_goal = std::isfinite(hook.floor) ? 0.5 * (hook.floor + hook.mouth) : hook.mouth - 2.0 * r;
-  if (c.z() > hook.mouth - r && std::abs(c.x() - x_mid) > across) z_goal = hook.mouth + r + rs.clearance;
+  if (std::abs(c.x() - x_mid) > across) z_goal = hook.mouth + r + rs.clearance;
   Eigen::Vector3d e = R_WG * Eigen::Vector3d(c.x() - x_mid, 0.0, c.z() - z_goal);
   e -= axis * axis.dot(e);  // along the branch the hook may sit anywhere
   // Jacobian of the grip point over the free shoulder pitch and elbow, across the branch.

@@ -55,10 +55,10 @@ overhand:
   reach_servo:
     enabled: true
     start: 0.5              # window fraction from which it acts
-    gain: 8.0               # [1/s]
+    gain: 15.0              # [1/s]
     max_rate: 0.5           # of each joint's velocity limit
-    clearance: 0.01         # [m] beyond the mouth while aligning across the hook
-    engage: 0.15            # [m] only this close to the target branch
+    clearance: 0.02         # [m] beyond the mouth while aligning across the hook
+    engage: 0.2             # [m] only this close to the target branch
     max_offset: 0.8         # [rad]
     damping: 0.05           # [m]
 

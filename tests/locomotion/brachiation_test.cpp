@@ -246,9 +246,6 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
   };
   const std::vector<Variation> set = {{0.85, 0.0, 1.0},  {1.15, 0.0, 1.0}, {1.0, 0.05, 1.0},
                                       {1.0, -0.05, 1.0}, {1.0, 0.0, 0.9},  {1.0, 0.0, 1.1}};
-  if (GetParam() == Style::Overhand)
-    GTEST_SKIP() << "over-hand learns 0 of these 6 variations since the motors obey their speed "
-                    "limits and carry their rotors' inertia (issue 10, item 5)";
   int learned = 0;
   for (const auto& v : set) {
     RunSetup s;

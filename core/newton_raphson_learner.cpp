@@ -335,8 +335,7 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
         last_dr *= 0.5;
         r = last_r + last_dr;
         history_.back().delta_r = last_dr;
-        history_.back().trials.push_back(base);
-        history_.back().messages.push_back(why + ": halving the step");
+        rec.messages.push_back(why + ": halving the previous step");
         continue;
       }
       if (!base.failed) {
@@ -348,9 +347,11 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
         r = last_r;
         have_model_ = false;
         retreat_pending = true;
-        history_.back().trials.push_back(base);
-        history_.back().messages.push_back(why + " after " + std::to_string(backtracks) +
-                                           " halvings: back to this point, exploring afresh");
+        StepRecord& prev = history_.back();
+        prev.trials.insert(prev.trials.end(), rec.trials.begin(), rec.trials.end());
+        prev.messages.insert(prev.messages.end(), rec.messages.begin(), rec.messages.end());
+        prev.messages.push_back(why + " after " + std::to_string(backtracks) +
+                                " halvings: back to this point, exploring afresh");
         backtracks = 0;
         --step;
         rec = StepRecord();

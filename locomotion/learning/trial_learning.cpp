@@ -40,6 +40,7 @@ core::LearnerOptions learnerOptions(const LearningOptions& o, const Eigen::Vecto
   lo.upper = Eigen::VectorXd::Constant(n, o.upper);
   lo.max_step = o.max_step;
   lo.backtrack_on_increase = o.backtrack;
+  lo.fallback = Eigen::VectorXd::Ones(n);  // the designed motion: a failed first trial retries toward it
   return lo;
 }
 

@@ -265,12 +265,36 @@ TEST(NewtonRaphsonLearnerTest, FailedTrialsAreHandled) {
   ASSERT_TRUE(halved.converged()) << halved.message;
   const auto backtracked =
       NewtonRaphsonLearner(lin).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(1.2, 1.0), far);
-  // 1.2 is out of reach: each step is halved until max_backtracks, then learning stops.
+  // 1.2 is out of reach: each step is halved until max_backtracks; then the learner goes back to
+  // the last point that ran, explores afresh and steps within a smaller region (max_retreats
+  // times) before it stops. It keeps learning after the first failures: it gets closer.
   EXPECT_EQ(backtracked.status, LearningStatus::BaseTrialFailed) << backtracked.message;
   EXPECT_NE(backtracked.message.find("out of reach"), std::string::npos);
   EXPECT_LE(backtracked.r[0], 1.15);  // the last coefficients that worked
-  EXPECT_GT(backtracked.r[0], 1.1);
+  EXPECT_GT(backtracked.r[0], 1.14);
   EXPECT_NE(backtracked.history[1].messages.at(0).find("halving"), std::string::npos);
+  int retreats = 0;
+  for (const auto& h : backtracked.history)
+    for (const auto& m : h.messages) retreats += m.find("exploring afresh") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(retreats, lin.max_retreats);
+  auto no_retreat = lin;
+  no_retreat.max_retreats = 0;
+  const auto stopped =
+      NewtonRaphsonLearner(no_retreat).learn(Eigen::Vector2d::Ones(), Eigen::Vector2d(1.2, 1.0), far);
+  EXPECT_LT(stopped.trials, backtracked.trials);  // without retreats it ends at the first dead end
+
+  // A first trial that fails retries halfway toward the fallback (coefficients known to run).
+  const TrialFunction start_fails = [](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd {
+    if (r[0] > 1.3) throw TrialFailed("diverged");
+    return Eigen::VectorXd(r);
+  };
+  auto fb = lin;
+  fb.fallback = Eigen::Vector2d::Ones();
+  const auto recovered =
+      NewtonRaphsonLearner(fb).learn(Eigen::Vector2d(1.6, 1.0), Eigen::Vector2d(1.1, 1.0), start_fails);
+  ASSERT_TRUE(recovered.converged()) << recovered.message;
+  EXPECT_NE(recovered.history[0].messages.at(0).find("fallback"), std::string::npos);
+  EXPECT_NEAR(recovered.r[0], 1.1, 1e-6);
 
   // Failure at the starting point ends learning cleanly.
   const TrialFunction never = [](const Eigen::VectorXd&, const TrialContext&) -> Eigen::VectorXd {

@@ -311,7 +311,8 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       // Nothing has run yet: retry halfway toward coefficients known to run, if any.
       if (o_.fallback.size() == r.size() && backtracks < o_.max_backtracks && r != o_.fallback) {
         ++backtracks;
-        rec.messages.push_back("first trial failed (" + base.failure + "): retrying halfway toward the fallback");
+        rec.messages.push_back("first trial failed (" + base.failure +
+                               "): retrying halfway toward the fallback");
         r = 0.5 * (r + o_.fallback);
         continue;
       }

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "core/hierarchical_controller.hpp"
-#include "world/hook_geometry.hpp"
 #include "locomotion/brachiation/brachiation_params.hpp"
 #include "locomotion/mode_controller.hpp"
+#include "world/hook_geometry.hpp"
 
 namespace mloco::locomotion::brachiation {
 
@@ -99,8 +99,8 @@ class BrachiationController : public ModeController {
   std::array<int, 2> hand_marker_{-1, -1};  ///< tracker marker at each hook
   const robots::RobotModel* model_ = nullptr;
   std::array<int, 2> hook_link_{-1, -1};       ///< link of each hook's grip frame
-  std::array<world::HookGeometry, 2> hooks_;  ///< each hook's enclosure
-  Eigen::VectorXd velocity_limit_;            ///< per joint [rad/s]
+  std::array<world::HookGeometry, 2> hooks_;   ///< each hook's enclosure
+  Eigen::VectorXd velocity_limit_;             ///< per joint [rad/s]
   Eigen::VectorXd servo_offset_, servo_rate_;  ///< reach correction added to the desired [rad], [rad/s]
   Eigen::VectorXd fade_from_;                  ///< offset when its fade-out began
   double fade_start_ = -1.0;                   ///< [s]; < 0: not fading

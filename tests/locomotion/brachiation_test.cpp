@@ -107,22 +107,17 @@ TrialResult expectDesignedMotionCatches(Style style) {
   return r;
 }
 
-// Over-hand: the designed motion carries the hand past the branch since the motors obey their
-// speed limits and carry their rotors' inertia. With the capture zone of the old grasp the
-// (3/3,12)-ES baseline found a catch (42 trials); now that the branch must come inside the hook
-// neither it (100 trials) nor the default Newton learner does. DISABLED until the over-hand motion
-// is designed from the task (issue 10, item 5).
-TEST(Brachiation, DISABLED_OverhandIsLearnedByTheEsBaselineFromTheDesignedMotion) {
-  BrachiationRun run(defaultSetup());
-  run.prepare();
-  LearningOptions o = BrachiationParams::defaults().learning;
-  o.method = LearningMethod::Evolution;
-  o.max_trials = 80;
-  o.jobs = 2;
-  const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
-  ASSERT_TRUE(out.learned) << out.final_trial.message;
-  expectPhysicalCatch(out.final_trial);
-  EXPECT_LT(std::abs(out.final_trial.performance.p[kThetaShld]), 0.5);  // shoulders across the travel
+// Over-hand: the designed motion swings the free arm forward and, in its second half, reaches
+// into the hook by inverse kinematics of the free arm (ReachServo): it catches without learning.
+// Before the reach servo it carried the hand past the branch and the finger tip came to rest on
+// top of it (branch axis at x 1.6 cm, z 6.8 cm in the grip frame, outside the mouth).
+TEST(Brachiation, DesignedOverhandMotionReachesIntoTheHookAndCatches) {
+  const TrialResult r = expectDesignedMotionCatches(Style::Overhand);
+  EXPECT_LT(std::abs(r.performance.p[kThetaShld]), 0.5);  // shoulders across the travel
+  EXPECT_LT(r.max_speed_ratio, 10.0) << r.max_speed_joint;
+  EXPECT_LT(r.max_self_penetration, 0.005) << r.max_self_penetration_pair;
+  // The closest approach before the catch is the catch itself: the branch inside the hook.
+  EXPECT_LT(r.closest_in_grip.z(), 0.045);
 }
 
 TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
@@ -290,6 +285,34 @@ TEST(Brachiation, DISABLED_LearnsToCatchFromStartsThatMiss) {
     ASSERT_FALSE(out.steps.empty());
     EXPECT_FALSE(out.steps.front().grasped) << "the start must miss: " << r0.transpose();
     if (out.learned && out.learned_step <= 6) ++learned;
+  }
+  EXPECT_GE(learned, 1);
+}
+
+/// Learning from misses, over-hand (issue 10, item 5): the first four starts of the fixed seeded
+/// set of scripts/brachiation_misses.py (seed 1, uniform in [0.65, 1.35]^6; each misses). The
+/// default learner (affine + Broyden, 5 steps) caught from 1 of these 4 (the first, 8 trials) and
+/// from 6 of the 20 (docs/brachiation.md): far from the issue's target of 18 of 20. The test keeps
+/// that figure from getting worse; each start is checked to miss first.
+TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
+  const std::vector<std::vector<double>> starts = {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
+                                                   {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
+                                                   {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
+                                                   {1.2810, 0.6714, 0.6678, 1.0290, 1.3074, 0.9168}};
+  BrachiationRun run(defaultSetup());
+  run.prepare();
+  int learned = 0;
+  for (const auto& start : starts) {
+    const Eigen::VectorXd r0 = Eigen::Map<const Eigen::VectorXd>(start.data(), kCoefficientCount);
+    LearningOptions o = BrachiationParams::defaults().learning;
+    o.jobs = 2;
+    o.max_steps = 5;
+    const LearningOutcome out = learnLocomotion(run, o, r0);
+    ASSERT_FALSE(out.steps.empty());
+    EXPECT_FALSE(out.steps.front().grasped) << "the start must miss: " << r0.transpose();
+    if (!out.learned) continue;
+    ++learned;
+    expectPhysicalCatch(out.final_trial);
   }
   EXPECT_GE(learned, 1);
 }

@@ -22,6 +22,10 @@ TEST(BrachiationParams, TheEmbeddedDefaultsDescribeBothStyles) {
   EXPECT_EQ(p.learning.model, core::GradientModel::Affine);
   EXPECT_TRUE(p.learning.broyden);
   EXPECT_EQ(p.learning.max_steps, 14);
+  // Over-hand reaches into the hook by inverse kinematics; side-hand does without.
+  EXPECT_TRUE(p.overhand.reach_servo.enabled);
+  EXPECT_FALSE(p.sidehand.reach_servo.enabled);
+  EXPECT_LE(p.overhand.reach_servo.max_rate, 1.0);
 }
 
 TEST(BrachiationParams, AFileOverridesOnlyTheKeysItGives) {
@@ -62,6 +66,9 @@ TEST(BrachiationParams, BadValuesNameTheFileAndTheField) {
        "overhand.behaviours[0].primitives[0]"},
       {"coefficients: [{name: a, behaviour: b, kind: activation}]", "coefficients"},
       {"performance_scales: [1, 2]", "performance_scales"},
+      {"overhand: {reach_servo: {max_rate: 1.5}}", "overhand.reach_servo.max_rate"},
+      {"overhand: {reach_servo: {start: 1.2}}", "overhand.reach_servo.start"},
+      {"sidehand: {reach_servo: {gian: 3}}", "sidehand.reach_servo.gian"},
   };
   for (const auto& c : cases) {
     try {

@@ -231,6 +231,32 @@ TEST(Brachiation, DISABLED_LearnsEachGapAndCrossesTwoGapsWithoutStopping) {
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
 }
 
+/// The same with the over-hand style and its reach servo: both gaps are caught at step 0 (the
+/// reach correction fades out during the secondary swing, so gap 2 starts from the same posture).
+TEST(Brachiation, OverhandLearnsEachGapAndCrossesTwoGapsWithoutStopping) {
+  RunSetup s = defaultSetup();
+  s.style = Style::Overhand;
+  s.branches = 3;
+  BrachiationRun run(s);
+  run.prepare();
+  LearningOptions o = BrachiationParams::defaults().learning;  // the CLI's learner
+  o.jobs = 2;
+  const ContinuousOutcome learned = learnContinuous(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
+  ASSERT_TRUE(learned.learned()) << learned.message;
+  ASSERT_EQ(learned.coefficients.size(), 2u);
+  const TrialResult all = run.trial(learned.coefficients, 2);
+  EXPECT_EQ(all.gaps_done, 2) << all.message;
+  EXPECT_TRUE(all.held_at_end);
+  // The first gap from release to catch; later gaps from their coordinator's start, after a
+  // secondary swing that may carry the hand close already.
+  EXPECT_GT(all.locomotion_times[0], 1.0);
+  for (double t : all.locomotion_times) {
+    EXPECT_GT(t, 0.5);
+    EXPECT_LT(t, 2.5);  // the bound from catch to catch
+  }
+  EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
+}
+
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
 /// variations must be caught within 6 learning steps, for either style.
 class BrachiationVariations : public ::testing::TestWithParam<Style> {};

@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
 # The main job: build; hang the robot from its branch of the embedded default world for 10 s; learn
-# side-hand brachiation to the next branch; knuckle-walk as a quadruped across the default world's
-# rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml). Recordings, 3D replay pages, strobe
-# pictures, plots, CSV and JSON go to out/. (Over-hand brachiation is left out: since the motors obey
-# their speed limits and the hook must enclose the branch, no learner finds its catch yet; see
-# docs/brachiation.md.)
+# side-hand and over-hand brachiation to the next branch; knuckle-walk as a quadruped across the
+# default world's rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml). Recordings, 3D replay
+# pages, strobe pictures, plots, CSV and JSON go to out/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/build.sh"
@@ -17,6 +15,8 @@ if [ -f "$root/out/hang.bin" ]; then
 fi
 echo
 "$mloco" brachiate --style sidehand --out "$root/out/brachiation" || status=$?
+echo
+"$mloco" brachiate --style overhand --out "$root/out/brachiation_overhand" || status=$?
 echo
 "$mloco" walk --mode quadruped --start 2.6,0 --to 6.3,0 --out "$root/out/quadruped" || status=$?
 echo

@@ -22,5 +22,6 @@ void addReplayCommand(CLI::App& app, CommandList& commands);
 void addPlanCommand(CLI::App& app, CommandList& commands);
 void addBrachiateCommand(CLI::App& app, CommandList& commands);
 void addWalkCommand(CLI::App& app, CommandList& commands);
+void addTransitionCommand(CLI::App& app, CommandList& commands);
 
 }  // namespace mloco::apps

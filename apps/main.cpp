@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   mloco::apps::addPlanCommand(app, commands);
   mloco::apps::addBrachiateCommand(app, commands);
   mloco::apps::addWalkCommand(app, commands);
+  mloco::apps::addTransitionCommand(app, commands);
   addLimitOptions(app);
   // The limits may also follow the subcommand: `mloco sim --limit-steps N ...`.
   for (CLI::App* sub : app.get_subcommands({})) sub->fallthrough();

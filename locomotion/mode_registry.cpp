@@ -6,6 +6,9 @@
 #include "locomotion/brachiation/brachiation_controller.hpp"
 #include "locomotion/hold/hold_posture.hpp"
 #include "locomotion/quadruped/quadruped_controller.hpp"
+#include "locomotion/transitions/biped_to_quadruped.hpp"
+#include "locomotion/transitions/get_up.hpp"
+#include "locomotion/transitions/quadruped_to_biped.hpp"
 
 namespace mloco::locomotion {
 
@@ -98,6 +101,12 @@ ModeRegistry ModeRegistry::builtIn() {
   r.add("quadruped", true,
         [](const ModeGoal& g) { return std::make_unique<quadruped::QuadrupedController>(g); });
   r.add("biped", true, makeBiped);
+  // Ground transitions: no route modes (a route's mode changes are run by them).
+  r.add("biped_to_quadruped", false,
+        [](const ModeGoal&) { return std::make_unique<transitions::BipedToQuadruped>(); });
+  r.add("quadruped_to_biped", false,
+        [](const ModeGoal&) { return std::make_unique<transitions::QuadrupedToBiped>(); });
+  r.add("get_up", false, [](const ModeGoal&) { return std::make_unique<transitions::GetUp>(); });
   return r;
 }
 

@@ -99,6 +99,14 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const
       pose.X_WRoot.linear() =
           pose.X_WRoot.linear() * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
     }
+    if (start.lying != world::StartSpec::Lying::No) {
+      // The head towards the yaw: the trunk's z axis along the heading, its front (x) down on
+      // the front, up on the back.
+      Eigen::Matrix3d R = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      if (start.lying == world::StartSpec::Lying::Back) R = R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+      pose.X_WRoot.linear() = R;
+    }
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);
     const double lowest = model.collisionBounds(links).min().z();
     const double ground = groundHeightAt(w, start.position);

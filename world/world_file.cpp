@@ -423,7 +423,7 @@ void requireBranchExists(const WorldSpec& world, const YamlNode& node) {
 }
 
 StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
-  node.allowKeys({"mode", "branch", "second_branch", "hands", "position", "yaw"});
+  node.allowKeys({"mode", "branch", "second_branch", "hands", "position", "yaw", "lying"});
   StartSpec start;
   const YamlNode mode = node.at("mode");
   const std::string mode_text = mode.asString();
@@ -438,7 +438,7 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
   const bool hang = start.mode == StartSpec::Mode::Hang;
   for (const char* key : {"branch", "second_branch", "hands"})
     if (!hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode hang only");
-  for (const char* key : {"position", "yaw"})
+  for (const char* key : {"position", "yaw", "lying"})
     if (hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode stand only");
 
   if (hang) {
@@ -471,6 +471,15 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
                          (water.kind == WaterSpec::Kind::Gap ? "gap" : "water") + " '" + water.name + "'");
     }
     start.yaw = optional(node, "yaw", start.yaw, -kMaxAngle, kMaxAngle, "rad");
+    if (const auto lying = node.find("lying")) {
+      const std::string text = lying->asString();
+      if (text == "back")
+        start.lying = StartSpec::Lying::Back;
+      else if (text == "front")
+        start.lying = StartSpec::Lying::Front;
+      else
+        lying->fail("lying must be 'back' or 'front', got '" + text + "'");
+    }
   }
   return start;
 }

@@ -1,0 +1,98 @@
+#include "locomotion/transitions/get_up.hpp"
+
+#include <cmath>
+
+#include "locomotion/walking/fall_detector.hpp"
+
+namespace mloco::locomotion::transitions {
+
+using quadruped::isFore;
+
+GetUp::GetUp(TransitionsParams params) : TransitionController("get_up", params) {}
+
+Precondition GetUp::onCanActivate(const RobotState& state) const {
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    if (state.hook(side).holding())
+      return Precondition::no(std::string("the ") + robots::sideName(side) + " hook holds a branch");
+  return Precondition::yes();
+}
+
+Keyframe GetUp::roll(const Eigen::VectorXd& q0) const {
+  Keyframe k;
+  k.name = "roll";
+  k.duration = params().get_up.roll_time;
+  k.q = q0;
+  return k;
+}
+
+std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
+  const GetUpParams& p = params().get_up;
+  const auto& kin = kinematics();
+  const quadruped::Stance& st = stance();
+  std::vector<Keyframe> frames;
+  // push: the trunk up to push_pitch, the legs lying straight behind, the knuckles ahead.
+  const double pitch = p.push_pitch;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d base(0.0, 0.0, p.hip_height);
+  Contacts c = st.contact;
+  Eigen::VectorXd q = q0;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector3d root = base + R * kin.limb(l).root;
+    if (isFore(l)) {
+      c[l] = Eigen::Vector3d(root.x() + p.hand_ahead, st.contact[l].y(), -p.reach_below);
+      continue;
+    }
+    const auto& g = kin.limb(l).q;
+    q[g[0]] = 0.0;
+    q[g[1]] = 0.5 * M_PI - pitch;  // the legs lie along the ground
+    q[g[2]] = q[g[3]] = q[g[4]] = 0.0;
+  }
+  Keyframe push;
+  push.name = "push";
+  push.duration = p.push_time;
+  push.q = q;
+  const Eigen::Matrix3d R_T = R.transpose();
+  for (int l = 0; l < kLimbs; ++l)
+    if (isFore(l)) kin.solve(l, R_T * (c[l] - base), pitch, push.q);
+  push.gain_scale = p.gain_scale;
+  frames.push_back(push);
+  // tuck: the soles under the hips, the trunk at the stance's pitch, knuckles where they are.
+  Keyframe tuck;
+  tuck.name = "tuck";
+  tuck.duration = p.tuck_time;
+  Contacts t = st.contact;
+  for (int l = 0; l < kLimbs; ++l)
+    if (isFore(l)) t[l] = c[l];
+  const Eigen::Vector3d tuck_base(0.0, 0.0, 0.0);
+  tuck.q = solvePosture(kin, push.q, st.pitch, tuck_base, t);
+  tuck.gain_scale = p.gain_scale;
+  for (int l = 0; l < kLimbs; ++l)
+    if (isFore(l)) tuck.window[l] = {0.5, 1.0};
+  frames.push_back(tuck);
+  Keyframe end;
+  end.name = "stance";
+  end.duration = p.stance_time;
+  end.q = st.q;
+  frames.push_back(end);
+  return frames;
+}
+
+std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd& q0) {
+  // The trunk's front (x axis) points down on the front, up on the back.
+  const bool on_back = state.X_WBase.linear()(2, 0) > 0.0;
+  std::vector<Keyframe> frames;
+  if (on_back) frames.push_back(roll(q0));
+  const auto front = fromFront(on_back ? frames.back().q : q0);
+  frames.insert(frames.end(), front.begin(), front.end());
+  return frames;
+}
+
+EndCondition GetUp::endCondition() const {
+  return {{robots::EndEffectorKind::Knuckle, robots::EndEffectorKind::Sole}, {}};
+}
+
+std::optional<std::string> GetUp::fallen(const RobotState&) const {
+  return std::nullopt;
+}
+
+}  // namespace mloco::locomotion::transitions

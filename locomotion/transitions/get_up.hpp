@@ -1,0 +1,30 @@
+#pragma once
+// Mode "get_up": from lying on the ground (on the front or the back, as the trunk's attitude
+// shows at activation) into the quadruped's knuckle stance. Phases (behaviour coordinators, one
+// behaviour per limb):
+//   roll       on the back only: one arm swings across the chest and the same side's leg pushes,
+//              so the body rolls onto its front;
+//   push       the arms press the knuckles into the ground ahead of the shoulders and push the
+//              chest up (the trunk pitched `push_pitch` from vertical, the legs lying behind);
+//   tuck       the legs fold under the hips, the soles flat on the ground;
+//   stance     the knuckle stance; then it settles (transition_controller.hpp).
+#include "locomotion/transitions/transition_controller.hpp"
+
+namespace mloco::locomotion::transitions {
+
+class GetUp : public TransitionController {
+ public:
+  explicit GetUp(TransitionsParams params = TransitionsParams::defaults());
+
+ protected:
+  Precondition onCanActivate(const RobotState& state) const override;
+  std::vector<Keyframe> plan(const RobotState& state, const Eigen::VectorXd& q0) override;
+  EndCondition endCondition() const override;
+  std::optional<std::string> fallen(const RobotState& state) const override;
+
+ private:
+  std::vector<Keyframe> fromFront(const Eigen::VectorXd& q0) const;
+  Keyframe roll(const Eigen::VectorXd& q0) const;
+};
+
+}  // namespace mloco::locomotion::transitions

@@ -1,0 +1,70 @@
+#pragma once
+// Tunables of the ground transitions (biped_to_quadruped, quadruped_to_biped, get_up): the embedded
+// locomotion/transitions/transitions_params.yaml, strictly read (unknown keys refused). The
+// postures themselves come from the model; these shape the motion between them.
+#include <string>
+
+namespace mloco::core {
+class YamlNode;
+}
+
+namespace mloco::locomotion::transitions {
+
+/// When a transition has succeeded: its end posture held statically.
+struct SettleParams {
+  double time = 0.5;             ///< [s] held this long
+  double max_com_speed = 0.05;   ///< [m/s]
+  double max_joint_rate = 0.5;   ///< [rad/s]
+  double support_margin = 0.02;  ///< [m] COM ground point outside the contacts' hull, at most
+  double timeout = 1.5;          ///< [s] after the last phase
+};
+
+struct BipedToQuadrupedParams {
+  double lean_time = 1.2;
+  double arm_lead = 0.35;     ///< share of the lean the arms finish early, in [0, 0.9]
+  double reach_below = 0.03;  ///< [m]
+  double step_time = 0.5;
+  double step_height = 0.03;  ///< [m]
+  double max_tilt = 1.2;      ///< [rad]
+};
+
+struct QuadrupedToBipedParams {
+  double step_shift = 0.04;  ///< [m]
+  double step_time = 0.5;
+  double step_height = 0.03;  ///< [m]
+  double shift_time = 1.0;
+  double crouch_extension = 0.7;  ///< in (0.3, 0.99)
+  double rise_time = 1.0;
+  double ankle_gain_scale = 0.5;  ///< on the ankles' PD gains while rising and settling
+  double balance_gain = 1.0;      ///< [rad/m] ankle pitch per COM error over the soles
+  double balance_damping = 0.3;   ///< [rad s/m] ankle pitch per COM speed
+  double max_tilt = 1.2;
+};
+
+struct GetUpParams {
+  double push_time = 1.2;
+  double push_pitch = 1.1;    ///< [rad] trunk from vertical after the push
+  double hip_height = 0.06;   ///< [m] root above the ground while the legs lie
+  double hand_ahead = 0.1;    ///< [m] knuckles ahead of the shoulders
+  double reach_below = 0.03;  ///< [m]
+  double tuck_time = 1.5;
+  double stance_time = 1.2;
+  double roll_time = 1.2;
+  double gain_scale = 1.0;
+};
+
+struct TransitionsParams {
+  double rate_budget = 0.6;  ///< in (0, 1]
+  SettleParams settle;
+  BipedToQuadrupedParams biped_to_quadruped;
+  QuadrupedToBipedParams quadruped_to_biped;
+  GetUpParams get_up;
+
+  /// The embedded transitions_params.yaml.
+  static TransitionsParams defaults();
+  /// `base` with the keys of `node` (the `transitions:` map) applied; InputError naming the key
+  /// for an unknown key or a value out of range.
+  static TransitionsParams read(const core::YamlNode& node, TransitionsParams base);
+};
+
+}  // namespace mloco::locomotion::transitions

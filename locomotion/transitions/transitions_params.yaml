@@ -1,0 +1,41 @@
+# Tunables of the ground transitions (locomotion/transitions/*.hpp; docs/transitions.md). Times [s],
+# lengths [m], angles [rad], speeds [m/s], rates [rad/s]. Every posture is computed from the model
+# (limb lengths, COM, contact points, the knuckle stance of knuckle_stance.hpp); these only shape
+# the motion between them.
+transitions:
+  rate_budget: 0.8          # a phase lasts at least so long that no joint's planned rate exceeds
+                            #   this share of its URDF velocity limit (smooth cubic, 1.5x mean rate)
+  settle:                   # success: the end posture held statically this long
+    time: 0.5
+    max_com_speed: 0.05     # COM speed at most
+    max_joint_rate: 0.5     # every joint's rate at most
+    support_margin: 0.02    # COM ground point at most this far outside the contacts' hull
+    timeout: 1.5            # after the last phase, at most this long to settle
+  biped_to_quadruped:
+    lean_time: 1.0          # lean forward, flex the legs and put the knuckles down
+    arm_lead: 0.35          # the arms finish this share of the lean before the legs
+    reach_below: 0.03       # the knuckles aim this far below the ground while they reach
+    step_time: 0.4          # each sole steps out to the stance's width (four-point support)
+    step_height: 0.03       # lift of a stepping sole
+    max_tilt: 1.2           # trunk tilt at which the transition has fallen
+  quadruped_to_biped:
+    step_shift: 0.04        # the trunk moves this far forward over the knuckles while the soles step
+    step_time: 0.4          # each sole steps in under its hip (four-point support)
+    step_height: 0.03
+    shift_time: 0.7         # hips back and down until the COM is over the soles
+    crouch_extension: 0.7   # hip-to-ankle distance / leg length in the crouch
+    rise_time: 0.7          # push up to the standing posture
+    ankle_gain_scale: 0.5   # on the ankles' PD gains while rising and settling (the soles settle flat)
+    balance_gain: 1.0       # ankle strategy while rising and settling: ankle pitch per metre of COM
+    balance_damping: 0.3    #   error over the middle of the soles, and per m/s of COM speed
+    max_tilt: 1.2
+  get_up:
+    push_time: 1.2          # prone: the arms push the chest up
+    push_pitch: 1.1         # to this trunk pitch from vertical, the legs lying behind
+    hip_height: 0.06        # root above the ground while the legs lie
+    hand_ahead: 0.1         # knuckles this far ahead of the shoulders
+    reach_below: 0.03       # and aimed this far under the ground
+    tuck_time: 1.5          # the legs fold under the body
+    stance_time: 1.2        # into the knuckle stance
+    roll_time: 1.2          # supine: roll onto the front
+    gain_scale: 1.0         # on the PD gains while getting up

@@ -172,14 +172,17 @@ void writeOutputs(const TransitionOptions& o, const tr::TransitionResult& r, con
   StrobeOptions so;
   so.instants = 10;
   writeStrobe(r.recorder->recording(), so, (dir / "strobe.png").string());
+  so.view = StrobeView::Front;
+  writeStrobe(r.recorder->recording(), so, (dir / "strobe_front.png").string());
   writeReplayHtml(r.recorder->recording(), (dir / "replay.html").string());
 }
 
 int runTransitionCommand(const TransitionOptions& o) {
   if (!o.record.empty()) core::checkOutputFile(o.record, {o.world}, "--record");
   if (!o.out.empty())
-    core::checkOutputDirectory(o.out, {"report.json", "transition.bin", "strobe.png", "replay.html"},
-                               {o.world, o.record}, "--out");
+    core::checkOutputDirectory(
+        o.out, {"report.json", "transition.bin", "strobe.png", "strobe_front.png", "replay.html"},
+        {o.world, o.record}, "--out");
   const tr::TransitionSetup setup = makeSetup(o);
   Progress progress("simulated s", static_cast<long>(std::ceil(setup.duration)));
   const tr::TransitionResult r =
@@ -233,7 +236,8 @@ void addTransitionCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--then-walk", o->then_walk, "after the transition, walk this far in the new mode [m]")
       ->check(CLI::Range(0.0, 20.0));
   sub->add_option("--record", o->record, "write a recording of the episode");
-  sub->add_option("--out", o->out, "write the recording, a strobe and a replay page into this directory");
+  sub->add_option("--out", o->out,
+                  "write the recording, side and front strobes and a replay page into this directory");
   sub->add_flag("--json", o->json, "print the report as JSON");
   commands.push_back({sub, [o] { return runTransitionCommand(*o); }});
 }

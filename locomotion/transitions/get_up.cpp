@@ -18,10 +18,27 @@ Precondition GetUp::onCanActivate(const RobotState& state) const {
 }
 
 Keyframe GetUp::roll(const Eigen::VectorXd& q0) const {
+  // Onto the right side and over: the left arm presses down beside the body (shoulder pitch back
+  // to near its stop) and lifts the left side, the right arm goes overhead out of the way, the
+  // left leg flexes and crosses.
+  const GetUpParams& p = params().get_up;
+  const auto& kin = kinematics();
+  const auto joint = [&](int q) -> const robots::Joint& {
+    return model().joints()[model().movableJoints()[q]];
+  };
   Keyframe k;
   k.name = "roll";
-  k.duration = params().get_up.roll_time;
+  k.duration = p.roll_time;
   k.q = q0;
+  const auto& la = kin.limb(quadruped::LeftFore).q;
+  const auto& ra = kin.limb(quadruped::RightFore).q;
+  const auto& ll = kin.limb(quadruped::LeftHind).q;
+  k.q[la[1]] = joint(la[1]).upper - 0.05;
+  k.q[ra[1]] = -p.overhead;
+  k.q[ll[1]] = -p.roll_hip;
+  k.q[ll[0]] = joint(ll[0]).lower + 0.05;
+  k.q[ll[2]] = p.roll_hip;
+  k.gain_scale = p.gain_scale;
   return k;
 }
 
@@ -82,7 +99,8 @@ std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd
   const bool on_back = state.X_WBase.linear()(2, 0) > 0.0;
   std::vector<Keyframe> frames;
   if (on_back) frames.push_back(roll(q0));
-  const auto front = fromFront(on_back ? frames.back().q : q0);
+  auto front = fromFront(on_back ? frames.back().q : q0);
+  if (on_back) front.front().start_when = [](const RobotState& s) { return s.X_WBase.linear()(2, 0) < -0.7; };
   frames.insert(frames.end(), front.begin(), front.end());
   return frames;
 }

@@ -55,6 +55,8 @@ Eigen::Vector3d QuadrupedToBiped::crouchBase(const Contacts& contacts, double pi
 }
 
 std::vector<Keyframe> QuadrupedToBiped::plan(const RobotState&, const Eigen::VectorXd& q0) {
+  ankle_ = 0.0;
+  last_t_ = -1.0;
   const QuadrupedToBipedParams& p = params().quadruped_to_biped;
   const double pitch = stance().pitch;
   const auto& kin = kinematics();
@@ -98,8 +100,16 @@ void QuadrupedToBiped::balance(const RobotState& state, ControlOutput& out) {
   const Eigen::Vector2d middle = 0.5 * (l->X_WE.translation() + r->X_WE.translation()).head<2>();
   const double error = (state.com.head<2>() - middle).dot(forward);
   const double rate = state.com_velocity.head<2>().dot(forward);
-  const double d = std::clamp(p.balance_gain * error + p.balance_damping * rate, -0.15, 0.15);
-  for (int limb : {quadruped::LeftHind, quadruped::RightHind}) out.q_des[kinematics().limb(limb).q[3]] += d;
+  const double target = std::clamp(p.balance_gain * error + p.balance_damping * rate, -0.15, 0.15);
+  const int ankle = kinematics().limb(quadruped::LeftHind).q[3];
+  const double max_rate = 0.5 * model().joints()[model().movableJoints()[ankle]].velocity;
+  const double dt = last_t_ >= 0.0 ? state.t - last_t_ : 0.0;
+  last_t_ = state.t;
+  ankle_ += std::clamp(target - ankle_, -max_rate * dt, max_rate * dt);
+  for (int limb : {quadruped::LeftHind, quadruped::RightHind}) {
+    const int q = kinematics().limb(limb).q[3];
+    out.q_des[q] += ankle_;
+  }
 }
 
 EndCondition QuadrupedToBiped::endCondition() const {

@@ -8,7 +8,9 @@
 //   crouch     the hips go back and down (legs at `crouch_extension`) until the COM is over the
 //              soles, found by bisection on the model's COM; the knuckles lift off;
 //   rise       the legs extend and the trunk comes upright into `stand`; then it settles, the
-//              ankles balancing the COM over the middle of the soles.
+//              ankles balancing the COM over the middle of the soles (an offset on the ankle
+//              pitch, rate-limited to half the ankles' velocity limit so the desired trajectory
+//              stays smooth).
 #include "locomotion/transitions/transition_controller.hpp"
 
 namespace mloco::locomotion::transitions {
@@ -29,6 +31,9 @@ class QuadrupedToBiped : public TransitionController {
  private:
   /// The crouch: root position [m] in the stance frame with the COM over the soles.
   Eigen::Vector3d crouchBase(const Contacts& contacts, double pitch, Eigen::VectorXd& q) const;
+
+  double ankle_ = 0.0;  ///< [rad] the balance's ankle pitch offset in force
+  double last_t_ = -1;  ///< [s] of its last update
 };
 
 }  // namespace mloco::locomotion::transitions

@@ -260,8 +260,11 @@ ModeResult TransitionController::onUpdate(const ControlInput& in, ControlOutput&
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= ankle_gain_;
   balance(state, out);
   if (std::getenv("MLOCO_TDEBUG") && std::fmod(in.t, 0.1) < in.dt) {
-    std::fprintf(stderr, "t %.2f com %.3f %.3f %.3f v %.3f |", in.t, state.com.x(), state.com.y(),
-                 state.com.z(), state.com_velocity.norm());
+    const Eigen::Matrix3d& Rb = state.X_WBase.linear();
+    std::fprintf(stderr, "t %.2f pitch %.2f base %.2f %.2f com %.3f %.3f %.3f v %.3f |", in.t,
+                 std::atan2(-Rb(2, 0), Rb(2, 2)), state.X_WBase.translation().x(),
+                 state.X_WBase.translation().z(), state.com.x(), state.com.y(), state.com.z(),
+                 state.com_velocity.norm());
     for (const auto& e : state.end_effectors)
       if (e.contact.in_contact)
         std::fprintf(stderr, " %s(%.3f %.3f %.0fN)", e.effector->name.c_str(), e.contact.cop.x(),

@@ -59,7 +59,11 @@ QuadrupedToBipedParams readQ2B(const core::YamlNode& n, QuadrupedToBipedParams p
 
 GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
   n.allowKeys({"push_time", "push_pitch", "hip_height", "hand_ahead", "reach_below", "tuck_time",
-               "stance_time", "roll_time", "gain_scale"});
+               "stance_time", "roll_time", "overhead", "roll_hip", "gain_scale"});
+  p.overhead = n.positive("overhead", p.overhead);
+  requireIn(n, "overhead", p.overhead, 0.5, 3.3);
+  p.roll_hip = n.nonNegative("roll_hip", p.roll_hip);
+  requireIn(n, "roll_hip", p.roll_hip, 0.0, 1.9);
   p.push_time = n.positive("push_time", p.push_time);
   p.push_pitch = n.positive("push_pitch", p.push_pitch);
   requireIn(n, "push_pitch", p.push_pitch, 0.2, 1.5);

@@ -50,6 +50,8 @@ struct GetUpParams {
   double tuck_time = 1.5;
   double stance_time = 1.2;
   double roll_time = 1.2;
+  double overhead = 2.9;  ///< [rad] shoulder pitch of the arm that goes overhead while rolling
+  double roll_hip = 0.8;  ///< [rad] hip flexion (and knee) of the leg that crosses
   double gain_scale = 1.0;
 };
 

@@ -37,5 +37,7 @@ transitions:
     reach_below: 0.03       # and aimed this far under the ground
     tuck_time: 1.5          # the legs fold under the body
     stance_time: 1.2        # into the knuckle stance
-    roll_time: 1.2          # supine: roll onto the front
+    roll_time: 1.2          # supine: roll onto the front (the push waits until the face is down)
+    overhead: 2.9           # the right arm's shoulder pitch overhead while rolling
+    roll_hip: 0.8           # the left leg's hip flexion (and knee) while it crosses
     gain_scale: 1.0         # on the PD gains while getting up

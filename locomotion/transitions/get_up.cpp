@@ -73,15 +73,23 @@ std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
     if (isFore(l)) kin.solve(l, R_T * (c[l] - base), pitch, push.q);
   push.gain_scale = p.gain_scale;
   frames.push_back(push);
-  // tuck: the soles under the hips, the trunk at the stance's pitch, knuckles where they are.
+  // tuck: the soles flat under the hips (legs at tuck_extension), the trunk at tuck_pitch, the
+  // knuckles ahead of the shoulders; in the ground frame.
   Keyframe tuck;
   tuck.name = "tuck";
   tuck.duration = p.tuck_time;
-  Contacts t = st.contact;
-  for (int l = 0; l < kLimbs; ++l)
-    if (isFore(l)) t[l] = c[l];
-  const Eigen::Vector3d tuck_base(0.0, 0.0, 0.0);
-  tuck.q = solvePosture(kin, push.q, st.pitch, tuck_base, t);
+  const double tp = p.tuck_pitch;
+  const Eigen::Matrix3d Rt = Eigen::AngleAxisd(tp, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const quadruped::LimbGeometry& leg = kin.limb(quadruped::LeftHind);
+  const double drop = p.tuck_extension * (leg.upper + leg.lower) - leg.foot_offset.z();
+  const Eigen::Vector3d tuck_base(0.0, 0.0, drop - (Rt * leg.root).z());
+  Contacts t;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector3d root = tuck_base + Rt * kin.limb(l).root;
+    t[l] = isFore(l) ? Eigen::Vector3d(root.x() + p.hand_ahead, st.contact[l].y(), -p.reach_below)
+                     : Eigen::Vector3d(root.x(), st.contact[l].y(), 0.0);
+  }
+  tuck.q = solvePosture(kin, push.q, tp, tuck_base, t);
   tuck.gain_scale = p.gain_scale;
   for (int l = 0; l < kLimbs; ++l)
     if (isFore(l)) tuck.window[l] = {0.5, 1.0};

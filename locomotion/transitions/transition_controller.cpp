@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
@@ -259,18 +257,6 @@ ModeResult TransitionController::onUpdate(const ControlInput& in, ControlOutput&
   for (int l = quadruped::LeftHind; l <= quadruped::RightHind; ++l)
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= ankle_gain_;
   balance(state, out);
-  if (std::getenv("MLOCO_TDEBUG") && std::fmod(in.t, 0.1) < in.dt) {
-    const Eigen::Matrix3d& Rb = state.X_WBase.linear();
-    std::fprintf(stderr, "t %.2f pitch %.2f base %.2f %.2f com %.3f %.3f %.3f v %.3f |", in.t,
-                 std::atan2(-Rb(2, 0), Rb(2, 2)), state.X_WBase.translation().x(),
-                 state.X_WBase.translation().z(), state.com.x(), state.com.y(), state.com.z(),
-                 state.com_velocity.norm());
-    for (const auto& e : state.end_effectors)
-      if (e.contact.in_contact)
-        std::fprintf(stderr, " %s(%.3f %.3f %.0fN)", e.effector->name.c_str(), e.contact.cop.x(),
-                     e.contact.cop.y(), e.contact.normal_force);
-    std::fprintf(stderr, " qd %.2f %s\n", state.qd.cwiseAbs().maxCoeff(), phaseName().c_str());
-  }
   const double waiting = sequence_end_ < 0.0 ? in.t - phase_end_ : 0.0;
   if (waiting > params_.settle.timeout)
     return ModeResult::failed(FailureReason::Timeout, "phase '" + frames_[next_].name + "' waited " +

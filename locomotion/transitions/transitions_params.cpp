@@ -59,7 +59,8 @@ QuadrupedToBipedParams readQ2B(const core::YamlNode& n, QuadrupedToBipedParams p
 
 GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
   n.allowKeys({"push_time", "push_pitch", "hip_height", "hand_ahead", "reach_below", "tuck_time",
-               "stance_time", "roll_time", "overhead", "roll_hip", "gain_scale"});
+               "tuck_pitch", "tuck_extension", "stance_time", "roll_time", "overhead", "roll_hip",
+               "gain_scale"});
   p.overhead = n.positive("overhead", p.overhead);
   requireIn(n, "overhead", p.overhead, 0.5, 3.3);
   p.roll_hip = n.nonNegative("roll_hip", p.roll_hip);
@@ -71,6 +72,10 @@ GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
   p.hand_ahead = n.number("hand_ahead", p.hand_ahead);
   p.reach_below = n.nonNegative("reach_below", p.reach_below);
   p.tuck_time = n.positive("tuck_time", p.tuck_time);
+  p.tuck_pitch = n.positive("tuck_pitch", p.tuck_pitch);
+  requireIn(n, "tuck_pitch", p.tuck_pitch, 0.3, 2.5);
+  p.tuck_extension = n.positive("tuck_extension", p.tuck_extension);
+  requireIn(n, "tuck_extension", p.tuck_extension, 0.3, 0.99);
   p.stance_time = n.positive("stance_time", p.stance_time);
   p.roll_time = n.positive("roll_time", p.roll_time);
   p.gain_scale = n.positive("gain_scale", p.gain_scale);

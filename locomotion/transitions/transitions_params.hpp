@@ -48,6 +48,8 @@ struct GetUpParams {
   double hand_ahead = 0.1;    ///< [m] knuckles ahead of the shoulders
   double reach_below = 0.03;  ///< [m]
   double tuck_time = 1.5;
+  double tuck_pitch = 1.6;      ///< [rad] trunk from vertical with the legs folded under
+  double tuck_extension = 0.7;  ///< hip-to-ankle distance / leg length, folded
   double stance_time = 1.2;
   double roll_time = 1.2;
   double overhead = 2.9;  ///< [rad] shoulder pitch of the arm that goes overhead while rolling

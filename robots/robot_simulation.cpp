@@ -104,7 +104,8 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const
       // the front, up on the back.
       Eigen::Matrix3d R = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()) *
                           Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
-      if (start.lying == world::StartSpec::Lying::Back) R = R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+      if (start.lying == world::StartSpec::Lying::Back)
+        R = R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
       pose.X_WRoot.linear() = R;
     }
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);

@@ -38,7 +38,7 @@ transitions:
     tuck_time: 1.5          # the legs fold under the body
     tuck_pitch: 2.2         # with the trunk this far from vertical (the hips up on the folded legs)
     tuck_extension: 0.8     # legs folded to this hip-to-ankle distance / leg length
-    stance_time: 1.2        # into the knuckle stance
+    stance_time: 2.0        # into the knuckle stance
     roll_time: 1.2          # supine: roll onto the front (the push waits until the face is down)
     overhead: 2.9           # the right arm's shoulder pitch overhead while rolling
     roll_hip: 0.8           # the left leg's hip flexion (and knee) while it crosses

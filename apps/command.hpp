@@ -24,5 +24,6 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands);
 void addWalkCommand(CLI::App& app, CommandList& commands);
 void addCalibrateCommand(CLI::App& app, CommandList& commands);
 void addTraverseCommand(CLI::App& app, CommandList& commands);
+void addTransitionCommand(CLI::App& app, CommandList& commands);
 
 }  // namespace mloco::apps

@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   mloco::apps::addWalkCommand(app, commands);
   mloco::apps::addCalibrateCommand(app, commands);
   mloco::apps::addTraverseCommand(app, commands);
+  mloco::apps::addTransitionCommand(app, commands);
   addLimitOptions(app);
   // The limits may also follow the subcommand: `mloco sim --limit-steps N ...`.
   for (CLI::App* sub : app.get_subcommands({})) sub->fallthrough();

@@ -1,0 +1,124 @@
+#include "locomotion/transitions/get_up.hpp"
+
+#include <cmath>
+
+#include "locomotion/walking/fall_detector.hpp"
+
+namespace mloco::locomotion::transitions {
+
+using quadruped::isFore;
+
+GetUp::GetUp(TransitionsParams params) : TransitionController("get_up", params) {}
+
+Precondition GetUp::onCanActivate(const RobotState& state) const {
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    if (state.hook(side).holding())
+      return Precondition::no(std::string("the ") + robots::sideName(side) + " hook holds a branch");
+  return Precondition::yes();
+}
+
+Keyframe GetUp::roll(const Eigen::VectorXd& q0) const {
+  // Onto the right side and over: the left arm presses down beside the body (shoulder pitch back
+  // to near its stop) and lifts the left side, the right arm goes overhead out of the way, the
+  // left leg flexes and crosses.
+  const GetUpParams& p = params().get_up;
+  const auto& kin = kinematics();
+  const auto joint = [&](int q) -> const robots::Joint& {
+    return model().joints()[model().movableJoints()[q]];
+  };
+  Keyframe k;
+  k.name = "roll";
+  k.duration = p.roll_time;
+  k.q = q0;
+  const auto& la = kin.limb(quadruped::LeftFore).q;
+  const auto& ra = kin.limb(quadruped::RightFore).q;
+  const auto& ll = kin.limb(quadruped::LeftHind).q;
+  k.q[la[1]] = joint(la[1]).upper - 0.05;
+  k.q[ra[1]] = -p.overhead;
+  k.q[ll[1]] = -p.roll_hip;
+  k.q[ll[0]] = joint(ll[0]).lower + 0.05;
+  k.q[ll[2]] = p.roll_hip;
+  k.gain_scale = p.gain_scale;
+  return k;
+}
+
+std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
+  const GetUpParams& p = params().get_up;
+  const auto& kin = kinematics();
+  const quadruped::Stance& st = stance();
+  std::vector<Keyframe> frames;
+  // push: the trunk up to push_pitch, the legs lying straight behind, the knuckles ahead.
+  const double pitch = p.push_pitch;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d base(0.0, 0.0, p.hip_height);
+  Contacts c = st.contact;
+  Eigen::VectorXd q = q0;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector3d root = base + R * kin.limb(l).root;
+    if (isFore(l)) {
+      c[l] = Eigen::Vector3d(root.x() + p.hand_ahead, st.contact[l].y(), -p.reach_below);
+      continue;
+    }
+    const auto& g = kin.limb(l).q;
+    q[g[0]] = 0.0;
+    q[g[1]] = 0.5 * M_PI - pitch;  // the legs lie along the ground
+    q[g[2]] = q[g[3]] = q[g[4]] = 0.0;
+  }
+  Keyframe push;
+  push.name = "push";
+  push.duration = p.push_time;
+  push.q = q;
+  const Eigen::Matrix3d R_T = R.transpose();
+  for (int l = 0; l < kLimbs; ++l)
+    if (isFore(l)) kin.solve(l, R_T * (c[l] - base), pitch, push.q);
+  push.gain_scale = p.gain_scale;
+  frames.push_back(push);
+  // tuck: the soles flat under the hips (legs at tuck_extension), the trunk at tuck_pitch, the
+  // knuckles ahead of the shoulders; in the ground frame.
+  Keyframe tuck;
+  tuck.name = "tuck";
+  tuck.duration = p.tuck_time;
+  const double tp = p.tuck_pitch;
+  const Eigen::Matrix3d Rt = Eigen::AngleAxisd(tp, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const quadruped::LimbGeometry& leg = kin.limb(quadruped::LeftHind);
+  const double drop = p.tuck_extension * (leg.upper + leg.lower) - leg.foot_offset.z();
+  const Eigen::Vector3d tuck_base(0.0, 0.0, drop - (Rt * leg.root).z());
+  Contacts t;
+  for (int l = 0; l < kLimbs; ++l) {
+    const Eigen::Vector3d root = tuck_base + Rt * kin.limb(l).root;
+    t[l] = isFore(l) ? Eigen::Vector3d(root.x() + p.hand_ahead, st.contact[l].y(), -p.reach_below)
+                     : Eigen::Vector3d(root.x(), st.contact[l].y(), 0.0);
+  }
+  tuck.q = solvePosture(kin, push.q, tp, tuck_base, t);
+  tuck.gain_scale = p.gain_scale;
+  for (int l = 0; l < kLimbs; ++l)
+    if (isFore(l)) tuck.window[l] = {0.5, 1.0};
+  frames.push_back(tuck);
+  Keyframe end;
+  end.name = "stance";
+  end.duration = p.stance_time;
+  end.q = st.q;
+  frames.push_back(end);
+  return frames;
+}
+
+std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd& q0) {
+  // The trunk's front (x axis) points down on the front, up on the back.
+  const bool on_back = state.X_WBase.linear()(2, 0) > 0.0;
+  std::vector<Keyframe> frames;
+  if (on_back) frames.push_back(roll(q0));
+  auto front = fromFront(on_back ? frames.back().q : q0);
+  if (on_back) front.front().start_when = [](const RobotState& s) { return s.X_WBase.linear()(2, 0) < -0.7; };
+  frames.insert(frames.end(), front.begin(), front.end());
+  return frames;
+}
+
+EndCondition GetUp::endCondition() const {
+  return {{robots::EndEffectorKind::Knuckle, robots::EndEffectorKind::Sole}, {}};
+}
+
+std::optional<std::string> GetUp::fallen(const RobotState&) const {
+  return std::nullopt;
+}
+
+}  // namespace mloco::locomotion::transitions

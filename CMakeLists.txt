@@ -83,6 +83,7 @@ mloco_embed(mloco_locomotion brachiation_params ${CMAKE_CURRENT_SOURCE_DIR}/loco
 mloco_embed(mloco_locomotion quadruped_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/quadruped/quadruped_params.yaml)
 mloco_embed(mloco_locomotion walking_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/walking/walking_params.yaml)
 mloco_embed(mloco_locomotion biped_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/biped/biped_params.yaml)
+mloco_embed(mloco_locomotion hang_transitions_params ${CMAKE_CURRENT_SOURCE_DIR}/locomotion/transitions/hang_transitions_params.yaml)
 
 file(GLOB_RECURSE app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 list(FILTER app_sources EXCLUDE REGEX "/apps/main\\.cpp$")

@@ -6,6 +6,8 @@
 #include "locomotion/brachiation/brachiation_controller.hpp"
 #include "locomotion/hold/hold_posture.hpp"
 #include "locomotion/quadruped/quadruped_controller.hpp"
+#include "locomotion/transitions/ground_to_hang.hpp"
+#include "locomotion/transitions/hang_to_ground.hpp"
 
 namespace mloco::locomotion {
 
@@ -89,6 +91,17 @@ std::unique_ptr<ModeController> makeBiped(const ModeGoal& goal) {
   return std::make_unique<biped::BipedController>(walk);
 }
 
+std::unique_ptr<ModeController> makeGroundToHang(const ModeGoal& goal) {
+  if (goal.branches.size() != 1)
+    throw core::InputError("", "branches", "ground_to_hang needs exactly one branch: the one to hook");
+  std::string posture = goal.posture;
+  if (posture == "biped") posture = "stand";
+  if (posture == "quadruped") posture = "knuckle_stance";
+  if (posture != "stand" && posture != "knuckle_stance")
+    throw core::InputError("", "posture", "expected biped or quadruped (the start stance), got '" + goal.posture + "'");
+  return std::make_unique<transitions::GroundToHang>(goal.branches[0], posture);
+}
+
 }  // namespace
 
 ModeRegistry ModeRegistry::builtIn() {
@@ -98,6 +111,9 @@ ModeRegistry ModeRegistry::builtIn() {
   r.add("quadruped", true,
         [](const ModeGoal& g) { return std::make_unique<quadruped::QuadrupedController>(g); });
   r.add("biped", true, makeBiped);
+  r.add("ground_to_hang", false, makeGroundToHang);
+  r.add("hang_to_biped", false, [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(false); });
+  r.add("hang_to_quadruped", false, [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(true); });
   return r;
 }
 

@@ -1,0 +1,53 @@
+#pragma once
+// The motion layer the hang transitions share: a core::HierarchicalController whose coordinators
+// are the transition's phases, started one after the other when the controller's events say so
+// (a phase's end, a grasp, a touchdown). Each phase drives one behaviour per limb group (left arm,
+// right arm, left leg, right leg, the grippers) with one clamped cubic primitive per joint, from
+// the desired posture in force when the phase starts to the phase's target, with zero rate at both
+// ends: desired trajectories never step, whatever the posture the phase is handed.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/hierarchical_controller.hpp"
+#include "robots/robot_model.hpp"
+
+namespace mloco::locomotion::transitions {
+
+/// A set of joints one behaviour drives (q indices).
+struct LimbGroup {
+  std::string name;
+  std::vector<int> joints;
+};
+
+/// The limb groups of a robot from its semantics: left_arm, right_arm (without the grippers),
+/// left_leg, right_leg, grippers; InputError naming the role when a joint is missing.
+std::vector<LimbGroup> limbGroups(const robots::RobotModel& model, const std::string& who);
+
+class PhaseSequence {
+ public:
+  /// Desired posture `q0` [rad] in force at the start.
+  PhaseSequence(std::vector<LimbGroup> groups, const Eigen::VectorXd& q0);
+
+  /// Starts phase `name` at time `t` [s]: every group's joints move over `duration` [s] from the
+  /// desired posture now in force to `target` (size dof). Returns the coordinator's name.
+  std::string start(const std::string& name, double t, double duration, const Eigen::VectorXd& target);
+  /// The current phase's name ("" before the first), when it started, and whether it has ended.
+  const std::string& phase() const { return phase_; }
+  double phaseStart() const { return phase_start_; }
+  bool phaseFinished() const;
+  double elapsed(double t) const { return t - phase_start_; }
+
+  /// Evaluates at `t` [s] into `q_des`, `qd_des`.
+  void update(double t, Eigen::VectorXd& q_des, Eigen::VectorXd& qd_des);
+  const Eigen::VectorXd& desired() const { return controller_.desiredPositions(); }
+
+ private:
+  std::vector<LimbGroup> groups_;
+  core::HierarchicalController controller_;
+  std::string phase_, coordinator_;
+  double phase_start_ = 0.0;
+  int count_ = 0;
+};
+
+}  // namespace mloco::locomotion::transitions

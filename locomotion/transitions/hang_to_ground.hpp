@@ -1,0 +1,61 @@
+#pragma once
+// Modes "hang_to_biped" and "hang_to_quadruped": from hanging on one or both hooks, onto the feet
+// in the biped stance (the semantics' `stand`) or the knuckle stance. Phases (coordinators of a
+// hierarchical behaviour controller, one behaviour per limb group):
+//
+//   reach   still holding: the legs unfold into the landing posture (slightly flexed, soles level)
+//   release the hooks open (as soon as the soles touch the ground when the branch is low enough,
+//           else at the end of the reach); the robot drops onto its feet
+//   absorb  touchdown: the legs give into a crouch
+//   recover arms down and legs up into the end posture (stand, or the knuckle stance: the trunk
+//           tips forward onto the knuckles)
+//
+// It succeeds when the end posture is statically stable for `still_time`: both soles (and, for the
+// quadruped, both knuckles) on the ground, the COM over the support polygon of their centres of
+// pressure, COM and trunk at rest. Fell when the trunk tips over, Timeout after `timeout`.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "locomotion/mode_controller.hpp"
+#include "locomotion/transitions/hang_phases.hpp"
+#include "locomotion/transitions/hang_transitions_params.hpp"
+
+namespace mloco::locomotion::transitions {
+
+/// Whether the robot stands still on its support: the given end effector kinds in contact on both
+/// sides, the COM's ground projection within `margin` [m] of the convex hull of their centres of
+/// pressure, the COM slower than `speed` [m/s], the trunk slower than `rate` [rad/s].
+bool staticallyStable(const RobotState& s, bool knuckles, double margin, double speed, double rate);
+
+class HangToGround : public ModeController {
+ public:
+  /// `quadruped`: end in the knuckle stance ("hang_to_quadruped"), else in the stand.
+  explicit HangToGround(bool quadruped,
+                        HangToGroundParams params = HangTransitionsParams::defaults().hang_to_ground);
+  /// The phase running ("" before the start).
+  std::string phase() const { return phases_ ? phases_->phase() : std::string(); }
+
+ protected:
+  void onConfigure(const ModeContext& context) override;
+  Precondition onCanActivate(const RobotState& state) const override;
+  void onActivate(const RobotState& state, const Handover& handover) override;
+  ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
+
+ private:
+  void startPhase(const std::string& name, double t);
+  Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
+  bool touchdown(const RobotState& s) const;
+
+  bool quadruped_;
+  HangToGroundParams params_;
+  const robots::RobotModel* model_ = nullptr;
+  std::vector<LimbGroup> groups_;
+  std::unique_ptr<PhaseSequence> phases_;
+  Eigen::VectorXd target_, end_posture_;
+  double t0_ = 0.0;
+  double still_since_ = -1.0;
+  bool released_ = false;
+};
+
+}  // namespace mloco::locomotion::transitions

@@ -1,0 +1,86 @@
+#include "locomotion/transitions/hang_transitions_params.hpp"
+
+#include <string>
+
+#include "core/errors.hpp"
+#include "core/yaml_node.hpp"
+#include "embedded_hang_transitions_params.hpp"
+
+namespace mloco::locomotion::transitions {
+namespace {
+
+void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
+  n.allowKeys({"rise_time",     "forward_time",     "raise_time",  "hook_time",   "servo_gain",
+               "servo_rate",    "lower_time",       "tuck_time",   "settle_time", "entry_ahead",
+               "entry_above",   "hook_ahead",       "sink_extra",  "tuck_hip",    "tuck_knee",
+               "shoulder_gain", "shoulder_damping", "gimbal_zone", "gimbal_gain", "ankle_feedforward",
+               "still_rate",    "still_time",       "timeout"});
+  p.rise_time = n.positive("rise_time", p.rise_time);
+  p.forward_time = n.positive("forward_time", p.forward_time);
+  p.raise_time = n.positive("raise_time", p.raise_time);
+  p.hook_time = n.positive("hook_time", p.hook_time);
+  p.servo_gain = n.nonNegative("servo_gain", p.servo_gain);
+  p.servo_rate = n.positive("servo_rate", p.servo_rate);
+  p.lower_time = n.positive("lower_time", p.lower_time);
+  p.tuck_time = n.positive("tuck_time", p.tuck_time);
+  p.settle_time = n.positive("settle_time", p.settle_time);
+  p.entry_ahead = n.positive("entry_ahead", p.entry_ahead);
+  p.entry_above = n.positive("entry_above", p.entry_above);
+  p.hook_ahead = n.number("hook_ahead", p.hook_ahead);
+  p.sink_extra = n.nonNegative("sink_extra", p.sink_extra);
+  p.tuck_hip = n.number("tuck_hip", p.tuck_hip);
+  p.tuck_knee = n.positive("tuck_knee", p.tuck_knee);
+  p.shoulder_gain = n.positive("shoulder_gain", p.shoulder_gain);
+  p.shoulder_damping = n.nonNegative("shoulder_damping", p.shoulder_damping);
+  if (p.shoulder_gain > 1.0)
+    throw core::InputError(n.source(), n.path() + ".shoulder_gain", "must be in (0, 1]");
+  p.gimbal_zone = n.nonNegative("gimbal_zone", p.gimbal_zone);
+  p.gimbal_gain = n.positive("gimbal_gain", p.gimbal_gain);
+  p.ankle_feedforward = n.nonNegative("ankle_feedforward", p.ankle_feedforward);
+  if (p.ankle_feedforward > 1.0)
+    throw core::InputError(n.source(), n.path() + ".ankle_feedforward", "must be in [0, 1]");
+  if (p.gimbal_gain > 1.0) throw core::InputError(n.source(), n.path() + ".gimbal_gain", "must be in (0, 1]");
+  p.still_rate = n.positive("still_rate", p.still_rate);
+  p.still_time = n.positive("still_time", p.still_time);
+  p.timeout = n.positive("timeout", p.timeout);
+  const double phases =
+      p.forward_time + p.raise_time + p.hook_time + p.lower_time + p.tuck_time + p.settle_time;
+  if (!(p.timeout > phases))
+    throw core::InputError(n.source(), n.path() + ".timeout", "must exceed the sum of the phase times");
+}
+
+void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
+  n.allowKeys({"reach_time", "land_flex", "absorb_flex", "absorb_time", "arms_time", "rise_time",
+               "still_speed", "still_rate", "still_time", "support_margin", "timeout"});
+  p.reach_time = n.positive("reach_time", p.reach_time);
+  p.land_flex = n.nonNegative("land_flex", p.land_flex);
+  p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
+  p.absorb_time = n.positive("absorb_time", p.absorb_time);
+  p.arms_time = n.positive("arms_time", p.arms_time);
+  p.rise_time = n.positive("rise_time", p.rise_time);
+  p.still_speed = n.positive("still_speed", p.still_speed);
+  p.still_rate = n.positive("still_rate", p.still_rate);
+  p.still_time = n.positive("still_time", p.still_time);
+  p.support_margin = n.nonNegative("support_margin", p.support_margin);
+  p.timeout = n.positive("timeout", p.timeout);
+  if (p.land_flex > 1.0 || p.absorb_flex > 1.0)
+    throw core::InputError(n.source(), n.path() + ".absorb_flex", "leg flexes must be at most 1 rad");
+}
+
+}  // namespace
+
+HangTransitionsParams HangTransitionsParams::defaults() {
+  const auto root = core::YamlNode::parse(
+      std::string(embedded::hang_transitions_params, embedded::hang_transitions_params_size),
+      "<hang_transitions_params.yaml>");
+  return read(root, HangTransitionsParams{});
+}
+
+HangTransitionsParams HangTransitionsParams::read(const core::YamlNode& node, HangTransitionsParams base) {
+  node.allowKeys({"ground_to_hang", "hang_to_ground"});
+  if (auto g = node.find("ground_to_hang")) readGroundToHang(*g, base.ground_to_hang);
+  if (auto h = node.find("hang_to_ground")) readHangToGround(*h, base.hang_to_ground);
+  return base;
+}
+
+}  // namespace mloco::locomotion::transitions

@@ -1,0 +1,41 @@
+#pragma once
+// The tunables of the hang transitions (ground -> hang, hang -> ground): the embedded, strictly
+// validated locomotion/transitions/hang_transitions_params.yaml (unknown keys are refused).
+namespace mloco::core {
+class YamlNode;
+}
+
+namespace mloco::locomotion::transitions {
+
+/// GroundToHang: phase times [s], reach geometry in the branch frame [m], the folded legs [rad],
+/// when the hang counts as still.
+struct GroundToHangParams {
+  double rise_time = 0.0, forward_time = 0.0;
+  double servo_gain = 0.0, servo_rate = 0.0;
+  double raise_time = 0.0, hook_time = 0.0, lower_time = 0.0, tuck_time = 0.0, settle_time = 0.0;
+  double entry_ahead = 0.0, entry_above = 0.0, hook_ahead = 0.0, sink_extra = 0.0;
+  double tuck_hip = 0.0, tuck_knee = 0.0;
+  double shoulder_gain = 0.0, shoulder_damping = 0.0;
+  double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0;
+  double still_rate = 0.0, still_time = 0.0, timeout = 0.0;
+};
+
+/// HangToGround: phase times [s], leg flexes [rad], the static-stability test.
+struct HangToGroundParams {
+  double reach_time = 0.0, land_flex = 0.0, absorb_flex = 0.0, absorb_time = 0.0;
+  double arms_time = 0.0, rise_time = 0.0;
+  double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
+};
+
+struct HangTransitionsParams {
+  GroundToHangParams ground_to_hang;
+  HangToGroundParams hang_to_ground;
+
+  /// The embedded hang_transitions_params.yaml.
+  static HangTransitionsParams defaults();
+  /// `base` with the keys of `node` (the whole file's map) applied; unknown keys are refused,
+  /// every value checked (InputError naming the field).
+  static HangTransitionsParams read(const core::YamlNode& node, HangTransitionsParams base);
+};
+
+}  // namespace mloco::locomotion::transitions

@@ -1,0 +1,44 @@
+# Tunables of the hang transitions (locomotion/transitions/ground_to_hang.hpp, hang_to_ground.hpp;
+# docs/transitions_hanging.md). Times [s], lengths [m], angles [rad], rates [rad/s or m/s].
+# Lengths of the reach are in the branch's frame: "ahead" along the robot's facing direction
+# across the branch, "above" up; the grip point is the hook's (its link in the semantics).
+ground_to_hang:
+  rise_time: 1.5        # knuckle start: up into the stand, arms down
+  forward_time: 1.0     # arms raised forward to horizontal, the robot leaning back over its feet
+  raise_time: 1.0       # arms on up overhead, hands ahead of the branch, upright again
+  hook_time: 0.7        # hands back over the branch until the palms meet it
+  servo_gain: 6.0       # hand servo (hook until held): shoulder pitch rate per error [1/s]
+  servo_rate: 0.6       #   at most this [rad/s]
+  lower_time: 1.0       # knees bend: the body sinks, the branch enters the hooks
+  tuck_time: 1.0        # both hooks hold: legs fold up, the feet leave the ground
+  settle_time: 0.5      # arms to the hanging posture
+  entry_ahead: 0.11     # grip point ahead of the branch axis at the end of the raise (the hooks come
+                        # in from the sides, clear of the branch)
+  entry_above: 0.077    # grip point above the branch axis while it passes under the finger
+  hook_ahead: 0.012     # the grip point ahead of the axis at the end of the hook: the middle of the
+                        # window from which the palm's and the finger's lower corners guide the
+                        # branch into the hook as the body sinks (about -0.02 to +0.045)
+  sink_extra: 0.02      # the body sinks this much below the grasp height (a margin)
+  tuck_hip: -1.6        # hip pitch of the folded legs (negative: thighs forward)
+  tuck_knee: 2.2        # knee of the folded legs
+  shoulder_gain: 0.1    # settle: shoulder pitch PD gains scaled by this (soft shoulders)
+  shoulder_damping: 8.0 # settle: extra shoulder pitch damping [N m s/rad]
+  gimbal_zone: 0.9      # shoulder pitch within this of -90 deg: the shoulder yaw and roll axes
+  gimbal_gain: 0.25     #   nearly line up; their PD gains are scaled by gimbal_gain (no chatter)
+  ankle_feedforward: 1.0 # standing: this share of the weight's moment about the soles fed forward
+                        #   to the ankles (0 = the ankles' PD alone)
+  still_rate: 0.35      # hanging still: trunk rate below this
+  still_time: 0.5       # ... for this long
+  timeout: 6.0          # fail (timeout) when not hanging still by then
+hang_to_ground:
+  reach_time: 0.5       # legs from the hang into the landing posture, still holding
+  land_flex: 0.3        # hip flex of the landing posture (knee twice, ankle keeps the sole level)
+  absorb_flex: 0.6      # ... of the crouch the legs take on touchdown
+  absorb_time: 0.35     # touchdown to crouch
+  arms_time: 1.0        # arms from overhead to the end posture's, after the landing
+  rise_time: 0.6        # crouch to the end posture's legs
+  still_speed: 0.08     # statically stable: COM speed below this
+  still_rate: 0.3       # ... and trunk rate below this
+  still_time: 0.5       # ... for this long, both soles (and knuckles for quadruped) on the ground
+  support_margin: 0.03  # the COM within the support polygon by at least this
+  timeout: 3.5          # fail (timeout) when not stable by then

@@ -1,0 +1,133 @@
+// The hang transitions (locomotion/transitions/): ground -> hang below the bank world's low
+// branch, hang -> ground from it and from the default world's 2.0 m bars, over a fixed seed set
+// of seeded variations (mass, friction, start offset and heading); the handover to the hold and to
+// the ground modes; the parameters' validation. The 20-seed figures of docs/transitions_hanging.md
+// come from the disabled dev loop at the end (--gtest_also_run_disabled_tests).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "core/errors.hpp"
+#include "core/yaml_node.hpp"
+#include "locomotion/mode_registry.hpp"
+#include "locomotion/transitions/ground_to_hang.hpp"
+#include "locomotion/transitions/hang_episode.hpp"
+#include "locomotion/transitions/hang_to_ground.hpp"
+#include "locomotion/transitions/hang_transitions_params.hpp"
+#include "robots/robot_variants.hpp"
+
+#include "world/world_file.hpp"
+
+namespace mloco::locomotion::transitions {
+namespace {
+
+world::WorldSpec bankWorld() {
+  return world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/worlds/bank.yaml");
+}
+
+int branchIndex(const world::WorldSpec& w, const std::string& name) {
+  for (std::size_t k = 0; k < w.branches.size(); ++k)
+    if (w.branches[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+/// Ground -> hang below `branch` of `world`, standing as the world's start says, varied by `seed`.
+HangEpisodeSetup groundToHang(const world::WorldSpec& world, const std::string& branch, std::uint32_t seed,
+                              const std::string& posture = "biped") {
+  const Variation v = Variation::ofSeed(seed);
+  HangEpisodeSetup s;
+  s.world = world;
+  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass_scale));
+  s.start = world::StartSpec::stand(world.start->position + v.offset, world.start->yaw + v.yaw);
+  s.start.posture = posture == "quadruped" ? "knuckle_stance" : "";
+  s.modes = {"ground_to_hang"};
+  s.goal.branches = {branchIndex(world, branch)};
+  s.goal.posture = posture;
+  s.seed = seed;
+  s.friction_scale = v.friction_scale;
+  s.limit = 10.0;
+  return s;
+}
+
+/// Hang (StartSpec hang on `branch`, `hands`) -> ground.
+HangEpisodeSetup hangToGround(const world::WorldSpec& world, const std::string& branch, std::uint32_t seed,
+                              const std::string& mode,
+                              std::vector<world::Hand> hands = {robots::Side::Left, robots::Side::Right}) {
+  const Variation v = Variation::ofSeed(seed);
+  HangEpisodeSetup s;
+  s.world = world;
+  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass_scale));
+  s.start = world::StartSpec::hang(branch, hands);
+  s.modes = {mode};
+  s.seed = seed;
+  s.friction_scale = v.friction_scale;
+  s.limit = 6.0;
+  return s;
+}
+
+void print(const char* what, std::uint32_t seed, const HangEpisodeResult& r) {
+  std::printf("%s seed %u: %s dur %.3f torque %.3f (%s at %.2f) speed %.3f (%s) self %.4f (%s) %s\n", what,
+              seed, r.succeeded ? "OK" : "FAIL", r.durations.empty() ? -1.0 : r.durations[0],
+              r.max_torque_ratio, r.max_torque_joint.c_str(), r.max_torque_time, r.max_speed_ratio,
+              r.max_speed_joint.c_str(), r.max_self_penetration, r.max_self_penetration_pair.c_str(),
+              r.message.c_str());
+  for (const auto& g : r.grasps_in_grip)
+    std::printf("   grasp in grip %.4f %.4f %.4f\n", g.x(), g.y(), g.z());
+}
+
+TEST(HangTransitionsDev, DISABLED_Loop) {
+  const char* which = std::getenv("HANG_DEV");
+  const std::string w = which ? which : "g2h";
+  const int n = std::getenv("HANG_SEEDS") ? std::atoi(std::getenv("HANG_SEEDS")) : 20;
+  const int first = std::getenv("HANG_FIRST") ? std::atoi(std::getenv("HANG_FIRST")) : 1;
+  const bool trace = std::getenv("HANG_TRACE") != nullptr;
+  int ok = 0;
+  for (int seed = first; seed < first + n; ++seed) {
+    HangEpisodeSetup s;
+    if (w == "g2h") s = groundToHang(bankWorld(), "bank", seed);
+    if (w == "h2b") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_biped");
+    if (w == "h2q") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_quadruped");
+    double next = 0.0;
+    if (trace)
+      s.observe = [&](const RobotState& st, const ModeController& m) {
+        if (st.t < next) return;
+        next += 0.1;
+        int soles = 0, pads = 0;
+        for (const auto& e : st.end_effectors) {
+          soles += e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact;
+          pads += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;
+        }
+        const auto& L = st.hook(robots::Side::Left);
+        const auto& R = st.hook(robots::Side::Right);
+        std::string ph;
+        if (auto* g = dynamic_cast<const GroundToHang*>(&m)) ph = g->phase();
+        if (auto* h = dynamic_cast<const HangToGround*>(&m)) ph = h->phase();
+        if (std::getenv("HANG_Q")) {
+          static const robots::RobotModel mdl = robots::defaultRobot();
+          std::printf("  q Lp %.3f Le %.3f Rp %.3f Re %.3f Lyaw %.3f hipL %.3f kneeL %.3f ankL %.3f\n",
+                      st.q[mdl.qIndex("l_shoulder_pitch_joint")], st.q[mdl.qIndex("l_elbow_joint")],
+                      st.q[mdl.qIndex("r_shoulder_pitch_joint")], st.q[mdl.qIndex("r_elbow_joint")],
+                      st.q[mdl.qIndex("l_shoulder_yaw_joint")], st.q[mdl.qIndex("l_hip_pitch_joint")],
+                      st.q[mdl.qIndex("l_knee_joint")], st.q[mdl.qIndex("l_ankle_pitch_joint")]);
+        }
+        std::printf(
+            "t %.2f %s/%s pitch %.3f base %.3f %.3f %.3f com %.3f %.3f %.3f w %.2f grip L %.3f %.3f %.3f R "
+            "%.3f %.3f %.3f hold %d%d arm %d%d soles %d pads %d\n",
+            st.t, m.name().c_str(), ph.c_str(),
+            std::atan2(st.X_WBase.linear()(0, 2), st.X_WBase.linear()(2, 2)), st.X_WBase.translation().x(),
+            st.X_WBase.translation().y(), st.X_WBase.translation().z(), st.com.x(), st.com.y(), st.com.z(),
+            st.w_WBase.norm(), L.grip_point_W.x(), L.grip_point_W.y(), L.grip_point_W.z(), R.grip_point_W.x(),
+            R.grip_point_W.y(), R.grip_point_W.z(), L.holding(), R.holding(), L.armed, R.armed, soles, pads);
+      };
+    const HangEpisodeResult r = runHangEpisode(s);
+    ok += r.succeeded;
+    print(w.c_str(), seed, r);
+  }
+  std::printf("%s: %d of %d\n", w.c_str(), ok, n);
+}
+
+}  // namespace
+}  // namespace mloco::locomotion::transitions

@@ -84,13 +84,7 @@ void GroundToHang::onConfigure(const ModeContext& context) {
     const int shoulder = model_->joints()[model_->movableJoints()[pitch]].child_link;
     reach_length_[s] = (links[grip_link_[s]].translation() - links[shoulder].translation()).norm();
   }
-  weight_ = model_->totalMass() * context.world->gravity;
-  {
-    const int sole = sem.find(robots::EndEffectorKind::Sole, Side::Left)->link;
-    const int pitch = sem.requireQ(Side::Left, JointRole::AnklePitch, "ground_to_hang");
-    const int ankle = model_->joints()[model_->movableJoints()[pitch]].child_link;
-    sole_to_ankle_ = links[sole].inverse() * links[ankle].translation();
-  }
+  body_ = std::make_unique<StandingBody>(*model_, context.world->gravity);
   if (!sem.find(robots::EndEffectorKind::Sole, Side::Left))
     throw core::InputError(sem.source(), "end_effectors", "ground_to_hang needs a left sole");
 }
@@ -107,19 +101,6 @@ Eigen::VectorXd GroundToHang::legsCrouched(Eigen::VectorXd q, double c) const {
   return q;
 }
 
-Eigen::VectorXd GroundToHang::leanedBack(Eigen::VectorXd q) const {
-  // Arms held forward put the COM ahead of the ankles; the ankles tilt the whole robot back
-  // about them until it is over them again (small-angle: the shift over the COM's height).
-  const auto& sem = model_->semantics();
-  const auto links = model_->linkPoses(Eigen::Isometry3d::Identity(), q);
-  const Eigen::Vector3d com = model_->centreOfMass(links);
-  const int ankle =
-      model_->joints()[model_->movableJoints()[sem.q(Side::Left, JointRole::AnklePitch)]].child_link;
-  const Eigen::Vector3d a = links[ankle].translation();
-  const double lean = std::atan2(com.x() - a.x(), com.z() - a.z());
-  for (Side side : kSides) q[sem.q(side, JointRole::AnklePitch)] += lean;
-  return q;
-}
 
 double GroundToHang::crouchDrop(double c) const {
   const int sole = model_->semantics().find(robots::EndEffectorKind::Sole, Side::Left)->link;
@@ -221,7 +202,7 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(side, JointRole::ShoulderRoll)] = 0.0;
       target_[sem.q(side, JointRole::Elbow)] = 0.0;
     }
-    if (name == "forward") target_ = leanedBack(target_);
+    if (name == "forward") target_ = body_->leanedBack(target_);
     duration = name == "forward" ? p.forward_time : p.rise_time;
   } else if (name == "raise") {
     target_ = entry_.q;
@@ -256,11 +237,7 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
     target_ = legsCrouched(target_, crouch_);
     duration = p.lower_time;
   } else if (name == "tuck") {
-    for (Side side : kSides) {
-      target_[sem.q(side, JointRole::HipPitch)] = p.tuck_hip;
-      target_[sem.q(side, JointRole::Knee)] = p.tuck_knee;
-      target_[sem.q(side, JointRole::AnklePitch)] = 0.0;
-    }
+    target_ = legsCrouched(target_, p.tuck_crouch);
     duration = p.tuck_time;
   } else if (name == "settle") {
     for (Side side : kSides) {
@@ -319,35 +296,7 @@ void GroundToHang::servoHands(const ControlInput& in, ControlOutput& out) {
   }
 }
 
-void GroundToHang::holdAnkles(const RobotState& s, ControlOutput& out) const {
-  // The robot's weight about the ankles, fed forward (half per ankle): as the arms move, the
-  // COM shifts, and the ankles' PD alone would give way to it and tilt the whole robot (a few cm
-  // at the hands: more than the hook's window).
-  const auto& sem = model_->semantics();
-  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
-  fwd.z() = 0.0;
-  fwd.normalize();
-  for (Side side : kSides) {
-    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
-    if (!sole || !sole->contact.in_contact) continue;
-    const int k = sem.q(side, JointRole::AnklePitch);
-    const double arm = (s.com - sole->X_WE * sole_to_ankle_).dot(fwd);
-    out.tau_ff[k] = 0.5 * params_.ankle_feedforward * weight_ * arm;
-  }
-}
 
-void GroundToHang::easeGimbal(const RobotState& s, ControlOutput& out) const {
-  // Near shoulder pitch -90 deg the yaw and roll axes line up on the light shoulder link, and
-  // their stiff PD loops drive it into a chatter between them (each motor saturating against the
-  // other at the step rate). The raise needs next to no yaw or roll torque there: soften them.
-  const auto& sem = model_->semantics();
-  for (Side side : kSides) {
-    const double pitch = s.qd.size() ? s.q[sem.q(side, JointRole::ShoulderPitch)] : 0.0;
-    if (std::abs(pitch + M_PI / 2) > params_.gimbal_zone) continue;
-    out.gain_scale[sem.q(side, JointRole::ShoulderYaw)] = params_.gimbal_gain;
-    out.gain_scale[sem.q(side, JointRole::ShoulderRoll)] = params_.gimbal_gain;
-  }
-}
 
 ModeResult GroundToHang::checkFailures(const RobotState& s) const {
   const bool held = s.hook(Side::Left).holding() || s.hook(Side::Right).holding();
@@ -385,10 +334,10 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
   phases_->update(in.t, out.q_des, out.qd_des);
   servoHands(in, out);
   if (phases_->phase() == "settle") soften(s, out);
-  easeGimbal(s, out);
+  body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
   const std::string& now = phases_->phase();
   if (now != "tuck" && now != "settle" && !(s.hook(Side::Left).holding() || s.hook(Side::Right).holding()))
-    holdAnkles(s, out);
+    body_->holdAnkles(s, params_.ankle_feedforward, 0.0, out);
 
   const bool hanging_phase = phases_->phase() == "tuck" || phases_->phase() == "settle";
   if (hanging_phase && !both)

@@ -61,12 +61,9 @@ class GroundToHang : public ModeController {
   void startPhase(const std::string& name, double t, const RobotState& state);
   ModeResult checkFailures(const RobotState& s) const;
   void soften(const RobotState& s, ControlOutput& out) const;
-  void easeGimbal(const RobotState& s, ControlOutput& out) const;
-  void holdAnkles(const RobotState& s, ControlOutput& out) const;
   void servoHands(const ControlInput& in, ControlOutput& out);
   double crouchDrop(double crouch) const;
   Eigen::VectorXd legsCrouched(Eigen::VectorXd q, double crouch) const;
-  Eigen::VectorXd leanedBack(Eigen::VectorXd q) const;
 
   int branch_index_;
   std::string start_posture_;
@@ -82,9 +79,8 @@ class GroundToHang : public ModeController {
   int grip_link_[2] = {-1, -1};
   ReachSolution entry_;                  ///< the posture the raise ends in
   double reach_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]
-  double weight_ = 0.0;                  ///< [N] the model's
   double correction_[2] = {0.0, 0.0};    ///< per side: the hand servo's shoulder pitch offset [rad]
-  Eigen::Vector3d sole_to_ankle_ = Eigen::Vector3d::Zero();  ///< ankle pitch axis in the sole frame [m]
+  std::unique_ptr<StandingBody> body_;
 };
 
 }  // namespace mloco::locomotion::transitions

@@ -1,6 +1,9 @@
 #include "locomotion/transitions/hang_phases.hpp"
 
+#include <cmath>
 #include <memory>
+
+#include "core/errors.hpp"
 
 #include "core/cubic_spline.hpp"
 #include "robots/robot_semantics.hpp"
@@ -27,6 +30,54 @@ std::vector<LimbGroup> limbGroups(const robots::RobotModel& model, const std::st
   }
   groups.push_back(grippers);
   return groups;
+}
+
+StandingBody::StandingBody(const robots::RobotModel& model, double gravity)
+    : model_(model), weight_(model.totalMass() * gravity) {
+  const auto& sem = model.semantics();
+  const robots::EndEffector* sole = sem.find(robots::EndEffectorKind::Sole, robots::Side::Left);
+  if (!sole) throw core::InputError(sem.source(), "end_effectors", "the hang transitions need a left sole");
+  const int pitch = sem.requireQ(robots::Side::Left, robots::JointRole::AnklePitch, "the hang transitions");
+  const int ankle = model.joints()[model.movableJoints()[pitch]].child_link;
+  const auto links = model.linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.dof()));
+  sole_to_ankle_ = links[sole->link].inverse() * links[ankle].translation();
+}
+
+Eigen::VectorXd StandingBody::leanedBack(Eigen::VectorXd q) const {
+  const auto& sem = model_.semantics();
+  const auto links = model_.linkPoses(Eigen::Isometry3d::Identity(), q);
+  const Eigen::Vector3d com = model_.centreOfMass(links);
+  const int k = sem.q(robots::Side::Left, robots::JointRole::AnklePitch);
+  const Eigen::Vector3d a = links[model_.joints()[model_.movableJoints()[k]].child_link].translation();
+  const double lean = std::atan2(com.x() - a.x(), com.z() - a.z());  // small: shift over height
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right})
+    q[sem.q(side, robots::JointRole::AnklePitch)] += lean;
+  return q;
+}
+
+void StandingBody::holdAnkles(const RobotState& s, double share, double damping, ControlOutput& out) const {
+  const auto& sem = model_.semantics();
+  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
+  fwd.z() = 0.0;
+  fwd.normalize();
+  const Eigen::Vector3d side_axis = Eigen::Vector3d::UnitZ().cross(fwd);
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
+    if (!sole || !sole->contact.in_contact) continue;
+    const int k = sem.q(side, robots::JointRole::AnklePitch);
+    const double arm = (s.com - sole->X_WE * sole_to_ankle_).dot(fwd);
+    out.tau_ff[k] += 0.5 * share * weight_ * arm + damping * s.w_WBase.dot(side_axis);
+  }
+}
+
+void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain, ControlOutput& out) const {
+  const auto& sem = model_.semantics();
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const double pitch = s.q[sem.q(side, robots::JointRole::ShoulderPitch)];
+    if (std::abs(pitch + M_PI / 2) > zone) continue;
+    out.gain_scale[sem.q(side, robots::JointRole::ShoulderYaw)] = gain;
+    out.gain_scale[sem.q(side, robots::JointRole::ShoulderRoll)] = gain;
+  }
 }
 
 PhaseSequence::PhaseSequence(std::vector<LimbGroup> groups, const Eigen::VectorXd& q0)

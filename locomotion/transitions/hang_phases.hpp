@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/hierarchical_controller.hpp"
+#include "locomotion/mode_controller.hpp"
 #include "robots/robot_model.hpp"
 
 namespace mloco::locomotion::transitions {
@@ -23,6 +24,30 @@ struct LimbGroup {
 /// The limb groups of a robot from its semantics: left_arm, right_arm (without the grippers),
 /// left_leg, right_leg, grippers; InputError naming the role when a joint is missing.
 std::vector<LimbGroup> limbGroups(const robots::RobotModel& model, const std::string& who);
+
+/// The standing robot's helpers shared by the hang transitions (all from the model).
+class StandingBody {
+ public:
+  explicit StandingBody(const robots::RobotModel& model, double gravity);
+
+  /// `q` with both ankles tilted so that the COM of posture `q` is over them again (arms held
+  /// forward put it ahead of the ankles): the whole robot leans back about them.
+  Eigen::VectorXd leanedBack(Eigen::VectorXd q) const;
+  /// Feeds `share` of the weight's moment about each loaded sole's ankle forward to that ankle
+  /// (half each), plus `damping` [N m s/rad] against the trunk's pitch rate: as the arms move
+  /// the COM shifts, and the ankles' PD alone gives way and tilts (or rocks) the whole robot.
+  void holdAnkles(const RobotState& s, double share, double damping, ControlOutput& out) const;
+  /// Near shoulder pitch -90 deg the shoulder yaw and roll axes line up on the light shoulder
+  /// link and their stiff PD loops drive it into a chatter (each motor saturating against the
+  /// other at the step rate); a sagittal arm swing needs next to no yaw or roll torque there:
+  /// their gains are scaled by `gain` within `zone` [rad] of it.
+  void easeShoulderGimbal(const RobotState& s, double zone, double gain, ControlOutput& out) const;
+
+ private:
+  const robots::RobotModel& model_;
+  double weight_;                  ///< [N]
+  Eigen::Vector3d sole_to_ankle_;  ///< the ankle pitch axis in the sole frame [m]
+};
 
 class PhaseSequence {
  public:

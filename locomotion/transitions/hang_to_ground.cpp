@@ -86,6 +86,7 @@ void HangToGround::onConfigure(const ModeContext& context) {
   if (!sem.posture(posture))
     throw core::InputError(sem.source(), "postures", name() + " needs the posture '" + posture + "'");
   end_posture_ = sem.apply(posture, Eigen::VectorXd::Zero(model_->dof()));
+  body_ = std::make_unique<StandingBody>(*model_, context.world->gravity);
 }
 
 Precondition HangToGround::onCanActivate(const RobotState& state) const {
@@ -131,10 +132,21 @@ void HangToGround::startPhase(const std::string& name, double t) {
   } else if (name == "absorb") {
     target_ = legsFlexed(target_, p.absorb_flex);
     duration = p.absorb_time;
+  } else if (name == "forward") {
+    // Arms down through the front (the only way past the shoulders' limits), in two halves: to
+    // horizontal with the robot leaning back over its feet, then down into the end posture.
+    for (Side side : kSides) {
+      target_[sem.q(side, JointRole::ShoulderYaw)] = 0.0;
+      target_[sem.q(side, JointRole::ShoulderPitch)] = -M_PI / 2;
+      target_[sem.q(side, JointRole::ShoulderRoll)] = 0.0;
+      target_[sem.q(side, JointRole::Elbow)] = 0.0;
+    }
+    target_ = body_->leanedBack(legsFlexed(target_, p.absorb_flex));
+    duration = p.forward_time;
   } else if (name == "recover") {
     for (const auto& g : groups_)
       for (int k : g.joints) target_[k] = end_posture_[k];
-    duration = std::max(p.arms_time, p.rise_time);
+    duration = p.down_time;
   }
   if (name == "release" || name == "absorb")
     for (Side side : kSides) target_[sem.q(side, JointRole::Gripper)] = 0.0;  // fingers open
@@ -153,9 +165,13 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
   } else if (phase == "release" && down) {
     startPhase("absorb", in.t);
   } else if (phase == "absorb" && phases_->phaseFinished()) {
+    startPhase("forward", in.t);
+  } else if (phase == "forward" && phases_->phaseFinished()) {
     startPhase("recover", in.t);
   }
   phases_->update(in.t, out.q_des, out.qd_des);
+  body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
+  if (released_ && !(quadruped_ && phases_->phase() == "recover")) body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&
       staticallyStable(s, quadruped_, params_.support_margin, params_.still_speed, params_.still_rate)) {

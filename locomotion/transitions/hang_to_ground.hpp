@@ -4,11 +4,14 @@
 // hierarchical behaviour controller, one behaviour per limb group):
 //
 //   reach   still holding: the legs unfold into the landing posture (slightly flexed, soles level)
-//   release the hooks open (as soon as the soles touch the ground when the branch is low enough,
-//           else at the end of the reach); the robot drops onto its feet
+//   release the hooks open as soon as the soles touch the ground (a low branch), else at the end
+//           of the reach; the robot drops onto its feet. The legs unfold in the crouch family
+//           (hip -c, knee 2c, ankle -c): the feet stay below the hips, under the COM
 //   absorb  touchdown: the legs give into a crouch
-//   recover arms down and legs up into the end posture (stand, or the knuckle stance: the trunk
-//           tips forward onto the knuckles)
+//   forward arms down to horizontal in front (the only way past the shoulders' limits)
+//   recover arms down and legs up into the end posture (stand; or the knuckle stance: the trunk
+//           tips forward onto the knuckles). Standing on the feet alone, the weight's moment
+//           about the ankles is fed forward and the trunk's pitch rate damped at the ankles.
 //
 // It succeeds when the end posture is statically stable for `still_time`: both soles (and, for the
 // quadruped, both knuckles) on the ground, the COM over the support polygon of their centres of
@@ -52,6 +55,7 @@ class HangToGround : public ModeController {
   const robots::RobotModel* model_ = nullptr;
   std::vector<LimbGroup> groups_;
   std::unique_ptr<PhaseSequence> phases_;
+  std::unique_ptr<StandingBody> body_;
   Eigen::VectorXd target_, end_posture_;
   double t0_ = 0.0;
   double still_since_ = -1.0;

@@ -14,7 +14,7 @@ struct GroundToHangParams {
   double servo_gain = 0.0, servo_rate = 0.0;
   double raise_time = 0.0, hook_time = 0.0, lower_time = 0.0, tuck_time = 0.0, settle_time = 0.0;
   double entry_ahead = 0.0, entry_above = 0.0, hook_ahead = 0.0, sink_extra = 0.0;
-  double tuck_hip = 0.0, tuck_knee = 0.0;
+  double tuck_crouch = 0.0;
   double shoulder_gain = 0.0, shoulder_damping = 0.0;
   double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0;
   double still_rate = 0.0, still_time = 0.0, timeout = 0.0;
@@ -23,7 +23,8 @@ struct GroundToHangParams {
 /// HangToGround: phase times [s], leg flexes [rad], the static-stability test.
 struct HangToGroundParams {
   double reach_time = 0.0, land_flex = 0.0, absorb_flex = 0.0, absorb_time = 0.0;
-  double arms_time = 0.0, rise_time = 0.0;
+  double forward_time = 0.0, down_time = 0.0;
+  double ankle_feedforward = 0.0, ankle_damping = 0.0, gimbal_zone = 0.0, gimbal_gain = 0.0;
   double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
 };
 

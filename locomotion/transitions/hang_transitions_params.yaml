@@ -19,8 +19,7 @@ ground_to_hang:
                         # window from which the palm's and the finger's lower corners guide the
                         # branch into the hook as the body sinks (about -0.02 to +0.045)
   sink_extra: 0.02      # the body sinks this much below the grasp height (a margin)
-  tuck_hip: -1.6        # hip pitch of the folded legs (negative: thighs forward)
-  tuck_knee: 2.2        # knee of the folded legs
+  tuck_crouch: 1.1      # the folded legs: hip -c, knee 2c, ankle -c (the feet below the hips)
   shoulder_gain: 0.1    # settle: shoulder pitch PD gains scaled by this (soft shoulders)
   shoulder_damping: 8.0 # settle: extra shoulder pitch damping [N m s/rad]
   gimbal_zone: 0.9      # shoulder pitch within this of -90 deg: the shoulder yaw and roll axes
@@ -35,8 +34,12 @@ hang_to_ground:
   land_flex: 0.3        # hip flex of the landing posture (knee twice, ankle keeps the sole level)
   absorb_flex: 0.6      # ... of the crouch the legs take on touchdown
   absorb_time: 0.35     # touchdown to crouch
-  arms_time: 1.0        # arms from overhead to the end posture's, after the landing
-  rise_time: 0.6        # crouch to the end posture's legs
+  forward_time: 0.5     # arms from overhead to horizontal in front
+  down_time: 0.7        # arms down, legs up into the stand or the knuckle stance
+  ankle_feedforward: 1.0 # standing: share of the weight's moment about the ankles fed forward
+  ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
+  gimbal_zone: 0.9      # as in ground_to_hang
+  gimbal_gain: 0.25
   still_speed: 0.08     # statically stable: COM speed below this
   still_rate: 0.3       # ... and trunk rate below this
   still_time: 0.5       # ... for this long, both soles (and knuckles for quadruped) on the ground

@@ -69,6 +69,7 @@ HangEpisodeSetup hangToGround(const world::WorldSpec& world, const std::string& 
 }
 
 void print(const char* what, std::uint32_t seed, const HangEpisodeResult& r) {
+  if (r.durations.size() > 1) std::printf("  second mode %.3f s\n", r.durations[1]);
   std::printf("%s seed %u: %s dur %.3f torque %.3f (%s at %.2f) speed %.3f (%s) self %.4f (%s) %s\n", what,
               seed, r.succeeded ? "OK" : "FAIL", r.durations.empty() ? -1.0 : r.durations[0],
               r.max_torque_ratio, r.max_torque_joint.c_str(), r.max_torque_time, r.max_speed_ratio,
@@ -90,6 +91,11 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
     if (w == "g2h") s = groundToHang(bankWorld(), "bank", seed);
     if (w == "h2b") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_biped");
     if (w == "h2q") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_quadruped");
+    if (w == "g2h2b" || w == "g2h2q") {
+      s = groundToHang(bankWorld(), "bank", seed);
+      s.modes.push_back(w == "g2h2b" ? "hang_to_biped" : "hang_to_quadruped");
+      s.limit = 14.0;
+    }
     double next = 0.0;
     if (trace)
       s.observe = [&](const RobotState& st, const ModeController& m) {

@@ -3,18 +3,10 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
 
-#include <sstream>
-inline std::string testing_fmt(const Eigen::VectorXd& v) {
-  std::ostringstream o;
-  o << v.transpose();
-  return o.str();
-}
 namespace mloco::locomotion::transitions {
 namespace {
 
@@ -101,7 +93,6 @@ Eigen::VectorXd GroundToHang::legsCrouched(Eigen::VectorXd q, double c) const {
   return q;
 }
 
-
 double GroundToHang::crouchDrop(double c) const {
   const int sole = model_->semantics().find(robots::EndEffectorKind::Sole, Side::Left)->link;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_->dof());
@@ -160,9 +151,6 @@ ReachSolution GroundToHang::reach(const RobotState& state, double ahead, double 
     x = (x - step).cwiseMax(lo).cwiseMin(hi);
   }
   const Eigen::VectorXd r = residual(x);
-  if (std::getenv("HANG_DEBUG"))
-    std::fprintf(stderr, "reach(%.3f, %.3f): x %s r %s\n", ahead, above, ::testing_fmt(x).c_str(),
-                 ::testing_fmt(r).c_str());
   ReachSolution out;
   out.q = posture(x);
   out.crouch = x[4];
@@ -181,7 +169,7 @@ Precondition GroundToHang::onCanActivate(const RobotState& state) const {
 }
 
 void GroundToHang::onActivate(const RobotState& state, const Handover& handover) {
-  phases_ = std::make_unique<PhaseSequence>(groups_, handover.q_des);
+  phases_ = std::make_unique<PhaseSequence>(*model_, groups_, handover.q_des);
   t0_ = state.t;
   still_since_ = -1.0;
   correction_[0] = correction_[1] = 0.0;
@@ -209,25 +197,6 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
     duration = p.raise_time;
   } else if (name == "hook") {
     const ReachSolution back = reach(state, p.hook_ahead, p.entry_above);
-    if (std::getenv("HANG_DEBUG")) {
-      std::fprintf(stderr, "hook IK err %.4f crouch %.3f pitch %.3f %.3f elbow %.3f %.3f yaw %.3f\n",
-                   back.error, back.crouch, back.q[sem.q(Side::Left, JointRole::ShoulderPitch)],
-                   back.q[sem.q(Side::Right, JointRole::ShoulderPitch)],
-                   back.q[sem.q(Side::Left, JointRole::Elbow)], back.q[sem.q(Side::Right, JointRole::Elbow)],
-                   back.q[sem.q(Side::Left, JointRole::ShoulderYaw)]);
-      std::fprintf(stderr, "entry IK err %.4f crouch %.3f pitch %.3f %.3f elbow %.3f %.3f\n", entry_.error,
-                   entry_.crouch, entry_.q[sem.q(Side::Left, JointRole::ShoulderPitch)],
-                   entry_.q[sem.q(Side::Right, JointRole::ShoulderPitch)],
-                   entry_.q[sem.q(Side::Left, JointRole::Elbow)],
-                   entry_.q[sem.q(Side::Right, JointRole::Elbow)]);
-      std::fprintf(stderr, "q now pitch %.3f %.3f elbow %.3f %.3f\n",
-                   state.q[sem.q(Side::Left, JointRole::ShoulderPitch)],
-                   state.q[sem.q(Side::Right, JointRole::ShoulderPitch)],
-                   state.q[sem.q(Side::Left, JointRole::Elbow)],
-                   state.q[sem.q(Side::Right, JointRole::Elbow)]);
-    }
-    crouch_ = back.crouch;
-    target_ = back.q;
     duration = p.hook_time;
   } else if (name == "sink") {
     const double want = crouchDrop(crouch_) - p.entry_above - p.sink_extra;
@@ -295,8 +264,6 @@ void GroundToHang::servoHands(const ControlInput& in, ControlOutput& out) {
     out.qd_des[q] += rate;
   }
 }
-
-
 
 ModeResult GroundToHang::checkFailures(const RobotState& s) const {
   const bool held = s.hook(Side::Left).holding() || s.hook(Side::Right).holding();

@@ -1,8 +1,6 @@
 #include "locomotion/transitions/hang_episode.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <random>
 
 #include "core/check.hpp"
@@ -106,6 +104,14 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup) {
       loop.switchTo(*modes[active]);
       return TickAction::Continue;
     }
+    if (!follow && setup.follow_factory) {
+      follow = setup.follow_factory(loop.output().q_des);
+      ModeContext context;
+      context.model = setup.model.get();
+      context.world = &world;
+      context.dt = world.timestep;
+      follow->configure(context);
+    }
     if (!follow) return TickAction::Stop;
     loop.switchTo(*follow);
     follow_end = t + setup.follow_time;
@@ -115,14 +121,6 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup) {
   hooks.after_step = [&](const world::StepResult&) {
     rates.update(sim);
     const Eigen::VectorXd& tau = sim.lastTorques();
-    if (std::getenv("HANG_TAU") && sim.time() > std::atof(std::getenv("HANG_TAU")) &&
-        sim.time() < std::atof(std::getenv("HANG_TAU")) + 0.1) {
-      const int k = model.qIndex("l_shoulder_roll_joint");
-      const int y = model.qIndex("l_shoulder_yaw_joint");
-      std::fprintf(stderr, "%.3f roll tau %.1f q %.3f qd %.3f  yaw tau %.1f q %.3f qd %.3f qdes %.3f %.3f\n",
-                   sim.time(), tau[k], loop.state().q[k], loop.state().qd[k], tau[y], loop.state().q[y],
-                   loop.state().qd[y], loop.output().q_des[k], loop.output().q_des[y]);
-    }
     for (int k = 0; k < model.dof(); ++k) {
       const robots::Joint& j = model.joints()[model.movableJoints()[k]];
       if (j.effort > 0.0 && std::abs(tau[k]) / j.effort > peak + 1e-9) {
@@ -159,9 +157,10 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup) {
   ModeController* last = loop.mode();
   const bool follow_failed =
       follow && follow->lifecycle() == ModeLifecycle::Active && follow->result().failed();
+  const bool wants_follow = !setup.follow.empty() || static_cast<bool>(setup.follow_factory);
   r.follow_ok =
       follow && all && !r.fell && !follow_failed && follow_end >= 0.0 && sim.time() >= follow_end - 1e-9;
-  r.succeeded = all && !r.fell && !r.diverged && (!follow || r.follow_ok);
+  r.succeeded = all && !r.fell && !r.diverged && (!wants_follow || r.follow_ok);
   if (r.diverged)
     r.message = "the simulation diverged: " + end.message;
   else if (r.message.empty() && last && last->result().failed())

@@ -27,8 +27,10 @@ struct HangEpisodeSetup {
   ModeGoal goal;                   ///< for every mode (model and world filled in)
   std::string follow;              ///< a mode to run after the last one succeeded ("" = none)
   ModeGoal follow_goal;            ///< its goal
-  double follow_time = 0.0;        ///< [s] how long the follow-up runs
-  double limit = 20.0;             ///< [s] simulated, at most
+  /// Or makes the follow-up from the desired posture in force at the switch (e.g. a hold of it).
+  std::function<std::unique_ptr<ModeController>(const Eigen::VectorXd& q_des)> follow_factory;
+  double follow_time = 0.0;  ///< [s] how long the follow-up runs
+  double limit = 20.0;       ///< [s] simulated, at most
   std::uint32_t seed = 1;
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis

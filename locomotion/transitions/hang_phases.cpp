@@ -70,7 +70,8 @@ void StandingBody::holdAnkles(const RobotState& s, double share, double damping,
   }
 }
 
-void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain, ControlOutput& out) const {
+void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain,
+                                      ControlOutput& out) const {
   const auto& sem = model_.semantics();
   for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
     const double pitch = s.q[sem.q(side, robots::JointRole::ShoulderPitch)];
@@ -80,14 +81,21 @@ void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double g
   }
 }
 
-PhaseSequence::PhaseSequence(std::vector<LimbGroup> groups, const Eigen::VectorXd& q0)
-    : groups_(std::move(groups)), controller_(q0) {
+PhaseSequence::PhaseSequence(const robots::RobotModel& model, std::vector<LimbGroup> groups,
+                             const Eigen::VectorXd& q0)
+    : groups_(std::move(groups)), controller_(q0), lower_(model.dof()), upper_(model.dof()) {
+  for (int k = 0; k < model.dof(); ++k) {
+    const robots::Joint& j = model.joints()[model.movableJoints()[k]];
+    lower_[k] = j.lower < j.upper ? j.lower : -1e9;
+    upper_[k] = j.lower < j.upper ? j.upper : 1e9;
+  }
   controller_.update(0.0);
 }
 
 std::string PhaseSequence::start(const std::string& name, double t, double duration,
-                                 const Eigen::VectorXd& target) {
+                                 const Eigen::VectorXd& wanted) {
   const Eigen::VectorXd from = controller_.desiredPositions();
+  const Eigen::VectorXd target = wanted.cwiseMax(lower_).cwiseMin(upper_);
   coordinator_ = name + "#" + std::to_string(++count_);
   auto& c = controller_.addCoordinator(coordinator_, duration);
   for (const auto& g : groups_) {

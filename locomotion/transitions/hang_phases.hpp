@@ -51,11 +51,12 @@ class StandingBody {
 
 class PhaseSequence {
  public:
-  /// Desired posture `q0` [rad] in force at the start.
-  PhaseSequence(std::vector<LimbGroup> groups, const Eigen::VectorXd& q0);
+  /// Desired posture `q0` [rad] in force at the start; targets are clamped to `model`'s joint limits.
+  PhaseSequence(const robots::RobotModel& model, std::vector<LimbGroup> groups, const Eigen::VectorXd& q0);
 
   /// Starts phase `name` at time `t` [s]: every group's joints move over `duration` [s] from the
-  /// desired posture now in force to `target` (size dof). Returns the coordinator's name.
+  /// desired posture now in force to `target` (size dof; clamped to the joint limits). Returns
+  /// the coordinator's name.
   std::string start(const std::string& name, double t, double duration, const Eigen::VectorXd& target);
   /// The current phase's name ("" before the first), when it started, and whether it has ended.
   const std::string& phase() const { return phase_; }
@@ -73,6 +74,7 @@ class PhaseSequence {
   std::string phase_, coordinator_;
   double phase_start_ = 0.0;
   int count_ = 0;
+  Eigen::VectorXd lower_, upper_;
 };
 
 }  // namespace mloco::locomotion::transitions

@@ -114,7 +114,7 @@ bool HangToGround::touchdown(const RobotState& s) const {
 }
 
 void HangToGround::onActivate(const RobotState& state, const Handover& handover) {
-  phases_ = std::make_unique<PhaseSequence>(groups_, handover.q_des);
+  phases_ = std::make_unique<PhaseSequence>(*model_, groups_, handover.q_des);
   target_ = handover.q_des;
   t0_ = state.t;
   still_since_ = -1.0;
@@ -171,7 +171,8 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
   }
   phases_->update(in.t, out.q_des, out.qd_des);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
-  if (released_ && !(quadruped_ && phases_->phase() == "recover")) body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
+  if (released_ && !(quadruped_ && phases_->phase() == "recover"))
+    body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&
       staticallyStable(s, quadruped_, params_.support_margin, params_.still_speed, params_.still_rate)) {

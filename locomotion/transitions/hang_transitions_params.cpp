@@ -10,11 +10,11 @@ namespace mloco::locomotion::transitions {
 namespace {
 
 void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
-  n.allowKeys({"rise_time",     "forward_time",     "raise_time",  "hook_time",   "servo_gain",
-               "servo_rate",    "lower_time",       "tuck_time",   "settle_time", "entry_ahead",
-               "entry_above",   "hook_ahead",       "sink_extra",  "tuck_crouch",
-               "shoulder_gain", "shoulder_damping", "gimbal_zone", "gimbal_gain", "ankle_feedforward",
-               "still_rate",    "still_time",       "timeout"});
+  n.allowKeys({"rise_time",        "forward_time", "raise_time",  "hook_time",         "servo_gain",
+               "servo_rate",       "lower_time",   "tuck_time",   "settle_time",       "entry_ahead",
+               "entry_above",      "hook_ahead",   "sink_extra",  "tuck_crouch",       "shoulder_gain",
+               "shoulder_damping", "gimbal_zone",  "gimbal_gain", "ankle_feedforward", "still_rate",
+               "still_time",       "timeout"});
   p.rise_time = n.positive("rise_time", p.rise_time);
   p.forward_time = n.positive("forward_time", p.forward_time);
   p.raise_time = n.positive("raise_time", p.raise_time);
@@ -29,7 +29,8 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   p.hook_ahead = n.number("hook_ahead", p.hook_ahead);
   p.sink_extra = n.nonNegative("sink_extra", p.sink_extra);
   p.tuck_crouch = n.positive("tuck_crouch", p.tuck_crouch);
-  if (p.tuck_crouch > 1.2) throw core::InputError(n.source(), n.path() + ".tuck_crouch", "must be at most 1.2 rad");
+  if (p.tuck_crouch > 1.2)
+    throw core::InputError(n.source(), n.path() + ".tuck_crouch", "must be at most 1.2 rad");
   p.shoulder_gain = n.positive("shoulder_gain", p.shoulder_gain);
   p.shoulder_damping = n.nonNegative("shoulder_damping", p.shoulder_damping);
   if (p.shoulder_gain > 1.0)
@@ -51,8 +52,8 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
 
 void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   n.allowKeys({"reach_time", "land_flex", "absorb_flex", "absorb_time", "forward_time", "down_time",
-               "ankle_feedforward", "ankle_damping", "gimbal_zone", "gimbal_gain",
-               "still_speed", "still_rate", "still_time", "support_margin", "timeout"});
+               "ankle_feedforward", "ankle_damping", "gimbal_zone", "gimbal_gain", "still_speed",
+               "still_rate", "still_time", "support_margin", "timeout"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -64,7 +65,8 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.gimbal_zone = n.nonNegative("gimbal_zone", p.gimbal_zone);
   p.gimbal_gain = n.positive("gimbal_gain", p.gimbal_gain);
   if (p.ankle_feedforward > 1.0 || p.gimbal_gain > 1.0)
-    throw core::InputError(n.source(), n.path() + (p.gimbal_gain > 1.0 ? ".gimbal_gain" : ".ankle_feedforward"),
+    throw core::InputError(n.source(),
+                           n.path() + (p.gimbal_gain > 1.0 ? ".gimbal_gain" : ".ankle_feedforward"),
                            "must be at most 1");
   p.still_speed = n.positive("still_speed", p.still_speed);
   p.still_rate = n.positive("still_rate", p.still_rate);

@@ -12,11 +12,13 @@
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
+#include "locomotion/hold/hold_posture.hpp"
 #include "locomotion/mode_registry.hpp"
 #include "locomotion/transitions/ground_to_hang.hpp"
 #include "locomotion/transitions/hang_episode.hpp"
 #include "locomotion/transitions/hang_to_ground.hpp"
 #include "locomotion/transitions/hang_transitions_params.hpp"
+#include "planner/mode_models.hpp"
 #include "robots/robot_variants.hpp"
 
 #include "world/world_file.hpp"
@@ -77,6 +79,115 @@ void print(const char* what, std::uint32_t seed, const HangEpisodeResult& r) {
               r.message.c_str());
   for (const auto& g : r.grasps_in_grip)
     std::printf("   grasp in grip %.4f %.4f %.4f\n", g.x(), g.y(), g.z());
+}
+
+bool insideHook(const Eigen::Vector3d& c) {  // gorilla2's enclosure less the branch radius (0.02)
+  return c.x() >= -0.003 && c.x() <= 0.0105 && c.z() >= -0.013 && c.z() <= 0.025;
+}
+
+/// A hold of the posture in force at the switch, with both hooks holding.
+std::unique_ptr<ModeController> holdHanging(const Eigen::VectorXd& q) {
+  return std::make_unique<hold::HoldPosture>(
+      q, std::vector<robots::Side>{robots::Side::Left, robots::Side::Right});
+}
+
+TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
+  const world::WorldSpec bank = bankWorld();
+  int ok = 0;
+  for (std::uint32_t seed : {1u, 2u, 5u, 6u}) {
+    HangEpisodeSetup s = groundToHang(bank, "bank", seed);
+    s.follow_factory = holdHanging;
+    s.follow_time = 2.0;
+    const HangEpisodeResult r = runHangEpisode(s);
+    if (!r.succeeded) continue;
+    ++ok;
+    ASSERT_EQ(r.durations.size(), 1u);
+    EXPECT_LE(r.durations[0], 6.0) << "seed " << seed;
+    EXPECT_TRUE(r.hooks_holding_at_end) << "seed " << seed;
+    EXPECT_EQ(r.soles_on_ground_at_end, 0) << "seed " << seed;
+    EXPECT_LE(r.max_self_penetration, 0.005) << "seed " << seed << " " << r.max_self_penetration_pair;
+    ASSERT_EQ(r.grasps_in_grip.size(), 2u) << "seed " << seed;
+    for (const auto& g : r.grasps_in_grip)
+      EXPECT_TRUE(insideHook(g)) << "seed " << seed << ": " << g.transpose();
+  }
+  // 16 of 20 over the docs' seed set; at least 3 of these 4.
+  EXPECT_GE(ok, 3);
+}
+
+TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
+  const world::WorldSpec bank = bankWorld();
+  int ok = 0;
+  for (std::uint32_t seed : {1u, 7u, 9u}) {
+    HangEpisodeSetup s = groundToHang(bank, "bank", seed);
+    s.modes.push_back("hang_to_biped");
+    s.follow = "hold";
+    s.follow_goal.posture = "stand";
+    s.follow_time = 1.0;
+    s.limit = 14.0;
+    const HangEpisodeResult r = runHangEpisode(s);
+    if (!r.succeeded) continue;
+    ++ok;
+    ASSERT_EQ(r.durations.size(), 2u);
+    EXPECT_LE(r.durations[1], 3.6) << "seed " << seed;
+    EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+    EXPECT_FALSE(r.hooks_holding_at_end);
+  }
+  EXPECT_GE(ok, 2);
+}
+
+TEST(HangTransitions, DropFromTheTwoMetreBarsLandsOnTheFeet) {
+  // From the default world's 2.0 m bars the feet hang 0.5 m above the ground: the landing (about
+  // 3 m/s) drives the knees far beyond their rate limit, but the robot lands without falling.
+  const world::WorldSpec w = world::defaultWorld();
+  for (std::uint32_t seed : {1u, 2u}) {
+    const HangEpisodeResult r = runHangEpisode(hangToGround(w, "bar1", seed, "hang_to_biped"));
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+  }
+}
+
+TEST(HangTransitions, ParametersAreStrictlyValidated) {
+  const auto params = HangTransitionsParams::defaults();
+  EXPECT_GT(params.ground_to_hang.timeout, params.ground_to_hang.raise_time);
+  EXPECT_GT(params.hang_to_ground.still_time, 0.0);
+  auto parse = [](const std::string& text) {
+    return HangTransitionsParams::read(core::YamlNode::parse(text, "t.yaml"),
+                                       HangTransitionsParams::defaults());
+  };
+  EXPECT_THROW(parse("ground_to_hang: {raise_tim: 1.0}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {absorb_flex: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
+  EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
+  EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
+}
+
+TEST(HangTransitions, TheRegistryMakesTheThreeModesAndRefusesBadGoals) {
+  const ModeRegistry registry = ModeRegistry::builtIn();
+  for (const char* name : {"ground_to_hang", "hang_to_biped", "hang_to_quadruped"})
+    EXPECT_TRUE(registry.has(name));
+  const auto model = robots::defaultRobot();
+  ModeGoal goal;
+  goal.model = &model;
+  goal.posture = "biped";
+  EXPECT_THROW(registry.create("ground_to_hang", goal), core::InputError);  // no branch
+  goal.branches = {0};
+  goal.posture = "sitting";
+  EXPECT_THROW(registry.create("ground_to_hang", goal), core::InputError);
+  goal.posture = "quadruped";
+  EXPECT_EQ(registry.create("ground_to_hang", goal)->name(), "ground_to_hang");
+  EXPECT_EQ(registry.create("hang_to_quadruped", goal)->name(), "hang_to_quadruped");
+  // Planner modes are unchanged: the transitions are no route modes.
+  const auto route = registry.checkPlannerModes(planner::ModeSet::defaults());
+  for (const auto& problem : route) EXPECT_EQ(problem.find("hang"), std::string::npos) << problem;
+}
+
+TEST(HangTransitions, ABranchOutOfReachRefusesToStart) {
+  // The default world's bars are at 2.0 m: standing below bar1 the hands cannot get above it.
+  HangEpisodeSetup s = groundToHang(world::defaultWorld(), "bar1", 1);
+  s.start = world::StartSpec::stand({0.0, 0.0}, 0.0);
+  const HangEpisodeResult r = runHangEpisode(s);
+  EXPECT_FALSE(r.succeeded);
+  EXPECT_NE(r.message.find("out of reach"), std::string::npos) << r.message;
 }
 
 TEST(HangTransitionsDev, DISABLED_Loop) {

@@ -197,6 +197,8 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
     duration = p.raise_time;
   } else if (name == "hook") {
     const ReachSolution back = reach(state, p.hook_ahead, p.entry_above);
+    crouch_ = back.crouch;
+    target_ = back.q;
     duration = p.hook_time;
   } else if (name == "sink") {
     const double want = crouchDrop(crouch_) - p.entry_above - p.sink_extra;

@@ -6,7 +6,7 @@ ground_to_hang:
   rise_time: 1.5        # knuckle start: up into the stand, arms down
   forward_time: 1.0     # arms raised forward to horizontal, the robot leaning back over its feet
   raise_time: 1.0       # arms on up overhead, hands ahead of the branch, upright again
-  hook_time: 0.7        # hands back over the branch until the palms meet it
+  hook_time: 0.7        # hands back over the branch (under the finger) to the hook's middle
   servo_gain: 6.0       # hand servo (hook until held): shoulder pitch rate per error [1/s]
   servo_rate: 0.6       #   at most this [rad/s]
   lower_time: 1.0       # knees bend: the body sinks, the branch enters the hooks
@@ -43,5 +43,5 @@ hang_to_ground:
   still_speed: 0.08     # statically stable: COM speed below this
   still_rate: 0.3       # ... and trunk rate below this
   still_time: 0.5       # ... for this long, both soles (and knuckles for quadruped) on the ground
-  support_margin: 0.03  # the COM within the support polygon by at least this
+  support_margin: 0.03  # ... and the COM within this of the hull of the contacts' centres of pressure
   timeout: 3.5          # fail (timeout) when not stable by then

@@ -199,11 +199,14 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
   int ok = 0;
   for (int seed = first; seed < first + n; ++seed) {
     HangEpisodeSetup s;
-    if (w == "g2h") s = groundToHang(bankWorld(), "bank", seed);
+    world::WorldSpec bank = bankWorld();
+    if (const char* h = std::getenv("HANG_HEIGHT"))
+      bank.branches[branchIndex(bank, "bank")].center.z() = std::atof(h);
+    if (w == "g2h") s = groundToHang(bank, "bank", seed);
     if (w == "h2b") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_biped");
     if (w == "h2q") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_quadruped");
     if (w == "g2h2b" || w == "g2h2q") {
-      s = groundToHang(bankWorld(), "bank", seed);
+      s = groundToHang(bank, "bank", seed);
       s.modes.push_back(w == "g2h2b" ? "hang_to_biped" : "hang_to_quadruped");
       s.limit = 14.0;
     }

@@ -161,7 +161,12 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
     released_ = true;
     for (Side side : kSides)
       if (s.hook(side).present) out.gripper(side, GripperCommand::Open);
-    startPhase(down ? "absorb" : "release", in.t);
+    // Soles already down (a low branch): the reach goes on, the legs lift the body and the
+    // hands rise off the branch (it leaves each open hook under the finger only once the grip
+    // point is ~6.5 cm above its axis), before the arms swing forward past it.
+    if (!down) startPhase("release", in.t);
+  } else if (phase == "reach" && released_ && phases_->phaseFinished()) {
+    startPhase("forward", in.t);
   } else if (phase == "release" && down) {
     startPhase("absorb", in.t);
   } else if (phase == "absorb" && phases_->phaseFinished()) {

@@ -4,8 +4,9 @@
 // hierarchical behaviour controller, one behaviour per limb group):
 //
 //   reach   still holding: the legs unfold into the landing posture (slightly flexed, soles level)
-//   release the hooks open as soon as the soles touch the ground (a low branch), else at the end
-//           of the reach; the robot drops onto its feet. The legs unfold in the crouch family
+//   release the hooks open as soon as the soles touch the ground (a low branch: the reach goes
+//           on, the legs lift the body and the hands rise off the branch, then `forward`), else
+//           at the end of the reach; the robot drops onto its feet. The legs unfold in the crouch family
 //           (hip -c, knee 2c, ankle -c): the feet stay below the hips, under the COM
 //   absorb  touchdown: the legs give into a crouch
 //   forward arms down to horizontal in front (the only way past the shoulders' limits)

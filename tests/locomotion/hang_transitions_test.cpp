@@ -128,7 +128,7 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
     if (!r.succeeded) continue;
     ++ok;
     ASSERT_EQ(r.durations.size(), 2u);
-    EXPECT_LE(r.durations[1], 3.6) << "seed " << seed;
+    EXPECT_LE(r.durations[1], 3.0) << "seed " << seed;
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
     EXPECT_FALSE(r.hooks_holding_at_end);
   }

@@ -8,8 +8,9 @@
 //          -90 deg with the arm out sideways would leave its weight to no joint), the ankles
 //          tilting the robot back so the COM stays over the feet
 //   raise  arms overhead with the hooks turned along the branch, each grip point `entry_ahead`
-//          ahead of and `entry_above` above the branch axis (arm IK from the model), the legs
-//          crouched so that the hands stay vertical; the fingers open
+//          ahead of and `entry_above` above the branch axis (arm IK from the model: shoulder
+//          pitch, elbow and a leg crouch, nearest straight arms), the ankles upright again; the
+//          fingers open
 //   hook   the hands move back over the branch (the finger passes above it) to the middle of
 //          the hook; the grippers are armed. From here until it holds, each hand's place across
 //          the branch is servoed on the measured grip point (the arms' motion tilts the robot

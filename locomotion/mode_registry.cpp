@@ -8,6 +8,8 @@
 #include "locomotion/quadruped/quadruped_controller.hpp"
 #include "locomotion/transitions/biped_to_quadruped.hpp"
 #include "locomotion/transitions/get_up.hpp"
+#include "locomotion/transitions/ground_to_hang.hpp"
+#include "locomotion/transitions/hang_to_ground.hpp"
 #include "locomotion/transitions/quadruped_to_biped.hpp"
 
 namespace mloco::locomotion {
@@ -96,6 +98,18 @@ std::unique_ptr<ModeController> makeBiped(const ModeGoal& goal) {
   return std::make_unique<biped::BipedController>(walk);
 }
 
+std::unique_ptr<ModeController> makeGroundToHang(const ModeGoal& goal) {
+  if (goal.branches.size() != 1)
+    throw core::InputError("", "branches", "ground_to_hang needs exactly one branch: the one to hook");
+  std::string posture = goal.posture;
+  if (posture == "biped") posture = "stand";
+  if (posture == "quadruped") posture = "knuckle_stance";
+  if (posture != "stand" && posture != "knuckle_stance")
+    throw core::InputError("", "posture",
+                           "expected biped or quadruped (the start stance), got '" + goal.posture + "'");
+  return std::make_unique<transitions::GroundToHang>(goal.branches[0], posture);
+}
+
 }  // namespace
 
 ModeRegistry ModeRegistry::builtIn() {
@@ -111,6 +125,12 @@ ModeRegistry ModeRegistry::builtIn() {
   r.add("quadruped_to_biped", false,
         [](const ModeGoal&) { return std::make_unique<transitions::QuadrupedToBiped>(); });
   r.add("get_up", false, [](const ModeGoal&) { return std::make_unique<transitions::GetUp>(); });
+  // Onto and off the branches: no route modes either.
+  r.add("ground_to_hang", false, makeGroundToHang);
+  r.add("hang_to_biped", false,
+        [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(false); });
+  r.add("hang_to_quadruped", false,
+        [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(true); });
   return r;
 }
 

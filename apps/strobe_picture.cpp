@@ -15,6 +15,35 @@ using world::Recording;
 
 constexpr double kLeft = 80, kTop = 50, kRight = 30, kTimeBar = 190;
 
+// Along the view direction x, the front view shows only world features that come this close to the
+// robot at one of the drawn instants [m] (see kFrontBand in strobe_picture.hpp).
+constexpr double kFrontBand = kStrobeFrontBand;
+
+// A union of closed intervals of x; empty = no limit (the side view draws everything).
+class DepthBand {
+ public:
+  static DepthBand all() { return DepthBand(); }
+  void add(double lo, double hi) { intervals_.push_back({lo, hi}); }
+  bool limited() const { return !intervals_.empty(); }
+  bool overlaps(double lo, double hi) const {
+    if (!limited()) return true;
+    for (const auto& i : intervals_)
+      if (hi >= i.first && lo <= i.second) return true;
+    return false;
+  }
+  bool contains(double x) const { return overlaps(x, x); }
+  template <typename Points>
+  bool overlapsPoints(const Points& points) const {
+    if (points.empty()) return false;
+    double lo = points[0].x(), hi = points[0].x();
+    for (const auto& p : points) lo = std::min(lo, p.x()), hi = std::max(hi, p.x());
+    return overlaps(lo, hi);
+  }
+
+ private:
+  std::vector<std::pair<double, double>> intervals_;
+};
+
 // Orthographic projection of a view: picture coordinates (u right, v up) and depth (larger = farther).
 struct Projection {
   StrobeView view;
@@ -82,8 +111,43 @@ Eigen::Isometry3d boxPose(const world::RecordedBox& b) {
   return X;
 }
 
+// How far shapes stick out of their body origins [m].
+double shapeReach(const Recording& r) {
+  double reach = 0.05;
+  for (const auto& b : r.bodies)
+    for (const auto& s : b.shapes) reach = std::max(reach, s.X_BS.position.norm() + 0.5 * s.size.norm());
+  return reach;
+}
+
+// The front view's band: per drawn instant, the robot's x extent (body origins +- the shapes' reach)
+// widened by kFrontBand on both sides.
+DepthBand frontBand(const Recording& r, const std::vector<std::size_t>& shown) {
+  DepthBand band;
+  const double reach = shapeReach(r);
+  for (std::size_t i : shown) {
+    const auto& bodies = r.frames[i].bodies;
+    if (bodies.empty()) continue;
+    double lo = bodies[0].position.x(), hi = lo;
+    for (const auto& p : bodies) lo = std::min(lo, p.position.x()), hi = std::max(hi, p.position.x());
+    band.add(lo - reach - kFrontBand, hi + reach + kFrontBand);
+  }
+  return band;
+}
+
+std::vector<Eigen::Vector3d> branchPoints(const world::RecordedBranch& b) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translate(b.center);
+  X.rotate(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.direction));
+  return silhouettePoints(world::RecordedShape::Kind::Cylinder, {b.radius, b.length, 0}, X);
+}
+
+std::vector<Eigen::Vector3d> boxPoints(const world::RecordedBox& b) {
+  return silhouettePoints(world::RecordedShape::Kind::Box, b.size, boxPose(b));
+}
+
 struct Layout {
   Projection projection;
+  DepthBand band;
   AxesSpec axes;
   double left = kLeft, top = kTop, width = 0, height = 0;
 
@@ -102,13 +166,13 @@ struct Layout {
     for (const auto& q : top) us.push_back(q.x()), vs.push_back(q.y());
   }
 
-  Layout(const Recording& r, const StrobeOptions& o) : projection{o.view} {
+  Layout(const Recording& r, const StrobeOptions& o)
+      : projection{o.view},
+        band(o.view == StrobeView::Front ? frontBand(r, strobeFrames(r, o.instants)) : DepthBand::all()) {
     width = o.width - kLeft - kRight;
     height = o.height - kTop - kTimeBar;
     std::vector<double> us, vs;
-    double reach = 0.05;  // how far shapes stick out of their body origins [m]
-    for (const auto& b : r.bodies)
-      for (const auto& s : b.shapes) reach = std::max(reach, s.X_BS.position.norm() + 0.5 * s.size.norm());
+    const double reach = shapeReach(r);
     for (const auto& f : r.frames) {
       for (const auto& p : f.bodies) {
         const Eigen::Vector2d q = projection.uv(p.position);
@@ -118,12 +182,14 @@ struct Layout {
     }
     const Range u0 = extent(us, 0.0), v0 = extent(vs, 0.0);
     for (const auto& b : r.scene.branches) {
+      if (!band.overlapsPoints(branchPoints(b))) continue;
       const Eigen::Vector2d q = projection.uv(b.center);
       if (q.x() > u0.min - 1.0 && q.x() < u0.max + 1.0 && q.y() > v0.min - 1.0 && q.y() < v0.max + 1.0)
         us.push_back(q.x()), vs.push_back(q.y() + 3 * b.radius);
     }
     for (const auto& b : r.scene.boxes)
-      if (b.kind == world::RecordedBox::Kind::Ramp) includeRamp(b, u0, us, vs);
+      if (b.kind == world::RecordedBox::Kind::Ramp && band.overlapsPoints(boxPoints(b)))
+        includeRamp(b, u0, us, vs);
     if (r.scene.ground_enabled) vs.push_back(r.scene.ground_height - 0.15);
     axes.x = extent(us, 0.08);
     axes.y = extent(vs, 0.06);
@@ -164,9 +230,8 @@ void fillPolygon(cairo_t* cr, const Axes& axes, const std::vector<Eigen::Vector2
 // A box's silhouette. A ramp's slab reaches below the ground, so it is drawn above the ground only.
 void drawBox(cairo_t* cr, const Axes& axes, const world::RecordedScene& s, const Projection& proj,
              const world::RecordedBox& b) {
-  const Eigen::Isometry3d X = boxPose(b);
   std::vector<Eigen::Vector2d> uv;
-  for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Box, b.size, X)) uv.push_back(proj.uv(p));
+  for (const auto& p : boxPoints(b)) uv.push_back(proj.uv(p));
   const bool wall = b.kind == world::RecordedBox::Kind::Wall;
   const bool ramp = b.kind == world::RecordedBox::Kind::Ramp;
   const Rgb fill = wall ? Rgb{0.62, 0.62, 0.66} : ramp ? Rgb{0.70, 0.62, 0.46} : Rgb{0.78, 0.72, 0.60};
@@ -180,7 +245,29 @@ void drawBox(cairo_t* cr, const Axes& axes, const world::RecordedScene& s, const
   cairo_restore(cr);
 }
 
-void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projection& proj) {
+// The highest heightfield sample across the view direction at each position along the picture, of
+// the samples within the band; empty when none is.
+std::vector<Eigen::Vector2d> heightfieldProfile(const world::RecordedHeightfield& h, const Projection& proj,
+                                                const DepthBand& band) {
+  const bool along_x = proj.view == StrobeView::Side;
+  const int n = along_x ? h.nx : h.ny, m = along_x ? h.ny : h.nx;
+  std::vector<Eigen::Vector2d> outline;
+  for (int i = 0; i < n; ++i) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < m; ++j) {
+      const double x = h.origin.x() + (along_x ? i : j) * h.cell;
+      if (!band.contains(x)) continue;
+      top = std::max(top, double(along_x ? h.heights[j * h.nx + i] : h.heights[i * h.nx + j]));
+    }
+    if (!std::isfinite(top)) continue;
+    const double u = (along_x ? h.origin.x() : h.origin.y()) + i * h.cell;
+    outline.push_back({u, top});
+  }
+  return outline;
+}
+
+void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projection& proj,
+               const DepthBand& band) {
   const auto& s = r.scene;
   const Rgb soil{0.87, 0.80, 0.66}, soil_line{0.45, 0.35, 0.2};
   const double bottom = axes.y().min - 1.0;
@@ -193,6 +280,7 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
                  {axes.x().min - 1, bottom}},
                 soil, 1.0, soil_line, 0.0);
     for (const auto& w : s.water) {
+      if (!band.overlaps(w.area.min.x(), w.area.max.x())) continue;
       const double lo = proj.view == StrobeView::Side ? w.area.min.x() : w.area.min.y();
       const double hi = proj.view == StrobeView::Side ? w.area.max.x() : w.area.max.y();
       const bool water = w.kind == world::WaterSpec::Kind::Water;
@@ -212,31 +300,21 @@ void drawScene(cairo_t* cr, const Axes& axes, const Recording& r, const Projecti
     cairo_stroke(cr);
   }
   for (const auto& h : s.heightfields) {
-    // The profile: highest sample across the depth direction at each position along the view.
-    const bool along_x = proj.view == StrobeView::Side;
-    const int n = along_x ? h.nx : h.ny, m = along_x ? h.ny : h.nx;
-    std::vector<Eigen::Vector2d> outline;
+    std::vector<Eigen::Vector2d> outline = heightfieldProfile(h, proj, band);
+    if (outline.empty()) continue;
     const double base = s.ground_height;
-    for (int i = 0; i < n; ++i) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (int j = 0; j < m; ++j)
-        top = std::max(top, double(along_x ? h.heights[j * h.nx + i] : h.heights[i * h.nx + j]));
-      const double u = (along_x ? h.origin.x() : h.origin.y()) + i * h.cell;
-      outline.push_back({u, top});
-    }
     outline.push_back({outline.back().x(), base});
     outline.push_back({outline.front().x(), base});
     fillPolygon(cr, axes, outline, {0.72, 0.64, 0.50}, 1.0, soil_line, 1.0);
   }
-  for (const auto& b : s.boxes) drawBox(cr, axes, s, proj, b);
+  for (const auto& b : s.boxes)
+    if (band.overlapsPoints(boxPoints(b))) drawBox(cr, axes, s, proj, b);
   std::vector<std::pair<Eigen::Vector2d, std::string>> labels;
   for (const auto& b : s.branches) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translate(b.center);
-    X.rotate(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.direction));
+    const auto points = branchPoints(b);
+    if (!band.overlapsPoints(points)) continue;
     std::vector<Eigen::Vector2d> uv;
-    for (const auto& p : silhouettePoints(world::RecordedShape::Kind::Cylinder, {b.radius, b.length, 0}, X))
-      uv.push_back(proj.uv(p));
+    for (const auto& p : points) uv.push_back(proj.uv(p));
     const auto hull = convexHull(uv);
     // Branches seen end-on are tiny: give them at least a readable size.
     const Eigen::Vector2d c = axes.toPixel(proj.uv(b.center));
@@ -456,17 +534,18 @@ std::string renderStrobe(const Recording& r, const StrobeOptions& o, ImageFormat
   Layout layout(r, o);
   const double period = shown.size() > 1 ? r.frames[shown[1]].time - r.frames[shown[0]].time : 0.0;
   char title[256];
-  std::snprintf(
-      title, sizeof title, "%s in %s: %s view, %zu instants every %.2f s (%.2f-%.2f s), later = darker",
-      r.robot_name.c_str(), r.world_name.c_str(), o.view == StrobeView::Side ? "side (x-z)" : "front (y-z)",
-      shown.size(), period, r.startTime(), r.endTime());
+  std::snprintf(title, sizeof title,
+                "%s in %s: %s view, %zu instants every %.2f s (%.2f-%.2f s), later = darker",
+                r.robot_name.c_str(), r.world_name.c_str(),
+                o.view == StrobeView::Side ? "side (x-z)" : "front (y-z, scene near the robot in x)",
+                shown.size(), period, r.startTime(), r.endTime());
   layout.axes.title = title;
   Canvas canvas(o.width, o.height, format);
   cairo_t* cr = canvas.cr();
   Axes axes(canvas, layout.axes, layout.left, layout.top, layout.width, layout.height);
   axes.clip();
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  drawScene(cr, axes, r, layout.projection);
+  drawScene(cr, axes, r, layout.projection, layout.band);
   for (std::size_t k = 0; k < shown.size(); ++k) {
     const double shade = shown.size() > 1 ? double(k) / double(shown.size() - 1) : 1.0;
     drawRobot(cr, axes, r, layout.projection, r.frames[shown[k]], shade);

@@ -16,6 +16,13 @@ namespace mloco::apps {
 /// y to the right, z up.
 enum class StrobeView { Side, Front };
 
+/// The front view's crop along its viewing direction x [m]: a world feature (box, wall, ramp,
+/// branch, water, heightfield sample) is drawn only if its x extent comes within this distance of the
+/// robot's x extent (body origins widened by the shapes' reach) at one of the drawn instants, so the
+/// walls of a passage passed long before or after do not stand beside the robot. The ground is drawn
+/// whole, and the picture's data box leaves out what is cropped. The side view draws everything.
+constexpr double kStrobeFrontBand = 0.5;
+
 /// "side" or "front"; throws core::InputError("", "--view", reason) otherwise.
 StrobeView parseStrobeView(const std::string& name);
 

@@ -112,6 +112,45 @@ TEST_F(StrobePicture, FrontViewAndSvg) {
   EXPECT_GT(svg.size(), 5000u);
 }
 
+// The synthetic ape stays within about 1 m of x = 0. A wall and a branch placed at `x` beside it
+// (y = -0.25, where the robot never reaches), drawn in the front view or not.
+std::pair<testing::Pixel, testing::Pixel> frontViewAt(double x) {
+  world::Recording r = mloco::testing::syntheticApe();
+  r.scene.boxes.push_back({"wall", world::RecordedBox::Kind::Wall, {x, -0.25, 0.5}, {2.0, 0.1, 1.0}, 0.0});
+  r.scene.branches.push_back({"far", {x, -0.25, 1.6}, Eigen::Vector3d::UnitX(), 1.0, 0.05});
+  StrobeOptions o;
+  o.view = StrobeView::Front;
+  o.instants = 4;
+  const std::string path = outPath("front_crop.png");
+  writeStrobe(r, o, path);
+  const testing::PngPixels png(path);
+  EXPECT_TRUE(png.ok());
+  const Eigen::Vector2d wall = strobePixel(r, o, {x, -0.25, 0.8});
+  const Eigen::Vector2d branch = strobePixel(r, o, {x, -0.25, 1.6});
+  return {png.at(int(wall.x()), int(wall.y())), png.at(int(branch.x()), int(branch.y()))};
+}
+
+TEST_F(StrobePicture, FrontViewCropsWhatLiesFarAlongTheViewingDirection) {
+  // Within kStrobeFrontBand of the robot along x: drawn (grey wall, brown branch).
+  const auto [near_wall, near_branch] = frontViewAt(0.6);
+  EXPECT_FALSE(near_wall.nearWhite(40));
+  EXPECT_NEAR(near_wall.r, near_wall.b, 20);  // grey, not the robot's or the branch's colours
+  EXPECT_GT(near_branch.r, near_branch.b + 40);
+  // 6 m in front of it: left out, the sky shows.
+  const auto [far_wall, far_branch] = frontViewAt(6.0);
+  EXPECT_TRUE(far_wall.nearWhite(12));
+  EXPECT_TRUE(far_branch.nearWhite(12));
+  // In an SVG render the near wall is one more path; the far one is not in the file at all.
+  world::Recording r = mloco::testing::syntheticApe();
+  r.scene.boxes.push_back({"wall", world::RecordedBox::Kind::Wall, {9.0, -0.25, 0.5}, {0.3, 0.1, 1.0}, 0.0});
+  StrobeOptions front;
+  front.view = StrobeView::Front;
+  const std::string svg_far = renderStrobe(r, front, ImageFormat::Svg);
+  r.scene.boxes.back().center.x() = 1.2;
+  const std::string svg_near = renderStrobe(r, front, ImageFormat::Svg);
+  EXPECT_GT(svg_near.size(), svg_far.size());
+}
+
 TEST_F(StrobePicture, BadOutputNameAndViewAreUsageErrors) {
   EXPECT_THROW(writeStrobe(recording(), {}, outPath("x.jpg")), core::InputError);
   EXPECT_FALSE(fs::exists(outPath("x.jpg")));

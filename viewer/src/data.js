@@ -51,3 +51,37 @@ export function modeAt(modes, t) {
   }
   return mode;
 }
+
+// Index of the mode in force at time t in the modes list (-1 before the first entry).
+export function modeIndexAt(modes, t) {
+  let index = -1;
+  for (let i = 0; i < modes.length; i++) {
+    if (modes[i].time > t) break;
+    index = i;
+  }
+  return index;
+}
+
+// The robot's centre in every frame: the mean of its body origins, a mass-free stand-in for the
+// centre of mass (the recording holds no masses). Returns x y z per frame.
+export function robotCentres(data) {
+  const n = data.times.length;
+  const count = data.bodies.length;
+  const centres = new Float64Array(3 * n);
+  for (let f = 0; f < n; f++) {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    for (let b = 0; b < count; b++) {
+      const o = f * data.perFrame + 7 * b;
+      x += data.frameValues[o];
+      y += data.frameValues[o + 1];
+      z += data.frameValues[o + 2];
+    }
+    const k = Math.max(count, 1);
+    centres[3 * f] = x / k;
+    centres[3 * f + 1] = y / k;
+    centres[3 * f + 2] = z / k;
+  }
+  return centres;
+}

@@ -1,10 +1,22 @@
 // The mloco browser replay: plays an embedded recording in 3D with play/pause, a time slider, speed
-// control, the event list and the locomotion-mode timeline. Exposes window.mlocoReplay for tests.
+// control, the event list and the locomotion-mode timeline, the executed route drawn on the ground,
+// and a follow camera for runs longer than the view. Exposes window.mlocoReplay for tests.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { readReplayData, frameBefore, modeAt } from './data.js';
+import { readReplayData, frameBefore, modeAt, robotCentres } from './data.js';
+import { FollowCamera, FOLLOW_WINDOW, fadeOccluders, leavesView, pathAt, smoothedPath } from './follow.js';
 import { buildWorld, buildRobot, buildMarkers, motionBounds, PALETTE } from './scene.js';
 import { STYLE } from './style.js';
+import { buildTrack } from './track.js';
+
+// A run whose motion (every body origin over the episode) spans more than this [m] is shown around
+// the robot instead of whole, and followed if its path leaves that first view.
+const WHOLE_VIEW_SPAN = 4.0;
+// Around the robot, the view frames this much more than the robot's own size [m].
+const LOCAL_VIEW_MARGIN = 2.0;
+// On a long run the marker paths show only the last MARKER_TRAIL seconds [s], so that minutes of
+// paths do not cover the ground track.
+const MARKER_TRAIL = 4.0;
 
 function element(tag, attributes = {}, parent = null) {
   const e = document.createElement(tag);
@@ -18,6 +30,17 @@ function element(tag, attributes = {}, parent = null) {
 
 const hex = (n) => '#' + n.toString(16).padStart(6, '0');
 const formatTime = (t) => t.toFixed(2) + ' s';
+
+// Diagonal of the box around the body origins in frame f plus the shapes' reach [m].
+function robotSize(data, f) {
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  for (let b = 0; b < data.bodies.length; b++) {
+    const o = f * data.perFrame + 7 * b;
+    box.expandByPoint(v.set(data.frameValues[o], data.frameValues[o + 1], data.frameValues[o + 2]));
+  }
+  return box.isEmpty() ? 1 : box.getSize(v).length() + 0.2;
+}
 
 function start() {
   const data = readReplayData(document);
@@ -40,7 +63,14 @@ function start() {
   const sun = new THREE.DirectionalLight(0xffffff, 1.8);
   sun.position.set(3, -4, 8);
   scene.add(sun);
-  scene.add(buildWorld(data));
+  const bounds = motionBounds(data);
+  const world = buildWorld(data, bounds);
+  scene.add(world);
+  const walls = world.children.filter((o) => o.userData.kind === 'wall');
+  world.updateMatrixWorld(true);
+  const centres = robotCentres(data);
+  const track = buildTrack(data, centres);
+  scene.add(track.group);
   const { robot, bodies } = buildRobot(data);
   scene.add(robot);
   const markers = buildMarkers(data);
@@ -49,18 +79,28 @@ function start() {
   const camera = new THREE.PerspectiveCamera(40, 1, 0.02, 500);
   camera.up.set(0, 0, 1);
   const controls = new OrbitControls(camera, renderer.domElement);
-  const bounds = motionBounds(data);
-  const centre = bounds.getCenter(new THREE.Vector3());
-  const extent = Math.max(bounds.getSize(new THREE.Vector3()).length(), 1.4) + 0.8;
+  const wholeCentre = bounds.getCenter(new THREE.Vector3());
+  const wholeExtent = Math.max(bounds.getSize(new THREE.Vector3()).length(), 1.4) + 0.8;
+  // A long run is framed around the robot: its size in the first frame plus a margin.
+  const longRun = bounds.getSize(new THREE.Vector3()).length() > WHOLE_VIEW_SPAN;
+  const localExtent = Math.max(robotSize(data, 0), 1.4) + LOCAL_VIEW_MARGIN;
+  const followPath = smoothedPath(data.times, centres, FOLLOW_WINDOW);
+  const followPoint = (t, out) => pathAt(data.times, followPath, t, out);
+  const follow = new FollowCamera(camera, controls, followPoint);
   const viewpoints = {
     side: new THREE.Vector3(0.15, -1, 0.12),
     front: new THREE.Vector3(1, 0.1, 0.12),
     '3d': new THREE.Vector3(0.8, -1, 0.55),
+    // From behind (-x) and above, looking east along the way: into a passage, over the ground track.
+    chase: new THREE.Vector3(-1, -0.4, 0.75),
   };
+  // Short runs are seen whole; long ones around where the robot is now.
   function lookFrom(name) {
-    const d = viewpoints[name].clone().normalize().multiplyScalar(extent * 1.25);
+    const centre = longRun ? followPoint(time, new THREE.Vector3()) : wholeCentre;
+    const d = viewpoints[name].clone().normalize().multiplyScalar((longRun ? localExtent : wholeExtent) * 1.25);
     camera.position.copy(centre).add(d);
     controls.target.copy(centre);
+    follow.recentre();
     controls.update();
     requestRender();
   }
@@ -74,6 +114,8 @@ function start() {
     const b = element('button', { text: name, 'data-view': name }, views);
     b.addEventListener('click', () => lookFrom(name));
   }
+  const followButton = element('button', { id: 'follow', text: 'follow', title: 'keep the robot in view (key F)' }, views);
+  followButton.addEventListener('click', () => setFollow(!follow.enabled));
 
   const play = element('button', { id: 'play', text: '\u25b6 play' }, bar);
   const slider = element('input', { id: 'slider', type: 'range', min: 0, max: data.times.length - 1, step: 1, value: 0 }, bar);
@@ -128,6 +170,7 @@ function start() {
 
   // --- state --------------------------------------------------------------------------------------
   let time = t0;
+  let frame = 0;
   let playing = false;
   let needsRender = true;
   const qa = new THREE.Quaternion();
@@ -164,7 +207,14 @@ function start() {
   function setTime(t) {
     time = Math.min(Math.max(Number(t), t0), t1);
     const index = applyPose(time);
+    frame = index;
     slider.value = index;
+    track.setFrame(index);
+    if (longRun) {
+      const from = frameBefore(data.times, time - MARKER_TRAIL);
+      for (const line of markers.paths) line.geometry.setDrawRange(from, index - from + 1);
+    }
+    follow.update(time);
     clock.textContent = `${formatTime(time)} / ${formatTime(t1)}`;
     cursor.style.left = pct(time);
     const mode = modeAt(data.modes, time);
@@ -181,7 +231,21 @@ function start() {
   }
   play.addEventListener('click', () => setPlaying(!playing));
   slider.addEventListener('input', () => setTime(data.times[Number(slider.value)]));
-  controls.addEventListener('change', requestRender);
+  controls.addEventListener('change', () => {
+    follow.userChanged(time);
+    requestRender();
+  });
+
+  function setFollow(on) {
+    follow.setEnabled(on, time);
+    followButton.classList.toggle('on', on);
+    followButton.setAttribute('aria-pressed', String(on));
+    requestRender();
+  }
+  document.addEventListener('keydown', (ev) => {
+    if (ev.ctrlKey || ev.metaKey || ev.altKey || ev.repeat) return;
+    if (ev.key === 'f' || ev.key === 'F') setFollow(!follow.enabled);
+  });
 
   function resize() {
     const w = view.clientWidth;
@@ -201,17 +265,36 @@ function start() {
       setTime(time + dt * Number(speed.value));
       if (time >= t1) setPlaying(false);
     }
+    if (follow.glide(dt, time)) requestRender();
     if (needsRender) {
-      renderer.render(scene, camera);
+      render();
       needsRender = false;
     }
     requestAnimationFrame(loop);
   }
 
+  let faded = 0;
+  const bodyPoints = bodies.map(() => new THREE.Vector3());
+  function render() {
+    if (walls.length) {
+      bodies.forEach((g, k) => bodyPoints[k].copy(g.position));
+      faded = fadeOccluders(camera, walls, bodyPoints);
+    }
+    renderer.render(scene, camera);
+  }
+
+  function toPage(p) {
+    const q = p.clone().project(camera);
+    const r = renderer.domElement.getBoundingClientRect();
+    return { x: r.left + ((q.x + 1) / 2) * r.width, y: r.top + ((1 - q.y) / 2) * r.height, visible: Math.abs(q.x) <= 1 && Math.abs(q.y) <= 1 && q.z < 1 };
+  }
+
   resize();
-  lookFrom('side');
+  lookFrom(longRun ? 'chase' : 'side');
+  // Followed by default when the robot's path leaves this first view (or walks off into its depth).
+  setFollow(leavesView(camera, centres, 2 * camera.position.distanceTo(controls.target)));
   setTime(t0);
-  renderer.render(scene, camera);
+  render();
   requestAnimationFrame(loop);
 
   window.mlocoReplay = {
@@ -223,7 +306,7 @@ function start() {
     modes: data.modes.map((m) => ({ ...m })),
     setTime: (t) => {
       const r = setTime(t);
-      renderer.render(scene, camera);
+      render();
       return r;
     },
     currentTime: () => time,
@@ -231,13 +314,26 @@ function start() {
     play: () => setPlaying(true),
     pause: () => setPlaying(false),
     lookFrom,
+    longRun,
+    follow: {
+      enabled: () => follow.enabled,
+      set: (on) => {
+        setFollow(Boolean(on));
+        render();
+      },
+      target: () => controls.target.toArray(),
+      camera: () => camera.position.toArray(),
+      point: (t) => followPoint(t, new THREE.Vector3()).toArray(),
+    },
+    fadedWalls: () => faded,
+    track: () => ({ points: track.points.length / 3, drawn: track.drawn(), frame, at: (k) => Array.from(track.points.subarray(3 * k, 3 * k + 3)), mode: (k) => track.modes[k] }),
+    // Where a point of W appears now, in CSS pixels of the page.
+    projectPoint: (p) => toPage(new THREE.Vector3(p[0], p[1], p[2])),
     // Where body `name`'s origin appears now, in CSS pixels of the page (for the browser test).
     project: (name) => {
       const g = bodies.find((b) => b.name === name);
       if (!g) return null;
-      const p = g.getWorldPosition(new THREE.Vector3()).project(camera);
-      const r = renderer.domElement.getBoundingClientRect();
-      return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };
+      return toPage(g.getWorldPosition(new THREE.Vector3()));
     },
   };
 }

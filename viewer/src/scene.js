@@ -6,22 +6,33 @@ export const PALETTE = [0x0072b2, 0xd55e00, 0x009e73, 0xcc79a7, 0x56b4e9, 0xe69f
 
 const vec3 = (a) => new THREE.Vector3(a[0], a[1], a[2]);
 
-export function buildWorld(data) {
+// The ground plane and its 0.5 m grid, centred on the motion and reaching at least 10 m past it on
+// every side (so a long run stays on the grid).
+function buildGround(ground, bounds) {
+  const group = new THREE.Group();
+  const centre = bounds.getCenter(new THREE.Vector3());
+  const size = bounds.getSize(new THREE.Vector3());
+  const gridSize = 2 * Math.ceil(Math.max(size.x, size.y) / 2 + 10);
+  const cx = Math.round(centre.x);
+  const cy = Math.round(centre.y);
+  const plane = new THREE.Mesh(
+    new THREE.PlaneGeometry(Math.max(200, 4 * gridSize), Math.max(200, 4 * gridSize)),
+    new THREE.MeshStandardMaterial({ color: 0xd9ccb0, roughness: 1 }),
+  );
+  plane.position.set(cx, cy, ground.height);
+  group.add(plane);
+  const grid = new THREE.GridHelper(gridSize, 2 * gridSize, 0x9a8c70, 0xb8aa8c);
+  grid.rotation.x = Math.PI / 2;
+  grid.position.set(cx, cy, ground.height + 0.001);
+  group.add(grid);
+  return group;
+}
+
+export function buildWorld(data, bounds) {
   const group = new THREE.Group();
   group.name = 'world';
   const scene = data.scene;
-  if (scene.ground.enabled) {
-    const ground = new THREE.Mesh(
-      new THREE.PlaneGeometry(200, 200),
-      new THREE.MeshStandardMaterial({ color: 0xd9ccb0, roughness: 1 }),
-    );
-    ground.position.z = scene.ground.height;
-    group.add(ground);
-    const grid = new THREE.GridHelper(20, 40, 0x9a8c70, 0xb8aa8c);
-    grid.rotation.x = Math.PI / 2;
-    grid.position.z = scene.ground.height + 0.001;
-    group.add(grid);
-  }
+  if (scene.ground.enabled) group.add(buildGround(scene.ground, bounds));
   for (const w of scene.water) {
     const sx = w.max[0] - w.min[0];
     const sy = w.max[1] - w.min[1];
@@ -42,6 +53,7 @@ export function buildWorld(data) {
     // Rz(yaw) * Ry(pitch): a ramp's slab is tilted about its own y axis after the yaw.
     mesh.rotation.set(0, b.pitch ?? 0, b.yaw, 'ZYX');
     mesh.name = b.name;
+    mesh.userData.kind = b.kind;
     group.add(mesh);
   }
   for (const h of scene.heightfields) group.add(heightfieldMesh(h));
@@ -110,6 +122,7 @@ export function buildRobot(data) {
 export function buildMarkers(data) {
   const group = new THREE.Group();
   group.name = 'markers';
+  const paths = [];
   const points = data.markers.map((name, m) => {
     const mesh = new THREE.Mesh(
       new THREE.SphereGeometry(0.025, 12, 8),
@@ -131,9 +144,10 @@ export function buildMarkers(data) {
       new THREE.LineBasicMaterial({ color: PALETTE[m % PALETTE.length], transparent: true, opacity: 0.45 }),
     );
     group.add(line);
+    paths.push(line);
     return mesh;
   });
-  return { group, points };
+  return { group, points, paths };
 }
 
 // Bounding box of every body origin over the episode.

@@ -9,6 +9,8 @@ html, body { margin: 0; height: 100%; font: 13px/1.35 "DejaVu Sans", Arial, sans
 #header .mode { color: #0b4f8a; }
 #views { position: absolute; right: 10px; top: 10px; }
 #views button { margin-left: 4px; }
+#views #follow { margin-left: 12px; }
+#views #follow.on { background: #0b4f8a; color: #fff; border: 1px solid #0b4f8a; }
 #side { grid-column: 2; grid-row: 1 / span 2; overflow-y: auto; background: #fff; border-left: 1px solid #ccc; padding: 0 10px; }
 #side h2 { font-size: 14px; margin: 12px 0 6px; }
 #events { list-style: none; margin: 0; padding: 0; }

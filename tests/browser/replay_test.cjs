@@ -2,7 +2,10 @@
 // page, opens that page from disk in headless Chromium (Debian's /usr/bin/chromium, no network) and
 // checks that it loads without script errors, that the frame count, event list and mode timeline match
 // the recording, that the slider steps through the frames, and from screenshots that the robot is
-// drawn where it projects and moves between two instants.
+// drawn where it projects and moves between two instants. Then a synthetic 10 m walk: the follow
+// camera is on by default and keeps the robot in view, smoothly, keeping the user's orbit; its button
+// and key switch it off and on; the executed route lies on the ground, coloured by mode; walls
+// between the camera and the robot are see-through.
 // Usage: node replay_test.cjs --mloco BIN --fixture BIN --modules NODE_MODULES --out DIR
 'use strict';
 const { execFileSync } = require('node:child_process');
@@ -115,6 +118,168 @@ function changed(a, b, x, y, r) {
   return n;
 }
 
+const distance = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+const minus = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+
+// The walk (tests/browser/synthetic_recording.hpp, syntheticWalker): 10 m along +x in 20 s, biped
+// then quadruped, over a 0.1 m patch at x 3-4 m and between walls at x 6-7 m.
+async function cameraOffset(page) {
+  const [camera, target] = await page.evaluate(() => [window.mlocoReplay.follow.camera(), window.mlocoReplay.follow.target()]);
+  return minus(camera, target);
+}
+
+async function followChecks(context, html, problems) {
+  const recording = html.replace(/\.html$/, '.bin');
+  execFileSync(fixture, [recording, '--walk']);
+  execFileSync(mloco, ['replay', recording, '--html', html]);
+  const page = await context.newPage();
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push('walk console: ' + m.text());
+  });
+  page.on('pageerror', (e) => problems.push('walk pageerror: ' + e.message));
+  await page.goto('file://' + html);
+  await page.waitForFunction(() => window.mlocoReplay && 'ready' in window.mlocoReplay, null, { timeout: 120000 });
+  check(await page.evaluate(() => window.mlocoReplay.ready), 'walk: viewer started');
+  check(await page.evaluate(() => window.mlocoReplay.longRun), 'walk: a long run');
+  check(await page.evaluate(() => window.mlocoReplay.follow.enabled()), 'walk: followed by default');
+  check(await page.$eval('#follow', (b) => b.classList.contains('on')), 'walk: the follow button shows on');
+  const end = await page.evaluate(() => window.mlocoReplay.endTime);
+
+  // The camera's target moves with the robot, and the robot stays inside the view.
+  const trunkAt = async (t) => {
+    await page.evaluate((t) => window.mlocoReplay.setTime(t), t);
+    return page.evaluate(() => ({ target: window.mlocoReplay.follow.target(), trunk: window.mlocoReplay.project('trunk') }));
+  };
+  const view = await page.$eval('#view', (e) => {
+    const r = e.getBoundingClientRect();
+    return { left: r.left, top: r.top, right: r.right, bottom: r.bottom };
+  });
+  const inside = (p) => p.visible && p.x > view.left + 40 && p.x < view.right - 40 && p.y > view.top + 40 && p.y < view.bottom - 40;
+  const first = await trunkAt(0);
+  const last = await trunkAt(end);
+  check(last.target[0] - first.target[0] > 9, `walk: the camera target moved ${(last.target[0] - first.target[0]).toFixed(2)} m along x`);
+  let allInside = true;
+  for (let t = 0; t <= end; t += 2.5) allInside = allInside && inside((await trunkAt(t)).trunk);
+  check(allInside, 'walk: the trunk is inside the view at every 2.5 s');
+
+  // Smooth: played frame by frame, the target's steps are those of the walk's 0.5 m/s, and its
+  // second differences are far below those of the robot's bobbing and swaying centre.
+  const motion = await page.evaluate(() => {
+    const r = window.mlocoReplay;
+    const dt = 1 / 30;
+    const targets = [];
+    const points = [];
+    for (let t = r.startTime; t <= r.endTime; t += dt) {
+      r.setTime(t, false);
+      targets.push(r.follow.target());
+      points.push(r.centre());
+    }
+    const worst = (list) => {
+      let step = 0;
+      let bend = 0;
+      for (let k = 2; k < list.length; k++) {
+        const d = [0, 1, 2].map((i) => list[k][i] - list[k - 1][i]);
+        const e = [0, 1, 2].map((i) => list[k][i] - 2 * list[k - 1][i] + list[k - 2][i]);
+        step = Math.max(step, Math.hypot(...d));
+        bend = Math.max(bend, Math.hypot(...e));
+      }
+      return { step, bend };
+    };
+    return { target: worst(targets), centre: worst(points) };
+  });
+  check(motion.target.step < 1.3 * 0.5 / 30, `walk: the target's largest step is ${(motion.target.step * 1000).toFixed(1)} mm per frame`);
+  check(
+    motion.centre.bend > 0.002 && motion.target.bend < 0.15 * motion.centre.bend,
+    `walk: the target bends ${(motion.target.bend * 1000).toFixed(2)} mm/frame^2, the robot's centre ${(motion.centre.bend * 1000).toFixed(2)}`,
+  );
+
+  // The user's orbit is kept: drag the view, then follow on; the camera's offset from its target holds.
+  await trunkAt(4);
+  const before = await cameraOffset(page);
+  await page.mouse.move(500, 400);
+  await page.mouse.down();
+  await page.mouse.move(380, 340, { steps: 8 });
+  await page.mouse.up();
+  const dragged = await cameraOffset(page);
+  check(distance(before, dragged) > 0.3, 'walk: dragging orbits the camera');
+  const later = await trunkAt(12);
+  const kept = await cameraOffset(page);
+  check(distance(kept, dragged) < 1e-6, 'walk: the orbit is kept while following');
+  check(inside(later.trunk), 'walk: after the orbit the robot is still in view');
+
+  // The key and the button switch the follow off and on.
+  await page.keyboard.press('f');
+  check((await page.evaluate(() => window.mlocoReplay.follow.enabled())) === false, 'walk: key F switches the follow off');
+  check(!(await page.$eval('#follow', (b) => b.classList.contains('on'))), 'walk: the button shows off');
+  const parked = await trunkAt(0);
+  check(distance(parked.target, later.target) < 1e-9, 'walk: with the follow off the camera stays');
+  check(!inside(parked.trunk), 'walk: ... and the robot walks out of the view');
+  await page.click('#follow');
+  check(await page.evaluate(() => window.mlocoReplay.follow.enabled()), 'walk: the button switches it on again');
+  await page.waitForFunction(
+    () => {
+      const r = window.mlocoReplay;
+      const a = r.follow.target();
+      const b = r.follow.point(r.currentTime());
+      return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < 0.01;
+    },
+    null,
+    { timeout: 20000 },
+  );
+  check(inside(await page.evaluate(() => window.mlocoReplay.project('trunk'))), 'walk: the camera glided back to the robot');
+
+  // The route on the ground: on the terrain (ground, then the patch's top), travelled part up to now.
+  const track = await page.evaluate(() => {
+    const r = window.mlocoReplay;
+    r.setTime(r.endTime, false);
+    const tr = r.track();
+    const ground = [];
+    const patch = [];
+    const modes = new Set();
+    for (let k = 0; k < tr.points; k++) {
+      const p = tr.at(k);
+      if (p[0] > 3.1 && p[0] < 3.9) patch.push(p[2]);
+      else if (p[0] < 2.9 || p[0] > 4.1) ground.push(p[2]);
+      modes.add(tr.mode(k));
+    }
+    r.setTime(r.endTime / 2 - 0.5, false);
+    const half = r.track().drawn;
+    return { points: tr.points, drawn: tr.drawn, half, ground, patch, modes: [...modes], first: tr.mode(0), last: tr.mode(tr.points - 1) };
+  });
+  check(track.points > 200 && track.drawn === track.points, `walk: the track has ${track.points} points, all drawn at the end`);
+  check(track.half > 0.4 * track.points && track.half < 0.5 * track.points, `walk: half-way, ${track.half} of them are drawn`);
+  check(track.ground.every((z) => Math.abs(z - 0.02) < 1e-4), 'walk: on the ground the track lies 2 cm above it');
+  check(track.patch.length > 10 && track.patch.every((z) => Math.abs(z - 0.12) < 1e-4), 'walk: on the patch it lies 2 cm above its top');
+  check(track.first === 0 && track.last === 1 && track.modes.length === 2, 'walk: the track carries the two modes');
+
+  // In the picture: from above, the ribbon behind the robot in the biped's colour (the first of the
+  // mode palette, #0072b2), and walls between the camera and the robot see-through.
+  await page.evaluate(() => {
+    window.mlocoReplay.lookFrom('chase');
+    window.mlocoReplay.setTime(8);
+  });
+  const ribbon = await page.evaluate(() => window.mlocoReplay.projectPoint([2.5, 0, 0.02]));
+  const shot = decodePng(await page.screenshot({ path: path.join(out, 'walk_t8.png') }));
+  let blue = 0;
+  for (let dy = -3; dy <= 3; dy++) {
+    for (let dx = -3; dx <= 3; dx++) {
+      const c = shot.at(ribbon.x + dx, ribbon.y + dy);
+      if (Math.abs(c[0] - 0x00) + Math.abs(c[1] - 0x72) + Math.abs(c[2] - 0xb2) < 60) blue++;
+    }
+  }
+  check(ribbon.visible && blue >= 6, `walk: the ribbon is drawn on the ground behind the robot (${blue} pixels)`);
+  await page.evaluate(() => {
+    window.mlocoReplay.setTime(13);
+    window.mlocoReplay.lookFrom('side');
+    window.mlocoReplay.setTime(13);
+  });
+  await page.screenshot({ path: path.join(out, 'walk_t13_side.png') });
+  check((await page.evaluate(() => window.mlocoReplay.fadedWalls())) >= 1, 'walk: a wall between the camera and the robot is see-through');
+  const bar = await page.$eval('#timeline', (e) => e.getBoundingClientRect().bottom);
+  check(bar <= 800 && (await page.$$('#timeline .segment')).length === 2, 'walk: the mode timeline is in view with both modes');
+  await page.close();
+}
+
 async function main() {
   fs.mkdirSync(out, { recursive: true });
   const recording = path.join(out, 'ape.bin');
@@ -204,6 +369,11 @@ async function main() {
     await page.waitForFunction(() => window.mlocoReplay.currentTime() > 0.05, null, { timeout: 30000 });
     await page.click('#play');
     check((await page.evaluate(() => window.mlocoReplay.currentTime())) > 0.05, 'play advances the time');
+
+    check((await page.evaluate(() => window.mlocoReplay.longRun)) === false, 'the swing is a short run');
+    check((await page.evaluate(() => window.mlocoReplay.follow.enabled())) === false, 'a short run is not followed');
+
+    await followChecks(context, path.join(out, 'walk.html'), problems);
 
     check(problems.length === 0, 'no script errors' + (problems.length ? ': ' + problems.join(' | ') : ''));
     check(requests.length === 0, 'no network requests' + (requests.length ? ': ' + requests.join(' ') : ''));

@@ -164,4 +164,62 @@ inline world::Recording syntheticApe(const SyntheticApe& p = {}) {
   return recorder.recording();
 }
 
+/// A long run for the follow-camera tests: the ape's bodies, upright with its feet on the ground,
+/// travel `distance` along +x at constant speed, bobbing `bob` up and down and swaying `sway`
+/// sideways at `step_rate` (an integer number of cycles per second, so a one-second moving average
+/// removes them). Mode "biped" for the first half of the time, then "quadruped". The way passes a
+/// patch (a box 0.1 m high, x 3-4 m) and between two walls (x 6-7 m).
+struct SyntheticWalker {
+  double distance = 10.0;    ///< [m]
+  double speed = 0.5;        ///< [m/s]
+  double frame_rate = 30.0;  ///< [Hz]
+  double bob = 0.02;         ///< [m]
+  double sway = 0.03;        ///< [m]
+  double step_rate = 2.0;    ///< [Hz]
+};
+
+inline world::Recording syntheticWalker(const SyntheticWalker& p = {}) {
+  world::Recording r;
+  r.frame_rate = p.frame_rate;
+  r.robot_name = "synthetic_ape";
+  r.world_name = "test_walk";
+  auto& s = r.scene;
+  s.ground_height = 0.0;
+  s.boxes.push_back({"patch", world::RecordedBox::Kind::Patch, {3.5, 0.0, 0.05}, {1.0, 2.0, 0.1}, 0.0});
+  s.boxes.push_back({"wall_left", world::RecordedBox::Kind::Wall, {6.5, 0.75, 0.75}, {1.0, 0.1, 1.5}, 0.0});
+  s.boxes.push_back({"wall_right", world::RecordedBox::Kind::Wall, {6.5, -0.75, 0.75}, {1.0, 0.1, 1.5}, 0.0});
+  const auto layout = apeLayout();
+  for (const auto& l : layout) {
+    world::RecordedBody body;
+    body.name = l.name;
+    world::RecordedShape shape;
+    shape.kind = l.kind;
+    shape.size = l.size;
+    shape.colour = l.colour;
+    body.shapes.push_back(shape);
+    r.bodies.push_back(body);
+  }
+  r.marker_names = {"com"};
+  // Standing: the hanging layout lifted so that the feet's soles touch the ground, centred on y = 0.
+  const Eigen::Vector3d lift(0.0, -0.21, 1.59);
+  const double duration = p.distance / p.speed;
+  world::Recorder recorder(r);
+  recorder.setMode(0.0, "biped");
+  bool switched = false;
+  for (long k = 0; k * 0.001 <= duration + 1e-12; ++k) {
+    const double t = k * 0.001;
+    if (!switched && t >= duration / 2) {
+      recorder.setMode(t, "quadruped");
+      switched = true;
+    }
+    if (!recorder.due(t)) continue;
+    const double phase = 2 * M_PI * p.step_rate * t;
+    const Eigen::Vector3d shift(p.speed * t, p.sway * std::sin(phase), p.bob * std::sin(2 * phase));
+    std::vector<world::Pose> poses;
+    for (const auto& l : layout) poses.push_back({l.p_HB + lift + shift, Eigen::Quaterniond::Identity()});
+    recorder.addFrame(t, poses, {Eigen::Vector3d(0.0, 0.0, 0.85) + shift});
+  }
+  return recorder.recording();
+}
+
 }  // namespace mloco::testing

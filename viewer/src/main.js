@@ -42,6 +42,18 @@ function robotSize(data, f) {
   return box.isEmpty() ? 1 : box.getSize(v).length() + 0.2;
 }
 
+// The chase view's direction: behind the run's overall heading (from its first to its last centre;
+// +x when it goes nowhere), a little to its right, and above.
+function chaseDirection(centres) {
+  const n = centres.length / 3;
+  let hx = centres[3 * (n - 1)] - centres[0];
+  let hy = centres[3 * (n - 1) + 1] - centres[1];
+  const length = Math.hypot(hx, hy);
+  if (length < 0.5) [hx, hy] = [1, 0];
+  else [hx, hy] = [hx / length, hy / length];
+  return new THREE.Vector3(-hx + 0.4 * hy, -hy - 0.4 * hx, 0.75);
+}
+
 function start() {
   const data = readReplayData(document);
   const style = element('style', { text: STYLE });
@@ -91,8 +103,8 @@ function start() {
     side: new THREE.Vector3(0.15, -1, 0.12),
     front: new THREE.Vector3(1, 0.1, 0.12),
     '3d': new THREE.Vector3(0.8, -1, 0.55),
-    // From behind (-x) and above, looking east along the way: into a passage, over the ground track.
-    chase: new THREE.Vector3(-1, -0.4, 0.75),
+    // From behind and above, looking along the way: into a passage, over the ground track.
+    chase: chaseDirection(centres),
   };
   // Short runs are seen whole; long ones around where the robot is now.
   function lookFrom(name) {
@@ -286,7 +298,11 @@ function start() {
   function toPage(p) {
     const q = p.clone().project(camera);
     const r = renderer.domElement.getBoundingClientRect();
-    return { x: r.left + ((q.x + 1) / 2) * r.width, y: r.top + ((1 - q.y) / 2) * r.height, visible: Math.abs(q.x) <= 1 && Math.abs(q.y) <= 1 && q.z < 1 };
+    return {
+      x: r.left + ((q.x + 1) / 2) * r.width,
+      y: r.top + ((1 - q.y) / 2) * r.height,
+      visible: Math.abs(q.x) <= 1 && Math.abs(q.y) <= 1 && q.z < 1,
+    };
   }
 
   resize();
@@ -304,11 +320,14 @@ function start() {
     endTime: t1,
     events: data.events.map((e) => ({ ...e })),
     modes: data.modes.map((m) => ({ ...m })),
-    setTime: (t) => {
+    // Moves to time t and draws (unless draw is false).
+    setTime: (t, draw = true) => {
       const r = setTime(t);
-      render();
+      if (draw) render();
       return r;
     },
+    // The robot's centre as drawn now (the mean of its body origins).
+    centre: () => bodies.reduce((c, g) => c.add(g.position), new THREE.Vector3()).divideScalar(bodies.length).toArray(),
     currentTime: () => time,
     frameIndex: () => Number(slider.value),
     play: () => setPlaying(true),
@@ -326,7 +345,14 @@ function start() {
       point: (t) => followPoint(t, new THREE.Vector3()).toArray(),
     },
     fadedWalls: () => faded,
-    track: () => ({ points: track.points.length / 3, drawn: track.drawn(), frame, at: (k) => Array.from(track.points.subarray(3 * k, 3 * k + 3)), mode: (k) => track.modes[k] }),
+    // The ground track: its point count, how many are drawn now, point k (x y z) and its mode index.
+    track: () => ({
+      points: track.points.length / 3,
+      drawn: track.drawn(),
+      frame,
+      at: (k) => Array.from(track.points.subarray(3 * k, 3 * k + 3)),
+      mode: (k) => track.modes[k],
+    }),
     // Where a point of W appears now, in CSS pixels of the page.
     projectPoint: (p) => toPage(new THREE.Vector3(p[0], p[1], p[2])),
     // Where body `name`'s origin appears now, in CSS pixels of the page (for the browser test).

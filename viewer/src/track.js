@@ -131,7 +131,13 @@ export function buildTrack(data, centres) {
   group.add(new THREE.Line(lineGeometry, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.5 })));
   const ribbon = new THREE.Mesh(
     ribbonGeometry(points, colours),
-    new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: -2, polygonOffsetUnits: -2 }),
+    new THREE.MeshBasicMaterial({
+      vertexColors: true,
+      side: THREE.DoubleSide,
+      polygonOffset: true,
+      polygonOffsetFactor: -2,
+      polygonOffsetUnits: -2,
+    }),
   );
   group.add(ribbon);
   let drawn = 0;

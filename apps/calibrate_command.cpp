@@ -24,6 +24,7 @@ struct CalibrateOptions {
   bool quick = false;
   bool no_brachiation = false;
   bool no_ground = false;
+  bool no_transitions = false;
   std::vector<std::string> modes{"biped", "quadruped"};
   bool json = false;
 };
@@ -50,6 +51,9 @@ nlohmann::json toJson(const cal::Calibration& c) {
                            {"speed", toJson(b.speed)},
                            {"trials", toJson(b.trials)},
                            {"max_branch_radius", b.max_branch_radius}});
+  for (const auto& t : c.transitions)
+    j["transitions"].push_back({{"from", t.from}, {"to", t.to}, {"time", toJson(t.time)}});
+  if (c.grasp_min.measured()) j["grasp_height"] = {toJson(c.grasp_min), toJson(c.grasp_max)};
   return j;
 }
 
@@ -77,6 +81,13 @@ void printTable(const cal::Calibration& c) {
     row("speed", b.speed, "m/s");
     row("trials per gap", b.trials, "");
   }
+  if (c.grasp_min.measured()) {
+    std::printf("getting onto a branch\n");
+    row("lowest branch", c.grasp_min, "m");
+    row("highest branch", c.grasp_max, "m");
+  }
+  if (!c.transitions.empty()) std::printf("changes of mode\n");
+  for (const auto& t : c.transitions) row(t.from + " -> " + t.to, t.time, "s");
   std::printf("%d episodes and trials\n", c.episodes);
 }
 
@@ -85,6 +96,7 @@ std::string commandLine(const CalibrateOptions& o) {
   if (o.quick) s += " --quick";
   if (o.no_brachiation) s += " --no-brachiation";
   if (o.no_ground) s += " --no-ground";
+  if (o.no_transitions) s += " --no-transitions";
   return s;
 }
 
@@ -96,6 +108,7 @@ int runCalibrate(const CalibrateOptions& o) {
   co.seed = o.seed;
   co.quick = o.quick;
   co.brachiation = !o.no_brachiation;
+  co.transitions = !o.no_transitions;
   co.modes = o.no_ground ? std::vector<std::string>{} : o.modes;
   Progress progress("calibrating", 0);
   int done = 0;
@@ -135,6 +148,8 @@ void addCalibrateCommand(CLI::App& app, CommandList& commands) {
   sub->add_flag("--quick", o->quick, "flat and rough speeds only, on short patches");
   sub->add_flag("--no-brachiation", o->no_brachiation, "do not measure the branch mode");
   sub->add_flag("--no-ground", o->no_ground, "do not measure the ground modes");
+  sub->add_flag("--no-transitions", o->no_transitions,
+                "do not measure the grasp heights and the changes of mode");
   sub->add_flag("--json", o->json, "print the figures as JSON");
   commands.push_back({sub, [o] { return runCalibrate(*o); }});
 }

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
+#include "locomotion/transitions/transition_run.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
@@ -367,6 +368,99 @@ BranchCalibration calibrateBranch(const CalibrationOptions& o, Calibration& c, b
   return b;
 }
 
+// ---- changes of mode ----
+
+/// The transition runner's name of a planner mode.
+std::string runnerMode(const std::string& mode) {
+  return mode == "brachiation" ? "hang" : mode;
+}
+
+/// Flat ground with, when `height` > 0, one branch `height` above it at the origin, along y.
+world::WorldSpec branchPatch(double height) {
+  std::ostringstream s;
+  s << worldHead("branch");
+  if (height > 0.0)
+    s << "branches:\n  - {name: low, center: [0, 0, " << height
+      << "], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n";
+  return world::parseWorld(s.str(), "<calibration: branch>");
+}
+
+/// `runs` seeded episodes of the transition from -> to (planner modes) below a branch at `height`
+/// (0: none); the median duration of those that succeeded.
+Measure runTransitions(const CalibrationOptions& o, Calibration& c, const std::string& from,
+                       const std::string& to, double height) {
+  Measure m;
+  std::vector<double> times;
+  const world::WorldSpec w = branchPatch(height);
+  for (int k = 0; k < o.runs; ++k) {
+    const std::uint32_t seed = o.seed + k;
+    const transitions::Variation v = transitions::seededVariation(seed);
+    if (o.progress)
+      o.progress("transition " + from + " -> " + to + (height > 0.0 ? " at " + fmt(height) + " m" : "") +
+                 " (seed " + std::to_string(seed) + ")");
+    transitions::TransitionSetup t;
+    t.world = w;
+    t.model = modelFor(o, v.mass_scale);
+    t.from = runnerMode(from);
+    t.to = runnerMode(to);
+    t.at = v.offset;
+    t.yaw = v.yaw;
+    t.seed = seed;
+    t.friction_scale = v.friction_scale;
+    ++c.episodes;
+    ++m.runs;
+    try {
+      const transitions::TransitionResult r = transitions::runTransition(t);
+      if (r.succeeded) {
+        ++m.succeeded;
+        times.push_back(r.duration);
+      }
+    } catch (const core::Error&) {  // no controller for the pair, or the branch out of reach
+    }
+  }
+  m.value = passes(m.succeeded, m.runs) ? median(times) : 0.0;
+  m.note = std::to_string(m.succeeded) + "/" + std::to_string(m.runs) + " succeeded";
+  return m;
+}
+
+/// The branch heights the robot gets onto from standing (biped stance) below them, in 2 cm steps.
+void calibrateGraspHeights(const CalibrationOptions& o, Calibration& c) {
+  std::string note;
+  for (int k = 0; k <= 10; ++k) {
+    const double h = 1.30 + 0.02 * k;
+    const Measure m = runTransitions(o, c, "biped", "brachiation", h);
+    c.grasp_min.runs += m.runs;
+    c.grasp_min.succeeded += m.succeeded;
+    note += (note.empty() ? "" : ", ") + fmt(h) + " m " + std::to_string(m.succeeded) + "/" +
+            std::to_string(m.runs);
+    if (m.value <= 0.0) continue;
+    if (c.grasp_min.value <= 0.0) c.grasp_min.value = h;
+    c.grasp_max.value = h;
+  }
+  c.grasp_min.note = c.grasp_max.note = "got onto a branch from standing below it: " + note;
+  c.grasp_max.runs = c.grasp_min.runs;
+  c.grasp_max.succeeded = c.grasp_min.succeeded;
+}
+
+void calibrateTransitions(const CalibrationOptions& o, Calibration& c, const planner::ModeSet& base) {
+  calibrateGraspHeights(o, c);
+  const double height = c.grasp_min.value > 0.0 ? 0.5 * (c.grasp_min.value + c.grasp_max.value) : 0.0;
+  for (const planner::TransitionModel& t : base.transitions) {
+    TransitionCalibration tc;
+    tc.from = base.modes[t.from].name;
+    tc.to = base.modes[t.to].name;
+    const bool branch = tc.from == "brachiation" || tc.to == "brachiation";
+    if (branch && height <= 0.0) {
+      tc.time.runs = 1;  // measured: there is no height to run it at
+      tc.time.note = "not run: no branch height was got onto";
+    } else {
+      tc.time = runTransitions(o, c, tc.from, tc.to, branch ? height : 0.0);
+      if (branch) tc.time.note += " below a branch " + fmt(height) + " m high";
+    }
+    c.transitions.push_back(tc);
+  }
+}
+
 // ---- the modes file ----
 
 const BranchCalibration* bestBranch(const Calibration& c) {
@@ -429,7 +523,7 @@ void writeGround(std::ostringstream& s, const planner::ModeModel& m, const Groun
 }
 
 void writeBranch(std::ostringstream& s, const planner::ModeModel& m, const BranchCalibration* b,
-                 bool measured) {
+                 bool measured, const Measure& grasp) {
   writeFootprint(s, m.footprint);
   s << "\n    margin: " << m.margin << "\n";
   s << "    branch_speed: " << fmt(m.branch_speed)
@@ -440,28 +534,57 @@ void writeBranch(std::ostringstream& s, const planner::ModeModel& m, const Branc
     << "\n";
   s << "    reach: " << fmt(m.reach) << (b ? "  # " + b->style + ": " + b->reach.note : std::string())
     << "\n";
-  s << "    grasp_height: [" << fmt(m.grasp_min) << ", " << fmt(m.grasp_max)
-    << "]  # designed, not measured\n";
+  s << "    grasp_height: [" << fmt(m.grasp_min) << ", " << fmt(m.grasp_max) << "]  # "
+    << (grasp.measured() ? grasp.note : std::string("designed, not measured")) << "\n";
   s << "    grasp_spacing: " << fmt(m.grasp_spacing) << "\n";
   s << "    max_branch_radius: " << fmt(m.max_branch_radius, 5) << "  # the hook's geometry (mloco info)\n";
 }
 
-void writeTransitions(std::ostringstream& s, const planner::ModeSet& set) {
-  s << "\n# Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A "
-       "change\n"
-       "# to or from the branch mode happens below a grasp point that can be reached from the ground.\n"
-       "# The times are designed, not measured.\ntransitions:\n";
+const TransitionCalibration* measuredTransition(const Calibration& c, const std::string& from,
+                                                const std::string& to) {
+  for (const auto& t : c.transitions)
+    if (t.from == from && t.to == to) return &t;
+  return nullptr;
+}
+
+void writeTransitions(std::ostringstream& s, const planner::ModeSet& set, const Calibration& c) {
+  s << "\n# Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A\n"
+       "# change to or from the branch mode happens below a grasp point that can be reached from the "
+       "ground.\n"
+       "# A measured time is the median of the runs that succeeded; a change most runs do not make is left\n"
+       "# out, so that the planner does not plan it.\n";
+  for (const auto& t : c.transitions)
+    if (t.time.value <= 0.0)
+      s << "#   left out: " << t.from << " -> " << t.to << " (" << t.time.note << ")\n";
+  s << "transitions:\n";
   for (const auto& t : set.transitions) {
+    const TransitionCalibration* tc = measuredTransition(c, set.modes[t.from].name, set.modes[t.to].name);
     s << "  - {from: " << set.modes[t.from].name << ", to: " << set.modes[t.to].name
       << ", time: " << fmt(t.time) << ", on: [";
     const char* sep = "";
-    for (int c = 0; c < world::kTerrainClassCount; ++c)
-      if (t.on[c]) {
-        s << sep << world::terrainClassName(static_cast<world::TerrainClass>(c));
+    for (int k = 0; k < world::kTerrainClassCount; ++k)
+      if (t.on[k]) {
+        s << sep << world::terrainClassName(static_cast<world::TerrainClass>(k));
         sep = ", ";
       }
-    s << "]}\n";
+    s << "]}  # " << (tc ? tc->time.note : std::string("designed, not measured")) << "\n";
   }
+}
+
+/// The measured transitions: those most runs complete get their median time; the others are
+/// dropped, so the planner plans no change of mode the robot does not make.
+void applyTransitions(const Calibration& c, planner::ModeSet& set) {
+  std::vector<planner::TransitionModel> kept;
+  for (const planner::TransitionModel& t : set.transitions) {
+    const TransitionCalibration* tc = measuredTransition(c, set.modes[t.from].name, set.modes[t.to].name);
+    if (!tc) {
+      kept.push_back(t);
+    } else if (tc->time.value > 0.0) {
+      kept.push_back(t);
+      kept.back().time = tc->time.value;
+    }
+  }
+  set.transitions = kept;
 }
 
 }  // namespace
@@ -472,6 +595,12 @@ planner::ModeSet apply(const Calibration& calibration, const planner::ModeSet& b
     const int i = set.index(g.mode);
     if (i >= 0) applyGround(g, set.modes[i]);
   }
+  applyTransitions(calibration, set);
+  for (auto& m : set.modes)
+    if (m.kind == planner::ModeModel::Kind::Branch && calibration.grasp_min.value > 0.0) {
+      m.grasp_min = calibration.grasp_min.value;
+      m.grasp_max = calibration.grasp_max.value;
+    }
   const BranchCalibration* b = bestBranch(calibration);
   for (auto& m : set.modes)
     if (m.kind == planner::ModeModel::Kind::Branch && b) {
@@ -503,9 +632,9 @@ std::string toModesYaml(const Calibration& calibration, const planner::ModeSet& 
     if (m.kind == planner::ModeModel::Kind::Ground)
       writeGround(s, m, g);
     else
-      writeBranch(s, m, bestBranch(calibration), !calibration.branch.empty());
+      writeBranch(s, m, bestBranch(calibration), !calibration.branch.empty(), calibration.grasp_min);
   }
-  writeTransitions(s, set);
+  writeTransitions(s, set, calibration);
   return s.str();
 }
 
@@ -519,6 +648,7 @@ Calibration calibrate(const CalibrationOptions& options) {
       throw core::InputError("--modes", "", "'" + mode + "' is no ground mode of the planner");
     c.ground.push_back(calibrateGround(Probe{&options, mode, &c}, base.modes[i]));
   }
+  if (options.transitions) calibrateTransitions(options, c, base);
   if (!options.brachiation) return c;
   const auto model = modelFor(options, 1.0);
   const auto& sem = model->semantics();

@@ -44,9 +44,18 @@ struct BranchCalibration {
   double max_branch_radius = 0.0;  ///< [m] of the hook (geometry)
 };
 
+/// A change of mode as the planner names it, measured by its transition controller.
+struct TransitionCalibration {
+  std::string from, to;  ///< planner modes
+  Measure time;          ///< [s] median duration of the runs that succeeded
+};
+
 struct Calibration {
   std::vector<GroundCalibration> ground;
   std::vector<BranchCalibration> branch;
+  std::vector<TransitionCalibration> transitions;
+  /// [m] branch heights the robot gets onto from standing below them (most runs); value 0 = none.
+  Measure grasp_min, grasp_max;
   int episodes = 0;  ///< simulated episodes and trials in all
 };
 
@@ -56,6 +65,7 @@ struct CalibrationOptions {
   std::uint32_t seed = 1;   ///< first seed of the variations
   bool quick = false;       ///< shorter walks and fewer grades (tests)
   bool brachiation = true;  ///< measure the branch mode (minutes)
+  bool transitions = true;  ///< measure the grasp-height range and the planner's changes of mode
   std::vector<std::string> modes{"biped", "quadruped"};
   /// Called before each episode with what it measures.
   std::function<void(const std::string& what)> progress;

@@ -1,7 +1,7 @@
 // The hang transitions (locomotion/transitions/): ground -> hang below the bank world's low
 // branch, hang -> ground from it and from the default world's 2.0 m bars, over a fixed seed set
 // of seeded variations (mass, friction, start offset and heading); the handover to the hold and to
-// the ground modes; the parameters' validation. The 20-seed figures of docs/transitions_hanging.md
+// the ground modes; the parameters' validation. The 20-seed figures of docs/transitions.md ("Hanging")
 // come from the disabled dev loop at the end (--gtest_also_run_disabled_tests).
 #include <gtest/gtest.h>
 

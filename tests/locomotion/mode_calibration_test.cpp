@@ -25,6 +25,7 @@ TEST(ModeCalibration, AFreshShortCalibrationAgreesWithTheEmbeddedModes) {
   o.runs = 1;
   o.quick = true;  // flat and rough speeds on short patches
   o.brachiation = false;
+  o.transitions = false;
   const Calibration c = calibrate(o);
   const ModeSet embedded = ModeSet::defaults();
   ASSERT_EQ(c.ground.size(), 2u);

@@ -63,6 +63,7 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
   j["missed_grasps"] = r.missed_grasps;
   j["segments"] = nlohmann::json::array();
   j["transitions"] = nlohmann::json::array();
+  j["settles"] = nlohmann::json::array();
   for (const auto& leg : r.legs) {
     if (leg.kind == "segment")
       j["segments"].push_back({{"mode", leg.controller},
@@ -72,6 +73,9 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
                                {"succeeded", leg.succeeded},
                                {"plan", leg.plan},
                                {"message", leg.message}});
+    else if (leg.kind == "settle")
+      j["settles"].push_back(
+          {{"mode", leg.from}, {"duration", leg.executed_time}, {"succeeded", leg.succeeded}});
     else
       j["transitions"].push_back({{"from", leg.from},
                                   {"to", leg.to},

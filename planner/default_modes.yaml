@@ -1,12 +1,12 @@
 # Locomotion modes as the planner sees them (docs/planner.md). Lengths [m], speeds [m/s], angles [rad],
 # times [s]. Ground modes list a speed per terrain class (missing = 0 = cannot go there); obstacle and
 # out_of_bounds are never traversable. The branch mode moves along the branch network only.
-# Measured by `mloco calibrate --runs 5 --seed 1 --no-brachiation` (docs/calibration.md): 85 episodes and trials.
+# Measured by `mloco calibrate --runs 5 --seed 1` (docs/calibration.md): 595 episodes and trials.
 # Each measured figure's comment says how and over how many runs.
 modes:
   - name: biped
     kind: ground
-    footprint: {shape: cylinder, radius: 0.28, height: 1}  # narrowest passage walked through: 0.46 m 0/5, 0.56 m 1/5, 0.66 m 4/5
+    footprint: {shape: cylinder, radius: 0.28, height: 1}  # narrowest passage walked through: 0.66 m 4/5
     margin: 0.05
     speed: {ground: 0.1435}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
     max_slope: 0  # 5 deg 0/5
@@ -24,19 +24,20 @@ modes:
     kind: branch
     footprint: {shape: cylinder, radius: 0.25, height: 1}
     margin: 0.05
-    branch_speed: 0.8  # designed, not measured
-    reach: 0.9
-    grasp_height: [1.6, 2.3]  # designed, not measured
+    branch_speed: 0.04442  # sidehand: spacing / gap time, median (13 caught gaps; gap time 15.75 s, 2 learning trials)
+    reach: 0.8  # sidehand: 0.5 m 3/3, 0.6 m 3/3, 0.7 m 3/3, 0.8 m 3/3, 0.9 m 1/3
+    grasp_height: [1.38, 1.38]  # got onto a branch from standing below it: 1.3 m 0/5, 1.32 m 0/5, 1.34 m 0/5, 1.36 m 0/5, 1.38 m 4/5, 1.4 m 3/5, 1.42 m 0/5, 1.44 m 0/5, 1.46 m 0/5, 1.48 m 0/5, 1.5 m 0/5
     grasp_spacing: 0.25
     max_branch_radius: 0.02375  # the hook's geometry (mloco info)
 
-# Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A change
-# to or from the branch mode happens below a grasp point that can be reached from the ground.
-# The times are designed, not measured.
+# Per ordered pair of modes: the time a change takes and the terrain classes it may happen on. A
+# change to or from the branch mode happens below a grasp point that can be reached from the ground.
+# A measured time is the median of the runs that succeeded; a change most runs do not make is left
+# out, so that the planner does not plan it.
+#   left out: brachiation -> biped (0/5 succeeded below a branch 1.38 m high)
+#   left out: quadruped -> brachiation (0/5 succeeded below a branch 1.38 m high)
+#   left out: brachiation -> quadruped (0/5 succeeded below a branch 1.38 m high)
 transitions:
-  - {from: biped, to: quadruped, time: 2, on: [ground]}
-  - {from: quadruped, to: biped, time: 2, on: [ground]}
-  - {from: biped, to: brachiation, time: 3, on: [ground]}
-  - {from: brachiation, to: biped, time: 2, on: [ground]}
-  - {from: quadruped, to: brachiation, time: 4, on: [ground]}
-  - {from: brachiation, to: quadruped, time: 3, on: [ground]}
+  - {from: biped, to: quadruped, time: 2.663, on: [ground]}  # 5/5 succeeded
+  - {from: quadruped, to: biped, time: 2.7, on: [ground]}  # 5/5 succeeded
+  - {from: biped, to: brachiation, time: 4.801, on: [ground]}  # 4/5 succeeded below a branch 1.38 m high

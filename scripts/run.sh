@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# The main job: build; hang the robot from its branch of the embedded default world for 10 s; learn
-# side-hand and over-hand brachiation to the next branch; knuckle-walk as a quadruped across the
-# default world's rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml). Recordings, 3D replay
-# pages, strobe pictures, plots, CSV and JSON go to out/.
+# The main job: build; the supervisor plans a route across worlds/gate_course.yaml and traverses it
+# in one physics episode (rocks on four limbs, a gate only the biped fits through on two, then four
+# again); hang the robot from its branch of the embedded default world for 10 s; learn side-hand and
+# over-hand brachiation to the next branch; knuckle-walk as a quadruped across the default world's
+# rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml); change from biped to quadruped.
+# Recordings, 3D replay pages, strobe pictures, plots, CSV and JSON go to out/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/build.sh"
 mkdir -p "$root/out"
 mloco="$root/build/bin/mloco"
 status=0
+"$mloco" traverse --world "$root/worlds/gate_course.yaml" --from 0,0 --to 12,0 --out "$root/out/traverse" || status=$?
+echo
 "$mloco" sim --start hang --hands both --duration 10 --record "$root/out/hang.bin" "$@" || status=$?
 if [ -f "$root/out/hang.bin" ]; then
   "$mloco" replay "$root/out/hang.bin" --html "$root/out/hang.html" --strobe "$root/out/hang.png"
@@ -21,4 +25,6 @@ echo
 "$mloco" walk --mode quadruped --start 2.6,0 --to 6.3,0 --out "$root/out/quadruped" || status=$?
 echo
 "$mloco" walk --mode biped --world "$root/worlds/flat.yaml" --distance 3 --out "$root/out/biped" || status=$?
+echo
+"$mloco" transition --from biped --to quadruped --out "$root/out/transition" || status=$?
 exit "$status"

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/errors.hpp"
+#include "locomotion/transitions/transition_run.hpp"
 
 namespace mloco::locomotion::supervisor {
 namespace {
@@ -77,12 +78,22 @@ void addBranchLeg(const planner::RouteSegment& seg, const world::WorldSpec& worl
 
 }  // namespace
 
+Leg settleLeg(const std::string& mode, int index) {
+  Leg leg;
+  leg.kind = Leg::Kind::Transition;
+  leg.index = index;
+  leg.controller = "hold";
+  leg.from_mode = leg.to_mode = mode;
+  leg.goal.posture = stancePosture(mode);
+  leg.hold_for = kSettleTime;
+  leg.label = "settle into the " + mode + " stance";
+  return leg;
+}
+
 std::string transitionController(const std::string& from, const std::string& to) {
-  if (from == "biped" && to == "quadruped") return "biped_to_quadruped";
-  if (from == "quadruped" && to == "biped") return "quadruped_to_biped";
-  if (isGround(from) && to == "brachiation") return "ground_to_hang";
-  if (from == "brachiation" && isGround(to)) return "hang_to_" + to;
-  return "";
+  // The transitions' table names the branch mode's side "hang".
+  const auto side = [](const std::string& m) { return m == "brachiation" ? std::string("hang") : m; };
+  return transitions::transitionModeName(side(from), side(to));
 }
 
 std::string stancePosture(const std::string& mode) {
@@ -112,6 +123,7 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
       addBranchLeg(seg, world, static_cast<int>(i), legs);
     if (i >= route.transitions.size() || i + 1 >= route.segments.size()) continue;
     const planner::RouteTransition& t = route.transitions[i];
+    if (isGround(t.from)) legs.push_back(settleLeg(t.from, static_cast<int>(i)));
     Leg leg;
     leg.kind = Leg::Kind::Transition;
     leg.index = static_cast<int>(i);

@@ -21,12 +21,21 @@ struct Leg {
   std::string to_mode;        ///< and when it ends
   ModeGoal goal;              ///< model and world are filled in by the supervisor
   double planned_time = 0.0;  ///< [s] the planner's estimate for this leg
-  std::string label;          ///< for the terminal and the recording, e.g. "quadruped to (2.40, 0.00)"
+  /// > 0: the leg holds (`controller` "hold", `goal.posture`) for this long [s] and then ends.
+  double hold_for = 0.0;
+  std::string label;  ///< for the terminal and the recording, e.g. "quadruped to (2.40, 0.00)"
 };
 
 /// The registry name of the transition controller for a change of planner mode `from` -> `to`
 /// ("biped_to_quadruped", "ground_to_hang", ...), "" when that change has none.
 std::string transitionController(const std::string& from, const std::string& to);
+
+/// How long a ground mode's stance is held before a change of mode [s]: a walk ends with the
+/// robot slowing to a stop in its gait's last posture, a transition starts from the stance at rest.
+constexpr double kSettleTime = 1.0;
+
+/// A leg that holds the stance of ground mode `mode` for kSettleTime ("hold" with that posture).
+Leg settleLeg(const std::string& mode, int index);
 
 /// The stance posture a ground mode starts and ends in (a named posture of the semantics).
 std::string stancePosture(const std::string& mode);

@@ -131,7 +131,7 @@ void prependChange(const std::string& mode, std::vector<Leg>& legs, const Eigen:
 
 LegReport reportOf(const Leg& leg, int plan) {
   LegReport rep;
-  rep.kind = leg.kind == Leg::Kind::Segment ? "segment" : "transition";
+  rep.kind = leg.kind == Leg::Kind::Segment ? "segment" : leg.hold_for > 0.0 ? "settle" : "transition";
   rep.controller = leg.controller;
   rep.from = leg.from_mode;
   rep.to = leg.to_mode;
@@ -177,6 +177,7 @@ bool Traverse::runLeg(const Leg& leg) {
       next_progress_ = t + 0.2;
     }
     if (!fall.empty()) return TickAction::Stop;
+    if (leg.hold_for > 0.0 && t >= t0 + leg.hold_for) return TickAction::Stop;
     return result.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
   hooks.after_step = [&](const world::StepResult&) {
@@ -186,7 +187,8 @@ bool Traverse::runLeg(const Leg& leg) {
   const LoopResult end = loop_->run(setup_.time_limit, hooks);
   const ModeResult& result = mode.result();
   rep.executed_time = now() - t0;
-  rep.succeeded = fall.empty() && result.status == ModeStatus::Succeeded;
+  const bool held = leg.hold_for > 0.0 && !result.failed() && now() >= t0 + leg.hold_for - 1e-9;
+  rep.succeeded = fall.empty() && (result.status == ModeStatus::Succeeded || held);
   if (fall.empty() && result.failed() && result.reason == FailureReason::Fell) fall = result.message;
   if (end.end == LoopEnd::Diverged) {
     r_.diverged = true;

@@ -43,7 +43,7 @@ struct TraverseSetup {
 };
 
 struct LegReport {
-  std::string kind;        ///< "segment" or "transition"
+  std::string kind;        ///< "segment", "settle" (the stance held before a change) or "transition"
   std::string controller;  ///< the registry name that ran it
   std::string from, to;    ///< planner modes at its start and end
   std::string label;

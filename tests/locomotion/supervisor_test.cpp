@@ -104,6 +104,29 @@ TEST(Supervisor, TraversesAGroundCourseAroundRocksInOneEpisode) {
   EXPECT_EQ(r.falls, 0);
 }
 
+TEST(Supervisor, ChangesModeAtAGateOnlyTheBipedFitsThroughAndBack) {
+  TraverseSetup s;
+  // The gate is narrower than the quadruped's measured footprint and wider than the biped's.
+  s.world = world::parseWorld(
+      "name: gate\nbounds: {min: [-1, -3], max: [9, 3]}\nground: {enabled: true}\n"
+      "walls:\n  - {name: n, from: [4, 0.39], to: [4, 3], thickness: 0.1, height: 1.5}\n"
+      "  - {name: s, from: [4, -0.39], to: [4, -3], thickness: 0.1, height: 1.5}\n",
+      "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {8.0, 0.0};
+  s.time_limit = 150.0;
+  const TraverseResult r = traverse(s);
+  EXPECT_TRUE(r.reached) << r.message;
+  std::vector<std::string> ran;
+  for (const LegReport& leg : r.legs)
+    if (leg.kind != "settle") ran.push_back(leg.controller);
+  EXPECT_EQ(ran, (std::vector<std::string>{"quadruped", "quadruped_to_biped", "biped", "biped_to_quadruped",
+                                           "quadruped"}));
+  EXPECT_LE(r.executed_time, 1.5 * r.planned_time);
+  EXPECT_EQ(r.falls, 0);
+}
+
 TEST(Supervisor, AGoalBehindWaterIsProvedUnreachable) {
   TraverseSetup s;
   s.world = world::parseWorld(

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 
 namespace mloco::planner {
@@ -13,7 +15,7 @@ TEST(ModeModels, DefaultsDescribeThreeModes) {
   const ModeModel& biped = set.modes[set.index("biped")];
   const ModeModel& quad = set.modes[set.index("quadruped")];
   const ModeModel& brach = set.modes[set.index("brachiation")];
-  // The passage test relies on this ordering of widths and speeds.
+  // The passage tests rely on this ordering of widths and speeds (the measured modes keep it).
   EXPECT_LT(biped.footprint.halfWidth(), quad.footprint.halfWidth());
   EXPECT_GT(quad.speedOn(world::TerrainClass::Rough), biped.speedOn(world::TerrainClass::Rough));
   EXPECT_EQ(biped.speedOn(world::TerrainClass::Water), 0.0);
@@ -22,7 +24,7 @@ TEST(ModeModels, DefaultsDescribeThreeModes) {
   ASSERT_NE(set.transition(set.index("biped"), set.index("brachiation")), nullptr);
   EXPECT_TRUE(set.transition(set.index("biped"), set.index("quadruped"))->on[0]);
   EXPECT_FALSE(set.transition(set.index("biped"), set.index("quadruped"))->on[1]);
-  EXPECT_DOUBLE_EQ(set.topSpeed(), brach.branch_speed);
+  EXPECT_DOUBLE_EQ(set.topSpeed(), std::max({quad.topSpeed(), biped.topSpeed(), brach.branch_speed}));
 }
 
 void expectBad(const std::string& yaml, const std::string& field, const std::string& words) {
@@ -69,7 +71,8 @@ TEST(ModeModels, StrictValidation) {
 }
 
 TEST(ModeModels, SubsetKeepsTransitionsAmongChosenModes) {
-  const ModeSet set = ModeSet::defaults().subset({"quadruped", "brachiation"});
+  const ModeSet set = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml")
+                          .subset({"quadruped", "brachiation"});
   ASSERT_EQ(set.modes.size(), 2u);
   EXPECT_EQ(set.modes[0].name, "quadruped");
   EXPECT_NE(set.transition(0, 1), nullptr);

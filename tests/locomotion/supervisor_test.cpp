@@ -42,11 +42,15 @@ planner::Route mixedRoute() {
 }
 
 TEST(RouteFollower, TurnsARouteIntoLegsForTheRegistrysControllers) {
-  const std::vector<Leg> legs = legsOf(mixedRoute(), ladderWorld());
+  std::vector<Leg> legs = legsOf(mixedRoute(), ladderWorld());
   std::vector<std::string> names;
   for (const Leg& l : legs) names.push_back(l.controller);
-  EXPECT_EQ(names, (std::vector<std::string>{"biped", "ground_to_hang", "brachiation", "hang_to_quadruped",
-                                             "quadruped"}));
+  // A ground mode's stance is held still (a "hold" leg) before it changes mode.
+  EXPECT_EQ(names, (std::vector<std::string>{"biped", "hold", "ground_to_hang", "brachiation",
+                                             "hang_to_quadruped", "quadruped"}));
+  EXPECT_EQ(legs[1].goal.posture, "stand");
+  EXPECT_GT(legs[1].hold_for, 0.0);
+  legs.erase(legs.begin() + 1);
   // A walking leg goes to the segment's end through its corners.
   EXPECT_TRUE(legs[0].goal.has_target);
   EXPECT_EQ(legs[0].goal.target, Eigen::Vector2d(1, 0.2));

@@ -5,6 +5,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "locomotion/common/joint_rate_meter.hpp"
 #include "locomotion/control_loop.hpp"
 #include "locomotion/walking/fall_detector.hpp"
 #include "robots/episode_recording.hpp"
@@ -32,30 +33,6 @@ bool isGround(const std::string& m) {
   return m == "biped" || m == "quadruped";
 }
 
-/// Joint-rate ratios per step.
-struct RateMeter {
-  double max_ratio = 0.0;
-  int max_joint = -1;
-  long steps = 0, over = 0;
-  Eigen::VectorXd qd;
-  void update(const robots::RobotSimulation& sim) {
-    sim.robot().velocities(qd);
-    const auto& model = sim.model();
-    bool beyond = false;
-    ++steps;
-    for (int k = 0; k < model.dof(); ++k) {
-      const robots::Joint& j = model.joints()[model.movableJoints()[k]];
-      if (j.velocity <= 0.0) continue;
-      const double r = std::abs(qd[k]) / j.velocity;
-      beyond = beyond || r > 1.0;
-      if (r > max_ratio) {
-        max_ratio = r;
-        max_joint = k;
-      }
-    }
-    if (beyond) ++over;
-  }
-};
 
 int branchIndex(const world::WorldSpec& w, const std::string& name) {
   for (std::size_t i = 0; i < w.branches.size(); ++i)
@@ -139,7 +116,7 @@ TransitionResult runTransition(const TransitionSetup& setup, const std::function
   loop.switchTo(*mode);
   const walking::FallDetector falls(model);
   const bool watch_falls = isGround(setup.from) && isGround(setup.to);
-  RateMeter rates;
+  JointRateMeter rates;
   rates.qd = Eigen::VectorXd::Zero(model.dof());
   double next_progress = 0.0;
   TickHooks hooks;

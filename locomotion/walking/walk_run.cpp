@@ -6,6 +6,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "locomotion/common/joint_rate_meter.hpp"
 #include "locomotion/control_loop.hpp"
 #include "robots/episode_recording.hpp"
 #include "robots/robot_simulation.hpp"
@@ -75,33 +76,6 @@ world::WorldSpec variedWorld(const WalkSetup& setup) {
   return w;
 }
 
-/// Joint-rate ratios and mechanical work, per step.
-struct JointMeter {
-  double max_ratio = 0.0;
-  int max_joint = -1;
-  double work = 0.0;         ///< sum |tau qd| dt [J]
-  long steps = 0, over = 0;  ///< steps, and those with a joint beyond its rate limit
-  Eigen::VectorXd qd;
-  void update(const robots::RobotSimulation& sim) {
-    sim.robot().velocities(qd);
-    const auto& model = sim.model();
-    const Eigen::VectorXd& tau = sim.lastTorques();
-    bool beyond = false;
-    ++steps;
-    for (int k = 0; k < model.dof(); ++k) {
-      const robots::Joint& j = model.joints()[model.movableJoints()[k]];
-      work += std::abs(tau[k] * qd[k]) * sim.timestep();
-      if (j.velocity <= 0.0) continue;
-      const double r = std::abs(qd[k]) / j.velocity;
-      beyond = beyond || r > 1.0;
-      if (r > max_ratio) {
-        max_ratio = r;
-        max_joint = k;
-      }
-    }
-    if (beyond) ++over;
-  }
-};
 
 }  // namespace
 
@@ -139,7 +113,7 @@ WalkResult runWalk(const WalkSetup& setup, std::vector<WalkSample>* samples,
   loop.switchTo(*mode);
   FallDetector falls(model, setup.fall);
   FootstepCounter steps(loop.state());
-  JointMeter joints;
+  JointRateMeter joints;
   joints.qd = Eigen::VectorXd::Zero(model.dof());
   const Eigen::Vector2d com0 = loop.state().com.head<2>();
   Eigen::Vector2d last = com0;

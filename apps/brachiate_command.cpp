@@ -39,10 +39,12 @@ struct BrachiateOptions {
   int jobs = 1;
   // Learner settings: defaults from brachiation_params.yaml (after --params), the flags override.
   bool broyden = false;
+  bool step_from_best = false;
   bool backtrack = false;
   std::string method;
   int max_trials = 0;
   std::string model;
+  std::string exploration;
   int max_steps = 0;
   double max_step = 0.0;
   double alpha = 0.0;
@@ -74,6 +76,7 @@ br::BrachiationParams resolveParams(const BrachiateOptions& o) {
       o.params.empty() ? br::BrachiationParams::defaults() : br::BrachiationParams::loadFile(o.params);
   br::LearningOptions& l = p.learning;
   if (o.gave("--broyden")) l.broyden = o.broyden;
+  if (o.gave("--step-from-best")) l.step_from_best = o.step_from_best;
   if (o.gave("--backtrack")) l.backtrack = o.backtrack;
   if (o.gave("--method"))
     l.method = o.method == "fd"   ? br::LearningMethod::FiniteDifference
@@ -81,6 +84,11 @@ br::BrachiationParams resolveParams(const BrachiateOptions& o) {
                                   : br::LearningMethod::Newton;
   if (o.gave("--model"))
     l.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
+  if (o.gave("--exploration"))
+    l.exploration = o.exploration == "rotated" ? core::Exploration::Rotated : core::Exploration::Coordinate;
+  // The paper's learner explores one coefficient at a time.
+  if (o.gave("--model") && l.model == core::GradientModel::Paper && !o.gave("--exploration"))
+    l.exploration = core::Exploration::Coordinate;
   if (o.gave("--max-trials")) l.max_trials = o.max_trials;
   if (o.gave("--max-steps")) l.max_steps = o.max_steps;
   if (o.gave("--max-step")) l.max_step = o.max_step;
@@ -324,6 +332,8 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   for (const auto& go : l.gaps) total_trials += go.trials;
   report["total_trials"] = l.gaps.empty() ? outcome.trials : total_trials;
   report["model"] = lo.model == core::GradientModel::Affine ? "affine" : "paper";
+  report["exploration"] = lo.exploration == core::Exploration::Rotated ? "rotated" : "coordinate";
+  report["step_from_best"] = lo.step_from_best;
   if (!l.later_message.empty()) report["later_gap_message"] = l.later_message;
   return report;
 }
@@ -514,6 +524,11 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
         sub->add_flag("--broyden,!--no-broyden", o->broyden,
                       std::string("reuse trials: rank-one updates of the gradient matrix (default ") +
                           (d.broyden ? "on)" : "off)")));
+  given("--step-from-best",
+        sub->add_flag("--step-from-best,!--no-step-from-best", o->step_from_best,
+                      std::string("step from the exploration trial with the smallest error when it beats "
+                                  "the base trial (default ") +
+                          (d.step_from_best ? "on)" : "off)")));
   given("--method",
         sub->add_option("--method", o->method,
                         "who proposes the coefficients: newton (the paper's learner, default), or the "
@@ -530,6 +545,11 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
                         "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
                         "eq. 7-9; the paper's learner is --model paper --no-broyden)")
             ->check(CLI::IsMember({"paper", "affine"})));
+  given("--exploration",
+        sub->add_option("--exploration", o->exploration,
+                        "where a learning step's exploration trials go: coordinate (one coefficient "
+                        "each, the paper's) or rotated (along a random rotation; affine model only)")
+            ->check(CLI::IsMember({"coordinate", "rotated"})));
   sub->add_option("--out", o->out, "write CSVs, a JSON report, plots, a strobe picture and a recording");
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("--no-learn", o->no_learn, "one trial with the start coefficients (default all 1)");

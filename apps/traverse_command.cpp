@@ -2,6 +2,7 @@
 // one physics episode, each stretch in its mode and each change of mode by its transition
 // controller; a table (or JSON) of the legs, and with --out the route picture with the executed
 // track over it, a replay page, a strobe and the report.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -32,6 +33,7 @@ struct TraverseOptions {
   double time_limit = 600.0;
   double mass_scale = 1.0;
   double friction = 1.0;
+  std::vector<double> push;  ///< FORCE,DURATION,AT
   std::string record;
   std::string out;
   bool json = false;
@@ -48,6 +50,13 @@ sv::TraverseSetup makeSetup(const TraverseOptions& o) {
   s.seed = o.seed;
   s.time_limit = o.time_limit;
   s.friction_scale = o.friction;
+  if (!o.push.empty()) {
+    if (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0) || !(std::abs(o.push[0]) <= 2000.0))
+      throw core::Error(core::ExitCode::Usage,
+                        "--push expects FORCE,DURATION,AT with |FORCE| <= 2000 N, DURATION > 0 and AT >= 0");
+    s.push = locomotion::walking::Push{o.push[0], o.push[1], o.push[2]};
+    if (o.push.size() == 4) s.push_angle = o.push[3] * M_PI / 180.0;
+  }
   s.record = !o.record.empty() || !o.out.empty();
   return s;
 }
@@ -172,6 +181,11 @@ void addTraverseCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--mass-scale", o->mass_scale, "scale every link mass and inertia")
       ->check(CLI::Range(0.5, 2.0));
   sub->add_option("--friction", o->friction, "scale the ground friction")->check(CLI::Range(0.05, 5.0));
+  sub->add_option("--push", o->push,
+                  "push the trunk (a recovery test): FORCE [N],DURATION [s],AT [s][,ANGLE [deg] from the "
+                  "robot's heading, default 90 = to its left]")
+      ->delimiter(',')
+      ->expected(3, 4);
   sub->add_option("--record", o->record, "write a recording of the episode");
   sub->add_option("--out", o->out, "write the report, route picture, recording, strobe and replay page here");
   sub->add_flag("--json", o->json, "print the report as JSON");

@@ -3,10 +3,12 @@
 #include "core/check.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <random>
 
 #include "core/errors.hpp"
 #include "core/thread_pool.hpp"
@@ -60,7 +62,7 @@ class Run {
  public:
   Run(const LearnerOptions& o, const Eigen::VectorXd& target, const TrialFunction& trial,
       const TrialProgress& progress)
-      : o_(o), target_(target), trial_(trial), progress_(progress), pool_(o.jobs) {
+      : o_(o), target_(target), trial_(trial), progress_(progress), pool_(o.jobs), rng_(o.exploration_seed) {
     scales_ = o.error_scales.size() ? o.error_scales : Eigen::VectorXd::Ones(target.size());
   }
 
@@ -78,11 +80,19 @@ class Run {
   /// Perturbed coefficient vectors around r: +alpha, or -alpha where +alpha leaves the bounds.
   std::vector<TrialRecord> perturbations(int step, const Eigen::VectorXd& r);
   double perturbationSign(const Eigen::VectorXd& r, int j) const;
+  /// A random rotation (Haar-distributed, from the seeded stream) for Exploration::Rotated.
+  Eigen::MatrixXd randomRotation(int n);
+  /// r moved by offset, or by -offset where +offset leaves the bounds, clamped into them.
+  Eigen::VectorXd explorationPoint(const Eigen::VectorXd& r, const Eigen::VectorXd& offset) const;
+  Eigen::VectorXd clampToBounds(Eigen::VectorXd r) const;
   /// Runs the exploration around base (r, p) and builds the gradient; false with a status on
   /// failure.
   bool explore(StepRecord& rec, std::vector<TrialRecord> trials, LearningResult& result);
   bool buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert, LearningResult& result);
   void broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p);
+  /// LearnerOptions::step_from_best: the record (and the model's anchor) moves to the exploration
+  /// trial with the smallest error when it beats the base; returns the coefficients to step from.
+  Eigen::VectorXd moveToBestTrial(StepRecord& rec, LearningResult& result);
   /// Delta r from the (scaled) gradient; false with a status if there is no usable direction.
   bool solveStep(StepRecord& rec, LearningResult& result, double radius);
   void finish(LearningResult& result, LearningStatus status, std::string message);
@@ -104,6 +114,7 @@ class Run {
   bool have_model_ = false;
   Eigen::VectorXd model_r_, model_p_;  ///< the point the Affine model is anchored at
   std::vector<StepRecord> history_;
+  std::mt19937_64 rng_;
 };
 
 void Run::runTrials(std::vector<TrialRecord>& trials) {
@@ -137,8 +148,41 @@ double Run::perturbationSign(const Eigen::VectorXd& r, int j) const {
   return 1.0;
 }
 
+Eigen::MatrixXd Run::randomRotation(int n) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd g(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) g(i, j) = normal(rng_);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(g);
+  Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  // Signs from R's diagonal make the distribution uniform over rotations.
+  for (int j = 0; j < n; ++j)
+    if (qr.matrixQR()(j, j) < 0.0) q.col(j) = -q.col(j);
+  return q;
+}
+
+Eigen::VectorXd Run::clampToBounds(Eigen::VectorXd r) const {
+  for (int j = 0; j < r.size(); ++j) {
+    if (o_.lower.size()) r[j] = std::max(r[j], o_.lower[j]);
+    if (o_.upper.size()) r[j] = std::min(r[j], o_.upper[j]);
+  }
+  return r;
+}
+
+Eigen::VectorXd Run::explorationPoint(const Eigen::VectorXd& r, const Eigen::VectorXd& offset) const {
+  const Eigen::VectorXd plus = r + offset;
+  return clampToBounds(clampToBounds(plus) == plus ? plus : Eigen::VectorXd(r - offset));
+}
+
 std::vector<TrialRecord> Run::perturbations(int step, const Eigen::VectorXd& r) {
   const int n = static_cast<int>(r.size());
+  if (o_.exploration == Exploration::Rotated) {
+    const Eigen::MatrixXd q = randomRotation(n);
+    std::vector<TrialRecord> out;
+    for (int k = 0; k < n; ++k)
+      out.push_back(makeTrial(step, TrialKind::Perturbation, k, explorationPoint(r, o_.alpha * q.col(k))));
+    return out;
+  }
   const int count = o_.model == GradientModel::Paper ? n - 1 : n;  // eq. 14-18 skip the last
   std::vector<TrialRecord> out;
   for (int j = 0; j < count; ++j) {
@@ -155,10 +199,12 @@ bool Run::explore(StepRecord& rec, std::vector<TrialRecord> pert, LearningResult
   for (const auto& t : pert) {
     if (!t.failed) continue;
     const int j = t.context.perturbed;
-    Eigen::VectorXd rj = rec.r;
-    rj[j] -= (t.r[j] - rec.r[j]);
-    const bool inside =
-        !(o_.lower.size() && rj[j] < o_.lower[j]) && !(o_.upper.size() && rj[j] > o_.upper[j]);
+    Eigen::VectorXd rj = rec.r;  // the mirrored offset
+    if (o_.exploration == Exploration::Rotated)
+      rj -= t.r - rec.r;
+    else
+      rj[j] -= t.r[j] - rec.r[j];
+    const bool inside = clampToBounds(rj) == rj;
     rec.messages.push_back("perturbation of coefficient " + std::to_string(j) + " failed (" + t.failure +
                            ")" + (inside ? ": retrying the other direction" : ""));
     if (!inside) return fail(result, LearningStatus::PerturbationFailed, rec.messages.back());
@@ -199,6 +245,18 @@ bool Run::buildModel(StepRecord& rec, const std::vector<TrialRecord>& pert, Lear
                   "R(s) is singular: the paper model needs the last coefficient non-zero; use "
                   "the affine model");
     model_ = P * lu.inverse();
+  } else if (o_.exploration == Exploration::Rotated) {
+    // Least squares through the trials: P - p0 = J (R - r0), R - r0 square and full rank.
+    Eigen::MatrixXd dR(n, n), dP(m, n);
+    for (std::size_t k = 0; k < pert.size(); ++k) {
+      dR.col(k) = pert[k].r - rec.r;
+      dP.col(k) = pert[k].p - rec.p;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(dR.transpose());
+    if (!lu.isInvertible())
+      return fail(result, LearningStatus::SingularExploration,
+                  "the exploration trials do not span the coefficients (clamped at the bounds)");
+    model_ = lu.solve(dP.transpose()).transpose();
   } else {
     model_.resize(m, n);
     for (const auto& t : pert) {
@@ -223,6 +281,33 @@ void Run::broydenUpdate(const Eigen::VectorXd& r, const Eigen::VectorXd& p) {
   }
   model_r_ = r;
   model_p_ = p;
+}
+
+Eigen::VectorXd Run::moveToBestTrial(StepRecord& rec, LearningResult& result) {
+  const TrialRecord* best = nullptr;
+  double best_norm = rec.error_norm;
+  for (const auto& t : rec.trials) {
+    if (t.failed || t.context.kind != TrialKind::Perturbation) continue;
+    const double norm = (target_ - t.p).cwiseQuotient(scales_).norm();
+    if (norm < best_norm) {
+      best_norm = norm;
+      best = &t;
+    }
+  }
+  if (!best) return rec.r;
+  rec.messages.push_back(format("stepping from exploration trial %.0f (error %.3g < %.3g)",
+                                best->context.trial, best_norm, rec.error_norm));
+  rec.r = best->r;
+  rec.p = best->p;
+  rec.e = target_ - best->p;
+  rec.scaled_error = rec.e.cwiseQuotient(scales_);
+  rec.error_norm = best_norm;
+  model_r_ = rec.r;
+  model_p_ = rec.p;
+  result.r = rec.r;
+  result.p = rec.p;
+  result.error_norm = best_norm;
+  return rec.r;
 }
 
 bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
@@ -436,6 +521,7 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       runTrials(pert);
       rec.trials.insert(rec.trials.end(), pert.begin(), pert.end());
       ok = explore(rec, pert, result);
+      if (ok && o_.step_from_best) r = moveToBestTrial(rec, result);
     } else {
       broydenUpdate(r, base.p);
       rec.broyden_update = true;
@@ -469,6 +555,8 @@ NewtonRaphsonLearner::NewtonRaphsonLearner(LearnerOptions options) : options_(st
   if (!(o.max_condition > 1.0)) bad("max_condition", "must exceed 1");
   if (o.jobs < 1) bad("jobs", "must be at least 1");
   if (o.max_backtracks < 0) bad("max_backtracks", "must not be negative");
+  if (o.exploration == Exploration::Rotated && o.model == GradientModel::Paper)
+    bad("exploration", "rotated exploration needs the affine model");
   for (int i = 0; i < o.error_scales.size(); ++i)
     if (!(o.error_scales[i] > 0.0) || !std::isfinite(o.error_scales[i]))
       bad("error_scales", "entry " + std::to_string(i) + " must be positive and finite");

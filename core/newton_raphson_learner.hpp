@@ -2,6 +2,7 @@
 // Newton-Raphson learning of behaviour-coordinator coefficients (paper eq. 5-11, perturbations
 // eq. 14-18): find r such that the performance p(r), measured by trials, reaches the target p*.
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,15 @@ enum class GradientModel {
   Affine,  ///< p ~ p0 + J (r - r0): forward differences from the base and n perturbed trials
 };
 
+/// Where the exploration trials of a step go.
+enum class Exploration {
+  Coordinate,  ///< r + alpha e_j, one coefficient at a time (the paper, eq. 14-18)
+  /// Beyond the paper: r + alpha q_k along the columns of a random rotation Q (seeded, a new one
+  /// each exploration); every trial moves every coefficient, the model is the least-squares fit
+  /// through them. Affine model only.
+  Rotated,
+};
+
 enum class TrialKind {
   Base,          ///< the trial at the current coefficients, followed by an exploration
   Perturbation,  ///< r + alpha e_j, exploring around the base
@@ -28,7 +38,8 @@ struct TrialContext {
   int step = 0;   ///< learning step s
   int trial = 0;  ///< 0-based index over the whole run: deterministic, usable as a seed
   TrialKind kind = TrialKind::Base;
-  int perturbed = -1;  ///< index of the perturbed coefficient, -1 for base trials
+  /// index of the perturbed coefficient (rotated exploration: of the direction), -1 for base trials
+  int perturbed = -1;
 };
 
 /// Thrown by a trial callback when the trial gave no usable performance (e.g. the robot fell).
@@ -99,7 +110,12 @@ struct LearnerOptions {
   /// Reuse trials: after the first step, update the model by a rank-one Broyden update from each
   /// new base trial (1 trial per step) and re-explore only when the error did not decrease.
   bool broyden = false;
-  double alpha = 0.05;           ///< perturbation added to a coefficient (eq. 14-18)
+  double alpha = 0.05;  ///< perturbation added to a coefficient (eq. 14-18)
+  Exploration exploration = Exploration::Coordinate;
+  std::uint64_t exploration_seed = 1;  ///< seeds the rotations of Exploration::Rotated
+  /// Beyond the paper: after an exploration, step from its trial with the smallest error when that
+  /// beats the base trial (the affine model is re-anchored there), not from the base.
+  bool step_from_best = false;
   int max_steps = 10;            ///< most Newton updates
   double tolerance = 1.0;        ///< converged when |e_i / scale_i| has norm below this
   Eigen::VectorXd error_scales;  ///< per performance index, in its unit; empty = all 1

@@ -57,6 +57,7 @@ namespace {
 
 std::unique_ptr<ModeController> makeHold(const ModeGoal& goal) {
   MLOCO_DEMAND(goal.model, "a hold goal without a model");
+  if (goal.posture == kMeasuredPosture) return std::make_unique<hold::HoldPosture>(Eigen::VectorXd());
   const Eigen::VectorXd q =
       goal.model->semantics().apply(goal.posture, Eigen::VectorXd::Zero(goal.model->dof()));
   return std::make_unique<hold::HoldPosture>(q);

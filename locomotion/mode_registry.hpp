@@ -13,13 +13,18 @@
 
 namespace mloco::locomotion {
 
+/// ModeGoal::posture for "hold": keep the posture measured when it takes over.
+inline constexpr const char* kMeasuredPosture = "measured";
+
 /// What a route segment asks of a mode: the robot, the world, and the segment's goal.
 struct ModeGoal {
   const robots::RobotModel* model = nullptr;
   const world::WorldSpec* world = nullptr;
   std::vector<int> branches;  ///< branch modes: world branch indices to visit, the held one first
   robots::Side first_free = robots::Side::Left;  ///< branch modes: the hand that reaches first
-  std::string posture = "stand";                 ///< hold: the named posture of the robot's semantics
+  /// hold: the named posture of the robot's semantics, or kMeasuredPosture (the posture measured
+  /// when it takes over)
+  std::string posture = "stand";
   std::string style;  ///< a mode's variant ("overhand", "sidehand"); "" = its default
 
   // Ground modes (biped, quadruped): where to walk, in the world frame.

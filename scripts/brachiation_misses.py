@@ -7,6 +7,7 @@ Newton learner (affine + Broyden), the paper's learner and the ES baseline, and 
 and in sum: caught within the step / trial budget, and the trials (the p* trial included).
 
 usage: scripts/brachiation_misses.py STYLE [N] [SEED] [--mloco build/bin/mloco] [--jobs P]
+       [--learners newton,coordinate,paper,es]
 """
 import argparse
 import json
@@ -16,7 +17,8 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
 LEARNERS = {
-    "newton": ["--max-steps", "5"],
+    "newton": ["--exploration", "rotated", "--alpha", "0.2", "--max-steps", "5"],
+    "coordinate": ["--exploration", "coordinate", "--alpha", "0.05", "--max-steps", "5"],
     "paper": ["--model", "paper", "--no-broyden", "--max-steps", "5"],
     "es": ["--method", "es", "--max-trials", "60"],
 }
@@ -38,7 +40,20 @@ def main():
     ap.add_argument("seed", nargs="?", type=int, default=1)
     ap.add_argument("--mloco", default="build/bin/mloco")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--learners", default="newton,coordinate,paper,es")
+    ap.add_argument("--extra", default="", help="more brachiate flags for every learner, e.g. '--alpha 0.3'")
     a = ap.parse_args()
+    extra = a.extra.split()
+    learners = {}
+    for k in a.learners.split(","):
+        args, i = [], 0
+        while i < len(LEARNERS[k]):  # a flag given in --extra replaces the learner's (and its value)
+            if LEARNERS[k][i] in extra[::2]:
+                i += 2
+                continue
+            args.append(LEARNERS[k][i])
+            i += 1
+        learners[k] = args + extra
     rng = random.Random(a.seed)
     starts, drawn = [], 0
     with ThreadPoolExecutor(a.jobs) as pool:
@@ -50,16 +65,16 @@ def main():
                     starts.append(r)
         print(f"{a.style}: {len(starts)} misses among the first {drawn} draws (seed {a.seed})")
         results = {}
-        for name, extra in LEARNERS.items():
+        for name, extra in learners.items():
             results[name] = list(pool.map(lambda r: brachiate(a.mloco, a.style, r, extra), starts))
     for i, r in enumerate(starts):
         row = " ".join(f"{x:.3f}" for x in r)
         cells = []
-        for name in LEARNERS:
+        for name in learners:
             d = results[name][i]
             cells.append(f"{name} {'yes' if d.get('first_gap_learned') else 'no '} {d.get('total_trials', '?'):>3}")
         print(f"{i:2d} [{row}]  " + "  ".join(cells))
-    for name in LEARNERS:
+    for name in learners:
         ok = [d for d in results[name] if d.get("first_gap_learned")]
         med = statistics.median(d["total_trials"] for d in ok) if ok else float("nan")
         print(f"{name}: caught {len(ok)}/{len(starts)}, median trials of the caught {med}")

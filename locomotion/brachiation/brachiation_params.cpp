@@ -135,8 +135,8 @@ void readCoefficients(const core::YamlNode& n, std::vector<CoefficientSpec>& out
 }
 
 void readLearning(const core::YamlNode& n, LearningOptions& l) {
-  n.allowKeys({"method", "model", "broyden", "backtrack", "max_steps", "max_step", "alpha", "max_trials",
-               "lower", "upper", "tolerance"});
+  n.allowKeys({"method", "model", "exploration", "step_from_best", "broyden", "backtrack", "max_steps",
+               "max_step", "alpha", "max_trials", "lower", "upper", "tolerance"});
   if (auto m = n.find("method")) {
     const std::string s = m->asString();
     if (s == "newton")
@@ -157,6 +157,22 @@ void readLearning(const core::YamlNode& n, LearningOptions& l) {
     else
       m->fail("expected affine or paper, got '" + s + "'");
   }
+  if (auto m = n.find("exploration")) {
+    const std::string s = m->asString();
+    if (s == "coordinate")
+      l.exploration = core::Exploration::Coordinate;
+    else if (s == "rotated")
+      l.exploration = core::Exploration::Rotated;
+    else
+      m->fail("expected coordinate or rotated, got '" + s + "'");
+  }
+  // The paper's learner explores one coefficient at a time unless told otherwise (then refused).
+  if (n.find("model") && !n.find("exploration") && l.model == core::GradientModel::Paper)
+    l.exploration = core::Exploration::Coordinate;
+  if (l.exploration == core::Exploration::Rotated && l.model == core::GradientModel::Paper)
+    n.fail(
+        "exploration 'rotated' needs model 'affine' (the paper's model explores one coefficient at a time)");
+  l.step_from_best = n.flag("step_from_best", l.step_from_best);
   l.broyden = n.flag("broyden", l.broyden);
   l.backtrack = n.flag("backtrack", l.backtrack);
   l.max_steps = static_cast<int>(n.integer("max_steps", l.max_steps));

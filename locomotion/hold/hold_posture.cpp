@@ -25,12 +25,13 @@ HoldPosture::HoldPosture(Eigen::VectorXd posture, std::vector<robots::Side> hold
                          HoldParams params)
     : ModeController("hold"),
       posture_(std::move(posture)),
+      measured_(posture_.size() == 0),
       holding_(std::move(holding)),
       release_at_(release_at),
       params_(params) {}
 
 void HoldPosture::onConfigure(const ModeContext& context) {
-  MLOCO_DEMAND(posture_.size() == context.model->dof(), "hold posture of the wrong size");
+  MLOCO_DEMAND(measured_ || posture_.size() == context.model->dof(), "hold posture of the wrong size");
   if (!(params_.ramp_time > 0.0))
     throw core::InputError("<hold params>", "hold.ramp_time", "must be positive");
 }
@@ -42,8 +43,9 @@ Precondition HoldPosture::onCanActivate(const RobotState& state) const {
   return Precondition::yes();
 }
 
-void HoldPosture::onActivate(const RobotState&, const Handover& handover) {
+void HoldPosture::onActivate(const RobotState& state, const Handover& handover) {
   from_ = handover;
+  if (measured_) posture_ = state.q;
   released_ = false;
 }
 

@@ -25,7 +25,8 @@ struct HoldParams {
 
 class HoldPosture : public ModeController {
  public:
-  /// Holds `posture` [rad] (size dof). The hooks of `holding` must hold a branch to take over.
+  /// Holds `posture` [rad] (size dof; empty: the measured posture at activation, e.g. to lie still
+  /// after a fall). The hooks of `holding` must hold a branch to take over.
   /// With `release_at` [s] finite every hook opens at the first tick at or after it.
   HoldPosture(Eigen::VectorXd posture, std::vector<robots::Side> holding = {},
               double release_at = std::numeric_limits<double>::infinity(),
@@ -39,6 +40,7 @@ class HoldPosture : public ModeController {
 
  private:
   Eigen::VectorXd posture_;
+  bool measured_ = false;  ///< posture_ is taken from the state at activation
   std::vector<robots::Side> holding_;
   double release_at_;
   bool released_ = false;

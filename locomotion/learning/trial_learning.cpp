@@ -27,9 +27,13 @@ TrialOutcome decode(const std::vector<double>& v) {
   return t;
 }
 
-core::LearnerOptions learnerOptions(const LearningOptions& o, const Eigen::VectorXd& scales, int n) {
+core::LearnerOptions learnerOptions(const LearningOptions& o, const Eigen::VectorXd& scales, int n,
+                                    std::uint64_t seed) {
   core::LearnerOptions lo;
   lo.alpha = o.alpha;
+  lo.exploration = o.exploration;
+  lo.exploration_seed = seed;
+  lo.step_from_best = o.step_from_best;
   lo.max_steps = o.max_steps;
   lo.tolerance = o.tolerance;
   lo.error_scales = scales;
@@ -89,7 +93,7 @@ core::LearningResult runBaseline(LearningMethod method, const Eigen::VectorXd& r
 SearchResult learnFromTrials(const Eigen::VectorXd& r0, const Eigen::VectorXd& target,
                              const Eigen::VectorXd& scales, const LearningOptions& options, const Trial& run,
                              const core::TrialProgress& progress, std::uint64_t seed) {
-  const core::LearnerOptions lo = learnerOptions(options, scales, static_cast<int>(r0.size()));
+  const core::LearnerOptions lo = learnerOptions(options, scales, static_cast<int>(r0.size()), seed);
   SearchResult out;
   std::mutex mutex;
   /// Thrown by the trial that succeeds: learning is done.

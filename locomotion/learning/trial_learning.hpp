@@ -28,6 +28,8 @@ struct LearningOptions {
   int max_steps = 0;
   double max_step = 0.0;  ///< trust region per coefficient and step
   double alpha = 0.0;
+  core::Exploration exploration = core::Exploration::Coordinate;
+  bool step_from_best = false;      ///< step from the exploration's best trial (core::LearnerOptions)
   int max_trials = 0;               ///< trial budget of the reference optimisers
   double lower = 0.0, upper = 0.0;  ///< coefficient bounds
   /// The learner's own guard; learning ends at the first successful trial, so a small error

@@ -33,6 +33,8 @@ std::string transitionController(const std::string& from, const std::string& to)
 /// How long a ground mode's stance is held before a change of mode [s]: a walk ends with the
 /// robot slowing to a stop in its gait's last posture, a transition starts from the stance at rest.
 constexpr double kSettleTime = 1.0;
+/// [s] the robot lies still (holding the posture it fell into) before it gets up after a fall.
+constexpr double kLieStillTime = 1.5;
 
 /// A leg that holds the stance of ground mode `mode` for kSettleTime ("hold" with that posture).
 Leg settleLeg(const std::string& mode, int index);

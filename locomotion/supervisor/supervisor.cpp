@@ -49,6 +49,8 @@ class Traverse {
   void event(const std::string& what, const std::string& text);
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
+  /// The setup's push, while it lasts.
+  void applyPush(double t);
 
   const TraverseSetup& setup_;
   world::WorldSpec world_;
@@ -63,7 +65,23 @@ class Traverse {
   std::string mode_;  ///< the planner mode the robot is in
   TraverseResult r_;
   double next_trace_ = 0.0, next_progress_ = 0.0;
+  std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
 };
+
+void Traverse::applyPush(double t) {
+  const auto& p = setup_.push;
+  if (!p || t < p->at || t >= p->at + p->duration) return;
+  if (!push_dir_) {
+    const Eigen::Vector3d x = loop_->state().X_WBase.rotation().col(0);
+    const double a = std::atan2(x.y(), x.x()) + setup_.push_angle;
+    push_dir_ = Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+    char text[96];
+    std::snprintf(text, sizeof text, "a push of %.1f N s on the trunk", p->impulse());
+    event("push", text);
+  }
+  const Eigen::Vector3d f = p->force * *push_dir_;
+  dBodyAddForce(sim_->world().body(sim_->robot().worldBody(0)), f.x(), f.y(), f.z());
+}
 
 void Traverse::event(const std::string& what, const std::string& text) {
   r_.events.push_back({now(), what, text});
@@ -176,6 +194,7 @@ bool Traverse::runLeg(const Leg& leg) {
       setup_.progress(leg.label, leg.controller, (setup_.to - com()).norm(), t);
       next_progress_ = t + 0.2;
     }
+    applyPush(t);
     if (!fall.empty()) return TickAction::Stop;
     if (leg.hold_for > 0.0 && t >= t0 + leg.hold_for) return TickAction::Stop;
     return result.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
@@ -216,6 +235,15 @@ bool Traverse::recover(const LegReport& failed) {
     r_.message = "fell again after " + std::to_string(r_.replans) + " replans";
     return false;
   }
+  // Lie still first: the get-up starts from the body at rest, not from the fall still moving.
+  Leg rest;
+  rest.kind = Leg::Kind::Transition;
+  rest.controller = "hold";
+  rest.goal.posture = kMeasuredPosture;
+  rest.hold_for = kLieStillTime;
+  rest.from_mode = rest.to_mode = "lying";
+  rest.label = "lie still";
+  if (!runLeg(rest)) return false;
   Leg up;
   up.kind = Leg::Kind::Transition;
   up.controller = "get_up";

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "locomotion/mode_registry.hpp"
+#include "locomotion/walking/walk_run.hpp"
 #include "planner/mode_models.hpp"
 #include "planner/route.hpp"
 #include "robots/robot_model.hpp"
@@ -35,6 +37,10 @@ struct TraverseSetup {
   int max_replans = 3;
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis
+  /// A disturbance to test recovery: a horizontal force on the trunk from `push->at` [s], in the
+  /// direction `push_angle` [rad] from the robot's heading at that moment (pi/2 = to its left).
+  std::optional<walking::Push> push;
+  double push_angle = 1.5707963267948966;
   bool record = false;
   /// Called about every 0.2 s of simulated time: the leg's label, its mode, the distance to the goal.
   std::function<void(const std::string& leg, const std::string& mode, double to_go, double t)> progress;

@@ -81,6 +81,58 @@ TEST(NewtonRaphsonLearnerTest, AffineModelSolvesAnAffineMapInOneStep) {
   EXPECT_GT(paper.steps, 3);
 }
 
+TEST(NewtonRaphsonLearnerTest, RotatedExplorationFitsTheAffineMapAndMovesEveryCoefficient) {
+  const Eigen::Matrix3d a = wellConditioned();
+  const Eigen::Vector3d c(0.5, -1.0, 2.0), r_star(0.6, 1.4, 1.1);
+  auto o = options(GradientModel::Affine, 1e-9);
+  o.exploration = Exploration::Rotated;
+  o.alpha = 0.2;
+  const auto result =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), a * r_star + c, linearTrial(a, c));
+  ASSERT_TRUE(result.converged()) << result.message;
+  EXPECT_EQ(result.steps, 1);
+  EXPECT_TRUE(result.r.isApprox(r_star, 1e-9));
+  EXPECT_TRUE(result.history[0].gradient.isApprox(a, 1e-9));  // the least-squares fit is exact
+  const auto& trials = result.history[0].trials;
+  ASSERT_EQ(trials.size(), 4u);
+  Eigen::Matrix3d offsets;
+  for (int k = 0; k < 3; ++k) {
+    offsets.col(k) = trials[k + 1].r - Eigen::Vector3d::Ones();
+    EXPECT_NEAR(offsets.col(k).norm(), 0.2, 1e-12);        // radius alpha
+    EXPECT_GT(offsets.col(k).cwiseAbs().minCoeff(), 0.0);  // every coefficient moves
+  }
+  EXPECT_TRUE((offsets.transpose() * offsets).isApprox(0.04 * Eigen::Matrix3d::Identity(), 1e-9));
+  // Seeded: the same seed explores the same points, another seed other points.
+  const auto again =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), a * r_star + c, linearTrial(a, c));
+  EXPECT_EQ(again.history[0].trials[1].r, trials[1].r);
+  o.exploration_seed = 2;
+  const auto other =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Ones(), a * r_star + c, linearTrial(a, c));
+  EXPECT_NE(other.history[0].trials[1].r, trials[1].r);
+  // The paper's model explores one coefficient at a time.
+  o.model = GradientModel::Paper;
+  EXPECT_THROW(NewtonRaphsonLearner{o}, Error);
+}
+
+TEST(NewtonRaphsonLearnerTest, RotatedExplorationStaysInsideTheBounds) {
+  auto o = options(GradientModel::Affine, 1e-9);
+  o.exploration = Exploration::Rotated;
+  o.alpha = 0.3;
+  o.lower = Eigen::Vector3d::Constant(0.7);
+  o.upper = Eigen::Vector3d::Constant(1.3);
+  const Eigen::Matrix3d a = wellConditioned();
+  const auto result =
+      NewtonRaphsonLearner(o).learn(Eigen::Vector3d::Constant(1.25), a * Eigen::Vector3d(1.2, 1.1, 1.0),
+                                    linearTrial(a, Eigen::Vector3d::Zero()));
+  ASSERT_TRUE(result.converged()) << result.message;
+  for (const auto& step : result.history)
+    for (const auto& t : step.trials) {
+      EXPECT_GE(t.r.minCoeff(), 0.7 - 1e-12);
+      EXPECT_LE(t.r.maxCoeff(), 1.3 + 1e-12);
+    }
+}
+
 /// Exact-Jacobian Newton from r0: the errors |p* - p| before each step, until below tol.
 std::vector<double> exactNewtonErrors(Eigen::VectorXd r, const Eigen::Vector3d& target, double tol) {
   std::vector<double> errors;

@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""A seeded mixed-terrain course for `mloco traverse` (docs/supervisor.md, "Seeded courses").
+
+Writes a world file (docs/world-format.md) running west to east along x: stretches of open ground
+between obstacles drawn from the seed: rough patches across the whole width (quadruped ground),
+walls across the whole width with one gate (narrow gates only the biped's footprint fits, wide
+ones any ground mode fits), and with --rivers N, rivers with a ladder of branches over them and a
+low branch on each bank (grasp height 1.38-1.40 m, as `mloco calibrate` measured it). Prints the
+start and goal for `mloco traverse` on stderr.
+
+usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] > course.yaml
+"""
+import argparse
+import random
+import sys
+
+
+def section(rng, kind, x, width, k):
+    """World entries for one obstacle starting at x; returns (yaml lines, length along x)."""
+    half = width / 2
+    if kind == "rough":
+        length = rng.uniform(1.5, 3.0)
+        amp = rng.uniform(0.03, 0.06)
+        return [f"  - {{name: rocks{k}, area: {{min: [{x:.2f}, {-half}], max: [{x + length:.2f}, {half}]}}, "
+                f"amplitude: {amp:.3f}, cell: 0.1, seed: {rng.randint(1, 10**6)}}}"], length, "rough"
+    if kind in ("gate", "narrow_gate"):
+        gap = rng.uniform(0.67, 0.69) if kind == "narrow_gate" else rng.uniform(0.9, 1.4)
+        y = rng.uniform(-half + 1.0, half - 1.0)
+        lo, hi = y - gap / 2 - 0.05, y + gap / 2 + 0.05  # wall centre lines (thickness 0.1)
+        return [f"  - {{name: gate{k}_south, from: [{x:.2f}, {-half}], to: [{x:.2f}, {lo:.3f}], thickness: 0.1, height: 1.5}}",
+                f"  - {{name: gate{k}_north, from: [{x:.2f}, {hi:.3f}], to: [{x:.2f}, {half}], thickness: 0.1, height: 1.5}}"], \
+            0.1, "walls"
+    raise ValueError(kind)
+
+
+def river(rng, x, width, k):
+    """A river with a ladder over it and low branches on the banks; (water, branches, ladders, length)."""
+    half = width / 2
+    height = rng.uniform(1.38, 1.40)
+    spacing = rng.uniform(0.5, 0.65)
+    count = rng.randint(2, 4)
+    bank = x + 0.3
+    water_min, water_max = bank + 0.3, bank + spacing * (count + 1) - 0.3
+    far = bank + spacing * (count + 1)
+    water = [f"  - {{name: river{k}, kind: water, area: {{min: [{water_min:.2f}, {-half}], max: [{water_max:.2f}, {half}]}}, depth: 1.0}}"]
+    branches = [f"  - {{name: bank{k}, center: [{bank:.3f}, 0, {height:.3f}], direction: [0, 1, 0], length: 1.0, radius: 0.02}}",
+                f"  - {{name: far_bank{k}, center: [{far:.3f}, 0, {height:.3f}], direction: [0, 1, 0], length: 1.0, radius: 0.02}}"]
+    ladders = [f"  - {{name: bar{k}_, start: [{bank + spacing:.3f}, 0, {height:.3f}], step: [1, 0, 0], count: {count}, "
+               f"spacing: {spacing:.3f}, direction: [0, 1, 0], length: 1.0, radius: 0.02}}"]
+    return water, branches, ladders, far - x + 0.3
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("seed", type=int)
+    ap.add_argument("--length", type=float, default=0.0, help="course length [m]; default drawn in [20, 40]")
+    ap.add_argument("--rivers", type=int, default=0, help="rivers with ladders (needs the hang transitions)")
+    ap.add_argument("--width", type=float, default=6.0)
+    a = ap.parse_args()
+    rng = random.Random(a.seed)
+    length = a.length or rng.uniform(20.0, 40.0)
+    kinds = ["rough", "gate", "narrow_gate"]
+    out = {"rough": [], "walls": [], "water": [], "branches": [], "ladders": []}
+    x, k, rivers_left = 2.0, 0, a.rivers
+    while True:
+        x += rng.uniform(1.5, 3.5)  # open ground before the next obstacle
+        if rivers_left and rng.random() < 0.4 or rivers_left and x > length * 0.7:
+            water, branches, ladders, used = river(rng, x, a.width, k)
+            if x + used > length - 2.0:
+                break
+            out["water"] += water
+            out["branches"] += branches
+            out["ladders"] += ladders
+            rivers_left -= 1
+        else:
+            lines, used, key = section(rng, rng.choice(kinds), x, a.width, k)
+            if x + used > length - 2.0:
+                break
+            out[key] += lines
+        x += used
+        k += 1
+    half = a.width / 2
+    print(f"# Seeded course (scripts/course.py {a.seed} --length {length:.1f} --rivers {a.rivers}): west to east.")
+    print(f"name: course_{a.seed}")
+    print(f"bounds: {{min: [-1, {-half}], max: [{length + 1:.2f}, {half}]}}")
+    print("gravity: 9.81\ntimestep: 0.001\nground: {enabled: true, height: 0.0, friction: 1.0}")
+    for key in ("rough", "walls", "water", "branches", "ladders"):
+        if out[key]:
+            print(f"{key}:")
+            print("\n".join(out[key]))
+    print("start: {mode: stand, position: [0, 0], yaw: 0}")
+    print(f"--from 0,0 --to {length - 0.5:.2f},0", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

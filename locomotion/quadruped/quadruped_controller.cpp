@@ -57,11 +57,15 @@ Stance QuadrupedController::defaultStance(const robots::RobotModel& model) {
 
 void QuadrupedController::onConfigure(const ModeContext& context) {
   kin_ = std::make_unique<QuadrupedKinematics>(*context.model);
-  stance_ = kin_->stance(params_.stance);
   fall_ = std::make_unique<walking::FallDetector>(*context.model);
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
+  // The walking stance: the rest stance with the elbows flexed as the gait wants them (on a map
+  // with rough ground as the terrain wants them, for the whole episode).
+  StanceParams walking = params_.stance;
+  walking.elbow_flex = rough_.empty() ? params_.gait.elbow_flex : params_.terrain.rough_elbow_flex;
+  stance_ = kin_->stance(walking);
   ground_ = world::GroundSpec{};
   patches_.clear();
   ramps_.clear();
@@ -142,6 +146,7 @@ void QuadrupedController::onActivate(const RobotState& state, const Handover& ha
   q_gait_ = stance_.q;
   on_rough_ = roughAhead(state);
   attitude_gain_ = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
+  walk_gain_ = on_rough_ ? params_.terrain.rough_gain_scale : params_.balance.gain_scale;
 }
 
 void QuadrupedController::schedule(double t) {
@@ -266,7 +271,7 @@ void QuadrupedController::gains(ControlOutput& out) const {
   // Turning on the spot sweeps the feet sideways against each other: softer there, blended to
   // the walking gains by the share of the walking speed commanded.
   const double walking = speed_ > 0.0 ? std::clamp(std::abs(v_) / (0.5 * speed_), 0.0, 1.0) : 0.0;
-  out.gain_scale.setConstant(b.turn_gain_scale + walking * (b.gain_scale - b.turn_gain_scale));
+  out.gain_scale.setConstant(b.turn_gain_scale + walking * (walk_gain_ - b.turn_gain_scale));
   for (int l = LeftHind; l <= RightHind; ++l)
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= b.ankle_gain_scale;
   for (int l = LeftFore; l <= RightFore; ++l)
@@ -284,6 +289,10 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
   on_rough_ = roughAhead(state);
   const double gain = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
   attitude_gain_ = approach(attitude_gain_, gain, in.dt / params_.terrain.blend_time);
+  const double pd = on_rough_ ? params_.terrain.rough_gain_scale : params_.balance.gain_scale;
+  walk_gain_ = approach(walk_gain_, pd,
+                        std::abs(params_.balance.gain_scale - params_.terrain.rough_gain_scale) * in.dt /
+                            params_.terrain.blend_time);
   schedule(in.t);
   gait_->update(in.t);
   limbTargets(state, in.dt, q_gait_);

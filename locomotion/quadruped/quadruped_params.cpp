@@ -31,10 +31,11 @@ StanceParams readStance(const core::YamlNode& n, StanceParams p) {
 }
 
 GaitParams readGait(const core::YamlNode& n, GaitParams p) {
-  n.allowKeys({"period", "duty", "step_height", "fore_lift", "speed", "max_speed", "turn_rate",
+  n.allowKeys({"period", "duty", "elbow_flex", "step_height", "fore_lift", "speed", "max_speed", "turn_rate",
                "acceleration", "yaw_acceleration", "ramp_time", "rate_budget", "max_period"});
   p.period = n.positive("period", p.period);
   p.duty = n.positive("duty", p.duty);
+  p.elbow_flex = n.positive("elbow_flex", p.elbow_flex);
   p.step_height = n.positive("step_height", p.step_height);
   p.fore_lift = n.positive("fore_lift", p.fore_lift);
   p.speed = n.positive("speed", p.speed);
@@ -48,6 +49,8 @@ GaitParams readGait(const core::YamlNode& n, GaitParams p) {
   require(p.rate_budget <= 1.0, "gait.rate_budget", "must not exceed 1 (the motors stop at the limit)");
   require(p.max_period >= p.period, "gait.max_period", "must not be below period");
   require(p.duty > 0.5 && p.duty < 1.0, "gait.duty", "must lie in (0.5, 1): both pairs share the ground");
+  require(p.elbow_flex < 1.5, "gait.elbow_flex",
+          "must be below 1.5 rad (the arm must still reach the ground)");
   require(p.speed <= p.max_speed, "gait.speed", "must not exceed max_speed");
   return p;
 }
@@ -77,10 +80,15 @@ SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
 }
 
 TerrainParams readTerrain(const core::YamlNode& n, TerrainParams p) {
-  n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "look_ahead", "blend_time"});
+  n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "rough_gain_scale",
+               "rough_elbow_flex", "look_ahead", "blend_time"});
   p.rough_speed = n.positive("rough_speed", p.rough_speed);
   p.rough_step_height = n.positive("rough_step_height", p.rough_step_height);
   p.rough_attitude_gain = n.nonNegative("rough_attitude_gain", p.rough_attitude_gain);
+  p.rough_gain_scale = n.positive("rough_gain_scale", p.rough_gain_scale);
+  p.rough_elbow_flex = n.positive("rough_elbow_flex", p.rough_elbow_flex);
+  require(p.rough_elbow_flex < 1.5, "terrain.rough_elbow_flex",
+          "must be below 1.5 rad (the arm must still reach the ground)");
   p.look_ahead = n.nonNegative("look_ahead", p.look_ahead);
   p.blend_time = n.positive("blend_time", p.blend_time);
   return p;

@@ -19,8 +19,11 @@ struct StanceParams {
 };
 
 struct GaitParams {
-  double period = 0.8;            ///< [s]
-  double duty = 0.6;              ///< stance share, in (0.5, 1)
+  double period = 0.8;  ///< [s]
+  double duty = 0.6;    ///< stance share, in (0.5, 1)
+  /// [rad] the arms' elbow flex while walking (the rest stance's is StanceParams::elbow_flex): a
+  /// flexed elbow lifts the knuckle with less elbow motion, so the swing is slower in the joints.
+  double elbow_flex = 0.6;
   double step_height = 0.05;      ///< [m]
   double fore_lift = 0.6;         ///< the knuckles lift this share of step_height (the elbow is fast)
   double speed = 0.3;             ///< default [m/s]
@@ -58,9 +61,11 @@ struct SteeringParams {
 struct TerrainParams {
   double rough_step_height = 0.07;  ///< [m]
   double rough_attitude_gain = 0.0;
-  double rough_speed = 0.3;  ///< [m/s] at most
-  double look_ahead = 0.3;   ///< [m]
-  double blend_time = 0.5;   ///< [s] of the attitude gain's change
+  double rough_speed = 0.3;       ///< [m/s] at most
+  double rough_gain_scale = 0.7;  ///< instead of BalanceParams::gain_scale (blended over blend_time)
+  double rough_elbow_flex = 0.4;  ///< [rad] instead of GaitParams::elbow_flex on a map with rough ground
+  double look_ahead = 0.3;        ///< [m]
+  double blend_time = 0.5;        ///< [s] of the attitude gain's change
 };
 
 struct QuadrupedParams {

@@ -13,6 +13,8 @@ quadruped:
   gait:                   # a trot: diagonal pairs, left fore with right hind
     period: 0.8           # one cycle of both pairs
     duty: 0.6             # the stance share of a limb's cycle (> 0.5: both pairs down in between)
+    elbow_flex: 0.6       # the elbows' flex while walking (the stance's 0.4 at rest; ramped in at the start):
+                          #   a flexed elbow lifts the knuckle with less elbow travel (swing_timing.hpp)
     step_height: 0.04     # lift of a swinging sole
     fore_lift: 1.0        # a knuckle lifts this share of it (lifting the hand bends the elbow fast)
     speed: 0.4            # default walking speed asked for (the swing timing lowers it to the rate limits)
@@ -27,7 +29,8 @@ quadruped:
     attitude_gain: 0.8    # limb length change per trunk tilt error, per metre of lever
     attitude_filter: 0.03 # time constant of the measured tilt
     ankle_gain_scale: 0.6 # softer ankles, so the soles settle on the ground
-    gain_scale: 0.7       # on every joint's PD gains while walking (1: as the PD layer designs them)
+    gain_scale: 1.4       # on every joint's PD gains while walking (1: as the PD layer designs them;
+                          #   stiffer, the swinging limbs lag less and land where planned)
     turn_gain_scale: 0.4  # and while turning on the spot (the feet sweep sideways against each other)
     shoulder_roll_gain_scale: 0.6  # and on the shoulder rolls' (the arms yield sideways)
   steering:
@@ -41,5 +44,8 @@ quadruped:
     rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)
     rough_attitude_gain: 0.0  # and let the limbs conform instead of levelling the trunk
     rough_speed: 0.2      # and walk at most this fast
+    rough_gain_scale: 0.7 # with softer gains (instead of balance.gain_scale), so the limbs yield to the rocks
+    rough_elbow_flex: 0.4 # a map with rough ground: the elbows' flex while walking (instead of gait.elbow_flex;
+                          #   the longer period of the higher step with flexed elbows fell on the rocks)
     look_ahead: 0.0
     blend_time: 0.1       # the attitude gain changes over this time

@@ -61,11 +61,6 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
-  // The walking stance: the rest stance with the elbows flexed as the gait wants them (on a map
-  // with rough ground as the terrain wants them, for the whole episode).
-  StanceParams walking = params_.stance;
-  walking.elbow_flex = rough_.empty() ? params_.gait.elbow_flex : params_.terrain.rough_elbow_flex;
-  stance_ = kin_->stance(walking);
   ground_ = world::GroundSpec{};
   patches_.clear();
   ramps_.clear();
@@ -74,6 +69,13 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
     patches_ = context.world->patches;
     for (const auto& r : context.world->ramps) ramps_.emplace_back(r, world::rampBase(*context.world, r));
   }
+  // The walking stance: the rest stance with the elbows flexed as the gait wants them; on a map
+  // with uneven ground (rough areas, ramps, patches) as the terrain wants them, for the whole episode.
+  const bool uneven = !rough_.empty() || !ramps_.empty() || !patches_.empty();
+  StanceParams walking = params_.stance;
+  walking.elbow_flex = uneven ? params_.terrain.uneven_elbow_flex : params_.gait.elbow_flex;
+  stance_ = kin_->stance(walking);
+  walk_gain_ = uneven ? params_.terrain.uneven_gain_scale : params_.balance.gain_scale;
   planTiming();
   buildGait();
 }
@@ -146,7 +148,6 @@ void QuadrupedController::onActivate(const RobotState& state, const Handover& ha
   q_gait_ = stance_.q;
   on_rough_ = roughAhead(state);
   attitude_gain_ = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
-  walk_gain_ = on_rough_ ? params_.terrain.rough_gain_scale : params_.balance.gain_scale;
 }
 
 void QuadrupedController::schedule(double t) {
@@ -289,10 +290,6 @@ ModeResult QuadrupedController::onUpdate(const ControlInput& in, ControlOutput& 
   on_rough_ = roughAhead(state);
   const double gain = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
   attitude_gain_ = approach(attitude_gain_, gain, in.dt / params_.terrain.blend_time);
-  const double pd = on_rough_ ? params_.terrain.rough_gain_scale : params_.balance.gain_scale;
-  walk_gain_ = approach(walk_gain_, pd,
-                        std::abs(params_.balance.gain_scale - params_.terrain.rough_gain_scale) * in.dt /
-                            params_.terrain.blend_time);
   schedule(in.t);
   gait_->update(in.t);
   limbTargets(state, in.dt, q_gait_);

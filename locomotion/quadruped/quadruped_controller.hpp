@@ -97,7 +97,7 @@ class QuadrupedController : public ModeController {
   std::vector<std::pair<world::RampSpec, double>> ramps_;
   bool on_rough_ = false;       ///< the robot is on (or about to be on) rough ground
   double attitude_gain_ = 0.0;  ///< in force, blended between flat and rough
-  double walk_gain_ = 1.0;      ///< the walking PD gain scale in force, blended the same way
+  double walk_gain_ = 1.0;      ///< the walking PD gain scale (balance's, or terrain's on uneven maps)
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping

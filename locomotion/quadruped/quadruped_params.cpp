@@ -80,14 +80,14 @@ SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
 }
 
 TerrainParams readTerrain(const core::YamlNode& n, TerrainParams p) {
-  n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "rough_gain_scale",
-               "rough_elbow_flex", "look_ahead", "blend_time"});
+  n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "uneven_gain_scale",
+               "uneven_elbow_flex", "look_ahead", "blend_time"});
   p.rough_speed = n.positive("rough_speed", p.rough_speed);
   p.rough_step_height = n.positive("rough_step_height", p.rough_step_height);
   p.rough_attitude_gain = n.nonNegative("rough_attitude_gain", p.rough_attitude_gain);
-  p.rough_gain_scale = n.positive("rough_gain_scale", p.rough_gain_scale);
-  p.rough_elbow_flex = n.positive("rough_elbow_flex", p.rough_elbow_flex);
-  require(p.rough_elbow_flex < 1.5, "terrain.rough_elbow_flex",
+  p.uneven_gain_scale = n.positive("uneven_gain_scale", p.uneven_gain_scale);
+  p.uneven_elbow_flex = n.positive("uneven_elbow_flex", p.uneven_elbow_flex);
+  require(p.uneven_elbow_flex < 1.5, "terrain.uneven_elbow_flex",
           "must be below 1.5 rad (the arm must still reach the ground)");
   p.look_ahead = n.nonNegative("look_ahead", p.look_ahead);
   p.blend_time = n.positive("blend_time", p.blend_time);

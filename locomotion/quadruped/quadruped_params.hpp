@@ -61,11 +61,12 @@ struct SteeringParams {
 struct TerrainParams {
   double rough_step_height = 0.07;  ///< [m]
   double rough_attitude_gain = 0.0;
-  double rough_speed = 0.3;       ///< [m/s] at most
-  double rough_gain_scale = 0.7;  ///< instead of BalanceParams::gain_scale (blended over blend_time)
-  double rough_elbow_flex = 0.4;  ///< [rad] instead of GaitParams::elbow_flex on a map with rough ground
-  double look_ahead = 0.3;        ///< [m]
-  double blend_time = 0.5;        ///< [s] of the attitude gain's change
+  double rough_speed = 0.3;  ///< [m/s] at most
+  /// On a map with uneven ground (rough areas, ramps or patches), for the whole episode:
+  double uneven_gain_scale = 0.7;  ///< instead of BalanceParams::gain_scale
+  double uneven_elbow_flex = 0.4;  ///< [rad] instead of GaitParams::elbow_flex
+  double look_ahead = 0.3;         ///< [m]
+  double blend_time = 0.5;         ///< [s] of the attitude gain's change
 };
 
 struct QuadrupedParams {

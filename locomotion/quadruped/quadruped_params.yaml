@@ -44,8 +44,9 @@ quadruped:
     rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)
     rough_attitude_gain: 0.0  # and let the limbs conform instead of levelling the trunk
     rough_speed: 0.2      # and walk at most this fast
-    rough_gain_scale: 0.7 # with softer gains (instead of balance.gain_scale), so the limbs yield to the rocks
-    rough_elbow_flex: 0.4 # a map with rough ground: the elbows' flex while walking (instead of gait.elbow_flex;
-                          #   the longer period of the higher step with flexed elbows fell on the rocks)
+    uneven_gain_scale: 0.7  # a map with uneven ground (rough areas, ramps or patches), the whole episode:
+                            #   softer gains than balance.gain_scale, so the limbs yield to the ground,
+    uneven_elbow_flex: 0.4  #   and the rest stance's elbows instead of gait.elbow_flex (with the flat
+                            #   ground's settings the robot fell on the rocks and on the 10 deg ramps)
     look_ahead: 0.0
     blend_time: 0.1       # the attitude gain changes over this time

@@ -205,13 +205,13 @@ TEST(QuadrupedLearning, FromADetunedLiftToTheTargetSpeed) {
   GaitLearningSetup g;
   g.walk = walkSetup(1, 4.0);
   g.trial_time = 4.0;
-  g.target_speed = 0.17;
-  const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.3));
+  g.target_speed = 0.24;
+  const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.12));
   ASSERT_FALSE(r.search.rows.empty());
-  EXPECT_LT(r.search.rows.front().p[0], 0.15);  // the detuned start is slow
+  EXPECT_LT(r.search.rows.front().p[0], 0.22);  // the detuned start is slow
   EXPECT_TRUE(r.search.succeeded);
-  EXPECT_GE(r.speed, 0.17);
-  EXPECT_GT(r.learned[0], 0.3);
+  EXPECT_GE(r.speed, 0.24);
+  EXPECT_GT(r.learned[0], 0.12);
   EXPECT_LE(r.search.rows.size(), 8u);
 }
 

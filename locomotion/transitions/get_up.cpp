@@ -17,29 +17,54 @@ Precondition GetUp::onCanActivate(const RobotState& state) const {
   return Precondition::yes();
 }
 
-Keyframe GetUp::roll(const Eigen::VectorXd& q0) const {
-  // Onto the right side and over: the left arm presses down beside the body (shoulder pitch back
-  // to near its stop) and lifts the left side, the right arm goes overhead out of the way, the
-  // left leg flexes and crosses.
+std::vector<Keyframe> GetUp::roll(const Eigen::VectorXd& q0) const {
+  // Onto the right side and over onto the front. The trunk's shoulders stand out beyond its sides,
+  // so the roll cannot be a tip of the trunk alone: the left leg plants its sole and pushes the
+  // left hip up and across while the left arm presses down behind the shoulder (plant, push);
+  // once on the side the left limbs swing to the front, the arm forward and the leg straight
+  // (over), and the left elbow folds so that the arm does not prop the chest (release). The right
+  // arm lies overhead out of the way and the right leg points its toes, so that neither props the
+  // body on its side.
   const GetUpParams& p = params().get_up;
   const auto& kin = kinematics();
   const auto joint = [&](int q) -> const robots::Joint& {
     return model().joints()[model().movableJoints()[q]];
   };
-  Keyframe k;
-  k.name = "roll";
-  k.duration = p.roll_time;
-  k.q = q0;
   const auto& la = kin.limb(quadruped::LeftFore).q;
   const auto& ra = kin.limb(quadruped::RightFore).q;
   const auto& ll = kin.limb(quadruped::LeftHind).q;
-  k.q[la[1]] = joint(la[1]).upper - 0.05;
-  k.q[ra[1]] = -p.overhead;
-  k.q[ll[1]] = -p.roll_hip;
-  k.q[ll[0]] = joint(ll[0]).lower + 0.05;
-  k.q[ll[2]] = p.roll_hip;
-  k.gain_scale = p.gain_scale;
-  return k;
+  const auto& rl = kin.limb(quadruped::RightHind).q;
+  const auto frame = [&](const char* name, double duration, const Eigen::VectorXd& q) {
+    Keyframe k;
+    k.name = name;
+    k.duration = duration;
+    k.q = q;
+    k.gain_scale = p.gain_scale;
+    return k;
+  };
+  std::vector<Keyframe> frames;
+  Eigen::VectorXd q = q0;
+  q[ll[1]] = -p.plant_hip;  // the left sole flat on the ground beside the right knee
+  q[ll[2]] = p.plant_knee;
+  q[ll[3]] = joint(ll[3]).upper;
+  q[ra[1]] = -p.overhead;
+  q[rl[1]] = p.far_hip;
+  q[rl[3]] = joint(rl[3]).upper;  // the right toes pointed
+  frames.push_back(frame("roll_plant", p.roll_time, q));
+  q[ll[1]] = p.push_hip;  // the left leg pushes the hip up and across
+  q[ll[2]] = p.push_knee;
+  q[ll[0]] = joint(ll[0]).lower;
+  q[la[1]] = joint(la[1]).upper - 0.05;  // the left arm presses down behind
+  frames.push_back(frame("roll_push", p.roll_time, q));
+  q[la[1]] = -0.5 * M_PI;  // on the side: the left arm forward, the left leg straight
+  q[la[3]] = p.over_elbow;
+  q[ll[0]] = q[ll[1]] = q[ll[2]] = 0.0;
+  q[ll[3]] = joint(ll[3]).upper;
+  frames.push_back(frame("roll_over", p.over_time, q));
+  q[la[3]] = p.release_elbow;  // the left elbow folds, the arm turns out: it does not prop the chest
+  q[la[0]] = p.release_yaw;
+  frames.push_back(frame("roll_release", p.release_time, q));
+  return frames;
 }
 
 std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
@@ -106,7 +131,7 @@ std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd
   // The trunk's front (x axis) points down on the front, up on the back.
   const bool on_back = state.X_WBase.linear()(2, 0) > 0.0;
   std::vector<Keyframe> frames;
-  if (on_back) frames.push_back(roll(q0));
+  if (on_back) frames = roll(q0);
   auto front = fromFront(on_back ? frames.back().q : q0);
   if (on_back) front.front().start_when = [](const RobotState& s) { return s.X_WBase.linear()(2, 0) < -0.7; };
   frames.insert(frames.end(), front.begin(), front.end());

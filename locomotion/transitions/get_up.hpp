@@ -2,8 +2,9 @@
 // Mode "get_up": from lying on the ground (on the front or the back, as the trunk's attitude
 // shows at activation) into the quadruped's knuckle stance. Phases (behaviour coordinators, one
 // behaviour per limb):
-//   roll       on the back only: one arm swings across the chest and the same side's leg pushes,
-//              so the body rolls onto its front;
+//   roll_*     on the back only: the left sole plants and the left leg pushes the hip up and
+//              across while the left arm presses behind (onto the right side), then the left arm
+//              and leg swing to the front and the arm folds (over onto the front);
 //   push       the arms press the knuckles into the ground ahead of the shoulders and push the
 //              chest up (the trunk pitched `push_pitch` from vertical, the legs lying behind);
 //   tuck       the legs fold under the hips, the soles flat on the ground;
@@ -24,7 +25,7 @@ class GetUp : public TransitionController {
 
  private:
   std::vector<Keyframe> fromFront(const Eigen::VectorXd& q0) const;
-  Keyframe roll(const Eigen::VectorXd& q0) const;
+  std::vector<Keyframe> roll(const Eigen::VectorXd& q0) const;
 };
 
 }  // namespace mloco::locomotion::transitions

@@ -58,13 +58,30 @@ QuadrupedToBipedParams readQ2B(const core::YamlNode& n, QuadrupedToBipedParams p
 }
 
 GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
-  n.allowKeys({"push_time", "push_pitch", "hip_height", "hand_ahead", "reach_below", "tuck_time",
-               "tuck_pitch", "tuck_extension", "stance_time", "roll_time", "overhead", "roll_hip",
-               "gain_scale"});
+  n.allowKeys({"push_time",    "push_pitch",     "hip_height",  "hand_ahead", "reach_below", "tuck_time",
+               "tuck_pitch",   "tuck_extension", "stance_time", "roll_time",  "overhead",    "plant_hip",
+               "plant_knee",   "push_hip",       "push_knee",   "far_hip",    "over_time",   "over_elbow",
+               "release_time", "release_elbow",  "release_yaw", "gain_scale"});
   p.overhead = n.positive("overhead", p.overhead);
   requireIn(n, "overhead", p.overhead, 0.5, 3.3);
-  p.roll_hip = n.nonNegative("roll_hip", p.roll_hip);
-  requireIn(n, "roll_hip", p.roll_hip, 0.0, 1.9);
+  p.plant_hip = n.number("plant_hip", p.plant_hip);
+  requireIn(n, "plant_hip", p.plant_hip, 0.0, 1.9);
+  p.plant_knee = n.number("plant_knee", p.plant_knee);
+  requireIn(n, "plant_knee", p.plant_knee, 0.0, 2.3);
+  p.push_hip = n.number("push_hip", p.push_hip);
+  requireIn(n, "push_hip", p.push_hip, -1.9, 0.9);
+  p.push_knee = n.number("push_knee", p.push_knee);
+  requireIn(n, "push_knee", p.push_knee, 0.0, 2.3);
+  p.far_hip = n.number("far_hip", p.far_hip);
+  requireIn(n, "far_hip", p.far_hip, -1.9, 0.9);
+  p.over_time = n.positive("over_time", p.over_time);
+  p.over_elbow = n.number("over_elbow", p.over_elbow);
+  requireIn(n, "over_elbow", p.over_elbow, 0.0, 2.5);
+  p.release_time = n.positive("release_time", p.release_time);
+  p.release_elbow = n.number("release_elbow", p.release_elbow);
+  requireIn(n, "release_elbow", p.release_elbow, 0.0, 2.5);
+  p.release_yaw = n.number("release_yaw", p.release_yaw);
+  requireIn(n, "release_yaw", p.release_yaw, -1.5, 1.5);
   p.push_time = n.positive("push_time", p.push_time);
   p.push_pitch = n.positive("push_pitch", p.push_pitch);
   requireIn(n, "push_pitch", p.push_pitch, 0.2, 1.5);

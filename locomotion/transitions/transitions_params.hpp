@@ -51,9 +51,18 @@ struct GetUpParams {
   double tuck_pitch = 1.6;      ///< [rad] trunk from vertical with the legs folded under
   double tuck_extension = 0.7;  ///< hip-to-ankle distance / leg length, folded
   double stance_time = 1.2;
-  double roll_time = 1.2;
-  double overhead = 2.9;  ///< [rad] shoulder pitch of the arm that goes overhead while rolling
-  double roll_hip = 0.8;  ///< [rad] hip flexion (and knee) of the leg that crosses
+  double roll_time = 1.0;  ///< [s] of the roll's plant and of its push
+  double overhead = 2.9;   ///< [rad] shoulder pitch of the arm that goes overhead while rolling
+  double plant_hip = 1.0;  ///< [rad] hip flexion and knee flexion of the leg that plants its sole
+  double plant_knee = 2.0;
+  double push_hip = 0.2;  ///< [rad] hip extension and knee flexion when that leg has pushed
+  double push_knee = 1.0;
+  double far_hip = 0.3;        ///< [rad] hip extension of the other leg (its toes pointed)
+  double over_time = 0.6;      ///< [s] the arm forward and the leg straight, on the side
+  double over_elbow = 0.2;     ///< [rad]
+  double release_time = 0.8;   ///< [s] the arm folds off the ground
+  double release_elbow = 1.8;  ///< [rad]
+  double release_yaw = 0.3;    ///< [rad] shoulder yaw, outward
   double gain_scale = 1.0;
 };
 

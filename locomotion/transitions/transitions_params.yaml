@@ -39,7 +39,17 @@ transitions:
     tuck_pitch: 2.2         # with the trunk this far from vertical (the hips up on the folded legs)
     tuck_extension: 0.8     # legs folded to this hip-to-ankle distance / leg length
     stance_time: 2.0        # into the knuckle stance
-    roll_time: 1.2          # supine: roll onto the front (the push waits until the face is down)
+    roll_time: 1.0          # supine: the roll onto the right side and over onto the front (the push
+                            #   waits until the face is down): each of its plant and push phases
     overhead: 2.9           # the right arm's shoulder pitch overhead while rolling
-    roll_hip: 0.8           # the left leg's hip flexion (and knee) while it crosses
+    plant_hip: 1.0          # plant: the left sole on the ground beside the right knee (hip flexion,
+    plant_knee: 2.0         #   knee flexion; the ankle at its stop), the right toes pointed
+    far_hip: 0.3            #   and the right hip extended this much, so neither right limb props the roll
+    push_hip: 0.2           # push: the left leg extends to this hip extension and knee flexion, its hip
+    push_knee: 1.0          #   roll at the inner stop, the left arm pressing down behind: onto the side
+    over_time: 0.6          # over: the left arm forward (elbow over_elbow), the left leg straight
+    over_elbow: 0.2
+    release_time: 0.8       # release: the left elbow folds and the arm turns out, so it does not prop
+    release_elbow: 1.8      #   the chest and the body falls onto its front
+    release_yaw: 0.3
     gain_scale: 1.0         # on the PD gains while getting up

@@ -49,7 +49,9 @@ std::vector<Keyframe> GetUp::roll(const Eigen::VectorXd& q0) const {
   q[ll[3]] = joint(ll[3]).upper;
   q[ra[1]] = -p.overhead;
   q[rl[1]] = p.far_hip;
-  q[rl[3]] = joint(rl[3]).upper;  // the right toes pointed
+  q[rl[3]] = joint(rl[3]).upper;                            // the right toes pointed
+  q[la[4]] = kin.limb(quadruped::LeftFore).gripper_closed;  // the fingers folded, off the ground's way
+  q[ra[4]] = kin.limb(quadruped::RightFore).gripper_closed;
   frames.push_back(frame("roll_plant", p.roll_time, q));
   q[ll[1]] = p.push_hip;  // the left leg pushes the hip up and across
   q[ll[2]] = p.push_knee;

@@ -113,6 +113,12 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   EXPECT_THROW(QuadrupedParams::read(period, QuadrupedParams::defaults()), core::InputError);
   const auto old = core::YamlNode::parse("balance: {rate_filter: 0.005}", "<test>");  // removed
   EXPECT_THROW(QuadrupedParams::read(old, QuadrupedParams::defaults()), core::InputError);
+  const auto elbow = core::YamlNode::parse("gait: {elbow_flex: 1.6}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(elbow, QuadrupedParams::defaults()), core::InputError);
+  const auto uneven = core::YamlNode::parse("terrain: {uneven_gain_scale: 0}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(uneven, QuadrupedParams::defaults()), core::InputError);
+  const auto renamed = core::YamlNode::parse("terrain: {rough_gain_scale: 0.7}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(renamed, QuadrupedParams::defaults()), core::InputError);
   const auto fine = core::YamlNode::parse("gait: {period: 1.0}", "<test>");
   EXPECT_DOUBLE_EQ(QuadrupedParams::read(fine, QuadrupedParams::defaults()).gait.period, 1.0);
   ModeGoal goal;

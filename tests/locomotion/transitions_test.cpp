@@ -202,6 +202,17 @@ TEST(Transitions, GetUpFromTheFrontNominalThenTheQuadrupedWalks) {
   EXPECT_TRUE(r.then_ok) << r.then_message;
 }
 
+TEST(Transitions, GetUpRollKeysAreValidated) {
+  const TransitionsParams p = TransitionsParams::defaults();
+  EXPECT_GT(p.get_up.plant_knee, p.get_up.plant_hip);  // the sole comes back beside the other knee
+  for (const char* bad : {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}",
+                          "get_up: {roll_hip: 0.8}", "get_up: {over_time: 0}"})
+    EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
+  EXPECT_DOUBLE_EQ(
+      TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,
+      0.4);
+}
+
 // From the back over a fixed seed set of variations: the roll turns the body over onto its front
 // and the front get-up follows into the knuckle stance. The body's last fall onto its front drags
 // the left shoulder past its rate limits (up to 1.3x, for about 5 % of the steps) and impacts spin

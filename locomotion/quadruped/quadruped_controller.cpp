@@ -57,7 +57,6 @@ Stance QuadrupedController::defaultStance(const robots::RobotModel& model) {
 
 void QuadrupedController::onConfigure(const ModeContext& context) {
   kin_ = std::make_unique<QuadrupedKinematics>(*context.model);
-  stance_ = kin_->stance(params_.stance);
   fall_ = std::make_unique<walking::FallDetector>(*context.model);
   rough_.clear();
   if (context.world)
@@ -70,6 +69,13 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
     patches_ = context.world->patches;
     for (const auto& r : context.world->ramps) ramps_.emplace_back(r, world::rampBase(*context.world, r));
   }
+  // The walking stance: the rest stance with the elbows flexed as the gait wants them; on a map
+  // with uneven ground (rough areas, ramps, patches) as the terrain wants them, for the whole episode.
+  const bool uneven = !rough_.empty() || !ramps_.empty() || !patches_.empty();
+  StanceParams walking = params_.stance;
+  walking.elbow_flex = uneven ? params_.terrain.uneven_elbow_flex : params_.gait.elbow_flex;
+  stance_ = kin_->stance(walking);
+  walk_gain_ = uneven ? params_.terrain.uneven_gain_scale : params_.balance.gain_scale;
   planTiming();
   buildGait();
 }
@@ -266,7 +272,7 @@ void QuadrupedController::gains(ControlOutput& out) const {
   // Turning on the spot sweeps the feet sideways against each other: softer there, blended to
   // the walking gains by the share of the walking speed commanded.
   const double walking = speed_ > 0.0 ? std::clamp(std::abs(v_) / (0.5 * speed_), 0.0, 1.0) : 0.0;
-  out.gain_scale.setConstant(b.turn_gain_scale + walking * (b.gain_scale - b.turn_gain_scale));
+  out.gain_scale.setConstant(b.turn_gain_scale + walking * (walk_gain_ - b.turn_gain_scale));
   for (int l = LeftHind; l <= RightHind; ++l)
     for (int k : {3, 4}) out.gain_scale[kin_->limb(l).q[k]] *= b.ankle_gain_scale;
   for (int l = LeftFore; l <= RightFore; ++l)

@@ -113,6 +113,12 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   EXPECT_THROW(QuadrupedParams::read(period, QuadrupedParams::defaults()), core::InputError);
   const auto old = core::YamlNode::parse("balance: {rate_filter: 0.005}", "<test>");  // removed
   EXPECT_THROW(QuadrupedParams::read(old, QuadrupedParams::defaults()), core::InputError);
+  const auto elbow = core::YamlNode::parse("gait: {elbow_flex: 1.6}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(elbow, QuadrupedParams::defaults()), core::InputError);
+  const auto uneven = core::YamlNode::parse("terrain: {uneven_gain_scale: 0}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(uneven, QuadrupedParams::defaults()), core::InputError);
+  const auto renamed = core::YamlNode::parse("terrain: {rough_gain_scale: 0.7}", "<test>");
+  EXPECT_THROW(QuadrupedParams::read(renamed, QuadrupedParams::defaults()), core::InputError);
   const auto fine = core::YamlNode::parse("gait: {period: 1.0}", "<test>");
   EXPECT_DOUBLE_EQ(QuadrupedParams::read(fine, QuadrupedParams::defaults()).gait.period, 1.0);
   ModeGoal goal;
@@ -205,13 +211,13 @@ TEST(QuadrupedLearning, FromADetunedLiftToTheTargetSpeed) {
   GaitLearningSetup g;
   g.walk = walkSetup(1, 4.0);
   g.trial_time = 4.0;
-  g.target_speed = 0.17;
-  const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.3));
+  g.target_speed = 0.24;
+  const GaitLearningResult r = learnGait(g, Eigen::VectorXd::Constant(1, 0.12));
   ASSERT_FALSE(r.search.rows.empty());
-  EXPECT_LT(r.search.rows.front().p[0], 0.15);  // the detuned start is slow
+  EXPECT_LT(r.search.rows.front().p[0], 0.22);  // the detuned start is slow
   EXPECT_TRUE(r.search.succeeded);
-  EXPECT_GE(r.speed, 0.17);
-  EXPECT_GT(r.learned[0], 0.3);
+  EXPECT_GE(r.speed, 0.24);
+  EXPECT_GT(r.learned[0], 0.12);
   EXPECT_LE(r.search.rows.size(), 8u);
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -265,6 +266,7 @@ class GridAStar {
 
   std::vector<int> search(int start, int goal) {
     ++generation_;
+    expansions_ = 0;
     const int gx = goal % nx_, gy = goal / nx_;
     auto h = [&](int c) {
       const int dx = std::abs(c % nx_ - gx), dy = std::abs(c / nx_ - gy);
@@ -287,6 +289,7 @@ class GridAStar {
       if (stamp_[u] == 2 * generation_ + 1) continue;
       stamp_[u] = 2 * generation_ + 1;
       if (u == goal) break;
+      ++expansions_;
       const int ux = u % nx_, uy = u / nx_;
       for (int d = 0; d < 8; ++d) {
         const int x = ux + dx[d], y = uy + dy[d];
@@ -344,6 +347,9 @@ class GridAStar {
   std::vector<int> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t generation_ = 0;
+
+ public:
+  std::size_t expansions_ = 0;  ///< cells expanded by the last search()
 };
 
 double median(std::vector<double> v) {
@@ -358,6 +364,13 @@ void report(benchmark::State& state, const std::vector<double>& ms, const std::v
   state.counters["p95_ms"] = ms.empty() ? 0.0 : percentile95(ms);
   state.counters["ratio_median"] = median(ratio);
   state.counters["ratio_max"] = ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end());
+}
+
+// CPU time of this thread [ms]: on a loaded machine the wall clock also counts other jobs' turns.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -396,17 +409,20 @@ void BM_MovingAiPlan(benchmark::State& state) {
     mloco = std::make_unique<planner::RoutePlanner>(p.map, walker());
   else
     astar = std::make_unique<GridAStar>(p.map);
-  std::vector<double> ms, ratio, search;
+  std::vector<double> ms, cpu, ratio, search, expanded;
   int found = 0;
   for (auto _ : state) {
     search.clear();
+    expanded.clear();
     ms.clear();
+    cpu.clear();
     ratio.clear();
     found = 0;
     for (const auto& s : p.queries) {
       const Eigen::Vector2d from = world::movingAiCellCenter(p.map, s.start.x(), s.start.y());
       const Eigen::Vector2d to = world::movingAiCellCenter(p.map, s.goal.x(), s.goal.y());
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = threadCpuMs();
       double length = 0.0;
       if (mloco) {
         planner::PlanRequest req;
@@ -416,13 +432,16 @@ void BM_MovingAiPlan(benchmark::State& state) {
         const planner::PlanResult r = mloco->plan(req);
         if (r.status == planner::PlanResult::Status::Found) length = r.route.length();
         search.push_back(1e3 * r.first_solution_time);
+        expanded.push_back(double(r.expansions));
       } else {
         const auto a = p.map.cellAt(from), b = p.map.cellAt(to);
         std::vector<int> path = astar->search(p.map.linear(a->x(), a->y()), p.map.linear(b->x(), b->y()));
+        expanded.push_back(double(astar->expansions_));
         if (who == 2) path = astar->pull(path);
         if (!path.empty()) length = astar->length(path);
       }
       ms.push_back(msSince(t0));
+      cpu.push_back(threadCpuMs() - c0);
       if (length > 0.0) {
         ++found;
         ratio.push_back(length / s.optimal_length);
@@ -431,6 +450,9 @@ void BM_MovingAiPlan(benchmark::State& state) {
   }
   report(state, ms, ratio, found);
   if (!search.empty()) state.counters["search_median_ms"] = median(search);  // to the lattice route
+  state.counters["expansions_median"] = median(expanded);
+  state.counters["cpu_median_ms"] = median(cpu);
+  state.counters["cpu_p95_ms"] = cpu.empty() ? 0.0 : percentile95(cpu);
   state.SetLabel(std::string(kMaps[state.range(0)]) + " " + kWho[who]);
 }
 BENCHMARK(BM_MovingAiPlan)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);

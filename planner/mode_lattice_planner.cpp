@@ -33,6 +33,10 @@ bool sameYaw(double a, double b) {
   return std::abs(std::remainder(a - b, 2.0 * M_PI)) < 1e-9;
 }
 
+bool samePoint(const PlanState& a, const PlanState& b) {
+  return (a.position() - b.position()).norm() < 1e-12;
+}
+
 // Open-list entry: lowest f first; among equal f the one nearer the goal (lower h), so that with a
 // tight heuristic the search runs down one of the many equally fast lattice routes; then node index.
 // Open-list entries are 16 bytes: f, then the tie key (h as a float's bits, which order like the
@@ -152,7 +156,7 @@ void ModeLattice::relax(const Query& q, int v, double cost, int u, int dir, doub
     if (h < 0.0) h = v == q.goal_node ? 0.0 : heuristicAt(v);
     // A binary heap in a member vector, reused across queries; top = lowest (f, key).
     open_.push_back({cost + q.weight * h, tieKey(h, v)});
-    std::push_heap(open_.begin(), open_.end(), openLater);
+    std::push_heap(open_.begin(), open_.end(), OpenLater{});
   }
 }
 
@@ -267,6 +271,64 @@ void ModeLattice::expandBranch(const Query& q, int u, const Eigen::Vector2d& pu)
   }
 }
 
+void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
+                                  const std::function<bool()>& stop, Result& result) {
+  const int sx = map_.sizeX();
+  const double r = map_.resolution();
+  const Eigen::Vector2d o = map_.origin();
+  int offset[8];
+  double half_length[8];
+  for (int d = 0; d < 8; ++d) {
+    offset[d] = kDy[d] * sx + kDx[d];
+    half_length[d] = 0.5 * ((d & 1) ? r * M_SQRT2 : r);
+  }
+  double best_distance2 = (result.closest - to).squaredNorm();
+  const double goal_link = q.goal_link[0];
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), OpenLater{});
+    const int u = int(std::uint32_t(open_.back().key));
+    open_.pop_back();
+    if (stamp_[u] == q.closed) continue;
+    stamp_[u] = q.closed;
+    if (u == q.goal_node) break;
+    if ((++result.expansions & 1023u) == 0 && stop()) {
+      result.status = Status::Timeout;
+      return;
+    }
+    const int ix = u % sx;
+    const int iy = u / sx;
+    const double px = o.x() + (ix + 0.5) * r - to.x();
+    const double py = o.y() + (iy + 0.5) * r - to.y();
+    if (px * px + py * py < best_distance2) {
+      best_distance2 = px * px + py * py;
+      result.closest = map_.cellCenter(ix, iy);
+    }
+    const double gu = g_[u];
+    if (u == q.goal_cell && goal_link < kInf) relax(q, q.goal_node, gu + goal_link, u, in_dir_[u], 0.0);
+    const unsigned steps = steps_[u];
+    const float inv_u = inv_speed_[u];
+    for (int d = 0; d < 8; ++d) {
+      if (!(steps & (1u << d))) continue;
+      const int v = u + offset[d];
+      if (stamp_[v] == q.closed || forbidden_[v]) continue;
+      const double cost = gu + half_length[d] * (inv_u + inv_speed_[v]);
+      if (stamp_[v] < q.reached) {
+        stamp_[v] = q.reached;
+        g_[v] = kInf;
+      }
+      if (!(cost < g_[v])) continue;
+      g_[v] = cost;
+      parent_[v] = u;
+      in_dir_[v] = std::uint8_t(d);
+      const int dx = std::abs(ix + kDx[d] - goal_x_), dy = std::abs(iy + kDy[d] - goal_y_);
+      const double h = (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
+      open_.push_back({cost + q.weight * h, tieKey(h, v)});
+      std::push_heap(open_.begin(), open_.end(), OpenLater{});
+    }
+  }
+  result.closest_distance = best_distance2;  // squared; runOnce takes the root
+}
+
 ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                          const std::function<bool()>& stop, double weight,
                                          std::vector<int>& nodes) {
@@ -277,8 +339,14 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
   // The start itself is reached: the closest point is never a made-up one.
   double best_distance2 = (from - to).squaredNorm();
   result.closest = from;
+  if (plainGrid()) {
+    searchPlainGrid(q, to, stop, result);
+    if (result.status == Status::Timeout) return result;
+    best_distance2 = result.closest_distance;
+    open_.clear();  // the search is over: the general loop below has nothing left to do
+  }
   while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), openLater);
+    std::pop_heap(open_.begin(), open_.end(), OpenLater{});
     const int u = int(std::uint32_t(open_.back().key));
     open_.pop_back();
     if (stamp_[u] == q.closed) continue;
@@ -436,7 +504,20 @@ ompl::base::PlannerStatus ModeLatticePlanner::solve(const ompl::base::PlannerTer
       s.position(), g.position(), [&ptc] { return ptc(); }, weight_);
   switch (last_.status) {
     case ModeLattice::Status::Found: {
-      auto path = std::make_shared<ompl::geometric::PathGeometric>(toOmplPath(si_, last_.states));
+      // The same curve with its straight runs as single motions (a lattice route has a state per cell).
+      auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+      ompl::base::State* state = si_->allocState();
+      const auto& st = last_.states;
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        const bool straight_on = i > 0 && i + 1 < st.size() && st[i - 1].mode == st[i].mode &&
+                                 st[i + 1].mode == st[i].mode && sameYaw(st[i - 1].yaw, st[i].yaw) &&
+                                 sameYaw(st[i + 1].yaw, st[i].yaw) && !samePoint(st[i - 1], st[i]) &&
+                                 !samePoint(st[i], st[i + 1]);
+        if (straight_on) continue;
+        toOmpl(st[i], state);
+        path->append(state);
+      }
+      si_->freeState(state);
       pdef_->addSolutionPath(path, false, 0.0, getName());
       return ompl::base::PlannerStatus::EXACT_SOLUTION;
     }

@@ -65,6 +65,10 @@ class ModeLattice {
   };
   Result runOnce(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const std::function<bool()>& stop,
                  double weight, std::vector<int>& nodes);
+  /// runOnce() on a plain grid (one ground mode, no branch mode): the same search, same order and same
+  /// result, in one tight loop over the cells with the octile heuristic.
+  void searchPlainGrid(const Query& q, const Eigen::Vector2d& to, const std::function<bool()>& stop,
+                       Result& result);
   void beginQuery(Query& q, double weight);
   /// Links the start to its cell and the goal cell to the goal; false when either is off the map.
   bool seedQuery(Query& q, const Eigen::Vector2d& from, const Eigen::Vector2d& to);
@@ -110,9 +114,12 @@ class ModeLattice {
     std::uint64_t key;
   };
   std::vector<OpenSlot> open_;  ///< the open list's heap, reused across queries
-  static bool openLater(const OpenSlot& a, const OpenSlot& b) {
-    return a.f != b.f ? a.f > b.f : a.key > b.key;
-  }
+  /// Heap order (top = lowest f, then lowest key), as a function object so that the heap inlines it.
+  struct OpenLater {
+    bool operator()(const OpenSlot& a, const OpenSlot& b) const {
+      return a.f != b.f ? a.f > b.f : a.key > b.key;
+    }
+  };
 };
 
 /// OMPL face of ModeLattice: reads start and goal from the problem definition, adds an exact solution

@@ -280,13 +280,18 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   }
   const ModeLattice::Result& lr = best;
   std::vector<PlanState> states = lr.states;
-  result.lattice_cost = pathCost(states);
+  result.lattice_cost = lr.cost;  // summed motion by motion over these states by the lattice
   double cost = result.lattice_cost;
+  // A plain grid's route is string pulled only: the any-angle lines it leaves are within a few per
+  // cent of the optimum (docs/planner.md), and OMPL's random shortcuts cost more than the search.
+  const bool plain = impl_->lattice->plainGrid();
   if (request.refine && !ptc()) {
     // String pulling runs once if budget remains (bounded work); OMPL's shortcutting only within it.
     std::vector<PlanState> pulled = pullStrings(states);
     const double c = pathCost(pulled);
-    if (c <= cost && pathValid(pulled)) {
+    // On a plain grid the path is one run of one ground mode, every motion of which string pulling
+    // has just validated; with mode changes the whole path is checked again.
+    if (c <= cost && (plain || pathValid(pulled))) {
       states = std::move(pulled);
       cost = c;
     }
@@ -299,7 +304,7 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
       std::size_t b = a;
       while (b + 1 < states.size() && states[b + 1].mode == states[a].mode) ++b;
       std::vector<PlanState> run(states.begin() + a, states.begin() + b + 1);
-      if (run.size() > 2 && !ptc() && modes[run.front().mode].kind == ModeModel::Kind::Ground) {
+      if (!plain && run.size() > 2 && !ptc() && modes[run.front().mode].kind == ModeModel::Kind::Ground) {
         og::PathGeometric path = toOmplPath(impl_->si, run);
         simplifier.shortcutPath(path);
         std::vector<PlanState> shorter = fromOmplPath(path);

@@ -243,7 +243,9 @@ bool ValidityChecker::cellsCollide(int mode, double x, double y, double yaw, boo
   const double reach = f.circumRadius();
   const double r = map_.resolution();
   const Eigen::Vector2d o = map_.origin();
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  // A cylinder's test does not depend on the heading.
+  const bool box = f.shape == Footprint::Shape::Box;
+  const double c = box ? std::cos(yaw) : 1.0, s = box ? std::sin(yaw) : 0.0;
   const int x0 = int(std::floor((x - reach - o.x()) / r)), x1 = int(std::floor((x + reach - o.x()) / r));
   const int y0 = int(std::floor((y - reach - o.y()) / r)), y1 = int(std::floor((y + reach - o.y()) / r));
   const auto& kind = geometry_->kind;
@@ -363,8 +365,9 @@ float ValidityChecker::clearance(int ix, int iy) const {
 bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw) const {
   const auto cell = map_.cellAt({x, y});
   if (!cell) return true;
-  const double free =
-      geometry_->clearance[map_.linear(cell->x(), cell->y())] - kHalfDiagonal * map_.resolution();
+  // The clearance bounds the distance from the cell centre; the point lies this far from it.
+  const Eigen::Vector2d offset = Eigen::Vector2d(x, y) - map_.cellCenter(cell->x(), cell->y());
+  const double free = geometry_->clearance[map_.linear(cell->x(), cell->y())] - offset.norm();
   if (free >= shapes_[mode].circumRadius()) return false;
   bool near_wall = false;
   if (cellsCollide(mode, x, y, yaw, &near_wall)) return true;
@@ -423,6 +426,8 @@ bool ValidityChecker::motionValid(const PlanState& a, const PlanState& b) const 
   }
   const ModeModel& m = modes_.modes[a.mode];
   const double len = (b.position() - a.position()).norm();
+  // A cylinder turning on the spot covers the same ground at every heading.
+  if (len == 0.0 && shapes_[a.mode].shape == Footprint::Shape::Cylinder) return isValid(a);
   double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
   const int n = std::max(1, int(std::ceil(std::max(len / (0.25 * map_.resolution()), std::abs(dyaw) / 0.1))));
   const auto& elevation = map_.layer(world::layers::kElevation);

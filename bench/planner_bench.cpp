@@ -65,9 +65,46 @@ world::WorldSpec mixedWorld(std::uint32_t seed) {
   return w;
 }
 
+// The planner tests' designed mode set (tests/data/planner_test_modes.yaml): the measured default
+// modes cannot cross a river (no measured ground -> branch change both ways), so on the mixed map
+// every query would only prove unreachability.
+planner::ModeSet designedModes() {
+  return planner::ModeSet::parse(R"(
+modes:
+  - name: biped
+    kind: ground
+    footprint: {shape: cylinder, radius: 0.18, height: 1.0}
+    speed: {ground: 0.5, rough: 0.12}
+    max_slope: 0.35
+    max_step: 0.08
+  - name: quadruped
+    kind: ground
+    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}
+    speed: {ground: 0.6, rough: 0.4}
+    max_slope: 0.5
+    max_step: 0.12
+  - name: brachiation
+    kind: branch
+    footprint: {shape: cylinder, radius: 0.25, height: 1.0}
+    branch_speed: 0.8
+    reach: 0.9
+    grasp_height: [1.6, 2.3]
+    grasp_spacing: 0.25
+    max_branch_radius: 0.02375
+transitions:
+  - {from: biped, to: quadruped, time: 2.0, on: [ground]}
+  - {from: quadruped, to: biped, time: 2.0, on: [ground]}
+  - {from: biped, to: brachiation, time: 3.0, on: [ground]}
+  - {from: brachiation, to: biped, time: 2.0, on: [ground]}
+  - {from: quadruped, to: brachiation, time: 4.0, on: [ground]}
+  - {from: brachiation, to: quadruped, time: 3.0, on: [ground]}
+)",
+                                 "<planner test modes>");
+}
+
 struct Fixture {
   world::EnvironmentMap map = world::EnvironmentMap::fromWorld(mixedWorld(1), 0.25);
-  planner::ModeSet modes = planner::ModeSet::defaults();
+  planner::ModeSet modes = designedModes();
   planner::RoutePlanner planner{map, modes};
 
   // A start and goal on opposite sides, both standable, from `seed`.

@@ -36,6 +36,17 @@ std::string point(const Eigen::Vector2d& p) {
   return ss.str();
 }
 
+// Whether every terrain class the ground mode may stand on has the same speed.
+bool uniformSpeed(const ModeModel& m) {
+  double v = 0.0;
+  for (double s : m.speed) {
+    if (s <= 0.0) continue;
+    if (v > 0.0 && s != v) return false;
+    v = s;
+  }
+  return true;
+}
+
 bool samePosition(const PlanState& a, const PlanState& b) {
   return (a.position() - b.position()).norm() < 1e-12;
 }
@@ -149,14 +160,17 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
     if (!out.empty() && samePosition(out.back(), first)) first.yaw = out.back().yaw;
     std::vector<PlanState> run{first};
     double yaw = first.yaw;
+    // Where the mode has one speed on every terrain it may cross, a valid straight line never costs
+    // more than the path it replaces: only its validity needs asking.
+    const bool one_speed = uniformSpeed(checker_->modes().modes[mode]);
     auto ok = [&](std::size_t i, std::size_t j) {
       const Eigen::Vector2d d = pts[j] - pts[i];
       const double h = std::atan2(d.y(), d.x());
       const PlanState p0{pts[i].x(), pts[i].y(), yaw, mode};
       const PlanState p1{pts[i].x(), pts[i].y(), h, mode};
       const PlanState p2{pts[j].x(), pts[j].y(), h, mode};
-      return checker_->motionCost(p1, p2) <= prefix[j] - prefix[i] + 1e-9 && checker_->motionValid(p0, p1) &&
-             checker_->motionValid(p1, p2);
+      return (one_speed || checker_->motionCost(p1, p2) <= prefix[j] - prefix[i] + 1e-9) &&
+             checker_->motionValid(p0, p1) && checker_->motionValid(p1, p2);
     };
     std::size_t i = 0;
     bool failed = false;

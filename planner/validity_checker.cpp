@@ -145,8 +145,15 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
     // Ground the mode cannot stand on, apart from solid obstacles (those are FCL geometry).
     std::vector<bool> unsupported(n, false);
-    for (int i = 0; i < n; ++i) unsupported[i] = cls[i] < 0 || (!blocked[i] && m.speed[cls[i]] <= 0.0);
-    std::vector<float> support = world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false);
+    bool any_unsupported = false;
+    for (int i = 0; i < n; ++i) {
+      unsupported[i] = cls[i] < 0 || (!blocked[i] && m.speed[cls[i]] <= 0.0);
+      any_unsupported = any_unsupported || unsupported[i];
+    }
+    // Without such ground (a plain grid of free and solid cells) every distance is infinite.
+    const std::vector<float> support =
+        any_unsupported ? world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false)
+                        : std::vector<float>(n, std::numeric_limits<float>::infinity());
     auto& pass = passable_[mi];
     pass.assign(n, 0);
     const double need = m.footprint.halfWidth();

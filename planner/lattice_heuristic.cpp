@@ -96,7 +96,7 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
 }
 
 LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::vector<int>& ground_modes,
-                                   const std::vector<std::uint16_t>& steps) {
+                                   const std::vector<std::uint16_t>& steps, const StopFn& stop) {
   const auto& map = checker.map();
   const auto& modes = checker.modes().modes;
   cells_ = map.cellCount();
@@ -105,17 +105,20 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
 
   std::vector<float> inv(std::size_t(ground_modes.size()) * cells_, 0.0f);  // as the lattice holds 1/speed
   for (int gi = 0; gi < int(ground_modes.size()); ++gi)
-    for (int iy = 0; iy < map.sizeY(); ++iy)
+    for (int iy = 0; iy < map.sizeY(); ++iy) {
+      pollStop(stop);
       for (int ix = 0; ix < map.sizeX(); ++ix) {
         const double v = checker.speedAt(ground_modes[gi], ix, iy);
         inv[std::size_t(gi) * cells_ + map.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
       }
+    }
   const double half_step[2] = {0.5 * r, 0.5 * (r * M_SQRT2)};  // as the lattice charges
   std::vector<float> best(std::size_t(cells_) * 8, kInfF);
   double cheapest = kInf;
   for (int gi = 0; gi < int(ground_modes.size()); ++gi) {
     const std::size_t base = std::size_t(gi) * cells_;
     for (int c = 0; c < cells_; ++c) {
+      if (c % size_x_ == 0) pollStop(stop);
       const unsigned bits = steps[base + c] & 0xffu;
       if (!bits) continue;
       for (int k = 0; k < 8; ++k) {
@@ -136,6 +139,7 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
   step_cost_.assign(std::size_t(cells_) * 8, kNoStep);
   double longest = 0.0;  // dearest relaxed edge [s]: sizes the bucket ring
   for (std::size_t i = 0; i < best.size(); ++i) {
+    if (i % (std::size_t(8) * size_x_) == 0) pollStop(stop);
     if (best[i] == kInfF) continue;
     // float(cost) may lie above cost by half an ulp: one unit down covers it.
     const double units = std::floor(double(best[i]) / step_unit_) - 1.0;

@@ -29,8 +29,9 @@ std::vector<std::uint16_t> latticeSteps(const ValidityChecker& checker, const st
 class LatticeHeuristic {
  public:
   /// `steps` from latticeSteps() for the same checker and `ground_modes`.
+  /// `stop` is polled per map row (PreparationCancelled).
   LatticeHeuristic(const ValidityChecker& checker, const std::vector<int>& ground_modes,
-                   const std::vector<std::uint16_t>& steps);
+                   const std::vector<std::uint16_t>& steps, const StopFn& stop = {});
 
   /// Searches backwards from `goal_cell` until `start_cell` is settled and the frontier lies a margin
   /// beyond it, or until the relaxation is exhausted (then at() is +inf wherever the goal cannot be

@@ -65,7 +65,7 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
       branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
       steps_(latticeSteps(checker, ground_modes_, stop)) {
   if (ground_modes_.size() != 1 || !branch_modes_.empty())
-    heuristic_ = std::make_unique<LatticeHeuristic>(checker, ground_modes_, steps_);
+    heuristic_ = std::make_unique<LatticeHeuristic>(checker, ground_modes_, steps_, stop);
   for (int m : ground_modes_) inv_top_speed_ = std::max(inv_top_speed_, checker.modes().modes[m].topSpeed());
   inv_top_speed_ = 1.0 / inv_top_speed_;
   pollStop(stop);
@@ -86,11 +86,13 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
   class_ = map_.classCodes();
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
-    for (int iy = 0; iy < map_.sizeY(); ++iy)
+    for (int iy = 0; iy < map_.sizeY(); ++iy) {
+      pollStop(stop);
       for (int ix = 0; ix < map_.sizeX(); ++ix) {
         const double v = checker.speedAt(ground_modes_[gi], ix, iy);
         inv_speed_[std::size_t(gi) * cells_ + map_.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
       }
+    }
 }
 
 double ModeLattice::heuristicAt(int node) const {

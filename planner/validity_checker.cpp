@@ -128,7 +128,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   for (int i = 0; i < n; ++i)
     blocked[i] =
         cls[i] < 0 || cls[i] == int(TerrainClass::Obstacle) || cls[i] == int(TerrainClass::OutOfBounds);
-  geometry_->clearance = world::distanceTransform(blocked, map.sizeX(), map.sizeY(), true);
+  geometry_->clearance = world::distanceTransform(blocked, map.sizeX(), map.sizeY(), true, stop);
   for (auto& v : geometry_->clearance) v = float(std::max(0.0, (v - kHalfDiagonal) * r));
 
   passable_.resize(modes_.modes.size());
@@ -152,7 +152,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
     // Without such ground (a plain grid of free and solid cells) every distance is infinite.
     const std::vector<float> support =
-        any_unsupported ? world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false)
+        any_unsupported ? world::distanceTransform(unsupported, map.sizeX(), map.sizeY(), false, stop)
                         : std::vector<float>(n, std::numeric_limits<float>::infinity());
     auto& pass = passable_[mi];
     pass.assign(n, 0);

@@ -226,9 +226,19 @@ Rect EnvironmentMap::bounds() const {
   return Rect{origin_, origin_ + Eigen::Vector2d(size_x_, size_y_) * resolution_};
 }
 
-std::vector<float>& EnvironmentMap::addLayer(const std::string& name, float fill) {
+std::vector<float>& EnvironmentMap::addLayer(const std::string& name, float fill, const StopFn& stop) {
   auto& l = layers_[name];
-  l.assign(std::size_t(cellCount()), fill);
+  if (!stop) {
+    l.assign(std::size_t(cellCount()), fill);
+    return l;
+  }
+  l.clear();
+  l.reserve(std::size_t(cellCount()));
+  const std::size_t chunk = std::size_t(64) * std::size_t(size_x_);
+  while (l.size() < std::size_t(cellCount())) {
+    pollStop(stop);
+    l.insert(l.end(), std::min(chunk, std::size_t(cellCount()) - l.size()), fill);
+  }
   return l;
 }
 
@@ -357,11 +367,12 @@ EnvironmentMap EnvironmentMap::fromWorld(const WorldSpec& world, double resoluti
   requireCellBudget(source, "bounds", nx, ny, max_cells);
   EnvironmentMap map(resolution, world.bounds.min, int(nx), int(ny), source);
   const float ground = world.ground.enabled ? float(world.ground.height) : kNaN;
-  auto& elevation = map.addLayer(layers::kElevation, ground);
-  auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN);
-  auto& slope = map.addLayer(layers::kSlope, world.ground.enabled ? 0.0f : kNaN);
-  auto& cls = map.addLayer(layers::kTerrainClass,
-                           world.ground.enabled ? float(TerrainClass::Ground) : float(TerrainClass::Water));
+  auto& elevation = map.addLayer(layers::kElevation, ground, stop);
+  auto& roughness = map.addLayer(layers::kRoughness, world.ground.enabled ? 0.0f : kNaN, stop);
+  auto& slope = map.addLayer(layers::kSlope, world.ground.enabled ? 0.0f : kNaN, stop);
+  auto& cls =
+      map.addLayer(layers::kTerrainClass,
+                   world.ground.enabled ? float(TerrainClass::Ground) : float(TerrainClass::Water), stop);
   pollStop(stop);
   for (const auto& patch : world.patches)
     forCellsIn(map, patch.area, [&](int ix, int iy) {

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
-#include <limits>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -118,7 +118,8 @@ class EnvironmentMap {
   int linear(int ix, int iy) const { return iy * size_x_ + ix; }
 
   /// Adds (or resets) a layer filled with `fill`.
-  std::vector<float>& addLayer(const std::string& name, float fill);
+  /// `stop` is polled every 64 rows of the fill (Cancelled): a large map's first touch of its pages is slow.
+  std::vector<float>& addLayer(const std::string& name, float fill, const StopFn& stop = {});
   bool hasLayer(const std::string& name) const { return layers_.count(name) > 0; }
   /// Throws core::InputError(source, name, "no such layer") if missing.
   const std::vector<float>& layer(const std::string& name) const;
@@ -185,8 +186,7 @@ struct BranchNetwork {
   /// limits::kMaxGraspPoints points are refused (core::InputError) before they are made. Branches
   /// thicker than `max_radius` [m] (the hook's largest graspable radius) get no grasp points.
   static BranchNetwork build(const EnvironmentMap& map, double reach, double grasp_min, double grasp_max,
-                             double spacing,
-                             double max_radius = std::numeric_limits<double>::infinity());
+                             double spacing, double max_radius = std::numeric_limits<double>::infinity());
 };
 
 /// Horizontal distance [m] from `p` to the axis segment of `branch`.

@@ -86,7 +86,7 @@ std::int64_t maxFileBytes(std::int64_t max_cells) {
 }
 
 EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& source, double resolution,
-                                const Eigen::Vector2d& origin, std::int64_t max_cells) {
+                                const Eigen::Vector2d& origin, std::int64_t max_cells, const StopFn& stop) {
   std::istringstream in(text);
   std::string line;
   auto next = [&](const char* what) {
@@ -110,10 +110,11 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
     throw core::InputError(source, "header", "expected the line 'map', found '" + printable(line) + "'");
 
   EnvironmentMap map(resolution, origin, width, height, source);
-  auto& elevation = map.addLayer(layers::kElevation, 0.0f);
-  auto& cls = map.addLayer(layers::kTerrainClass, float(TerrainClass::Ground));
-  map.addLayer(layers::kRoughness, 0.0f);
+  auto& elevation = map.addLayer(layers::kElevation, 0.0f, stop);
+  auto& cls = map.addLayer(layers::kTerrainClass, float(TerrainClass::Ground), stop);
+  map.addLayer(layers::kRoughness, 0.0f, stop);
   for (int row = 0; row < height; ++row) {
+    pollStop(stop);
     if (!std::getline(in, line))
       throw core::InputError(source, "row " + std::to_string(row + 1),
                              "missing: the header says height " + std::to_string(height));
@@ -157,13 +158,13 @@ EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& sour
       throw core::InputError(source, "row " + std::to_string(height + 1),
                              "extra row after the " + std::to_string(height) + " the header announces");
   map.validate();
-  map.updateClearance();
+  map.updateClearance(stop);
   return map;
 }
 
 EnvironmentMap loadMovingAiMap(const std::string& path, double resolution, const Eigen::Vector2d& origin,
-                               std::int64_t max_cells) {
-  return parseMovingAiMap(readAll(path, maxFileBytes(max_cells)), path, resolution, origin, max_cells);
+                               std::int64_t max_cells, const StopFn& stop) {
+  return parseMovingAiMap(readAll(path, maxFileBytes(max_cells)), path, resolution, origin, max_cells, stop);
 }
 
 Eigen::Vector2d movingAiCellCenter(const EnvironmentMap& map, int x, int y) {
@@ -389,7 +390,8 @@ EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells, doub
                            const StopFn& stop) {
   const std::string ext = std::filesystem::path(path).extension().string();
   pollStop(stop);
-  if (ext == ".map") return loadMovingAiMap(path, movingai_resolution, Eigen::Vector2d::Zero(), max_cells);
+  if (ext == ".map")
+    return loadMovingAiMap(path, movingai_resolution, Eigen::Vector2d::Zero(), max_cells, stop);
   if (ext == ".yaml" || ext == ".yml") return loadRasterMap(path, max_cells);
   throw core::InputError(path, "",
                          "unknown map format: expected a Moving AI '.map' or a raster '.yaml' header");

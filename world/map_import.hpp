@@ -15,13 +15,14 @@ namespace mloco::world {
 /// Reads a Moving AI `.map` file; each cell is `resolution` [m] wide, the map's lower-left corner at
 /// `origin` [m]. Ground cells get elevation 0. A header announcing more than `max_cells` cells is
 /// refused before anything is allocated; only regular files are read, at most maxFileBytes(max_cells).
+/// `stop` is polled per 64 rows of each layer fill, per row read and during the clearance transform.
 EnvironmentMap loadMovingAiMap(const std::string& path, double resolution = 1.0,
                                const Eigen::Vector2d& origin = Eigen::Vector2d::Zero(),
-                               std::int64_t max_cells = limits::kDefaultMaxCells);
+                               std::int64_t max_cells = limits::kDefaultMaxCells, const StopFn& stop = {});
 /// As loadMovingAiMap, from text; `source` names it in errors.
 EnvironmentMap parseMovingAiMap(const std::string& text, const std::string& source, double resolution = 1.0,
                                 const Eigen::Vector2d& origin = Eigen::Vector2d::Zero(),
-                                std::int64_t max_cells = limits::kDefaultMaxCells);
+                                std::int64_t max_cells = limits::kDefaultMaxCells, const StopFn& stop = {});
 /// Largest map, raster or scenario file read for a cell budget [bytes]: 8 per cell plus 1 MiB.
 std::int64_t maxFileBytes(std::int64_t max_cells);
 
@@ -48,7 +49,7 @@ EnvironmentMap loadRasterMap(const std::string& yaml_path, std::int64_t max_cell
 
 /// Picks the reader by extension: `.map` -> Moving AI (cells of `movingai_resolution` [m]),
 /// `.yaml`/`.yml` -> raster (its header fixes the resolution).
-/// `stop` is polled while the map's clearance layer is computed (Cancelled).
+/// `stop` is polled while a `.map` is read and while the map's clearance layer is computed (Cancelled).
 EnvironmentMap loadMapFile(const std::string& path, std::int64_t max_cells = limits::kDefaultMaxCells,
                            double movingai_resolution = 1.0, const StopFn& stop = {});
 

@@ -99,3 +99,32 @@ modes:
 
 }  // namespace
 }  // namespace mloco::planner
+
+namespace mloco::planner {
+namespace {
+
+// A cylinder turning on the spot is tested as one state; that must answer as testing every heading
+// along the turn does.
+TEST(Footprint, CylinderTurnOnTheSpotAnswersAsEveryHeading) {
+  const world::EnvironmentMap map = clutteredMap(3);
+  const ModeSet modes = ModeSet::loadFile(MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml");
+  const ValidityChecker checker(map, modes);
+  const int biped = 0;
+  ASSERT_EQ(checker.footprint(biped).shape, Footprint::Shape::Cylinder);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> x(0.0, 20.0), y(-3.0, 3.0), a(-M_PI, M_PI);
+  int valid = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double px = x(rng), py = y(rng), y0 = a(rng), y1 = a(rng);
+    bool every = true;
+    for (int i = 0; i <= 32; ++i)
+      every = every && checker.isValid({px, py, y0 + (y1 - y0) * i / 32.0, biped});
+    ASSERT_EQ(checker.motionValid({px, py, y0, biped}, {px, py, y1, biped}), every) << px << ", " << py;
+    valid += every;
+  }
+  EXPECT_GT(valid, 200);
+  EXPECT_LT(valid, 1800);
+}
+
+}  // namespace
+}  // namespace mloco::planner

@@ -70,6 +70,35 @@ void StandingBody::holdAnkles(const RobotState& s, double share, double damping,
   }
 }
 
+void StandingBody::balance(const RobotState& s, const Balance& b, double share, ControlOutput& out) const {
+  const auto& sem = model_.semantics();
+  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
+  fwd.z() = 0.0;
+  fwd.normalize();
+  const Eigen::Vector3d side_axis = Eigen::Vector3d::UnitZ().cross(fwd);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int loaded = 0;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
+    if (!sole || !sole->contact.in_contact) continue;
+    centre += sole->X_WE.translation();
+    ++loaded;
+  }
+  if (loaded == 0 || share <= 0.0) return;
+  centre /= loaded;
+  const double e = (s.com - centre).dot(fwd), v = s.com_velocity.dot(fwd);
+  const Eigen::Vector3d z = s.X_WBase.linear().col(2);
+  const double pitch = std::atan2(z.dot(fwd), z.z()), pitch_rate = s.w_WBase.dot(side_axis);
+  // Ankle pitch down (negative) tips the shank and the body forward over the planted foot; hip
+  // pitch down (flexion) tips the trunk forward over the legs.
+  const double ankle = share * (b.com_gain * e + b.com_damping * v);
+  const double hip = share * (b.trunk_gain * pitch + b.trunk_damping * pitch_rate + b.hip_com_gain * e);
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    out.q_des[sem.q(side, robots::JointRole::AnklePitch)] += ankle;
+    out.q_des[sem.q(side, robots::JointRole::HipPitch)] += hip;
+  }
+}
+
 void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain,
                                       ControlOutput& out) const {
   const auto& sem = model_.semantics();

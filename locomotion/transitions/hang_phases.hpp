@@ -37,6 +37,18 @@ class StandingBody {
   /// (half each), plus `damping` [N m s/rad] against the trunk's pitch rate: as the arms move
   /// the COM shifts, and the ankles' PD alone gives way and tilts (or rocks) the whole robot.
   void holdAnkles(const RobotState& s, double share, double damping, ControlOutput& out) const;
+  /// Balance on the measured COM while standing (each loaded sole): the ankle strategy moves both
+  /// ankles' desired pitch by `com_gain` [rad/m] times the COM's offset ahead of the soles'
+  /// centre (plus `com_damping` [rad s/m] times its rate), so the shanks carry the body back over
+  /// the feet; the hip strategy moves the hips' by `hip_com_gain` [rad/m] times that offset (flexing
+  /// them when the COM is behind) and by `trunk_gain` [1] times the trunk's pitch (plus
+  /// `trunk_damping` [s] times its rate), which keeps the trunk upright. All scaled by `share` in [0, 1]
+  /// (ramped in, so the commands never step).
+  struct Balance {
+    double com_gain = 0.0, com_damping = 0.0, trunk_gain = 0.0, trunk_damping = 0.0;
+    double hip_com_gain = 0.0;  ///< [rad/m] hip pitch per metre of COM offset (hip strategy)
+  };
+  void balance(const RobotState& s, const Balance& b, double share, ControlOutput& out) const;
   /// Near shoulder pitch -90 deg the shoulder yaw and roll axes line up on the light shoulder
   /// link and their stiff PD loops drive it into a chatter (each motor saturating against the
   /// other at the step rate); a sagittal arm swing needs next to no yaw or roll torque there:

@@ -87,6 +87,15 @@ void HangToGround::onConfigure(const ModeContext& context) {
     throw core::InputError(sem.source(), "postures", name() + " needs the posture '" + posture + "'");
   end_posture_ = sem.apply(posture, Eigen::VectorXd::Zero(model_->dof()));
   body_ = std::make_unique<StandingBody>(*model_, context.world->gravity);
+  world_ = context.world;
+  const auto links = model_->linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model_->dof()));
+  for (int k = 0; k < 2; ++k) {
+    const robots::EndEffector* hook = sem.find(robots::EndEffectorKind::Hook, kSides[k]);
+    if (!hook) throw core::InputError(sem.source(), "end_effectors", name() + " needs a hook on each side");
+    const int pitch = sem.requireQ(kSides[k], JointRole::ShoulderPitch, name());
+    const int shoulder = model_->joints()[model_->movableJoints()[pitch]].child_link;
+    arm_length_[k] = (links[hook->link].translation() - links[shoulder].translation()).norm();
+  }
 }
 
 Precondition HangToGround::onCanActivate(const RobotState& state) const {
@@ -119,16 +128,82 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
   t0_ = state.t;
   still_since_ = -1.0;
   released_ = false;
-  startPhase("reach", state.t);
+  correction_[0] = correction_[1] = 0.0;
+  branch_ = -1;
+  for (const auto& h : state.hooks)
+    if (h.holding()) branch_ = h.held_branch;
+  startPhase("reach", state.t, state);
 }
 
-void HangToGround::startPhase(const std::string& name, double t) {
+double HangToGround::handAhead(const RobotState& s, int side) const {
+  const world::BranchSpec& b = world_->branches[branch_];
+  Eigen::Vector3d n = b.direction.cross(Eigen::Vector3d::UnitZ());
+  n.z() = 0.0;
+  n.normalize();
+  if (n.dot(s.X_WBase.linear().col(0)) < 0.0) n = -n;
+  return (s.hooks[side].grip_point_W - b.center).dot(n);
+}
+
+bool HangToGround::handsAbove(const RobotState& s) const {
+  const double z = world_->branches[branch_].center.z() + params_.clear_above;
+  return s.hooks[0].grip_point_W.z() > z && s.hooks[1].grip_point_W.z() > z;
+}
+
+void HangToGround::servoHands(const ControlInput& in, ControlOutput& out) {
+  // Lift and clear: each hand's place across the branch servoed on its measured grip point (an
+  // integral correction of the shoulder pitch, rate limited; kept afterwards, the later phases'
+  // targets allow for it): first where it let go, then forward over the branch.
+  const std::string& phase = phases_->phase();
+  const bool lifting = phase == "lift" || phase == "steady", clearing = phase == "clear";
+  const auto& sem = model_->semantics();
+  for (int k = 0; k < 2; ++k) {
+    double rate = 0.0;
+    if (lifting || clearing) {
+      double want = hold_ahead_[k];
+      if (clearing) {
+        const double u = std::clamp(phases_->elapsed(in.t) / params_.clear_time, 0.0, 1.0);
+        want = clear_from_[k] + (params_.clear_ahead - clear_from_[k]) * u * u * (3.0 - 2.0 * u);
+      }
+      const double e = handAhead(*in.state, k) - want;
+      rate = std::clamp(-params_.servo_gain * e / arm_length_[k], -params_.servo_rate, params_.servo_rate);
+    }
+    correction_[k] += rate * in.dt;
+    const int q = sem.q(kSides[k], JointRole::ShoulderPitch);
+    out.q_des[q] += correction_[k];
+    out.qd_des[q] += rate;
+  }
+}
+
+void HangToGround::startPhase(const std::string& name, double t, const RobotState& s) {
   const auto& p = params_;
   const auto& sem = model_->semantics();
   double duration = 0.05;
   if (name == "reach") {
+    // The legs hang plumb below the hips whatever the trunk's pitch in the hang, the soles level,
+    // so the feet come down under the COM (which hangs below the branch).
     target_ = legsFlexed(target_, p.land_flex);
+    const Eigen::Vector3d z = s.X_WBase.linear().col(2), x = s.X_WBase.linear().col(0);
+    const double pitch = std::atan2(z.x() * x.x() + z.y() * x.y(), z.z());
+    for (Side side : kSides) {
+      target_[sem.q(side, JointRole::HipPitch)] -= pitch;
+      target_[sem.q(side, JointRole::AnklePitch)] += 0.0;
+    }
     duration = p.reach_time;
+  } else if (name == "steady") {
+    // Released on touchdown below a low branch: the legs stop pushing (the ground's push ahead
+    // of the COM would pitch the body back) and the balance centres the COM over the feet.
+    duration = p.steady_time;
+  } else if (name == "lift") {
+    // Released standing below a low branch: the legs straighten, so the open hooks rise off the
+    // branch; the hand servo keeps each hand from drifting back into it (handServo).
+    target_ = legsFlexed(target_, p.lift_flex);
+    for (Side side : kSides) target_[sem.q(side, JointRole::Elbow)] = 0.0;
+    duration = p.lift_time;
+  } else if (name == "clear") {
+    // Once both grip points are `clear_above` over the branch axis the servo takes each hand
+    // forward to `clear_ahead` ahead of it, so that the swing down in front passes clear of it.
+    for (int k = 0; k < 2; ++k) clear_from_[k] = std::max(handAhead(s, k), hold_ahead_[k]);
+    duration = p.clear_time;
   } else if (name == "absorb") {
     target_ = legsFlexed(target_, p.absorb_flex);
     duration = p.absorb_time;
@@ -142,10 +217,12 @@ void HangToGround::startPhase(const std::string& name, double t) {
       target_[sem.q(side, JointRole::Elbow)] = 0.0;
     }
     target_ = body_->leanedBack(legsFlexed(target_, p.absorb_flex));
+    for (int k = 0; k < 2; ++k) target_[sem.q(kSides[k], JointRole::ShoulderPitch)] -= correction_[k];
     duration = p.forward_time;
   } else if (name == "recover") {
     for (const auto& g : groups_)
       for (int k : g.joints) target_[k] = end_posture_[k];
+    for (int k = 0; k < 2; ++k) target_[sem.q(kSides[k], JointRole::ShoulderPitch)] -= correction_[k];
     duration = p.down_time;
   }
   if (name == "release" || name == "absorb")
@@ -159,25 +236,36 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
   const bool down = touchdown(s);
   if (!released_ && (down || (phase == "reach" && phases_->phaseFinished()))) {
     released_ = true;
+    released_at_ = in.t;
+    for (int k = 0; k < 2; ++k) hold_ahead_[k] = handAhead(s, k);
     for (Side side : kSides)
       if (s.hook(side).present) out.gripper(side, GripperCommand::Open);
-    // Soles already down (a low branch): the reach goes on, the legs lift the body and the
-    // hands rise off the branch (it leaves each open hook under the finger only once the grip
-    // point is ~6.5 cm above its axis), before the arms swing forward past it.
-    if (!down) startPhase("release", in.t);
-  } else if (phase == "reach" && released_ && phases_->phaseFinished()) {
-    startPhase("forward", in.t);
+    // Soles already down (a low branch): the legs lift the body and the hands rise off the
+    // branch (it leaves each open hook under the finger only once the grip point is ~6.5 cm
+    // above its axis), then the arms turn forward over it (`clear`) before they swing down.
+    startPhase(down ? "steady" : "release", in.t, s);
+  } else if (phase == "steady" && phases_->phaseFinished()) {
+    startPhase("lift", in.t, s);
+  } else if (phase == "lift" && phases_->phaseFinished() && handsAbove(s)) {
+    startPhase("clear", in.t, s);
+  } else if (phase == "clear" && phases_->phaseFinished()) {
+    startPhase("forward", in.t, s);
   } else if (phase == "release" && down) {
-    startPhase("absorb", in.t);
+    startPhase("absorb", in.t, s);
   } else if (phase == "absorb" && phases_->phaseFinished()) {
-    startPhase("forward", in.t);
+    startPhase("forward", in.t, s);
   } else if (phase == "forward" && phases_->phaseFinished()) {
-    startPhase("recover", in.t);
+    startPhase("recover", in.t, s);
   }
   phases_->update(in.t, out.q_des, out.qd_des);
+  servoHands(in, out);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
-  if (released_ && !(quadruped_ && phases_->phase() == "recover"))
+  if (released_ && !(quadruped_ && phases_->phase() == "recover")) {
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
+    const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
+                                  params_.trunk_damping, params_.hip_com_gain};
+    body_->balance(s, b, std::clamp((in.t - released_at_) / params_.balance_ramp, 0.0, 1.0), out);
+  }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&
       staticallyStable(s, quadruped_, params_.support_margin, params_.still_speed, params_.still_rate)) {

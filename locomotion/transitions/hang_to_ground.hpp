@@ -47,13 +47,24 @@ class HangToGround : public ModeController {
   ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
 
  private:
-  void startPhase(const std::string& name, double t);
+  void startPhase(const std::string& name, double t, const RobotState& s);
+  /// How far hook `side`'s grip point is ahead of the branch axis [m] (across it, facing side).
+  double handAhead(const RobotState& s, int side) const;
+  /// Whether both grip points are `clear_above` over the branch axis (the open hooks off it).
+  bool handsAbove(const RobotState& s) const;
+  void servoHands(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
   bool touchdown(const RobotState& s) const;
 
   bool quadruped_;
   HangToGroundParams params_;
   const robots::RobotModel* model_ = nullptr;
+  const world::WorldSpec* world_ = nullptr;
+  int branch_ = -1;                    ///< the branch held at the start
+  double arm_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]
+  double hold_ahead_[2] = {0.0, 0.0};  ///< per side: the grip point ahead of the axis at the release
+  double clear_from_[2] = {0.0, 0.0};  ///< ... where the clear starts
+  double correction_[2] = {0.0, 0.0};  ///< per side: the hand servo's shoulder pitch offset [rad]
   std::vector<LimbGroup> groups_;
   std::unique_ptr<PhaseSequence> phases_;
   std::unique_ptr<StandingBody> body_;
@@ -61,6 +72,7 @@ class HangToGround : public ModeController {
   double t0_ = 0.0;
   double still_since_ = -1.0;
   bool released_ = false;
+  double released_at_ = 0.0;  ///< [s]
 };
 
 }  // namespace mloco::locomotion::transitions

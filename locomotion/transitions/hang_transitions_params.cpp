@@ -51,15 +51,32 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
 }
 
 void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
-  n.allowKeys({"reach_time", "land_flex", "absorb_flex", "absorb_time", "forward_time", "down_time",
-               "ankle_feedforward", "ankle_damping", "gimbal_zone", "gimbal_gain", "still_speed",
-               "still_rate", "still_time", "support_margin", "timeout"});
+  n.allowKeys({"reach_time",        "land_flex",     "absorb_flex",    "absorb_time",  "forward_time",
+               "down_time",         "lift_flex",     "lift_time",      "clear_ahead",  "clear_above",
+               "clear_time",        "servo_gain",    "servo_rate",     "com_gain",     "com_damping",
+               "trunk_gain",        "trunk_damping", "balance_ramp",   "hip_com_gain", "steady_time",
+               "ankle_feedforward", "ankle_damping", "gimbal_zone",    "gimbal_gain",  "still_speed",
+               "still_rate",        "still_time",    "support_margin", "timeout"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
   p.absorb_time = n.positive("absorb_time", p.absorb_time);
   p.forward_time = n.positive("forward_time", p.forward_time);
   p.down_time = n.positive("down_time", p.down_time);
+  p.lift_flex = n.nonNegative("lift_flex", p.lift_flex);
+  p.lift_time = n.positive("lift_time", p.lift_time);
+  p.clear_ahead = n.positive("clear_ahead", p.clear_ahead);
+  p.clear_time = n.positive("clear_time", p.clear_time);
+  p.clear_above = n.positive("clear_above", p.clear_above);
+  p.servo_gain = n.nonNegative("servo_gain", p.servo_gain);
+  p.servo_rate = n.positive("servo_rate", p.servo_rate);
+  p.com_gain = n.nonNegative("com_gain", p.com_gain);
+  p.com_damping = n.nonNegative("com_damping", p.com_damping);
+  p.trunk_gain = n.nonNegative("trunk_gain", p.trunk_gain);
+  p.trunk_damping = n.nonNegative("trunk_damping", p.trunk_damping);
+  p.balance_ramp = n.positive("balance_ramp", p.balance_ramp);
+  p.hip_com_gain = n.nonNegative("hip_com_gain", p.hip_com_gain);
+  p.steady_time = n.positive("steady_time", p.steady_time);
   p.ankle_feedforward = n.nonNegative("ankle_feedforward", p.ankle_feedforward);
   p.ankle_damping = n.nonNegative("ankle_damping", p.ankle_damping);
   p.gimbal_zone = n.nonNegative("gimbal_zone", p.gimbal_zone);
@@ -73,7 +90,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.still_time = n.positive("still_time", p.still_time);
   p.support_margin = n.nonNegative("support_margin", p.support_margin);
   p.timeout = n.positive("timeout", p.timeout);
-  if (p.land_flex > 1.0 || p.absorb_flex > 1.0)
+  if (p.land_flex > 1.0 || p.absorb_flex > 1.0 || p.lift_flex > 1.0)
     throw core::InputError(n.source(), n.path() + ".absorb_flex", "leg flexes must be at most 1 rad");
 }
 

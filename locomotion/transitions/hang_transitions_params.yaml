@@ -36,6 +36,20 @@ hang_to_ground:
   absorb_time: 0.35     # touchdown to crouch
   forward_time: 0.5     # arms from overhead to horizontal in front
   down_time: 0.7        # arms down, legs up into the stand or the knuckle stance
+  steady_time: 0.3      # released standing below a low branch: the legs hold still this long first
+  lift_flex: 0.05       # released standing below a low branch: legs straightened to this flex
+  lift_time: 0.4        #   over this time, the open hooks rise off the branch
+  clear_above: 0.075    # once both grip points are this far above the branch axis (the finger clear
+  clear_ahead: 0.08     #   of it) the hands move forward until they are this far ahead of the axis,
+  clear_time: 0.4       #   over this time, clear of it for the swing down
+  servo_gain: 6.0       # hand servo (lift, clear) on the measured grip points: shoulder pitch rate
+  servo_rate: 0.8       #   per error [1/s], at most this [rad/s]
+  com_gain: 3.0         # standing after the release, ankle strategy: ankle pitch [rad] per metre of
+  com_damping: 0.5      #   COM ahead of the soles' centre, and per m/s of its rate
+  trunk_gain: 1.0       # hip strategy: hip pitch [rad] per rad of trunk pitch,
+  trunk_damping: 0.1    #   and per rad/s of its rate
+  hip_com_gain: 4.0     # hip strategy: hip pitch [rad] per metre of COM offset (flexed when behind)
+  balance_ramp: 0.2     # both ramped in over this time from the release
   ankle_feedforward: 1.0 # standing: share of the weight's moment about the ankles fed forward
   ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
   gimbal_zone: 0.9      # as in ground_to_hang

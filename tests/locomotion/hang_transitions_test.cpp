@@ -216,6 +216,19 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
         if (st.t < next) return;
         next += 0.1;
         int soles = 0, pads = 0;
+        if (std::getenv("HANG_ROLL")) {
+          static const robots::RobotModel mdl = robots::defaultRobot();
+          for (const char* j : {"l_hip_roll_joint", "r_hip_roll_joint", "l_ankle_roll_joint",
+                                "l_hip_pitch_joint", "l_ankle_pitch_joint", "l_knee_joint"})
+            std::printf("  %s %.3f %.3f", j, st.q[mdl.qIndex(j)], st.qd[mdl.qIndex(j)]);
+          std::printf("\n");
+        }
+        if (std::getenv("HANG_SOLES"))
+          for (const auto& e : st.end_effectors)
+            if (e.effector->kind != robots::EndEffectorKind::Hook)
+              std::printf("  %s x %.3f z %.3f cop %.3f in %d\n", e.effector->name.c_str(),
+                          e.X_WE.translation().x(), e.X_WE.translation().z(), e.contact.cop.x(),
+                          e.contact.in_contact);
         for (const auto& e : st.end_effectors) {
           soles += e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact;
           pads += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "locomotion/transitions/biped_to_quadruped.hpp"
 
 namespace mloco::locomotion::transitions {
 namespace {
@@ -82,10 +83,14 @@ void HangToGround::onConfigure(const ModeContext& context) {
   for (Side side : kSides)
     if (!sem.find(robots::EndEffectorKind::Sole, side))
       throw core::InputError(sem.source(), "end_effectors", name() + " needs a sole on each side");
-  const std::string posture = quadruped_ ? "knuckle_stance" : "stand";
-  if (!sem.posture(posture))
-    throw core::InputError(sem.source(), "postures", name() + " needs the posture '" + posture + "'");
-  end_posture_ = sem.apply(posture, Eigen::VectorXd::Zero(model_->dof()));
+  // Both land into the stand; the quadruped then places its knuckles as biped_to_quadruped does.
+  if (!sem.posture("stand"))
+    throw core::InputError(sem.source(), "postures", name() + " needs the posture 'stand'");
+  end_posture_ = sem.apply("stand", Eigen::VectorXd::Zero(model_->dof()));
+  if (quadruped_) {
+    knuckles_ = std::make_unique<BipedToQuadruped>();
+    knuckles_->configure(context);
+  }
   body_ = std::make_unique<StandingBody>(*model_, context.world->gravity);
   world_ = context.world;
   const auto links = model_->linkPoses(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model_->dof()));
@@ -128,6 +133,7 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
   t0_ = state.t;
   still_since_ = -1.0;
   released_ = false;
+  placing_ = false;
   correction_[0] = correction_[1] = 0.0;
   branch_ = -1;
   for (const auto& h : state.hooks)
@@ -142,6 +148,23 @@ double HangToGround::handAhead(const RobotState& s, int side) const {
   n.normalize();
   if (n.dot(s.X_WBase.linear().col(0)) < 0.0) n = -n;
   return (s.hooks[side].grip_point_W - b.center).dot(n);
+}
+
+double HangToGround::liftCrouch(const RobotState& s) const {
+  // Height of the hips over the soles for crouch c (the model, the soles level).
+  const int sole = model_->semantics().find(robots::EndEffectorKind::Sole, Side::Left)->link;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_->dof());
+  auto height = [&](double c) {
+    return -model_->linkPoses(Eigen::Isometry3d::Identity(), legsFlexed(zero, c))[sole].translation().z();
+  };
+  const double grip = 0.5 * (s.hooks[0].grip_point_W.z() + s.hooks[1].grip_point_W.z());
+  const double c_now = 0.5 * s.q[model_->semantics().q(Side::Left, JointRole::Knee)] +
+                       0.5 * s.q[model_->semantics().q(Side::Right, JointRole::Knee)];
+  const double want = height(0.5 * c_now) + world_->branches[branch_].center.z() + params_.lift_above - grip;
+  double best = params_.lift_flex;
+  for (double c = params_.lift_flex; c <= 1.0; c += 0.005)
+    if (std::abs(height(c) - want) < std::abs(height(best) - want)) best = c;
+  return best;
 }
 
 bool HangToGround::handsAbove(const RobotState& s) const {
@@ -194,9 +217,11 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
     // of the COM would pitch the body back) and the balance centres the COM over the feet.
     duration = p.steady_time;
   } else if (name == "lift") {
-    // Released standing below a low branch: the legs straighten, so the open hooks rise off the
-    // branch; the hand servo keeps each hand from drifting back into it (handServo).
-    target_ = legsFlexed(target_, p.lift_flex);
+    // Released standing below a low branch: the legs extend until the grip points are
+    // `lift_above` over the branch axis, inside the hook's passage (under the finger tip, above
+    // the forearm's end, whose corner would catch the branch from below if the hand rose
+    // further); the hand servo keeps each hand from drifting back into it (servoHands).
+    target_ = legsFlexed(target_, liftCrouch(s));
     for (Side side : kSides) target_[sem.q(side, JointRole::Elbow)] = 0.0;
     duration = p.lift_time;
   } else if (name == "clear") {
@@ -230,8 +255,33 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
   phases_->start(name, t, duration, target_);
 }
 
-ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
+ModeResult HangToGround::placeKnuckles(const ControlInput& in, ControlOutput& out) {
   const RobotState& s = *in.state;
+  if (!placing_) {
+    if (!knuckles_->canActivate(s).ok) return ModeResult::running();
+    Handover h;
+    h.t = in.t;
+    h.q_des = last_q_des_;
+    h.qd_des = Eigen::VectorXd::Zero(last_q_des_.size());
+    knuckles_->activate(s, h);
+    placing_ = true;
+  }
+  const ModeResult& r = knuckles_->update(in, out);
+  if (r.status == ModeStatus::Succeeded)
+    return ModeResult::succeeded("landed, then into the knuckle stance: " + r.message);
+  if (r.failed()) return ModeResult::failed(r.reason, "placing the knuckles: " + r.message);
+  return ModeResult::running();
+}
+
+ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
+  const ModeResult r = land(in, out);
+  if (!placing_) last_q_des_ = out.q_des;
+  return r;
+}
+
+ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
+  const RobotState& s = *in.state;
+  if (placing_) return placeKnuckles(in, out);
   const std::string phase = phases_->phase();
   const bool down = touchdown(s);
   if (!released_ && (down || (phase == "reach" && phases_->phaseFinished()))) {
@@ -260,7 +310,7 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
   phases_->update(in.t, out.q_des, out.qd_des);
   servoHands(in, out);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
-  if (released_ && !(quadruped_ && phases_->phase() == "recover")) {
+  if (released_) {
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
                                   params_.trunk_damping, params_.hip_com_gain};
@@ -268,16 +318,19 @@ ModeResult HangToGround::onUpdate(const ControlInput& in, ControlOutput& out) {
   }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&
-      staticallyStable(s, quadruped_, params_.support_margin, params_.still_speed, params_.still_rate)) {
+      staticallyStable(s, false, params_.support_margin, params_.still_speed, params_.still_rate)) {
     if (still_since_ < 0.0) still_since_ = in.t;
-    if (in.t - still_since_ >= params_.still_time)
-      return ModeResult::succeeded(std::string("statically stable in the ") +
-                                   (quadruped_ ? "knuckle stance" : "stand"));
+    if (quadruped_ && in.t - still_since_ >= params_.place_after) {
+      last_q_des_ = out.q_des;
+      return placeKnuckles(in, out);
+    }
+    if (!quadruped_ && in.t - still_since_ >= params_.still_time)
+      return ModeResult::succeeded("statically stable in the stand");
   } else {
     still_since_ = -1.0;
   }
   if (released_ && tilt(s) > 1.1) return ModeResult::failed(FailureReason::Fell, "the trunk tipped over");
-  if (in.t - t0_ > params_.timeout)
+  if (in.t - t0_ > params_.timeout && !placing_)
     return ModeResult::failed(FailureReason::Timeout,
                               "not stable after " + std::to_string(params_.timeout) + " s");
   return ModeResult::running();

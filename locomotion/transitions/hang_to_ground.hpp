@@ -52,9 +52,16 @@ class HangToGround : public ModeController {
   double handAhead(const RobotState& s, int side) const;
   /// Whether both grip points are `clear_above` over the branch axis (the open hooks off it).
   bool handsAbove(const RobotState& s) const;
+  /// The leg crouch that lifts the grip points to `lift_above` over the branch axis.
+  double liftCrouch(const RobotState& s) const;
   void servoHands(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
   bool touchdown(const RobotState& s) const;
+  /// The landing into the stand (every phase above).
+  ModeResult land(const ControlInput& in, ControlOutput& out);
+  /// hang_to_quadruped, once the stand is still: biped_to_quadruped takes the robot from the
+  /// commands in force into the knuckle stance (its phases, its end test).
+  ModeResult placeKnuckles(const ControlInput& in, ControlOutput& out);
 
   bool quadruped_;
   HangToGroundParams params_;
@@ -72,6 +79,9 @@ class HangToGround : public ModeController {
   double t0_ = 0.0;
   double still_since_ = -1.0;
   bool released_ = false;
+  std::unique_ptr<ModeController> knuckles_;  ///< hang_to_quadruped: biped_to_quadruped
+  bool placing_ = false;                      ///< it has taken over
+  Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
   double released_at_ = 0.0;  ///< [s]
 };
 

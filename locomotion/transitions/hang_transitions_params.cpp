@@ -52,9 +52,9 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
 
 void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   n.allowKeys({"reach_time",        "land_flex",     "absorb_flex",    "absorb_time",  "forward_time",
-               "down_time",         "lift_flex",     "lift_time",      "clear_ahead",  "clear_above",
+               "down_time",         "lift_flex",     "lift_time",      "clear_ahead",  "clear_above", "lift_above",
                "clear_time",        "servo_gain",    "servo_rate",     "com_gain",     "com_damping",
-               "trunk_gain",        "trunk_damping", "balance_ramp",   "hip_com_gain", "steady_time",
+               "trunk_gain",        "trunk_damping", "balance_ramp",   "hip_com_gain", "steady_time", "place_after",
                "ankle_feedforward", "ankle_damping", "gimbal_zone",    "gimbal_gain",  "still_speed",
                "still_rate",        "still_time",    "support_margin", "timeout"});
   p.reach_time = n.positive("reach_time", p.reach_time);
@@ -68,6 +68,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.clear_ahead = n.positive("clear_ahead", p.clear_ahead);
   p.clear_time = n.positive("clear_time", p.clear_time);
   p.clear_above = n.positive("clear_above", p.clear_above);
+  p.lift_above = n.positive("lift_above", p.lift_above);
   p.servo_gain = n.nonNegative("servo_gain", p.servo_gain);
   p.servo_rate = n.positive("servo_rate", p.servo_rate);
   p.com_gain = n.nonNegative("com_gain", p.com_gain);
@@ -77,6 +78,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.balance_ramp = n.positive("balance_ramp", p.balance_ramp);
   p.hip_com_gain = n.nonNegative("hip_com_gain", p.hip_com_gain);
   p.steady_time = n.positive("steady_time", p.steady_time);
+  p.place_after = n.positive("place_after", p.place_after);
   p.ankle_feedforward = n.nonNegative("ankle_feedforward", p.ankle_feedforward);
   p.ankle_damping = n.nonNegative("ankle_damping", p.ankle_damping);
   p.gimbal_zone = n.nonNegative("gimbal_zone", p.gimbal_zone);

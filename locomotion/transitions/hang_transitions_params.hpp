@@ -25,9 +25,10 @@ struct HangToGroundParams {
   double reach_time = 0.0, land_flex = 0.0, absorb_flex = 0.0, absorb_time = 0.0;
   double forward_time = 0.0, down_time = 0.0;
   double lift_flex = 0.0, lift_time = 0.0, clear_ahead = 0.0, clear_above = 0.0, clear_time = 0.0;
+  double lift_above = 0.0;
   double servo_gain = 0.0, servo_rate = 0.0;
   double com_gain = 0.0, com_damping = 0.0, trunk_gain = 0.0, trunk_damping = 0.0, balance_ramp = 0.0;
-  double hip_com_gain = 0.0, steady_time = 0.0;
+  double hip_com_gain = 0.0, steady_time = 0.0, place_after = 0.0;
   double ankle_feedforward = 0.0, ankle_damping = 0.0, gimbal_zone = 0.0, gimbal_gain = 0.0;
   double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
 };

@@ -37,11 +37,14 @@ hang_to_ground:
   forward_time: 0.5     # arms from overhead to horizontal in front
   down_time: 0.7        # arms down, legs up into the stand or the knuckle stance
   steady_time: 0.3      # released standing below a low branch: the legs hold still this long first
-  lift_flex: 0.05       # released standing below a low branch: legs straightened to this flex
-  lift_time: 0.4        #   over this time, the open hooks rise off the branch
-  clear_above: 0.075    # once both grip points are this far above the branch axis (the finger clear
-  clear_ahead: 0.08     #   of it) the hands move forward until they are this far ahead of the axis,
-  clear_time: 0.4       #   over this time, clear of it for the swing down
+  lift_flex: 0.05       # released standing below a low branch: the legs extend (at most to this flex)
+  lift_above: 0.078     #   until the grip points are this far above the branch axis: inside the
+                        #   hook's passage, under the finger tip (0.065) and above the forearm's end
+                        #   (0.09), whose corner catches the branch from below higher up
+  lift_time: 0.4        #   over this time
+  clear_above: 0.068    # once both grip points are this far above the axis (the finger tip clear)
+  clear_ahead: 0.11     #   the hands move forward until they are this far ahead of the axis, out
+  clear_time: 0.4       #   of the hook's passage, over this time, for the swing down in front
   servo_gain: 6.0       # hand servo (lift, clear) on the measured grip points: shoulder pitch rate
   servo_rate: 0.8       #   per error [1/s], at most this [rad/s]
   com_gain: 3.0         # standing after the release, ankle strategy: ankle pitch [rad] per metre of
@@ -58,4 +61,6 @@ hang_to_ground:
   still_rate: 0.3       # ... and trunk rate below this
   still_time: 0.5       # ... for this long, both soles (and knuckles for quadruped) on the ground
   support_margin: 0.03  # ... and the COM within this of the hull of the contacts' centres of pressure
-  timeout: 3.5          # fail (timeout) when not stable by then
+  place_after: 0.2      # hang_to_quadruped: the stand still this long, then biped_to_quadruped places
+                        #   the knuckles (its own phases and end test)
+  timeout: 3.5          # fail (timeout) when not stable (the stand; the quadruped: still) by then

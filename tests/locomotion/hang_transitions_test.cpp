@@ -117,7 +117,7 @@ TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
 TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
   const world::WorldSpec bank = bankWorld();
   int ok = 0;
-  for (std::uint32_t seed : {1u, 7u, 9u}) {
+  for (std::uint32_t seed : {1u, 2u, 7u, 9u}) {
     HangEpisodeSetup s = groundToHang(bank, "bank", seed);
     s.modes.push_back("hang_to_biped");
     s.follow = "hold";
@@ -132,17 +132,22 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
     EXPECT_FALSE(r.hooks_holding_at_end);
   }
-  EXPECT_GE(ok, 2);
+  // 9 of the 15 hangs over seeds 1-20 land and stand (docs/transitions.md); seed 2 falls.
+  EXPECT_GE(ok, 3);
 }
 
 TEST(HangTransitions, DropFromTheTwoMetreBarsLandsOnTheFeet) {
   // From the default world's 2.0 m bars the feet hang 0.5 m above the ground: the landing (about
-  // 3 m/s) drives the knees far beyond their rate limit, but the robot lands without falling.
+  // 3 m/s) drives the knees far beyond their rate limit, but with the balance on the measured COM
+  // the robot lands and stands still within 3 s (20 of 20 over seeds 1-20).
   const world::WorldSpec w = world::defaultWorld();
   for (std::uint32_t seed : {1u, 2u}) {
     const HangEpisodeResult r = runHangEpisode(hangToGround(w, "bar1", seed, "hang_to_biped"));
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
     EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+    ASSERT_EQ(r.durations.size(), 1u) << "seed " << seed;
+    EXPECT_LE(r.durations[0], 3.0) << "seed " << seed;
   }
 }
 
@@ -159,6 +164,9 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
   EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
+  EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {clear_time: 0}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {com_gain: -1}\n"), core::InputError);
 }
 
 TEST(HangTransitions, TheRegistryMakesTheThreeModesAndRefusesBadGoals) {
@@ -216,6 +224,8 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
         if (st.t < next) return;
         next += 0.1;
         int soles = 0, pads = 0;
+        const auto& L0 = st.hook(robots::Side::Left);
+        const auto& R0 = st.hook(robots::Side::Right);
         if (std::getenv("HANG_ROLL")) {
           static const robots::RobotModel mdl = robots::defaultRobot();
           for (const char* j : {"l_hip_roll_joint", "r_hip_roll_joint", "l_ankle_roll_joint",
@@ -223,6 +233,9 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
             std::printf("  %s %.3f %.3f", j, st.q[mdl.qIndex(j)], st.qd[mdl.qIndex(j)]);
           std::printf("\n");
         }
+        if (std::getenv("HANG_FORCE"))
+          std::printf("  force L %.1f %.1f %.1f R %.1f %.1f %.1f\n", L0.grasp_force.x(), L0.grasp_force.y(),
+                      L0.grasp_force.z(), R0.grasp_force.x(), R0.grasp_force.y(), R0.grasp_force.z());
         if (std::getenv("HANG_SOLES"))
           for (const auto& e : st.end_effectors)
             if (e.effector->kind != robots::EndEffectorKind::Hook)

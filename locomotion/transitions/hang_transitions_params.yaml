@@ -41,10 +41,10 @@ hang_to_ground:
   lift_above: 0.078     #   until the grip points are this far above the branch axis: inside the
                         #   hook's passage, under the finger tip (0.065) and above the forearm's end
                         #   (0.09), whose corner catches the branch from below higher up
-  lift_time: 0.4        #   over this time
+  lift_time: 0.3        #   over this time
   clear_above: 0.068    # once both grip points are this far above the axis (the finger tip clear)
   clear_ahead: 0.11     #   the hands move forward until they are this far ahead of the axis, out
-  clear_time: 0.4       #   of the hook's passage, over this time, for the swing down in front
+  clear_time: 0.3       #   of the hook's passage, over this time, for the swing down in front
   servo_gain: 6.0       # hand servo (lift, clear) on the measured grip points: shoulder pitch rate
   servo_rate: 0.8       #   per error [1/s], at most this [rad/s]
   com_gain: 3.0         # standing after the release, ankle strategy: ankle pitch [rad] per metre of

@@ -213,6 +213,17 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
     if (w == "g2h") s = groundToHang(bank, "bank", seed);
     if (w == "h2b") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_biped");
     if (w == "h2q") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_quadruped");
+    if (w == "g2h2qf" || w == "g2h2bf") {  // at the far bank: the land lies ahead, the river behind
+      world::WorldSpec far = bank;
+      far.start->position = {2.4, 0.0};
+      s = groundToHang(far, "far_bank", seed);
+      s.modes.push_back(w == "g2h2bf" ? "hang_to_biped" : "hang_to_quadruped");
+      s.limit = 16.0;
+    }
+    if (w == "b2q") {  // the ground transition alone, standing below the bank branch
+      s = groundToHang(bank, "bank", seed);
+      s.modes = {"biped_to_quadruped"};
+    }
     if (w == "g2h2b" || w == "g2h2q") {
       s = groundToHang(bank, "bank", seed);
       s.modes.push_back(w == "g2h2b" ? "hang_to_biped" : "hang_to_quadruped");

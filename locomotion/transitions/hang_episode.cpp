@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <random>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/check.hpp"
 #include "locomotion/control_loop.hpp"
@@ -143,12 +141,6 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup) {
         r.grasps_in_grip.push_back(sim.world().grasp(g)->branch_in_grip);
       held_before[side] = held;
     }
-    if (std::getenv("HANG_BRANCH_CONTACTS") && static_cast<int>(sim.time() * 1000) % 20 == 0)
-      for (const auto& c : sim.world().contacts())
-        if (c.branch)
-          std::printf("   branch contact %.3f %s at %.3f %.3f %.3f f %.1f %.1f %.1f\n", sim.time(),
-                      model.links()[c.link].name.c_str(), c.position.x(), c.position.y(), c.position.z(),
-                      c.force.x(), c.force.y(), c.force.z());
     const RobotState& s = loop.state();
     if (setup.observe && loop.mode()) setup.observe(s, *loop.mode());
     const bool hanging = s.hook(robots::Side::Left).holding() || s.hook(robots::Side::Right).holding();

@@ -82,7 +82,7 @@ class HangToGround : public ModeController {
   std::unique_ptr<ModeController> knuckles_;  ///< hang_to_quadruped: biped_to_quadruped
   bool placing_ = false;                      ///< it has taken over
   Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
-  double released_at_ = 0.0;  ///< [s]
+  double released_at_ = 0.0;                  ///< [s]
 };
 
 }  // namespace mloco::locomotion::transitions

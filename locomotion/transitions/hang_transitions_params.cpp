@@ -51,12 +51,13 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
 }
 
 void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
-  n.allowKeys({"reach_time",        "land_flex",     "absorb_flex",    "absorb_time",  "forward_time",
-               "down_time",         "lift_flex",     "lift_time",      "clear_ahead",  "clear_above", "lift_above",
-               "clear_time",        "servo_gain",    "servo_rate",     "com_gain",     "com_damping",
-               "trunk_gain",        "trunk_damping", "balance_ramp",   "hip_com_gain", "steady_time", "place_after",
-               "ankle_feedforward", "ankle_damping", "gimbal_zone",    "gimbal_gain",  "still_speed",
-               "still_rate",        "still_time",    "support_margin", "timeout"});
+  n.allowKeys({"reach_time",  "land_flex",   "absorb_flex",       "absorb_time",   "forward_time",
+               "down_time",   "lift_flex",   "lift_time",         "clear_ahead",   "clear_above",
+               "lift_above",  "clear_time",  "servo_gain",        "servo_rate",    "com_gain",
+               "com_damping", "trunk_gain",  "trunk_damping",     "balance_ramp",  "hip_com_gain",
+               "steady_time", "place_after", "ankle_feedforward", "ankle_damping", "gimbal_zone",
+               "gimbal_gain", "still_speed", "still_rate",        "still_time",    "support_margin",
+               "timeout"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);

@@ -136,6 +136,26 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
   EXPECT_GE(ok, 3);
 }
 
+TEST(HangTransitions, HangToQuadrupedAtTheFarBankEndsInTheKnuckleStance) {
+  // At the far bank the land lies ahead (on the near bank the knuckles would come down in the
+  // river): ground -> hang below far_bank, then down and into the knuckle stance.
+  world::WorldSpec far = bankWorld();
+  far.start->position = {2.4, 0.0};
+  for (std::uint32_t seed : {1u, 2u}) {
+    HangEpisodeSetup s = groundToHang(far, "far_bank", seed);
+    s.modes.push_back("hang_to_quadruped");
+    s.limit = 16.0;
+    const HangEpisodeResult r = runHangEpisode(s);
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+    if (!r.succeeded) continue;
+    ASSERT_EQ(r.durations.size(), 2u);
+    EXPECT_LE(r.durations[1], 5.5) << "seed " << seed;
+    EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+    EXPECT_FALSE(r.hooks_holding_at_end);
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
+  }
+}
+
 TEST(HangTransitions, DropFromTheTwoMetreBarsLandsOnTheFeet) {
   // From the default world's 2.0 m bars the feet hang 0.5 m above the ground: the landing (about
   // 3 m/s) drives the knees far beyond their rate limit, but with the balance on the measured COM

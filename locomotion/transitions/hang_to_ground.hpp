@@ -3,20 +3,25 @@
 // in the biped stance (the semantics' `stand`) or the knuckle stance. Phases (coordinators of a
 // hierarchical behaviour controller, one behaviour per limb group):
 //
-//   reach   still holding: the legs unfold into the landing posture (slightly flexed, soles level)
-//   release the hooks open as soon as the soles touch the ground (a low branch: the reach goes
-//           on, the legs lift the body and the hands rise off the branch, then `forward`), else
-//           at the end of the reach; the robot drops onto its feet. The legs unfold in the crouch family
-//           (hip -c, knee 2c, ankle -c): the feet stay below the hips, under the COM
-//   absorb  touchdown: the legs give into a crouch
+//   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
+//           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
+//   release the hooks open as soon as a sole touches the ground, else at the end of the reach
+//           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
+//   steady  a low branch (soles down while holding): the legs stop pushing for a moment
+//   lift    the legs extend until the grip points are in the hook's passage over the branch
+//           (not higher: the forearm's end would catch it from below), the hands servoed on their
+//           measured grip points so they do not drift back into it
+//   clear   the servo takes the hands forward, out of the passage, ahead of the branch
 //   forward arms down to horizontal in front (the only way past the shoulders' limits)
-//   recover arms down and legs up into the end posture (stand; or the knuckle stance: the trunk
-//           tips forward onto the knuckles). Standing on the feet alone, the weight's moment
-//           about the ankles is fed forward and the trunk's pitch rate damped at the ankles.
+//   recover arms down and legs up into the stand
+// After the release the COM is balanced on the measured state (StandingBody: ankle feed-forward
+// and damping, ankle and hip strategy). hang_to_quadruped then hands the still stand to an
+// embedded biped_to_quadruped, which places the knuckles (its phases, its end test).
 //
-// It succeeds when the end posture is statically stable for `still_time`: both soles (and, for the
-// quadruped, both knuckles) on the ground, the COM over the support polygon of their centres of
-// pressure, COM and trunk at rest. Fell when the trunk tips over, Timeout after `timeout`.
+// hang_to_biped succeeds when the stand is statically stable for `still_time`: both soles on the
+// ground, the COM over the support polygon of their centres of pressure, COM and trunk at rest;
+// hang_to_quadruped when biped_to_quadruped succeeds. Fell when the trunk tips over, Timeout
+// after `timeout` while landing.
 #include <Eigen/Core>
 #include <memory>
 #include <string>

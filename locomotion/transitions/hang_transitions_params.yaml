@@ -1,5 +1,5 @@
 # Tunables of the hang transitions (locomotion/transitions/ground_to_hang.hpp, hang_to_ground.hpp;
-# docs/transitions_hanging.md). Times [s], lengths [m], angles [rad], rates [rad/s or m/s].
+# docs/transitions.md "Hanging"). Times [s], lengths [m], angles [rad], rates [rad/s or m/s].
 # Lengths of the reach are in the branch's frame: "ahead" along the robot's facing direction
 # across the branch, "above" up; the grip point is the hook's (its link in the semantics).
 ground_to_hang:

@@ -306,7 +306,7 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
   const std::string& now = phases_->phase();
   if (now != "tuck" && now != "settle" && !(s.hook(Side::Left).holding() || s.hook(Side::Right).holding()))
-    body_->holdAnkles(s, params_.ankle_feedforward, 0.0, out);
+    body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
 
   const bool hanging_phase = phases_->phase() == "tuck" || phases_->phase() == "settle";
   if (hanging_phase && !both)

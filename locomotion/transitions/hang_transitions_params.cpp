@@ -10,11 +10,11 @@ namespace mloco::locomotion::transitions {
 namespace {
 
 void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
-  n.allowKeys({"rise_time",        "forward_time", "raise_time",  "hook_time",         "servo_gain",
-               "servo_rate",       "lower_time",   "tuck_time",   "settle_time",       "entry_ahead",
-               "entry_above",      "hook_ahead",   "sink_extra",  "tuck_crouch",       "shoulder_gain",
-               "shoulder_damping", "gimbal_zone",  "gimbal_gain", "ankle_feedforward", "still_rate",
-               "still_time",       "timeout"});
+  n.allowKeys({"rise_time",        "forward_time", "raise_time",   "hook_time",         "servo_gain",
+               "servo_rate",       "lower_time",   "tuck_time",    "settle_time",       "entry_ahead",
+               "entry_above",      "hook_ahead",   "sink_extra",   "tuck_crouch",       "shoulder_gain",
+               "shoulder_damping", "gimbal_zone",  "gimbal_gain",  "ankle_feedforward", "still_rate",
+               "still_time",       "timeout",      "ankle_damping"});
   p.rise_time = n.positive("rise_time", p.rise_time);
   p.forward_time = n.positive("forward_time", p.forward_time);
   p.raise_time = n.positive("raise_time", p.raise_time);
@@ -40,6 +40,7 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   p.ankle_feedforward = n.nonNegative("ankle_feedforward", p.ankle_feedforward);
   if (p.ankle_feedforward > 1.0)
     throw core::InputError(n.source(), n.path() + ".ankle_feedforward", "must be in [0, 1]");
+  p.ankle_damping = n.nonNegative("ankle_damping", p.ankle_damping);
   if (p.gimbal_gain > 1.0) throw core::InputError(n.source(), n.path() + ".gimbal_gain", "must be in (0, 1]");
   p.still_rate = n.positive("still_rate", p.still_rate);
   p.still_time = n.positive("still_time", p.still_time);

@@ -16,7 +16,7 @@ struct GroundToHangParams {
   double entry_ahead = 0.0, entry_above = 0.0, hook_ahead = 0.0, sink_extra = 0.0;
   double tuck_crouch = 0.0;
   double shoulder_gain = 0.0, shoulder_damping = 0.0;
-  double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0;
+  double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0, ankle_damping = 0.0;
   double still_rate = 0.0, still_time = 0.0, timeout = 0.0;
 };
 

@@ -26,6 +26,7 @@ ground_to_hang:
   gimbal_gain: 0.25     #   nearly line up; their PD gains are scaled by gimbal_gain (no chatter)
   ankle_feedforward: 1.0 # standing: this share of the weight's moment about the soles fed forward
                         #   to the ankles (0 = the ankles' PD alone)
+  ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
   still_rate: 0.35      # hanging still: trunk rate below this
   still_time: 0.5       # ... for this long
   timeout: 6.0          # fail (timeout) when not hanging still by then

@@ -214,7 +214,11 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
     duration = p.reach_time;
   } else if (name == "steady") {
     // Released on touchdown below a low branch: the legs stop pushing (the ground's push ahead
-    // of the COM would pitch the body back) and the balance centres the COM over the feet.
+    // of the COM would pitch the body back) and the balance centres the COM over the feet: the
+    // legs' targets become where they are (the reach may not have ended at the touchdown).
+    for (const auto& g : groups_)
+      if (g.name == "left_leg" || g.name == "right_leg")
+        for (int k : g.joints) target_[k] = s.q[k];
     duration = p.steady_time;
   } else if (name == "lift") {
     // Released standing below a low branch: the legs extend until the grip points are

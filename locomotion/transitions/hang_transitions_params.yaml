@@ -39,11 +39,11 @@ hang_to_ground:
   down_time: 0.7        # arms down, legs up into the stand or the knuckle stance
   steady_time: 0.3      # released standing below a low branch: the legs hold still this long first
   lift_flex: 0.05       # released standing below a low branch: the legs extend (at most to this flex)
-  lift_above: 0.078     #   until the grip points are this far above the branch axis: inside the
+  lift_above: 0.082     #   until the grip points are this far above the branch axis: inside the
                         #   hook's passage, under the finger tip (0.065) and above the forearm's end
                         #   (0.09), whose corner catches the branch from below higher up
   lift_time: 0.3        #   over this time
-  clear_above: 0.068    # once both grip points are this far above the axis (the finger tip clear)
+  clear_above: 0.066    # once both grip points are this far above the axis (the finger tip clear)
   clear_ahead: 0.11     #   the hands move forward until they are this far ahead of the axis, out
   clear_time: 0.3       #   of the hook's passage, over this time, for the swing down in front
   servo_gain: 6.0       # hand servo (lift, clear) on the measured grip points: shoulder pitch rate

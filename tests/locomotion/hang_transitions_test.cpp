@@ -106,12 +106,13 @@ TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
     EXPECT_TRUE(r.hooks_holding_at_end) << "seed " << seed;
     EXPECT_EQ(r.soles_on_ground_at_end, 0) << "seed " << seed;
     EXPECT_LE(r.max_self_penetration, 0.005) << "seed " << seed << " " << r.max_self_penetration_pair;
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
     ASSERT_EQ(r.grasps_in_grip.size(), 2u) << "seed " << seed;
     for (const auto& g : r.grasps_in_grip)
       EXPECT_TRUE(insideHook(g)) << "seed " << seed << ": " << g.transpose();
   }
-  // 16 of 20 over the docs' seed set; at least 3 of these 4.
-  EXPECT_GE(ok, 3);
+  // 19 of 20 over the docs' seed set (seed 19 misses); all of these 4.
+  EXPECT_EQ(ok, 4);
 }
 
 TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
@@ -131,8 +132,9 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
     EXPECT_LE(r.durations[1], 3.0) << "seed " << seed;
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
     EXPECT_FALSE(r.hooks_holding_at_end);
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
   }
-  // Every one of the 15 hangs over seeds 1-20 lands and stands (docs/transitions.md).
+  // 18 of the 19 hangs over seeds 1-20 land and stand (docs/transitions.md); all of these 4.
   EXPECT_EQ(ok, 4);
 }
 

@@ -302,6 +302,8 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
     startPhase("lift", in.t, s);
   } else if (phase == "lift" && phases_->phaseFinished() && handsAbove(s)) {
     startPhase("clear", in.t, s);
+  } else if (phase == "lift" && phases_->elapsed(in.t) > params_.lift_time + params_.steady_time) {
+    startPhase("lift", in.t, s);  // fell short of the passage: again, from the measured grip height
   } else if (phase == "clear" && phases_->phaseFinished()) {
     startPhase("forward", in.t, s);
   } else if (phase == "release" && down) {

@@ -134,7 +134,7 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
     EXPECT_FALSE(r.hooks_holding_at_end);
     EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
   }
-  // 18 of the 19 hangs over seeds 1-20 land and stand (docs/transitions.md); all of these 4.
+  // All 19 hangs over seeds 1-20 land and stand (docs/transitions.md); all of these 4.
   EXPECT_EQ(ok, 4);
 }
 

@@ -3,20 +3,25 @@
 // in the biped stance (the semantics' `stand`) or the knuckle stance. Phases (coordinators of a
 // hierarchical behaviour controller, one behaviour per limb group):
 //
-//   reach   still holding: the legs unfold into the landing posture (slightly flexed, soles level)
-//   release the hooks open as soon as the soles touch the ground (a low branch: the reach goes
-//           on, the legs lift the body and the hands rise off the branch, then `forward`), else
-//           at the end of the reach; the robot drops onto its feet. The legs unfold in the crouch family
-//           (hip -c, knee 2c, ankle -c): the feet stay below the hips, under the COM
-//   absorb  touchdown: the legs give into a crouch
+//   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
+//           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
+//   release the hooks open as soon as a sole touches the ground, else at the end of the reach
+//           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
+//   steady  a low branch (soles down while holding): the legs stop pushing for a moment
+//   lift    the legs extend until the grip points are in the hook's passage over the branch
+//           (not higher: the forearm's end would catch it from below), the hands servoed on their
+//           measured grip points so they do not drift back into it
+//   clear   the servo takes the hands forward, out of the passage, ahead of the branch
 //   forward arms down to horizontal in front (the only way past the shoulders' limits)
-//   recover arms down and legs up into the end posture (stand; or the knuckle stance: the trunk
-//           tips forward onto the knuckles). Standing on the feet alone, the weight's moment
-//           about the ankles is fed forward and the trunk's pitch rate damped at the ankles.
+//   recover arms down and legs up into the stand
+// After the release the COM is balanced on the measured state (StandingBody: ankle feed-forward
+// and damping, ankle and hip strategy). hang_to_quadruped then hands the still stand to an
+// embedded biped_to_quadruped, which places the knuckles (its phases, its end test).
 //
-// It succeeds when the end posture is statically stable for `still_time`: both soles (and, for the
-// quadruped, both knuckles) on the ground, the COM over the support polygon of their centres of
-// pressure, COM and trunk at rest. Fell when the trunk tips over, Timeout after `timeout`.
+// hang_to_biped succeeds when the stand is statically stable for `still_time`: both soles on the
+// ground, the COM over the support polygon of their centres of pressure, COM and trunk at rest;
+// hang_to_quadruped when biped_to_quadruped succeeds. Fell when the trunk tips over, Timeout
+// after `timeout` while landing.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -47,13 +52,31 @@ class HangToGround : public ModeController {
   ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
 
  private:
-  void startPhase(const std::string& name, double t);
+  void startPhase(const std::string& name, double t, const RobotState& s);
+  /// How far hook `side`'s grip point is ahead of the branch axis [m] (across it, facing side).
+  double handAhead(const RobotState& s, int side) const;
+  /// Whether both grip points are `clear_above` over the branch axis (the open hooks off it).
+  bool handsAbove(const RobotState& s) const;
+  /// The leg crouch that lifts the grip points to `lift_above` over the branch axis.
+  double liftCrouch(const RobotState& s) const;
+  void servoHands(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
   bool touchdown(const RobotState& s) const;
+  /// The landing into the stand (every phase above).
+  ModeResult land(const ControlInput& in, ControlOutput& out);
+  /// hang_to_quadruped, once the stand is still: biped_to_quadruped takes the robot from the
+  /// commands in force into the knuckle stance (its phases, its end test).
+  ModeResult placeKnuckles(const ControlInput& in, ControlOutput& out);
 
   bool quadruped_;
   HangToGroundParams params_;
   const robots::RobotModel* model_ = nullptr;
+  const world::WorldSpec* world_ = nullptr;
+  int branch_ = -1;                    ///< the branch held at the start
+  double arm_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]
+  double hold_ahead_[2] = {0.0, 0.0};  ///< per side: the grip point ahead of the axis at the release
+  double clear_from_[2] = {0.0, 0.0};  ///< ... where the clear starts
+  double correction_[2] = {0.0, 0.0};  ///< per side: the hand servo's shoulder pitch offset [rad]
   std::vector<LimbGroup> groups_;
   std::unique_ptr<PhaseSequence> phases_;
   std::unique_ptr<StandingBody> body_;
@@ -61,6 +84,10 @@ class HangToGround : public ModeController {
   double t0_ = 0.0;
   double still_since_ = -1.0;
   bool released_ = false;
+  std::unique_ptr<ModeController> knuckles_;  ///< hang_to_quadruped: biped_to_quadruped
+  bool placing_ = false;                      ///< it has taken over
+  Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
+  double released_at_ = 0.0;                  ///< [s]
 };
 
 }  // namespace mloco::locomotion::transitions

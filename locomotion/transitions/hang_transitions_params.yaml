@@ -1,5 +1,5 @@
 # Tunables of the hang transitions (locomotion/transitions/ground_to_hang.hpp, hang_to_ground.hpp;
-# docs/transitions_hanging.md). Times [s], lengths [m], angles [rad], rates [rad/s or m/s].
+# docs/transitions.md "Hanging"). Times [s], lengths [m], angles [rad], rates [rad/s or m/s].
 # Lengths of the reach are in the branch's frame: "ahead" along the robot's facing direction
 # across the branch, "above" up; the grip point is the hook's (its link in the semantics).
 ground_to_hang:
@@ -26,6 +26,7 @@ ground_to_hang:
   gimbal_gain: 0.25     #   nearly line up; their PD gains are scaled by gimbal_gain (no chatter)
   ankle_feedforward: 1.0 # standing: this share of the weight's moment about the soles fed forward
                         #   to the ankles (0 = the ankles' PD alone)
+  ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
   still_rate: 0.35      # hanging still: trunk rate below this
   still_time: 0.5       # ... for this long
   timeout: 6.0          # fail (timeout) when not hanging still by then
@@ -36,6 +37,23 @@ hang_to_ground:
   absorb_time: 0.35     # touchdown to crouch
   forward_time: 0.5     # arms from overhead to horizontal in front
   down_time: 0.7        # arms down, legs up into the stand or the knuckle stance
+  steady_time: 0.3      # released standing below a low branch: the legs hold still this long first
+  lift_flex: 0.05       # released standing below a low branch: the legs extend (at most to this flex)
+  lift_above: 0.082     #   until the grip points are this far above the branch axis: inside the
+                        #   hook's passage, under the finger tip (0.065) and above the forearm's end
+                        #   (0.09), whose corner catches the branch from below higher up
+  lift_time: 0.3        #   over this time
+  clear_above: 0.066    # once both grip points are this far above the axis (the finger tip clear)
+  clear_ahead: 0.11     #   the hands move forward until they are this far ahead of the axis, out
+  clear_time: 0.3       #   of the hook's passage, over this time, for the swing down in front
+  servo_gain: 6.0       # hand servo (lift, clear) on the measured grip points: shoulder pitch rate
+  servo_rate: 0.8       #   per error [1/s], at most this [rad/s]
+  com_gain: 3.0         # standing after the release, ankle strategy: ankle pitch [rad] per metre of
+  com_damping: 0.5      #   COM ahead of the soles' centre, and per m/s of its rate
+  trunk_gain: 1.0       # hip strategy: hip pitch [rad] per rad of trunk pitch,
+  trunk_damping: 0.1    #   and per rad/s of its rate
+  hip_com_gain: 4.0     # hip strategy: hip pitch [rad] per metre of COM offset (flexed when behind)
+  balance_ramp: 0.2     # both ramped in over this time from the release
   ankle_feedforward: 1.0 # standing: share of the weight's moment about the ankles fed forward
   ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
   gimbal_zone: 0.9      # as in ground_to_hang
@@ -44,4 +62,6 @@ hang_to_ground:
   still_rate: 0.3       # ... and trunk rate below this
   still_time: 0.5       # ... for this long, both soles (and knuckles for quadruped) on the ground
   support_margin: 0.03  # ... and the COM within this of the hull of the contacts' centres of pressure
-  timeout: 3.5          # fail (timeout) when not stable by then
+  place_after: 0.2      # hang_to_quadruped: the stand still this long, then biped_to_quadruped places
+                        #   the knuckles (its own phases and end test)
+  timeout: 3.5          # fail (timeout) when not stable (the stand; the quadruped: still) by then

@@ -106,18 +106,19 @@ TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
     EXPECT_TRUE(r.hooks_holding_at_end) << "seed " << seed;
     EXPECT_EQ(r.soles_on_ground_at_end, 0) << "seed " << seed;
     EXPECT_LE(r.max_self_penetration, 0.005) << "seed " << seed << " " << r.max_self_penetration_pair;
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
     ASSERT_EQ(r.grasps_in_grip.size(), 2u) << "seed " << seed;
     for (const auto& g : r.grasps_in_grip)
       EXPECT_TRUE(insideHook(g)) << "seed " << seed << ": " << g.transpose();
   }
-  // 16 of 20 over the docs' seed set; at least 3 of these 4.
-  EXPECT_GE(ok, 3);
+  // 19 of 20 over the docs' seed set (seed 19 misses); all of these 4.
+  EXPECT_EQ(ok, 4);
 }
 
 TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
   const world::WorldSpec bank = bankWorld();
   int ok = 0;
-  for (std::uint32_t seed : {1u, 7u, 9u}) {
+  for (std::uint32_t seed : {1u, 2u, 7u, 9u}) {
     HangEpisodeSetup s = groundToHang(bank, "bank", seed);
     s.modes.push_back("hang_to_biped");
     s.follow = "hold";
@@ -131,18 +132,44 @@ TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
     EXPECT_LE(r.durations[1], 3.0) << "seed " << seed;
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
     EXPECT_FALSE(r.hooks_holding_at_end);
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
   }
-  EXPECT_GE(ok, 2);
+  // All 19 hangs over seeds 1-20 land and stand (docs/transitions.md); all of these 4.
+  EXPECT_EQ(ok, 4);
+}
+
+TEST(HangTransitions, HangToQuadrupedAtTheFarBankEndsInTheKnuckleStance) {
+  // At the far bank the land lies ahead (on the near bank the knuckles would come down in the
+  // river): ground -> hang below far_bank, then down and into the knuckle stance.
+  world::WorldSpec far = bankWorld();
+  far.start->position = {2.4, 0.0};
+  for (std::uint32_t seed : {1u, 2u}) {
+    HangEpisodeSetup s = groundToHang(far, "far_bank", seed);
+    s.modes.push_back("hang_to_quadruped");
+    s.limit = 16.0;
+    const HangEpisodeResult r = runHangEpisode(s);
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+    if (!r.succeeded) continue;
+    ASSERT_EQ(r.durations.size(), 2u);
+    EXPECT_LE(r.durations[1], 5.5) << "seed " << seed;
+    EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+    EXPECT_FALSE(r.hooks_holding_at_end);
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << " " << r.max_speed_joint;
+  }
 }
 
 TEST(HangTransitions, DropFromTheTwoMetreBarsLandsOnTheFeet) {
   // From the default world's 2.0 m bars the feet hang 0.5 m above the ground: the landing (about
-  // 3 m/s) drives the knees far beyond their rate limit, but the robot lands without falling.
+  // 3 m/s) drives the knees far beyond their rate limit, but with the balance on the measured COM
+  // the robot lands and stands still within 3 s (20 of 20 over seeds 1-20).
   const world::WorldSpec w = world::defaultWorld();
   for (std::uint32_t seed : {1u, 2u}) {
     const HangEpisodeResult r = runHangEpisode(hangToGround(w, "bar1", seed, "hang_to_biped"));
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
     EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.soles_on_ground_at_end, 2) << "seed " << seed;
+    ASSERT_EQ(r.durations.size(), 1u) << "seed " << seed;
+    EXPECT_LE(r.durations[0], 3.0) << "seed " << seed;
   }
 }
 
@@ -159,6 +186,9 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
   EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
+  EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {clear_time: 0}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {com_gain: -1}\n"), core::InputError);
 }
 
 TEST(HangTransitions, TheRegistryMakesTheThreeModesAndRefusesBadGoals) {
@@ -205,6 +235,17 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
     if (w == "g2h") s = groundToHang(bank, "bank", seed);
     if (w == "h2b") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_biped");
     if (w == "h2q") s = hangToGround(world::defaultWorld(), "bar1", seed, "hang_to_quadruped");
+    if (w == "g2h2qf" || w == "g2h2bf") {  // at the far bank: the land lies ahead, the river behind
+      world::WorldSpec far = bank;
+      far.start->position = {2.4, 0.0};
+      s = groundToHang(far, "far_bank", seed);
+      s.modes.push_back(w == "g2h2bf" ? "hang_to_biped" : "hang_to_quadruped");
+      s.limit = 16.0;
+    }
+    if (w == "b2q") {  // the ground transition alone, standing below the bank branch
+      s = groundToHang(bank, "bank", seed);
+      s.modes = {"biped_to_quadruped"};
+    }
     if (w == "g2h2b" || w == "g2h2q") {
       s = groundToHang(bank, "bank", seed);
       s.modes.push_back(w == "g2h2b" ? "hang_to_biped" : "hang_to_quadruped");
@@ -216,6 +257,24 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
         if (st.t < next) return;
         next += 0.1;
         int soles = 0, pads = 0;
+        const auto& L0 = st.hook(robots::Side::Left);
+        const auto& R0 = st.hook(robots::Side::Right);
+        if (std::getenv("HANG_ROLL")) {
+          static const robots::RobotModel mdl = robots::defaultRobot();
+          for (const char* j : {"l_hip_roll_joint", "r_hip_roll_joint", "l_ankle_roll_joint",
+                                "l_hip_pitch_joint", "l_ankle_pitch_joint", "l_knee_joint"})
+            std::printf("  %s %.3f %.3f", j, st.q[mdl.qIndex(j)], st.qd[mdl.qIndex(j)]);
+          std::printf("\n");
+        }
+        if (std::getenv("HANG_FORCE"))
+          std::printf("  force L %.1f %.1f %.1f R %.1f %.1f %.1f\n", L0.grasp_force.x(), L0.grasp_force.y(),
+                      L0.grasp_force.z(), R0.grasp_force.x(), R0.grasp_force.y(), R0.grasp_force.z());
+        if (std::getenv("HANG_SOLES"))
+          for (const auto& e : st.end_effectors)
+            if (e.effector->kind != robots::EndEffectorKind::Hook)
+              std::printf("  %s x %.3f z %.3f cop %.3f in %d\n", e.effector->name.c_str(),
+                          e.X_WE.translation().x(), e.X_WE.translation().z(), e.contact.cop.x(),
+                          e.contact.in_contact);
         for (const auto& e : st.end_effectors) {
           soles += e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact;
           pads += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;

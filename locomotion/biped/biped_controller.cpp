@@ -106,6 +106,13 @@ void BipedController::onConfigure(const ModeContext& context) {
   width_ = geo_.legs[0].hip.y() - geo_.legs[1].hip.y();
   min_width_ = std::max(geo_.legs[0].foot_width, geo_.legs[1].foot_width) + params_.foot_gap;
   if (!(width_ > 0.0)) throw core::InputError("", "biped", "the left hip is not left of the right hip");
+  if (params_.step_width > 0.0) {
+    if (params_.step_width < min_width_ - 1e-9 || params_.step_width > 2.0 * width_)
+      throw core::InputError("<biped params>", "biped.step_width",
+                             "must be 0 or between the foot width + foot_gap (" + std::to_string(min_width_) +
+                                 " m) and twice the hip spacing");
+    width_ = params_.step_width;
+  }
   buildBehaviours();
 }
 
@@ -218,7 +225,9 @@ Eigen::Vector2d BipedController::desiredStep(const RobotState& s) const {
     const Eigen::Vector2d to_goal = goal_point_ - s.com.head<2>();
     if (stopping_ || to_goal.norm() < params_.goal_tolerance) return Eigen::Vector2d::Zero();
     world = to_goal.normalized();
-    length = std::min(length, 0.5 * to_goal.norm());
+    // The whole way left, not half of it: a step shorter than the body's lag behind its plan
+    // (steps land short of their targets) would stall a few centimetres before the goal.
+    length = std::min(length, to_goal.norm());
   }
   Eigen::Vector2d b = toBody(world * length);
   const double scale = std::min({1.0, params_.max_step_length / std::max(std::abs(b.x()), 1e-9),
@@ -490,8 +499,11 @@ void BipedController::arms(double blend, Eigen::VectorXd& q) const {
     const Side sd = sideOf(side);
     const double sign = side == 0 ? 1.0 : -1.0;
     const int pitch = sem.q(sd, JointRole::ShoulderPitch), roll = sem.q(sd, JointRole::ShoulderRoll);
+    const int elbow = sem.q(sd, JointRole::Elbow), yaw = sem.q(sd, JointRole::ShoulderYaw);
+    if (yaw >= 0) q[yaw] = from_.q_des[yaw] - blend * sign * params_.arm_yaw;
     if (pitch >= 0) q[pitch] = from_.q_des[pitch] + blend * sign * swing;
     if (roll >= 0) q[roll] = from_.q_des[roll] + blend * sign * params_.arm_abduction;
+    if (elbow >= 0) q[elbow] = from_.q_des[elbow] + blend * (params_.elbow_bend - from_.q_des[elbow]);
   }
 }
 

@@ -38,11 +38,11 @@ BipedParams BipedParams::parse(const std::string& text, const std::string& sourc
 }
 
 BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
-  n.allowKeys({"ramp_time",       "leg_extension",   "step_time",       "lift_height",    "speed",
-               "max_step_length", "max_side_step",   "max_step_change", "foot_gap",       "ankle_gain",
-               "cop_gain",        "trunk_stiffness", "trunk_damping",   "step_gain",      "max_step_adjust",
-               "freeze_fraction", "arm_swing",       "arm_abduction",   "goal_tolerance", "settle_time",
-               "fall_tilt",       "fall_height"});
+  n.allowKeys({"ramp_time",       "leg_extension",   "step_time",       "lift_height",   "speed",
+               "max_step_length", "max_side_step",   "max_step_change", "foot_gap",      "step_width",
+               "ankle_gain",      "cop_gain",        "trunk_stiffness", "trunk_damping", "step_gain",
+               "max_step_adjust", "freeze_fraction", "arm_swing",       "arm_abduction", "elbow_bend",
+               "arm_yaw",         "goal_tolerance",  "settle_time",     "fall_tilt",     "fall_height"});
   b.ramp_time = n.positive("ramp_time", b.ramp_time);
   b.leg_extension = n.positive("leg_extension", b.leg_extension);
   requireRange(n, "leg_extension", b.leg_extension, 0.5, 0.99, true);
@@ -53,6 +53,7 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   b.max_side_step = n.nonNegative("max_side_step", b.max_side_step);
   b.max_step_change = n.positive("max_step_change", b.max_step_change);
   b.foot_gap = n.nonNegative("foot_gap", b.foot_gap);
+  b.step_width = n.nonNegative("step_width", b.step_width);
   b.ankle_gain = n.nonNegative("ankle_gain", b.ankle_gain);
   b.cop_gain = n.nonNegative("cop_gain", b.cop_gain);
   b.trunk_stiffness = n.nonNegative("trunk_stiffness", b.trunk_stiffness);
@@ -63,6 +64,10 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   requireRange(n, "freeze_fraction", b.freeze_fraction, 0.0, 1.0, true);
   b.arm_swing = n.nonNegative("arm_swing", b.arm_swing);
   b.arm_abduction = n.nonNegative("arm_abduction", b.arm_abduction);
+  b.elbow_bend = n.nonNegative("elbow_bend", b.elbow_bend);
+  requireRange(n, "elbow_bend", b.elbow_bend, -1e-12, 2.4, true);
+  b.arm_yaw = n.nonNegative("arm_yaw", b.arm_yaw);
+  requireRange(n, "arm_yaw", b.arm_yaw, -1e-12, 1.0, true);
   b.goal_tolerance = n.positive("goal_tolerance", b.goal_tolerance);
   b.settle_time = n.positive("settle_time", b.settle_time);
   b.fall_tilt = n.positive("fall_tilt", b.fall_tilt);

@@ -19,6 +19,7 @@ struct BipedParams {
   double max_side_step = 0.0;    ///< [m] sideways per step, >= 0
   double max_step_change = 0.0;  ///< [m] step-to-step change of the step vector, > 0
   double foot_gap = 0.0;         ///< [m] least lateral gap between the soles, >= 0
+  double step_width = 0.0;       ///< [m] sole-centre spacing across the heading; 0 = the hip spacing
   double ankle_gain = 0.0;       ///< COM shift per DCM error, >= 0
   double cop_gain = 0.0;         ///< [1/s] DCM error feedback into the desired CoP, >= 0
   double trunk_stiffness = 0.0;  ///< hip torque per trunk tilt, in units of weight x COM height per rad, >= 0
@@ -28,6 +29,8 @@ struct BipedParams {
   double freeze_fraction = 0.0;  ///< of the swing, in (0, 1]
   double arm_swing = 0.0;        ///< [rad], >= 0
   double arm_abduction = 0.0;    ///< [rad], >= 0
+  double elbow_bend = 0.0;       ///< [rad] the elbows are held at, in [0, 2.4]
+  double arm_yaw = 0.0;          ///< [rad] shoulder yaw turning the forearms in, in [0, 1]
   double goal_tolerance = 0.0;   ///< [m], > 0
   double settle_time = 0.0;      ///< [s], > 0
   double fall_tilt = 0.0;        ///< [rad], in (0, pi/2)

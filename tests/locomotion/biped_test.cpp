@@ -66,7 +66,39 @@ struct WalkResult {
   double yaw_end = 0.0;  ///< [rad] of the pelvis at the end
   double wall_seconds = 0.0;
   double sim_seconds = 0.0;
+  double y_min = 1e9, y_max = -1e9;  ///< [m] the band in W that the robot's collision shapes swept
+  double com_y_min = 1e9, com_y_max = -1e9, max_roll = 0.0;  ///< the COM's band [m], |trunk roll| [rad]
+  int wall_touches = 0;   ///< steps with a contact whose normal is not upward (a wall)
+  std::string wall_link;  ///< the first link that touched a wall
 };
+
+/// Extent [m] of `shape` across the world y axis from its centre, at link pose `X`.
+double halfExtentY(const robots::Shape& shape, const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d R = (X * shape.pose).rotation();
+  if (shape.kind == robots::Shape::Sphere) return shape.size.x();
+  if (shape.kind == robots::Shape::Box)
+    return 0.5 * (std::abs(R(1, 0)) * shape.size.x() + std::abs(R(1, 1)) * shape.size.y() +
+                  std::abs(R(1, 2)) * shape.size.z());
+  const double a = std::abs(R(1, 2));  // cylinder: the axis's y component
+  return shape.size.x() * std::sqrt(std::max(0.0, 1.0 - a * a)) + 0.5 * shape.size.y() * a;
+}
+
+/// Widens the swept band of `r` by the robot's collision shapes now (true poses).
+void sweep(const robots::RobotModel& model, const robots::RobotSimulation& sim, WalkResult& r) {
+  const std::vector<Eigen::Isometry3d> X = sim.robot().linkPoses();
+  const double com_y = sim.robot().centreOfMass().y();
+  r.com_y_min = std::min(r.com_y_min, com_y);
+  r.com_y_max = std::max(r.com_y_max, com_y);
+  const Eigen::Matrix3d R = X[0].rotation();
+  r.max_roll = std::max(r.max_roll,
+                        std::abs(std::asin(std::clamp(R(2, 1) / std::hypot(R(2, 1), R(2, 2)), -1.0, 1.0))));
+  for (std::size_t l = 0; l < model.links().size(); ++l)
+    for (const robots::Shape& shape : model.links()[l].collisions) {
+      const double y = (X[l] * shape.pose).translation().y(), h = halfExtentY(shape, X[l]);
+      r.y_min = std::min(r.y_min, y - h);
+      r.y_max = std::max(r.y_max, y + h);
+    }
+}
 
 /// One line of the development trace (MLOCO_BIPED_TRACE): COM, trunk, soles, commands.
 void printTrace(const ControlLoop& loop, const robots::RobotSimulation& sim) {
@@ -111,10 +143,11 @@ BipedParams devParams() {
 
 /// Stands the robot on flat ground and runs the biped mode towards `goal` for `seconds`.
 WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds, BipedParams params = devParams(),
-                const Push& push = {}) {
+                const Push& push = {}, const world::WorldSpec* terrain = nullptr) {
   const robots::RobotModel model = robots::scaledDefaultRobot(v.mass_scale);  // the simulated robot
   const robots::RobotModel nominal = robots::defaultRobot();                  // what the controller knows
-  const world::WorldSpec world = flatWorld(v.friction);
+  world::WorldSpec world = terrain ? *terrain : flatWorld(v.friction);
+  world.ground.friction = v.friction;
   const robots::StartPose pose = robots::resolveStart(model, world, *world.start);
   robots::SimulationOptions options;
   options.seed = v.seed;
@@ -136,6 +169,13 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds, BipedP
   static const bool trace = std::getenv("MLOCO_BIPED_TRACE") != nullptr;
   hooks.after_step = [&](const world::StepResult&) {
     if (trace && sim.world().steps() % 20 == 0) printTrace(loop, sim);
+    if (sim.world().steps() % 10 == 0) sweep(model, sim, r);
+    for (const world::ContactPoint& c : sim.world().contacts())
+      if (!c.branch && c.normal.z() < 0.5) {
+        if (r.wall_touches == 0 && c.link >= 0) r.wall_link = model.links()[c.link].name;
+        ++r.wall_touches;
+        break;
+      }
     sim.robot().velocities(qd);
     for (int k = 0; k < qd.size(); ++k) {
       const robots::Joint& j = model.joints()[model.movableJoints()[k]];
@@ -239,6 +279,9 @@ TEST(BipedParams, DefaultsAreValidAndBadValuesAreRefusedByName) {
   refused("walk: {}", "walk");
   refused("biped: {fall_tilt: 2.0}", "fall_tilt");
   refused("biped: {speed: abc}", "speed");
+  refused("biped: {elbow_bend: 2.5}", "elbow_bend");
+  refused("biped: {arm_yaw: -0.1}", "arm_yaw");
+  refused("biped: {step_width: -0.1}", "step_width");
   EXPECT_NEAR(BipedParams::parse("biped: {speed: 0.2}", "p.yaml").speed, 0.2, 1e-12);
 }
 
@@ -288,6 +331,33 @@ TEST(BipedMode, WalksForwardOverAFixedSetOfVariations) {
   }
 }
 
+TEST(BipedMode, StepWidthNarrowerThanTheFeetIsRefused) {
+  const robots::RobotModel model = robots::defaultRobot();
+  const world::WorldSpec world = flatWorld(1.0);
+  BipedController mode(WalkGoal{}, BipedParams::parse("biped: {step_width: 0.1}", "p.yaml"));
+  try {
+    mode.configure({&model, &world, 0.001});
+    ADD_FAILURE() << "a step width below foot width + foot_gap was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("step_width"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BipedMode, WalksThroughTheDefaultWorldsPassageWithoutTouchingAWall) {
+  // 0.5 m between the walls (x 1-3): the elbows held bent and the narrow step keep the arms, the
+  // widest part, inside it (docs/biped-walking.md, narrow passage).
+  const world::WorldSpec passage =
+      world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/biped_passage.yaml");
+  WalkGoal g;
+  g.has_target = true;
+  g.target = {3.2, 0.0};
+  const WalkResult r = walk(variation(1), g, 35.0, devParams(), {}, &passage);
+  print("passage", variation(1), r);
+  EXPECT_EQ(r.mode.status, ModeStatus::Succeeded) << r.mode.message;
+  EXPECT_EQ(r.wall_touches, 0) << r.wall_link;
+  EXPECT_LT(r.y_max - r.y_min, 0.5);
+}
+
 TEST(BipedMode, StepsSidewaysAndForwardToAPointAsideAndStops) {
   // No hip yaw: the robot keeps its heading and steps diagonally to the point.
   WalkGoal aside;
@@ -335,6 +405,37 @@ TEST(BipedMeasure, DISABLED_FallsOverTwentyVariations) {
   std::printf(
       "falls %d/20 in %.0f s; mean distance %.2f m; max tilt %.3f speed_ratio %.2f effort %.2f |yaw| %.3f\n",
       falls, seconds, distance / 20.0, max_tilt, max_speed, max_effort, max_yaw);
+}
+
+TEST(BipedMeasure, DISABLED_PassageOfTheDefaultWorld) {
+  // Through tests/data/biped_passage.yaml (0.5 m between the walls, x 1-3) to x = 4; the band the
+  // collision shapes swept and the steps with a wall contact, over variations 1-10.
+  const world::WorldSpec passage =
+      world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/biped_passage.yaml");
+  WalkGoal g;
+  g.has_target = true;
+  g.target = {4.0, 0.0};
+  int clean = 0;
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    const WalkResult r = walk(variation(seed), g, 45.0, devParams(), {}, &passage);
+    print("passage", variation(seed), r);
+    std::printf(
+        "  swept y %.3f .. %.3f (width %.3f m), COM y %.3f .. %.3f, max roll %.3f, wall touches %d (%s)\n",
+        r.y_min, r.y_max, r.y_max - r.y_min, r.com_y_min, r.com_y_max, r.max_roll, r.wall_touches,
+        r.wall_link.c_str());
+    if (r.mode.status == ModeStatus::Succeeded && r.wall_touches == 0) ++clean;
+  }
+  std::printf("passage: %d/10 through without touching a wall\n", clean);
+}
+
+TEST(BipedMeasure, DISABLED_AheadOnce) {
+  // One walk of MLOCO_BIPED_DISTANCE m (default 2) in variation MLOCO_BIPED_SEED (default 1).
+  const char* d = std::getenv("MLOCO_BIPED_DISTANCE");
+  const char* seed = std::getenv("MLOCO_BIPED_SEED");
+  const Variation v = variation(seed ? std::atoi(seed) : 1);
+  const double distance = d ? std::atof(d) : 2.0;
+  const WalkResult r = walk(v, ahead(distance), 10.0 + distance / 0.1);
+  print("ahead", v, r);
 }
 
 TEST(BipedMeasure, DISABLED_GoalAheadAndAside) {

@@ -37,6 +37,7 @@ constexpr double kFootMargin = 0.7;     ///< of the foot's half length and width
 constexpr double kGroundFilter = 0.2;   ///< [s] of the pelvis's ground height (the soles' mean)
 constexpr double kMaxGrade = 0.2;       ///< largest ground grade estimated from two footholds
 constexpr double kGradeBase = 0.04;     ///< [m] least fore-aft foothold spacing to estimate it from
+constexpr double kSoleDeadband = 0.03;  ///< grade from a sole's pitch below which it counts as level
 
 Side sideOf(int index) {
   return index == 0 ? Side::Left : Side::Right;
@@ -225,9 +226,10 @@ Eigen::Vector2d BipedController::desiredStep(const RobotState& s) const {
     const Eigen::Vector2d to_goal = goal_point_ - s.com.head<2>();
     if (stopping_ || to_goal.norm() < params_.goal_tolerance) return Eigen::Vector2d::Zero();
     world = to_goal.normalized();
-    // The whole way left, not half of it: a step shorter than the body's lag behind its plan
-    // (steps land short of their targets) would stall a few centimetres before the goal.
-    length = std::min(length, to_goal.norm());
+    // Slowing down over the last steps: half the way left, plus half the tolerance so that the
+    // last steps stay longer than the body's lag behind its plan (steps land short of their
+    // targets), which stalled the walk a few centimetres short of the goal.
+    length = std::min(length, 0.5 * (to_goal.norm() + params_.goal_tolerance));
   }
   Eigen::Vector2d b = toBody(world * length);
   const double scale = std::min({1.0, params_.max_step_length / std::max(std::abs(b.x()), 1e-9),
@@ -275,13 +277,23 @@ void BipedController::beginPhase(double t, const RobotState& s) {
 }
 
 void BipedController::touchDown(int side, const RobotState& s) {
-  // The ground is where the sole stopped (sensed, not mapped); two footholds apart along the
-  // heading give the grade that the next swing targets expect.
-  // (The fore-aft spacing is the planned one: the sensed sole points made a noisier estimate.)
-  foot_z_[side] = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE.translation().z();
+  // The ground is where the sole stopped (sensed, not mapped). Its grade along the heading comes
+  // from two footholds' heights over their planned fore-aft spacing and, weighted by `sole_grade`,
+  // from the pitch the loaded sole settled to (toe up = uphill), with a small deadband.
+  const Eigen::Isometry3d& X = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE;
+  foot_z_[side] = X.translation().z();
+  double from_feet = grade_;
   const double dx = toBody(feet_[side] - feet_[1 - side]).x();
   if (std::abs(dx) >= kGradeBase)
-    grade_ = std::clamp((foot_z_[side] - foot_z_[1 - side]) / dx, -kMaxGrade, kMaxGrade);
+    from_feet = std::clamp((foot_z_[side] - foot_z_[1 - side]) / dx, -kMaxGrade, kMaxGrade);
+  const Eigen::Matrix3d rel =
+      Eigen::AngleAxisd(-yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X.rotation();
+  double from_sole = std::clamp(std::tan(-std::atan2(-rel(2, 0), rel(2, 2))), -kMaxGrade, kMaxGrade);
+  if (std::abs(from_sole) < kSoleDeadband) from_sole = 0.0;
+  // Uphill only: there the soles land short of their footholds and the heights under-read the
+  // grade; downhill the heights alone walked down (the sole's pitch ran away at the foot).
+  const double w = from_sole > 0.0 ? params_.sole_grade : 0.0;
+  grade_ = w * from_sole + (1.0 - w) * from_feet;
 }
 
 void BipedController::settle() {

@@ -42,7 +42,8 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
                "max_step_length", "max_side_step",   "max_step_change", "foot_gap",      "step_width",
                "ankle_gain",      "cop_gain",        "trunk_stiffness", "trunk_damping", "step_gain",
                "max_step_adjust", "freeze_fraction", "arm_swing",       "arm_abduction", "elbow_bend",
-               "arm_yaw",         "goal_tolerance",  "settle_time",     "fall_tilt",     "fall_height"});
+               "arm_yaw",         "sole_grade",      "goal_tolerance",  "settle_time",   "fall_tilt",
+               "fall_height"});
   b.ramp_time = n.positive("ramp_time", b.ramp_time);
   b.leg_extension = n.positive("leg_extension", b.leg_extension);
   requireRange(n, "leg_extension", b.leg_extension, 0.5, 0.99, true);
@@ -68,6 +69,8 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   requireRange(n, "elbow_bend", b.elbow_bend, -1e-12, 2.4, true);
   b.arm_yaw = n.nonNegative("arm_yaw", b.arm_yaw);
   requireRange(n, "arm_yaw", b.arm_yaw, -1e-12, 1.0, true);
+  b.sole_grade = n.nonNegative("sole_grade", b.sole_grade);
+  requireRange(n, "sole_grade", b.sole_grade, -1e-12, 1.0, true);
   b.goal_tolerance = n.positive("goal_tolerance", b.goal_tolerance);
   b.settle_time = n.positive("settle_time", b.settle_time);
   b.fall_tilt = n.positive("fall_tilt", b.fall_tilt);

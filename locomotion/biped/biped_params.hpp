@@ -31,6 +31,7 @@ struct BipedParams {
   double arm_abduction = 0.0;    ///< [rad], >= 0
   double elbow_bend = 0.0;       ///< [rad] the elbows are held at, in [0, 2.4]
   double arm_yaw = 0.0;          ///< [rad] shoulder yaw turning the forearms in, in [0, 1]
+  double sole_grade = 0.0;       ///< weight of the loaded sole's pitch in the ground grade, in [0, 1]
   double goal_tolerance = 0.0;   ///< [m], > 0
   double settle_time = 0.0;      ///< [s], > 0
   double fall_tilt = 0.0;        ///< [rad], in (0, pi/2)

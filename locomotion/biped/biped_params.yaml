@@ -23,6 +23,7 @@ biped:
   arm_abduction: 0.0      # shoulder roll out from the body (the bent elbows keep the hands off the thighs)
   elbow_bend: 1.2         # elbows held bent: forearms forward, hands clear of the thighs, [0, 2.4]
   arm_yaw: 0.0            # shoulder yaw turning the bent forearms in, in front of the body, [0, 1]
+  sole_grade: 0.5         # weight of the loaded sole's sensed pitch in the ground grade (rest: two footholds' heights), [0, 1]
   goal_tolerance: 0.08    # distance to the goal at which the robot stops stepping
   settle_time: 1.0        # standing still after the last step before the mode succeeds
   fall_tilt: 0.6          # trunk tilt from upright at which the mode fails (fell)

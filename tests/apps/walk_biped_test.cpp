@@ -1,6 +1,6 @@
 // `mloco walk --mode biped` as a user runs it (short walks): the JSON report of a reached goal, a
 // push that topples the robot (exit 1, the fall and its cause), a speed the gait cannot make
-// (exit 4), the --out files, and a walk down a 5 degree ramp (tests/data/biped_slope.yaml).
+// (exit 4), the --out files, and walks up and down a 5 degree ramp (tests/data/biped_slope.yaml).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -71,23 +71,34 @@ TEST(WalkBiped, OutWritesTheStrobeAndPlots) {
   fs::remove_all(dir);
 }
 
-TEST(WalkBiped, WalksDownAFiveDegreeRampInMostVariations) {
-  // From the 0.1 m landing (x 1.64-2.64) down the ramp (to x = 3.79) onto the ground beyond: the
-  // soles sense the lower ground at each touch-down. Seeded variations 1-4 of docs/walking.md
-  // (mass, friction, tracker noise); in the figures 4 of 5 make it, so 3 of these 4 must.
+/// Walks the 5 degree ramp world in the seeded variations 1-4 of docs/walking.md (mass, friction,
+/// tracker noise) with `args`; counts the runs that stood at the goal without a fall and beyond `x`.
+int rampRuns(const std::string& args, double x) {
   const double mass[4] = {0.9737, 1.0474, 0.9105, 0.9842}, friction[4] = {1.0105, 0.7895, 1.2, 0.9789};
-  int down = 0;
+  int made = 0;
   for (int s = 0; s < 4; ++s) {
-    char args[200];
-    std::snprintf(args, sizeof args,
-                  " --start 2.2,0 --to 4.4,0 --duration 30 --seed %d --mass-scale %.4f --friction %.4f"
-                  " --tracker-noise 0.002 --json",
+    char more[160];
+    std::snprintf(more, sizeof more,
+                  " --duration 30 --seed %d --mass-scale %.4f --friction %.4f --tracker-noise 0.002 --json",
                   s + 1, mass[s], friction[s]);
-    const auto run = runMloco("walk --mode biped --world " + kData + "biped_slope.yaml" + args, false);
+    const auto run =
+        runMloco("walk --mode biped --world " + kData + "biped_slope.yaml " + args + more, false);
     const auto j = jsonOf(run.output);
-    if (run.code == 0 && !j["fell"].get<bool>() && j["final_position"][0].get<double>() > 4.0) ++down;
+    if (run.code == 0 && !j["fell"].get<bool>() && j["final_position"][0].get<double>() > x) ++made;
   }
-  EXPECT_GE(down, 3);
+  return made;
+}
+
+TEST(WalkBiped, WalksDownAFiveDegreeRampInTheVariations) {
+  // From the 0.1 m landing (x 1.64-2.64) down the ramp (to x = 3.79) onto the ground beyond: the
+  // soles sense the lower ground at each touch-down (5 of 5 variations in the figures).
+  EXPECT_EQ(rampRuns("--start 2.2,0 --to 4.4,0", 4.0), 4);
+}
+
+TEST(WalkBiped, WalksUpAFiveDegreeRampInTheVariations) {
+  // From the flat up the ramp (x 0.5-1.64) onto the landing: the loaded sole's sensed pitch tells
+  // the grade (sole_grade), so the swing soles aim up it (5 of 5 variations in the figures).
+  EXPECT_EQ(rampRuns("--to 2.1,0", 1.9), 4);
 }
 
 }  // namespace

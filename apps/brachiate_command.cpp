@@ -70,6 +70,8 @@ const char* methodName(br::LearningMethod m) {
                                                    : "newton";
 }
 
+constexpr double kPaperAlpha = 0.05;  ///< the paper's perturbation (eq. 14-18)
+
 /// The parameters: the embedded defaults, a --params file over them, then the flags over both.
 br::BrachiationParams resolveParams(const BrachiateOptions& o) {
   br::BrachiationParams p =
@@ -86,9 +88,12 @@ br::BrachiationParams resolveParams(const BrachiateOptions& o) {
     l.model = o.model == "affine" ? core::GradientModel::Affine : core::GradientModel::Paper;
   if (o.gave("--exploration"))
     l.exploration = o.exploration == "rotated" ? core::Exploration::Rotated : core::Exploration::Coordinate;
-  // The paper's learner explores one coefficient at a time.
-  if (o.gave("--model") && l.model == core::GradientModel::Paper && !o.gave("--exploration"))
-    l.exploration = core::Exploration::Coordinate;
+  if (o.gave("--model") && l.model == core::GradientModel::Paper) {
+    // The paper's learner: one coefficient per exploration trial, by the paper's alpha, from the base.
+    if (!o.gave("--exploration")) l.exploration = core::Exploration::Coordinate;
+    if (!o.gave("--alpha")) l.alpha = kPaperAlpha;
+    if (!o.gave("--step-from-best")) l.step_from_best = false;
+  }
   if (o.gave("--max-trials")) l.max_trials = o.max_trials;
   if (o.gave("--max-steps")) l.max_steps = o.max_steps;
   if (o.gave("--max-step")) l.max_step = o.max_step;
@@ -543,7 +548,8 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
   given("--model",
         sub->add_option("--model", o->model,
                         "gradient model: affine (finite differences, default) or paper (W = P R^-1, "
-                        "eq. 7-9; the paper's learner is --model paper --no-broyden)")
+                        "eq. 7-9; the paper's learner is --model paper --no-broyden, which also explores one "
+                        "coefficient at a time by alpha 0.05 from the base unless told otherwise)")
             ->check(CLI::IsMember({"paper", "affine"})));
   given("--exploration",
         sub->add_option("--exploration", o->exploration,
@@ -565,9 +571,11 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
       ->delimiter(',')
       ->check(CLI::Range(0.2, 2.5))
       ->excludes("--r0");
-  given("--alpha", sub->add_option("--alpha", o->alpha,
-                                   "perturbation of a coefficient per exploration trial (paper: 0.05)")
-                       ->check(CLI::Range(0.005, 0.5)));
+  given("--alpha",
+        sub->add_option(
+               "--alpha", o->alpha,
+               "exploration step per trial (default 0.2 along a rotation; paper: 0.05 per coefficient)")
+            ->check(CLI::Range(0.005, 0.5)));
   given("--max-step",
         sub->add_option("--max-step", o->max_step, "trust region per coefficient and learning step")
             ->check(CLI::Range(0.01, 2.0)));

@@ -1,14 +1,14 @@
 # Locomotion modes as the planner sees them (docs/planner.md). Lengths [m], speeds [m/s], angles [rad],
 # times [s]. Ground modes list a speed per terrain class (missing = 0 = cannot go there); obstacle and
 # out_of_bounds are never traversable. The branch mode moves along the branch network only.
-# Measured by `mloco calibrate --runs 5 --seed 1` (docs/calibration.md): 595 episodes and trials.
+# Measured by `mloco calibrate --runs 5 --seed 1` (docs/calibration.md): 471 episodes and trials.
 # Each measured figure's comment says how and over how many runs.
 modes:
   - name: biped
     kind: ground
     footprint: {shape: cylinder, radius: 0.28, height: 1}  # narrowest passage walked through: 0.66 m 4/5
     margin: 0.05
-    speed: {ground: 0.1435}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
+    speed: {ground: 0.127}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
     max_slope: 0  # 5 deg 0/5
     max_step: 0  # 2 cm 0/5
     # turn rate 0 rad/s (half a turn on the spot, 0/5 turned (the mode does not turn in place); the planner does not charge turns)
@@ -16,17 +16,17 @@ modes:
     kind: ground
     footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}  # narrowest passage walked through: 0.7 m 5/5
     margin: 0.05
-    speed: {ground: 0.218, rough: 0.1634}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 5/5 reached
+    speed: {ground: 0.2735, rough: 0.1634}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 5/5 reached
     max_slope: 0.1745  # 5 deg 4/5, 10 deg 4/5, 15 deg 0/5
     max_step: 0.02  # 2 cm 5/5, 4 cm 0/5
-    # turn rate 0.2139 rad/s (half a turn on the spot, 5/5 turned; the planner does not charge turns)
+    # turn rate 0.1971 rad/s (half a turn on the spot, 5/5 turned; the planner does not charge turns)
   - name: brachiation
     kind: branch
     footprint: {shape: cylinder, radius: 0.25, height: 1}
     margin: 0.05
-    branch_speed: 0.04442  # sidehand: spacing / gap time, median (13 caught gaps; gap time 15.75 s, 2 learning trials)
-    reach: 0.8  # sidehand: 0.5 m 3/3, 0.6 m 3/3, 0.7 m 3/3, 0.8 m 3/3, 0.9 m 1/3
-    grasp_height: [1.38, 1.38]  # got onto a branch from standing below it: 1.3 m 0/5, 1.32 m 0/5, 1.34 m 0/5, 1.36 m 0/5, 1.38 m 4/5, 1.4 m 3/5, 1.42 m 0/5, 1.44 m 0/5, 1.46 m 0/5, 1.48 m 0/5, 1.5 m 0/5
+    branch_speed: 0.04794  # sidehand: spacing / gap time, median (18 caught gaps; gap time 15.5 s, 2 learning trials)
+    reach: 1  # sidehand: 0.5 m 3/3, 0.6 m 3/3, 0.7 m 3/3, 0.8 m 3/3, 0.9 m 3/3, 1 m 3/3
+    grasp_height: [1.4, 1.4]  # got onto a branch from standing below it: 1.3 m 0/5, 1.32 m 0/5, 1.34 m 0/5, 1.36 m 0/5, 1.38 m 0/5, 1.4 m 5/5, 1.42 m 3/5, 1.44 m 0/5, 1.46 m 0/5, 1.48 m 0/5, 1.5 m 0/5
     grasp_spacing: 0.25
     max_branch_radius: 0.02375  # the hook's geometry (mloco info)
 
@@ -34,10 +34,10 @@ modes:
 # change to or from the branch mode happens below a grasp point that can be reached from the ground.
 # A measured time is the median of the runs that succeeded; a change most runs do not make is left
 # out, so that the planner does not plan it.
-#   left out: brachiation -> biped (0/5 succeeded below a branch 1.38 m high)
-#   left out: quadruped -> brachiation (0/5 succeeded below a branch 1.38 m high)
-#   left out: brachiation -> quadruped (0/5 succeeded below a branch 1.38 m high)
+#   left out: quadruped -> brachiation (0/5 succeeded below a branch 1.4 m high)
+#   left out: brachiation -> biped (0/5 succeeded below a branch 1.4 m high)
+#   left out: brachiation -> quadruped (0/5 succeeded below a branch 1.4 m high)
 transitions:
   - {from: biped, to: quadruped, time: 2.663, on: [ground]}  # 5/5 succeeded
   - {from: quadruped, to: biped, time: 2.7, on: [ground]}  # 5/5 succeeded
-  - {from: biped, to: brachiation, time: 4.801, on: [ground]}  # 4/5 succeeded below a branch 1.38 m high
+  - {from: biped, to: brachiation, time: 4.731, on: [ground]}  # 5/5 succeeded below a branch 1.4 m high

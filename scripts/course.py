@@ -5,7 +5,7 @@ Writes a world file (docs/world-format.md) running west to east along x: stretch
 between obstacles drawn from the seed: rough patches across the whole width (quadruped ground),
 walls across the whole width with one gate (narrow gates only the biped's footprint fits, wide
 ones any ground mode fits), and with --rivers N, rivers with a ladder of branches over them and a
-low branch on each bank (grasp height 1.38-1.40 m, as `mloco calibrate` measured it). Prints the
+low branch on each bank (at the 1.40 m grasp height `mloco calibrate` measured). Prints the
 start and goal for `mloco traverse` on stderr.
 
 usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] > course.yaml
@@ -36,7 +36,7 @@ def section(rng, kind, x, width, k):
 def river(rng, x, width, k):
     """A river with a ladder over it and low branches on the banks; (water, branches, ladders, length)."""
     half = width / 2
-    height = rng.uniform(1.38, 1.40)
+    height = 1.40  # the grasp height `mloco calibrate` measured (planner/default_modes.yaml)
     spacing = rng.uniform(0.5, 0.65)
     count = rng.randint(2, 4)
     bank = x + 0.3

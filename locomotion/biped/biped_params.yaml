@@ -6,7 +6,7 @@ biped:
   leg_extension: 0.88     # hip-to-ankle distance in the walking posture / (thigh + shank), in (0.5, 0.99)
   step_time: 0.4          # one single-support phase
   lift_height: 0.035      # swing sole clearance at mid-swing
-  speed: 0.32             # walking speed when the goal gives none
+  speed: 0.25             # walking speed when the goal gives none (0.32 walks 0.18 m/s but needs 0.76 m passages)
   max_step_length: 0.13   # forward/backward reach of one step (sole to sole, along the heading)
   max_side_step: 0.05     # sideways displacement of the body per step
   max_step_change: 0.04   # change of the step vector from one step to the next (acceleration)

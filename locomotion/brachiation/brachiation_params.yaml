@@ -114,7 +114,9 @@ learning:
   backtrack: false          # reject steps that raise the error
   max_steps: 14             # learning steps per gap
   max_step: 0.3             # trust region per coefficient and step
-  alpha: 0.05               # perturbation per exploration trial (the paper's)
+  exploration: rotated      # coordinate (one coefficient per trial, the paper's) or rotated
+  alpha: 0.2                # exploration step per trial (the paper's 0.05 explores coordinates)
+  step_from_best: true      # step from the exploration's best trial when it beats the base
   max_trials: 100           # trial budget of fd and es per gap
   lower: 0.2                # coefficient bounds
   upper: 2.5

@@ -442,23 +442,35 @@ void calibrateGraspHeights(const CalibrationOptions& o, Calibration& c) {
   c.grasp_max.succeeded = c.grasp_min.succeeded;
 }
 
+void calibrateTransition(const CalibrationOptions& o, Calibration& c, const std::string& from,
+                         const std::string& to, double height);
+
 void calibrateTransitions(const CalibrationOptions& o, Calibration& c, const planner::ModeSet& base) {
   calibrateGraspHeights(o, c);
   const double height = c.grasp_min.value > 0.0 ? 0.5 * (c.grasp_min.value + c.grasp_max.value) : 0.0;
-  for (const planner::TransitionModel& t : base.transitions) {
-    TransitionCalibration tc;
-    tc.from = base.modes[t.from].name;
-    tc.to = base.modes[t.to].name;
-    const bool branch = tc.from == "brachiation" || tc.to == "brachiation";
-    if (branch && height <= 0.0) {
-      tc.time.runs = 1;  // measured: there is no height to run it at
-      tc.time.note = "not run: no branch height was got onto";
-    } else {
-      tc.time = runTransitions(o, c, tc.from, tc.to, branch ? height : 0.0);
-      if (branch) tc.time.note += " below a branch " + fmt(height) + " m high";
+  // Every ordered pair of modes, not only the changes the base file lists: a change left out
+  // there (not made last time) is tried again.
+  for (const planner::ModeModel& from : base.modes)
+    for (const planner::ModeModel& to : base.modes) {
+      if (from.name == to.name) continue;
+      calibrateTransition(o, c, from.name, to.name, height);
     }
-    c.transitions.push_back(tc);
+}
+
+void calibrateTransition(const CalibrationOptions& o, Calibration& c, const std::string& from,
+                         const std::string& to, double height) {
+  TransitionCalibration tc;
+  tc.from = from;
+  tc.to = to;
+  const bool branch = tc.from == "brachiation" || tc.to == "brachiation";
+  if (branch && height <= 0.0) {
+    tc.time.runs = 1;  // measured: there is no height to run it at
+    tc.time.note = "not run: no branch height was got onto";
+  } else {
+    tc.time = runTransitions(o, c, tc.from, tc.to, branch ? height : 0.0);
+    if (branch) tc.time.note += " below a branch " + fmt(height) + " m high";
   }
+  c.transitions.push_back(tc);
 }
 
 // ---- the modes file ----
@@ -583,6 +595,20 @@ void applyTransitions(const Calibration& c, planner::ModeSet& set) {
       kept.push_back(t);
       kept.back().time = tc->time.value;
     }
+  }
+  // A change the base set left out and the robot now makes joins it, on ground.
+  for (const TransitionCalibration& tc : c.transitions) {
+    const int from = set.index(tc.from), to = set.index(tc.to);
+    const bool listed =
+        std::any_of(set.transitions.begin(), set.transitions.end(),
+                    [&](const planner::TransitionModel& t) { return t.from == from && t.to == to; });
+    if (listed || tc.time.value <= 0.0 || from < 0 || to < 0) continue;
+    planner::TransitionModel t;
+    t.from = from;
+    t.to = to;
+    t.time = tc.time.value;
+    t.on[static_cast<int>(world::TerrainClass::Ground)] = true;
+    kept.push_back(t);
   }
   set.transitions = kept;
 }

@@ -81,8 +81,9 @@ int rampRuns(const std::string& args, double x) {
     std::snprintf(more, sizeof more,
                   " --duration 30 --seed %d --mass-scale %.4f --friction %.4f --tracker-noise 0.002 --json",
                   s + 1, mass[s], friction[s]);
-    const auto run =
-        runMloco("walk --mode biped --world " + kData + "biped_slope.yaml " + args + more, false);
+    // At 0.32 m/s, where the ramp figures were measured (the default 0.25 is the passage speed).
+    const auto run = runMloco(
+        "walk --mode biped --speed 0.32 --world " + kData + "biped_slope.yaml " + args + more, false);
     const auto j = jsonOf(run.output);
     if (run.code == 0 && !j["fell"].get<bool>() && j["final_position"][0].get<double>() > x) ++made;
   }

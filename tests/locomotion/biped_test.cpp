@@ -323,8 +323,9 @@ TEST(BipedMode, WalksForwardOverAFixedSetOfVariations) {
     print("forward", v, r);
     EXPECT_NE(r.end, LoopEnd::ModeFailed) << r.mode.message;
     EXPECT_NE(r.end, LoopEnd::Diverged);
-    // About 4 s of stepping after the stand-up: at least 0.2 m/s on average (0.23 measured).
-    EXPECT_GT(r.com_end.x() - r.com_start.x(), 0.2 * r.walking_time) << "seed " << seed;
+    // About 4 s of stepping after the stand-up at the default 0.25 m/s: at least 0.15 m/s on
+    // average (0.178-0.183 measured; 0.23 at 0.32 m/s).
+    EXPECT_GT(r.com_end.x() - r.com_start.x(), 0.15 * r.walking_time) << "seed " << seed;
     EXPECT_LT(std::abs(r.com_end.y() - r.com_start.y()), 0.2) << "seed " << seed;
     EXPECT_LT(r.stats.max_tilt, 0.3) << "seed " << seed;
     EXPECT_LT(r.max_speed_ratio, 1.1) << "seed " << seed;  // 0.92-0.95 measured

@@ -26,6 +26,9 @@ LearningOptions paperLearner() {
   LearningOptions o = BrachiationParams::defaults().learning;
   o.model = core::GradientModel::Paper;
   o.broyden = false;
+  o.exploration = core::Exploration::Coordinate;  // eq. 14-18
+  o.alpha = 0.05;
+  o.step_from_best = false;
   return o;
 }
 
@@ -320,12 +323,12 @@ TEST(Brachiation, DISABLED_LearnsToCatchFromStartsThatMiss) {
 /// default learner (affine + Broyden, 5 steps) caught from 1 of these 4 (the first, 8 trials) and
 /// from 6 of the 20 (docs/brachiation.md): far from the target of 18 of 20. The test keeps
 /// that figure from getting worse; each start is checked to miss first.
-TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
-  const std::vector<std::vector<double>> starts = {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
-                                                   {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
-                                                   {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
-                                                   {1.2810, 0.6714, 0.6678, 1.0290, 1.3074, 0.9168}};
-  BrachiationRun run(defaultSetup());
+/// Learns with the default learner (5 steps) from each start, which must miss; returns how many
+/// were learned (each checked as a physical catch).
+int learnedFromMisses(Style style, const std::vector<std::vector<double>>& starts) {
+  RunSetup setup = defaultSetup();
+  setup.style = style;
+  BrachiationRun run(setup);
   run.prepare();
   int learned = 0;
   for (const auto& start : starts) {
@@ -334,13 +337,33 @@ TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
     o.jobs = 2;
     o.max_steps = 5;
     const LearningOutcome out = learnLocomotion(run, o, r0);
-    ASSERT_FALSE(out.steps.empty());
+    EXPECT_FALSE(out.steps.empty());
+    if (out.steps.empty()) continue;
     EXPECT_FALSE(out.steps.front().grasped) << "the start must miss: " << r0.transpose();
     if (!out.learned) continue;
     ++learned;
     expectPhysicalCatch(out.final_trial);
   }
-  EXPECT_GE(learned, 1);
+  return learned;
+}
+
+// The first four starts of `scripts/brachiation_misses.py STYLE 20 1` (uniform in [0.65, 1.35]^6,
+// seed 1, kept when they miss). Measured: over-hand 3 of 4, side-hand 3 of 4 (docs/brachiation.md);
+// the paper's coordinate exploration learned 1 and 0 of them.
+TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
+  EXPECT_GE(learnedFromMisses(Style::Overhand, {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
+                                                {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
+                                                {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
+                                                {1.2810, 0.6714, 0.6678, 1.0290, 1.3074, 0.9168}}),
+            2);
+}
+
+TEST(Brachiation, LearnsToCatchFromSidehandStartsThatMiss) {
+  EXPECT_GE(learnedFromMisses(Style::Sidehand, {{1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
+                                                {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650},
+                                                {1.2363, 1.0395, 1.0996, 0.7801, 1.3448, 1.2520},
+                                                {1.2310, 1.1192, 0.8624, 1.0613, 1.2677, 1.2423}}),
+            3);
 }
 
 /// No divergence anywhere in the coefficient box [0.6, 1.4]^6: 30 seeded vectors per style, each

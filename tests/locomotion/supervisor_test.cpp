@@ -131,6 +131,31 @@ TEST(Supervisor, ChangesModeAtAGateOnlyTheBipedFitsThroughAndBack) {
   EXPECT_EQ(r.falls, 0);
 }
 
+TEST(Supervisor, RecoversFromAForcedFallAndStillReachesTheGoal) {
+  TraverseSetup s;
+  s.world = world::parseWorld("name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n",
+                              "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {6.0, 0.0};
+  s.time_limit = 90.0;
+  // 30 N s from behind while knuckle-walking: the robot falls onto its front.
+  s.push = walking::Push{300.0, 0.1, 4.0};
+  s.push_angle = 0.0;
+  const TraverseResult r = traverse(s);
+  EXPECT_TRUE(r.reached) << r.message;
+  EXPECT_EQ(r.falls, 1);
+  EXPECT_EQ(r.replans, 1);
+  std::vector<std::string> what;
+  for (const TraverseEvent& e : r.events) what.push_back(e.what);
+  EXPECT_EQ(what, (std::vector<std::string>{"push", "fall", "get_up", "replan"}));
+  std::vector<std::string> ran;
+  for (const LegReport& leg : r.legs) ran.push_back(leg.controller + (leg.succeeded ? "" : " (failed)"));
+  // The walk fails with the fall, the robot lies still, gets up and walks the new plan to the goal.
+  EXPECT_EQ(ran, (std::vector<std::string>{"quadruped (failed)", "hold", "get_up", "quadruped"}));
+  EXPECT_LE((r.final_position - s.to).norm(), s.goal_tolerance);
+}
+
 TEST(Supervisor, AGoalBehindWaterIsProvedUnreachable) {
   TraverseSetup s;
   s.world = world::parseWorld(

@@ -1,0 +1,175 @@
+# A 150 m x 150 m world of random walls (2.25 M cells at 0.1 m) for scripts/planner/time_budget.py.
+name: w150
+bounds: {min: [0, 0], max: [150, 150]}
+walls:
+  - {name: w0, from: [41.98, 80.57], to: [44.70, 86.84], thickness: 0.2, height: 1.5}
+  - {name: w1, from: [90.84, 20.26], to: [99.53, 20.62], thickness: 0.2, height: 1.5}
+  - {name: w2, from: [44.68, 41.53], to: [38.92, 41.60], thickness: 0.2, height: 1.5}
+  - {name: w3, from: [117.39, 72.02], to: [116.04, 74.92], thickness: 0.2, height: 1.5}
+  - {name: w4, from: [91.99, 121.37], to: [91.42, 129.28], thickness: 0.2, height: 1.5}
+  - {name: w5, from: [96.60, 20.07], to: [91.72, 24.70], thickness: 0.2, height: 1.5}
+  - {name: w6, from: [49.96, 15.91], to: [44.69, 18.28], thickness: 0.2, height: 1.5}
+  - {name: w7, from: [102.57, 122.73], to: [96.73, 130.06], thickness: 0.2, height: 1.5}
+  - {name: w8, from: [61.77, 112.91], to: [63.41, 122.26], thickness: 0.2, height: 1.5}
+  - {name: w9, from: [122.74, 24.28], to: [126.14, 25.83], thickness: 0.2, height: 1.5}
+  - {name: w10, from: [133.65, 66.96], to: [131.94, 71.02], thickness: 0.2, height: 1.5}
+  - {name: w11, from: [75.91, 60.62], to: [78.93, 66.58], thickness: 0.2, height: 1.5}
+  - {name: w12, from: [85.62, 125.93], to: [80.51, 133.86], thickness: 0.2, height: 1.5}
+  - {name: w13, from: [119.91, 136.86], to: [118.21, 139.70], thickness: 0.2, height: 1.5}
+  - {name: w14, from: [120.44, 133.54], to: [114.18, 135.48], thickness: 0.2, height: 1.5}
+  - {name: w15, from: [101.94, 38.60], to: [96.25, 41.93], thickness: 0.2, height: 1.5}
+  - {name: w16, from: [47.90, 20.00], to: [39.01, 24.39], thickness: 0.2, height: 1.5}
+  - {name: w17, from: [23.15, 112.88], to: [24.04, 115.96], thickness: 0.2, height: 1.5}
+  - {name: w18, from: [49.03, 108.87], to: [46.86, 109.78], thickness: 0.2, height: 1.5}
+  - {name: w19, from: [89.43, 17.66], to: [86.49, 21.26], thickness: 0.2, height: 1.5}
+  - {name: w20, from: [122.99, 135.56], to: [122.82, 145.55], thickness: 0.2, height: 1.5}
+  - {name: w21, from: [51.02, 21.70], to: [50.32, 23.84], thickness: 0.2, height: 1.5}
+  - {name: w22, from: [36.87, 63.40], to: [35.77, 66.46], thickness: 0.2, height: 1.5}
+  - {name: w23, from: [17.35, 121.34], to: [22.69, 129.40], thickness: 0.2, height: 1.5}
+  - {name: w24, from: [124.98, 59.60], to: [125.74, 65.71], thickness: 0.2, height: 1.5}
+  - {name: w25, from: [93.13, 87.05], to: [91.84, 93.89], thickness: 0.2, height: 1.5}
+  - {name: w26, from: [130.52, 75.89], to: [132.18, 83.47], thickness: 0.2, height: 1.5}
+  - {name: w27, from: [41.94, 49.94], to: [35.79, 50.37], thickness: 0.2, height: 1.5}
+  - {name: w28, from: [81.10, 13.44], to: [82.85, 19.85], thickness: 0.2, height: 1.5}
+  - {name: w29, from: [14.53, 89.59], to: [13.53, 91.86], thickness: 0.2, height: 1.5}
+  - {name: w30, from: [91.04, 70.75], to: [88.47, 74.82], thickness: 0.2, height: 1.5}
+  - {name: w31, from: [101.08, 104.99], to: [103.55, 105.17], thickness: 0.2, height: 1.5}
+  - {name: w32, from: [97.18, 133.38], to: [101.16, 137.39], thickness: 0.2, height: 1.5}
+  - {name: w33, from: [86.68, 52.32], to: [88.54, 56.42], thickness: 0.2, height: 1.5}
+  - {name: w34, from: [58.51, 87.05], to: [61.46, 91.11], thickness: 0.2, height: 1.5}
+  - {name: w35, from: [109.31, 15.39], to: [107.61, 23.09], thickness: 0.2, height: 1.5}
+  - {name: w36, from: [51.06, 40.04], to: [47.87, 42.30], thickness: 0.2, height: 1.5}
+  - {name: w37, from: [35.61, 66.84], to: [33.97, 69.13], thickness: 0.2, height: 1.5}
+  - {name: w38, from: [52.57, 54.05], to: [47.80, 56.80], thickness: 0.2, height: 1.5}
+  - {name: w39, from: [119.80, 33.33], to: [123.33, 39.60], thickness: 0.2, height: 1.5}
+  - {name: w40, from: [123.50, 68.84], to: [125.75, 70.77], thickness: 0.2, height: 1.5}
+  - {name: w41, from: [78.73, 36.04], to: [71.58, 41.01], thickness: 0.2, height: 1.5}
+  - {name: w42, from: [35.13, 47.10], to: [29.27, 51.16], thickness: 0.2, height: 1.5}
+  - {name: w43, from: [113.59, 55.51], to: [117.57, 57.22], thickness: 0.2, height: 1.5}
+  - {name: w44, from: [112.03, 46.17], to: [114.50, 50.89], thickness: 0.2, height: 1.5}
+  - {name: w45, from: [64.89, 63.60], to: [61.74, 64.40], thickness: 0.2, height: 1.5}
+  - {name: w46, from: [12.59, 130.85], to: [3.39, 134.50], thickness: 0.2, height: 1.5}
+  - {name: w47, from: [66.73, 131.72], to: [63.05, 132.57], thickness: 0.2, height: 1.5}
+  - {name: w48, from: [105.94, 117.42], to: [102.92, 122.79], thickness: 0.2, height: 1.5}
+  - {name: w49, from: [48.42, 54.97], to: [50.34, 56.64], thickness: 0.2, height: 1.5}
+  - {name: w50, from: [86.17, 48.16], to: [84.22, 49.49], thickness: 0.2, height: 1.5}
+  - {name: w51, from: [125.85, 99.41], to: [116.94, 101.58], thickness: 0.2, height: 1.5}
+  - {name: w52, from: [125.36, 84.70], to: [133.31, 85.02], thickness: 0.2, height: 1.5}
+  - {name: w53, from: [33.65, 49.79], to: [30.61, 55.19], thickness: 0.2, height: 1.5}
+  - {name: w54, from: [64.13, 130.32], to: [62.50, 134.76], thickness: 0.2, height: 1.5}
+  - {name: w55, from: [43.81, 120.57], to: [44.40, 128.81], thickness: 0.2, height: 1.5}
+  - {name: w56, from: [56.33, 36.86], to: [55.41, 45.35], thickness: 0.2, height: 1.5}
+  - {name: w57, from: [33.58, 111.75], to: [25.39, 113.81], thickness: 0.2, height: 1.5}
+  - {name: w58, from: [115.76, 12.95], to: [112.26, 21.13], thickness: 0.2, height: 1.5}
+  - {name: w59, from: [18.29, 46.20], to: [22.42, 50.84], thickness: 0.2, height: 1.5}
+  - {name: w60, from: [65.30, 71.59], to: [63.76, 72.89], thickness: 0.2, height: 1.5}
+  - {name: w61, from: [18.91, 27.98], to: [21.26, 28.96], thickness: 0.2, height: 1.5}
+  - {name: w62, from: [134.81, 119.66], to: [140.61, 121.27], thickness: 0.2, height: 1.5}
+  - {name: w63, from: [51.80, 51.64], to: [55.03, 58.04], thickness: 0.2, height: 1.5}
+  - {name: w64, from: [85.91, 57.47], to: [89.73, 60.08], thickness: 0.2, height: 1.5}
+  - {name: w65, from: [27.59, 82.00], to: [24.43, 85.92], thickness: 0.2, height: 1.5}
+  - {name: w66, from: [22.07, 34.50], to: [24.72, 40.80], thickness: 0.2, height: 1.5}
+  - {name: w67, from: [110.61, 59.91], to: [104.95, 64.00], thickness: 0.2, height: 1.5}
+  - {name: w68, from: [66.38, 58.92], to: [66.47, 66.55], thickness: 0.2, height: 1.5}
+  - {name: w69, from: [64.98, 99.46], to: [65.47, 103.39], thickness: 0.2, height: 1.5}
+  - {name: w70, from: [79.52, 99.59], to: [84.78, 100.80], thickness: 0.2, height: 1.5}
+  - {name: w71, from: [65.66, 122.84], to: [60.76, 123.83], thickness: 0.2, height: 1.5}
+  - {name: w72, from: [125.13, 111.66], to: [129.01, 115.85], thickness: 0.2, height: 1.5}
+  - {name: w73, from: [27.52, 114.47], to: [23.08, 122.41], thickness: 0.2, height: 1.5}
+  - {name: w74, from: [111.85, 96.11], to: [107.49, 100.95], thickness: 0.2, height: 1.5}
+  - {name: w75, from: [24.99, 86.06], to: [28.14, 86.11], thickness: 0.2, height: 1.5}
+  - {name: w76, from: [109.56, 17.58], to: [112.24, 18.38], thickness: 0.2, height: 1.5}
+  - {name: w77, from: [122.94, 34.57], to: [131.65, 35.22], thickness: 0.2, height: 1.5}
+  - {name: w78, from: [27.28, 118.34], to: [22.78, 125.77], thickness: 0.2, height: 1.5}
+  - {name: w79, from: [132.00, 84.96], to: [130.16, 86.32], thickness: 0.2, height: 1.5}
+  - {name: w80, from: [108.69, 76.43], to: [106.91, 78.65], thickness: 0.2, height: 1.5}
+  - {name: w81, from: [106.37, 129.75], to: [110.88, 130.63], thickness: 0.2, height: 1.5}
+  - {name: w82, from: [83.06, 116.34], to: [85.55, 118.71], thickness: 0.2, height: 1.5}
+  - {name: w83, from: [43.50, 89.61], to: [39.81, 93.21], thickness: 0.2, height: 1.5}
+  - {name: w84, from: [58.30, 61.98], to: [60.72, 66.74], thickness: 0.2, height: 1.5}
+  - {name: w85, from: [22.49, 75.04], to: [17.21, 75.49], thickness: 0.2, height: 1.5}
+  - {name: w86, from: [106.17, 32.24], to: [101.63, 38.88], thickness: 0.2, height: 1.5}
+  - {name: w87, from: [96.91, 77.15], to: [97.27, 84.29], thickness: 0.2, height: 1.5}
+  - {name: w88, from: [125.07, 30.82], to: [132.70, 33.18], thickness: 0.2, height: 1.5}
+  - {name: w89, from: [127.49, 77.17], to: [128.87, 84.80], thickness: 0.2, height: 1.5}
+  - {name: w90, from: [35.45, 45.69], to: [40.87, 49.60], thickness: 0.2, height: 1.5}
+  - {name: w91, from: [51.67, 41.27], to: [46.23, 49.21], thickness: 0.2, height: 1.5}
+  - {name: w92, from: [49.28, 100.87], to: [51.66, 109.37], thickness: 0.2, height: 1.5}
+  - {name: w93, from: [85.67, 45.66], to: [87.36, 47.04], thickness: 0.2, height: 1.5}
+  - {name: w94, from: [72.42, 60.23], to: [76.60, 62.74], thickness: 0.2, height: 1.5}
+  - {name: w95, from: [52.58, 109.55], to: [61.51, 113.88], thickness: 0.2, height: 1.5}
+  - {name: w96, from: [72.43, 87.47], to: [73.30, 96.11], thickness: 0.2, height: 1.5}
+  - {name: w97, from: [115.52, 82.20], to: [115.98, 89.95], thickness: 0.2, height: 1.5}
+  - {name: w98, from: [119.94, 62.43], to: [113.45, 69.62], thickness: 0.2, height: 1.5}
+  - {name: w99, from: [70.89, 40.93], to: [76.62, 46.14], thickness: 0.2, height: 1.5}
+  - {name: w100, from: [97.09, 132.80], to: [93.57, 134.54], thickness: 0.2, height: 1.5}
+  - {name: w101, from: [35.89, 44.59], to: [42.25, 48.82], thickness: 0.2, height: 1.5}
+  - {name: w102, from: [120.18, 125.37], to: [126.39, 131.78], thickness: 0.2, height: 1.5}
+  - {name: w103, from: [51.49, 65.34], to: [49.72, 67.36], thickness: 0.2, height: 1.5}
+  - {name: w104, from: [23.67, 117.08], to: [26.63, 120.93], thickness: 0.2, height: 1.5}
+  - {name: w105, from: [85.12, 97.11], to: [89.80, 97.22], thickness: 0.2, height: 1.5}
+  - {name: w106, from: [66.96, 73.22], to: [72.24, 77.32], thickness: 0.2, height: 1.5}
+  - {name: w107, from: [132.37, 61.26], to: [131.96, 64.18], thickness: 0.2, height: 1.5}
+  - {name: w108, from: [46.62, 95.84], to: [55.15, 98.99], thickness: 0.2, height: 1.5}
+  - {name: w109, from: [126.50, 24.21], to: [121.59, 25.13], thickness: 0.2, height: 1.5}
+  - {name: w110, from: [109.32, 107.42], to: [113.76, 113.35], thickness: 0.2, height: 1.5}
+  - {name: w111, from: [94.41, 113.56], to: [99.81, 119.51], thickness: 0.2, height: 1.5}
+  - {name: w112, from: [133.13, 96.78], to: [132.80, 99.66], thickness: 0.2, height: 1.5}
+  - {name: w113, from: [74.23, 56.37], to: [69.53, 62.12], thickness: 0.2, height: 1.5}
+  - {name: w114, from: [83.37, 34.93], to: [80.25, 41.25], thickness: 0.2, height: 1.5}
+  - {name: w115, from: [34.57, 124.13], to: [33.17, 126.77], thickness: 0.2, height: 1.5}
+  - {name: w116, from: [129.41, 29.81], to: [133.33, 36.52], thickness: 0.2, height: 1.5}
+  - {name: w117, from: [87.28, 81.92], to: [84.75, 86.99], thickness: 0.2, height: 1.5}
+  - {name: w118, from: [51.37, 34.22], to: [58.92, 35.88], thickness: 0.2, height: 1.5}
+  - {name: w119, from: [107.06, 80.44], to: [103.73, 83.99], thickness: 0.2, height: 1.5}
+  - {name: w120, from: [45.50, 60.31], to: [43.34, 61.22], thickness: 0.2, height: 1.5}
+  - {name: w121, from: [75.59, 43.15], to: [71.98, 46.36], thickness: 0.2, height: 1.5}
+  - {name: w122, from: [53.94, 62.82], to: [52.88, 70.93], thickness: 0.2, height: 1.5}
+  - {name: w123, from: [56.46, 118.71], to: [60.37, 120.14], thickness: 0.2, height: 1.5}
+  - {name: w124, from: [24.56, 26.20], to: [18.55, 31.20], thickness: 0.2, height: 1.5}
+  - {name: w125, from: [35.29, 35.84], to: [37.35, 43.51], thickness: 0.2, height: 1.5}
+  - {name: w126, from: [114.78, 106.34], to: [113.88, 109.38], thickness: 0.2, height: 1.5}
+  - {name: w127, from: [62.20, 36.40], to: [61.63, 42.92], thickness: 0.2, height: 1.5}
+  - {name: w128, from: [37.46, 43.52], to: [35.73, 44.94], thickness: 0.2, height: 1.5}
+  - {name: w129, from: [113.20, 124.29], to: [108.20, 125.09], thickness: 0.2, height: 1.5}
+  - {name: w130, from: [81.63, 85.47], to: [77.63, 94.43], thickness: 0.2, height: 1.5}
+  - {name: w131, from: [98.52, 49.72], to: [93.20, 52.23], thickness: 0.2, height: 1.5}
+  - {name: w132, from: [87.77, 103.58], to: [95.94, 103.64], thickness: 0.2, height: 1.5}
+  - {name: w133, from: [95.40, 73.98], to: [94.98, 79.64], thickness: 0.2, height: 1.5}
+  - {name: w134, from: [36.37, 78.72], to: [42.34, 79.42], thickness: 0.2, height: 1.5}
+  - {name: w135, from: [93.39, 67.97], to: [91.40, 77.44], thickness: 0.2, height: 1.5}
+  - {name: w136, from: [124.40, 29.08], to: [118.85, 33.32], thickness: 0.2, height: 1.5}
+  - {name: w137, from: [18.38, 57.35], to: [20.33, 59.10], thickness: 0.2, height: 1.5}
+  - {name: w138, from: [79.90, 129.16], to: [84.63, 136.77], thickness: 0.2, height: 1.5}
+  - {name: w139, from: [99.53, 28.93], to: [93.38, 31.86], thickness: 0.2, height: 1.5}
+  - {name: w140, from: [128.80, 102.21], to: [125.55, 105.67], thickness: 0.2, height: 1.5}
+  - {name: w141, from: [113.64, 129.40], to: [108.66, 131.72], thickness: 0.2, height: 1.5}
+  - {name: w142, from: [107.36, 73.11], to: [109.57, 73.90], thickness: 0.2, height: 1.5}
+  - {name: w143, from: [21.82, 37.24], to: [27.05, 40.13], thickness: 0.2, height: 1.5}
+  - {name: w144, from: [100.11, 79.72], to: [101.85, 86.70], thickness: 0.2, height: 1.5}
+  - {name: w145, from: [50.39, 70.52], to: [46.62, 74.12], thickness: 0.2, height: 1.5}
+  - {name: w146, from: [34.75, 125.33], to: [31.61, 129.13], thickness: 0.2, height: 1.5}
+  - {name: w147, from: [58.74, 78.70], to: [57.61, 82.31], thickness: 0.2, height: 1.5}
+  - {name: w148, from: [12.34, 38.33], to: [9.89, 40.32], thickness: 0.2, height: 1.5}
+  - {name: w149, from: [69.96, 36.61], to: [72.62, 38.66], thickness: 0.2, height: 1.5}
+rough:
+  - {name: r0, area: {min: [57.5, 26.9], max: [65.5, 34.9]}, amplitude: 0.04, cell: 0.2, seed: 1}
+  - {name: r1, area: {min: [8.6, 19.3], max: [16.6, 27.3]}, amplitude: 0.04, cell: 0.2, seed: 2}
+  - {name: r2, area: {min: [26.9, 68.7], max: [34.9, 76.7]}, amplitude: 0.04, cell: 0.2, seed: 3}
+  - {name: r3, area: {min: [12.8, 7.9], max: [20.8, 15.9]}, amplitude: 0.04, cell: 0.2, seed: 4}
+  - {name: r4, area: {min: [63.2, 58.0], max: [71.2, 66.0]}, amplitude: 0.04, cell: 0.2, seed: 5}
+  - {name: r5, area: {min: [96.4, 11.6], max: [104.4, 19.6]}, amplitude: 0.04, cell: 0.2, seed: 6}
+  - {name: r6, area: {min: [57.4, 56.6], max: [65.4, 64.6]}, amplitude: 0.04, cell: 0.2, seed: 7}
+  - {name: r7, area: {min: [8.5, 130.5], max: [16.5, 138.5]}, amplitude: 0.04, cell: 0.2, seed: 8}
+  - {name: r8, area: {min: [33.5, 17.3], max: [41.5, 25.3]}, amplitude: 0.04, cell: 0.2, seed: 9}
+  - {name: r9, area: {min: [66.7, 26.4], max: [74.7, 34.4]}, amplitude: 0.04, cell: 0.2, seed: 10}
+  - {name: r10, area: {min: [85.9, 50.0], max: [93.9, 58.0]}, amplitude: 0.04, cell: 0.2, seed: 11}
+  - {name: r11, area: {min: [21.1, 11.7], max: [29.1, 19.7]}, amplitude: 0.04, cell: 0.2, seed: 12}
+  - {name: r12, area: {min: [99.6, 40.8], max: [107.6, 48.8]}, amplitude: 0.04, cell: 0.2, seed: 13}
+  - {name: r13, area: {min: [107.4, 65.5], max: [115.4, 73.5]}, amplitude: 0.04, cell: 0.2, seed: 14}
+  - {name: r14, area: {min: [126.3, 44.1], max: [134.3, 52.1]}, amplitude: 0.04, cell: 0.2, seed: 15}
+  - {name: r15, area: {min: [37.5, 39.6], max: [45.5, 47.6]}, amplitude: 0.04, cell: 0.2, seed: 16}
+  - {name: r16, area: {min: [110.9, 86.8], max: [118.9, 94.8]}, amplitude: 0.04, cell: 0.2, seed: 17}
+  - {name: r17, area: {min: [49.8, 17.2], max: [57.8, 25.2]}, amplitude: 0.04, cell: 0.2, seed: 18}
+  - {name: r18, area: {min: [93.7, 131.0], max: [101.7, 139.0]}, amplitude: 0.04, cell: 0.2, seed: 19}
+  - {name: r19, area: {min: [82.0, 5.5], max: [90.0, 13.5]}, amplitude: 0.04, cell: 0.2, seed: 20}

@@ -10,6 +10,7 @@
 #include "apps/command.hpp"
 #include "apps/progress.hpp"
 #include "apps/replay_html.hpp"
+#include "apps/report_table.hpp"
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
 #include "core/output_file.hpp"
@@ -137,14 +138,8 @@ nlohmann::json makeReport(const TransitionOptions& o, const tr::TransitionSetup&
 }
 
 void printTable(const nlohmann::json& j) {
-  auto row = [](const char* name, const std::string& value) {
-    std::printf("%-22s %s\n", name, value.c_str());
-  };
-  auto num = [](double v, const char* unit) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.3f%s", v, unit);
-    return std::string(text);
-  };
+  const auto row = tableRow;
+  const auto num = fixed3;
   row("transition", j["from"].get<std::string>() + " -> " + j["to"].get<std::string>() + " (" +
                         j["mode"].get<std::string>() + ")");
   row("succeeded", j["succeeded"].get<bool>() ? "yes" : "no");

@@ -13,6 +13,7 @@
 #include "apps/plot.hpp"
 #include "apps/progress.hpp"
 #include "apps/replay_html.hpp"
+#include "apps/report_table.hpp"
 #include "apps/strobe_picture.hpp"
 #include "core/errors.hpp"
 #include "core/output_file.hpp"
@@ -138,14 +139,8 @@ nlohmann::json makeReport(const WalkOptions& o, const wk::WalkSetup& s, const wk
 }
 
 void printTable(const nlohmann::json& j) {
-  auto row = [](const char* name, const std::string& value) {
-    std::printf("%-22s %s\n", name, value.c_str());
-  };
-  auto num = [](double v, const char* unit) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.3f%s", v, unit);
-    return std::string(text);
-  };
+  const auto row = tableRow;
+  const auto num = fixed3;
   row("mode", j["mode"].get<std::string>());
   row("reached", j["reached"].get<bool>() ? "yes" : "no");
   row("fell", j["fell"].get<bool>()

@@ -70,7 +70,7 @@ class Traverse {
 
 void Traverse::applyPush(double t) {
   const auto& p = setup_.push;
-  if (!p || t < p->at || t >= p->at + p->duration) return;
+  if (!p || !p->activeAt(t)) return;
   if (!push_dir_) {
     const Eigen::Vector3d x = loop_->state().X_WBase.rotation().col(0);
     const double a = std::atan2(x.y(), x.x()) + setup_.push_angle;
@@ -79,8 +79,7 @@ void Traverse::applyPush(double t) {
     std::snprintf(text, sizeof text, "a push of %.1f N s on the trunk", p->impulse());
     event("push", text);
   }
-  const Eigen::Vector3d f = p->force * *push_dir_;
-  dBodyAddForce(sim_->world().body(sim_->robot().worldBody(0)), f.x(), f.y(), f.z());
+  walking::pushTrunk(*sim_, p->force * *push_dir_);
 }
 
 void Traverse::event(const std::string& what, const std::string& text) {

@@ -12,6 +12,10 @@
 #include "robots/robot_simulation.hpp"
 
 namespace mloco::locomotion::walking {
+
+void pushTrunk(robots::RobotSimulation& sim, const Eigen::Vector3d& force) {
+  dBodyAddForce(sim.world().body(sim.robot().worldBody(0)), force.x(), force.y(), force.z());
+}
 namespace {
 
 double headingOf(const Eigen::Isometry3d& X) {
@@ -76,7 +80,6 @@ world::WorldSpec variedWorld(const WalkSetup& setup) {
   return w;
 }
 
-
 }  // namespace
 
 WalkResult runWalk(const WalkSetup& setup, std::vector<WalkSample>* samples,
@@ -119,16 +122,12 @@ WalkResult runWalk(const WalkSetup& setup, std::vector<WalkSample>* samples,
   Eigen::Vector2d last = com0;
   double heading = headingOf(loop.state().X_WBase), turned = 0.0;
   const Eigen::Vector3d push_dir(-std::sin(setup.start_yaw), std::cos(setup.start_yaw), 0.0);
-  const int trunk = sim.robot().worldBody(0);
   double next_sample = 0.0, next_progress = 0.0;
 
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& result) {
     const RobotState& s = loop.state();
-    if (setup.push && s.t >= setup.push->at && s.t < setup.push->at + setup.push->duration) {
-      const Eigen::Vector3d f = setup.push->force * push_dir;
-      dBodyAddForce(sim.world().body(trunk), f.x(), f.y(), f.z());
-    }
+    if (setup.push && setup.push->activeAt(s.t)) pushTrunk(sim, setup.push->force * push_dir);
     if (samples && s.t >= next_sample) {
       samples->push_back({s.t, s.com, supportCop(s), sim.lastTorques()});
       next_sample += 0.01;

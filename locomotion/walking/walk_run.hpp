@@ -17,6 +17,10 @@
 #include "world/recording.hpp"
 #include "world/world_spec.hpp"
 
+namespace mloco::robots {
+class RobotSimulation;
+}
+
 namespace mloco::locomotion::walking {
 
 /// An external disturbance for a robustness test: a horizontal force on the trunk, lateral to the
@@ -26,7 +30,11 @@ struct Push {
   double duration = 0.0;  ///< [s]
   double at = 0.0;        ///< start time [s]
   double impulse() const { return force * duration; }
+  bool activeAt(double t) const { return t >= at && t < at + duration; }
 };
+
+/// Adds `force` [N, in W] to the robot's root link (the trunk) for the coming step.
+void pushTrunk(robots::RobotSimulation& sim, const Eigen::Vector3d& force);
 
 struct WalkSetup {
   world::WorldSpec world;

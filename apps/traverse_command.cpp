@@ -34,6 +34,7 @@ struct TraverseOptions {
   double mass_scale = 1.0;
   double friction = 1.0;
   std::vector<double> push;  ///< FORCE,DURATION,AT
+  std::string style = "sidehand";
   std::string record;
   std::string out;
   bool json = false;
@@ -50,6 +51,7 @@ sv::TraverseSetup makeSetup(const TraverseOptions& o) {
   s.seed = o.seed;
   s.time_limit = o.time_limit;
   s.friction_scale = o.friction;
+  s.brachiation_style = o.style;
   if (!o.push.empty()) {
     if (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0) || !(std::abs(o.push[0]) <= 2000.0))
       throw core::Error(core::ExitCode::Usage,
@@ -70,6 +72,7 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
   j["replans"] = r.replans;
   j["falls"] = r.falls;
   j["missed_grasps"] = r.missed_grasps;
+  j["learning_trials"] = r.learning_trials;
   j["segments"] = nlohmann::json::array();
   j["transitions"] = nlohmann::json::array();
   j["settles"] = nlohmann::json::array();
@@ -110,9 +113,11 @@ void printTable(const sv::TraverseResult& r) {
   for (const auto& leg : r.legs)
     std::printf("%-3d %-11s %-40s %9.2f %9.2f  %s\n", ++k, leg.kind.c_str(), leg.label.c_str(),
                 leg.planned_time, leg.executed_time, leg.succeeded ? "done" : leg.message.c_str());
-  std::printf("%s: planned %.1f s, ran %.1f s (%.1f s wall); %d replans, %d falls, %d missed grasps\n",
-              r.reached ? "reached" : "NOT reached", r.planned_time, r.executed_time, r.wall_time, r.replans,
-              r.falls, r.missed_grasps);
+  std::printf(
+      "%s: planned %.1f s, ran %.1f s (%.1f s wall); %d replans, %d falls, %d missed grasps, %d learning "
+      "trials\n",
+      r.reached ? "reached" : "NOT reached", r.planned_time, r.executed_time, r.wall_time, r.replans, r.falls,
+      r.missed_grasps, r.learning_trials);
   if (!r.reached) std::printf("why: %s\n", r.message.c_str());
 }
 
@@ -186,6 +191,8 @@ void addTraverseCommand(CLI::App& app, CommandList& commands) {
                   "robot's heading, default 90 = to its left]")
       ->delimiter(',')
       ->expected(3, 4);
+  sub->add_option("--style", o->style, "brachiation style of the branch legs")
+      ->check(CLI::IsMember({"overhand", "sidehand"}));
   sub->add_option("--record", o->record, "write a recording of the episode");
   sub->add_option("--out", o->out, "write the report, route picture, recording, strobe and replay page here");
   sub->add_flag("--json", o->json, "print the report as JSON");

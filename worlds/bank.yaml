@@ -9,7 +9,7 @@ timestep: 0.001
 ground: {enabled: true, height: 0.0, friction: 1.0}
 
 water:
-  - {name: river, kind: water, area: {min: [0.3, -3], max: [2.1, 3]}, depth: 1.0}
+  - {name: river, kind: water, area: {min: [0.4, -3], max: [2.0, 3]}, depth: 1.0}
 
 branches:
   - {name: bank, center: [0, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}

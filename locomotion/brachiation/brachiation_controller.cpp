@@ -7,6 +7,7 @@
 #include "core/check.hpp"
 #include "core/cubic_spline.hpp"
 #include "core/errors.hpp"
+#include "locomotion/brachiation/leg_clearance.hpp"
 #include "locomotion/common/marker_cog.hpp"
 
 namespace mloco::locomotion::brachiation {
@@ -117,7 +118,65 @@ Precondition BrachiationController::onCanActivate(const RobotState& state) const
   if (state.hook(g.support).held_branch != g.from_branch)
     return Precondition::no(std::string("the ") + robots::sideName(g.support) + " hook does not hold " +
                             world_->branches[g.from_branch].name);
+  std::string why;
+  knee_floor_ = kneeFloors(state, &why);
+  if (!why.empty()) return Precondition::no(why);
   return Precondition::yes();
+}
+
+/// The grip point on `branch` nearest to `grip` in the ground plane, at the same height above its axis.
+Eigen::Vector3d BrachiationController::gripOn(int branch, const Eigen::Vector3d& grip, int held) const {
+  const world::BranchSpec& to = world_->branches[branch];
+  const world::BranchSpec& from = world_->branches[held];
+  Eigen::Vector3d d = to.direction.normalized();
+  const double s = std::clamp((grip - to.center).dot(d), -0.5 * to.length, 0.5 * to.length);
+  return to.center + s * d + Eigen::Vector3d(0, 0, grip.z() - from.center.z());
+}
+
+std::vector<double> BrachiationController::kneeFloors(const RobotState& state, std::string* why) const {
+  const SwingParams& sp = params_.swing;
+  const Gap& g0 = gaps_[start_pending_ ? pending_gap_ : 0];
+  const Eigen::Vector3d grip = state.hook(g0.support).grip_point_W;
+  const int grip_link = hook_link_[robots::sideIndex(g0.support)];
+  const int knees[2] = {q(Side::Left, JointRole::Knee), q(Side::Right, JointRole::Knee)};
+  const int hips[2] = {q(Side::Left, JointRole::HipPitch), q(Side::Right, JointRole::HipPitch)};
+  const robots::Joint& hip = model_->joints()[model_->movableJoints()[hips[0]]];
+  const double lo = std::max(hip.lower, sp.tucked_hip_center - sp.tucked_hip_amplitude);
+  const double hi = std::min(hip.upper, sp.tucked_hip_center + sp.tucked_hip_amplitude);
+  // Hanging from both arms straight overhead (hang_left, hang_right), the rest as it is now.
+  Eigen::VectorXd hanging = state.q;
+  for (Side side : {Side::Left, Side::Right})
+    for (JointRole role : {JointRole::ShoulderYaw, JointRole::ShoulderRoll, JointRole::Elbow})
+      hanging[q(side, role)] = 0.0;
+  hanging = semantics_->apply("hang_right", semantics_->apply("hang_left", hanging));
+  std::vector<double> floors;
+  const std::size_t first = start_pending_ ? pending_gap_ : 0;
+  for (std::size_t k = 0; k < gaps_.size(); ++k) {
+    const Gap& g = gaps_[k];
+    double floor = 0.0;
+    if (k < first) {  // done before this start
+      floors.push_back(floor);
+      continue;
+    }
+    const Eigen::Matrix3d& R = state.X_WBase.linear();
+    const double heading = std::atan2(R(1, 0), R(0, 0));
+    for (int b : {g.from_branch, g.to_branch}) {
+      const SwingClearance where{gripOn(b, grip, g0.from_branch), heading,
+                                 world_->branches[b].direction.normalized(), sp.clearance_swing,
+                                 sp.clearance_margin};
+      const double f = kneeFloor(*world_, *model_, grip_link, hanging, knees, hips, 0.5 * (lo + hi),
+                                 0.5 * (hi - lo), where);
+      if (std::isnan(f)) {
+        if (why)
+          *why = "the branch " + world_->branches[b].name +
+                 " is too low to swing below: even with the knees bent the body would touch the ground";
+        return {};
+      }
+      floor = std::max(floor, f);
+    }
+    floors.push_back(floor);
+  }
+  return floors;
 }
 
 void BrachiationController::onActivate(const RobotState& state, const Handover& handover) {
@@ -138,13 +197,48 @@ void BrachiationController::onActivate(const RobotState& state, const Handover& 
   servo_offset_ = Eigen::VectorXd::Zero(q0_.size());
   servo_rate_ = Eigen::VectorXd::Zero(q0_.size());
   fade_start_ = -1.0;
+  if (knee_floor_.size() != gaps_.size()) knee_floor_ = kneeFloors(state, nullptr);
+  knee_floor_.resize(gaps_.size(), 0.0);
+  floor_now_ = std::max(knee_floor_[gap_],
+                        std::min(q0_[q(Side::Left, JointRole::Knee)], q0_[q(Side::Right, JointRole::Knee)]));
   buildSwing("preliminary_swing", 0, false);
+  swing_from_ = state.t;
   if (start_pending_) {
     ready_gap_ = gap_;
     beginLocomotion(pending_start_);
   } else {
-    hc_->startCoordinator("preliminary_swing", state.t);
+    swing_from_ += buildApproach();
+    if (swing_from_ > state.t) hc_->startCoordinator("approach", state.t);
+    hc_->startCoordinator("preliminary_swing", swing_from_);
   }
+}
+
+double BrachiationController::buildApproach() {
+  // The swing's first posture: its leg primitives at t = 0, the rest as handed over.
+  Eigen::VectorXd target = q0_;
+  const SwingParams& sp = params_.swing;
+  const bool tucked = knee_floor_[0] > 0.0;
+  const double hip0 = (tucked ? sp.tucked_hip_center : 0.0) -
+                      (tucked ? sp.tucked_hip_amplitude : sp.hip_amplitude) * std::sin(sp.hip_phase);
+  const double knee0 = knee_floor_[0];
+  double T = 0.0;
+  for (Side side : {Side::Left, Side::Right}) {
+    for (const auto& [role, value] : {std::pair<JointRole, double>{JointRole::HipPitch, hip0},
+                                      {JointRole::Knee, knee0},
+                                      {JointRole::ShoulderYaw, 0.0}}) {
+      const int j = q(side, role);
+      target[j] = value;
+      // A clamped cubic from a to b over T peaks at 1.5 |b - a| / T.
+      T = std::max(T, 1.5 * std::abs(value - q0_[j]) / (sp.approach_rate * velocity_limit_[j]));
+    }
+  }
+  if (T < 1e-3) return 0.0;
+  auto& c = hc_->addCoordinator("approach", T);
+  auto legs = std::make_unique<SplineBehaviour>("approach");
+  for (int j = 0; j < target.size(); ++j)
+    if (target[j] != q0_[j]) legs->addPrimitive(j, knots(T, {0, 1}, {q0_[j], target[j]}, "approach"));
+  c.drive(std::move(legs));
+  return T;
 }
 
 void BrachiationController::startLocomotionAt(double t, const Eigen::VectorXd& q_des, int gap) {
@@ -171,12 +265,15 @@ void BrachiationController::buildSwing(const std::string& name, int gap, bool se
   // half way through (legs in front, as the previous locomotion left them).
   auto legs = std::make_unique<SplineBehaviour>("leg_swing" + suffix(gap));
   const int n = sp.knots;
+  const bool tucked = knee_floor_[gap] > 0.0;
+  const double center = tucked ? sp.tucked_hip_center : 0.0;
+  const double amplitude = tucked ? sp.tucked_hip_amplitude : sp.hip_amplitude;
   std::vector<double> f, hip, knee;
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
     f.push_back(s);
     const double ph = 2.0 * kPi * s;
-    hip.push_back(-sp.hip_amplitude * std::sin(ph + sp.hip_phase) -
+    hip.push_back(center - amplitude * std::sin(ph + sp.hip_phase) -
                   sp.hip_lift * 0.5 * (1.0 - std::cos(2.0 * ph)));
     knee.push_back(sp.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
   }
@@ -282,6 +379,11 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
   const double t = tick.in.t;
   const SwingParams& sp = params_.swing;
   double amp = 0.0;
+  if (t < swing_from_) {  // approaching the swing's first posture: extremes do not count yet
+    swingExtreme(tick.state(), &amp);
+    last_extreme_ = -1e9;
+    return ModeResult::running();
+  }
   const std::string swing = gap_ == 0 ? "preliminary_swing" : "secondary_swing" + suffix(gap_);
   const auto restartSwing = [&] {
     // Only the first cycle of a secondary swing is the latter half; later cycles are whole and
@@ -456,6 +558,21 @@ void BrachiationController::updateServo(const Tick& tick) {
   if (s < 1.0) servo_rate_ = -fade_from_ / T;
 }
 
+void BrachiationController::applyKneeFloor(double dt, ControlOutput& out) {
+  // The floor follows the gap's at a limited rate, so that the desired knees never step.
+  const double target = knee_floor_[std::min<std::size_t>(gap_, knee_floor_.size() - 1)];
+  const int kl = q(Side::Left, JointRole::Knee);
+  const double cap = params_.swing.approach_rate * velocity_limit_[kl] * dt;
+  const double rate = std::clamp(target - floor_now_, -cap, cap) / dt;
+  floor_now_ += rate * dt;
+  for (Side side : {Side::Left, Side::Right}) {
+    const int k = q(side, JointRole::Knee);
+    if (out.q_des[k] >= floor_now_) continue;
+    out.q_des[k] = floor_now_;
+    out.qd_des[k] = rate;
+  }
+}
+
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
   Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
@@ -470,6 +587,7 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
   updateServo(tick);
   out.q_des = hc_->desiredPositions() + servo_offset_;
   out.qd_des = hc_->desiredVelocities() + servo_rate_;
+  applyKneeFloor(in.dt, out);
   if (tick.ready_tick) {
     // The tick a swing becomes ready holds its desired positions: a trial restored from the
     // snapshot taken here starts the same way, so it and a run passing through agree exactly.

@@ -75,6 +75,14 @@ class BrachiationController : public ModeController {
   enum class Phase { Swing, Locomotion, Caught, Done, Failed };
   struct Tick;  ///< what one update knows and has commanded so far
   void buildSwing(const std::string& name, int gap, bool secondary);
+  /// The "approach" coordinator from q0_ to the preliminary swing's first posture; its duration [s]
+  /// (0: none needed).
+  double buildApproach();
+  /// Per gap, the knee floor below low branches (leg_clearance.hpp) [rad]; empty with `why` set
+  /// when a branch is too low to swing below at all.
+  std::vector<double> kneeFloors(const RobotState& state, std::string* why) const;
+  Eigen::Vector3d gripOn(int branch, const Eigen::Vector3d& grip, int held) const;
+  void applyKneeFloor(double dt, ControlOutput& out);
   void buildLocomotion(int gap);
   void buildArmReturn(int gap);
   void beginLocomotion(double t);
@@ -122,7 +130,10 @@ class BrachiationController : public ModeController {
   bool armed_ = false;
   std::size_t frames_seen_ = 0;
   double last_extreme_ = -1e9;
-  std::vector<double> theta_;  ///< swing angle per tracker frame of the current swing [rad]
+  mutable std::vector<double> knee_floor_;  ///< per gap [rad] (set when activation is checked)
+  double floor_now_ = 0.0;                  ///< [rad] the floor in force, moving toward the gap's
+  double swing_from_ = 0.0;                 ///< [s] when the preliminary swing starts (after the approach)
+  std::vector<double> theta_;               ///< swing angle per tracker frame of the current swing [rad]
   std::vector<double> amplitudes_;
   BrachiationEvents events_;
 };

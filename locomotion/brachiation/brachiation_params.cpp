@@ -82,12 +82,21 @@ void readDesign(const core::YamlNode& n, LocomotionDesign& d) {
 void readSwing(const core::YamlNode& n, SwingParams& s) {
   n.allowKeys({"period", "hip_amplitude", "hip_phase", "hip_lift", "knee_amplitude", "knots",
                "required_amplitude", "secondary_required", "max_cycles", "extreme_spacing",
-               "extreme_threshold", "arm_return_time", "arm_return"});
+               "extreme_threshold", "arm_return_time", "arm_return", "approach_rate", "clearance_margin",
+               "clearance_swing", "tucked_hip_center", "tucked_hip_amplitude"});
   s.period = n.positive("period", s.period);
   s.hip_amplitude = n.number("hip_amplitude", s.hip_amplitude);
   s.hip_phase = n.number("hip_phase", s.hip_phase);
   s.hip_lift = n.number("hip_lift", s.hip_lift);
   s.knee_amplitude = n.number("knee_amplitude", s.knee_amplitude);
+  s.clearance_margin = n.nonNegative("clearance_margin", s.clearance_margin);
+  s.clearance_swing = n.nonNegative("clearance_swing", s.clearance_swing);
+  if (s.clearance_swing > 1.5) n.at("clearance_swing").fail("must be at most 1.5 rad");
+  s.tucked_hip_center = n.number("tucked_hip_center", s.tucked_hip_center);
+  s.tucked_hip_amplitude = n.nonNegative("tucked_hip_amplitude", s.tucked_hip_amplitude);
+  s.approach_rate = n.positive("approach_rate", s.approach_rate);
+  if (s.approach_rate > 1.0)
+    n.at("approach_rate").fail("must be at most 1 (a fraction of the velocity limit)");
   s.knots = static_cast<int>(n.integer("knots", s.knots));
   if (s.knots < 4 || s.knots > 200) n.at("knots").fail("must be 4 ... 200");
   s.required_amplitude = n.positive("required_amplitude", s.required_amplitude);

@@ -22,11 +22,21 @@ enum class Style { Overhand, Sidehand };
 const char* toString(Style style);
 
 struct SwingParams {
-  double period = 0.0;              ///< primitive period of one leg-swing cycle [s]
-  double hip_amplitude = 0.0;       ///< hip pitch amplitude at the swing frequency [rad]
-  double hip_phase = 0.0;           ///< its phase after the back extreme [rad]
-  double hip_lift = 0.0;            ///< extra hip flexion at the bottoms (twice the frequency) [rad]
-  double knee_amplitude = 0.0;      ///< knee flexion at the bottoms (twice the frequency) [rad]
+  double period = 0.0;          ///< primitive period of one leg-swing cycle [s]
+  double hip_amplitude = 0.0;   ///< hip pitch amplitude at the swing frequency [rad]
+  double hip_phase = 0.0;       ///< its phase after the back extreme [rad]
+  double hip_lift = 0.0;        ///< extra hip flexion at the bottoms (twice the frequency) [rad]
+  double knee_amplitude = 0.0;  ///< knee flexion at the bottoms (twice the frequency) [rad]
+  /// Below a low branch (leg_clearance.hpp): the knees keep the least flexion with which the body,
+  /// swinging up to `clearance_swing` [rad] either side, stays `clearance_margin` [m] above the
+  /// world's support, and the swing pumps the hips about `tucked_hip_center` by
+  /// `tucked_hip_amplitude` [rad].
+  double clearance_margin = 0.0;
+  double clearance_swing = 0.0;  ///< [rad] swing angle either side of hanging still that must clear
+  double tucked_hip_center = 0.0, tucked_hip_amplitude = 0.0;
+  /// Peak joint rate of the approach from the handed-over posture to the swing's first posture,
+  /// as a fraction of each joint's velocity limit.
+  double approach_rate = 0.0;
   int knots = 0;                    ///< spline knots per cycle
   double required_amplitude = 0.0;  ///< back-extreme swing angle that starts locomotion [rad]
   double secondary_required = 0.0;  ///< the same for the secondary swing (one hand) [rad]

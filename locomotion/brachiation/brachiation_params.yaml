@@ -1,8 +1,8 @@
-# Tunables of brachiation (locomotion/brachiation/brachiation_params.hpp; docs/brachiation.md): the
-# swing, the designed locomotion primitives of both styles, the gripper logic, the learned
-# coefficients, and the learner's defaults. The one source of defaults for the library, `mloco
-# brachiate` and the tests; `mloco brachiate --params FILE` overrides any of these keys.
-# Angles [rad], times [s], lengths [m], forces [N].
+#Tunables of brachiation(locomotion / brachiation / brachiation_params.hpp; docs / brachiation.md) : the
+#swing, the designed locomotion primitives of both styles, the gripper logic, the learned
+#coefficients, and the learner's defaults. The one source of defaults for the library, `mloco
+#brachiate` and the tests; `mloco brachiate-- params FILE` overrides any of these keys.
+#Angles[rad], times[s], lengths[m], forces[N].
 
 swing:
   period: 2.0               # primitive period of one leg-swing cycle (the pendulum's)
@@ -10,6 +10,13 @@ swing:
   hip_phase: 0.0            # its phase after the back extreme
   hip_lift: 0.0             # extra hip flexion at the bottoms (twice the frequency)
   knee_amplitude: 0.0       # knee flexion at the bottoms (twice the frequency)
+  approach_rate: 0.3        # from the handed-over posture to the swing's first one, at this share of the rate limits
+#Below a low branch the knees stay bent just enough for the body to clear the ground
+#(leg_clearance.hpp) and the hips pump about a flexed centre.
+  clearance_margin: 0.05    # [m] kept between the body and the support below it
+  clearance_swing: 0.8      # [rad] either side of hanging still, as far as the swing goes
+  tucked_hip_center: -1.0
+  tucked_hip_amplitude: 0.9
   knots: 12                 # spline knots per cycle
   required_amplitude: 0.7   # back-extreme swing angle that starts locomotion
   secondary_required: 0.7   # the same for the secondary swing (one hand)
@@ -26,11 +33,11 @@ grasp:
   arm_clearance: 0.08       # arm the free gripper once this far from the branches it left
   give_up_after: 0.6        # no catch this long after the locomotion window: a miss
 
-# The locomotion coordinator of each style: behaviours and their primitives (eq. 1-3). A
-# primitive drives one joint role on `side` (support, free, or both = left and right), through
-# knots at fractions `at` of the window with `value`s ("from" = the desired position when the
-# coordinator starts). `mirror: support|free` multiplies the values by +1 when that side is the
-# left one and -1 when it is the right one (yaw and roll are mirrored between the sides).
+#The locomotion coordinator of each style : behaviours and their primitives(eq.1 - 3).A
+#primitive drives one joint role on `side` (support, free, or both = left and right), through
+#knots at fractions `at` of the window with `value`s("from" = the desired position when the
+#coordinator starts). `mirror : support | free` multiplies the values by + 1 when that side is the
+#left one and -1 when it is the right one(yaw and roll are mirrored between the sides).
 overhand:
   duration: 1.2
   behaviours:
@@ -50,8 +57,8 @@ overhand:
         - {side: free, joint: shoulder_pitch, at: [0, 0.3, 0.65, 1], value: [from, -1.9, -2.3, -2.7]}
         - {side: free, joint: elbow, at: [0, 0.3, 0.7, 1], value: [from, 0.9, 0.2, 0.0]}
         - {side: free, joint: shoulder_roll, at: [0, 0.5, 1], value: [from, -0.3, -0.5], mirror: free}
-  # The closing reach: inverse kinematics of the free arm brings the branch into the hook
-  # (ReachServo in brachiation_params.hpp; docs/brachiation.md "Reaching into the hook").
+#The closing reach : inverse kinematics of the free arm brings the branch into the hook
+#(ReachServo in brachiation_params.hpp; docs / brachiation.md "Reaching into the hook").
   reach_servo:
     enabled: true
     start: 0.5              # window fraction from which it acts
@@ -91,8 +98,8 @@ sidehand:
     max_offset: 0.8
     damping: 0.05
 
-# The learned coefficients (r3, r4, r5, r6, t3, t4): activations of four behaviours and the
-# relative timing of two (a window shift of (tau - 1) x duration).
+#The learned coefficients(r3, r4, r5, r6, t3, t4) : activations of four behaviours and the
+#relative timing of two(a window shift of(tau - 1) x duration).
 coefficients:
   - {name: r3 leg stretch, behaviour: leg_stretch, kind: activation}
   - {name: r4 body rotation 2, behaviour: body_rotation_2, kind: activation}
@@ -104,7 +111,7 @@ coefficients:
 trial:
   settle: 0.4               # hold the last branch this long after letting go
 
-# Error scales of the six indices (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck).
+#Error scales of the six indices(d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck).
 performance_scales: [0.05, 0.05, 0.05, 0.15, 0.15, 0.05]
 
 learning:

@@ -73,7 +73,8 @@ std::vector<Gap> planGaps(const world::WorldSpec& w, const robots::RobotModel& m
 }
 
 BrachiationRun::BrachiationRun(RunSetup setup) : setup_(std::move(setup)) {
-  gaps_ = planGaps(setup_.world, *setup_.model, setup_.branches);
+  gaps_ = setup_.resume ? setup_.resume->gaps : planGaps(setup_.world, *setup_.model, setup_.branches);
+  MLOCO_DEMAND(!gaps_.empty(), "a brachiation run needs a gap");
   world::StartSpec start;
   start.mode = world::StartSpec::Mode::Hang;
   start.branch = setup_.world.branches[gaps_.front().from_branch].name;
@@ -82,6 +83,7 @@ BrachiationRun::BrachiationRun(RunSetup setup) : setup_(std::move(setup)) {
   robots::SimulationOptions opt;
   opt.seed = setup_.seed;
   sim_ = std::make_unique<robots::RobotSimulation>(setup_.world, *setup_.model, start_, opt);
+  if (setup_.resume) sim_->restore(setup_.resume->snapshot);
 }
 
 PerformanceGeometry BrachiationRun::geometry(int gap) const {
@@ -120,7 +122,11 @@ void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
   auto c = controller(1, {Eigen::VectorXd::Ones(kCoefficientCount)});
   ControlLoop loop(*sim_);
   if (attach) attach(loop);
-  loop.switchTo(*c);
+  if (setup_.resume)
+    loop.switchTo(
+        *c, Handover{sim_->time(), setup_.resume->q_des, Eigen::VectorXd::Zero(setup_.resume->q_des.size())});
+  else
+    loop.switchTo(*c);
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult&) {
     if (c->readyGap() != 0) return TickAction::Continue;
@@ -130,7 +136,7 @@ void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
     return TickAction::Stop;
   };
   const SwingParams& sp = setup_.params.swing;
-  const LoopResult end = loop.run(sp.period * (sp.max_cycles + 2), hooks);
+  const LoopResult end = loop.run(sim_->time() + sp.period * (sp.max_cycles + 2) + approachBudget(), hooks);
   if (end.end == LoopEnd::Stopped) return;
   if (end.end == LoopEnd::Diverged)
     throw core::Error(core::ExitCode::Diverged, "preliminary swing: " + end.message);
@@ -141,6 +147,18 @@ void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
                       "preliminary swing: " + end.message + " (back-extreme amplitudes [rad]:" + amps + ")");
   }
   throw core::Error(core::ExitCode::Failure, "preliminary swing: no back extreme reached the amplitude");
+}
+
+double BrachiationRun::approachBudget() const {
+  // The approach from a resumed posture to the swing's (BrachiationController::buildApproach)
+  // moves each joint at most pi at approach_rate of its velocity limit.
+  if (!setup_.resume) return 0.0;
+  double slowest = std::numeric_limits<double>::infinity();
+  for (int k : setup_.model->movableJoints()) {
+    const double v = setup_.model->joints()[k].velocity;
+    if (v > 0.0) slowest = std::min(slowest, v);
+  }
+  return std::isfinite(slowest) ? 1.5 * M_PI / (setup_.params.swing.approach_rate * slowest) : 0.0;
 }
 
 bool BrachiationRun::prepared(int gap) const {
@@ -279,6 +297,9 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   }
   sim_->setObserver({});
   const auto& ev = c->events();
+  if (static_cast<int>(ev.release.size()) < end)  // it never took over: no trial to learn from
+    throw core::Error(core::ExitCode::Failure,
+                      ended.message.empty() ? "the brachiation controller did not take over" : ended.message);
   res.gaps_done = c->gapsDone() - first_gap;
   res.caught = c->gapsDone() == end;
   const Gap& last = c->gaps()[end - 1];

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,16 @@ namespace mloco::locomotion::brachiation {
 /// core::Error(BadInput) when the world has too few branches or no hanging start.
 std::vector<Gap> planGaps(const world::WorldSpec& world, const robots::RobotModel& model, int branches);
 
+/// A run that starts from a state an episode reached (the supervisor's, when a brachiation leg
+/// begins) instead of hanging still from the world's start branch.
+struct ResumeState {
+  robots::SimulationSnapshot snapshot;  ///< of a simulation of the same world and model
+  Eigen::VectorXd q_des;                ///< the desired positions in force then [rad] (the handover)
+  std::vector<Gap> gaps;                ///< the gaps to cross from there
+};
+
 struct RunSetup {
+  std::optional<ResumeState> resume;  ///< set: start from there (branches and the world's start unused)
   world::WorldSpec world;
   std::shared_ptr<const robots::RobotModel> model;
   Style style = Style::Overhand;
@@ -99,6 +109,8 @@ class BrachiationRun {
  private:
   /// A configured controller for gaps 0 .. end - 1 with coefficients `r`.
   std::unique_ptr<BrachiationController> controller(int end, const std::vector<Eigen::VectorXd>& r) const;
+  /// [s] of swing time allowed on top for the approach from a resumed posture.
+  double approachBudget() const;
   /// Episode time limit for `gaps` gaps from time `start` [s].
   double limit(double start, int gaps) const;
 

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
+#include "locomotion/transitions/hang_episode.hpp"
 #include "locomotion/transitions/transition_run.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_variants.hpp"
@@ -423,6 +424,47 @@ Measure runTransitions(const CalibrationOptions& o, Calibration& c, const std::s
   return m;
 }
 
+/// `runs` seeded changes from the branch mode to ground mode `to` below a branch at `height`, each
+/// from the hang ground -> hang leaves there (the robot stands below the branch in biped stance,
+/// hooks it, lifts its feet; then hang_to_<to>): the median duration of the second change among
+/// the runs where both succeeded.
+Measure runFromHang(const CalibrationOptions& o, Calibration& c, const std::string& to, double height) {
+  Measure m;
+  std::vector<double> times;
+  const world::WorldSpec w = branchPatch(height);
+  for (int k = 0; k < o.runs; ++k) {
+    const std::uint32_t seed = o.seed + k;
+    const transitions::Variation v = transitions::seededVariation(seed);
+    if (o.progress)
+      o.progress("transition brachiation -> " + to + " at " + fmt(height) + " m (seed " +
+                 std::to_string(seed) + ")");
+    transitions::HangEpisodeSetup e;
+    e.world = w;
+    e.model = modelFor(o, v.mass_scale);
+    e.start = world::StartSpec::stand(v.offset, v.yaw);
+    e.modes = {"ground_to_hang", "hang_to_" + to};
+    e.goal.branches = {0};
+    e.goal.posture = "biped";
+    e.seed = seed;
+    e.friction_scale = v.friction_scale;
+    e.limit = 20.0;
+    ++c.episodes;
+    ++m.runs;
+    try {
+      const transitions::HangEpisodeResult r = transitions::runHangEpisode(e);
+      if (r.succeeded && r.durations.size() == 2) {
+        ++m.succeeded;
+        times.push_back(r.durations[1]);
+      }
+    } catch (const core::Error&) {
+    }
+  }
+  m.value = passes(m.succeeded, m.runs) ? median(times) : 0.0;
+  m.note = std::to_string(m.succeeded) + "/" + std::to_string(m.runs) +
+           " succeeded from the hang ground -> hang leaves";
+  return m;
+}
+
 /// The branch heights the robot gets onto from standing (biped stance) below them, in 2 cm steps.
 void calibrateGraspHeights(const CalibrationOptions& o, Calibration& c) {
   std::string note;
@@ -467,7 +509,10 @@ void calibrateTransition(const CalibrationOptions& o, Calibration& c, const std:
     tc.time.runs = 1;  // measured: there is no height to run it at
     tc.time.note = "not run: no branch height was got onto";
   } else {
-    tc.time = runTransitions(o, c, tc.from, tc.to, branch ? height : 0.0);
+    // Off a branch: from the hang a change onto it leaves (not from the straight-legged hang start,
+    // whose feet would stand in the ground below a branch low enough to hook from the ground).
+    tc.time = tc.from == "brachiation" ? runFromHang(o, c, tc.to, height)
+                                       : runTransitions(o, c, tc.from, tc.to, branch ? height : 0.0);
     if (branch) tc.time.note += " below a branch " + fmt(height) + " m high";
   }
   c.transitions.push_back(tc);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/errors.hpp"
+#include "locomotion/brachiation/brachiation_learning.hpp"
 #include "locomotion/control_loop.hpp"
 #include "locomotion/supervisor/route_follower.hpp"
 #include "locomotion/walking/fall_detector.hpp"
@@ -44,6 +45,11 @@ class Traverse {
   void start(const planner::Route& route);
   /// Runs one leg to its end; true when it succeeded.
   bool runLeg(const Leg& leg);
+  /// The leg's controller: from the registry, or for a branch leg the brachiation controller with
+  /// the coefficients learned by rehearsing the leg from a snapshot of now. Null (with the
+  /// report's message) when it cannot be made.
+  std::unique_ptr<ModeController> makeController(const Leg& leg, LegReport& rep);
+  std::unique_ptr<ModeController> rehearseBranchLeg(const ModeGoal& goal, LegReport& rep);
   /// After a failed leg: get up and replan when that can help; true when the traverse goes on.
   bool recover(const LegReport& failed);
   void event(const std::string& what, const std::string& text);
@@ -161,14 +167,8 @@ LegReport reportOf(const Leg& leg, int plan) {
 bool Traverse::runLeg(const Leg& leg) {
   LegReport rep = reportOf(leg, static_cast<int>(r_.plans.size()) - 1);
   const double t0 = now();
-  ModeGoal goal = leg.goal;
-  goal.model = setup_.model.get();
-  goal.world = &world_;
-  std::unique_ptr<ModeController> made;
-  try {
-    made = registry_->create(leg.controller, goal);
-  } catch (const core::InputError& e) {
-    rep.message = std::string("cannot run '") + leg.controller + "': " + e.what();
+  std::unique_ptr<ModeController> made = makeController(leg, rep);
+  if (!made) {
     r_.legs.push_back(rep);
     return false;
   }
@@ -225,6 +225,70 @@ bool Traverse::runLeg(const Leg& leg) {
   r_.legs.push_back(rep);
   if (rep.succeeded) mode_ = leg.to_mode;
   return rep.succeeded;
+}
+
+std::unique_ptr<ModeController> Traverse::makeController(const Leg& leg, LegReport& rep) {
+  ModeGoal goal = leg.goal;
+  goal.model = setup_.model.get();
+  goal.world = &world_;
+  try {
+    if (leg.controller == "brachiation") return rehearseBranchLeg(goal, rep);
+    return registry_->create(leg.controller, goal);
+  } catch (const core::InputError& e) {
+    rep.message = std::string("cannot run '") + leg.controller + "': " + e.what();
+  }
+  return nullptr;
+}
+
+std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal, LegReport& rep) {
+  namespace br = brachiation;
+  br::RunSetup rs;
+  rs.world = world_;
+  rs.model = setup_.model;
+  rs.style = setup_.brachiation_style == "overhand" ? br::Style::Overhand : br::Style::Sidehand;
+  rs.seed = setup_.seed;
+  br::ResumeState resume;
+  resume.snapshot = sim_->snapshot();
+  resume.q_des = loop_->output().q_des;
+  // Either hand may reach first from a two-hand hang; after a catch, the one that did not catch.
+  robots::Side free = goal.first_free;
+  const int held[2] = {loop_->state().hook(robots::Side::Left).held_branch,
+                       loop_->state().hook(robots::Side::Right).held_branch};
+  if (held[robots::sideIndex(robots::otherSide(free))] != goal.branches.front())
+    free = robots::otherSide(free);
+  for (std::size_t k = 0; k + 1 < goal.branches.size(); ++k) {
+    resume.gaps.push_back({goal.branches[k], goal.branches[k + 1], robots::otherSide(free), free});
+    free = robots::otherSide(free);
+  }
+  rs.resume = resume;
+  event("rehearse",
+        "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps from a snapshot of now");
+  br::ContinuousOutcome out;
+  try {
+    br::BrachiationRun run(rs);
+    run.prepare();
+    br::LearningOptions options = rs.params.learning;
+    options.jobs = 1;  // the traverse is one process; trials stay in it
+    out = br::learnContinuous(run, options, Eigen::VectorXd::Ones(br::kCoefficientCount));
+  } catch (const core::Error& e) {
+    out.message = e.what();
+  }
+  r_.learning_trials += out.trials();
+  char text[160];
+  std::snprintf(text, sizeof text, "%d of %d gaps learned in %d trials%s%s",
+                static_cast<int>(out.coefficients.size()) - (out.learned() ? 0 : 1), out.total_gaps,
+                out.trials(), out.message.empty() ? "" : ": ", out.message.substr(0, 80).c_str());
+  event("learned", text);
+  for (std::size_t g = 0; g < out.gaps.size(); ++g)
+    event("learned", "gap " + std::to_string(g + 1) + ": " + std::to_string(out.gaps[g].trials) +
+                         " trials, " +
+                         (out.gaps[g].learned ? "caught" : "not caught: " + out.gaps[g].final_trial.message));
+  if (!out.learned()) {
+    rep.message = std::string("missed_grasp: rehearsal did not learn every gap (") + text + ")";
+    ++r_.missed_grasps;
+    return nullptr;
+  }
+  return std::make_unique<br::BrachiationController>(rs.style, resume.gaps, out.coefficients);
 }
 
 bool Traverse::recover(const LegReport& failed) {

@@ -46,6 +46,8 @@ struct TraverseSetup {
   std::function<void(const std::string& leg, const std::string& mode, double to_go, double t)> progress;
   /// Makes the controllers (default: ModeRegistry::builtIn()).
   std::shared_ptr<const ModeRegistry> registry;
+  /// The brachiation style of branch legs ("overhand" or "sidehand").
+  std::string brachiation_style = "sidehand";
 };
 
 struct LegReport {
@@ -75,6 +77,9 @@ struct TraverseResult {
   double executed_time = 0.0;  ///< [s] simulated
   double wall_time = 0.0;      ///< [s]
   int replans = 0, falls = 0, missed_grasps = 0;
+  /// Brachiation trials rehearsed from snapshots of the episode to learn the branch legs' motions
+  /// (locomotion/brachiation/brachiation_learning.hpp), every one counted.
+  int learning_trials = 0;
   std::vector<LegReport> legs;
   std::vector<planner::Route> plans;  ///< the first plan and every replan
   std::vector<TraverseEvent> events;

@@ -47,10 +47,10 @@ std::unique_ptr<ModeController> makeMode(const std::string& name, ModeGoal goal,
 
 }  // namespace
 
-Variation Variation::ofSeed(std::uint32_t seed) {
+HangVariation HangVariation::ofSeed(std::uint32_t seed) {
   std::mt19937 rng(seed * 7919u + 17u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Variation v;
+  HangVariation v;
   v.mass_scale = 1.0 + 0.1 * u(rng);
   v.friction_scale = 0.9 + 0.3 * u(rng);
   v.offset = Eigen::Vector2d(0.05 * u(rng), 0.05 * u(rng));
@@ -70,7 +70,10 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup) {
   robots::RobotSimulation sim(world, model, pose, options);
 
   std::vector<std::unique_ptr<ModeController>> modes;
-  for (const auto& name : setup.modes) modes.push_back(makeMode(name, setup.goal, setup, world));
+  MLOCO_DEMAND(setup.goals.empty() || setup.goals.size() == setup.modes.size(), "one goal per mode");
+  for (std::size_t k = 0; k < setup.modes.size(); ++k)
+    modes.push_back(
+        makeMode(setup.modes[k], setup.goals.empty() ? setup.goal : setup.goals[k], setup, world));
   std::unique_ptr<ModeController> follow;
   if (!setup.follow.empty()) follow = makeMode(setup.follow, setup.follow_goal, setup, world);
 

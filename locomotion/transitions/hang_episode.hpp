@@ -25,6 +25,7 @@ struct HangEpisodeSetup {
   world::StartSpec start;          ///< stand (position, yaw, posture) or hang
   std::vector<std::string> modes;  ///< registry names, run in this order
   ModeGoal goal;                   ///< for every mode (model and world filled in)
+  std::vector<ModeGoal> goals;     ///< or one per mode, in the order of `modes` (overrides `goal`)
   std::string follow;              ///< a mode to run after the last one succeeded ("" = none)
   ModeGoal follow_goal;            ///< its goal
   /// Or makes the follow-up from the desired posture in force at the switch (e.g. a hold of it).
@@ -64,12 +65,12 @@ HangEpisodeResult runHangEpisode(const HangEpisodeSetup& setup);
 
 /// A seeded variation of the tests: mass x[0.9, 1.1], ground friction x[0.6, 1.2], start offset
 /// within +-5 cm on each axis, heading within +-10 deg (the same for a given seed).
-struct Variation {
+struct HangVariation {
   double mass_scale = 1.0;
   double friction_scale = 1.0;
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m]
   double yaw = 0.0;                                  ///< [rad]
-  static Variation ofSeed(std::uint32_t seed);
+  static HangVariation ofSeed(std::uint32_t seed);
 };
 
 }  // namespace mloco::locomotion::transitions

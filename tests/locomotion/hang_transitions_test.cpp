@@ -39,7 +39,7 @@ int branchIndex(const world::WorldSpec& w, const std::string& name) {
 /// Ground -> hang below `branch` of `world`, standing as the world's start says, varied by `seed`.
 HangEpisodeSetup groundToHang(const world::WorldSpec& world, const std::string& branch, std::uint32_t seed,
                               const std::string& posture = "biped") {
-  const Variation v = Variation::ofSeed(seed);
+  const HangVariation v = HangVariation::ofSeed(seed);
   HangEpisodeSetup s;
   s.world = world;
   s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass_scale));
@@ -58,7 +58,7 @@ HangEpisodeSetup groundToHang(const world::WorldSpec& world, const std::string& 
 HangEpisodeSetup hangToGround(const world::WorldSpec& world, const std::string& branch, std::uint32_t seed,
                               const std::string& mode,
                               std::vector<world::Hand> hands = {robots::Side::Left, robots::Side::Right}) {
-  const Variation v = Variation::ofSeed(seed);
+  const HangVariation v = HangVariation::ofSeed(seed);
   HangEpisodeSetup s;
   s.world = world;
   s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(v.mass_scale));
@@ -220,6 +220,39 @@ TEST(HangTransitions, ABranchOutOfReachRefusesToStart) {
   EXPECT_NE(r.message.find("out of reach"), std::string::npos) << r.message;
 }
 
+// Brachiation taking over from the hang ground -> hang leaves on the 1.40 m bank branch: the
+// legs are tucked, so straight ones would stand on the ground. The swing's knee floor
+// (leg_clearance.hpp) and the approach from the handed-over posture keep the body off the ground
+// while the swing builds up.
+TEST(HangTransitions, BrachiationSwingsUpFromTheTuckedHangClearOfTheGround) {
+  const world::WorldSpec bank = bankWorld();
+  HangEpisodeSetup s = groundToHang(bank, "bank", 1);
+  s.modes.push_back("brachiation");
+  ModeGoal br;
+  br.branches = {branchIndex(bank, "bank"), branchIndex(bank, "bar1")};
+  br.style = "sidehand";
+  s.goals = {s.goal, br};
+  s.limit = 16.0;
+  bool swinging = false;
+  int touching = 0, unhooked = 0;
+  double reach_back = 0.0;
+  s.observe = [&](const RobotState& st, const ModeController& m) {
+    if (m.name() != "brachiation") return;
+    swinging = true;
+    for (const auto& e : st.end_effectors)
+      if (e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact) ++touching;
+    if (!st.hook(robots::Side::Left).holding() || !st.hook(robots::Side::Right).holding()) ++unhooked;
+    reach_back = std::max(reach_back, -st.com.x());
+  };
+  const HangEpisodeResult r = runHangEpisode(s);
+  ASSERT_TRUE(swinging) << r.message;
+  EXPECT_EQ(touching, 0);
+  EXPECT_EQ(unhooked, 0);
+  EXPECT_GT(reach_back, 0.15);  // the swing has built up (the COM 0.15 m behind the branch)
+  EXPECT_LE(r.max_speed_ratio, 1.1) << r.max_speed_joint;
+  EXPECT_LE(r.max_self_penetration, 0.005) << r.max_self_penetration_pair;
+}
+
 TEST(HangTransitionsDev, DISABLED_Loop) {
   const char* which = std::getenv("HANG_DEV");
   const std::string w = which ? which : "g2h";
@@ -241,6 +274,16 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
       s = groundToHang(far, "far_bank", seed);
       s.modes.push_back(w == "g2h2bf" ? "hang_to_biped" : "hang_to_quadruped");
       s.limit = 16.0;
+    }
+    if (w == "g2hbr") {  // onto the bank branch, then brachiation over the river to the far bank
+      s = groundToHang(bank, "bank", seed);
+      s.modes.push_back("brachiation");
+      ModeGoal br;
+      for (const char* b : {"bank", "bar1", "bar2", "bar3", "far_bank"})
+        br.branches.push_back(branchIndex(bank, b));
+      if (const char* st = std::getenv("HANG_STYLE")) br.style = st;
+      s.goals = {s.goal, br};
+      s.limit = 80.0;
     }
     if (w == "b2q") {  // the ground transition alone, standing below the bank branch
       s = groundToHang(bank, "bank", seed);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -386,35 +388,24 @@ world::WorldSpec branchPatch(double height) {
   return world::parseWorld(s.str(), "<calibration: branch>");
 }
 
-/// `runs` seeded episodes of the transition from -> to (planner modes) below a branch at `height`
-/// (0: none); the median duration of those that succeeded.
-Measure runTransitions(const CalibrationOptions& o, Calibration& c, const std::string& from,
-                       const std::string& to, double height) {
+/// One seeded change of mode: its duration [s] when it succeeded, nullopt when not.
+using ChangeRun = std::function<std::optional<double>(std::uint32_t seed, const transitions::Variation&)>;
+
+/// `runs` seeded runs of `run` (labelled `what` on the progress line); the median duration of those
+/// that succeeded.
+Measure medianChange(const CalibrationOptions& o, Calibration& c, const std::string& what,
+                     const ChangeRun& run) {
   Measure m;
   std::vector<double> times;
-  const world::WorldSpec w = branchPatch(height);
   for (int k = 0; k < o.runs; ++k) {
     const std::uint32_t seed = o.seed + k;
-    const transitions::Variation v = transitions::seededVariation(seed);
-    if (o.progress)
-      o.progress("transition " + from + " -> " + to + (height > 0.0 ? " at " + fmt(height) + " m" : "") +
-                 " (seed " + std::to_string(seed) + ")");
-    transitions::TransitionSetup t;
-    t.world = w;
-    t.model = modelFor(o, v.mass_scale);
-    t.from = runnerMode(from);
-    t.to = runnerMode(to);
-    t.at = v.offset;
-    t.yaw = v.yaw;
-    t.seed = seed;
-    t.friction_scale = v.friction_scale;
+    if (o.progress) o.progress("transition " + what + " (seed " + std::to_string(seed) + ")");
     ++c.episodes;
     ++m.runs;
     try {
-      const transitions::TransitionResult r = transitions::runTransition(t);
-      if (r.succeeded) {
+      if (const auto t = run(seed, transitions::seededVariation(seed))) {
         ++m.succeeded;
-        times.push_back(r.duration);
+        times.push_back(*t);
       }
     } catch (const core::Error&) {  // no controller for the pair, or the branch out of reach
     }
@@ -424,44 +415,53 @@ Measure runTransitions(const CalibrationOptions& o, Calibration& c, const std::s
   return m;
 }
 
+/// `runs` seeded episodes of the transition from -> to (planner modes) below a branch at `height`
+/// (0: none); the median duration of those that succeeded.
+Measure runTransitions(const CalibrationOptions& o, Calibration& c, const std::string& from,
+                       const std::string& to, double height) {
+  const world::WorldSpec w = branchPatch(height);
+  const std::string what = from + " -> " + to + (height > 0.0 ? " at " + fmt(height) + " m" : "");
+  return medianChange(o, c, what,
+                      [&](std::uint32_t seed, const transitions::Variation& v) -> std::optional<double> {
+                        transitions::TransitionSetup t;
+                        t.world = w;
+                        t.model = modelFor(o, v.mass_scale);
+                        t.from = runnerMode(from);
+                        t.to = runnerMode(to);
+                        t.at = v.offset;
+                        t.yaw = v.yaw;
+                        t.seed = seed;
+                        t.friction_scale = v.friction_scale;
+                        const transitions::TransitionResult r = transitions::runTransition(t);
+                        if (!r.succeeded) return std::nullopt;
+                        return r.duration;
+                      });
+}
+
 /// `runs` seeded changes from the branch mode to ground mode `to` below a branch at `height`, each
 /// from the hang ground -> hang leaves there (the robot stands below the branch in biped stance,
 /// hooks it, lifts its feet; then hang_to_<to>): the median duration of the second change among
 /// the runs where both succeeded.
 Measure runFromHang(const CalibrationOptions& o, Calibration& c, const std::string& to, double height) {
-  Measure m;
-  std::vector<double> times;
   const world::WorldSpec w = branchPatch(height);
-  for (int k = 0; k < o.runs; ++k) {
-    const std::uint32_t seed = o.seed + k;
-    const transitions::Variation v = transitions::seededVariation(seed);
-    if (o.progress)
-      o.progress("transition brachiation -> " + to + " at " + fmt(height) + " m (seed " +
-                 std::to_string(seed) + ")");
-    transitions::HangEpisodeSetup e;
-    e.world = w;
-    e.model = modelFor(o, v.mass_scale);
-    e.start = world::StartSpec::stand(v.offset, v.yaw);
-    e.modes = {"ground_to_hang", "hang_to_" + to};
-    e.goal.branches = {0};
-    e.goal.posture = "biped";
-    e.seed = seed;
-    e.friction_scale = v.friction_scale;
-    e.limit = 20.0;
-    ++c.episodes;
-    ++m.runs;
-    try {
-      const transitions::HangEpisodeResult r = transitions::runHangEpisode(e);
-      if (r.succeeded && r.durations.size() == 2) {
-        ++m.succeeded;
-        times.push_back(r.durations[1]);
-      }
-    } catch (const core::Error&) {
-    }
-  }
-  m.value = passes(m.succeeded, m.runs) ? median(times) : 0.0;
-  m.note = std::to_string(m.succeeded) + "/" + std::to_string(m.runs) +
-           " succeeded from the hang ground -> hang leaves";
+  const std::string what = "brachiation -> " + to + " at " + fmt(height) + " m";
+  Measure m = medianChange(o, c, what,
+                           [&](std::uint32_t seed, const transitions::Variation& v) -> std::optional<double> {
+                             transitions::HangEpisodeSetup e;
+                             e.world = w;
+                             e.model = modelFor(o, v.mass_scale);
+                             e.start = world::StartSpec::stand(v.offset, v.yaw);
+                             e.modes = {"ground_to_hang", "hang_to_" + to};
+                             e.goal.branches = {0};
+                             e.goal.posture = "biped";
+                             e.seed = seed;
+                             e.friction_scale = v.friction_scale;
+                             e.limit = 20.0;
+                             const transitions::HangEpisodeResult r = transitions::runHangEpisode(e);
+                             if (!r.succeeded || r.durations.size() != 2) return std::nullopt;
+                             return r.durations[1];
+                           });
+  m.note += " from the hang ground -> hang leaves";
   return m;
 }
 

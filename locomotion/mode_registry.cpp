@@ -86,6 +86,7 @@ std::unique_ptr<ModeController> makeBiped(const ModeGoal& goal) {
   walk.heading = goal.heading;
   walk.distance = goal.distance;
   walk.speed = goal.speed;
+  walk.final_heading = goal.final_heading;
   walk.via = goal.via;
   walk.via_radius = goal.via_radius;
   for (const auto& p : goal.via)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "core/check.hpp"
@@ -187,6 +188,9 @@ void BipedController::onActivate(const RobotState& s, const Handover& handover) 
   stance_ = -1;
   step_.setZero();
   stopping_ = false;
+  turn_done_ = false;
+  arm_raise_ = arm_yaw_off_ = 0.0;
+  stroke_rate_ = stroke_gain_ = 0.0;
   stats_ = WalkStats{};
   ik_start_.resize(0);
   q_prev_ = from_.q_des;
@@ -303,6 +307,112 @@ void BipedController::settle() {
   plan_ = {0.5 * (feet_[0] + feet_[1])};
 }
 
+double BipedController::headingError(const RobotState& s) const {
+  return std::remainder(goal_.final_heading - yawOf(s.X_WBase), 2.0 * M_PI);
+}
+
+bool BipedController::turnNeeded(const RobotState& s) const {
+  return std::isfinite(goal_.final_heading) && !turn_done_ &&
+         std::abs(headingError(s)) > params_.heading_tolerance;
+}
+
+void BipedController::startTurnStage(TurnStage stage, double t) {
+  if (std::getenv("MLOCO_TURN_TRACE"))
+    std::fprintf(stderr, "TURN t %.3f stage %d yaw %.4f com %.3f %.3f feet %.3f %.3f  %.3f %.3f share %.2f\n", t, int(stage), yaw_, x_cmd_.x(), x_cmd_.y(), feet_[0].x(), feet_[0].y(), feet_[1].x(), feet_[1].y(), share_);
+  turn_stage_ = stage;
+  stage_start_ = t;
+  if (stage == TurnStage::Fast) ++stats_.turn_strokes;
+}
+
+void BipedController::nextStroke(double t, const RobotState& s) {
+  // At the end of a stroke: done, a fast stroke the way the heading asks, or first the slow way back.
+  // A turn that overshot ends too: strokes both ways, without the slow return between them, rock
+  // the body (it fell in trials) instead of settling the heading.
+  const double err = headingError(s);
+  const bool overshot = stats_.turn_strokes > 0 && err * stroke_dir_ < 0.0;
+  if (std::abs(err) <= params_.heading_tolerance || overshot) {
+    startTurnStage(TurnStage::Lower, t);
+    return;
+  }
+  const double dir = err > 0.0 ? 1.0 : -1.0;
+  if (arm_end_ != -dir) {
+    startTurnStage(TurnStage::Return, t);
+    return;
+  }
+  // The turn a stroke makes grows with its rate squared (the arms' kinetic energy against the soles'
+  // friction); from the last stroke's turn, the next one's rate aims at the heading left.
+  const double v_max = params_.turn_arm_rate;
+  if (stats_.turn_strokes > 0) {
+    const double gained = dir * std::remainder(yawOf(s.X_WBase) - stroke_yaw_, 2.0 * M_PI);
+    stroke_gain_ = std::max(gained, 0.02) / (stroke_rate_ * stroke_rate_);
+  }
+  stroke_rate_ = stroke_gain_ > 0.0 ? std::clamp(std::sqrt(std::abs(err) / stroke_gain_), 0.4 * v_max, v_max) : v_max;
+  stroke_dir_ = dir;
+  stroke_yaw_ = yawOf(s.X_WBase);
+  startTurnStage(TurnStage::Fast, t);
+}
+
+void BipedController::turn(double t, const RobotState& s) {
+  // The soles slide while the body turns: their middle is re-sensed (the legs never pull the body
+  // back to where it stood) and they are held step_width apart across the measured heading.
+  Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+  for (int side = 0; side < 2; ++side)
+    mid += 0.5 * s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE.translation().head<2>();
+  for (int side = 0; side < 2; ++side) feet_[side] = mid + toWorld({0.0, (side == 0 ? 0.5 : -0.5) * width_});
+  plan_ = {mid};
+  const auto smooth = [](double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+  };
+  const double A = params_.turn_stroke, tau = t - stage_start_;
+  switch (turn_stage_) {
+    case TurnStage::Raise:
+      arm_raise_ = smooth(tau / params_.ramp_time);
+      arm_yaw_off_ = arm_raise_ * arm_end_ * A;
+      if (tau >= params_.ramp_time) nextStroke(t, s);
+      break;
+    case TurnStage::Fast: {
+      // Constant acceleration up to turn_arm_rate (its reaction stays below the soles' friction
+      // torque), then a stop within turn_brake_time: the arms' momentum goes into the body.
+      const double v = stroke_rate_, tb = params_.turn_brake_time;
+      const double brake = 0.5 * v * tb, accel = std::max(2.0 * A - brake, 1e-3), ta = 2.0 * accel / v;
+      double x = 2.0 * A;
+      if (tau < ta) {
+        x = 0.5 * v * tau * tau / ta;
+      } else if (tau < ta + tb) {
+        const double u = tau - ta;
+        x = accel + v * u - 0.5 * v * u * u / tb;
+      }
+      arm_yaw_off_ = -stroke_dir_ * A + stroke_dir_ * x;
+      if (tau >= ta + tb) {
+        arm_end_ = stroke_dir_;
+        startTurnStage(TurnStage::Hold, t);
+      }
+      break;
+    }
+    case TurnStage::Hold:
+      if (tau >= params_.turn_hold_time) nextStroke(t, s);
+      break;
+    case TurnStage::Return:
+      arm_yaw_off_ = arm_end_ * A * std::cos(M_PI * std::min(1.0, tau / params_.turn_return_time));
+      if (tau >= params_.turn_return_time) {
+        arm_end_ = -arm_end_;
+        nextStroke(t, s);
+      }
+      break;
+    case TurnStage::Lower:
+      arm_raise_ = 1.0 - smooth(tau / params_.ramp_time);
+      arm_yaw_off_ = arm_raise_ * arm_end_ * A;
+      if (tau >= params_.ramp_time) {
+        turn_done_ = true;
+        stats_.turn_ended = t;
+        settle();
+        phase_start_ = t;
+      }
+      break;
+  }
+}
+
 void BipedController::startSupport(double t) {
   if (phase_ == Phase::StandUp) {  // shift onto the first stance foot over one phase
     phase_ = Phase::Walk;
@@ -367,7 +477,7 @@ void BipedController::balance(const ControlInput& in, const RobotState& s) {
   const double elapsed = in.t - phase_start_;
   const double left = std::max(0.0, T - elapsed);
   const Eigen::Vector2d planned =
-      phase_ == Phase::Settle ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
+      phase_ == Phase::Settle || phase_ == Phase::Turn ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
   // A phase that starts on an adjusted foothold moves the reference DCM; it blends over smoothly.
   if (replanned_) xi_jump_ = xi_ref_ - planned;
   replanned_ = false;
@@ -512,10 +622,15 @@ void BipedController::arms(double blend, Eigen::VectorXd& q) const {
     const double sign = side == 0 ? 1.0 : -1.0;
     const int pitch = sem.q(sd, JointRole::ShoulderPitch), roll = sem.q(sd, JointRole::ShoulderRoll);
     const int elbow = sem.q(sd, JointRole::Elbow), yaw = sem.q(sd, JointRole::ShoulderYaw);
-    if (yaw >= 0) q[yaw] = from_.q_des[yaw] - blend * sign * params_.arm_yaw;
-    if (pitch >= 0) q[pitch] = from_.q_des[pitch] + blend * sign * swing;
-    if (roll >= 0) q[roll] = from_.q_des[roll] + blend * sign * params_.arm_abduction;
-    if (elbow >= 0) q[elbow] = from_.q_des[elbow] + blend * (params_.elbow_bend - from_.q_des[elbow]);
+    // Turning: both arms raised out sideways and straight, yawed together (arm_raise_ 0 when walking).
+    // Out sideways the arm's roll axis stays horizontal, away from the yaw axis (raised forward the
+    // two axes come near parallel and spin against each other).
+    if (yaw >= 0) q[yaw] = from_.q_des[yaw] - blend * sign * params_.arm_yaw + arm_yaw_off_;
+    if (pitch >= 0) q[pitch] = from_.q_des[pitch] + (1.0 - arm_raise_) * blend * sign * swing;
+    if (roll >= 0)
+      q[roll] = from_.q_des[roll] + blend * sign * (params_.arm_abduction + arm_raise_ * params_.turn_arm_roll);
+    if (elbow >= 0)
+      q[elbow] = from_.q_des[elbow] + (1.0 - arm_raise_) * blend * (params_.elbow_bend - from_.q_des[elbow]);
   }
 }
 
@@ -546,6 +661,13 @@ ModeResult BipedController::onUpdate(const ControlInput& in, ControlOutput& out)
     blend = std::clamp(hc_->desiredPositions()[kPosture], 0.0, 1.0);
     x_ref_ = x_cmd_ = com_start_ + blend * (0.5 * (feet_[0] + feet_[1]) - com_start_);
   } else {
+    if (phase_ == Phase::Settle && in.t - phase_start_ >= params_.settle_time && turnNeeded(s)) {
+      phase_ = Phase::Turn;
+      stats_.turn_started = in.t;
+      arm_end_ = headingError(s) > 0.0 ? -1.0 : 1.0;
+      startTurnStage(TurnStage::Raise, in.t);
+    }
+    if (phase_ == Phase::Turn) turn(in.t, s);
     balance(in, s);
     if (phase_ == Phase::Settle && in.t - phase_start_ >= params_.settle_time)
       return ModeResult::succeeded("stood at the goal after " + std::to_string(stats_.steps) + " steps");

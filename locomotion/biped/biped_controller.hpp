@@ -14,9 +14,12 @@
 // foot size, COM height); the tunables are the embedded biped_params.yaml.
 //
 // The model has no hip yaw: the soles always share the pelvis's yaw, so the mode walks in any
-// direction in the ground plane (forward, backward, sideways, diagonally) without turning.
+// direction in the ground plane (forward, backward, sideways, diagonally) without turning. It turns
+// on the spot only by sliding on both soles: a ratchet of the raised arms' shoulder yaw (slow
+// stroke, hard stop, slow return) hands the arms' angular momentum to the body.
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -36,6 +39,8 @@ struct WalkGoal {
   double speed = 0.0;                ///< [m/s]; 0 = params.speed
   std::vector<Eigen::Vector2d> via;  ///< [m] in W, points passed on the way to the target, in order
   double via_radius = 0.3;           ///< [m] a via point counts as passed this near the COM
+  /// [rad] in W: at the goal, turn on the spot to this heading (NaN: keep the heading walked in)
+  double final_heading = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Figures of the walk so far.
@@ -44,6 +49,9 @@ struct WalkStats {
   double max_dcm_error = 0.0;   ///< [m] |measured - reference DCM|
   double max_tilt = 0.0;        ///< [rad] of the trunk from upright
   double walking_since = -1.0;  ///< [s] time the first step started (-1: not yet)
+  int turn_strokes = 0;         ///< fast arm strokes of the turn on the spot
+  double turn_started = -1.0;   ///< [s] the turn began raising the arms (-1: no turn)
+  double turn_ended = -1.0;     ///< [s] the arms were down again
 };
 
 class BipedController : public ModeController {
@@ -63,7 +71,8 @@ class BipedController : public ModeController {
   ModeResult onUpdate(const ControlInput& input, ControlOutput& out) override;
 
  private:
-  enum class Phase { StandUp, Walk, Settle };
+  enum class Phase { StandUp, Walk, Settle, Turn };
+  enum class TurnStage { Raise, Fast, Hold, Return, Lower };
 
   void buildBehaviours();
   void checkParams() const;
@@ -71,6 +80,11 @@ class BipedController : public ModeController {
   void beginPhase(double t, const RobotState& s);
   void touchDown(int side, const RobotState& s);
   void settle();
+  bool turnNeeded(const RobotState& s) const;
+  double headingError(const RobotState& s) const;
+  void startTurnStage(TurnStage stage, double t);
+  void nextStroke(double t, const RobotState& s);
+  void turn(double t, const RobotState& s);
   void startSupport(double t);
   void planFootholds();
   void planStep(const RobotState& s);
@@ -140,6 +154,18 @@ class BipedController : public ModeController {
   double share_ = 0.5;                           ///< of the load on the left sole
   bool stopping_ = false;
   Eigen::VectorXd q_prev_, qd_filt_;
+
+  // Turn on the spot.
+  TurnStage turn_stage_ = TurnStage::Raise;
+  double stage_start_ = 0.0;
+  double arm_end_ = -1.0;     ///< the arms' yaw at the end they rest at, in units of turn_stroke (+-1)
+  double stroke_dir_ = 1.0;   ///< the fast stroke's direction (+1: the body turns left)
+  double arm_raise_ = 0.0;    ///< 0..1 blend into the raised, straight arms
+  double arm_yaw_off_ = 0.0;  ///< [rad] shoulder yaw of both arms
+  double stroke_rate_ = 0.0;  ///< [rad/s] the coming fast stroke's end rate
+  double stroke_yaw_ = 0.0;   ///< [rad] the body's yaw when the last fast stroke began
+  double stroke_gain_ = 0.0;  ///< [rad per (rad/s)^2] turn per fast stroke over its rate squared, measured
+  bool turn_done_ = false;
 };
 
 }  // namespace mloco::locomotion::biped

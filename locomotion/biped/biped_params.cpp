@@ -43,7 +43,8 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
                "ankle_gain",      "cop_gain",        "trunk_stiffness", "trunk_damping", "step_gain",
                "max_step_adjust", "freeze_fraction", "arm_swing",       "arm_abduction", "elbow_bend",
                "arm_yaw",         "sole_grade",      "goal_tolerance",  "settle_time",   "fall_tilt",
-               "fall_height"});
+               "fall_height",     "turn_arm_roll",   "turn_stroke",     "turn_arm_rate", "turn_brake_time",
+               "turn_return_time", "turn_hold_time", "heading_tolerance"});
   b.ramp_time = n.positive("ramp_time", b.ramp_time);
   b.leg_extension = n.positive("leg_extension", b.leg_extension);
   requireRange(n, "leg_extension", b.leg_extension, 0.5, 0.99, true);
@@ -77,6 +78,15 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   requireRange(n, "fall_tilt", b.fall_tilt, 0.0, M_PI / 2);
   b.fall_height = n.positive("fall_height", b.fall_height);
   requireRange(n, "fall_height", b.fall_height, 0.0, 1.0);
+  b.turn_arm_roll = n.nonNegative("turn_arm_roll", b.turn_arm_roll);
+  requireRange(n, "turn_arm_roll", b.turn_arm_roll, -1e-12, 2.0, true);
+  b.turn_stroke = n.positive("turn_stroke", b.turn_stroke);
+  requireRange(n, "turn_stroke", b.turn_stroke, 0.0, 1.2, true);
+  b.turn_arm_rate = n.positive("turn_arm_rate", b.turn_arm_rate);
+  b.turn_brake_time = n.positive("turn_brake_time", b.turn_brake_time);
+  b.turn_return_time = n.positive("turn_return_time", b.turn_return_time);
+  b.turn_hold_time = n.nonNegative("turn_hold_time", b.turn_hold_time);
+  b.heading_tolerance = n.positive("heading_tolerance", b.heading_tolerance);
   return b;
 }
 

@@ -6,7 +6,7 @@ biped:
   leg_extension: 0.88     # hip-to-ankle distance in the walking posture / (thigh + shank), in (0.5, 0.99)
   step_time: 0.4          # one single-support phase
   lift_height: 0.035      # swing sole clearance at mid-swing
-  speed: 0.25             # walking speed when the goal gives none (0.32 walks 0.18 m/s but needs 0.76 m passages)
+  speed: 0.28             # walking speed when the goal gives none (see docs/biped-walking.md: flat speed vs passage)
   max_step_length: 0.13   # forward/backward reach of one step (sole to sole, along the heading)
   max_side_step: 0.05     # sideways displacement of the body per step
   max_step_change: 0.04   # change of the step vector from one step to the next (acceleration)
@@ -28,3 +28,16 @@ biped:
   settle_time: 1.0        # standing still after the last step before the mode succeeds
   fall_tilt: 0.6          # trunk tilt from upright at which the mode fails (fell)
   fall_height: 0.6        # COM height / walking COM height below which the mode fails (fell)
+  # Turning on the spot (a goal's final heading): no hip yaw, so the whole robot must slide on its
+  # soles. Standing on both feet it raises its straight arms out sideways, swings them together about
+  # the shoulder yaw, speeding up slowly (their reaction below the soles' friction torque) and
+  # stopping them quickly at the end of the stroke: their angular momentum goes into the body, which
+  # slides round until friction stops it; a slow stroke back, and again.
+  turn_arm_roll: 1.5      # shoulder roll raising the straight arms out sideways while turning, [0, 2]
+  turn_stroke: 0.8        # shoulder yaw either side of the stroke's middle, (0, 1.2]
+  turn_arm_rate: 5.5      # shoulder yaw rate reached at the end of the fast stroke (limit 6 rad/s); the
+                          # next strokes' rates aim at the heading left (down to 0.4 of this)
+  turn_brake_time: 0.03   # the fast stroke's stop
+  turn_return_time: 0.6   # the slow stroke back
+  turn_hold_time: 0.2     # after the stop, while the body slides and comes to rest
+  heading_tolerance: 0.05 # the turn ends this near the final heading, or when a stroke overshot it

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +65,7 @@ struct WalkResult {
   std::string max_speed_joint;
   WalkStats stats;
   double yaw_end = 0.0;  ///< [rad] of the pelvis at the end
+  double turned = 0.0;   ///< [rad] the pelvis's yaw change, unwrapped
   double wall_seconds = 0.0;
   double sim_seconds = 0.0;
   double y_min = 1e9, y_max = -1e9;  ///< [m] the band in W that the robot's collision shapes swept
@@ -167,7 +169,14 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds, BipedP
     return m.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
   static const bool trace = std::getenv("MLOCO_BIPED_TRACE") != nullptr;
+  double last_yaw = 0.0;
   hooks.after_step = [&](const world::StepResult&) {
+    {
+      const Eigen::Matrix3d R = loop.state().X_WBase.rotation();
+      const double yaw = std::atan2(R(1, 0), R(0, 0));
+      r.turned += std::remainder(yaw - last_yaw, 2.0 * M_PI);
+      last_yaw = yaw;
+    }
     if (trace && sim.world().steps() % 20 == 0) printTrace(loop, sim);
     if (sim.world().steps() % 10 == 0) sweep(model, sim, r);
     for (const world::ContactPoint& c : sim.world().contacts())
@@ -191,6 +200,10 @@ WalkResult walk(const Variation& v, const WalkGoal& goal, double seconds, BipedP
   };
   const auto wall0 = std::chrono::steady_clock::now();
   loop.control();
+  {
+    const Eigen::Matrix3d R = loop.state().X_WBase.rotation();
+    last_yaw = std::atan2(R(1, 0), R(0, 0));
+  }
   r.com_start = loop.state().com.head<2>();
   const LoopResult lr = loop.run(seconds, hooks);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -427,6 +440,55 @@ TEST(BipedMeasure, DISABLED_PassageOfTheDefaultWorld) {
     if (r.mode.status == ModeStatus::Succeeded && r.wall_touches == 0) ++clean;
   }
   std::printf("passage: %d/10 through without touching a wall\n", clean);
+}
+
+/// A goal where the robot stands, with a final heading `turn` rad from its start.
+WalkGoal turnOnTheSpot(double turn) {
+  WalkGoal g;
+  g.has_target = true;
+  g.target = {0.0, 0.0};
+  g.final_heading = turn;
+  return g;
+}
+
+TEST(BipedMeasure, DISABLED_TurnOnTheSpotOverTwentyVariations) {
+  // Half a turn (final heading +3.1 rad, as calibrate's turn) in variations 1..20: the turn rate
+  // from raising the arms to lowering them, falls, rates, torques.
+  int turned = 0, falls = 0;
+  double max_speed = 0.0, max_effort = 0.0, min_rate = 1e9, max_rate = 0.0;
+  std::vector<double> rates;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    const WalkResult r = walk(variation(seed), turnOnTheSpot(3.1), 90.0);
+    print("turn", variation(seed), r);
+    const double t0 = r.stats.turn_started, t1 = r.stats.turn_ended >= 0.0 ? r.stats.turn_ended : r.sim_seconds;
+    const double rate = t0 >= 0.0 && t1 > t0 ? std::abs(r.turned) / (t1 - t0) : 0.0;
+    std::printf("  turned %.3f rad in %.1f s of turning (%.3f rad/s), %d strokes, moved %.3f m\n", r.turned,
+                t1 - t0, rate, r.stats.turn_strokes, (r.com_end - r.com_start).norm());
+    if (r.mode.status == ModeStatus::Failed) ++falls;
+    if (r.mode.status == ModeStatus::Succeeded && std::abs(r.turned) > 3.0) {
+      ++turned;
+      rates.push_back(rate);
+      min_rate = std::min(min_rate, rate);
+      max_rate = std::max(max_rate, rate);
+    }
+    max_speed = std::max(max_speed, r.max_speed_ratio);
+    max_effort = std::max(max_effort, r.max_effort_ratio);
+  }
+  std::sort(rates.begin(), rates.end());
+  std::printf("turn: %d/20 turned 3 rad and stood, %d fell; rate %.3f-%.3f rad/s (median %.3f); speed_ratio %.2f effort %.2f\n",
+              turned, falls, min_rate, max_rate, rates.empty() ? 0.0 : rates[rates.size() / 2], max_speed,
+              max_effort);
+}
+
+TEST(BipedMeasure, DISABLED_TurnOnce) {
+  // Half a turn in variation MLOCO_BIPED_SEED (default 1), for MLOCO_BIPED_SECONDS (default 40).
+  const char* seed = std::getenv("MLOCO_BIPED_SEED");
+  const char* seconds = std::getenv("MLOCO_BIPED_SECONDS");
+  const Variation v = variation(seed ? std::atoi(seed) : 1);
+  const WalkResult r = walk(v, turnOnTheSpot(3.1), seconds ? std::atof(seconds) : 40.0);
+  print("turn", v, r);
+  std::printf("  turned %.3f rad, strokes %d, turn from %.2f to %.2f s, moved %.3f m\n", r.turned,
+              r.stats.turn_strokes, r.stats.turn_started, r.stats.turn_ended, (r.com_end - r.com_start).norm());
 }
 
 TEST(BipedMeasure, DISABLED_AheadOnce) {

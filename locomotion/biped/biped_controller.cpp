@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "core/check.hpp"
@@ -57,6 +56,20 @@ Eigen::Vector2d clampNorm(const Eigen::Vector2d& v, double limit) {
 double yawOf(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.rotation();
   return std::atan2(R(1, 0), R(0, 0));
+}
+
+/// The fast stroke's travel after `tau` of a stroke of `travel`: constant acceleration up to `rate`
+/// (the reaction stays below the soles' friction torque), then a stop within `brake` (the arms'
+/// momentum goes into the body); `travel` once it is over.
+double fastStroke(double tau, double travel, double rate, double brake) {
+  const double braking = 0.5 * rate * brake, speeding = std::max(travel - braking, 1e-3);
+  const double ta = 2.0 * speeding / rate;
+  if (tau < ta) return 0.5 * rate * tau * tau / ta;
+  if (tau < ta + brake) {
+    const double u = tau - ta;
+    return std::min(travel, speeding + rate * u - 0.5 * rate * u * u / brake);
+  }
+  return travel;
 }
 
 }  // namespace
@@ -317,8 +330,6 @@ bool BipedController::turnNeeded(const RobotState& s) const {
 }
 
 void BipedController::startTurnStage(TurnStage stage, double t) {
-  if (std::getenv("MLOCO_TURN_TRACE"))
-    std::fprintf(stderr, "TURN t %.3f stage %d yaw %.4f com %.3f %.3f feet %.3f %.3f  %.3f %.3f share %.2f\n", t, int(stage), yaw_, x_cmd_.x(), x_cmd_.y(), feet_[0].x(), feet_[0].y(), feet_[1].x(), feet_[1].y(), share_);
   turn_stage_ = stage;
   stage_start_ = t;
   if (stage == TurnStage::Fast) ++stats_.turn_strokes;
@@ -346,7 +357,8 @@ void BipedController::nextStroke(double t, const RobotState& s) {
     const double gained = dir * std::remainder(yawOf(s.X_WBase) - stroke_yaw_, 2.0 * M_PI);
     stroke_gain_ = std::max(gained, 0.02) / (stroke_rate_ * stroke_rate_);
   }
-  stroke_rate_ = stroke_gain_ > 0.0 ? std::clamp(std::sqrt(std::abs(err) / stroke_gain_), 0.4 * v_max, v_max) : v_max;
+  stroke_rate_ =
+      stroke_gain_ > 0.0 ? std::clamp(std::sqrt(std::abs(err) / stroke_gain_), 0.4 * v_max, v_max) : v_max;
   stroke_dir_ = dir;
   stroke_yaw_ = yawOf(s.X_WBase);
   startTurnStage(TurnStage::Fast, t);
@@ -372,19 +384,9 @@ void BipedController::turn(double t, const RobotState& s) {
       if (tau >= params_.ramp_time) nextStroke(t, s);
       break;
     case TurnStage::Fast: {
-      // Constant acceleration up to turn_arm_rate (its reaction stays below the soles' friction
-      // torque), then a stop within turn_brake_time: the arms' momentum goes into the body.
-      const double v = stroke_rate_, tb = params_.turn_brake_time;
-      const double brake = 0.5 * v * tb, accel = std::max(2.0 * A - brake, 1e-3), ta = 2.0 * accel / v;
-      double x = 2.0 * A;
-      if (tau < ta) {
-        x = 0.5 * v * tau * tau / ta;
-      } else if (tau < ta + tb) {
-        const double u = tau - ta;
-        x = accel + v * u - 0.5 * v * u * u / tb;
-      }
+      const double x = fastStroke(tau, 2.0 * A, stroke_rate_, params_.turn_brake_time);
       arm_yaw_off_ = -stroke_dir_ * A + stroke_dir_ * x;
-      if (tau >= ta + tb) {
+      if (x >= 2.0 * A) {
         arm_end_ = stroke_dir_;
         startTurnStage(TurnStage::Hold, t);
       }
@@ -476,8 +478,9 @@ void BipedController::balance(const ControlInput& in, const RobotState& s) {
   const double T = params_.step_time;
   const double elapsed = in.t - phase_start_;
   const double left = std::max(0.0, T - elapsed);
-  const Eigen::Vector2d planned =
-      phase_ == Phase::Settle || phase_ == Phase::Turn ? plan_.front() : dcmBefore(plan_.front(), xi_end_, omega_, left);
+  const Eigen::Vector2d planned = phase_ == Phase::Settle || phase_ == Phase::Turn
+                                      ? plan_.front()
+                                      : dcmBefore(plan_.front(), xi_end_, omega_, left);
   // A phase that starts on an adjusted foothold moves the reference DCM; it blends over smoothly.
   if (replanned_) xi_jump_ = xi_ref_ - planned;
   replanned_ = false;
@@ -628,7 +631,8 @@ void BipedController::arms(double blend, Eigen::VectorXd& q) const {
     if (yaw >= 0) q[yaw] = from_.q_des[yaw] - blend * sign * params_.arm_yaw + arm_yaw_off_;
     if (pitch >= 0) q[pitch] = from_.q_des[pitch] + (1.0 - arm_raise_) * blend * sign * swing;
     if (roll >= 0)
-      q[roll] = from_.q_des[roll] + blend * sign * (params_.arm_abduction + arm_raise_ * params_.turn_arm_roll);
+      q[roll] =
+          from_.q_des[roll] + blend * sign * (params_.arm_abduction + arm_raise_ * params_.turn_arm_roll);
     if (elbow >= 0)
       q[elbow] = from_.q_des[elbow] + (1.0 - arm_raise_) * blend * (params_.elbow_bend - from_.q_des[elbow]);
   }

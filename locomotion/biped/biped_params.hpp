@@ -37,13 +37,13 @@ struct BipedParams {
   double fall_tilt = 0.0;        ///< [rad], in (0, pi/2)
   double fall_height = 0.0;      ///< ratio, in (0, 1)
   // Turning on the spot: a ratchet of the raised arms' shoulder yaw (docs/biped-walking.md).
-  double turn_arm_roll = 0.0;     ///< [rad] shoulder roll raising the straight arms out sideways, in [0, 2]
-  double turn_stroke = 0.0;       ///< [rad] shoulder yaw either side of the middle of a stroke, in (0, 1.2]
-  double turn_arm_rate = 0.0;     ///< [rad/s] shoulder yaw rate at the end of the fast stroke, > 0
-  double turn_brake_time = 0.0;   ///< [s] the fast stroke's stop, > 0
-  double turn_return_time = 0.0;  ///< [s] the slow return stroke, > 0
-  double turn_hold_time = 0.0;    ///< [s] after the stop, while the body slides and comes to rest, >= 0
-  double heading_tolerance = 0.0; ///< [rad] of the final heading at which the turn ends, > 0
+  double turn_arm_roll = 0.0;      ///< [rad] shoulder roll raising the straight arms out sideways, in [0, 2]
+  double turn_stroke = 0.0;        ///< [rad] shoulder yaw either side of the middle of a stroke, in (0, 1.2]
+  double turn_arm_rate = 0.0;      ///< [rad/s] shoulder yaw rate at the end of the fast stroke, > 0
+  double turn_brake_time = 0.0;    ///< [s] the fast stroke's stop, > 0
+  double turn_return_time = 0.0;   ///< [s] the slow return stroke, > 0
+  double turn_hold_time = 0.0;     ///< [s] after the stop, while the body slides and comes to rest, >= 0
+  double heading_tolerance = 0.0;  ///< [rad] of the final heading at which the turn ends, > 0
 
   /// The embedded locomotion/biped/biped_params.yaml.
   static BipedParams defaults();

@@ -230,6 +230,15 @@ WalkGoal ahead(double distance, double speed = 0.0) {
   return g;
 }
 
+/// A goal where the robot stands, with a final heading `turn` rad from its start.
+WalkGoal turnOnTheSpot(double turn) {
+  WalkGoal g;
+  g.has_target = true;
+  g.target = {0.0, 0.0};
+  g.final_heading = turn;
+  return g;
+}
+
 void print(const char* what, const Variation& v, const WalkResult& r) {
   std::printf(
       "%s seed %u mass x%.3f friction %.2f noise %.4f: end %s (%s) moved %.3f m (x %.3f y %.3f) walking %.2f "
@@ -384,6 +393,29 @@ TEST(BipedMode, StepsSidewaysAndForwardToAPointAsideAndStops) {
   EXPECT_LT(std::abs(r.yaw_end), 0.1);
 }
 
+TEST(BipedMode, TurnsOnTheSpotToAFinalHeadingBySlidingOnItsSoles) {
+  // No hip yaw: the arms' yaw ratchet slides the body round on both soles (docs/biped-walking.md,
+  // turning on the spot). A quarter turn left in one variation, within the joint rates.
+  const WalkResult r = walk(variation(2), turnOnTheSpot(1.6), 16.0);
+  print("turn", variation(2), r);
+  std::printf("  turned %.3f rad in %d strokes\n", r.turned, r.stats.turn_strokes);
+  EXPECT_EQ(r.mode.status, ModeStatus::Succeeded) << r.mode.message;
+  EXPECT_GT(r.turned, 1.45);
+  EXPECT_LT(r.turned, 1.9);
+  EXPECT_GE(r.stats.turn_strokes, 1);
+  EXPECT_LT((r.com_end - r.com_start).norm(), 0.2);
+  EXPECT_LT(r.stats.max_tilt, 0.2);
+  EXPECT_LT(r.max_speed_ratio, 1.05);
+}
+
+TEST(BipedMode, AGoalWithoutFinalHeadingDoesNotTurn) {
+  // The same spot without a final heading: it stands and keeps its heading.
+  const WalkResult r = walk(variation(2), turnOnTheSpot(std::nan("")), 6.0);
+  EXPECT_EQ(r.mode.status, ModeStatus::Succeeded) << r.mode.message;
+  EXPECT_EQ(r.stats.turn_strokes, 0);
+  EXPECT_LT(std::abs(r.turned), 0.05);
+}
+
 // ---- Measurements (long; run with --gtest_also_run_disabled_tests) ----
 
 TEST(BipedMeasure, DISABLED_TenMetresOverTwentyVariations) {
@@ -442,15 +474,6 @@ TEST(BipedMeasure, DISABLED_PassageOfTheDefaultWorld) {
   std::printf("passage: %d/10 through without touching a wall\n", clean);
 }
 
-/// A goal where the robot stands, with a final heading `turn` rad from its start.
-WalkGoal turnOnTheSpot(double turn) {
-  WalkGoal g;
-  g.has_target = true;
-  g.target = {0.0, 0.0};
-  g.final_heading = turn;
-  return g;
-}
-
 TEST(BipedMeasure, DISABLED_TurnOnTheSpotOverTwentyVariations) {
   // Half a turn (final heading +3.1 rad, as calibrate's turn) in variations 1..20: the turn rate
   // from raising the arms to lowering them, falls, rates, torques.
@@ -460,7 +483,8 @@ TEST(BipedMeasure, DISABLED_TurnOnTheSpotOverTwentyVariations) {
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     const WalkResult r = walk(variation(seed), turnOnTheSpot(3.1), 90.0);
     print("turn", variation(seed), r);
-    const double t0 = r.stats.turn_started, t1 = r.stats.turn_ended >= 0.0 ? r.stats.turn_ended : r.sim_seconds;
+    const double t0 = r.stats.turn_started,
+                 t1 = r.stats.turn_ended >= 0.0 ? r.stats.turn_ended : r.sim_seconds;
     const double rate = t0 >= 0.0 && t1 > t0 ? std::abs(r.turned) / (t1 - t0) : 0.0;
     std::printf("  turned %.3f rad in %.1f s of turning (%.3f rad/s), %d strokes, moved %.3f m\n", r.turned,
                 t1 - t0, rate, r.stats.turn_strokes, (r.com_end - r.com_start).norm());
@@ -475,9 +499,11 @@ TEST(BipedMeasure, DISABLED_TurnOnTheSpotOverTwentyVariations) {
     max_effort = std::max(max_effort, r.max_effort_ratio);
   }
   std::sort(rates.begin(), rates.end());
-  std::printf("turn: %d/20 turned 3 rad and stood, %d fell; rate %.3f-%.3f rad/s (median %.3f); speed_ratio %.2f effort %.2f\n",
-              turned, falls, min_rate, max_rate, rates.empty() ? 0.0 : rates[rates.size() / 2], max_speed,
-              max_effort);
+  std::printf(
+      "turn: %d/20 turned 3 rad and stood, %d fell; rate %.3f-%.3f rad/s (median %.3f); speed_ratio %.2f "
+      "effort %.2f\n",
+      turned, falls, min_rate, max_rate, rates.empty() ? 0.0 : rates[rates.size() / 2], max_speed,
+      max_effort);
 }
 
 TEST(BipedMeasure, DISABLED_TurnOnce) {
@@ -488,7 +514,8 @@ TEST(BipedMeasure, DISABLED_TurnOnce) {
   const WalkResult r = walk(v, turnOnTheSpot(3.1), seconds ? std::atof(seconds) : 40.0);
   print("turn", v, r);
   std::printf("  turned %.3f rad, strokes %d, turn from %.2f to %.2f s, moved %.3f m\n", r.turned,
-              r.stats.turn_strokes, r.stats.turn_started, r.stats.turn_ended, (r.com_end - r.com_start).norm());
+              r.stats.turn_strokes, r.stats.turn_started, r.stats.turn_ended,
+              (r.com_end - r.com_start).norm());
 }
 
 TEST(BipedMeasure, DISABLED_AheadOnce) {

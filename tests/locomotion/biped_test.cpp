@@ -304,6 +304,10 @@ TEST(BipedParams, DefaultsAreValidAndBadValuesAreRefusedByName) {
   refused("biped: {elbow_bend: 2.5}", "elbow_bend");
   refused("biped: {arm_yaw: -0.1}", "arm_yaw");
   refused("biped: {step_width: -0.1}", "step_width");
+  refused("biped: {turn_stroke: 1.5}", "turn_stroke");
+  refused("biped: {turn_arm_rate: 0}", "turn_arm_rate");
+  refused("biped: {turn_arm_roll: 2.5}", "turn_arm_roll");
+  refused("biped: {heading_tolerance: -0.1}", "heading_tolerance");
   EXPECT_NEAR(BipedParams::parse("biped: {speed: 0.2}", "p.yaml").speed, 0.2, 1e-12);
 }
 

@@ -12,7 +12,6 @@
 #include "planner/ompl_space.hpp"
 
 namespace mloco::planner {
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -93,6 +92,15 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
         inv_speed_[std::size_t(gi) * cells_ + map_.linear(ix, iy)] = v > 0.0 ? float(1.0 / v) : 0.0f;
       }
     }
+  if (plainGrid()) {
+    // One value on every cell the mode may stand on (the only cells the search touches): the search
+    // may use per-direction step costs, the same doubles as its per-cell sums.
+    float k = -1.0f;
+    for (int c = 0; c < cells_ && k != 0.0f; ++c)
+      if (checker.cellPassable(ground_modes_[0], c % map_.sizeX(), c / map_.sizeX()))
+        k = k < 0.0f || k == inv_speed_[c] ? inv_speed_[c] : 0.0f;
+    uniform_inv_speed_ = std::max(k, 0.0f);
+  }
 }
 
 double ModeLattice::heuristicAt(int node) const {
@@ -132,11 +140,9 @@ int ModeLattice::nodeMode(int node) const {
 void ModeLattice::beginQuery(Query& q, double weight) {
   q.goal_node = node_count_;
   q.weight = weight;
-  if (stamp_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffffffeu) {
-    g_.assign(node_count_ + 1, kInf);
-    parent_.assign(node_count_ + 1, -1);
+  if (node_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffffffeu) {
+    node_.assign(node_count_ + 1, Node{});
     in_dir_.assign(node_count_ + 1, 0);
-    stamp_.assign(node_count_ + 1, 0);
     generation_ = 0;
   }
   ++generation_;
@@ -147,19 +153,58 @@ void ModeLattice::beginQuery(Query& q, double weight) {
 
 void ModeLattice::relax(const Query& q, int v, double cost, int u, int dir, double h) {
   if (v != q.goal_node && forbidden_[v]) return;
-  if (stamp_[v] < q.reached) {
-    stamp_[v] = q.reached;
-    g_[v] = kInf;
+  if (node_[v].stamp < q.reached) {
+    node_[v].stamp = q.reached;
+    node_[v].g = kInf;
   }
-  if (cost < g_[v]) {
-    g_[v] = cost;
-    parent_[v] = u;
+  if (cost < node_[v].g) {
+    node_[v].g = cost;
+    node_[v].parent = u;
     in_dir_[v] = std::uint8_t(dir);
     if (h < 0.0) h = v == q.goal_node ? 0.0 : heuristicAt(v);
     // A binary heap in a member vector, reused across queries; top = lowest (f, key).
-    open_.push_back({cost + q.weight * h, tieKey(h, v)});
-    std::push_heap(open_.begin(), open_.end(), OpenLater{});
+    pushOpen(cost + q.weight * h, tieKey(h, v));
   }
+}
+
+void ModeLattice::pushOpen(double f, std::uint64_t key) {
+  // Sift up with the new entry held aside: parents move down into the hole.
+  std::size_t i = open_.size();
+  open_.emplace_back();
+  OpenSlot* h = open_.data();
+  while (i > 0) {
+    const std::size_t p = (i - 1) / 2;
+    if (!later(h[p], OpenSlot{f, key})) break;
+    h[i] = h[p];
+    i = p;
+  }
+  h[i].f = f;
+  h[i].key = key;
+}
+
+std::uint64_t ModeLattice::popOpen() {
+  // The top leaves; its hole moves down along the lower child to a leaf (one comparison per level,
+  // without a branch), and the last entry sifts up from there (usually not far).
+  OpenSlot* h = open_.data();
+  const std::uint64_t top = h[0].key;
+  const std::size_t n = open_.size() - 1;
+  const OpenSlot last = h[n];
+  open_.pop_back();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (std::size_t c = 1; c < n; c = 2 * i + 1) {
+    c += std::size_t(c + 1 < n && later(h[c], h[c + 1]));
+    h[i] = h[c];
+    i = c;
+  }
+  while (i > 0) {
+    const std::size_t p = (i - 1) / 2;
+    if (!later(h[p], last)) break;
+    h[i] = h[p];
+    i = p;
+  }
+  h[i] = last;
+  return top;
 }
 
 bool ModeLattice::seedQuery(Query& q, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
@@ -200,15 +245,15 @@ void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu)
     return (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
   };
   if (cell == q.goal_cell && q.goal_link[gi] < kInf)
-    relax(q, q.goal_node, g_[u] + q.goal_link[gi], u, in_dir_[u]);
+    relax(q, q.goal_node, node_[u].g + q.goal_link[gi], u, in_dir_[u]);
   const unsigned steps = steps_[u];
   for (int d = 0; d < 8; ++d) {
     if (!(steps & (1u << d))) continue;
     const int nc = map_.linear(ix + kDx[d], iy + kDy[d]);
     const int v = int(base) + nc;
-    if (stamp_[v] == q.closed || forbidden_[v]) continue;
+    if (node_[v].stamp == q.closed || forbidden_[v]) continue;
     const double len = (d & 1) ? r * M_SQRT2 : r;
-    relax(q, v, g_[u] + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
+    relax(q, v, node_[u].g + 0.5 * len * (inv_speed_[base + cell] + inv_speed_[base + nc]), u, d,
           heuristic_ ? -1.0 : octile(ix + kDx[d], iy + kDy[d]));
   }
   const int cls = class_[cell];
@@ -216,8 +261,8 @@ void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu)
     if (gj == gi) continue;
     const TransitionModel* t = checker_.modes().transition(m, ground_modes_[gj]);
     const int v = gj * cells_ + cell;
-    if (!t || cls < 0 || !t->on[cls] || stamp_[v] == q.closed || !headingFree(v, in_dir_[u])) continue;
-    relax(q, v, g_[u] + t->time, u, in_dir_[u]);
+    if (!t || cls < 0 || !t->on[cls] || node_[v].stamp == q.closed || !headingFree(v, in_dir_[u])) continue;
+    relax(q, v, node_[u].g + t->time, u, in_dir_[u]);
   }
   const auto grasps =
       std::equal_range(grasp_by_cell_.begin(), grasp_by_cell_.end(), std::array<int, 3>{cell, -1, -1},
@@ -227,14 +272,14 @@ void ModeLattice::expandGround(const Query& q, int u, const Eigen::Vector2d& pu)
     const int k = (*g)[2];
     const int bm = branch_modes_[bi];
     const int v = branch_base_[bi] + k;
-    if (stamp_[v] == q.closed) continue;
+    if (node_[v].stamp == q.closed) continue;
     const Eigen::Vector2d p = checker_.network(bm).points[k].position.head<2>();
     const double yaw = headingOf(p - pu, in_dir_[u] * M_PI / 4);
     const PlanState c{pu.x(), pu.y(), yaw, m};
     const PlanState sg{p.x(), p.y(), yaw, m};
     const PlanState sb{p.x(), p.y(), yaw, bm};
     if (!checker_.motionValid(c, sg) || !checker_.motionValid(sg, sb)) continue;
-    relax(q, v, g_[u] + checker_.motionCost(c, sg) + checker_.motionCost(sg, sb), u, dirOf(yaw));
+    relax(q, v, node_[u].g + checker_.motionCost(c, sg) + checker_.motionCost(sg, sb), u, dirOf(yaw));
   }
 }
 
@@ -247,13 +292,13 @@ void ModeLattice::expandBranch(const Query& q, int u, const Eigen::Vector2d& pu)
   for (int li : net.links_from[k]) {
     const int to = net.links[li].to;
     const int v = branch_base_[bi] + to;
-    if (stamp_[v] == q.closed) continue;
+    if (node_[v].stamp == q.closed) continue;
     const Eigen::Vector2d pq = net.points[to].position.head<2>();
     const double yaw = headingOf(pq - pu, 0.0);
     const PlanState a{pu.x(), pu.y(), yaw, bm};
     const PlanState b{pq.x(), pq.y(), yaw, bm};
     if (!checker_.motionValid(a, b)) continue;
-    relax(q, v, g_[u] + checker_.motionCost(a, b), u, dirOf(yaw));
+    relax(q, v, node_[u].g + checker_.motionCost(a, b), u, dirOf(yaw));
   }
   if (!net.points[k].from_ground) return;
   const auto cell = map_.cellAt(pu);
@@ -263,13 +308,13 @@ void ModeLattice::expandBranch(const Query& q, int u, const Eigen::Vector2d& pu)
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
     const int m = ground_modes_[gi];
     const int v = gi * cells_ + c;
-    if (stamp_[v] == q.closed || !checker_.modes().transition(bm, m)) continue;
+    if (node_[v].stamp == q.closed || !checker_.modes().transition(bm, m)) continue;
     const double yaw = headingOf(centre - pu, in_dir_[u] * M_PI / 4);
     const PlanState sb{pu.x(), pu.y(), yaw, bm};
     const PlanState sg{pu.x(), pu.y(), yaw, m};
     const PlanState sc{centre.x(), centre.y(), yaw, m};
     if (!checker_.motionValid(sb, sg) || !checker_.motionValid(sg, sc)) continue;
-    relax(q, v, g_[u] + checker_.motionCost(sb, sg) + checker_.motionCost(sg, sc), u, dirOf(yaw));
+    relax(q, v, node_[u].g + checker_.motionCost(sb, sg) + checker_.motionCost(sg, sc), u, dirOf(yaw));
   }
 }
 
@@ -280,18 +325,22 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
   const Eigen::Vector2d o = map_.origin();
   int offset[8];
   double half_length[8];
+  double step_cost[8];  // with one speed everywhere: the step's cost, exactly the per-cell sum's value
+  const float k = uniform_inv_speed_;
   for (int d = 0; d < 8; ++d) {
     offset[d] = kDy[d] * sx + kDx[d];
     half_length[d] = 0.5 * ((d & 1) ? r * M_SQRT2 : r);
+    step_cost[d] = half_length[d] * (k + k);
   }
+  const bool uniform = k > 0.0f;
+  const bool forbidden = any_forbidden_;
+  Node* const node = node_.data();  // no vector re-reads between the heap's writes
   double best_distance2 = (result.closest - to).squaredNorm();
   const double goal_link = q.goal_link[0];
   while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), OpenLater{});
-    const int u = int(std::uint32_t(open_.back().key));
-    open_.pop_back();
-    if (stamp_[u] == q.closed) continue;
-    stamp_[u] = q.closed;
+    const int u = int(std::uint32_t(popOpen()));
+    if (node[u].stamp == q.closed) continue;
+    node[u].stamp = q.closed;
     if (u == q.goal_node) break;
     if ((++result.expansions & 1023u) == 0 && stop()) {
       result.status = Status::Timeout;
@@ -305,27 +354,27 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
       best_distance2 = px * px + py * py;
       result.closest = map_.cellCenter(ix, iy);
     }
-    const double gu = g_[u];
-    if (u == q.goal_cell && goal_link < kInf) relax(q, q.goal_node, gu + goal_link, u, in_dir_[u], 0.0);
+    const double gu = node[u].g;
+    // Arrival headings are not needed on a plain grid (no mode changes): in_dir_ is not kept.
+    if (u == q.goal_cell && goal_link < kInf) relax(q, q.goal_node, gu + goal_link, u, 0, 0.0);
     const unsigned steps = steps_[u];
-    const float inv_u = inv_speed_[u];
+    const float inv_u = uniform ? 0.0f : inv_speed_[u];
     for (int d = 0; d < 8; ++d) {
       if (!(steps & (1u << d))) continue;
       const int v = u + offset[d];
-      if (stamp_[v] == q.closed || forbidden_[v]) continue;
-      const double cost = gu + half_length[d] * (inv_u + inv_speed_[v]);
-      if (stamp_[v] < q.reached) {
-        stamp_[v] = q.reached;
-        g_[v] = kInf;
+      if (node[v].stamp == q.closed || (forbidden && forbidden_[v])) continue;
+      const double cost = gu + (uniform ? step_cost[d] : half_length[d] * (inv_u + inv_speed_[v]));
+      if (node[v].stamp < q.reached) {
+        node[v].stamp = q.reached;
+        node[v].g = kInf;
       }
-      if (!(cost < g_[v])) continue;
-      g_[v] = cost;
-      parent_[v] = u;
-      in_dir_[v] = std::uint8_t(d);
+      if (!(cost < node[v].g)) continue;
+      node[v].g = cost;
+      node[v].parent = u;
       const int dx = std::abs(ix + kDx[d] - goal_x_), dy = std::abs(iy + kDy[d] - goal_y_);
       const double h = (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
-      open_.push_back({cost + q.weight * h, tieKey(h, v)});
-      std::push_heap(open_.begin(), open_.end(), OpenLater{});
+      pushOpen(cost + q.weight * h, tieKey(h, v));
+      __builtin_prefetch(&steps_[v]);  // read when v is expanded, often soon
     }
   }
   result.closest_distance = best_distance2;  // squared; runOnce takes the root
@@ -348,11 +397,9 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
     open_.clear();  // the search is over: the general loop below has nothing left to do
   }
   while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), OpenLater{});
-    const int u = int(std::uint32_t(open_.back().key));
-    open_.pop_back();
-    if (stamp_[u] == q.closed) continue;
-    stamp_[u] = q.closed;
+    const int u = int(std::uint32_t(popOpen()));
+    if (node_[u].stamp == q.closed) continue;
+    node_[u].stamp = q.closed;
     if (u == q.goal_node) break;
     if ((++result.expansions & 1023u) == 0 && stop()) {
       result.status = Status::Timeout;
@@ -370,14 +417,14 @@ ModeLattice::Result ModeLattice::runOnce(const Eigen::Vector2d& from, const Eige
       expandBranch(q, u, pu);
   }
   result.closest_distance = std::sqrt(best_distance2);
-  if (stamp_[q.goal_node] != q.closed) {
+  if (node_[q.goal_node].stamp != q.closed) {
     result.status = Status::Unreachable;
     return result;
   }
   result.status = Status::Found;
-  result.cost = g_[q.goal_node];
+  result.cost = node_[q.goal_node].g;
   nodes.clear();
-  for (int v = parent_[q.goal_node]; v >= 0; v = parent_[v]) nodes.push_back(v);
+  for (int v = node_[q.goal_node].parent; v >= 0; v = node_[v].parent) nodes.push_back(v);
   std::reverse(nodes.begin(), nodes.end());
   result.closest = to;
   result.closest_distance = 0.0;
@@ -456,7 +503,8 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
     heuristic_goal_ = goal_cell;
     heuristic_start_ = start_cell;
   }
-  std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query starts from the same lattice
+  if (any_forbidden_) std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query: the same lattice
+  any_forbidden_ = false;
   for (int round = 0; round < kMaxRepairs; ++round) {
     Result r = runOnce(from, to, stop, weight, nodes);
     expansions += r.expansions;
@@ -474,6 +522,7 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
         int bad = in_place ? state_node[i] : state_node[i + 1];
         if (i + 2 == r.states.size()) bad = state_node[i];
         forbidden_[bad] = 1;
+        any_forbidden_ = true;
         ok = false;
         break;
       }

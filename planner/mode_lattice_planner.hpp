@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -91,7 +92,10 @@ class ModeLattice {
   std::vector<std::uint8_t> forbidden_;
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
   std::vector<float> inv_speed_;                   ///< per ground node, 1/speed [s/m]
-  std::vector<std::int8_t> class_;                 ///< terrain class code per cell, -1 unknown
+  /// Plain grid: 1/speed [s/m] shared by every cell the mode may stand on, else 0.
+  float uniform_inv_speed_ = 0.0f;
+  bool any_forbidden_ = false;      ///< some node of forbidden_ is set
+  std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   /// The tight heuristic, for maps with mode changes; null where a single ground mode and no branch
   /// mode make the lattice a plain 8-connected grid, whose octile distance / top speed is tight enough
   /// and needs no per-query search.
@@ -104,9 +108,14 @@ class ModeLattice {
   int heuristic_start_ = -1;
   // Search state, kept between queries; a node's entries are current only where stamp_ says so
   // (2 x generation: reached, + 1: closed), so a query needs no clearing pass.
-  std::vector<double> g_;
-  std::vector<int> parent_;
-  std::vector<std::uint32_t> stamp_;
+  // One record per node (the search reads and writes these together: one cache line, not three).
+  struct Node {
+    double g = kNoCost;
+    int parent = -1;
+    std::uint32_t stamp = 0;
+  };
+  static constexpr double kNoCost = std::numeric_limits<double>::infinity();
+  std::vector<Node> node_;
   std::uint32_t generation_ = 0;
   std::vector<std::uint8_t> in_dir_;
   struct OpenSlot {
@@ -114,6 +123,14 @@ class ModeLattice {
     std::uint64_t key;
   };
   std::vector<OpenSlot> open_;  ///< the open list's heap, reused across queries
+  /// The open list's binary heap (top = lowest f, then lowest key); entries are never equal, so the
+  /// order of pops is fixed by the entries alone.
+  /// Whether a comes after b (bitwise, so that the compiler need not branch).
+  static bool later(const OpenSlot& a, const OpenSlot& b) {
+    return (a.f > b.f) | ((a.f == b.f) & (a.key > b.key));
+  }
+  void pushOpen(double f, std::uint64_t key);
+  std::uint64_t popOpen();
   /// Heap order (top = lowest f, then lowest key), as a function object so that the heap inlines it.
   struct OpenLater {
     bool operator()(const OpenSlot& a, const OpenSlot& b) const {

@@ -145,11 +145,14 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
       a = b + 1;
       continue;
     }
+    // Where the mode has one speed on every terrain it may cross, a valid straight line never costs
+    // more than the path it replaces: only its validity needs asking (and no prefix costs).
+    const bool one_speed = uniformSpeed(checker_->modes().modes[mode]);
     std::vector<Eigen::Vector2d> pts;
     std::vector<double> prefix;  // cost of the original run up to each point
     double acc = 0.0;
     for (std::size_t i = a; i <= b; ++i) {
-      if (i > a) acc += checker_->motionCost(states[i - 1], states[i]);
+      if (i > a && !one_speed) acc += checker_->motionCost(states[i - 1], states[i]);
       if (pts.empty() || (pts.back() - states[i].position()).norm() > 1e-12) {
         pts.push_back(states[i].position());
         prefix.push_back(acc);
@@ -160,9 +163,6 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
     if (!out.empty() && samePosition(out.back(), first)) first.yaw = out.back().yaw;
     std::vector<PlanState> run{first};
     double yaw = first.yaw;
-    // Where the mode has one speed on every terrain it may cross, a valid straight line never costs
-    // more than the path it replaces: only its validity needs asking.
-    const bool one_speed = uniformSpeed(checker_->modes().modes[mode]);
     auto ok = [&](std::size_t i, std::size_t j) {
       const Eigen::Vector2d d = pts[j] - pts[i];
       const double h = std::atan2(d.y(), d.x());
@@ -170,7 +170,8 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
       const PlanState p1{pts[i].x(), pts[i].y(), h, mode};
       const PlanState p2{pts[j].x(), pts[j].y(), h, mode};
       return (one_speed || checker_->motionCost(p1, p2) <= prefix[j] - prefix[i] + 1e-9) &&
-             checker_->motionValid(p0, p1) && checker_->motionValid(p1, p2);
+             checker_->motionValid(p0, p1) && !checker_->lineHitsSolid(p1, p2) &&
+             checker_->motionValid(p1, p2);
     };
     std::size_t i = 0;
     bool failed = false;

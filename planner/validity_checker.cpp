@@ -97,6 +97,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   const int n = map.cellCount();
   const double r = map.resolution();
   const auto& elevation = map.layer(world::layers::kElevation);
+  elevation_ = &elevation;
 
   // Slope over about a footprint's scale (0.2 m each side), so that sensor-scale bumps count as roughness.
   const int k = std::max(1, int(std::lround(0.2 / r)));
@@ -133,6 +134,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
 
   passable_.resize(modes_.modes.size());
   networks_.resize(modes_.modes.size());
+  no_steps_.assign(modes_.modes.size(), 0);
   for (int mi = 0; mi < int(modes_.modes.size()); ++mi) {
     pollStop(stop);
     const ModeModel& m = modes_.modes[mi];
@@ -163,6 +165,14 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
       if ((double(support[i]) - kHalfDiagonal) * r < need) continue;
       pass[i] = 1;
     }
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (int i = 0; i < n; ++i)
+      if (pass[i]) {
+        lo = std::min(lo, elevation[i]);
+        hi = std::max(hi, elevation[i]);
+      }
+    // The float difference the step test computes is monotone in the exact one: none can exceed this.
+    no_steps_[mi] = !(std::abs(hi - lo) > m.max_step);
   }
 
   // Obstacle geometry: solid cells on the raster, walls (and the cells of their raster) for FCL.
@@ -372,9 +382,13 @@ float ValidityChecker::clearance(int ix, int iy) const {
 bool ValidityChecker::footprintCollides(int mode, double x, double y, double yaw) const {
   const auto cell = map_.cellAt({x, y});
   if (!cell) return true;
+  return footprintCollidesIn(mode, x, y, yaw, cell->x(), cell->y());
+}
+
+bool ValidityChecker::footprintCollidesIn(int mode, double x, double y, double yaw, int ix, int iy) const {
   // The clearance bounds the distance from the cell centre; the point lies this far from it.
-  const Eigen::Vector2d offset = Eigen::Vector2d(x, y) - map_.cellCenter(cell->x(), cell->y());
-  const double free = geometry_->clearance[map_.linear(cell->x(), cell->y())] - offset.norm();
+  const Eigen::Vector2d offset = Eigen::Vector2d(x, y) - map_.cellCenter(ix, iy);
+  const double free = geometry_->clearance[map_.linear(ix, iy)] - offset.norm();
   if (free >= shapes_[mode].circumRadius()) return false;
   bool near_wall = false;
   if (cellsCollide(mode, x, y, yaw, &near_wall)) return true;
@@ -431,13 +445,15 @@ bool ValidityChecker::motionValid(const PlanState& a, const PlanState& b) const 
     if ((a.position() - b.position()).norm() > 1e-9) return false;
     return transitionAllowedAt(a.mode, b.mode, a.position()) && isValid(a) && isValid(b);
   }
+  if (a.mode < 0 || a.mode >= int(modes_.modes.size())) return false;
   const ModeModel& m = modes_.modes[a.mode];
   const double len = (b.position() - a.position()).norm();
   // A cylinder turning on the spot covers the same ground at every heading.
   if (len == 0.0 && shapes_[a.mode].shape == Footprint::Shape::Cylinder) return isValid(a);
   double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
   const int n = std::max(1, int(std::ceil(std::max(len / (0.25 * map_.resolution()), std::abs(dyaw) / 0.1))));
-  const auto& elevation = map_.layer(world::layers::kElevation);
+  if (m.kind == ModeModel::Kind::Ground) return groundMotionValid(a, b, n, dyaw);
+  const auto& elevation = *elevation_;
   int last_cell = -1;
   for (int i = 0; i <= n; ++i) {
     const double t = double(i) / n;
@@ -454,6 +470,48 @@ bool ValidityChecker::motionValid(const PlanState& a, const PlanState& b) const 
   return true;
 }
 
+// The samples and tests of motionValid()'s loop (isValid() of each state, then the height step between
+// consecutive cells), with each sample's cell computed once instead of three times.
+bool ValidityChecker::groundMotionValid(const PlanState& a, const PlanState& b, int n, double dyaw) const {
+  const int mode = a.mode;
+  const double max_step = modes_.modes[mode].max_step;
+  const bool steps = !no_steps_[mode];
+  const std::vector<std::uint8_t>& pass = passable_[mode];
+  const float* elevation = elevation_->data();
+  int last_cell = -1;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y);
+    if (!std::isfinite(x) || !std::isfinite(y)) return false;
+    const auto cell = map_.cellAt({x, y});
+    if (!cell) return false;
+    const int c = map_.linear(cell->x(), cell->y());
+    if (!pass[c] || footprintCollidesIn(mode, x, y, a.yaw + t * dyaw, cell->x(), cell->y())) return false;
+    if (steps && last_cell >= 0 && c != last_cell && std::abs(elevation[c] - elevation[last_cell]) > max_step)
+      return false;
+    last_cell = c;
+  }
+  return true;
+}
+
+bool ValidityChecker::lineHitsSolid(const PlanState& a, const PlanState& b) const {
+  const Footprint& f = shapes_[a.mode];
+  const double inner = f.shape == Footprint::Shape::Box ? 0.5 * std::min(f.length, f.width) : f.radius;
+  const double r = map_.resolution();
+  // motionValid samples at most r/4 apart, so one lies within r/8 of every point of the line; its
+  // footprint (containing a disc of radius `inner`) then overlaps a solid square holding that point.
+  if (!(inner > 0.13 * r)) return false;
+  const double len = (b.position() - a.position()).norm();
+  const int n = std::max(1, int(std::ceil(len / (0.5 * r))));
+  const auto& kind = geometry_->kind;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const auto cell = map_.cellAt({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    if (!cell || kind[map_.linear(cell->x(), cell->y())] == Geometry::kSolid) return true;
+  }
+  return false;
+}
+
 double ValidityChecker::motionCost(const PlanState& a, const PlanState& b) const {
   if (a.mode != b.mode) {
     const TransitionModel* t = modes_.transition(a.mode, b.mode);
@@ -464,13 +522,21 @@ double ValidityChecker::motionCost(const PlanState& a, const PlanState& b) const
   const ModeModel& m = modes_.modes[a.mode];
   if (m.kind == ModeModel::Kind::Branch) return len / m.branch_speed;
   const int n = std::max(1, int(std::ceil(len / (0.25 * map_.resolution()))));
-  double time = 0.0;
+  // Per sample (len / n) / v, the division done again only where the speed changes.
+  const double piece = len / n;
+  double time = 0.0, last_v = -1.0, dt = 0.0;
   for (int i = 0; i < n; ++i) {
     const double t = (i + 0.5) / n;
-    const auto cell = map_.cellAt(a.position() + t * (b.position() - a.position()));
-    const double v = cell ? speedAt(a.mode, cell->x(), cell->y()) : 0.0;
+    const auto cell = map_.cellAt({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    if (!cell) return std::numeric_limits<double>::infinity();
+    const int c = class_[map_.linear(cell->x(), cell->y())];
+    const double v = c < 0 ? 0.0 : m.speed[c];
     if (v <= 0.0) return std::numeric_limits<double>::infinity();
-    time += (len / n) / v;
+    if (v != last_v) {
+      last_v = v;
+      dt = piece / v;
+    }
+    time += dt;
   }
   return time;
 }

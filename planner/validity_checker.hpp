@@ -84,6 +84,11 @@ class ValidityChecker {
   /// position, a transition listed for the pair, allowed on the terrain there (and below a grasp
   /// point reachable from the ground for a branch mode), both states valid.
   bool motionValid(const PlanState& a, const PlanState& b) const;
+  /// A quick proof that motionValid(a, b) is false for two states of ground mode `a.mode` at one
+  /// heading: the straight line from a to b touches a solid cell (or leaves the map) and the footprint
+  /// is wide enough that the motion's nearest sample (at most resolution/8 away) overlaps that cell.
+  /// False means nothing (ask motionValid); cheaper than it where the line runs into a wall.
+  bool lineHitsSolid(const PlanState& a, const PlanState& b) const;
   /// Time [s] of a -> b: travel at the terrain speed (integrated along the segment) or the transition
   /// time. Turning on the spot costs nothing.
   double motionCost(const PlanState& a, const PlanState& b) const;
@@ -100,6 +105,10 @@ class ValidityChecker {
   void markWallCells(const world::WallSpec& wall);
   double footprintZ(int mode, double x, double y) const;
   bool cellsCollide(int mode, double x, double y, double yaw, bool* near_wall) const;
+  /// footprintCollides() for a point known to lie in cell (ix, iy).
+  bool footprintCollidesIn(int mode, double x, double y, double yaw, int ix, int iy) const;
+  /// motionValid() for two states of ground mode `mode`: each sample's cell found once.
+  bool groundMotionValid(const PlanState& a, const PlanState& b, int n, double dyaw) const;
   bool wallsCollide(int mode, double x, double y, double yaw) const;
   void buildReference() const;
   bool branchValid(const ModeModel& m, int mode, const PlanState& s) const;
@@ -110,7 +119,11 @@ class ValidityChecker {
   std::vector<float> slope_;
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   std::vector<world::BranchNetwork> networks_;
-  std::vector<Footprint> shapes_;  ///< per mode, grown by its margin
+  std::vector<Footprint> shapes_;                  ///< per mode, grown by its margin
+  const std::vector<float>* elevation_ = nullptr;  ///< the map's elevation layer
+  /// Per mode: no two cells the mode may stand on differ in elevation by more than its max_step, so
+  /// a motion's step test can never fail.
+  std::vector<std::uint8_t> no_steps_;
   std::unique_ptr<Geometry> geometry_;
   mutable std::uint64_t fcl_checks_ = 0;
 };

@@ -140,13 +140,15 @@ int ModeLattice::nodeMode(int node) const {
 void ModeLattice::beginQuery(Query& q, double weight) {
   q.goal_node = node_count_;
   q.weight = weight;
-  if (node_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffffffeu) {
+  // 16-bit stamps: all are cleared once every 32766 queries.
+  if (node_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffeu) {
     node_.assign(node_count_ + 1, Node{});
+    for (int c = 0; c < cells_; ++c) node_[c].steps = steps_[c];
     in_dir_.assign(node_count_ + 1, 0);
     generation_ = 0;
   }
   ++generation_;
-  q.reached = 2 * generation_;
+  q.reached = std::uint16_t(2 * generation_);
   q.closed = q.reached + 1;
   open_.clear();
 }
@@ -167,11 +169,11 @@ void ModeLattice::relax(const Query& q, int v, double cost, int u, int dir, doub
   }
 }
 
-void ModeLattice::pushOpen(double f, std::uint64_t key) {
+void ModeLattice::heapPush(std::vector<OpenSlot>& heap, double f, std::uint64_t key) {
   // Sift up with the new entry held aside: parents move down into the hole.
-  std::size_t i = open_.size();
-  open_.emplace_back();
-  OpenSlot* h = open_.data();
+  std::size_t i = heap.size();
+  heap.emplace_back();
+  OpenSlot* h = heap.data();
   while (i > 0) {
     const std::size_t p = (i - 1) / 2;
     if (!later(h[p], OpenSlot{f, key})) break;
@@ -182,14 +184,14 @@ void ModeLattice::pushOpen(double f, std::uint64_t key) {
   h[i].key = key;
 }
 
-std::uint64_t ModeLattice::popOpen() {
+std::uint64_t ModeLattice::heapPop(std::vector<OpenSlot>& heap) {
   // The top leaves; its hole moves down along the lower child to a leaf (one comparison per level,
   // without a branch), and the last entry sifts up from there (usually not far).
-  OpenSlot* h = open_.data();
+  OpenSlot* h = heap.data();
   const std::uint64_t top = h[0].key;
-  const std::size_t n = open_.size() - 1;
+  const std::size_t n = heap.size() - 1;
   const OpenSlot last = h[n];
-  open_.pop_back();
+  heap.pop_back();
   if (n == 0) return top;
   std::size_t i = 0;
   for (std::size_t c = 1; c < n; c = 2 * i + 1) {
@@ -356,8 +358,19 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
     }
     const double gu = node[u].g;
     // Arrival headings are not needed on a plain grid (no mode changes): in_dir_ is not kept.
-    if (u == q.goal_cell && goal_link < kInf) relax(q, q.goal_node, gu + goal_link, u, 0, 0.0);
-    const unsigned steps = steps_[u];
+    if (u == q.goal_cell && goal_link < kInf) {  // relax() of the goal node, into this open list
+      Node& goal = node[q.goal_node];
+      if (goal.stamp < q.reached) {
+        goal.stamp = q.reached;
+        goal.g = kInf;
+      }
+      if (gu + goal_link < goal.g) {
+        goal.g = gu + goal_link;
+        goal.parent = u;
+        pushOpen(goal.g, tieKey(0.0, q.goal_node));
+      }
+    }
+    const unsigned steps = node[u].steps;
     const float inv_u = uniform ? 0.0f : inv_speed_[u];
     for (int d = 0; d < 8; ++d) {
       if (!(steps & (1u << d))) continue;
@@ -374,7 +387,6 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
       const int dx = std::abs(ix + kDx[d] - goal_x_), dy = std::abs(iy + kDy[d] - goal_y_);
       const double h = (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
       pushOpen(cost + q.weight * h, tieKey(h, v));
-      __builtin_prefetch(&steps_[v]);  // read when v is expanded, often soon
     }
   }
   result.closest_distance = best_distance2;  // squared; runOnce takes the root

@@ -58,7 +58,7 @@ class ModeLattice {
   /// One query's constants: the goal node, the stamps of this generation, the goal cell and links.
   struct Query {
     int goal_node = 0;
-    std::uint32_t reached = 0, closed = 0;
+    std::uint16_t reached = 0, closed = 0;
     double weight = 1.0;
     int goal_cell = -1;
     std::vector<double> goal_link;  ///< per ground mode: cost from the goal cell's centre to the goal
@@ -109,10 +109,12 @@ class ModeLattice {
   // Search state, kept between queries; a node's entries are current only where stamp_ says so
   // (2 x generation: reached, + 1: closed), so a query needs no clearing pass.
   // One record per node (the search reads and writes these together: one cache line, not three).
+  // One record per node (the search reads and writes these together: one cache line, not four).
   struct Node {
     double g = kNoCost;
     int parent = -1;
-    std::uint32_t stamp = 0;
+    std::uint16_t stamp = 0;
+    std::uint16_t steps = 0;  ///< the first ground layer's steps_ (the plain grid's search reads these)
   };
   static constexpr double kNoCost = std::numeric_limits<double>::infinity();
   std::vector<Node> node_;
@@ -129,8 +131,10 @@ class ModeLattice {
   static bool later(const OpenSlot& a, const OpenSlot& b) {
     return (a.f > b.f) | ((a.f == b.f) & (a.key > b.key));
   }
-  void pushOpen(double f, std::uint64_t key);
-  std::uint64_t popOpen();
+  static void heapPush(std::vector<OpenSlot>& heap, double f, std::uint64_t key);
+  static std::uint64_t heapPop(std::vector<OpenSlot>& heap);
+  void pushOpen(double f, std::uint64_t key) { heapPush(open_, f, key); }
+  std::uint64_t popOpen() { return heapPop(open_); }
   /// Heap order (top = lowest f, then lowest key), as a function object so that the heap inlines it.
   struct OpenLater {
     bool operator()(const OpenSlot& a, const OpenSlot& b) const {

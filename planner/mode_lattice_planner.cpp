@@ -339,8 +339,23 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
   Node* const node = node_.data();  // no vector re-reads between the heap's writes
   double best_distance2 = (result.closest - to).squaredNorm();
   const double goal_link = q.goal_link[0];
-  while (!open_.empty()) {
-    const int u = int(std::uint32_t(popOpen()));
+  // The open list plus one entry held beside it, lower than all of the heap's: a cell pushed below the
+  // heap's top (along a corridor, the next one often is) is popped without passing through the heap.
+  OpenSlot hot{0.0, 0};
+  bool has_hot = false;
+  auto push = [&](double f, std::uint64_t key) {
+    const OpenSlot e{f, key};
+    if ((open_.empty() || later(open_[0], e)) && (!has_hot || later(hot, e))) {
+      if (has_hot) pushOpen(hot.f, hot.key);
+      hot = e;
+      has_hot = true;
+    } else {
+      pushOpen(f, key);
+    }
+  };
+  while (has_hot || !open_.empty()) {
+    const int u = int(std::uint32_t(has_hot ? hot.key : popOpen()));
+    has_hot = false;
     if (node[u].stamp == q.closed) continue;
     node[u].stamp = q.closed;
     if (u == q.goal_node) break;
@@ -367,7 +382,7 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
       if (gu + goal_link < goal.g) {
         goal.g = gu + goal_link;
         goal.parent = u;
-        pushOpen(goal.g, tieKey(0.0, q.goal_node));
+        push(goal.g, tieKey(0.0, q.goal_node));
       }
     }
     const unsigned steps = node[u].steps;
@@ -386,7 +401,7 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
       node[v].parent = u;
       const int dx = std::abs(ix + kDx[d] - goal_x_), dy = std::abs(iy + kDy[d] - goal_y_);
       const double h = (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
-      pushOpen(cost + q.weight * h, tieKey(h, v));
+      push(cost + q.weight * h, tieKey(h, v));
     }
   }
   result.closest_distance = best_distance2;  // squared; runOnce takes the root

@@ -139,6 +139,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     pollStop(stop);
     const ModeModel& m = modes_.modes[mi];
     shapes_.push_back(m.footprint.inflated(m.margin));
+    reach_.push_back(shapes_.back().circumRadius());
     geometry_->footprints.push_back(std::make_unique<fcl::CollisionObjectd>(shapeOf(shapes_.back())));
     if (m.kind == ModeModel::Kind::Branch) {
       networks_[mi] = world::BranchNetwork::build(map, m.reach, m.grasp_min, m.grasp_max, m.grasp_spacing,
@@ -257,7 +258,7 @@ double ValidityChecker::footprintZ(int mode, double x, double y) const {
 
 bool ValidityChecker::cellsCollide(int mode, double x, double y, double yaw, bool* near_wall) const {
   const Footprint& f = shapes_[mode];
-  const double reach = f.circumRadius();
+  const double reach = reach_[mode];
   const double r = map_.resolution();
   const Eigen::Vector2d o = map_.origin();
   // A cylinder's test does not depend on the heading.
@@ -389,7 +390,7 @@ bool ValidityChecker::footprintCollidesIn(int mode, double x, double y, double y
   // The clearance bounds the distance from the cell centre; the point lies this far from it.
   const Eigen::Vector2d offset = Eigen::Vector2d(x, y) - map_.cellCenter(ix, iy);
   const double free = geometry_->clearance[map_.linear(ix, iy)] - offset.norm();
-  if (free >= shapes_[mode].circumRadius()) return false;
+  if (free >= reach_[mode]) return false;
   bool near_wall = false;
   if (cellsCollide(mode, x, y, yaw, &near_wall)) return true;
   return near_wall && wallsCollide(mode, x, y, yaw);

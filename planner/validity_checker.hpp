@@ -120,6 +120,7 @@ class ValidityChecker {
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
   std::vector<world::BranchNetwork> networks_;
   std::vector<Footprint> shapes_;                  ///< per mode, grown by its margin
+  std::vector<double> reach_;                      ///< per mode, shapes_[mode].circumRadius()
   const std::vector<float>* elevation_ = nullptr;  ///< the map's elevation layer
   /// Per mode: no two cells the mode may stand on differ in elevation by more than its max_step, so
   /// a motion's step test can never fail.

@@ -402,6 +402,9 @@ void ModeLattice::searchPlainGrid(const Query& q, const Eigen::Vector2d& to,
       const int dx = std::abs(ix + kDx[d] - goal_x_), dy = std::abs(iy + kDy[d] - goal_y_);
       const double h = (std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy)) * q.h_step;
       push(cost + q.weight * h, tieKey(h, v));
+      // v is often expanded soon: fetch the rows above and below it (its own row is at hand).
+      if (v >= sx) __builtin_prefetch(&node[v - sx]);
+      if (v + sx < cells_) __builtin_prefetch(&node[v + sx]);
     }
   }
   result.closest_distance = best_distance2;  // squared; runOnce takes the root

@@ -213,18 +213,29 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
   return out;
 }
 
+std::vector<double> RoutePlanner::motionCosts(const std::vector<PlanState>& states) const {
+  std::vector<double> costs;
+  for (std::size_t i = 0; i + 1 < states.size(); ++i)
+    costs.push_back(checker_->motionCost(states[i], states[i + 1]));
+  return costs;
+}
+
 Route RoutePlanner::toRoute(const std::vector<PlanState>& states) const {
+  return toRoute(states, motionCosts(states));
+}
+
+Route RoutePlanner::toRoute(const std::vector<PlanState>& states, const std::vector<double>& costs) const {
   Route route;
   const auto& modes = checker_->modes().modes;
   for (std::size_t i = 0; i < states.size(); ++i) {
     const PlanState& s = states[i];
     if (i == 0 || s.mode != states[i - 1].mode) {
       if (i > 0)
-        route.transitions.push_back({s.position(), modes[states[i - 1].mode].name, modes[s.mode].name,
-                                     checker_->motionCost(states[i - 1], s)});
+        route.transitions.push_back(
+            {s.position(), modes[states[i - 1].mode].name, modes[s.mode].name, costs[i - 1]});
       route.segments.push_back({modes[s.mode].name, {}, 0.0, 0.0});
     } else {
-      route.segments.back().time += checker_->motionCost(states[i - 1], s);
+      route.segments.back().time += costs[i - 1];
       route.segments.back().length += (s.position() - states[i - 1].position()).norm();
     }
     auto& w = route.segments.back().waypoints;
@@ -297,17 +308,21 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
   std::vector<PlanState> states = lr.states;
   result.lattice_cost = lr.cost;  // summed motion by motion over these states by the lattice
   double cost = result.lattice_cost;
+  std::vector<double> costs;  // motionCost of each motion of `states`, where known
   // A plain grid's route is string pulled only: the any-angle lines it leaves are within a few per
   // cent of the optimum (docs/planner.md), and OMPL's random shortcuts cost more than the search.
   const bool plain = impl_->lattice->plainGrid();
   if (request.refine && !ptc()) {
     // String pulling runs once if budget remains (bounded work); OMPL's shortcutting only within it.
     std::vector<PlanState> pulled = pullStrings(states);
-    const double c = pathCost(pulled);
+    std::vector<double> pulled_costs = motionCosts(pulled);
+    double c = 0.0;
+    for (double m : pulled_costs) c += m;  // pathCost(pulled), in its order
     // On a plain grid the path is one run of one ground mode, every motion of which string pulling
     // has just validated; with mode changes the whole path is checked again.
     if (c <= cost && (plain || pathValid(pulled))) {
       states = std::move(pulled);
+      costs = std::move(pulled_costs);
       cost = c;
     }
     // OMPL shortcutting per run of one ground mode (endpoints and mode changes stay where they are).
@@ -335,13 +350,14 @@ PlanResult RoutePlanner::plan(const PlanRequest& request) {
     const double c2 = shortened ? pathCost(refined) : cost;
     if (shortened && c2 <= cost && pathValid(refined)) {
       states = std::move(refined);
+      costs.clear();
       cost = c2;
     }
   }
   result.status = PlanResult::Status::Found;
   result.states = states;
   result.cost = cost;
-  result.route = toRoute(states);
+  result.route = costs.empty() ? toRoute(states) : toRoute(states, costs);
   result.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -71,6 +71,10 @@ class RoutePlanner {
   struct Impl;
   void checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const;
   std::vector<PlanState> pullStrings(const std::vector<PlanState>& states) const;
+  /// motionCost() of each motion of `states`, in order.
+  std::vector<double> motionCosts(const std::vector<PlanState>& states) const;
+  /// toRoute() with each motion's cost given.
+  Route toRoute(const std::vector<PlanState>& states, const std::vector<double>& costs) const;
 
   std::unique_ptr<ValidityChecker> checker_;
   std::unique_ptr<Impl> impl_;

@@ -451,7 +451,7 @@ bool ValidityChecker::motionValid(const PlanState& a, const PlanState& b) const 
   const double len = (b.position() - a.position()).norm();
   // A cylinder turning on the spot covers the same ground at every heading.
   if (len == 0.0 && shapes_[a.mode].shape == Footprint::Shape::Cylinder) return isValid(a);
-  double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
+  double dyaw = a.yaw == b.yaw ? 0.0 : std::remainder(b.yaw - a.yaw, 2.0 * M_PI);  // remainder(0) = 0
   const int n = std::max(1, int(std::ceil(std::max(len / (0.25 * map_.resolution()), std::abs(dyaw) / 0.1))));
   if (m.kind == ModeModel::Kind::Ground) return groundMotionValid(a, b, n, dyaw);
   const auto& elevation = *elevation_;

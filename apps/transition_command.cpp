@@ -59,6 +59,13 @@ world::WorldSpec worldOf(const TransitionOptions& o) {
   return world::parseWorld(kFlatWorld, "<flat world>");
 }
 
+world::StartSpec::Lying lyingOf(const std::string& side) {
+  if (side == "back") return world::StartSpec::Lying::Back;
+  if (side == "left") return world::StartSpec::Lying::Left;
+  if (side == "right") return world::StartSpec::Lying::Right;
+  return world::StartSpec::Lying::Front;
+}
+
 tr::TransitionSetup makeSetup(const TransitionOptions& o) {
   if (!o.at.empty() && !o.branch.empty()) throw core::Error(core::ExitCode::Usage, "--at excludes --branch");
   if (o.from == o.to) throw core::Error(core::ExitCode::Usage, "--from and --to name the same mode");
@@ -83,7 +90,7 @@ tr::TransitionSetup makeSetup(const TransitionOptions& o) {
   if (o.at.size() == 2) s.at = Eigen::Vector2d(o.at[0], o.at[1]);
   s.at += v.offset;
   s.yaw += o.heading + v.yaw;
-  s.lying = o.lying == "back" ? world::StartSpec::Lying::Back : world::StartSpec::Lying::Front;
+  s.lying = lyingOf(o.lying);
   s.branch = o.branch;
   s.seed = o.seed;
   s.friction_scale = o.friction * v.friction_scale;
@@ -218,7 +225,8 @@ void addTransitionCommand(CLI::App& app, CommandList& commands) {
       ->expected(2);
   sub->add_option("--heading", o->heading, "ground start heading [rad]")->check(CLI::Range(-7.0, 7.0));
   sub->add_option("--branch", o->branch, "the branch to hang from or reach (default: the world's first)");
-  sub->add_option("--lying", o->lying, "from lying: back or front")->check(CLI::IsMember({"back", "front"}));
+  sub->add_option("--lying", o->lying, "from lying: back, front, left or right (that side down)")
+      ->check(CLI::IsMember({"back", "front", "left", "right"}));
   sub->add_option("--seed", o->seed, "random seed of the episode");
   sub->add_flag("--vary", o->vary,
                 "vary mass (x0.9-1.1), friction (x0.6-1.2), start (+-5 cm, +-10 deg) by the seed");

@@ -101,11 +101,15 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const
     }
     if (start.lying != world::StartSpec::Lying::No) {
       // The head towards the yaw: the trunk's z axis along the heading, its front (x) down on
-      // the front, up on the back.
+      // the front, up on the back; on a side, that side's (y) axis down.
       Eigen::Matrix3d R = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()) *
                           Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
       if (start.lying == world::StartSpec::Lying::Back)
         R = R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+      else if (start.lying == world::StartSpec::Lying::Left)
+        R = R * Eigen::AngleAxisd(-0.5 * M_PI, Eigen::Vector3d::UnitZ());
+      else if (start.lying == world::StartSpec::Lying::Right)
+        R = R * Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ());
       pose.X_WRoot.linear() = R;
     }
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);

@@ -477,8 +477,12 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
         start.lying = StartSpec::Lying::Back;
       else if (text == "front")
         start.lying = StartSpec::Lying::Front;
+      else if (text == "left")
+        start.lying = StartSpec::Lying::Left;
+      else if (text == "right")
+        start.lying = StartSpec::Lying::Right;
       else
-        lying->fail("lying must be 'back' or 'front', got '" + text + "'");
+        lying->fail("lying must be 'back', 'front', 'left' or 'right', got '" + text + "'");
     }
   }
   return start;

@@ -97,9 +97,10 @@ struct StartSpec {
   // Stand: a named posture of the robot's semantics to start in ("" = `stand`). The root is
   // pitched so that its knuckle pads and soles (those on the ground in that posture) are level.
   std::string posture;
-  /// Stand: lying on the ground instead, on its back (face up) or front (face down), the head
-  /// towards `yaw`, in the posture above; the root rotated so the body rests on the ground.
-  enum class Lying { No, Back, Front };
+  /// Stand: lying on the ground instead, on its back (face up), front (face down) or its left or
+  /// right side (that side down), the head towards `yaw`, in the posture above; the root rotated
+  /// so the body rests on the ground.
+  enum class Lying { No, Back, Front, Left, Right };
   Lying lying = Lying::No;
 
   static StartSpec hang(const std::string& branch_name, std::vector<Hand> holding_hands) {

@@ -8,6 +8,17 @@ namespace mloco::locomotion::transitions {
 
 using quadruped::isFore;
 
+namespace {
+
+/// The body's turn about its long axis from lying on its front [rad], from the trunk's attitude:
+/// 0 face down, +pi/2 on the left side (left side down), -pi/2 on the right, +-pi on the back.
+double lyingAngle(const RobotState& state) {
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  return std::atan2(-R(2, 1), -R(2, 0));
+}
+
+}  // namespace
+
 GetUp::GetUp(TransitionsParams params) : TransitionController("get_up", params) {}
 
 Precondition GetUp::onCanActivate(const RobotState& state) const {
@@ -129,13 +140,59 @@ std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
   return frames;
 }
 
+Eigen::VectorXd GetUp::mirrored(const Eigen::VectorXd& q) const {
+  // Left and right limbs swap; the roll and yaw joints turn the other way (the URDF mirrors their
+  // limits), the pitch joints and the elbows keep their sign.
+  const auto& kin = kinematics();
+  Eigen::VectorXd m = q;
+  const std::array<std::array<int, 2>, 2> pairs{
+      {{quadruped::LeftFore, quadruped::RightFore}, {quadruped::LeftHind, quadruped::RightHind}}};
+  for (const auto& pair : pairs) {
+    const bool arm = isFore(pair[0]);
+    for (int i = 0; i < 5; ++i) {
+      const bool flips = arm ? (i == 0 || i == 2) : (i == 0 || i == 4);
+      const double sign = flips ? -1.0 : 1.0;
+      const int a = kin.limb(pair[0]).q[i], b = kin.limb(pair[1]).q[i];
+      m[a] = sign * q[b];
+      m[b] = sign * q[a];
+    }
+  }
+  return m;
+}
+
+std::vector<Keyframe> GetUp::rollFrom(double angle, const Eigen::VectorXd& q0) const {
+  // The roll is built for turning onto the right side; onto the left it is its mirror image.
+  const GetUpParams& p = params().get_up;
+  const bool left = angle > 0.0;
+  std::vector<Keyframe> frames = roll(left ? mirrored(q0) : q0);
+  if (std::abs(angle) < p.back_angle) {
+    // Already on a side (or half-way to the front): the plant and push are not needed.
+    frames.erase(frames.begin(), frames.begin() + 2);
+    frames.front().name = "side_over";
+    frames.front().duration = p.side_time;
+  }
+  if (!left) return frames;
+  for (Keyframe& k : frames) {
+    k.q = mirrored(k.q);
+    std::swap(k.window[quadruped::LeftFore], k.window[quadruped::RightFore]);
+    std::swap(k.window[quadruped::LeftHind], k.window[quadruped::RightHind]);
+  }
+  return frames;
+}
+
 std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd& q0) {
-  // The trunk's front (x axis) points down on the front, up on the back.
-  const bool on_back = state.X_WBase.linear()(2, 0) > 0.0;
+  // Which way the body lies, from the trunk's attitude only (after a fall nothing else tells).
+  const double angle = lyingAngle(state);
   std::vector<Keyframe> frames;
-  if (on_back) frames = roll(q0);
-  auto front = fromFront(on_back ? frames.back().q : q0);
-  if (on_back) front.front().start_when = [](const RobotState& s) { return s.X_WBase.linear()(2, 0) < -0.7; };
+  const bool front_down = std::abs(angle) <= params().get_up.front_angle;
+  if (!front_down) frames = rollFrom(angle, q0);
+  auto front = fromFront(front_down ? q0 : frames.back().q);
+  if (!front_down) {
+    const double face_down = -std::cos(params().get_up.front_angle);
+    front.front().start_when = [face_down](const RobotState& s) {
+      return s.X_WBase.linear()(2, 0) < face_down;
+    };
+  }
   frames.insert(frames.end(), front.begin(), front.end());
   return frames;
 }

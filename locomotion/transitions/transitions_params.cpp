@@ -58,10 +58,16 @@ QuadrupedToBipedParams readQ2B(const core::YamlNode& n, QuadrupedToBipedParams p
 }
 
 GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
-  n.allowKeys({"push_time",    "push_pitch",     "hip_height",  "hand_ahead", "reach_below", "tuck_time",
-               "tuck_pitch",   "tuck_extension", "stance_time", "roll_time",  "overhead",    "plant_hip",
-               "plant_knee",   "push_hip",       "push_knee",   "far_hip",    "over_time",   "over_elbow",
-               "release_time", "release_elbow",  "release_yaw", "gain_scale"});
+  n.allowKeys({"push_time",   "push_pitch", "hip_height",     "hand_ahead",   "reach_below",
+               "tuck_time",   "tuck_pitch", "tuck_extension", "stance_time",  "roll_time",
+               "overhead",    "plant_hip",  "plant_knee",     "push_hip",     "push_knee",
+               "far_hip",     "over_time",  "over_elbow",     "release_time", "release_elbow",
+               "release_yaw", "gain_scale", "front_angle",    "back_angle",   "side_time"});
+  p.front_angle = n.positive("front_angle", p.front_angle);
+  requireIn(n, "front_angle", p.front_angle, 0.2, 1.5);
+  p.back_angle = n.positive("back_angle", p.back_angle);
+  requireIn(n, "back_angle", p.back_angle, p.front_angle + 0.2, 3.0);
+  p.side_time = n.positive("side_time", p.side_time);
   p.overhead = n.positive("overhead", p.overhead);
   requireIn(n, "overhead", p.overhead, 0.5, 3.3);
   p.plant_hip = n.number("plant_hip", p.plant_hip);

@@ -63,6 +63,9 @@ struct GetUpParams {
   double release_time = 0.8;   ///< [s] the arm folds off the ground
   double release_elbow = 1.8;  ///< [rad]
   double release_yaw = 0.3;    ///< [rad] shoulder yaw, outward
+  double front_angle = 0.8;    ///< [rad] turn from face down up to which the body counts as on its front
+  double back_angle = 2.4;     ///< [rad] turn from face down from which it counts as on its back
+  double side_time = 1.0;      ///< [s] on a side: the upper limbs forward, the lower arm overhead
   double gain_scale = 1.0;
 };
 

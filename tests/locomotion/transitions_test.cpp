@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
@@ -103,23 +107,31 @@ TEST(Transitions, SeededVariationsAreInTheirRangesAndRepeat) {
   EXPECT_NE(seededVariation(7).mass_scale, seededVariation(8).mass_scale);
 }
 
-TEST(LyingStart, TheBodyRestsOnTheGroundFaceDownOrUp) {
+TEST(LyingStart, TheBodyRestsOnTheGroundFaceDownUpOrOnASide) {
+  using Lying = world::StartSpec::Lying;
   const robots::RobotModel model = robots::defaultRobot();
-  for (auto side : {world::StartSpec::Lying::Front, world::StartSpec::Lying::Back}) {
+  // Per side: the z components of the trunk's front (x) and left (y) axes.
+  const std::vector<std::tuple<Lying, double, double>> sides{
+      {Lying::Front, -1.0, 0.0}, {Lying::Back, 1.0, 0.0}, {Lying::Left, 0.0, -1.0}, {Lying::Right, 0.0, 1.0}};
+  for (const auto& [side, front_z, left_z] : sides) {
     world::StartSpec start = world::StartSpec::stand({0.5, -0.2}, 0.3);
     start.lying = side;
     const robots::StartPose pose = robots::resolveStart(model, flat(), start);
     const Eigen::Matrix3d& R = pose.X_WRoot.linear();
     EXPECT_NEAR(R(2, 2), 0.0, 1e-9);  // the trunk lies horizontal
-    EXPECT_NEAR(R(2, 0), side == world::StartSpec::Lying::Front ? -1.0 : 1.0, 1e-9);  // its front down/up
+    EXPECT_NEAR(R(2, 0), front_z, 1e-9);
+    EXPECT_NEAR(R(2, 1), left_z, 1e-9);
     EXPECT_NEAR(std::atan2(R(1, 2), R(0, 2)), 0.3, 1e-9);  // the head towards the yaw
     const double lowest = model.collisionBounds(model.linkPoses(pose.X_WRoot, pose.q)).min().z();
     EXPECT_NEAR(lowest, 0.001, 1e-9);
-    EXPECT_LT(pose.X_WRoot.translation().z(), 0.2);
+    EXPECT_LT(pose.X_WRoot.translation().z(), 0.3);
   }
-  const auto w = world::parseWorld("start: {mode: stand, position: [0, 0], lying: back}", "<test>");
-  ASSERT_TRUE(w.start.has_value());
-  EXPECT_EQ(w.start->lying, world::StartSpec::Lying::Back);
+  for (const auto& [text, side] : std::vector<std::pair<std::string, Lying>>{
+           {"back", Lying::Back}, {"front", Lying::Front}, {"left", Lying::Left}, {"right", Lying::Right}}) {
+    const auto w = world::parseWorld("start: {mode: stand, position: [0, 0], lying: " + text + "}", "<test>");
+    ASSERT_TRUE(w.start.has_value());
+    EXPECT_EQ(w.start->lying, side) << text;
+  }
   EXPECT_THROW(world::parseWorld("start: {mode: stand, lying: sideways}", "<test>"), core::InputError);
 }
 

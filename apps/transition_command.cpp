@@ -30,6 +30,7 @@ struct TransitionOptions {
   double heading = 0.0;
   std::string branch;
   std::string lying = "front";
+  double lying_turn = 0.0;  ///< [deg]
   std::uint32_t seed = 1;
   bool vary = false;
   double mass_scale = 1.0;
@@ -91,6 +92,9 @@ tr::TransitionSetup makeSetup(const TransitionOptions& o) {
   s.at += v.offset;
   s.yaw += o.heading + v.yaw;
   s.lying = lyingOf(o.lying);
+  if (o.lying_turn != 0.0 && o.from != "lying")
+    throw core::Error(core::ExitCode::Usage, "--lying-turn needs --from lying");
+  s.lying_turn = o.lying_turn * M_PI / 180.0;
   s.branch = o.branch;
   s.seed = o.seed;
   s.friction_scale = o.friction * v.friction_scale;
@@ -227,6 +231,10 @@ void addTransitionCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--branch", o->branch, "the branch to hang from or reach (default: the world's first)");
   sub->add_option("--lying", o->lying, "from lying: back, front, left or right (that side down)")
       ->check(CLI::IsMember({"back", "front", "left", "right"}));
+  sub->add_option("--lying-turn", o->lying_turn,
+                  "from lying: the body turned further about its long axis [deg], towards its left side "
+                  "(negative: its right)")
+      ->check(CLI::Range(-90.0, 90.0));
   sub->add_option("--seed", o->seed, "random seed of the episode");
   sub->add_flag("--vary", o->vary,
                 "vary mass (x0.9-1.1), friction (x0.6-1.2), start (+-5 cm, +-10 deg) by the seed");

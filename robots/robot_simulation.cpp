@@ -110,7 +110,7 @@ StartPose resolveStart(const RobotModel& model, const world::WorldSpec& w, const
         R = R * Eigen::AngleAxisd(-0.5 * M_PI, Eigen::Vector3d::UnitZ());
       else if (start.lying == world::StartSpec::Lying::Right)
         R = R * Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ());
-      pose.X_WRoot.linear() = R;
+      pose.X_WRoot.linear() = R * Eigen::AngleAxisd(-start.lying_turn, Eigen::Vector3d::UnitZ());
     }
     const auto links = model.linkPoses(pose.X_WRoot, pose.q);
     const double lowest = model.collisionBounds(links).min().z();

@@ -8,8 +8,8 @@ shift $(( $# < 3 ? $# : 3 ))
 mloco=${MLOCO:-build/bin/mloco}
 for seed in $(seq 1 "$n"); do
   "$mloco" transition --from "$from" --to "$to" --vary --seed "$seed" --json "$@" 2>/dev/null || true
-done | python3 -c '
-import json, sys
+done | EXTRA="$*" python3 -c '
+import json, os, sys
 text = sys.stdin.read()
 dec = json.JSONDecoder(); i = 0; runs = []
 while i < len(text):
@@ -17,8 +17,9 @@ while i < len(text):
     if i >= len(text): break
     obj, i = dec.raw_decode(text, i); runs.append(obj)
 ok = [r for r in runs if r["succeeded"]]
-print("%s -> %s: %d/%d succeeded, fell %d" % (runs[0]["from"], runs[0]["to"], len(ok), len(runs),
-      sum(r["fell"] for r in runs)))
+if not runs: sys.exit("no run printed its JSON (is the binary there?)")
+print("%s -> %s %s: %d/%d succeeded, fell %d" % (runs[0]["from"], runs[0]["to"], os.environ["EXTRA"], len(ok),
+      len(runs), sum(r["fell"] for r in runs)))
 if ok:
     d = sorted(r["duration"] for r in ok)
     print("duration [s]: mean %.2f, max %.2f" % (sum(d) / len(d), d[-1]))

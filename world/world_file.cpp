@@ -423,7 +423,7 @@ void requireBranchExists(const WorldSpec& world, const YamlNode& node) {
 }
 
 StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
-  node.allowKeys({"mode", "branch", "second_branch", "hands", "position", "yaw", "lying"});
+  node.allowKeys({"mode", "branch", "second_branch", "hands", "position", "yaw", "lying", "lying_turn"});
   StartSpec start;
   const YamlNode mode = node.at("mode");
   const std::string mode_text = mode.asString();
@@ -438,7 +438,7 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
   const bool hang = start.mode == StartSpec::Mode::Hang;
   for (const char* key : {"branch", "second_branch", "hands"})
     if (!hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode hang only");
-  for (const char* key : {"position", "yaw", "lying"})
+  for (const char* key : {"position", "yaw", "lying", "lying_turn"})
     if (hang && node.has(key)) node.at(key).fail(std::string("'") + key + "' applies to mode stand only");
 
   if (hang) {
@@ -484,6 +484,9 @@ StartSpec readStart(const YamlNode& node, const WorldSpec& world) {
       else
         lying->fail("lying must be 'back', 'front', 'left' or 'right', got '" + text + "'");
     }
+    if (node.has("lying_turn") && !node.has("lying"))
+      node.at("lying_turn").fail("'lying_turn' needs 'lying' (the side it turns from)");
+    start.lying_turn = optional(node, "lying_turn", start.lying_turn, -0.5 * M_PI, 0.5 * M_PI, "rad");
   }
   return start;
 }

@@ -102,6 +102,9 @@ struct StartSpec {
   /// so the body rests on the ground.
   enum class Lying { No, Back, Front, Left, Right };
   Lying lying = Lying::No;
+  /// Lying: the body turned further about its long axis [rad], towards lying on its left side
+  /// (negative: towards its right), e.g. `front` turned 0.9 lies half-way onto its left side.
+  double lying_turn = 0.0;
 
   static StartSpec hang(const std::string& branch_name, std::vector<Hand> holding_hands) {
     StartSpec s;

@@ -163,13 +163,27 @@ Eigen::VectorXd GetUp::mirrored(const Eigen::VectorXd& q) const {
 std::vector<Keyframe> GetUp::rollFrom(double angle, const Eigen::VectorXd& q0) const {
   // The roll is built for turning onto the right side; onto the left it is its mirror image.
   const GetUpParams& p = params().get_up;
+  // The roll's postures start from the semantics' `stand` (the limbs along the body) whatever
+  // posture the body fell in: a limb left bent from a fall props the body against the roll. The
+  // first phase ramps there from the handed-over posture.
+  const auto& sem = model().semantics();
+  const Eigen::VectorXd lying =
+      sem.posture("stand") ? sem.apply("stand", Eigen::VectorXd::Zero(q0.size())) : q0;
   const bool left = angle > 0.0;
-  std::vector<Keyframe> frames = roll(left ? mirrored(q0) : q0);
+  std::vector<Keyframe> frames = roll(left ? mirrored(lying) : lying);
   if (std::abs(angle) < p.back_angle) {
     // Already on a side (or half-way to the front): the plant and push are not needed.
     frames.erase(frames.begin(), frames.begin() + 2);
     frames.front().name = "side_over";
     frames.front().duration = p.side_time;
+    if (std::abs(angle) < p.half_angle) {
+      // Half-way between the side and the front the upper arm held forward would reach into the
+      // ground and prop the body: it stays along the body (and folds in the release), so the
+      // body falls onto its front.
+      const auto& ua = kinematics().limb(quadruped::LeftFore).q;
+      for (Keyframe& k : frames) k.q[ua[1]] = 0.0;
+      frames.front().q[ua[3]] = 0.0;
+    }
   }
   if (!left) return frames;
   for (Keyframe& k : frames) {
@@ -188,7 +202,7 @@ std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd
   if (!front_down) frames = rollFrom(angle, q0);
   auto front = fromFront(front_down ? q0 : frames.back().q);
   if (!front_down) {
-    const double face_down = -std::cos(params().get_up.front_angle);
+    const double face_down = -std::cos(params().get_up.face_down_angle);
     front.front().start_when = [face_down](const RobotState& s) {
       return s.X_WBase.linear()(2, 0) < face_down;
     };

@@ -51,7 +51,10 @@ world::StartSpec startOf(const TransitionSetup& s, const world::WorldSpec& w, st
   if (s.from == "hang") return world::StartSpec::hang(branch, {world::Hand::Left, world::Hand::Right});
   world::StartSpec start = world::StartSpec::stand(s.at, s.yaw);
   if (s.from == "quadruped") start.posture = "knuckle_stance";
-  if (s.from == "lying") start.lying = s.lying;
+  if (s.from == "lying") {
+    start.lying = s.lying;
+    start.lying_turn = s.lying_turn;
+  }
   return start;
 }
 

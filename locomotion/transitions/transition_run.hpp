@@ -32,7 +32,8 @@ struct TransitionSetup {
   Eigen::Vector2d at{0.0, 0.0};                                    ///< ground starts: where [m]
   double yaw = 0.0;                                                ///< ground starts: heading [rad]
   world::StartSpec::Lying lying = world::StartSpec::Lying::Front;  ///< from lying: which side
-  std::string branch;  ///< from hang (or to hang): the branch ("" = the world's first)
+  double lying_turn = 0.0;  ///< [rad] from lying: turned further towards the left side (StartSpec)
+  std::string branch;       ///< from hang (or to hang): the branch ("" = the world's first)
   std::uint32_t seed = 1;
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m]

@@ -65,7 +65,10 @@ struct GetUpParams {
   double release_yaw = 0.3;    ///< [rad] shoulder yaw, outward
   double front_angle = 0.8;    ///< [rad] turn from face down up to which the body counts as on its front
   double back_angle = 2.4;     ///< [rad] turn from face down from which it counts as on its back
-  double side_time = 1.0;      ///< [s] on a side: the upper limbs forward, the lower arm overhead
+  double face_down_angle =
+      0.8;                  ///< [rad] after a roll the push starts once the turn from face down is below this
+  double half_angle = 1.3;  ///< [rad] turn from face down below which a side counts as half-way to the front
+  double side_time = 1.0;   ///< [s] on a side: the upper limbs forward, the lower arm overhead
   double gain_scale = 1.0;
 };
 

@@ -52,11 +52,13 @@ transitions:
     release_time: 0.8       # release: the left elbow folds and the arm turns out, so it does not prop
     release_elbow: 1.8      #   the chest and the body falls onto its front
     release_yaw: 0.3
-    front_angle: 0.8        # the body's turn about its long axis from face down (the trunk's attitude at
-                            #   the start): up to this it pushes up at once; beyond it rolls first, and
-                            #   the push waits until the front is turned down at most this far
-    back_angle: 2.4         # from this turn on it lies on its back (the whole roll: plant, push, over,
+    front_angle: 0.6        # the body's turn about its long axis from face down (the trunk's attitude at
+                            #   the start): up to this it pushes up at once; beyond it rolls first
+    face_down_angle: 0.8    # after a roll the push waits until the turn from face down is below this
+    back_angle: 1.9         # from this turn on it lies on its back (the whole roll: plant, push, over,
                             #   release); between front_angle and this on a side (side_over, release),
                             #   rolling towards the side that is down (mirrored for the left)
+    half_angle: 1.3         # below this turn a side lies half-way to the front: the upper arm stays along
+                            #   the body (held forward it would reach into the ground and prop the body)
     side_time: 1.0          # side_over: the upper arm and leg forward, the lower arm overhead
     gain_scale: 1.0         # on the PD gains while getting up

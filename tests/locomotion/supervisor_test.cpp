@@ -2,6 +2,8 @@
 // route is run end to end in one physics episode (supervisor).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 
 #include "core/errors.hpp"
@@ -169,6 +171,31 @@ TEST(Supervisor, AGoalBehindWaterIsProvedUnreachable) {
   EXPECT_FALSE(r.reached);
   EXPECT_TRUE(r.unreachable) << r.message;
   EXPECT_TRUE(r.legs.empty()) << "nothing runs without a route";
+}
+
+// The same push from either side (90 and 270 deg from the heading): the robot falls onto its back
+// or its right side (turned some 120 deg from face down), lies still, gets up by rolling over its
+// front (locomotion/transitions/get_up.hpp, sensed from the trunk's attitude), replans and still
+// reaches the goal.
+TEST(Supervisor, RecoversFromASidePushAndStillReachesTheGoal) {
+  for (double angle : {0.5 * M_PI, 1.5 * M_PI}) {
+    TraverseSetup s;
+    s.world = world::parseWorld(
+        "name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n", "<test>");
+    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+    s.from = {0.0, 0.0};
+    s.to = {6.0, 0.0};
+    s.time_limit = 90.0;
+    s.push = walking::Push{300.0, 0.1, 4.0};
+    s.push_angle = angle;
+    const TraverseResult r = traverse(s);
+    EXPECT_TRUE(r.reached) << "push at " << angle << " rad: " << r.message;
+    EXPECT_EQ(r.falls, 1);
+    std::vector<std::string> ran;
+    for (const LegReport& leg : r.legs) ran.push_back(leg.controller + (leg.succeeded ? "" : " (failed)"));
+    EXPECT_EQ(ran, (std::vector<std::string>{"quadruped (failed)", "hold", "get_up", "quadruped"}));
+    EXPECT_LE((r.final_position - s.to).norm(), s.goal_tolerance);
+  }
 }
 
 }  // namespace

@@ -133,6 +133,14 @@ TEST(LyingStart, TheBodyRestsOnTheGroundFaceDownUpOrOnASide) {
     EXPECT_EQ(w.start->lying, side) << text;
   }
   EXPECT_THROW(world::parseWorld("start: {mode: stand, lying: sideways}", "<test>"), core::InputError);
+  // Turned half-way from the front towards the left side: the left axis points down by sin(turn).
+  const auto turned = world::parseWorld("start: {mode: stand, lying: front, lying_turn: 0.9}", "<test>");
+  const robots::StartPose pose = robots::resolveStart(model, flat(), *turned.start);
+  EXPECT_NEAR(pose.X_WRoot.linear()(2, 1), -std::sin(0.9), 1e-9);
+  EXPECT_NEAR(pose.X_WRoot.linear()(2, 0), -std::cos(0.9), 1e-9);
+  EXPECT_THROW(world::parseWorld("start: {mode: stand, lying_turn: 0.5}", "<test>"), core::InputError);
+  EXPECT_THROW(world::parseWorld("start: {mode: stand, lying: left, lying_turn: 2}", "<test>"),
+               core::InputError);
 }
 
 void expectWithinLimits(const TransitionResult& r, double max_duration) {
@@ -218,7 +226,8 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
   const TransitionsParams p = TransitionsParams::defaults();
   EXPECT_GT(p.get_up.plant_knee, p.get_up.plant_hip);  // the sole comes back beside the other knee
   for (const char* bad : {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}",
-                          "get_up: {roll_hip: 0.8}", "get_up: {over_time: 0}"})
+                          "get_up: {roll_hip: 0.8}", "get_up: {over_time: 0}", "get_up: {back_angle: 0.7}",
+                          "get_up: {half_angle: 2.5}", "get_up: {face_down_angle: 0}"})
     EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
   EXPECT_DOUBLE_EQ(
       TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,
@@ -242,6 +251,43 @@ TEST(Transitions, GetUpFromTheBackOverFixedSeeds) {
     EXPECT_LE(r.over_speed_share, 0.08) << r.max_speed_joint;
     EXPECT_LE(r.max_desired_rate_ratio, 1.0);
   }
+}
+
+// From either side (that side down) over fixed seeds of the variations: the get-up reads the side
+// from the trunk's attitude, swings the upper arm and leg to the front and the lower arm overhead,
+// lets the body fall onto its front and pushes up (the left side is the mirror image). The fall
+// onto the front spins an ankle past its rate limit (docs/transitions.md), so only the share of
+// such steps is bounded.
+TEST(Transitions, GetUpFromEitherSideOverFixedSeeds) {
+  for (const auto& [side, seed] : std::vector<std::pair<world::StartSpec::Lying, std::uint32_t>>{
+           {world::StartSpec::Lying::Left, 5u}, {world::StartSpec::Lying::Right, 12u}}) {
+    TransitionSetup s = varied("lying", "quadruped", seed);
+    s.lying = side;
+    const TransitionResult r = runTransition(s);
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+    EXPECT_FALSE(r.fell) << r.fall_cause;
+    EXPECT_LE(r.duration, 8.0);
+    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+    EXPECT_LE(r.over_speed_share, 0.15) << r.max_speed_joint;
+    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+  }
+}
+
+// Half-way between the front and the left side (turned 50 deg): the upper arm stays along the body
+// so that it does not prop it, the body falls onto its front, then the front get-up.
+TEST(Transitions, GetUpHalfWayBetweenTheFrontAndASide) {
+  TransitionSetup s;
+  s.world = flat();
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = "lying";
+  s.to = "quadruped";
+  s.lying = world::StartSpec::Lying::Front;
+  s.lying_turn = 50.0 * M_PI / 180.0;
+  s.duration = 12.0;
+  const TransitionResult r = runTransition(s);
+  EXPECT_TRUE(r.succeeded) << r.message;
+  EXPECT_LE(r.duration, 8.0);
+  EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
 }
 
 }  // namespace

@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
@@ -103,24 +107,40 @@ TEST(Transitions, SeededVariationsAreInTheirRangesAndRepeat) {
   EXPECT_NE(seededVariation(7).mass_scale, seededVariation(8).mass_scale);
 }
 
-TEST(LyingStart, TheBodyRestsOnTheGroundFaceDownOrUp) {
+TEST(LyingStart, TheBodyRestsOnTheGroundFaceDownUpOrOnASide) {
+  using Lying = world::StartSpec::Lying;
   const robots::RobotModel model = robots::defaultRobot();
-  for (auto side : {world::StartSpec::Lying::Front, world::StartSpec::Lying::Back}) {
+  // Per side: the z components of the trunk's front (x) and left (y) axes.
+  const std::vector<std::tuple<Lying, double, double>> sides{
+      {Lying::Front, -1.0, 0.0}, {Lying::Back, 1.0, 0.0}, {Lying::Left, 0.0, -1.0}, {Lying::Right, 0.0, 1.0}};
+  for (const auto& [side, front_z, left_z] : sides) {
     world::StartSpec start = world::StartSpec::stand({0.5, -0.2}, 0.3);
     start.lying = side;
     const robots::StartPose pose = robots::resolveStart(model, flat(), start);
     const Eigen::Matrix3d& R = pose.X_WRoot.linear();
     EXPECT_NEAR(R(2, 2), 0.0, 1e-9);  // the trunk lies horizontal
-    EXPECT_NEAR(R(2, 0), side == world::StartSpec::Lying::Front ? -1.0 : 1.0, 1e-9);  // its front down/up
+    EXPECT_NEAR(R(2, 0), front_z, 1e-9);
+    EXPECT_NEAR(R(2, 1), left_z, 1e-9);
     EXPECT_NEAR(std::atan2(R(1, 2), R(0, 2)), 0.3, 1e-9);  // the head towards the yaw
     const double lowest = model.collisionBounds(model.linkPoses(pose.X_WRoot, pose.q)).min().z();
     EXPECT_NEAR(lowest, 0.001, 1e-9);
-    EXPECT_LT(pose.X_WRoot.translation().z(), 0.2);
+    EXPECT_LT(pose.X_WRoot.translation().z(), 0.3);
   }
-  const auto w = world::parseWorld("start: {mode: stand, position: [0, 0], lying: back}", "<test>");
-  ASSERT_TRUE(w.start.has_value());
-  EXPECT_EQ(w.start->lying, world::StartSpec::Lying::Back);
+  for (const auto& [text, side] : std::vector<std::pair<std::string, Lying>>{
+           {"back", Lying::Back}, {"front", Lying::Front}, {"left", Lying::Left}, {"right", Lying::Right}}) {
+    const auto w = world::parseWorld("start: {mode: stand, position: [0, 0], lying: " + text + "}", "<test>");
+    ASSERT_TRUE(w.start.has_value());
+    EXPECT_EQ(w.start->lying, side) << text;
+  }
   EXPECT_THROW(world::parseWorld("start: {mode: stand, lying: sideways}", "<test>"), core::InputError);
+  // Turned half-way from the front towards the left side: the left axis points down by sin(turn).
+  const auto turned = world::parseWorld("start: {mode: stand, lying: front, lying_turn: 0.9}", "<test>");
+  const robots::StartPose pose = robots::resolveStart(model, flat(), *turned.start);
+  EXPECT_NEAR(pose.X_WRoot.linear()(2, 1), -std::sin(0.9), 1e-9);
+  EXPECT_NEAR(pose.X_WRoot.linear()(2, 0), -std::cos(0.9), 1e-9);
+  EXPECT_THROW(world::parseWorld("start: {mode: stand, lying_turn: 0.5}", "<test>"), core::InputError);
+  EXPECT_THROW(world::parseWorld("start: {mode: stand, lying: left, lying_turn: 2}", "<test>"),
+               core::InputError);
 }
 
 void expectWithinLimits(const TransitionResult& r, double max_duration) {
@@ -206,7 +226,8 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
   const TransitionsParams p = TransitionsParams::defaults();
   EXPECT_GT(p.get_up.plant_knee, p.get_up.plant_hip);  // the sole comes back beside the other knee
   for (const char* bad : {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}",
-                          "get_up: {roll_hip: 0.8}", "get_up: {over_time: 0}"})
+                          "get_up: {roll_hip: 0.8}", "get_up: {over_time: 0}", "get_up: {back_angle: 0.7}",
+                          "get_up: {half_angle: 2.5}", "get_up: {face_down_angle: 0}"})
     EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
   EXPECT_DOUBLE_EQ(
       TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,
@@ -230,6 +251,43 @@ TEST(Transitions, GetUpFromTheBackOverFixedSeeds) {
     EXPECT_LE(r.over_speed_share, 0.08) << r.max_speed_joint;
     EXPECT_LE(r.max_desired_rate_ratio, 1.0);
   }
+}
+
+// From either side (that side down) over fixed seeds of the variations: the get-up reads the side
+// from the trunk's attitude, swings the upper arm and leg to the front and the lower arm overhead,
+// lets the body fall onto its front and pushes up (the left side is the mirror image). The fall
+// onto the front spins an ankle past its rate limit (docs/transitions.md), so only the share of
+// such steps is bounded.
+TEST(Transitions, GetUpFromEitherSideOverFixedSeeds) {
+  for (const auto& [side, seed] : std::vector<std::pair<world::StartSpec::Lying, std::uint32_t>>{
+           {world::StartSpec::Lying::Left, 5u}, {world::StartSpec::Lying::Right, 12u}}) {
+    TransitionSetup s = varied("lying", "quadruped", seed);
+    s.lying = side;
+    const TransitionResult r = runTransition(s);
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+    EXPECT_FALSE(r.fell) << r.fall_cause;
+    EXPECT_LE(r.duration, 8.0);
+    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+    EXPECT_LE(r.over_speed_share, 0.15) << r.max_speed_joint;
+    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+  }
+}
+
+// Half-way between the front and the left side (turned 50 deg): the upper arm stays along the body
+// so that it does not prop it, the body falls onto its front, then the front get-up.
+TEST(Transitions, GetUpHalfWayBetweenTheFrontAndASide) {
+  TransitionSetup s;
+  s.world = flat();
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = "lying";
+  s.to = "quadruped";
+  s.lying = world::StartSpec::Lying::Front;
+  s.lying_turn = 50.0 * M_PI / 180.0;
+  s.duration = 12.0;
+  const TransitionResult r = runTransition(s);
+  EXPECT_TRUE(r.succeeded) << r.message;
+  EXPECT_LE(r.duration, 8.0);
+  EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
 }
 
 }  // namespace

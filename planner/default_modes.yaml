@@ -8,10 +8,10 @@ modes:
     kind: ground
     footprint: {shape: cylinder, radius: 0.28, height: 1}  # narrowest passage walked through: 0.66 m 4/5
     margin: 0.05
-    speed: {ground: 0.127}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
+    speed: {ground: 0.1468}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 0/5 reached
     max_slope: 0  # 5 deg 0/5
     max_step: 0  # 2 cm 0/5
-    # turn rate 0 rad/s (half a turn on the spot, 0/5 turned (the mode does not turn in place); the planner does not charge turns)
+    # turn rate 0.2542 rad/s (half a turn on the spot, 4/5 turned; the planner does not charge turns)
   - name: quadruped
     kind: ground
     footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}  # narrowest passage walked through: 0.7 m 5/5
@@ -35,9 +35,9 @@ modes:
 # A measured time is the median of the runs that succeeded; a change most runs do not make is left
 # out, so that the planner does not plan it.
 #   left out: quadruped -> brachiation (0/5 succeeded below a branch 1.4 m high)
-#   left out: brachiation -> biped (0/5 succeeded below a branch 1.4 m high)
-#   left out: brachiation -> quadruped (0/5 succeeded below a branch 1.4 m high)
 transitions:
   - {from: biped, to: quadruped, time: 2.663, on: [ground]}  # 5/5 succeeded
   - {from: quadruped, to: biped, time: 2.7, on: [ground]}  # 5/5 succeeded
   - {from: biped, to: brachiation, time: 4.731, on: [ground]}  # 5/5 succeeded below a branch 1.4 m high
+  - {from: brachiation, to: biped, time: 2.874, on: [ground]}  # 5/5 succeeded from the hang ground -> hang leaves below a branch 1.4 m high
+  - {from: brachiation, to: quadruped, time: 5.075, on: [ground]}  # 5/5 succeeded from the hang ground -> hang leaves below a branch 1.4 m high

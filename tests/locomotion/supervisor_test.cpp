@@ -198,5 +198,36 @@ TEST(Supervisor, RecoversFromASidePushAndStillReachesTheGoal) {
   }
 }
 
+// A ditch 0.6 m wide with a branch at 1.40 m on each bank and one over the water: the planner plans
+// it by brachiation (the measured modes), the supervisor rehearses the branch leg from a snapshot
+// of the episode (every trial counted) and then runs it in the episode: the robot gets onto the
+// near bank's branch from standing and catches the far bank's. (What follows, the change back
+// onto the ground with the ditch behind, is not part of this test: it fails today, see
+// docs/supervisor.md.)
+TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
+  TraverseSetup s;
+  s.world = world::parseWorld(
+      "name: ditch\nbounds: {min: [-3, -2], max: [4, 2]}\nground: {enabled: true}\n"
+      "water:\n  - {name: ditch, area: {min: [0.4, -2], max: [1.0, 2]}, depth: 1.0}\n"
+      "branches:\n"
+      "  - {name: bank, center: [0, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n"
+      "  - {name: mid, center: [0.7, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n"
+      "  - {name: far_bank, center: [1.4, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n",
+      "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {-1.0, 0.0};
+  s.to = {2.5, 0.0};
+  s.time_limit = 58.0;  // the branch leg ends about 54 s in
+  const TraverseResult r = traverse(s);
+  const auto branch = std::find_if(r.legs.begin(), r.legs.end(),
+                                   [](const LegReport& l) { return l.controller == "brachiation"; });
+  ASSERT_NE(branch, r.legs.end()) << r.message;
+  EXPECT_TRUE(branch->succeeded) << branch->message;
+  EXPECT_GT(r.learning_trials, 2);   // the designed motion alone does not do it
+  EXPECT_LE(r.learning_trials, 60);  // 29 measured
+  EXPECT_EQ(r.missed_grasps, 0);
+  EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
+}
+
 }  // namespace
 }  // namespace mloco::locomotion::supervisor

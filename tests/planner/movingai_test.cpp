@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "planner/route_planner.hpp"
+#include "walker_modes.hpp"
 #include "world/map_import.hpp"
 
 namespace mloco::planner {
@@ -13,16 +14,7 @@ namespace {
 const std::string kDir = std::string(MLOCO_SHARED_DIR) + "/benchmarks/movingai";
 
 ModeSet walker() {
-  return ModeSet::parse(R"(
-modes:
-  - name: walker
-    kind: ground
-    footprint: {shape: cylinder, radius: 0.1, height: 1.0}
-    speed: {ground: 1.0, rough: 1.0}
-    max_slope: 0.5
-    max_step: 0.5
-)",
-                        "<walker>");
+  return testing::walkerModes();
 }
 
 void checkMap(const std::string& map_file, const std::string& scen_file, int samples) {

@@ -8,6 +8,7 @@
 
 #include "planner/mode_lattice_planner.hpp"
 #include "planner/route_planner.hpp"
+#include "walker_modes.hpp"
 #include "world/map_import.hpp"
 
 namespace mloco::planner {
@@ -16,15 +17,7 @@ namespace {
 const std::string kMap = std::string(MLOCO_SHARED_DIR) + "/benchmarks/movingai/maze-32-32-2.map";
 
 ModeSet walker() {
-  return ModeSet::parse(R"(
-modes:
-  - name: walker
-    kind: ground
-    footprint: {shape: cylinder, radius: 0.1, height: 1.0}
-    speed: {ground: 1.0, rough: 1.0}
-    max_step: 0.5
-)",
-                        "<walker>");
+  return testing::walkerModes();
 }
 
 // Two free cells far apart on the maze, found by scanning from opposite corners.

@@ -22,12 +22,15 @@ LearningOutcome learnLocomotion(BrachiationRun& run, const LearningOptions& opti
                                 const Eigen::VectorXd& r0, const core::TrialProgress& progress, int gap) {
   const auto one = [&run, gap](const Eigen::VectorXd& r) { return run.trial({r}, 1, {}, nullptr, gap); };
   const TrialResult designed = one(r0);
+  if (designed.unusable)  // the goal p* comes from this trial's indices
+    throw core::Error(core::ExitCode::Failure, "gap " + std::to_string(gap + 1) + ": " + designed.message);
   const PerformanceGoal goal = performanceGoal(designed.performance.p, run.setup().params);
   LearningOutcome outcome;
   outcome.goal = goal;
   const learning::Trial trial = [&](const Eigen::VectorXd& r) {
     const TrialResult res = one(r);
-    return learning::TrialOutcome{res.performance.p, res.caught && res.held_at_end, res.diverged};
+    return learning::TrialOutcome{res.performance.p, res.caught && res.held_at_end,
+                                  res.diverged || res.unusable};
   };
   const learning::SearchResult search =
       learning::learnFromTrials(r0, goal.target, goal.scales, options, trial, progress, run.setup().seed);

@@ -319,6 +319,12 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   for (const auto& f : frames)
     if (f.time >= start.time - 1e-9 && f.time <= end0) first.push_back(f);
   if (first.empty()) first = frames;
+  if (first.empty()) {  // ended before the tracker's first frame: nothing to measure
+    res.unusable = true;
+    res.performance.p = Eigen::VectorXd::Constant(kIndexCount, std::numeric_limits<double>::quiet_NaN());
+    if (res.message.empty()) res.message = "the trial ended before the tracker's first frame";
+    return res;
+  }
   res.performance =
       measurePerformance(setup_.model->semantics(), first, geometry(first_gap), ev.catch_time[first_gap]);
   return res;

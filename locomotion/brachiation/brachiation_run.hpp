@@ -61,6 +61,8 @@ struct TrialResult {
   double max_self_penetration = 0.0;      ///< [m] deepest contact between two of the robot's links
   std::string max_self_penetration_pair;  ///< "link_a/link_b" of it
   bool diverged = false;                  ///< the episode ended because the simulation diverged (see message)
+  /// The trial ended before the tracker saw a frame (e.g. the mode failed at once): no indices.
+  bool unusable = false;
   /// First gap, before its catch: the target branch's axis in the free hook's grip frame G at the
   /// step its axis came closest to the grip point [m] (the hook's enclosure in G: HookGeometry),
   /// and |cos| of the angle between the branch and G's y axis then (the grasp needs >= cos 30 deg).

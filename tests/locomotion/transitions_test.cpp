@@ -234,6 +234,18 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
       0.4);
 }
 
+/// A get-up of `seed` that succeeded without a fall within `max_duration` [s] and the effort
+/// limits, its desired trajectories within the rate limits, at most `max_over_share` of its steps
+/// with a joint over its rate limit.
+void expectGotUp(const TransitionResult& r, std::uint32_t seed, double max_duration, double max_over_share) {
+  EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+  EXPECT_FALSE(r.fell) << r.fall_cause;
+  EXPECT_LE(r.duration, max_duration) << "seed " << seed;
+  EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+  EXPECT_LE(r.over_speed_share, max_over_share) << r.max_speed_joint;
+  EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+}
+
 // From the back over a fixed seed set of variations: the roll turns the body over onto its front
 // and the front get-up follows into the knuckle stance. The body's last fall onto its front drags
 // the left shoulder past its rate limits (up to 1.3x, for about 5 % of the steps) and impacts spin
@@ -243,13 +255,7 @@ TEST(Transitions, GetUpFromTheBackOverFixedSeeds) {
   for (std::uint32_t seed : {3u, 11u}) {
     TransitionSetup s = varied("lying", "quadruped", seed);
     s.lying = world::StartSpec::Lying::Back;
-    const TransitionResult r = runTransition(s);
-    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
-    EXPECT_FALSE(r.fell) << r.fall_cause;
-    EXPECT_LE(r.duration, 9.5);
-    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
-    EXPECT_LE(r.over_speed_share, 0.08) << r.max_speed_joint;
-    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+    expectGotUp(runTransition(s), seed, 9.5, 0.08);
   }
 }
 
@@ -263,13 +269,7 @@ TEST(Transitions, GetUpFromEitherSideOverFixedSeeds) {
            {world::StartSpec::Lying::Left, 5u}, {world::StartSpec::Lying::Right, 12u}}) {
     TransitionSetup s = varied("lying", "quadruped", seed);
     s.lying = side;
-    const TransitionResult r = runTransition(s);
-    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
-    EXPECT_FALSE(r.fell) << r.fall_cause;
-    EXPECT_LE(r.duration, 8.0);
-    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
-    EXPECT_LE(r.over_speed_share, 0.15) << r.max_speed_joint;
-    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+    expectGotUp(runTransition(s), seed, 8.0, 0.15);
   }
 }
 

@@ -69,12 +69,7 @@ std::unique_ptr<ModeController> makeBrachiation(const ModeGoal& goal) {
     throw core::InputError("", "branches", "brachiation needs the held branch and at least one more");
   if (!goal.style.empty() && goal.style != "overhand" && goal.style != "sidehand")
     throw core::InputError("", "style", "expected overhand or sidehand, got '" + goal.style + "'");
-  std::vector<br::Gap> gaps;
-  robots::Side free = goal.first_free;
-  for (std::size_t k = 0; k + 1 < goal.branches.size(); ++k) {
-    gaps.push_back({goal.branches[k], goal.branches[k + 1], robots::otherSide(free), free});
-    free = robots::otherSide(free);
-  }
+  const std::vector<br::Gap> gaps = br::gapsAlong(goal.branches, goal.first_free);
   const br::Style style = goal.style == "sidehand" ? br::Style::Sidehand : br::Style::Overhand;
   return std::make_unique<br::BrachiationController>(style, gaps, std::vector<Eigen::VectorXd>{});
 }

@@ -27,6 +27,19 @@
 #include "embedded_gorilla2_urdf.hpp"
 
 namespace mloco::robots {
+
+std::array<Eigen::Vector3d, 8> boundingCorners(const Shape& shape) {
+  Eigen::Vector3d half = 0.5 * shape.size;
+  if (shape.kind == Shape::Cylinder)
+    half = Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
+  else if (shape.kind == Shape::Sphere)
+    half = Eigen::Vector3d::Constant(shape.size.x());
+  std::array<Eigen::Vector3d, 8> c;
+  for (int k = 0; k < 8; ++k)
+    c[k] = Eigen::Vector3d((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
+                           (k & 4 ? 1 : -1) * half.z());
+  return c;
+}
 namespace {
 
 using core::InputError;

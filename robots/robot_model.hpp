@@ -14,6 +14,7 @@
 // Units: [m], [kg], [kg m^2], [rad], [N m] or [N], [rad/s] or [m/s].
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -39,6 +40,9 @@ struct Shape {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   int link = -1;  ///< index of the link the shape was declared in
 };
+
+/// The eight corners of a shape's bounding box in the shape's frame (a sphere's: its cube) [m].
+std::array<Eigen::Vector3d, 8> boundingCorners(const Shape& shape);
 
 /// Mass properties. A link without <inertial> has mass 0 (allowed only for frame links, see parse()).
 struct Inertial {

@@ -37,14 +37,7 @@ double lowestPoint(const RobotModel& model, const std::vector<Eigen::Isometry3d>
         low = std::min(low, X.translation().z() - shape.size.x());
         continue;
       }
-      const Eigen::Vector3d half =
-          shape.kind == Shape::Box ? Eigen::Vector3d(0.5 * shape.size)
-                                   : Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
-      for (int c = 0; c < 8; ++c) {
-        const Eigen::Vector3d corner((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
-                                     (c & 4 ? 1 : -1) * half.z());
-        low = std::min(low, (X * corner).z());
-      }
+      for (const Eigen::Vector3d& corner : boundingCorners(shape)) low = std::min(low, (X * corner).z());
     }
   return low;
 }

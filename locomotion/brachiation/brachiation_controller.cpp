@@ -44,6 +44,16 @@ double sign(Side side) {
 
 }  // namespace
 
+std::vector<Gap> gapsAlong(const std::vector<int>& branches, robots::Side first_free) {
+  std::vector<Gap> gaps;
+  robots::Side free = first_free;
+  for (std::size_t k = 0; k + 1 < branches.size(); ++k) {
+    gaps.push_back({branches[k], branches[k + 1], robots::otherSide(free), free});
+    free = robots::otherSide(free);
+  }
+  return gaps;
+}
+
 std::vector<std::string> coefficientNames(const BrachiationParams& params) {
   std::vector<std::string> names;
   for (const auto& c : params.coefficients) names.push_back(c.name);
@@ -149,6 +159,8 @@ std::vector<double> BrachiationController::kneeFloors(const RobotState& state, s
     for (JointRole role : {JointRole::ShoulderYaw, JointRole::ShoulderRoll, JointRole::Elbow})
       hanging[q(side, role)] = 0.0;
   hanging = semantics_->apply("hang_right", semantics_->apply("hang_left", hanging));
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double heading = std::atan2(R(1, 0), R(0, 0));
   std::vector<double> floors;
   const std::size_t first = start_pending_ ? pending_gap_ : 0;
   for (std::size_t k = 0; k < gaps_.size(); ++k) {
@@ -158,8 +170,6 @@ std::vector<double> BrachiationController::kneeFloors(const RobotState& state, s
       floors.push_back(floor);
       continue;
     }
-    const Eigen::Matrix3d& R = state.X_WBase.linear();
-    const double heading = std::atan2(R(1, 0), R(0, 0));
     for (int b : {g.from_branch, g.to_branch}) {
       const SwingClearance where{gripOn(b, grip, g0.from_branch), heading,
                                  world_->branches[b].direction.normalized(), sp.clearance_swing,
@@ -197,8 +207,7 @@ void BrachiationController::onActivate(const RobotState& state, const Handover& 
   servo_offset_ = Eigen::VectorXd::Zero(q0_.size());
   servo_rate_ = Eigen::VectorXd::Zero(q0_.size());
   fade_start_ = -1.0;
-  if (knee_floor_.size() != gaps_.size()) knee_floor_ = kneeFloors(state, nullptr);
-  knee_floor_.resize(gaps_.size(), 0.0);
+  MLOCO_DEMAND(knee_floor_.size() == gaps_.size(), "activated without its precondition");  // set there
   floor_now_ = std::max(knee_floor_[gap_],
                         std::min(q0_[q(Side::Left, JointRole::Knee)], q0_[q(Side::Right, JointRole::Knee)]));
   buildSwing("preliminary_swing", 0, false);
@@ -213,14 +222,21 @@ void BrachiationController::onActivate(const RobotState& state, const Handover& 
   }
 }
 
+double BrachiationController::swingHip(int gap, double phase) const {
+  // Below a low branch (a knee floor) the hips pump about a flexed centre by their own amplitude.
+  const SwingParams& sp = params_.swing;
+  const bool tucked = knee_floor_[gap] > 0.0;
+  const double center = tucked ? sp.tucked_hip_center : 0.0;
+  const double amplitude = tucked ? sp.tucked_hip_amplitude : sp.hip_amplitude;
+  return center - amplitude * std::sin(phase + sp.hip_phase) -
+         sp.hip_lift * 0.5 * (1.0 - std::cos(2.0 * phase));
+}
+
 double BrachiationController::buildApproach() {
   // The swing's first posture: its leg primitives at t = 0, the rest as handed over.
   Eigen::VectorXd target = q0_;
   const SwingParams& sp = params_.swing;
-  const bool tucked = knee_floor_[0] > 0.0;
-  const double hip0 = (tucked ? sp.tucked_hip_center : 0.0) -
-                      (tucked ? sp.tucked_hip_amplitude : sp.hip_amplitude) * std::sin(sp.hip_phase);
-  const double knee0 = knee_floor_[0];
+  const double hip0 = swingHip(0, 0.0), knee0 = knee_floor_[0];
   double T = 0.0;
   for (Side side : {Side::Left, Side::Right}) {
     for (const auto& [role, value] : {std::pair<JointRole, double>{JointRole::HipPitch, hip0},
@@ -265,16 +281,12 @@ void BrachiationController::buildSwing(const std::string& name, int gap, bool se
   // half way through (legs in front, as the previous locomotion left them).
   auto legs = std::make_unique<SplineBehaviour>("leg_swing" + suffix(gap));
   const int n = sp.knots;
-  const bool tucked = knee_floor_[gap] > 0.0;
-  const double center = tucked ? sp.tucked_hip_center : 0.0;
-  const double amplitude = tucked ? sp.tucked_hip_amplitude : sp.hip_amplitude;
   std::vector<double> f, hip, knee;
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
     f.push_back(s);
     const double ph = 2.0 * kPi * s;
-    hip.push_back(center - amplitude * std::sin(ph + sp.hip_phase) -
-                  sp.hip_lift * 0.5 * (1.0 - std::cos(2.0 * ph)));
+    hip.push_back(swingHip(gap, ph));
     knee.push_back(sp.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
   }
   for (Side side : {Side::Left, Side::Right}) {

@@ -32,6 +32,10 @@ struct Gap {
   robots::Side free = robots::Side::Left;      ///< side that reaches
 };
 
+/// The gaps between consecutive `branches` (world indices), hands alternating, `first_free`
+/// reaching first.
+std::vector<Gap> gapsAlong(const std::vector<int>& branches, robots::Side first_free);
+
 /// Events of one episode, in simulated time [s] (NaN when it did not happen).
 struct BrachiationEvents {
   std::vector<double> release;     ///< free hand opened, per gap
@@ -78,6 +82,8 @@ class BrachiationController : public ModeController {
   /// The "approach" coordinator from q0_ to the preliminary swing's first posture; its duration [s]
   /// (0: none needed).
   double buildApproach();
+  /// The leg swing's hip pitch of gap `gap` at cycle phase `phase` [rad].
+  double swingHip(int gap, double phase) const;
   /// Per gap, the knee floor below low branches (leg_clearance.hpp) [rad]; empty with `why` set
   /// when a branch is too low to swing below at all.
   std::vector<double> kneeFloors(const RobotState& state, std::string* why) const;

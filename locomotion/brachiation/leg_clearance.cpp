@@ -10,23 +10,6 @@
 #include "world/support_height.hpp"
 
 namespace mloco::locomotion::brachiation {
-namespace {
-
-/// The corners of a shape's bounding box (a sphere's cube), in the shape's frame.
-std::array<Eigen::Vector3d, 8> corners(const robots::Shape& shape) {
-  Eigen::Vector3d half = 0.5 * shape.size;
-  if (shape.kind == robots::Shape::Cylinder)
-    half = Eigen::Vector3d(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
-  else if (shape.kind == robots::Shape::Sphere)
-    half = Eigen::Vector3d::Constant(shape.size.x());
-  std::array<Eigen::Vector3d, 8> c;
-  for (int k = 0; k < 8; ++k)
-    c[k] = Eigen::Vector3d((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
-                           (k & 4 ? 1 : -1) * half.z());
-  return c;
-}
-
-}  // namespace
 
 bool clearAt(const world::WorldSpec& world, const robots::RobotModel& model, int grip_link,
              const Eigen::VectorXd& q, const SwingClearance& where, double theta) {
@@ -41,7 +24,7 @@ bool clearAt(const world::WorldSpec& world, const robots::RobotModel& model, int
   const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, where.branch_axis).toRotationMatrix() * R_hang;
   for (std::size_t l = 0; l < model.links().size(); ++l)
     for (const robots::Shape& shape : model.links()[l].collisions)
-      for (const Eigen::Vector3d& k : corners(shape)) {
+      for (const Eigen::Vector3d& k : robots::boundingCorners(shape)) {
         const Eigen::Vector3d p = where.grip_W + R * (X[l] * shape.pose * k - grip);
         const auto support = world::supportHeight(world, p.head<2>());
         if (support && p.z() < *support + where.margin) return false;

@@ -256,10 +256,7 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
                        loop_->state().hook(robots::Side::Right).held_branch};
   if (held[robots::sideIndex(robots::otherSide(free))] != goal.branches.front())
     free = robots::otherSide(free);
-  for (std::size_t k = 0; k + 1 < goal.branches.size(); ++k) {
-    resume.gaps.push_back({goal.branches[k], goal.branches[k + 1], robots::otherSide(free), free});
-    free = robots::otherSide(free);
-  }
+  resume.gaps = br::gapsAlong(goal.branches, free);
   rs.resume = resume;
   event("rehearse",
         "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps from a snapshot of now");
@@ -276,8 +273,10 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
   r_.learning_trials += out.trials();
   char text[160];
   std::snprintf(text, sizeof text, "%d of %d gaps learned in %d trials%s%s",
-                static_cast<int>(out.coefficients.size()) - (out.learned() ? 0 : 1), out.total_gaps,
-                out.trials(), out.message.empty() ? "" : ": ", out.message.substr(0, 80).c_str());
+                static_cast<int>(std::count_if(out.gaps.begin(), out.gaps.end(),
+                                               [](const br::LearningOutcome& g) { return g.learned; })),
+                out.total_gaps, out.trials(), out.message.empty() ? "" : ": ",
+                out.message.substr(0, 80).c_str());
   event("learned", text);
   for (std::size_t g = 0; g < out.gaps.size(); ++g)
     event("learned", "gap " + std::to_string(g + 1) + ": " + std::to_string(out.gaps[g].trials) +

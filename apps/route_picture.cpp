@@ -102,6 +102,7 @@ void writeRoutePicture(const world::EnvironmentMap& map, const planner::Route* r
   cairo_rectangle(cr, 0, 0, pw, ph);
   cairo_clip(cr);
 
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);  // a wall runs half its thickness past each end
   for (const auto& w : map.walls()) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     cairo_set_line_width(cr, std::max(1.0, w.thickness * s));

@@ -5,14 +5,28 @@ Writes a world file (docs/world-format.md) running west to east along x: stretch
 between obstacles drawn from the seed: rough patches across the whole width (quadruped ground),
 walls across the whole width with one gate (narrow gates only the biped's footprint fits, wide
 ones any ground mode fits), and with --rivers N, rivers with a ladder of branches over them and a
-low branch on each bank (at the 1.40 m grasp height `mloco calibrate` measured). Prints the
-start and goal for `mloco traverse` on stderr.
+low branch on each bank. Prints the start and goal for `mloco traverse` on stderr.
 
-usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] > course.yaml
+The sizes that decide whether a course can be passed come from the mode models the planner uses
+(planner/default_modes.yaml, or --modes FILE): the bank branches hang at the branch mode's grasp
+height, and each bank leaves between its branch and the water the half width of the widest ground
+mode that changes to or from the branch mode, plus two cells of the planner's default 0.1 m raster
+(the water edge is rounded to a cell, and the planner bounds a cell's distance to water
+conservatively; docs/planner.md, "Validity"). Without that slack the ground below a bank branch is
+too close to the water for the planner at 0.1 m and the course is proved unreachable.
+
+usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] [--modes FILE] > course.yaml
 """
 import argparse
+import math
+import os
 import random
 import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RASTER_SLACK = 2 * 0.1  # two cells of the planner's default resolution [m]
 
 
 def section(rng, kind, x, width, k):
@@ -33,14 +47,41 @@ def section(rng, kind, x, width, k):
     raise ValueError(kind)
 
 
-def river(rng, x, width, k):
+def half_width(footprint):
+    """The half width the planner keeps from water (ModeModel's footprint.halfWidth())."""
+    return footprint["width"] / 2 if footprint["shape"] == "box" else footprint["radius"]
+
+
+def river_geometry(modes_file):
+    """(grasp height, ground kept between a bank branch and the water) from the mode models."""
+    with open(modes_file) as f:
+        doc = yaml.safe_load(f)
+    modes = {m["name"]: m for m in doc["modes"]}
+    branch = [m for m in doc["modes"] if m["kind"] == "branch"]
+    if not branch:
+        sys.exit(f"{modes_file}: no branch mode, so no river can be crossed")
+    name = branch[0]["name"]
+    lo, hi = branch[0]["grasp_height"]
+    hangs = {t["to"] if t["from"] == name else t["from"] for t in doc.get("transitions", [])
+             if name in (t["from"], t["to"])}
+    ground = [half_width(modes[m]["footprint"]) for m in hangs if modes.get(m, {}).get("kind") == "ground"]
+    if not ground:
+        sys.exit(f"{modes_file}: no ground mode changes to or from {name}, so no river can be crossed")
+    return 0.5 * (lo + hi), max(ground) + RASTER_SLACK
+
+
+def river(rng, x, width, k, geometry):
     """A river with a ladder over it and low branches on the banks; (water, branches, ladders, length)."""
     half = width / 2
-    height = 1.40  # the grasp height `mloco calibrate` measured (planner/default_modes.yaml)
+    height, clear = geometry
     spacing = rng.uniform(0.5, 0.65)
     count = rng.randint(2, 4)
     bank = x + 0.3
-    water_min, water_max = bank + 0.3, bank + spacing * (count + 1) - 0.3
+    # The far edge is rounded up and the near edge down, so that rounding never narrows a bank.
+    water_min = math.ceil((bank + clear) * 100) / 100
+    water_max = math.floor((bank + spacing * (count + 1) - clear) * 100) / 100
+    if water_max - water_min < 0.2:
+        sys.exit(f"a river of {water_max - water_min:.2f} m: the banks ({clear:.2f} m) leave too little water")
     far = bank + spacing * (count + 1)
     water = [f"  - {{name: river{k}, kind: water, area: {{min: [{water_min:.2f}, {-half}], max: [{water_max:.2f}, {half}]}}, depth: 1.0}}"]
     branches = [f"  - {{name: bank{k}, center: [{bank:.3f}, 0, {height:.3f}], direction: [0, 1, 0], length: 1.0, radius: 0.02}}",
@@ -56,7 +97,10 @@ def main():
     ap.add_argument("--length", type=float, default=0.0, help="course length [m]; default drawn in [20, 40]")
     ap.add_argument("--rivers", type=int, default=0, help="rivers with ladders (needs the hang transitions)")
     ap.add_argument("--width", type=float, default=6.0)
+    ap.add_argument("--modes", default=f"{HERE}/../planner/default_modes.yaml",
+                    help="mode models the course is made for (default: planner/default_modes.yaml)")
     a = ap.parse_args()
+    geometry = river_geometry(a.modes) if a.rivers else None
     rng = random.Random(a.seed)
     length = a.length or rng.uniform(20.0, 40.0)
     kinds = ["rough", "gate", "narrow_gate"]
@@ -65,7 +109,7 @@ def main():
     while True:
         x += rng.uniform(1.5, 3.5)  # open ground before the next obstacle
         if rivers_left and rng.random() < 0.4 or rivers_left and x > length * 0.7:
-            water, branches, ladders, used = river(rng, x, a.width, k)
+            water, branches, ladders, used = river(rng, x, a.width, k, geometry)
             if x + used > length - 2.0:
                 break
             out["water"] += water

@@ -128,3 +128,45 @@ TEST(Footprint, CylinderTurnOnTheSpotAnswersAsEveryHeading) {
 
 }  // namespace
 }  // namespace mloco::planner
+
+#include "planner/route_planner.hpp"
+
+namespace mloco::planner {
+namespace {
+
+// A gate drawn as scripts/course.py draws it: two walls along y whose centre lines stop half a
+// thickness short of the 0.68 m opening, since the physics runs each wall's box half its thickness
+// past its ends (world/world.cpp). A footprint 0.64 m wide fits the gate; one 0.72 m wide does not
+// (it would between the centre lines' ends, 0.78 m apart).
+TEST(Footprint, WallsRunHalfTheirThicknessPastTheirEnds) {
+  world::WorldSpec w;
+  w.name = "gate";
+  w.source = "<gate>";
+  w.bounds = {{0.0, -3.0}, {10.0, 3.0}};
+  const double y = 0.213, gap = 0.68;  // the gate's centre off the cell centres
+  w.walls.push_back({"south", {5.0, -3.0}, {5.0, y - 0.5 * gap - 0.05}, 0.1, 1.5});
+  w.walls.push_back({"north", {5.0, y + 0.5 * gap + 0.05}, {5.0, 3.0}, 0.1, 1.5});
+  const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(w, 0.1);
+  const ModeSet modes = ModeSet::parse(R"(
+modes:
+  - {name: narrow, kind: ground, footprint: {shape: cylinder, radius: 0.3}, speed: {ground: 1}, margin: 0.02}
+  - {name: wide, kind: ground, footprint: {shape: box, length: 0.4, width: 0.72}, speed: {ground: 1}, margin: 0}
+)",
+                                       "<m>");
+  const ValidityChecker checker(map, modes);
+  EXPECT_FALSE(checker.footprintCollides(0, 5.0, y, 0.0));
+  EXPECT_TRUE(checker.footprintCollides(1, 5.0, y, 0.0));
+  EXPECT_TRUE(checker.referenceCollides(1, 5.0, y, 0.0));
+
+  RoutePlanner planner(map, modes);
+  PlanRequest req;
+  req.from = {2.0, 0.0};
+  req.to = {8.0, 0.0};
+  req.time_budget = 10.0;
+  const PlanResult r = planner.plan(req);
+  ASSERT_EQ(r.status, PlanResult::Status::Found);
+  for (const auto& s : r.states) EXPECT_EQ(s.mode, 0);  // only the narrow mode passes the gate
+}
+
+}  // namespace
+}  // namespace mloco::planner

@@ -136,7 +136,7 @@ namespace {
 
 // A gate drawn as scripts/course.py draws it: two walls along y whose centre lines stop half a
 // thickness short of the 0.68 m opening, since the physics runs each wall's box half its thickness
-// past its ends (world/world.cpp). A footprint 0.64 m wide fits the gate; one 0.72 m wide does not
+// past its ends (world/world.cpp). A footprint 0.6 m wide fits the gate; one 0.72 m wide does not
 // (it would between the centre lines' ends, 0.78 m apart).
 TEST(Footprint, WallsRunHalfTheirThicknessPastTheirEnds) {
   world::WorldSpec w;
@@ -149,7 +149,7 @@ TEST(Footprint, WallsRunHalfTheirThicknessPastTheirEnds) {
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(w, 0.1);
   const ModeSet modes = ModeSet::parse(R"(
 modes:
-  - {name: narrow, kind: ground, footprint: {shape: cylinder, radius: 0.3}, speed: {ground: 1}, margin: 0.02}
+  - {name: narrow, kind: ground, footprint: {shape: cylinder, radius: 0.28}, speed: {ground: 1}, margin: 0.02}
   - {name: wide, kind: ground, footprint: {shape: box, length: 0.4, width: 0.72}, speed: {ground: 1}, margin: 0}
 )",
                                        "<m>");

@@ -13,7 +13,11 @@ height, and each bank leaves between its branch and the water the half width of 
 mode that changes to or from the branch mode, plus two cells of the planner's default 0.1 m raster
 (the water edge is rounded to a cell, and the planner bounds a cell's distance to water
 conservatively; docs/planner.md, "Validity"). Without that slack the ground below a bank branch is
-too close to the water for the planner at 0.1 m and the course is proved unreachable.
+too close to the water for the planner at 0.1 m and the course is proved unreachable. A narrow
+gate's opening lies between the narrowest ground mode's footprint plus margins and the next one's
+(1 cm either way: 0.67-0.69 m with the measured biped and quadruped), and its centre on a row of
+the 0.1 m raster's cell centres: a lattice of 0.1 m cells passes an opening only 1-3 cm wider than
+the footprint only where a row of cell centres runs through it.
 
 usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] [--modes FILE] > course.yaml
 """
@@ -26,10 +30,11 @@ import sys
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-RASTER_SLACK = 2 * 0.1  # two cells of the planner's default resolution [m]
+CELL = 0.1  # the planner's default resolution [m]
+RASTER_SLACK = 2 * CELL
 
 
-def section(rng, kind, x, width, k):
+def section(rng, kind, x, width, k, narrow):
     """World entries for one obstacle starting at x; returns (yaml lines, length along x)."""
     half = width / 2
     if kind == "rough":
@@ -38,9 +43,12 @@ def section(rng, kind, x, width, k):
         return [f"  - {{name: rocks{k}, area: {{min: [{x:.2f}, {-half}], max: [{x + length:.2f}, {half}]}}, "
                 f"amplitude: {amp:.3f}, cell: 0.1, seed: {rng.randint(1, 10**6)}}}"], length, "rough"
     if kind in ("gate", "narrow_gate"):
-        gap = rng.uniform(0.67, 0.69) if kind == "narrow_gate" else rng.uniform(0.9, 1.4)
+        gap = rng.uniform(*narrow) if kind == "narrow_gate" else rng.uniform(0.9, 1.4)
         y = rng.uniform(-half + 1.0, half - 1.0)
-        lo, hi = y - gap / 2 - 0.05, y + gap / 2 + 0.05  # wall centre lines (thickness 0.1)
+        if kind == "narrow_gate":  # on a row of the raster's cell centres (the bounds start at -half)
+            y = -half + CELL * (math.floor((y + half) / CELL) + 0.5)
+        # Wall centre lines: each wall's box runs half its thickness (0.1 m) past its ends.
+        lo, hi = y - gap / 2 - 0.05, y + gap / 2 + 0.05
         return [f"  - {{name: gate{k}_south, from: [{x:.2f}, {-half}], to: [{x:.2f}, {lo:.3f}], thickness: 0.1, height: 1.5}}",
                 f"  - {{name: gate{k}_north, from: [{x:.2f}, {hi:.3f}], to: [{x:.2f}, {half}], thickness: 0.1, height: 1.5}}"], \
             0.1, "walls"
@@ -52,10 +60,22 @@ def half_width(footprint):
     return footprint["width"] / 2 if footprint["shape"] == "box" else footprint["radius"]
 
 
-def river_geometry(modes_file):
-    """(grasp height, ground kept between a bank branch and the water) from the mode models."""
+def load_modes(modes_file):
     with open(modes_file) as f:
-        doc = yaml.safe_load(f)
+        return yaml.safe_load(f)
+
+
+def narrow_gate(doc):
+    """Opening widths only the narrowest ground mode fits, footprint plus margins (1 cm either way)."""
+    needs = sorted(2 * (half_width(m["footprint"]) + m.get("margin", 0.05))
+                   for m in doc["modes"] if m["kind"] == "ground")
+    if len(needs) < 2 or needs[1] - needs[0] < 0.03:
+        sys.exit("narrow gates need two ground modes whose passages differ by 3 cm or more")
+    return needs[0] + 0.01, needs[1] - 0.01
+
+
+def river_geometry(doc, modes_file):
+    """(grasp height, ground kept between a bank branch and the water) from the mode models."""
     modes = {m["name"]: m for m in doc["modes"]}
     branch = [m for m in doc["modes"] if m["kind"] == "branch"]
     if not branch:
@@ -100,7 +120,9 @@ def main():
     ap.add_argument("--modes", default=f"{HERE}/../planner/default_modes.yaml",
                     help="mode models the course is made for (default: planner/default_modes.yaml)")
     a = ap.parse_args()
-    geometry = river_geometry(a.modes) if a.rivers else None
+    doc = load_modes(a.modes)
+    narrow = narrow_gate(doc)
+    geometry = river_geometry(doc, a.modes) if a.rivers else None
     rng = random.Random(a.seed)
     length = a.length or rng.uniform(20.0, 40.0)
     kinds = ["rough", "gate", "narrow_gate"]
@@ -117,7 +139,7 @@ def main():
             out["ladders"] += ladders
             rivers_left -= 1
         else:
-            lines, used, key = section(rng, rng.choice(kinds), x, a.width, k)
+            lines, used, key = section(rng, rng.choice(kinds), x, a.width, k, narrow)
             if x + used > length - 2.0:
                 break
             out[key] += lines

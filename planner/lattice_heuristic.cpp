@@ -113,24 +113,22 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
       }
     }
   const double half_step[2] = {0.5 * r, 0.5 * (r * M_SQRT2)};  // as the lattice charges
-  std::vector<float> best(std::size_t(cells_) * 8, kInfF);
-  double cheapest = kInf;
-  for (int gi = 0; gi < int(ground_modes.size()); ++gi) {
+  const int modes_n = int(ground_modes.size());
+  // The cost of the step from cell c to neighbour k in ground mode slot gi, if the lattice has it.
+  auto stepCost = [&](int gi, int c, int k) {
     const std::size_t base = std::size_t(gi) * cells_;
-    for (int c = 0; c < cells_; ++c) {
-      if (c % size_x_ == 0) pollStop(stop);
-      const unsigned bits = steps[base + c] & 0xffu;
-      if (!bits) continue;
-      for (int k = 0; k < 8; ++k) {
-        if (!(bits & (1u << k))) continue;
-        const int n = c + kDy[k] * size_x_ + kDx[k];
-        const double cost = half_step[k & 1] * (inv[base + c] + inv[base + n]);
-        float& b = best[std::size_t(c) * 8 + k];
-        b = std::min(b, float(cost));
-        cheapest = std::min(cheapest, cost);
+    return half_step[k & 1] * (inv[base + c] + inv[base + c + kDy[k] * size_x_ + kDx[k]]);
+  };
+  double cheapest = kInf;  // first pass: the cheapest step, which sets the units
+  for (int gi = 0; gi < modes_n; ++gi)
+    for (int iy = 0; iy < map.sizeY(); ++iy) {
+      pollStop(stop);
+      for (int c = iy * size_x_; c < (iy + 1) * size_x_; ++c) {
+        const unsigned bits = steps[std::size_t(gi) * cells_ + c] & 0xffu;
+        for (int k = 0; k < 8; ++k)
+          if (bits & (1u << k)) cheapest = std::min(cheapest, stepCost(gi, c, k));
       }
     }
-  }
   // Step costs in units of 1/4096 of the cheapest step, rounded down (and capped) so that they stay
   // lower bounds: 16 bits a step keep the table small enough to stream, at 0.03% loss on a cheap step.
   bucket_ = std::isfinite(cheapest) ? cheapest : 1.0;
@@ -138,13 +136,27 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
   step_unit_ = bucket_ / 4096.0;
   step_cost_.assign(std::size_t(cells_) * 8, kNoStep);
   double longest = 0.0;  // dearest relaxed edge [s]: sizes the bucket ring
-  for (std::size_t i = 0; i < best.size(); ++i) {
-    if (i % (std::size_t(8) * size_x_) == 0) pollStop(stop);
-    if (best[i] == kInfF) continue;
-    // float(cost) may lie above cost by half an ulp: one unit down covers it.
-    const double units = std::floor(double(best[i]) / step_unit_) - 1.0;
-    step_cost_[i] = std::uint16_t(std::clamp(units, 0.0, double(kNoStep - 1)));
-    longest = std::max(longest, step_cost_[i] * step_unit_);
+  for (int iy = 0; iy < map.sizeY(); ++iy) {
+    pollStop(stop);
+    for (int c = iy * size_x_; c < (iy + 1) * size_x_; ++c) {
+      float best[8] = {kInfF, kInfF, kInfF, kInfF, kInfF, kInfF, kInfF, kInfF};  // over the modes
+      unsigned any = 0;
+      for (int gi = 0; gi < modes_n; ++gi) {
+        const unsigned bits = steps[std::size_t(gi) * cells_ + c] & 0xffu;
+        any |= bits;
+        for (int k = 0; k < 8; ++k)
+          if (bits & (1u << k)) best[k] = std::min(best[k], float(stepCost(gi, c, k)));
+      }
+      if (!any) continue;
+      for (int k = 0; k < 8; ++k) {
+        if (best[k] == kInfF) continue;
+        // float(cost) may lie above cost by half an ulp: one unit down covers it.
+        const double units = std::floor(double(best[k]) / step_unit_) - 1.0;
+        std::uint16_t& out = step_cost_[std::size_t(c) * 8 + k];
+        out = std::uint16_t(std::clamp(units, 0.0, double(kNoStep - 1)));
+        longest = std::max(longest, out * step_unit_);
+      }
+    }
   }
 
   std::vector<int> branch_modes;

@@ -81,7 +81,7 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
     node_count_ += int(net.points.size());
   }
   std::sort(grasp_by_cell_.begin(), grasp_by_cell_.end());
-  forbidden_.assign(std::size_t(node_count_) + 1, 0);  // + the goal node, never forbidden
+  forbidden_.assignZero(std::size_t(node_count_) + 1);  // + the goal node, never forbidden
   inv_speed_.assign(std::size_t(ground_modes_.size()) * cells_, 0.0f);
   class_ = map_.classCodes();
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi)
@@ -142,9 +142,11 @@ void ModeLattice::beginQuery(Query& q, double weight) {
   q.weight = weight;
   // 16-bit stamps: all are cleared once every 32766 queries.
   if (node_.size() != std::size_t(node_count_) + 1 || generation_ >= 0x7ffeu) {
-    node_.assign(node_count_ + 1, Node{});
+    // Zero bytes: stamp 0 (never reached; g and parent are set on the first reach). Only the first
+    // ground layer is written here, the other layers' pages are faulted in as the search reaches them.
+    node_.assignZero(std::size_t(node_count_) + 1);
     for (int c = 0; c < cells_; ++c) node_[c].steps = steps_[c];
-    in_dir_.assign(node_count_ + 1, 0);
+    in_dir_.assignZero(std::size_t(node_count_) + 1);
     generation_ = 0;
   }
   ++generation_;
@@ -533,7 +535,7 @@ ModeLattice::Result ModeLattice::search(const Eigen::Vector2d& from, const Eigen
     heuristic_goal_ = goal_cell;
     heuristic_start_ = start_cell;
   }
-  if (any_forbidden_) std::fill(forbidden_.begin(), forbidden_.end(), 0);  // each query: the same lattice
+  if (any_forbidden_) forbidden_.clear();  // each query: the same lattice
   any_forbidden_ = false;
   for (int round = 0; round < kMaxRepairs; ++round) {
     Result r = runOnce(from, to, stop, weight, nodes);

@@ -19,6 +19,7 @@
 
 #include "planner/lattice_heuristic.hpp"
 #include "planner/validity_checker.hpp"
+#include "planner/zeroed_array.hpp"
 
 namespace mloco::planner {
 
@@ -88,8 +89,8 @@ class ModeLattice {
   int cells_ = 0;
   int ground_nodes_ = 0;  ///< ground modes x cells; the grasp points follow
   int node_count_ = 0;
-  std::vector<std::uint16_t> steps_;  ///< per ground node: latticeSteps()
-  std::vector<std::uint8_t> forbidden_;
+  std::vector<std::uint16_t> steps_;               ///< per ground node: latticeSteps()
+  ZeroedArray<std::uint8_t> forbidden_;            ///< per node (+ the goal node)
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
   std::vector<float> inv_speed_;                   ///< per ground node, 1/speed [s/m]
   /// Plain grid: 1/speed [s/m] shared by every cell the mode may stand on, else 0.
@@ -117,9 +118,9 @@ class ModeLattice {
     std::uint16_t steps = 0;  ///< the first ground layer's steps_ (the plain grid's search reads these)
   };
   static constexpr double kNoCost = std::numeric_limits<double>::infinity();
-  std::vector<Node> node_;
+  ZeroedArray<Node> node_;  ///< all-zero bytes = never reached (stamp 0)
   std::uint32_t generation_ = 0;
-  std::vector<std::uint8_t> in_dir_;
+  ZeroedArray<std::uint8_t> in_dir_;
   struct OpenSlot {
     double f;
     std::uint64_t key;

@@ -103,7 +103,7 @@ LatticeHeuristic::LatticeHeuristic(const ValidityChecker& checker, const std::ve
   size_x_ = map.sizeX();
   const double r = map.resolution();
 
-  std::vector<float> inv(std::size_t(ground_modes.size()) * cells_, 0.0f);  // as the lattice holds 1/speed
+  MapTable<float> inv(std::size_t(ground_modes.size()) * cells_, 0.0f);  // as the lattice holds 1/speed
   for (int gi = 0; gi < int(ground_modes.size()); ++gi)
     for (int iy = 0; iy < map.sizeY(); ++iy) {
       pollStop(stop);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "planner/validity_checker.hpp"
+#include "planner/zeroed_array.hpp"
 
 namespace mloco::planner {
 
@@ -56,7 +57,7 @@ class LatticeHeuristic {
   double bucket_ = 1.0;  ///< bucket width [s]: the cheapest step between cells
   double inv_bucket_ = 1.0;
   double step_unit_ = 1.0;  ///< [s] per unit of step_cost_
-  std::vector<std::uint16_t>
+  MapTable<std::uint16_t>
       step_cost_;  ///< per cell x 8 neighbours: cheapest lattice step, rounded down; 0xffff: none
   std::vector<int> grasp_base_;  ///< first grasp index of each branch mode slot
   std::vector<int> grasp_cell_;  ///< per grasp: the cell the lattice can get on at it from, else -1

@@ -92,7 +92,7 @@ class ModeLattice {
   std::vector<std::uint16_t> steps_;               ///< per ground node: latticeSteps()
   ZeroedArray<std::uint8_t> forbidden_;            ///< per node (+ the goal node)
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
-  std::vector<float> inv_speed_;                   ///< per ground node, 1/speed [s/m]
+  MapTable<float> inv_speed_;                      ///< per ground node, 1/speed [s/m]
   /// Plain grid: 1/speed [s/m] shared by every cell the mode may stand on, else 0.
   float uniform_inv_speed_ = 0.0f;
   bool any_forbidden_ = false;      ///< some node of forbidden_ is set

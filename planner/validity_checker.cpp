@@ -122,9 +122,8 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
     }
   }
 
-  // Terrain per cell, once; a wall's ends, as the physics builds them, are obstacle cells too.
+  // Terrain per cell, once.
   class_ = map.classCodes();
-  for (const auto& w : map.walls()) markWallEnds(w);
   std::vector<std::int8_t>& cls = class_;
   std::vector<bool> blocked(n, false);
   for (int i = 0; i < n; ++i)
@@ -194,7 +193,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
       if (!std::isnan(ec)) base = ec;
     }
     geometry_->walls.push_back(Geometry::box(c.x(), c.y(), base + 0.5 * w.height, std::atan2(d.y(), d.x()),
-                                             cappedLength(w), w.thickness, w.height));
+                                             std::max(d.norm(), 1e-3), w.thickness, w.height));
   }
   std::vector<fcl::CollisionObjectd*> raw;
   for (auto& o : geometry_->walls) raw.push_back(o.get());
@@ -202,45 +201,11 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   geometry_->manager.setup();
 }
 
-// A wall's box as the physics builds it (world/world.cpp): it runs half its thickness past each end of
-// its centre line, so that walls meeting at a corner close it.
-double ValidityChecker::cappedLength(const world::WallSpec& w) {
-  return std::max((w.to - w.from).norm(), 1e-3) + w.thickness;
-}
-
-// Marks as obstacle every cell whose square overlaps a wall's end caps: the map's raster
-// (world::EnvironmentMap) covers the centre line's length only.
-void ValidityChecker::markWallEnds(const world::WallSpec& w) {
-  const double r = map_.resolution();
-  const Eigen::Vector2d axis = w.to - w.from;
-  const double len = axis.norm();
-  const Eigen::Vector2d u = len > 0.0 ? Eigen::Vector2d(axis / len) : Eigen::Vector2d(1.0, 0.0);
-  const Eigen::Vector2d n(-u.y(), u.x());
-  const Eigen::Vector2d centre = 0.5 * (w.from + w.to);
-  const double hl = 0.5 * cappedLength(w), hw = 0.5 * w.thickness, half = 0.5 * r;
-  const double wx = hl * std::abs(u.x()) + hw * std::abs(n.x());
-  const double wy = hl * std::abs(u.y()) + hw * std::abs(n.y());
-  const Eigen::Vector2d o = map_.origin();
-  const int x0 = int(std::clamp(std::floor((centre.x() - wx - o.x()) / r), 0.0, double(map_.sizeX() - 1)));
-  const int x1 = int(std::clamp(std::floor((centre.x() + wx - o.x()) / r), -1.0, double(map_.sizeX() - 1)));
-  const int y0 = int(std::clamp(std::floor((centre.y() - wy - o.y()) / r), 0.0, double(map_.sizeY() - 1)));
-  const int y1 = int(std::clamp(std::floor((centre.y() + wy - o.y()) / r), -1.0, double(map_.sizeY() - 1)));
-  const double e = half * (std::abs(u.x()) + std::abs(u.y()));  // the square's extent along u and n
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const Eigen::Vector2d d = map_.cellCenter(ix, iy) - centre;
-      const bool apart = std::abs(d.dot(u)) >= hl + e || std::abs(d.dot(n)) >= hw + e ||
-                         std::abs(d.x()) >= half + wx || std::abs(d.y()) >= half + wy;
-      std::int8_t& c = class_[map_.linear(ix, iy)];
-      if (!apart && c >= 0 && c != int(TerrainClass::OutOfBounds)) c = std::int8_t(TerrainClass::Obstacle);
-    }
-}
-
-// Obstacle cells within reach of a wall's axis (the capped box's corners plus half a cell diagonal)
-// belong to the wall: the wall's FCL box decides there, not the cell's square.
+// Obstacle cells within half a wall's thickness (plus half a cell diagonal) of its axis belong to the
+// wall: the wall's FCL box decides there, not the cell's square.
 void ValidityChecker::markWallCells(const world::WallSpec& w) {
   const double r = map_.resolution();
-  const double reach = kHalfDiagonal * w.thickness + kHalfDiagonal * r + 1e-9;
+  const double reach = 0.5 * w.thickness + kHalfDiagonal * r + 1e-9;
   const Eigen::Vector2d lo = w.from.cwiseMin(w.to) - Eigen::Vector2d::Constant(reach);
   const Eigen::Vector2d hi = w.from.cwiseMax(w.to) + Eigen::Vector2d::Constant(reach);
   const Eigen::Vector2d o = map_.origin();

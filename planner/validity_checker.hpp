@@ -103,8 +103,6 @@ class ValidityChecker {
   struct Geometry;
   bool groundValid(int mode, const PlanState& s) const;
   void markWallCells(const world::WallSpec& wall);
-  void markWallEnds(const world::WallSpec& wall);
-  static double cappedLength(const world::WallSpec& wall);
   double footprintZ(int mode, double x, double y) const;
   bool cellsCollide(int mode, double x, double y, double yaw, bool* near_wall) const;
   /// footprintCollides() for a point known to lie in cell (ix, iy).

@@ -15,9 +15,8 @@ mode that changes to or from the branch mode, plus two cells of the planner's de
 conservatively; docs/planner.md, "Validity"). Without that slack the ground below a bank branch is
 too close to the water for the planner at 0.1 m and the course is proved unreachable. A narrow
 gate's opening lies between the narrowest ground mode's footprint plus margins and the next one's
-(1 cm either way: 0.67-0.69 m with the measured biped and quadruped), and its centre on a row of
-the 0.1 m raster's cell centres: a lattice of 0.1 m cells passes an opening only 1-3 cm wider than
-the footprint only where a row of cell centres runs through it.
+(1 cm either way: 0.67-0.69 m with the measured biped and quadruped), measured between the wall
+boxes' ends as the physics builds them (half the thickness past each centre line's end).
 
 usage: scripts/course.py SEED [--length L] [--rivers N] [--width W] [--modes FILE] > course.yaml
 """
@@ -45,8 +44,6 @@ def section(rng, kind, x, width, k, narrow):
     if kind in ("gate", "narrow_gate"):
         gap = rng.uniform(*narrow) if kind == "narrow_gate" else rng.uniform(0.9, 1.4)
         y = rng.uniform(-half + 1.0, half - 1.0)
-        if kind == "narrow_gate":  # on a row of the raster's cell centres (the bounds start at -half)
-            y = -half + CELL * (math.floor((y + half) / CELL) + 0.5)
         # Wall centre lines: each wall's box runs half its thickness (0.1 m) past its ends.
         lo, hi = y - gap / 2 - 0.05, y + gap / 2 + 0.05
         return [f"  - {{name: gate{k}_south, from: [{x:.2f}, {-half}], to: [{x:.2f}, {lo:.3f}], thickness: 0.1, height: 1.5}}",

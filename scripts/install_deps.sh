@@ -9,6 +9,7 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libcairo2-dev fonts-dejavu-core
   clang ccache
+  python3 python3-yaml
   chromium
 )
 missing=()

@@ -61,6 +61,8 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   rough_.clear();
   if (context.world)
     for (const auto& r : context.world->rough) rough_.push_back(r.area);
+  walls_.clear();
+  if (context.world) walls_ = context.world->walls;
   ground_ = world::GroundSpec{};
   patches_.clear();
   ramps_.clear();
@@ -75,6 +77,14 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   StanceParams walking = params_.stance;
   walking.elbow_flex = uneven ? params_.terrain.uneven_elbow_flex : params_.gait.elbow_flex;
   stance_ = kin_->stance(walking);
+  sweep_radius_ = 0.0;
+  for (const auto& c : stance_.contact)
+    sweep_radius_ = std::max(sweep_radius_, (c - stance_.com).head<2>().norm());
+  half_width_ = 0.0;
+  for (const auto& c : stance_.contact)
+    half_width_ = std::max(half_width_, std::abs(c.y() - stance_.com.y()));
+  sweep_radius_ += params_.steering.turn_clearance;
+  half_width_ += params_.steering.turn_clearance;
   walk_gain_ = uneven ? params_.terrain.uneven_gain_scale : params_.balance.gain_scale;
   planTiming();
   buildGait();
@@ -171,6 +181,25 @@ bool QuadrupedController::roughAhead(const RobotState& state) const {
   return false;
 }
 
+double QuadrupedController::wallDistance(const Eigen::Vector2d& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& wall : walls_) {
+    const Eigen::Vector2d ab = wall.to - wall.from;
+    const double s = std::clamp((p - wall.from).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    d = std::min(d, (wall.from + s * ab - p).norm() - 0.5 * wall.thickness);
+  }
+  return d;
+}
+
+bool QuadrupedController::walkOutOfSweep(const Eigen::Vector2d& com, const Eigen::Vector2d& heading) const {
+  if (!(wallDistance(com) < sweep_radius_)) return false;
+  // Walk on only if the body's way ahead, out to the swept circle, is clear of walls.
+  const int n = static_cast<int>(std::ceil(sweep_radius_ / 0.05));
+  for (int k = 1; k <= n; ++k)
+    if (wallDistance(com + heading * (k * sweep_radius_ / n)) < half_width_) return false;
+  return true;
+}
+
 void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   const SteeringParams& p = params_.steering;
   const Eigen::Matrix3d& R = state.X_WBase.linear();
@@ -197,6 +226,11 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   }
   v = w = 0.0;
   if (!arrived_) {
+    if (std::abs(error) >= p.clear_heading_error &&
+        walkOutOfSweep(pos, Eigen::Vector2d(std::cos(yaw), std::sin(yaw)))) {
+      v = p.clear_speed;  // just through a gate: out of the wall's way before the turn
+      return;
+    }
     if (std::abs(error) < p.walk_heading_error)
       v = speed_ * std::cos(error) * std::clamp(remaining / p.slow_radius, 0.3, 1.0);
     w = std::clamp(p.heading_gain * error, -params_.gait.turn_rate, params_.gait.turn_rate);

@@ -62,6 +62,11 @@ class QuadrupedController : public ModeController {
   bool roughAhead(const RobotState& state) const;
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
+  /// The distance [m] from p to the nearest wall's face (infinite without walls).
+  double wallDistance(const Eigen::Vector2d& p) const;
+  /// Whether a turn on the spot at the COM would sweep into a wall while the way ahead (along
+  /// `heading`, the body's half width either side) is clear: then it walks on out of the circle.
+  bool walkOutOfSweep(const Eigen::Vector2d& com, const Eigen::Vector2d& heading) const;
   void limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q);
   /// The height [m] of the ground the world holds at `p` (flat ground, patches, ramps; the
   /// highest), or nullopt where it holds none.
@@ -95,9 +100,12 @@ class QuadrupedController : public ModeController {
   world::GroundSpec ground_;
   std::vector<world::PatchSpec> patches_;
   std::vector<std::pair<world::RampSpec, double>> ramps_;
-  bool on_rough_ = false;       ///< the robot is on (or about to be on) rough ground
-  double attitude_gain_ = 0.0;  ///< in force, blended between flat and rough
-  double walk_gain_ = 1.0;      ///< the walking PD gain scale (balance's, or terrain's on uneven maps)
+  std::vector<world::WallSpec> walls_;  ///< the map's walls
+  double sweep_radius_ = 0.0;           ///< [m] of a turn on the spot (steering.turn_clearance)
+  double half_width_ = 0.0;             ///< [m] of the stance, with the same clearance
+  bool on_rough_ = false;               ///< the robot is on (or about to be on) rough ground
+  double attitude_gain_ = 0.0;          ///< in force, blended between flat and rough
+  double walk_gain_ = 1.0;  ///< the walking PD gain scale (balance's, or terrain's on uneven maps)
   bool filter_started_ = false;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping

@@ -69,7 +69,10 @@ BalanceParams readBalance(const core::YamlNode& n, BalanceParams p) {
 
 SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
   n.allowKeys({"heading_gain", "walk_heading_error", "slow_radius", "cross_track_gain", "goal_tolerance",
-               "heading_tolerance"});
+               "heading_tolerance", "turn_clearance", "clear_speed", "clear_heading_error"});
+  p.clear_heading_error = n.positive("clear_heading_error", p.clear_heading_error);
+  p.turn_clearance = n.nonNegative("turn_clearance", p.turn_clearance);
+  p.clear_speed = n.positive("clear_speed", p.clear_speed);
   p.heading_gain = n.positive("heading_gain", p.heading_gain);
   p.walk_heading_error = n.positive("walk_heading_error", p.walk_heading_error);
   p.slow_radius = n.positive("slow_radius", p.slow_radius);

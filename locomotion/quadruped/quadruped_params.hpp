@@ -54,6 +54,11 @@ struct SteeringParams {
   double cross_track_gain = 1.0;    ///< [rad/m]
   double goal_tolerance = 0.08;     ///< [m]
   double heading_tolerance = 0.08;  ///< [rad]
+  /// [m] beyond the stance's reach (the farthest knuckle or sole from the COM): the circle a turn
+  /// on the spot sweeps; with a wall inside it and the way ahead clear, the robot first walks on
+  double turn_clearance = 0.12;
+  double clear_speed = 0.1;          ///< [m/s] walking on out of that circle
+  double clear_heading_error = 0.4;  ///< [rad] for a turn at least this large (smaller ones steer on)
 };
 
 /// On rough ground (the world map's rough areas, ahead by `look_ahead`) the gait steps higher and

@@ -40,6 +40,12 @@ quadruped:
     cross_track_gain: 1.0 # heading correction per metre off the line (heading goals)
     goal_tolerance: 0.08  # the goal point is reached within this distance
     heading_tolerance: 0.08
+    turn_clearance: 0.12  # a turn on the spot sweeps a circle of the stance's reach (the farthest knuckle or
+                          #   sole from the COM) plus this (the links' width): with a wall inside it and
+    clear_speed: 0.1      #   the way ahead clear (the stance's half width plus this), the robot walks on
+                          #   at this speed until the circle is clear (no turning, as a turn while
+    clear_heading_error: 0.4  # walking sweeps too), for a heading error at least this large (smaller
+                              #   corrections steer on, e.g. along a passage)
   terrain:                # on the world map's rough areas (looking `look_ahead` ahead):
     rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)
     rough_attitude_gain: 0.0  # and let the limbs conform instead of levelling the trunk

@@ -17,6 +17,21 @@ double lyingAngle(const RobotState& state) {
   return std::atan2(-R(2, 1), -R(2, 0));
 }
 
+/// Whether the body still stands on its limbs: both soles and a knuckle on the ground and the
+/// trunk's long axis at most `max_tilt` from vertical (lying, it is about pi/2). A walking "fall"
+/// where a link touched a wall leaves it so, leaning there with the other knuckle lifted.
+bool standing(const RobotState& state, double max_tilt) {
+  using robots::EndEffectorKind;
+  using robots::Side;
+  if (walking::FallDetector::tilt(state) > max_tilt) return false;
+  const auto down = [&state](EndEffectorKind kind, Side side) {
+    const EndEffectorState* e = state.endEffector(kind, side);
+    return e && e->contact.in_contact;
+  };
+  return down(EndEffectorKind::Sole, Side::Left) && down(EndEffectorKind::Sole, Side::Right) &&
+         (down(EndEffectorKind::Knuckle, Side::Left) || down(EndEffectorKind::Knuckle, Side::Right));
+}
+
 }  // namespace
 
 GetUp::GetUp(TransitionsParams params) : TransitionController("get_up", params) {}
@@ -195,6 +210,16 @@ std::vector<Keyframe> GetUp::rollFrom(double angle, const Eigen::VectorXd& q0) c
 }
 
 std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd& q0) {
+  if (standing(state, params().get_up.standing_tilt)) {
+    // A "fall" that left the body on its soles and a knuckle (a link touched a wall): pushing up
+    // from lying would throw it over; it only re-forms the knuckle stance.
+    Keyframe end;
+    end.name = "stance";
+    end.duration = params().get_up.stance_time;
+    end.q = stance().q;
+    end.gain_scale = params().get_up.gain_scale;
+    return {end};
+  }
   // Which way the body lies, from the trunk's attitude only (after a fall nothing else tells).
   const double angle = lyingAngle(state);
   std::vector<Keyframe> frames;

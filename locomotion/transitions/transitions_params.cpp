@@ -58,11 +58,14 @@ QuadrupedToBipedParams readQ2B(const core::YamlNode& n, QuadrupedToBipedParams p
 }
 
 GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
-  n.allowKeys({"push_time",    "push_pitch",     "hip_height",     "hand_ahead", "reach_below", "tuck_time",
-               "tuck_pitch",   "tuck_extension", "stance_time",    "roll_time",  "overhead",    "plant_hip",
-               "plant_knee",   "push_hip",       "push_knee",      "far_hip",    "over_time",   "over_elbow",
-               "release_time", "release_elbow",  "release_yaw",    "gain_scale", "front_angle", "back_angle",
-               "side_time",    "half_angle",     "face_down_angle"});
+  n.allowKeys({"push_time",   "push_pitch",      "hip_height",     "hand_ahead",   "reach_below",
+               "tuck_time",   "tuck_pitch",      "tuck_extension", "stance_time",  "roll_time",
+               "overhead",    "plant_hip",       "plant_knee",     "push_hip",     "push_knee",
+               "far_hip",     "over_time",       "over_elbow",     "release_time", "release_elbow",
+               "release_yaw", "gain_scale",      "front_angle",    "back_angle",   "side_time",
+               "half_angle",  "face_down_angle", "standing_tilt"});
+  p.standing_tilt = n.positive("standing_tilt", p.standing_tilt);
+  requireIn(n, "standing_tilt", p.standing_tilt, 0.2, 1.5);
   p.face_down_angle = n.positive("face_down_angle", p.face_down_angle);
   requireIn(n, "face_down_angle", p.face_down_angle, 0.2, 1.5);
   p.half_angle = n.positive("half_angle", p.half_angle);

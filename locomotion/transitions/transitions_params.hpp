@@ -69,6 +69,9 @@ struct GetUpParams {
       0.8;                  ///< [rad] after a roll the push starts once the turn from face down is below this
   double half_angle = 1.3;  ///< [rad] turn from face down below which a side counts as half-way to the front
   double side_time = 1.0;   ///< [s] on a side: the upper limbs forward, the lower arm overhead
+  /// [rad] trunk tilt from vertical up to which a body with both soles and a knuckle down still
+  /// stands (a "fall" that was a link touching a wall): only the stance phase
+  double standing_tilt = 1.2;
   double gain_scale = 1.0;
 };
 

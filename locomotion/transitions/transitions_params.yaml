@@ -61,4 +61,6 @@ transitions:
     half_angle: 1.3         # below this turn a side lies half-way to the front: the upper arm stays along
                             #   the body (held forward it would reach into the ground and prop the body)
     side_time: 1.0          # side_over: the upper arm and leg forward, the lower arm overhead
+    standing_tilt: 1.2      # still standing (both soles and a knuckle down, the trunk's long axis at most
+                            #   this far from vertical; lying it is ~pi/2): only the stance phase
     gain_scale: 1.0         # on the PD gains while getting up

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "core/yaml_node.hpp"
@@ -203,6 +204,29 @@ TEST(QuadrupedWalk, TurnsOnTheSpot) {
   EXPECT_FALSE(r.fell) << r.message;
   EXPECT_GT(r.heading_change, 0.5);  // a quarter turn to the left, under way
   EXPECT_LT(r.distance, 0.25);
+}
+
+// Just through a gate (0.9 m wide) the route turns sharply (1.1 rad): a turn on the spot there
+// would sweep the trunk's corner into the wall's end (a link on a wall counts as a fall). The robot
+// walks on out of the swept circle first, then turns and reaches the goal.
+TEST(QuadrupedWalk, WalksOutOfAGateBeforeTurningOnTheSpot) {
+  walking::WalkSetup s = walkSetup(1, 20.0);
+  s.start = Eigen::Vector2d(-0.3, 0.0);
+  for (const auto& [from, to] : {std::pair<Eigen::Vector2d, Eigen::Vector2d>{{0.5, 0.45}, {0.5, 3.0}},
+                                 std::pair<Eigen::Vector2d, Eigen::Vector2d>{{0.5, -3.0}, {0.5, -0.45}}}) {
+    world::WallSpec w;
+    w.name = "gate";
+    w.from = from;
+    w.to = to;
+    s.world.walls.push_back(w);
+  }
+  s.goal.has_target = true;
+  s.goal.via = {Eigen::Vector2d(0.55, 0.0)};
+  s.goal.target = Eigen::Vector2d(1.3, 1.4);
+  const walking::WalkResult r = walking::runWalk(s);
+  EXPECT_FALSE(r.fell) << r.message << " at " << r.final_position.transpose() << " heading "
+                       << r.final_heading;
+  EXPECT_TRUE(r.reached) << r.message;
 }
 
 // The paper's learner on the gait: from a detuned lift (the knuckles and soles scuff) to the

@@ -120,6 +120,11 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   EXPECT_THROW(QuadrupedParams::read(uneven, QuadrupedParams::defaults()), core::InputError);
   const auto renamed = core::YamlNode::parse("terrain: {rough_gain_scale: 0.7}", "<test>");
   EXPECT_THROW(QuadrupedParams::read(renamed, QuadrupedParams::defaults()), core::InputError);
+  for (const char* bad : {"steering: {clear_speed: 0}", "steering: {turn_clearance: -0.1}",
+                          "steering: {clear_heading_error: 0}"})
+    EXPECT_THROW(QuadrupedParams::read(core::YamlNode::parse(bad, "<test>"), QuadrupedParams::defaults()),
+                 core::InputError)
+        << bad;
   const auto fine = core::YamlNode::parse("gait: {period: 1.0}", "<test>");
   EXPECT_DOUBLE_EQ(QuadrupedParams::read(fine, QuadrupedParams::defaults()).gait.period, 1.0);
   ModeGoal goal;

@@ -98,7 +98,8 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cp
 if(bench_sources)
   add_executable(mloco_bench ${bench_sources})
   target_link_libraries(mloco_bench PRIVATE mloco_apps benchmark::benchmark)
-  target_compile_definitions(mloco_bench PRIVATE MLOCO_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared")
+  target_compile_definitions(mloco_bench PRIVATE MLOCO_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+                                             MLOCO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
 
 if(MLOCO_FUZZ)

@@ -50,8 +50,14 @@ class Traverse {
   /// report's message) when it cannot be made.
   std::unique_ptr<ModeController> makeController(const Leg& leg, LegReport& rep);
   std::unique_ptr<ModeController> rehearseBranchLeg(const ModeGoal& goal, LegReport& rep);
+  /// The hand that reaches first on `goal`'s first gap: the goal's from a two-hand hang, else the
+  /// one not on the first branch.
+  robots::Side firstFree(const ModeGoal& goal) const;
   /// After a failed leg: get up and replan when that can help; true when the traverse goes on.
   bool recover(const LegReport& failed);
+  /// After a branch leg's missed grasp in the episode: `leg` again from the branch a hook still
+  /// holds (rehearsed from a snapshot of that hang), within the retry budget; true when it is set.
+  bool retryBranchLeg(Leg& leg);
   void event(const std::string& what, const std::string& text);
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
@@ -71,6 +77,7 @@ class Traverse {
   std::string mode_;  ///< the planner mode the robot is in
   TraverseResult r_;
   double next_trace_ = 0.0, next_progress_ = 0.0;
+  int grasp_retries_ = 0;
   std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
 };
 
@@ -240,6 +247,39 @@ std::unique_ptr<ModeController> Traverse::makeController(const Leg& leg, LegRepo
   return nullptr;
 }
 
+robots::Side Traverse::firstFree(const ModeGoal& goal) const {
+  // Either hand may reach first from a two-hand hang; after a catch, the one that did not catch.
+  robots::Side free = goal.first_free;
+  const int held[2] = {loop_->state().hook(robots::Side::Left).held_branch,
+                       loop_->state().hook(robots::Side::Right).held_branch};
+  if (held[robots::sideIndex(robots::otherSide(free))] != goal.branches.front())
+    free = robots::otherSide(free);
+  return free;
+}
+
+bool Traverse::retryBranchLeg(Leg& leg) {
+  if (leg.controller != "brachiation" || grasp_retries_ >= setup_.max_grasp_retries) return false;
+  if (r_.diverged || now() >= setup_.time_limit) return false;
+  const LegReport& failed = r_.legs.back();
+  // A miss in the episode (a rehearsal that did not learn, "missed_grasp: rehearsal ...", is not
+  // retried: the same rehearsal from the same hang would not learn more).
+  if (failed.message.rfind(std::string(toString(FailureReason::MissedGrasp)) + ":", 0) != 0) return false;
+  // The branch still held, along the leg's branches (the last one it reached).
+  const auto& br = leg.goal.branches;
+  int from = -1;
+  for (const auto& h : loop_->state().hooks)
+    for (std::size_t k = 0; k < br.size(); ++k)
+      if (h.held_branch == br[k]) from = std::max(from, static_cast<int>(k));
+  if (from < 0 || from + 1 >= static_cast<int>(br.size())) return false;
+  ++grasp_retries_;
+  leg.goal.branches.assign(br.begin() + from, br.end());
+  const std::string name = world_.branches[leg.goal.branches.front()].name;
+  leg.label =
+      "brachiation along " + std::to_string(leg.goal.branches.size()) + " branches (retry from " + name + ")";
+  event("retry", "after the missed grasp: rehearsed again from the hang on " + name);
+  return true;
+}
+
 std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal, LegReport& rep) {
   namespace br = brachiation;
   br::RunSetup rs;
@@ -250,13 +290,7 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
   br::ResumeState resume;
   resume.snapshot = sim_->snapshot();
   resume.q_des = loop_->output().q_des;
-  // Either hand may reach first from a two-hand hang; after a catch, the one that did not catch.
-  robots::Side free = goal.first_free;
-  const int held[2] = {loop_->state().hook(robots::Side::Left).held_branch,
-                       loop_->state().hook(robots::Side::Right).held_branch};
-  if (held[robots::sideIndex(robots::otherSide(free))] != goal.branches.front())
-    free = robots::otherSide(free);
-  resume.gaps = br::gapsAlong(goal.branches, free);
+  resume.gaps = br::gapsAlong(goal.branches, firstFree(goal));
   rs.resume = resume;
   event("rehearse",
         "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps from a snapshot of now");
@@ -333,6 +367,7 @@ TraverseResult Traverse::run() {
         ++i;
         continue;
       }
+      if (retryBranchLeg(legs_[i])) continue;
       const LegReport failed = r_.legs.back();
       if (!recover(failed)) {
         if (r_.message.empty()) r_.message = failed.label + ": " + failed.message;

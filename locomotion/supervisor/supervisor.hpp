@@ -35,6 +35,10 @@ struct TraverseSetup {
   double resolution = 0.1;      ///< [m] of the environment map
   double goal_tolerance = 0.3;  ///< [m] the COM this near the goal counts as reached
   int max_replans = 3;
+  /// A branch leg whose free hand misses in the episode is rehearsed again from a snapshot of
+  /// the hang the miss leaves and run again from the branch still held, at most this often.
+  int max_grasp_retries = 2;
+
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis
   /// A disturbance to test recovery: a horizontal force on the trunk from `push->at` [s], in the
@@ -64,7 +68,8 @@ struct LegReport {
 
 struct TraverseEvent {
   double time = 0.0;  ///< [s]
-  std::string what;   ///< "fall", "get_up", "replan", "missed_grasp", "stopped"
+  std::string
+      what;  ///< "fall", "get_up", "replan", "missed_grasp", "retry", "rehearse", "learned", "stopped"
   std::string text;
 };
 

@@ -10,6 +10,7 @@
 #include "locomotion/supervisor/route_follower.hpp"
 #include "locomotion/supervisor/supervisor.hpp"
 #include "robots/robot_model.hpp"
+#include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
 
 namespace mloco::locomotion::supervisor {
@@ -204,9 +205,8 @@ TEST(Supervisor, RecoversFromASidePushAndStillReachesTheGoal) {
 // near bank's branch from standing and catches the far bank's. (What follows, the change back
 // onto the ground with the ditch behind, is not part of this test: it fails today, see
 // docs/supervisor.md.)
-TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
-  TraverseSetup s;
-  s.world = world::parseWorld(
+world::WorldSpec ditchWorld() {
+  return world::parseWorld(
       "name: ditch\nbounds: {min: [-3, -2], max: [4, 2]}\nground: {enabled: true}\n"
       "water:\n  - {name: ditch, area: {min: [0.4, -2], max: [1.0, 2]}, depth: 1.0}\n"
       "branches:\n"
@@ -214,6 +214,11 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
       "  - {name: mid, center: [0.7, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n"
       "  - {name: far_bank, center: [1.4, 0, 1.40], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n",
       "<test>");
+}
+
+TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
+  TraverseSetup s;
+  s.world = ditchWorld();
   s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
   s.from = {-1.0, 0.0};
   s.to = {2.5, 0.0};
@@ -227,6 +232,33 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   EXPECT_LE(r.learning_trials, 60);  // 29 measured
   EXPECT_EQ(r.missed_grasps, 0);
   EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
+}
+
+TEST(Supervisor, RetriesAMissedGraspFromTheHangItLeaves) {
+  // A seeded variation of the ditch (mass x1.054, friction x0.697, seed 4, over-hand) whose
+  // rehearsal learns both gaps, and whose free hand then misses the far bank in the episode: the
+  // supervisor rehearses the last gap again from the hang on the middle branch and crosses.
+  TraverseSetup s;
+  s.world = ditchWorld();
+  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(1.054));
+  s.friction_scale = 0.697;
+  s.seed = 4;
+  s.brachiation_style = "overhand";
+  s.from = {-1.0, 0.0};
+  s.to = {2.5, 0.0};
+  s.time_limit = 75.0;
+  const TraverseResult r = traverse(s);
+  EXPECT_EQ(r.missed_grasps, 1) << r.message;
+  const auto retry = std::find_if(r.events.begin(), r.events.end(),
+                                  [](const TraverseEvent& e) { return e.what == "retry"; });
+  ASSERT_NE(retry, r.events.end()) << r.message;
+  const auto crossed = std::find_if(r.legs.begin(), r.legs.end(), [](const LegReport& l) {
+    return l.controller == "brachiation" && l.succeeded &&
+           l.label.find("retry from mid") != std::string::npos;
+  });
+  ASSERT_NE(crossed, r.legs.end()) << r.message;
+  // The change off the far-bank branch that follows is not asserted: from a one-hand hang it
+  // fails (docs/supervisor.md, "Not done yet").
 }
 
 }  // namespace

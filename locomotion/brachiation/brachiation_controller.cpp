@@ -128,6 +128,10 @@ Precondition BrachiationController::onCanActivate(const RobotState& state) const
   if (state.hook(g.support).held_branch != g.from_branch)
     return Precondition::no(std::string("the ") + robots::sideName(g.support) + " hook does not hold " +
                             world_->branches[g.from_branch].name);
+  if (start_pending_ && ready_.knee_floors.size() >= gaps_.size()) {
+    knee_floor_ = ready_.knee_floors;  // as the run through the ready point had them
+    return Precondition::yes();
+  }
   std::string why;
   knee_floor_ = kneeFloors(state, &why);
   if (!why.empty()) return Precondition::no(why);
@@ -186,11 +190,17 @@ std::vector<double> BrachiationController::kneeFloors(const RobotState& state, s
     }
     floors.push_back(floor);
   }
+  // One floor along the whole ladder: the knees stay as bent as its lowest clearance needs. A
+  // floor that fell after a catch straightened the knees during the next swing, on one hand: in
+  // worlds/bank.yaml (gap floors 1.91, 1.38, 1.76, 1.91 rad) the robot then fell off bar1.
+  double top = 0.0;
+  for (std::size_t k = first; k < floors.size(); ++k) top = std::max(top, floors[k]);
+  for (std::size_t k = first; k < floors.size(); ++k) floors[k] = top;
   return floors;
 }
 
 void BrachiationController::onActivate(const RobotState& state, const Handover& handover) {
-  q0_ = start_pending_ ? ready_q_ : handover.q_des;
+  q0_ = start_pending_ ? ready_.q_des : handover.q_des;
   hc_ = std::make_unique<core::HierarchicalController>(q0_);
   phase_ = Phase::Swing;
   gap_ = start_pending_ ? pending_gap_ : 0;
@@ -207,18 +217,21 @@ void BrachiationController::onActivate(const RobotState& state, const Handover& 
   servo_offset_ = Eigen::VectorXd::Zero(q0_.size());
   servo_rate_ = Eigen::VectorXd::Zero(q0_.size());
   fade_start_ = -1.0;
-  MLOCO_DEMAND(knee_floor_.size() == gaps_.size(), "activated without its precondition");  // set there
+  MLOCO_DEMAND(knee_floor_.size() >= gaps_.size(), "activated without its precondition");  // set there
   floor_now_ = std::max(knee_floor_[gap_],
                         std::min(q0_[q(Side::Left, JointRole::Knee)], q0_[q(Side::Right, JointRole::Knee)]));
-  buildSwing("preliminary_swing", 0, false);
+  if (start_pending_ && ready_.knee_floors.size() >= gaps_.size()) floor_now_ = ready_.floor_now;
   swing_from_ = state.t;
+  swing_cycle_ = 0;
+  swing_name_.clear();
+  returning_ = false;
   if (start_pending_) {
     ready_gap_ = gap_;
     beginLocomotion(pending_start_);
   } else {
     swing_from_ += buildApproach();
     if (swing_from_ > state.t) hc_->startCoordinator("approach", state.t);
-    hc_->startCoordinator("preliminary_swing", swing_from_);
+    startSwingCycle(swing_from_, 0.0, false);
   }
 }
 
@@ -257,13 +270,13 @@ double BrachiationController::buildApproach() {
   return T;
 }
 
-void BrachiationController::startLocomotionAt(double t, const Eigen::VectorXd& q_des, int gap) {
+void BrachiationController::startLocomotionAt(double t, const ReadyPoint& at, int gap) {
   MLOCO_DEMAND(gap >= 0 && gap < static_cast<int>(gaps_.size()), "no such gap");
   MLOCO_DEMAND(lifecycle() != ModeLifecycle::Active, "startLocomotionAt while active");
   start_pending_ = true;
   pending_gap_ = gap;
   pending_start_ = t;
-  ready_q_ = q_des;
+  ready_ = at;
 }
 
 void BrachiationController::setCoefficients(int gap, const Eigen::VectorXd& r) {
@@ -272,35 +285,76 @@ void BrachiationController::setCoefficients(int gap, const Eigen::VectorXd& r) {
   coefficients_[gap] = r;
 }
 
-void BrachiationController::buildSwing(const std::string& name, int gap, bool secondary) {
+core::CubicSpline BrachiationController::swingCurve(int gap, JointRole role) const {
   const SwingParams& sp = params_.swing;
-  const double P = sp.period;
-  auto& c = hc_->addCoordinator(name, P);
-  // Leg swing: hips and knees pump at the pendulum's period, phase-locked to the swing by
-  // restarting the cycle at each back extreme the tracker sees. The secondary swing starts
-  // half way through (legs in front, as the previous locomotion left them).
-  auto legs = std::make_unique<SplineBehaviour>("leg_swing" + suffix(gap));
+  if (role == JointRole::ShoulderYaw)  // body rotation 1: the body faces the direction of travel
+    return core::CubicSpline::natural({0.0, sp.period}, {0.0, 0.0}, "body rotation 1");
   const int n = sp.knots;
-  std::vector<double> f, hip, knee;
+  std::vector<double> f, y;
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
-    f.push_back(s);
     const double ph = 2.0 * kPi * s;
-    hip.push_back(swingHip(gap, ph));
-    knee.push_back(sp.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
+    f.push_back(s);
+    y.push_back(role == JointRole::HipPitch ? swingHip(gap, ph)
+                                            : sp.knee_amplitude * 0.5 * (1.0 - std::cos(2.0 * ph)));
   }
+  return knots(sp.period, f, y, role == JointRole::HipPitch ? "leg swing hip" : "leg swing knee");
+}
+
+core::CubicSpline BrachiationController::blendInto(int j, const core::CubicSpline& curve, double from,
+                                                   double T) const {
+  // From the desired position q and velocity v in force into the designed curve c (from time
+  // `from` on): y(t) = c(t) + (q - c(0) + (v - c'(0)) t) w(t / B), w(s) = 1 - 3 s^2 + 2 s^3 up to
+  // s = 1. The offset's rate peaks at 1.5 |q - c(0)| / B, so B keeps it within approach_rate of
+  // the joint's velocity limit, and at least one knot interval of the cycle.
+  const SwingParams& sp = params_.swing;
+  const double q = hc_->desiredPositions()[j], v = hc_->desiredVelocities()[j];
+  const double d0 = q - curve.value(from), dv = v - curve.derivative(from);
+  const double B =
+      std::max(sp.period / sp.knots, 1.5 * std::abs(d0) / (sp.approach_rate * velocity_limit_[j]));
+  const auto offset = [&](double t, double* rate) {
+    const double s = std::min(1.0, t / B);
+    const double w = 1.0 - s * s * (3.0 - 2.0 * s), dw = t < B ? -6.0 * s * (1.0 - s) / B : 0.0;
+    *rate = dv * w + (d0 + dv * t) * dw;
+    return (d0 + dv * t) * w;
+  };
+  const int m = std::max(2, static_cast<int>(std::ceil(T / sp.period * 4.0 * sp.knots)));
+  std::vector<double> t, y;
+  double rate = 0.0;
+  for (int i = 0; i <= m; ++i) {
+    t.push_back(T * i / m);
+    y.push_back(curve.value(from + t.back()) + offset(t.back(), &rate));
+  }
+  return core::CubicSpline::clamped(t, y, v, curve.derivative(from + T) + rate, "swing entry");
+}
+
+void BrachiationController::startSwingCycle(double t, double from, bool blend) {
+  // Leg swing: hips and knees pump at the pendulum's period, phase-locked to the swing by
+  // starting a cycle at each back extreme the tracker sees; body rotation 1 holds the shoulder
+  // yaws. Each cycle starts from the desired positions in force (blend), so that a cycle cut
+  // short by an extreme, or the secondary swing after a catch, never steps.
+  const SwingParams& sp = params_.swing;
+  const double T = (1.0 - from) * sp.period, t0 = from * sp.period;
+  const std::string tag = swing_cycle_ == 0 ? "" : "." + std::to_string(swing_cycle_ + 1);
+  ++swing_cycle_;
+  swing_name_ = (gap_ == 0 ? "preliminary_swing" : "secondary_swing") + suffix(gap_) + tag;
+  auto& c = hc_->addCoordinator(swing_name_, T);
+  auto legs = std::make_unique<SplineBehaviour>("leg_swing" + suffix(gap_) + tag);
+  auto rot = std::make_unique<SplineBehaviour>("body_rotation_1" + suffix(gap_) + tag);
   for (Side side : {Side::Left, Side::Right}) {
-    legs->addPrimitive(q(side, JointRole::HipPitch), knots(P, f, hip, "leg swing hip"));
-    legs->addPrimitive(q(side, JointRole::Knee), knots(P, f, knee, "leg swing knee"));
+    for (JointRole role : {JointRole::HipPitch, JointRole::Knee, JointRole::ShoulderYaw}) {
+      const int j = q(side, role);
+      const core::CubicSpline curve = swingCurve(gap_, role);
+      auto& b = role == JointRole::ShoulderYaw ? rot : legs;
+      if (blend)
+        b->addPrimitive(j, blendInto(j, curve, t0, T));
+      else  // the designed cycle (the approach ends at its first posture)
+        b->addPrimitive(j, curve);
+    }
   }
   c.drive(std::move(legs));
-  // Body rotation 1: both shoulder yaws keep the body facing the direction of travel.
-  auto rot = std::make_unique<SplineBehaviour>("body_rotation_1" + suffix(gap));
-  for (Side side : {Side::Left, Side::Right})
-    rot->addPrimitive(q(side, JointRole::ShoulderYaw),
-                      core::CubicSpline::natural({0.0, P}, {0.0, 0.0}, "body rotation 1"));
   c.drive(std::move(rot));
-  if (secondary) c.setTiming("leg_swing" + suffix(gap), core::TimingShift::absolute(-0.5 * P, -0.5 * P));
+  hc_->startCoordinator(swing_name_, t);
 }
 
 void BrachiationController::buildArmReturn(int gap) {
@@ -345,7 +399,11 @@ void BrachiationController::buildLocomotion(int gap) {
         const int j = q(side, p.joint);
         std::vector<double> values;
         for (const auto& v : p.value) values.push_back(!v ? now[j] : *v == 0.0 ? *v : *v * m);
-        behaviour->addPrimitive(j, knots(T, p.at, values, spec.name));
+        const core::CubicSpline y = knots(T, p.at, values, spec.name);
+        const double tau = coefficient(gap, spec.name, core::CoefficientRef::Kind::RelativeTiming);
+        const double r = coefficient(gap, spec.name, core::CoefficientRef::Kind::Activation);
+        const bool early = tau < 1.0 && tau > 0.0 && std::abs(r) > 1e-6;
+        behaviour->addPrimitive(j, early ? retimedFrom(j, y, (1.0 - tau) * T, r) : y);
       }
     }
     c.drive(std::move(behaviour));
@@ -355,7 +413,60 @@ void BrachiationController::buildLocomotion(int gap) {
   core::applyCoefficients(c, refs, coefficients_[gap]);
 }
 
+double BrachiationController::coefficient(int gap, const std::string& behaviour,
+                                          core::CoefficientRef::Kind kind) const {
+  for (std::size_t i = 0; i < params_.coefficients.size(); ++i)
+    if (params_.coefficients[i].behaviour == behaviour && params_.coefficients[i].kind == kind)
+      return coefficients_[gap][static_cast<int>(i)];
+  return 1.0;
+}
+
+core::CubicSpline BrachiationController::retimedFrom(int j, const core::CubicSpline& y, double s0,
+                                                     double r) const {
+  // With tau < 1 the window opens s0 before the coordinator starts, so at its start eq. (1)-(3)
+  // would give O(s0) = b(s0) + r (y(s0) - b(s0)) (b: the base line), not the desired position in
+  // force y(0). From s0 on the primitive gets delta(s) = A w((s - s0) / B) with r A = y(0) - O(s0):
+  // the output starts there and blends into the retimed motion within B, the offset's rate within
+  // approach_rate of the velocity limit (the motion keeps its own velocity: no position step, and
+  // no catching up a motion started at rest). Before s0 (never output) a cubic bridge from
+  // delta(0) = 0 keeps y's start value and with it the base line.
+  const double T = y.endTime(), y0 = y.value(0.0), y1 = y.value(T);
+  const double b0 = y0 + (y1 - y0) * s0 / T;
+  const double A = (y0 - (b0 + r * (y.value(s0) - b0))) / r;
+  // The offset's rate peaks at 1.5 |r A| / B: within approach_rate of the velocity limit, and
+  // within what the retimed motion's own fastest rate leaves of the limit.
+  double fastest = 0.0;
+  for (int i = 0; i <= 48; ++i) {
+    const double s = s0 + (T - s0) * i / 48;
+    fastest = std::max(fastest, std::abs((y1 - y0) / T + r * (y.derivative(s) - (y1 - y0) / T)));
+  }
+  const double limit = velocity_limit_[j];
+  const double share = std::min(params_.swing.approach_rate * limit, std::max(0.1 * limit, limit - fastest));
+  const double B = std::min(T - s0, std::max(0.1 * T, 1.5 * std::abs(r * A) / share));
+  const auto smooth = [](double u) { return u * u * (3.0 - 2.0 * u); };
+  const auto delta = [&](double s) {
+    return s < s0 ? A * smooth(s / s0) : A * (1.0 - smooth(std::min(1.0, (s - s0) / B)));
+  };
+  std::vector<double> t, v;
+  const int m = 48;
+  for (int i = 0; i <= m; ++i) t.push_back(T * i / m);
+  auto at = std::lower_bound(t.begin(), t.end(), s0);  // a knot exactly at the coordinator's start
+  if (at != t.end() && *at - s0 < 0.25 * T / m)
+    *at = s0;
+  else if (at != t.begin() && s0 - *(at - 1) < 0.25 * T / m)
+    *(at - 1) = s0;
+  else
+    t.insert(at, s0);
+  for (double s : t) v.push_back(y.value(s) + delta(s));
+  return core::CubicSpline::clamped(t, v, 0.0, 0.0, "retimed start");
+}
+
 void BrachiationController::beginLocomotion(double t) {
+  // The swing halts now: the joints locomotion does not drive hold the desired positions in
+  // force, as a trial restored from the snapshot taken here holds them.
+  if (!swing_name_.empty()) hc_->stopCoordinator(swing_name_, t);
+  if (returning_) hc_->stopCoordinator("arm_return" + suffix(gap_), t);
+  returning_ = false;
   buildLocomotion(gap_);
   hc_->startCoordinator("locomotion" + suffix(gap_), t);
   loco_start_ = t;
@@ -396,13 +507,9 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
     last_extreme_ = -1e9;
     return ModeResult::running();
   }
-  const std::string swing = gap_ == 0 ? "preliminary_swing" : "secondary_swing" + suffix(gap_);
-  const auto restartSwing = [&] {
-    // Only the first cycle of a secondary swing is the latter half; later cycles are whole and
-    // phase-locked to the back extremes like the preliminary swing.
-    if (gap_ > 0) hc_->coordinator(swing).setTiming("leg_swing" + suffix(gap_), core::TimingShift{});
-    hc_->startCoordinator(swing, t);
-  };
+  // Only the first cycle of a secondary swing is the latter half; later cycles are whole and
+  // phase-locked to the back extremes like the preliminary swing.
+  const auto restartSwing = [&] { startSwingCycle(t, 0.0, true); };
   if (swingExtreme(tick.state(), &amp)) {
     amplitudes_.push_back(amp);
     ++cycles_;
@@ -410,7 +517,9 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
       // Locomotion starts at the next tick, so that a snapshot taken now (after this update,
       // before the step) precedes everything locomotion does.
       ready_gap_ = gap_;
-      ready_q_ = hc_->desiredPositions();
+      ready_.q_des = hc_->desiredPositions();
+      ready_.knee_floors = knee_floor_;
+      ready_.floor_now = floor_now_;
       tick.ready_tick = true;
       beginLocomotion(t + tick.in.dt);
     } else if (cycles_ > sp.max_cycles) {
@@ -422,7 +531,7 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
     } else {
       restartSwing();
     }
-  } else if (hc_->coordinatorFinished(swing)) {
+  } else if (hc_->coordinatorFinished(swing_name_)) {
     restartSwing();  // free-running until the swing shows extremes
   }
   return ModeResult::running();
@@ -469,11 +578,11 @@ void BrachiationController::beginNextGap(double t) {
   theta_.clear();
   cycles_ = 0;
   last_extreme_ = t;  // the catch itself is no back extreme of the new swing
-  const std::string name = "secondary_swing" + suffix(gap_);
-  buildSwing(name, gap_, true);
-  hc_->startCoordinator(name, t);
+  swing_cycle_ = 0;
+  startSwingCycle(t, 0.5, true);  // the latter half: the legs are in front, as locomotion left them
   buildArmReturn(gap_);
   hc_->startCoordinator("arm_return" + suffix(gap_), t);
+  returning_ = true;
   fade_from_ = servo_offset_;  // the reach correction fades out while the arms return
   fade_start_ = t;
   phase_ = Phase::Swing;
@@ -599,13 +708,14 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
   updateServo(tick);
   out.q_des = hc_->desiredPositions() + servo_offset_;
   out.qd_des = hc_->desiredVelocities() + servo_rate_;
-  applyKneeFloor(in.dt, out);
   if (tick.ready_tick) {
     // The tick a swing becomes ready holds its desired positions: a trial restored from the
-    // snapshot taken here starts the same way, so it and a run passing through agree exactly.
-    out.q_des = ready_q_;
+    // snapshot taken here starts the same way, so it and a run passing through agree exactly
+    // (the knee floor applies to both).
+    out.q_des = ready_.q_des;
     out.qd_des.setZero();
   }
+  applyKneeFloor(in.dt, out);
   if (phase_ == Phase::Done) return ModeResult::succeeded("caught the last branch");
   return result;
 }

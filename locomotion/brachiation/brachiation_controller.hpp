@@ -53,12 +53,21 @@ class BrachiationController : public ModeController {
   /// The gap whose swing has just reached the required amplitude (its locomotion starts at the
   /// next update), -1 otherwise. A learning run snapshots the simulation at this point.
   int readyGap() const { return ready_gap_; }
-  /// Skips the swing: locomotion of gap `gap` starts at time t from the desired joint positions
-  /// `q_des` [rad] (used after restoring a snapshot taken when readyGap() == gap, with the
-  /// readyDesired() of that run). Earlier gaps count as done. Call before activation.
-  void startLocomotionAt(double t, const Eigen::VectorXd& q_des, int gap = 0);
-  /// Desired joint positions [rad] when the last swing became ready.
-  const Eigen::VectorXd& readyDesired() const { return ready_q_; }
+  /// What a run that passes the point where a swing became ready has in force there: the desired
+  /// joint positions [rad], the knee floor per gap and the floor in force then [rad].
+  struct ReadyPoint {
+    Eigen::VectorXd q_des;
+    std::vector<double> knee_floors;
+    double floor_now = 0.0;
+  };
+  /// Skips the swing: locomotion of gap `gap` starts at time t from `at` (used after restoring a
+  /// snapshot taken when readyGap() == gap, with the readyPoint() of that run), so that the trial
+  /// is the motion of the run through that point. Earlier gaps count as done. Call before
+  /// activation.
+  void startLocomotionAt(double t, const ReadyPoint& at, int gap = 0);
+  /// When the last swing became ready.
+  const ReadyPoint& readyPoint() const { return ready_; }
+  const Eigen::VectorXd& readyDesired() const { return ready_.q_des; }
   /// Replaces the coefficients of gap g (before its locomotion starts).
   void setCoefficients(int gap, const Eigen::VectorXd& r);
 
@@ -78,7 +87,14 @@ class BrachiationController : public ModeController {
  private:
   enum class Phase { Swing, Locomotion, Caught, Done, Failed };
   struct Tick;  ///< what one update knows and has commanded so far
-  void buildSwing(const std::string& name, int gap, bool secondary);
+  /// The designed swing cycle of gap `gap` for a hip, knee or shoulder yaw (over one period).
+  core::CubicSpline swingCurve(int gap, robots::JointRole role) const;
+  /// Joint j's primitive over [0, T]: from the desired position and velocity in force into
+  /// `curve` from its time `from` [s] on.
+  core::CubicSpline blendInto(int j, const core::CubicSpline& curve, double from, double T) const;
+  /// Starts a swing cycle of the current gap at t [s] from the fraction `from` of the cycle,
+  /// blending from the desired positions in force when `blend` (else the designed cycle).
+  void startSwingCycle(double t, double from, bool blend);
   /// The "approach" coordinator from q0_ to the preliminary swing's first posture; its duration [s]
   /// (0: none needed).
   double buildApproach();
@@ -90,6 +106,11 @@ class BrachiationController : public ModeController {
   Eigen::Vector3d gripOn(int branch, const Eigen::Vector3d& grip, int held) const;
   void applyKneeFloor(double dt, ControlOutput& out);
   void buildLocomotion(int gap);
+  /// Gap `gap`'s coefficient of `kind` for `behaviour` (its base name); 1 when none is learned.
+  double coefficient(int gap, const std::string& behaviour, core::CoefficientRef::Kind kind) const;
+  /// Joint j's primitive `y` for a window opening s0 [s] before its coordinator starts (tau < 1)
+  /// with activation r: unchanged, except that from the start it departs from y(0) at rest.
+  core::CubicSpline retimedFrom(int j, const core::CubicSpline& y, double s0, double r) const;
   void buildArmReturn(int gap);
   void beginLocomotion(double t);
   bool swingExtreme(const RobotState& state, double* amplitude);
@@ -128,11 +149,14 @@ class BrachiationController : public ModeController {
   int pending_gap_ = 0;
   bool start_pending_ = false;
   double pending_start_ = 0.0;
-  Eigen::VectorXd ready_q_;
+  ReadyPoint ready_;
   double loco_start_ = 0.0;
   double force_since_ = -1.0;
   double caught_at_ = -1.0;
   int cycles_ = 0;
+  int swing_cycle_ = 0;     ///< swing cycles started in this gap
+  std::string swing_name_;  ///< the coordinator of the current swing cycle
+  bool returning_ = false;  ///< this gap's arm_return coordinator exists
   bool armed_ = false;
   std::size_t frames_seen_ = 0;
   double last_extreme_ = -1e9;

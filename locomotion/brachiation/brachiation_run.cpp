@@ -119,7 +119,10 @@ double BrachiationRun::limit(double start, int gaps) const {
 }
 
 void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
-  auto c = controller(1, {Eigen::VectorXd::Ones(kCoefficientCount)});
+  // Every gap's controller: the knee floors it computes at activation, for the whole run, are the
+  // ones the run through here has (the supervisor's, and every trial's from the snapshots).
+  const int all = static_cast<int>(gaps_.size());
+  auto c = controller(all, std::vector<Eigen::VectorXd>(all, Eigen::VectorXd::Ones(kCoefficientCount)));
   ControlLoop loop(*sim_);
   if (attach) attach(loop);
   if (setup_.resume)
@@ -131,7 +134,7 @@ void BrachiationRun::prepare(const std::function<void(ControlLoop&)>& attach) {
   hooks.before_step = [&](const ModeResult&) {
     if (c->readyGap() != 0) return TickAction::Continue;
     starts_.assign(gaps_.size(), GapStart{});
-    starts_[0] = {sim_->snapshot(), c->readyDesired(), sim_->time() + sim_->timestep()};
+    starts_[0] = {sim_->snapshot(), c->readyPoint(), sim_->time() + sim_->timestep()};
     amplitudes_ = c->swingAmplitudes();
     return TickAction::Stop;
   };
@@ -175,13 +178,13 @@ void BrachiationRun::prepareGap(int gap, const std::vector<Eigen::VectorXd>& ear
   sim_->restore(s0.snapshot);
   sim_->setObserver({});
   auto c = controller(gap + 1, r);
-  c->startLocomotionAt(s0.time, s0.q_des);
+  c->startLocomotionAt(s0.time, s0.ready);
   ControlLoop loop(*sim_);
   loop.switchTo(*c);
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult&) {
     if (c->readyGap() != gap) return TickAction::Continue;
-    starts_[gap] = {sim_->snapshot(), c->readyDesired(), sim_->time() + sim_->timestep()};
+    starts_[gap] = {sim_->snapshot(), c->readyPoint(), sim_->time() + sim_->timestep()};
     return TickAction::Stop;
   };
   const LoopResult end = loop.run(limit(s0.time, gap), hooks);
@@ -209,7 +212,7 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   sim_->restore(start.snapshot);
   sim_->setObserver({});
   auto c = controller(end, r);
-  c->startLocomotionAt(start.time, start.q_des, first_gap);
+  c->startLocomotionAt(start.time, start.ready, first_gap);
   ControlLoop loop(*sim_);
   if (attach) attach(loop);
   loop.switchTo(*c);

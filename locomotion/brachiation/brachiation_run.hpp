@@ -120,10 +120,11 @@ class BrachiationRun {
   std::vector<Gap> gaps_;
   robots::StartPose start_;
   std::unique_ptr<robots::RobotSimulation> sim_;
-  /// Where a gap's locomotion starts: the simulation, the desired positions, the time [s].
+  /// Where a gap's locomotion starts: the simulation, what the controller had in force (desired
+  /// positions, knee floors), the time [s].
   struct GapStart {
     robots::SimulationSnapshot snapshot;
-    Eigen::VectorXd q_des;
+    BrachiationController::ReadyPoint ready;
     double time = -1.0;
   };
   std::vector<GapStart> starts_;  ///< per gap; time < 0: not prepared

@@ -508,8 +508,11 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
     return ModeResult::running();
   }
   // Only the first cycle of a secondary swing is the latter half; later cycles are whole and
-  // phase-locked to the back extremes like the preliminary swing.
-  const auto restartSwing = [&] { startSwingCycle(t, 0.0, true); };
+  // phase-locked to the back extremes like the preliminary swing. The preliminary swing's
+  // restarts keep the designed cycle (a step of about 0.01 rad at a back extreme, 1.2-1.4x the
+  // velocity limit for one tick): blending them changed the swing snapshot of every world, and
+  // with it learning that had been measured (docs/brachiation.md).
+  const auto restartSwing = [&] { startSwingCycle(t, 0.0, gap_ > 0); };
   if (swingExtreme(tick.state(), &amp)) {
     amplitudes_.push_back(amp);
     ++cycles_;

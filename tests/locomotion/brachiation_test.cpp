@@ -304,10 +304,8 @@ TEST(Brachiation, OverhandLearnsEachGapAndCrossesTwoGapsWithoutStopping) {
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
 }
 
-/// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 4 of the 6
-/// variations must be caught within 6 learning steps, for either style. (5 of 6 before the swing
-/// cycles stopped stepping at their restarts: over-hand now catches 4, its reach servo's numbers
-/// were chosen on these worlds with the old swing; side-hand still passes 5.)
+/// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
+/// variations must be caught within 6 learning steps, for either style.
 class BrachiationVariations : public ::testing::TestWithParam<Style> {};
 
 TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
@@ -330,7 +328,7 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
     const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
     if (out.learned && out.learned_step <= 6) ++learned;
   }
-  EXPECT_GE(learned, 4);
+  EXPECT_GE(learned, 5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations, ::testing::Values(Style::Overhand, Style::Sidehand),
@@ -404,8 +402,8 @@ TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
             2);
 }
 
-// Side-hand: 3 of 4 before the ramp of earlier timings (tau < 1 no longer starts a primitive
-// part-way, a step of the desired positions); 2 of 4 with it (docs/brachiation.md).
+// Side-hand: 3 of 4 before earlier timings ramped (tau < 1 no longer starts a primitive part-way,
+// a step of the desired positions), 2 of 4 since (docs/brachiation.md).
 TEST(Brachiation, LearnsToCatchFromSidehandStartsThatMiss) {
   EXPECT_GE(learnedFromMisses(Style::Sidehand, {{1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
                                                 {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650},

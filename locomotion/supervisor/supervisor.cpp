@@ -78,6 +78,7 @@ class Traverse {
   TraverseResult r_;
   double next_trace_ = 0.0, next_progress_ = 0.0;
   int grasp_retries_ = 0;
+  bool spoiled_ = false;
   std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
 };
 
@@ -109,7 +110,17 @@ bool Traverse::plan(const Eigen::Vector2d& from) {
   request.to = setup_.to;
   request.time_budget = setup_.plan_budget;
   request.seed = setup_.seed;
-  const planner::PlanResult p = planner_.plan(request);
+  planner::PlanResult p;
+  try {
+    p = planner_.plan(request);
+  } catch (const core::InputError& e) {
+    if (r_.plans.empty()) throw;  // the user's start: a bad input
+    // A replan from where the robot ended up (e.g. in the water after a fall): a reason, not an error.
+    char at[64];
+    std::snprintf(at, sizeof at, "cannot replan from (%.2f, %.2f): ", from.x(), from.y());
+    r_.message = at + std::string(e.what());
+    return false;
+  }
   if (p.status != planner::PlanResult::Status::Found) {
     char why[160];
     std::snprintf(why, sizeof why, "%s from (%.2f, %.2f): closest reachable point %.2f m from the goal",
@@ -320,6 +331,11 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
     rep.message = std::string("missed_grasp: rehearsal did not learn every gap (") + text + ")";
     ++r_.missed_grasps;
     return nullptr;
+  }
+  if (setup_.spoil_first_leg && !spoiled_) {
+    spoiled_ = true;
+    setup_.spoil_first_leg(out.coefficients);
+    event("note", "test hook: the learned coefficients spoilt");
   }
   return std::make_unique<br::BrachiationController>(rs.style, resume.gaps, out.coefficients);
 }

@@ -38,6 +38,9 @@ struct TraverseSetup {
   /// A branch leg whose free hand misses in the episode is rehearsed again from a snapshot of
   /// the hang the miss leaves and run again from the branch still held, at most this often.
   int max_grasp_retries = 2;
+  /// Test hook (a forced missed grasp): called with the first branch leg's learned coefficients
+  /// (one vector per gap) before the episode runs them; it may spoil them.
+  std::function<void(std::vector<Eigen::VectorXd>&)> spoil_first_leg;
 
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis

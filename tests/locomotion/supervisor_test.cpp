@@ -234,19 +234,18 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
 }
 
-TEST(Supervisor, RetriesAMissedGraspFromTheHangItLeaves) {
-  // A seeded variation of the ditch (mass x1.054, friction x0.697, seed 4, over-hand) whose
-  // rehearsal learns both gaps, and whose free hand then misses the far bank in the episode: the
-  // supervisor rehearses the last gap again from the hang on the middle branch and crosses.
+TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
+  // The ditch's second gap runs with its learned coefficients spoilt (a test hook): the free hand
+  // misses the far bank, the robot hangs on from the middle branch, and the supervisor rehearses
+  // the last gap again from that hang and crosses.
   TraverseSetup s;
   s.world = ditchWorld();
-  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(1.054));
-  s.friction_scale = 0.697;
-  s.seed = 4;
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
   s.brachiation_style = "overhand";
   s.from = {-1.0, 0.0};
   s.to = {2.5, 0.0};
-  s.time_limit = 75.0;
+  s.time_limit = 90.0;
+  s.spoil_first_leg = [](std::vector<Eigen::VectorXd>& c) { c.back() *= 0.7; };
   const TraverseResult r = traverse(s);
   EXPECT_EQ(r.missed_grasps, 1) << r.message;
   const auto retry = std::find_if(r.events.begin(), r.events.end(),

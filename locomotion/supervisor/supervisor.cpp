@@ -79,6 +79,8 @@ class Traverse {
   double next_trace_ = 0.0, next_progress_ = 0.0;
   int grasp_retries_ = 0;
   bool spoiled_ = false;
+  /// Why the last leg's controller failed in the episode (None: it did not, or never ran).
+  FailureReason last_failure_ = FailureReason::None;
   std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
 };
 
@@ -184,6 +186,7 @@ LegReport reportOf(const Leg& leg, int plan) {
 
 bool Traverse::runLeg(const Leg& leg) {
   LegReport rep = reportOf(leg, static_cast<int>(r_.plans.size()) - 1);
+  last_failure_ = FailureReason::None;
   const double t0 = now();
   std::unique_ptr<ModeController> made = makeController(leg, rep);
   if (!made) {
@@ -222,6 +225,7 @@ bool Traverse::runLeg(const Leg& leg) {
   };
   const LoopResult end = loop_->run(setup_.time_limit, hooks);
   const ModeResult& result = mode.result();
+  if (result.failed()) last_failure_ = result.reason;
   rep.executed_time = now() - t0;
   const bool held = leg.hold_for > 0.0 && !result.failed() && now() >= t0 + leg.hold_for - 1e-9;
   rep.succeeded = fall.empty() && (result.status == ModeStatus::Succeeded || held);
@@ -271,10 +275,9 @@ robots::Side Traverse::firstFree(const ModeGoal& goal) const {
 bool Traverse::retryBranchLeg(Leg& leg) {
   if (leg.controller != "brachiation" || grasp_retries_ >= setup_.max_grasp_retries) return false;
   if (r_.diverged || now() >= setup_.time_limit) return false;
-  const LegReport& failed = r_.legs.back();
-  // A miss in the episode (a rehearsal that did not learn, "missed_grasp: rehearsal ...", is not
-  // retried: the same rehearsal from the same hang would not learn more).
-  if (failed.message.rfind(std::string(toString(FailureReason::MissedGrasp)) + ":", 0) != 0) return false;
+  // Only a miss in the episode: a rehearsal that did not learn never ran the controller, and the
+  // same rehearsal from the same hang would not learn more.
+  if (last_failure_ != FailureReason::MissedGrasp) return false;
   // The branch still held, along the leg's branches (the last one it reached).
   const auto& br = leg.goal.branches;
   int from = -1;

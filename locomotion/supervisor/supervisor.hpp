@@ -41,7 +41,6 @@ struct TraverseSetup {
   /// Test hook (a forced missed grasp): called with the first branch leg's learned coefficients
   /// (one vector per gap) before the episode runs them; it may spoil them.
   std::function<void(std::vector<Eigen::VectorXd>&)> spoil_first_leg;
-
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis
   /// A disturbance to test recovery: a horizontal force on the trunk from `push->at` [s], in the
@@ -71,8 +70,8 @@ struct LegReport {
 
 struct TraverseEvent {
   double time = 0.0;  ///< [s]
-  std::string
-      what;  ///< "fall", "get_up", "replan", "missed_grasp", "retry", "rehearse", "learned", "stopped"
+  /// "fall", "get_up", "replan", "missed_grasp", "retry", "rehearse", "learned", "note", "stopped"
+  std::string what;
   std::string text;
 };
 

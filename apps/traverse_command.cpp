@@ -27,6 +27,7 @@ namespace sv = locomotion::supervisor;
 
 struct TraverseOptions {
   std::string world;
+  std::string plan_world;
   std::vector<double> from, to;
   std::string modes;
   std::uint32_t seed = 1;
@@ -43,6 +44,7 @@ struct TraverseOptions {
 sv::TraverseSetup makeSetup(const TraverseOptions& o) {
   sv::TraverseSetup s;
   s.world = o.world.empty() ? world::defaultWorld() : world::loadWorldFile(o.world);
+  if (!o.plan_world.empty()) s.plan_world = world::loadWorldFile(o.plan_world);
   s.model = std::make_shared<robots::RobotModel>(
       o.mass_scale != 1.0 ? robots::scaledDefaultRobot(o.mass_scale) : robots::defaultRobot());
   s.from = Eigen::Vector2d(o.from[0], o.from[1]);
@@ -72,6 +74,7 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
   j["replans"] = r.replans;
   j["falls"] = r.falls;
   j["missed_grasps"] = r.missed_grasps;
+  j["blocked"] = r.blocked;
   j["learning_trials"] = r.learning_trials;
   j["segments"] = nlohmann::json::array();
   j["transitions"] = nlohmann::json::array();
@@ -114,9 +117,9 @@ void printTable(const sv::TraverseResult& r) {
     std::printf("%-3d %-11s %-40s %9.2f %9.2f  %s\n", ++k, leg.kind.c_str(), leg.label.c_str(),
                 leg.planned_time, leg.executed_time, leg.succeeded ? "done" : leg.message.c_str());
   std::printf(
-      "%s: planned %.1f s, ran %.1f s (%.1f s wall); %d replans, %d falls, %d missed grasps, %d learning "
+      "%s: planned %.1f s, ran %.1f s (%.1f s wall); %d replans, %d falls, %d blocked, %d missed grasps, %d learning "
       "trials\n",
-      r.reached ? "reached" : "NOT reached", r.planned_time, r.executed_time, r.wall_time, r.replans, r.falls,
+      r.reached ? "reached" : "NOT reached", r.planned_time, r.executed_time, r.wall_time, r.replans, r.falls, r.blocked,
       r.missed_grasps, r.learning_trials);
   if (!r.reached) std::printf("why: %s\n", r.message.c_str());
 }
@@ -147,8 +150,8 @@ int runTraverse(const TraverseOptions& o) {
   if (!o.out.empty())
     core::checkOutputDirectory(o.out,
                                {"report.json", "route.png", "traverse.bin", "strobe.png", "replay.html"},
-                               {o.world, o.modes}, "--out");
-  if (!o.record.empty()) core::checkOutputFile(o.record, {o.world, o.modes}, "--record");
+                               {o.world, o.plan_world, o.modes}, "--out");
+  if (!o.record.empty()) core::checkOutputFile(o.record, {o.world, o.plan_world, o.modes}, "--record");
   sv::TraverseSetup setup = makeSetup(o);
   Progress progress("traverse", 0);
   setup.progress = [&](const std::string& leg, const std::string&, double to_go, double t) {
@@ -177,6 +180,8 @@ void addTraverseCommand(CLI::App& app, CommandList& commands) {
   CLI::App* sub = app.add_subcommand(
       "traverse", "plan a route across mixed terrain and traverse it in one physics episode");
   sub->add_option("--world", o->world, "world file (YAML); default: the embedded world");
+  sub->add_option("--plan-world", o->plan_world,
+                  "plan on this world's map but simulate --world (a map out of date); default: --world");
   sub->add_option("--from", o->from, "start X,Y [m]")->delimiter(',')->expected(2)->required();
   sub->add_option("--to", o->to, "goal X,Y [m]")->delimiter(',')->expected(2)->required();
   sub->add_option("--modes", o->modes, "mode models YAML (default: planner/default_modes.yaml)");

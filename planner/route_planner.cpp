@@ -71,8 +71,9 @@ struct RoutePlanner::Impl {
   std::unique_ptr<ModeLattice> lattice;
 };
 
-RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
-    : checker_(std::make_unique<ValidityChecker>(map, modes, stop)), impl_(std::make_unique<Impl>()) {
+RoutePlanner::RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop,
+                           const std::vector<SpeedPenalty>& penalties)
+    : checker_(std::make_unique<ValidityChecker>(map, modes, stop, penalties)), impl_(std::make_unique<Impl>()) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   impl_->si = makeSpaceInformation(*checker_);
   impl_->objective = std::make_shared<TravelTimeObjective>(impl_->si, *checker_);
@@ -147,7 +148,7 @@ std::vector<PlanState> RoutePlanner::pullStrings(const std::vector<PlanState>& s
     }
     // Where the mode has one speed on every terrain it may cross, a valid straight line never costs
     // more than the path it replaces: only its validity needs asking (and no prefix costs).
-    const bool one_speed = uniformSpeed(checker_->modes().modes[mode]);
+    const bool one_speed = uniformSpeed(checker_->modes().modes[mode]) && !checker_->penalised(mode);
     std::vector<Eigen::Vector2d> pts;
     std::vector<double> prefix;  // cost of the original run up to each point
     double acc = 0.0;

@@ -52,7 +52,9 @@ class RoutePlanner {
  public:
   /// Precomputes the per-mode layers, the obstacle geometry and the lattice for `map` (which must
   /// outlive the planner). `stop` is polled throughout; when it fires, PreparationCancelled is thrown.
-  RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {});
+  /// `penalties` slow ground modes where given (SpeedPenalty); InputError for a bad one.
+  RoutePlanner(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {},
+               const std::vector<SpeedPenalty>& penalties = {});
   ~RoutePlanner();
 
   /// Throws core::InputError (field "from"/"to") for a start or goal outside the map, in an obstacle,

@@ -83,7 +83,8 @@ bool overlapsSquare(const Footprint& f, double x, double y, double c, double s, 
 
 }  // namespace
 
-ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop)
+ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop,
+                                 const std::vector<SpeedPenalty>& penalties)
     : map_(map), modes_(modes), geometry_(std::make_unique<Geometry>()) {
   // The lattice holds a layer of cells per ground mode: its node indices must stay ints.
   double layers = 0.0;
@@ -124,6 +125,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
 
   // Terrain per cell, once.
   class_ = map.classCodes();
+  applyPenalties(penalties);
   std::vector<std::int8_t>& cls = class_;
   std::vector<bool> blocked(n, false);
   for (int i = 0; i < n; ++i)
@@ -228,10 +230,42 @@ void ValidityChecker::markWallCells(const world::WallSpec& w) {
 ValidityChecker::~ValidityChecker() = default;
 
 double ValidityChecker::speedAt(int mode, int ix, int iy) const {
-  const int c = class_[map_.linear(ix, iy)];
+  const int cell = map_.linear(ix, iy);
+  const int c = class_[cell];
   if (c < 0) return 0.0;
   const ModeModel& m = modes_.modes[mode];
-  return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speed[c];
+  return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speed[c] / slowAt(mode, cell);
+}
+
+void ValidityChecker::applyPenalties(const std::vector<SpeedPenalty>& penalties) {
+  const double r = map_.resolution();
+  for (const SpeedPenalty& p : penalties) {
+    if (!p.center.allFinite() || !(p.radius > 0.0 && p.radius < 1e3) || !(p.factor >= 1.0 && p.factor < 1e6))
+      throw core::InputError(map_.source, "penalties",
+                             "a penalty needs a finite centre, a radius in (0, 1000) m and a factor in [1, 1e6)");
+    bool named = p.mode.empty();
+    for (int mode = 0; mode < int(modes_.modes.size()); ++mode) {
+      const ModeModel& m = modes_.modes[mode];
+      if (m.kind != ModeModel::Kind::Ground || !(p.mode.empty() || p.mode == m.name)) continue;
+      named = true;
+      if (slow_.empty()) slow_.resize(modes_.modes.size());
+      if (slow_[mode].empty()) slow_[mode].assign(map_.cellCount(), 1.0f);
+      // The cells whose centres lie in the disc: the box of cells around it, each tested.
+      const Eigen::Vector2d c = (p.center - map_.origin()) / r;
+      const double k = p.radius / r + 1.0;
+      auto index = [](double v, int size) { return int(std::clamp(v, 0.0, double(size))); };
+      const int x0 = index(c.x() - k, map_.sizeX()), x1 = index(c.x() + k, map_.sizeX());
+      const int y0 = index(c.y() - k, map_.sizeY()), y1 = index(c.y() + k, map_.sizeY());
+      for (int iy = y0; iy < y1; ++iy)
+        for (int ix = x0; ix < x1; ++ix)
+          if ((map_.cellCenter(ix, iy) - p.center).norm() <= p.radius) {
+            float& f = slow_[mode][map_.linear(ix, iy)];
+            f = std::max(f, float(p.factor));
+          }
+    }
+    if (!named)
+      throw core::InputError(map_.source, "penalties", "no ground mode named '" + p.mode + "' to penalise");
+  }
 }
 
 double ValidityChecker::footprintZ(int mode, double x, double y) const {
@@ -530,8 +564,9 @@ double ValidityChecker::motionCost(const PlanState& a, const PlanState& b) const
     const double t = (i + 0.5) / n;
     const auto cell = map_.cellAt({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
     if (!cell) return std::numeric_limits<double>::infinity();
-    const int c = class_[map_.linear(cell->x(), cell->y())];
-    const double v = c < 0 ? 0.0 : m.speed[c];
+    const int lin = map_.linear(cell->x(), cell->y());
+    const int c = class_[lin];
+    const double v = c < 0 ? 0.0 : m.speed[c] / slowAt(a.mode, lin);
     if (v <= 0.0) return std::numeric_limits<double>::infinity();
     if (v != last_v) {
       last_v = v;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -43,10 +44,22 @@ struct CellStencil {
   std::vector<Eigen::Vector2i> cells;  ///< neighbour offsets whose square the footprint overlaps
 };
 
+/// A stretch of ground where a ground mode is slower than its model says (where a walk was blocked
+/// or fell): every cell whose centre lies within `radius` of `center` costs `factor` times its time.
+/// Penalised, not forbidden: a route still passes there when every other way costs more.
+struct SpeedPenalty {
+  std::string mode;                  ///< a ground mode's name; "" = every ground mode
+  Eigen::Vector2d center{0.0, 0.0};  ///< [m] in W
+  double radius = 0.5;               ///< [m], > 0
+  double factor = 10.0;              ///< >= 1
+};
+
 class ValidityChecker {
  public:
-  /// Prepares the per-mode layers and obstacle geometry; `stop` is polled per map row.
-  ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {});
+  /// Prepares the per-mode layers and obstacle geometry; `stop` is polled per map row. InputError
+  /// (field "penalties") for a penalty naming no ground mode, or with a radius or factor out of range.
+  ValidityChecker(const world::EnvironmentMap& map, const ModeSet& modes, const StopFn& stop = {},
+                  const std::vector<SpeedPenalty>& penalties = {});
   ~ValidityChecker();
   ValidityChecker(const ValidityChecker&) = delete;
   ValidityChecker& operator=(const ValidityChecker&) = delete;
@@ -95,7 +108,10 @@ class ValidityChecker {
   /// Whether `from` -> `to` may happen at p (ignores the validity of the two states).
   bool transitionAllowedAt(int from, int to, const Eigen::Vector2d& p) const;
 
+  /// [m/s] of `mode` at cell (ix, iy): its model's speed on the cell's class, over any penalty there.
   double speedAt(int mode, int ix, int iy) const;
+  /// Whether some penalty slows `mode` anywhere.
+  bool penalised(int mode) const { return !slow_.empty() && !slow_[mode].empty(); }
   /// Slope [rad] of the elevation at a cell (NaN when unknown).
   float slope(int ix, int iy) const { return slope_[map_.linear(ix, iy)]; }
 
@@ -111,6 +127,9 @@ class ValidityChecker {
   bool groundMotionValid(const PlanState& a, const PlanState& b, int n, double dyaw) const;
   bool wallsCollide(int mode, double x, double y, double yaw) const;
   void buildReference() const;
+  void applyPenalties(const std::vector<SpeedPenalty>& penalties);
+  /// The time factor of `mode` at linear cell `c` (1 without a penalty).
+  float slowAt(int mode, int c) const { return penalised(mode) ? slow_[mode][c] : 1.0f; }
   bool branchValid(const ModeModel& m, int mode, const PlanState& s) const;
 
   const world::EnvironmentMap& map_;
@@ -118,6 +137,8 @@ class ValidityChecker {
   std::vector<std::vector<std::uint8_t>> passable_;  ///< per mode, per cell
   std::vector<float> slope_;
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
+  /// Per mode, per cell: the penalties' time factor (empty: the mode has none; all empty: no penalty).
+  std::vector<std::vector<float>> slow_;
   std::vector<world::BranchNetwork> networks_;
   std::vector<Footprint> shapes_;                  ///< per mode, grown by its margin
   std::vector<double> reach_;                      ///< per mode, shapes_[mode].circumRadius()

@@ -78,6 +78,34 @@ void addBranchLeg(const planner::RouteSegment& seg, const world::WorldSpec& worl
 
 }  // namespace
 
+double lengthToGo(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
+  if (line.size() < 2) return line.empty() ? 0.0 : (line.front() - p).norm();
+  double best = std::numeric_limits<double>::infinity(), to_go = 0.0, after = 0.0;
+  for (std::size_t k = line.size() - 1; k-- > 0;) {
+    const Eigen::Vector2d a = line[k], d = line[k + 1] - a;
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (a + u * d - p).norm();
+    if (dist < best) {
+      best = dist;
+      to_go = after + (1.0 - u) * std::sqrt(len2);
+    }
+    after += std::sqrt(len2);
+  }
+  return to_go;
+}
+
+bool StallWatch::blocked(double t, const Eigen::Vector2d& com, double yaw) {
+  const double to_go = lengthToGo(line_, com);
+  const double turned = std::abs(std::remainder(yaw - yaw0_, 2.0 * M_PI));
+  if (t0_ < 0.0 || to_go < best_ - limits_.progress || turned > limits_.turn) {
+    t0_ = t;
+    best_ = to_go;
+    yaw0_ = yaw;
+  }
+  return t - t0_ > limits_.stall_time;
+}
+
 Leg settleLeg(const std::string& mode, int index) {
   Leg leg;
   leg.kind = Leg::Kind::Transition;

@@ -5,6 +5,7 @@
 // controllers as the mode registry knows them (ModeRegistry::builtIn()).
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "locomotion/mode_registry.hpp"
@@ -45,6 +46,39 @@ std::string stancePosture(const std::string& mode);
 /// The world branch nearest to `p` in the ground plane (by distance to its axis), -1 when the
 /// world has none within `tolerance` [m].
 int nearestBranch(const world::WorldSpec& world, const Eigen::Vector2d& p, double tolerance = 0.3);
+
+/// When a ground leg counts as blocked, and how a replan then avoids where it was.
+struct BlockedStretch {
+  /// [s] a ground leg with neither `progress` [m] less to go along it nor a turn of `turn` [rad]
+  /// for this long is blocked (it ends, and the supervisor replans).
+  double stall_time = 15.0;
+  double progress = 0.1;  ///< [m]
+  double turn = 0.3;      ///< [rad]
+  /// A replan after a blocked leg or a fall in a ground mode slows that mode `factor` times in the
+  /// cells within `radius` + the mode's half width of where it happened (planner::SpeedPenalty).
+  double radius = 0.5;    ///< [m]
+  double factor = 10.0;
+};
+
+/// [m] left along the polyline `line` from the point on it nearest to `p` (the distance to its
+/// only point when it has one).
+double lengthToGo(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p);
+
+/// Watches a ground leg for progress along its line (the COM at its start, its via points, its
+/// target): blocked once neither the length to go has dropped by `progress` nor the heading turned
+/// by `turn` for `stall_time` (BlockedStretch).
+class StallWatch {
+ public:
+  StallWatch(const BlockedStretch& limits, std::vector<Eigen::Vector2d> line)
+      : limits_(limits), line_(std::move(line)) {}
+  /// Fed every tick: time [s], the COM [m], the heading [rad]; true once the leg is blocked.
+  bool blocked(double t, const Eigen::Vector2d& com, double yaw);
+
+ private:
+  BlockedStretch limits_;
+  std::vector<Eigen::Vector2d> line_;
+  double t0_ = -1.0, best_ = 0.0, yaw0_ = 0.0;
+};
 
 /// The legs of `route`; Error(Unreachable) naming the segment when a branch segment's grasp
 /// points lie on no branch or a change of mode has no controller.

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
@@ -27,8 +29,8 @@ class Traverse {
   explicit Traverse(const TraverseSetup& setup)
       : setup_(setup),
         world_(variedWorld(setup)),
-        map_(world::EnvironmentMap::fromWorld(world_, setup.resolution)),
-        planner_(map_, setup.modes),
+        map_(world::EnvironmentMap::fromWorld(setup.plan_world ? *setup.plan_world : world_, setup.resolution)),
+        planner_(std::make_unique<planner::RoutePlanner>(map_, setup.modes)),
         registry_(setup.registry ? setup.registry : std::make_shared<ModeRegistry>(ModeRegistry::builtIn())),
         falls_(*setup.model) {}
 
@@ -53,21 +55,31 @@ class Traverse {
   /// The hand that reaches first on `goal`'s first gap: the goal's from a two-hand hang, else the
   /// one not on the first branch.
   robots::Side firstFree(const ModeGoal& goal) const;
-  /// After a failed leg: get up and replan when that can help; true when the traverse goes on.
+  /// After a failed leg: get up (after a fall) or settle (after a blocked leg) and replan when that
+  /// can help; true when the traverse goes on.
   bool recover(const LegReport& failed);
+  /// Slows the ground modes around the COM in the plans that follow (a blocked leg or a fall).
+  void penalise();
+  /// Plans again from the COM (with every penalty so far); true when there is a route.
+  bool replan(const std::string& why);
   /// After a branch leg's missed grasp in the episode: `leg` again from the branch a hook still
   /// holds (rehearsed from a snapshot of that hang), within the retry budget; true when it is set.
   bool retryBranchLeg(Leg& leg);
   void event(const std::string& what, const std::string& text);
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
+  double heading() const {
+    const Eigen::Vector3d x = loop_->state().X_WBase.rotation().col(0);
+    return std::atan2(x.y(), x.x());
+  }
   /// The setup's push, while it lasts.
   void applyPush(double t);
 
   const TraverseSetup& setup_;
   world::WorldSpec world_;
   world::EnvironmentMap map_;
-  planner::RoutePlanner planner_;
+  std::unique_ptr<planner::RoutePlanner> planner_;  ///< rebuilt when a penalty is added
+  std::vector<planner::SpeedPenalty> penalties_;
   std::shared_ptr<const ModeRegistry> registry_;
   walking::FallDetector falls_;
   std::unique_ptr<robots::RobotSimulation> sim_;
@@ -114,7 +126,7 @@ bool Traverse::plan(const Eigen::Vector2d& from) {
   request.seed = setup_.seed;
   planner::PlanResult p;
   try {
-    p = planner_.plan(request);
+    p = planner_->plan(request);
   } catch (const core::InputError& e) {
     if (r_.plans.empty()) throw;  // the user's start: a bad input
     // A replan from where the robot ended up (e.g. in the water after a fall): a reason, not an error.
@@ -202,7 +214,12 @@ bool Traverse::runLeg(const Leg& leg) {
   controllers_.push_back(std::move(made));
   loop_->switchTo(mode);
   const bool watch_falls = leg.kind == Leg::Kind::Segment && isGround(leg.to_mode);
+  std::vector<Eigen::Vector2d> line{com()};
+  line.insert(line.end(), leg.goal.via.begin(), leg.goal.via.end());
+  if (leg.goal.has_target) line.push_back(leg.goal.target);
+  StallWatch stall(setup_.blocked, line);
   std::string fall;
+  bool blocked = false;
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& result) {
     const double t = loop_->state().t;
@@ -215,20 +232,21 @@ bool Traverse::runLeg(const Leg& leg) {
       next_progress_ = t + 0.2;
     }
     applyPush(t);
-    if (!fall.empty()) return TickAction::Stop;
+    if (!fall.empty() || blocked) return TickAction::Stop;
     if (leg.hold_for > 0.0 && t >= t0 + leg.hold_for) return TickAction::Stop;
     return result.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
   hooks.after_step = [&](const world::StepResult&) {
     if (watch_falls && fall.empty())
       if (auto f = falls_.check(loop_->state(), sim_->world().contacts())) fall = f->cause;
+    if (watch_falls && !blocked) blocked = stall.blocked(loop_->state().t, com(), heading());
   };
   const LoopResult end = loop_->run(setup_.time_limit, hooks);
   const ModeResult& result = mode.result();
   if (result.failed()) last_failure_ = result.reason;
   rep.executed_time = now() - t0;
   const bool held = leg.hold_for > 0.0 && !result.failed() && now() >= t0 + leg.hold_for - 1e-9;
-  rep.succeeded = fall.empty() && (result.status == ModeStatus::Succeeded || held);
+  rep.succeeded = fall.empty() && !blocked && (result.status == ModeStatus::Succeeded || held);
   if (fall.empty() && result.failed() && result.reason == FailureReason::Fell) fall = result.message;
   if (end.end == LoopEnd::Diverged) {
     r_.diverged = true;
@@ -237,6 +255,14 @@ bool Traverse::runLeg(const Leg& leg) {
     ++r_.falls;
     rep.message = "fell: " + fall;
     event("fall", leg.label + ": " + fall);
+    if (watch_falls) penalise();
+  } else if (blocked) {
+    ++r_.blocked;
+    char text[96];
+    std::snprintf(text, sizeof text, "no progress along the leg for %.0f s", setup_.blocked.stall_time);
+    rep.message = std::string("blocked: ") + text;
+    event("blocked", leg.label + ": " + text);
+    penalise();
   } else if (result.failed()) {
     if (result.reason == FailureReason::MissedGrasp) ++r_.missed_grasps;
     rep.message = std::string(toString(result.reason)) + ": " + result.message;
@@ -343,12 +369,40 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
   return std::make_unique<br::BrachiationController>(rs.style, resume.gaps, out.coefficients);
 }
 
+void Traverse::penalise() {
+  // What stopped one ground mode (a wall the map does not show, ground it slips on) is likely to
+  // stop the others: each is slowed there, over a disc grown by its own half width. The disc lies
+  // ahead of the robot, on what it was walking into, so that the replan's way round avoids it.
+  const double h = heading();
+  const Eigen::Vector2d at = com() + setup_.blocked.radius * Eigen::Vector2d(std::cos(h), std::sin(h));
+  for (const planner::ModeModel& m : setup_.modes.modes) {
+    if (m.kind != planner::ModeModel::Kind::Ground) continue;
+    planner::SpeedPenalty p;
+    p.mode = m.name;
+    p.center = at;
+    p.radius = setup_.blocked.radius + m.footprint.halfWidth() + m.margin;
+    p.factor = setup_.blocked.factor;
+    penalties_.push_back(p);
+  }
+  char text[128];
+  std::snprintf(text, sizeof text, "the ground modes %.0fx slower within %.2f m + their half width of (%.2f, %.2f), ahead",
+                setup_.blocked.factor, setup_.blocked.radius, at.x(), at.y());
+  event("penalised", text);
+}
+
 bool Traverse::recover(const LegReport& failed) {
   if (r_.diverged || now() >= setup_.time_limit) return false;
-  if (failed.message.rfind("fell", 0) != 0 || !registry_->has("get_up")) return false;
+  const bool fell = failed.message.rfind("fell", 0) == 0;
+  const bool blocked = failed.message.rfind("blocked", 0) == 0;
+  if (!blocked && (!fell || !registry_->has("get_up"))) return false;
   if (r_.replans >= setup_.max_replans) {
-    r_.message = "fell again after " + std::to_string(r_.replans) + " replans";
+    r_.message = std::string(fell ? "fell" : "blocked") + " again after " + std::to_string(r_.replans) + " replans";
     return false;
+  }
+  if (blocked) {
+    // Still standing: come to rest in the stance, then replan around where it stuck.
+    if (!runLeg(settleLeg(mode_, 0))) return false;
+    return replan("from where the blocked leg stopped");
   }
   // Lie still first: the get-up starts from the body at rest, not from the fall still moving.
   Leg rest;
@@ -367,8 +421,13 @@ bool Traverse::recover(const LegReport& failed) {
   up.label = "get up";
   event("get_up", "after the fall");
   if (!runLeg(up)) return false;
+  return replan("from where the robot stands up");
+}
+
+bool Traverse::replan(const std::string& why) {
   ++r_.replans;
-  event("replan", "from where the robot stands up");
+  event("replan", why);
+  if (!penalties_.empty()) planner_ = std::make_unique<planner::RoutePlanner>(map_, setup_.modes, world::StopFn{}, penalties_);
   if (!plan(com())) return false;
   prependChange(mode_, legs_, com());
   return true;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "locomotion/mode_registry.hpp"
+#include "locomotion/supervisor/route_follower.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "planner/mode_models.hpp"
 #include "planner/route.hpp"
@@ -25,6 +26,10 @@ namespace mloco::locomotion::supervisor {
 
 struct TraverseSetup {
   world::WorldSpec world;
+  /// The world the planner's map is made from, when it differs from the one simulated (a map that
+  /// is out of date: a wall the map does not show). Empty: `world`.
+  std::optional<world::WorldSpec> plan_world;
+  BlockedStretch blocked;
   std::shared_ptr<const robots::RobotModel> model;
   Eigen::Vector2d from{0.0, 0.0};  ///< [m] in W
   Eigen::Vector2d to{0.0, 0.0};    ///< [m] in W
@@ -70,7 +75,8 @@ struct LegReport {
 
 struct TraverseEvent {
   double time = 0.0;  ///< [s]
-  /// "fall", "get_up", "replan", "missed_grasp", "retry", "rehearse", "learned", "note", "stopped"
+  /// "fall", "blocked", "penalised", "get_up", "replan", "missed_grasp", "retry", "rehearse",
+  /// "learned", "push", "note"
   std::string what;
   std::string text;
 };
@@ -83,7 +89,7 @@ struct TraverseResult {
   double planned_time = 0.0;   ///< [s] of the first plan
   double executed_time = 0.0;  ///< [s] simulated
   double wall_time = 0.0;      ///< [s]
-  int replans = 0, falls = 0, missed_grasps = 0;
+  int replans = 0, falls = 0, missed_grasps = 0, blocked = 0;
   /// Brachiation trials rehearsed from snapshots of the episode to learn the branch legs' motions
   /// (locomotion/brachiation/brachiation_learning.hpp), every one counted.
   int learning_trials = 0;

@@ -84,6 +84,36 @@ TEST(RouteFollower, EveryPlannerModeChangeHasAControllerName) {
       }
 }
 
+TEST(RouteFollower, MeasuresTheLengthLeftAlongALegsLine) {
+  const std::vector<Eigen::Vector2d> line{{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}};
+  EXPECT_NEAR(lengthToGo(line, {0.0, 0.0}), 3.0, 1e-12);
+  EXPECT_NEAR(lengthToGo(line, {0.5, 0.3}), 2.5, 1e-12);  // beside the first part
+  EXPECT_NEAR(lengthToGo(line, {2.4, 0.5}), 0.5, 1e-12);  // beside the second
+  EXPECT_NEAR(lengthToGo(line, {2.0, 1.5}), 0.0, 1e-12);  // past the end
+  EXPECT_NEAR(lengthToGo({{1.0, 1.0}}, {1.0, 0.0}), 1.0, 1e-12);
+}
+
+TEST(RouteFollower, AStallIsALegWithNeitherProgressNorATurn) {
+  BlockedStretch limits;
+  limits.stall_time = 5.0;
+  const std::vector<Eigen::Vector2d> line{{0.0, 0.0}, {4.0, 0.0}};
+  StallWatch walking(limits, line), stuck(limits, line), turning(limits, line);
+  bool walked = false, stalled = false, turned = false;
+  for (double t = 0.0; t < 12.0; t += 0.01) {
+    walked = walked || walking.blocked(t, {0.25 * t, 0.0}, 0.0);
+    // Shuffling on the spot, a few cm either way.
+    stalled = stalled || stuck.blocked(t, {1.0 + 0.03 * std::sin(3.0 * t), 0.0}, 0.0);
+    turned = turned || turning.blocked(t, {1.0, 0.0}, 0.2 * t);  // on the spot at 0.2 rad/s
+  }
+  EXPECT_FALSE(walked);
+  EXPECT_TRUE(stalled);
+  EXPECT_FALSE(turned);
+  StallWatch late(limits, line);
+  EXPECT_FALSE(late.blocked(0.0, {0.0, 0.0}, 0.0));
+  EXPECT_FALSE(late.blocked(4.9, {0.05, 0.0}, 0.0));
+  EXPECT_TRUE(late.blocked(5.1, {0.05, 0.0}, 0.0));
+}
+
 TEST(Supervisor, TraversesAGroundCourseAroundRocksInOneEpisode) {
   TraverseSetup s;
   s.world = world::parseWorld(
@@ -151,7 +181,7 @@ TEST(Supervisor, RecoversFromAForcedFallAndStillReachesTheGoal) {
   EXPECT_EQ(r.replans, 1);
   std::vector<std::string> what;
   for (const TraverseEvent& e : r.events) what.push_back(e.what);
-  EXPECT_EQ(what, (std::vector<std::string>{"push", "fall", "get_up", "replan"}));
+  EXPECT_EQ(what, (std::vector<std::string>{"push", "fall", "penalised", "get_up", "replan"}));
   std::vector<std::string> ran;
   for (const LegReport& leg : r.legs) ran.push_back(leg.controller + (leg.succeeded ? "" : " (failed)"));
   // The walk fails with the fall, the robot lies still, gets up and walks the new plan to the goal.
@@ -172,6 +202,57 @@ TEST(Supervisor, AGoalBehindWaterIsProvedUnreachable) {
   EXPECT_FALSE(r.reached);
   EXPECT_TRUE(r.unreachable) << r.message;
   EXPECT_TRUE(r.legs.empty()) << "nothing runs without a route";
+}
+
+// The map is out of date: a wall 1.2 m long stands across the way in the world simulated but not in
+// the one planned on. The quadruped walks into it and falls; the supervisor slows the ground modes
+// ahead of where it fell in the plans that follow, gets up, and the replan goes round the wall.
+TEST(Supervisor, ReplansRoundAWallTheMapDidNotShow) {
+  const std::string head = "bounds: {min: [-2, -4], max: [9, 4]}\nground: {enabled: true}\n";
+  TraverseSetup s;
+  s.world = world::parseWorld("name: real\n" + head +
+                                  "walls:\n  - {name: new, from: [3, -0.6], to: [3, 0.6], thickness: 0.1, "
+                                  "height: 1.0}\n",
+                              "<test>");
+  s.plan_world = world::parseWorld("name: mapped\n" + head, "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {6.0, 0.0};
+  s.time_limit = 90.0;
+  const TraverseResult r = traverse(s);
+  EXPECT_TRUE(r.reached) << r.message;
+  EXPECT_EQ(r.falls + r.blocked, 1);
+  EXPECT_EQ(r.replans, 1);
+  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const TraverseEvent& e) { return e.what == "penalised"; }));
+  // The first plan ran straight through the wall; the robot passed beside it.
+  double passed = 0.0;
+  for (const Eigen::Vector2d& p : r.trace)
+    if (std::abs(p.x() - 3.0) < 0.1) passed = std::max(passed, std::abs(p.y()));
+  EXPECT_GT(passed, 0.65 + 0.15) << "beside the wall's end (0.65 m), not through it";
+}
+
+// A leg that makes no progress ends as blocked; the robot settles into its stance and the supervisor
+// replans, at most max_replans times. (Here every leg counts as blocked: 1 m of progress per 1.5 s.)
+TEST(Supervisor, ABlockedLegSettlesAndReplansWithinItsBudget) {
+  TraverseSetup s;
+  s.world = world::parseWorld("name: flat\nbounds: {min: [-2, -4], max: [9, 4]}\nground: {enabled: true}\n",
+                              "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {6.0, 0.0};
+  s.blocked.stall_time = 1.5;
+  s.blocked.progress = 1.0;
+  s.max_replans = 2;
+  const TraverseResult r = traverse(s);
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(r.blocked, 3);
+  EXPECT_EQ(r.replans, 2);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_NE(r.message.find("blocked again after 2 replans"), std::string::npos) << r.message;
+  std::vector<std::string> ran;
+  for (const LegReport& leg : r.legs) ran.push_back(leg.controller + (leg.succeeded ? "" : " (failed)"));
+  EXPECT_EQ(ran, (std::vector<std::string>{"quadruped (failed)", "hold", "quadruped (failed)", "hold",
+                                           "quadruped (failed)"}));
 }
 
 // The same push from either side (90 and 270 deg from the heading): the robot falls onto its back

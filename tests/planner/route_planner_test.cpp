@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "test_course.hpp"
+#include "world/world_file.hpp"
 
 namespace mloco::planner {
 namespace {
@@ -165,6 +166,56 @@ TEST(RoutePlanner, OnlyExactSolutionsAreRoutes) {
   EXPECT_NE(r.status, PlanResult::Status::Found);
   EXPECT_TRUE(r.states.empty());
   EXPECT_TRUE(r.route.segments.empty());
+}
+
+// A penalty (SpeedPenalty) slows the ground modes in a disc: the route goes round it where that is
+// cheaper, and goes through it where there is no other way.
+TEST(RoutePlanner, APenaltyTurnsTheRouteAsideButForbidsNothing) {
+  const world::WorldSpec open = world::parseWorld(
+      "name: open\nbounds: {min: [-1, -3], max: [7, 3]}\nground: {enabled: true}\n"
+      "walls:\n  - {name: w, from: [3, -3], to: [3, -0.9], thickness: 0.1, height: 1}\n", "<test>");
+  const EnvironmentMap map = EnvironmentMap::fromWorld(open, 0.1);
+  const ModeSet modes = ModeSet::defaults();
+  PlanRequest req;
+  req.from = {0.0, 0.0};
+  req.to = {6.0, 0.0};
+  auto nearest = [](const PlanResult& r, const Eigen::Vector2d& c) {
+    double d = 1e9;
+    forEachSample(r.states, [&](const Eigen::Vector2d& p, int, int) { d = std::min(d, (p - c).norm()); });
+    return d;
+  };
+  const PlanResult plain = RoutePlanner(map, modes).plan(req);
+  ASSERT_EQ(plain.status, PlanResult::Status::Found);
+  EXPECT_LT(nearest(plain, {3.0, 0.0}), 0.1) << "straight through without a penalty";
+  const PlanResult aside = RoutePlanner(map, modes, {}, {{"", {3.0, 0.0}, 0.7, 10.0}}).plan(req);
+  ASSERT_EQ(aside.status, PlanResult::Status::Found);
+  EXPECT_GT(nearest(aside, {3.0, 0.0}), 0.7 - 0.1) << "round the disc (cell centres within the radius)";
+  EXPECT_GT(aside.cost, plain.cost);
+  // A disc that covers the only way past the wall still lets the route through, at its cost.
+  const PlanResult through = RoutePlanner(map, modes, {}, {{"", {3.0, 1.0}, 3.0, 10.0}}).plan(req);
+  ASSERT_EQ(through.status, PlanResult::Status::Found);
+  EXPECT_GT(through.cost, 5.0 * plain.cost);
+  // One mode only: the other one takes the stretch.
+  const PlanResult other = RoutePlanner(map, modes, {}, {{"quadruped", {3.0, 1.0}, 3.0, 10.0}}).plan(req);
+  ASSERT_EQ(other.status, PlanResult::Status::Found);
+  EXPECT_LT(other.cost, through.cost);
+}
+
+TEST(RoutePlanner, BadPenaltiesAreInputErrors) {
+  const EnvironmentMap map = EnvironmentMap::fromWorld(
+      world::parseWorld("name: open\nbounds: {min: [-1, -3], max: [7, 3]}\nground: {enabled: true}\n", "<test>"),
+      0.1);
+  for (const SpeedPenalty& p : {SpeedPenalty{"swimming", {1.0, 0.0}, 0.5, 10.0},
+                                SpeedPenalty{"brachiation", {1.0, 0.0}, 0.5, 10.0},
+                                SpeedPenalty{"", {1.0, 0.0}, 0.0, 10.0}, SpeedPenalty{"", {1.0, 0.0}, 0.5, 0.5},
+                                SpeedPenalty{"", {std::nan(""), 0.0}, 0.5, 10.0}}) {
+    try {
+      RoutePlanner(map, ModeSet::defaults(), {}, {p});
+      ADD_FAILURE() << "no error for a penalty of '" << p.mode << "'";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), "penalties");
+    }
+  }
 }
 
 TEST(Route, Json) {

@@ -234,7 +234,7 @@ int reportOne(const PlanOptions& o, const world::EnvironmentMap& map, const plan
   const bool found = r.status == planner::PlanResult::Status::Found;
   if (found && !o.route.empty()) planner::writeRouteJson(r.route, o.route);
   if (!o.picture.empty()) {
-    RouteMarkers markers{q.from, q.to, std::nullopt, {}};
+    RouteMarkers markers{q.from, q.to, std::nullopt, {}, {}};
     if (r.status == planner::PlanResult::Status::Unreachable) markers.closest = r.closest;
     writeRoutePicture(map, found ? &r.route : nullptr, names, markers, o.picture);
   }

@@ -122,9 +122,21 @@ void writeRoutePicture(const world::EnvironmentMap& map, const planner::Route* r
     const auto it = std::find(mode_names.begin(), mode_names.end(), mode);
     return paletteColour(std::size_t(it - mode_names.begin()));
   };
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const planner::Route* later : markers.replans) {
+    if (!later) continue;
+    for (const auto& seg : later->segments) {
+      if (seg.waypoints.empty()) continue;
+      const Rgb c = colourOf(seg.mode);
+      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.55);
+      cairo_set_line_width(cr, 0.5 * line);
+      cairo_move_to(cr, X(seg.waypoints.front().x()), Y(seg.waypoints.front().y()));
+      for (const auto& w : seg.waypoints) cairo_line_to(cr, X(w.x()), Y(w.y()));
+      cairo_stroke(cr);
+    }
+  }
   if (route) {
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (const auto& seg : route->segments) {
       if (seg.waypoints.empty()) continue;
       setColour(cr, colourOf(seg.mode));

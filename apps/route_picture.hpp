@@ -18,6 +18,8 @@ struct RouteMarkers {
   Eigen::Vector2d goal{0.0, 0.0};          ///< red disc
   std::optional<Eigen::Vector2d> closest;  ///< orange ring: nearest point reached (unreachable goal)
   std::vector<Eigen::Vector2d> trace;      ///< dark dashed line: where the robot went (a traverse)
+  /// Later plans (a traverse's replans), drawn thinner and paler in their modes' colours.
+  std::vector<const planner::Route*> replans;
 };
 
 /// Writes a PNG (`.png`) or SVG (`.svg`) picture of `map` with `route` (may be null) and `markers` to

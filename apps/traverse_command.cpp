@@ -135,7 +135,8 @@ void writeOutputs(const TraverseOptions& o, const sv::TraverseSetup& s, const sv
   const world::EnvironmentMap map = world::EnvironmentMap::fromWorld(s.world, 0.1);
   std::vector<std::string> names;
   for (const auto& m : s.modes.modes) names.push_back(m.name);
-  RouteMarkers markers{s.from, s.to, std::nullopt, r.trace};
+  RouteMarkers markers{s.from, s.to, std::nullopt, r.trace, {}};
+  for (std::size_t k = 1; k < r.plans.size(); ++k) markers.replans.push_back(&r.plans[k]);
   writeRoutePicture(map, r.plans.empty() ? nullptr : &r.plans.front(), names, markers,
                     (dir / "route.png").string());
   if (!r.recorder) return;

@@ -71,9 +71,14 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
     patches_ = context.world->patches;
     for (const auto& r : context.world->ramps) ramps_.emplace_back(r, world::rampBase(*context.world, r));
   }
-  // The walking stance: the rest stance with the elbows flexed as the gait wants them; on a map
-  // with uneven ground (rough areas, ramps, patches) as the terrain wants them, for the whole episode.
-  const bool uneven = !rough_.empty() || !ramps_.empty() || !patches_.empty();
+  setUpGait(!rough_.empty() || !ramps_.empty() || !patches_.empty(), !rough_.empty());
+}
+
+void QuadrupedController::setUpGait(bool uneven, bool rough) {
+  uneven_ = uneven;
+  rough_gait_ = rough;
+  // The walking stance: the rest stance with the elbows flexed as the gait wants them; with uneven
+  // ground on the way as the terrain wants them.
   StanceParams walking = params_.stance;
   walking.elbow_flex = uneven ? params_.terrain.uneven_elbow_flex : params_.gait.elbow_flex;
   stance_ = kin_->stance(walking);
@@ -90,12 +95,64 @@ void QuadrupedController::onConfigure(const ModeContext& context) {
   buildGait();
 }
 
+std::vector<Eigen::Vector2d> QuadrupedController::way(const RobotState& state) const {
+  const Eigen::Vector2d com = state.com.head<2>();
+  if (goal_.has_target) {
+    std::vector<Eigen::Vector2d> w{com};
+    w.insert(w.end(), goal_.via.begin(), goal_.via.end());
+    w.push_back(goal_.target);
+    return w;
+  }
+  if (goal_.distance > 0.0)
+    return {com, com + goal_.distance * Eigen::Vector2d(std::cos(goal_.heading), std::sin(goal_.heading))};
+  return {};
+}
+
+namespace {
+/// Distance between segments ab and cd in the plane.
+double segmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                       const Eigen::Vector2d& d) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a), d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;  // they cross
+  auto toSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& s, const Eigen::Vector2d& e) {
+    const Eigen::Vector2d se = e - s;
+    const double u = std::clamp((p - s).dot(se) / std::max(se.squaredNorm(), 1e-12), 0.0, 1.0);
+    return (s + u * se - p).norm();
+  };
+  return std::min({toSegment(a, c, d), toSegment(b, c, d), toSegment(c, a, b), toSegment(d, a, b)});
+}
+
+double rectDistance(const world::Rect& r, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  if (r.contains(a) || r.contains(b)) return 0.0;
+  const Eigen::Vector2d c[4] = {r.min, {r.max.x(), r.min.y()}, r.max, {r.min.x(), r.max.y()}};
+  double d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) d = std::min(d, segmentDistance(a, b, c[k], c[(k + 1) % 4]));
+  return d;
+}
+}  // namespace
+
+bool QuadrupedController::unevenNear(const std::vector<Eigen::Vector2d>& way, bool rough_only) const {
+  const double m = params_.terrain.path_margin;
+  for (std::size_t k = 0; k + 1 < way.size(); ++k) {
+    const Eigen::Vector2d &a = way[k], &b = way[k + 1];
+    for (const auto& r : rough_)
+      if (rectDistance(r, a, b) <= m) return true;
+    if (rough_only) continue;
+    for (const auto& p : patches_)
+      if (rectDistance(p.area, a, b) <= m) return true;
+    for (const auto& r : ramps_)
+      if (segmentDistance(a, b, r.first.from.head<2>(), r.first.to.head<2>()) <= m + 0.5 * r.first.width) return true;
+  }
+  return false;
+}
+
 void QuadrupedController::planTiming() {
   // Plan for the highest step the episode may take (rough ground by the map) at the full speed.
   GaitParams& g = params_.gait;
   g = designed_gait_;
   double step = g.step_height * coefficients_[0];
-  if (!rough_.empty()) step = std::max(step, params_.terrain.rough_step_height * coefficients_[0]);
+  if (rough_gait_) step = std::max(step, params_.terrain.rough_step_height * coefficients_[0]);
   const double wanted = goal_.speed > 0.0 ? goal_.speed : g.speed;
   timing_ = planGaitTiming(*kin_, stance_, g, step, wanted);
   g.period = timing_.period;
@@ -145,6 +202,10 @@ Precondition QuadrupedController::onCanActivate(const RobotState& state) const {
 
 void QuadrupedController::onActivate(const RobotState& state, const Handover& handover) {
   from_ = handover;
+  // A walk with an end: set up for the ground on its way, not the whole map's.
+  const std::vector<Eigen::Vector2d> w = way(state);
+  if (!w.empty() && (uneven_ != unevenNear(w, false) || rough_gait_ != unevenNear(w, true)))
+    setUpGait(unevenNear(w, false), unevenNear(w, true));
   gait_start_ = state.t + params_.gait.ramp_time;
   phase_start_ = gait_start_;
   phase_ = 0;

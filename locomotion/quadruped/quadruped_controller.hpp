@@ -94,6 +94,15 @@ class QuadrupedController : public ModeController {
   int phase_ = 0;
   double v_ = 0.0, w_ = 0.0;
   double roll_ = 0.0, pitch_ = 0.0;
+  /// The stance, gains and timing for uneven ground (`uneven`) and for rough ground's step height
+  /// (`rough`), and the gait built on them.
+  void setUpGait(bool uneven, bool rough);
+  /// The walk's way (the COM, its via points, its end), empty for a walk without an end.
+  std::vector<Eigen::Vector2d> way(const RobotState& state) const;
+  /// Whether uneven ground (rough areas, patches, ramps; only rough areas with `rough_only`) lies
+  /// within TerrainParams::path_margin of `way`.
+  bool unevenNear(const std::vector<Eigen::Vector2d>& way, bool rough_only) const;
+  bool uneven_ = false, rough_gait_ = false;  ///< what the gait is set up for
   std::vector<world::Rect> rough_;  ///< the map's rough areas
   /// The world's flat ground, raised patches and ramps (with their footing bases), for the height
   /// of the ground under each limb.

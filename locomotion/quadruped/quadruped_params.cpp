@@ -84,7 +84,7 @@ SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
 
 TerrainParams readTerrain(const core::YamlNode& n, TerrainParams p) {
   n.allowKeys({"rough_step_height", "rough_attitude_gain", "rough_speed", "uneven_gain_scale",
-               "uneven_elbow_flex", "look_ahead", "blend_time"});
+               "uneven_elbow_flex", "look_ahead", "blend_time", "path_margin"});
   p.rough_speed = n.positive("rough_speed", p.rough_speed);
   p.rough_step_height = n.positive("rough_step_height", p.rough_step_height);
   p.rough_attitude_gain = n.nonNegative("rough_attitude_gain", p.rough_attitude_gain);
@@ -94,6 +94,7 @@ TerrainParams readTerrain(const core::YamlNode& n, TerrainParams p) {
           "must be below 1.5 rad (the arm must still reach the ground)");
   p.look_ahead = n.nonNegative("look_ahead", p.look_ahead);
   p.blend_time = n.positive("blend_time", p.blend_time);
+  p.path_margin = n.nonNegative("path_margin", p.path_margin);
   return p;
 }
 

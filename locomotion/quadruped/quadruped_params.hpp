@@ -72,6 +72,11 @@ struct TerrainParams {
   double uneven_elbow_flex = 0.4;  ///< [rad] instead of GaitParams::elbow_flex
   double look_ahead = 0.3;         ///< [m]
   double blend_time = 0.5;         ///< [s] of the attitude gain's change
+  /// [m] A walk with an end (a target, or a distance along a heading) takes the uneven settings
+  /// above, and plans its timing for the rough step height, only when uneven ground lies within
+  /// this of its way (the COM at its start, its via points, its end); a walk without an end, when
+  /// the map has uneven ground anywhere.
+  double path_margin = 0.7;
 };
 
 struct QuadrupedParams {

@@ -27,7 +27,7 @@ testing::Pixel at(const testing::PngPixels& png, const Eigen::Vector2d& p) {
 
 TEST(RoutePicture, UnreachableGoalHasStartGoalAndClosestMarkers) {
   const std::string path = ::testing::TempDir() + "/mloco_route_markers.png";
-  const RouteMarkers markers{{2.0, 2.5}, {8.0, 2.5}, Eigen::Vector2d(5.0, 4.0), {}};
+  const RouteMarkers markers{{2.0, 2.5}, {8.0, 2.5}, Eigen::Vector2d(5.0, 4.0), {}, {}};
   writeRoutePicture(flatMap(), nullptr, {"biped"}, markers, path);
   const testing::PngPixels png(path);
   ASSERT_TRUE(png.ok());
@@ -46,7 +46,7 @@ TEST(RoutePicture, UnreachableGoalHasStartGoalAndClosestMarkers) {
 
 TEST(RoutePicture, SvgAndBadNames) {
   const std::string dir = ::testing::TempDir();
-  const RouteMarkers markers{{2.0, 2.5}, {8.0, 2.5}, std::nullopt, {}};
+  const RouteMarkers markers{{2.0, 2.5}, {8.0, 2.5}, std::nullopt, {}, {}};
   writeRoutePicture(flatMap(), nullptr, {"biped"}, markers, dir + "/mloco_route.svg");
   EXPECT_GT(std::filesystem::file_size(dir + "/mloco_route.svg"), 1000u);
   EXPECT_THROW(writeRoutePicture(flatMap(), nullptr, {"biped"}, markers, dir + "/x.bmp"), core::InputError);

@@ -67,7 +67,8 @@ TEST(PlanGaps, RefusesUnreachableBranchesBeforeAnyTrial) {
   EXPECT_EQ(planError(ladder(2.5, 0.0), 2), core::ExitCode::Unreachable);  // 1.5 m > arm span
   EXPECT_EQ(planError(ladder(1.0, 0.4), 2), core::ExitCode::Unreachable);  // 0.4 m higher
   EXPECT_EQ(planError(ladder(1.0, -0.35), 2), core::ExitCode::Unreachable);
-  EXPECT_EQ(planError(world::defaultWorld(), 9), core::ExitCode::BadInput);  // only 5 branches
+  EXPECT_EQ(planError(world::defaultWorld(), 12), core::ExitCode::BadInput);    // only 11 branches
+  EXPECT_EQ(planError(world::defaultWorld(), 6), core::ExitCode::Unreachable);  // bar5 to low1
   EXPECT_EQ(planError(ladder(1.15, 0.05), 2), core::ExitCode::Ok);
   world::WorldSpec thick = world::defaultWorld();
   thick.branches[1].radius = 0.035;  // a 7 cm branch cannot enter the 4.75 cm hook

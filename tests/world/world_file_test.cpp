@@ -48,11 +48,13 @@ TEST(WorldFile, DefaultWorldHasDocumentedContent) {
   EXPECT_TRUE(world.ground.enabled);
   EXPECT_DOUBLE_EQ(world.ground.height, 0.0);
 
-  ASSERT_EQ(world.branches.size(), 5u);
-  for (int k = 0; k < 5; ++k) {
+  ASSERT_EQ(world.branches.size(), 11u);
+  for (int k = 0; k < 11; ++k) {
     const BranchSpec& b = world.branches[k];
-    EXPECT_EQ(b.name, "bar" + std::to_string(k + 1));
-    EXPECT_NEAR((b.center - Eigen::Vector3d(0.6 * k, 0, 2.0)).norm(), 0.0, 1e-12) << b.name;
+    const bool bar = k < 5;
+    EXPECT_EQ(b.name, (bar ? "bar" : "low") + std::to_string(bar ? k + 1 : k - 4));
+    const Eigen::Vector3d c = bar ? Eigen::Vector3d(0.6 * k, 0, 2.0) : Eigen::Vector3d(-0.3 + 0.6 * (k - 5), 2.0, 1.40);
+    EXPECT_NEAR((b.center - c).norm(), 0.0, 1e-12) << b.name;
     EXPECT_EQ(b.direction, Eigen::Vector3d(0, 1, 0));
     EXPECT_DOUBLE_EQ(b.length, 1.0);
     EXPECT_DOUBLE_EQ(b.radius, 0.02);

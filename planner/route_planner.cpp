@@ -101,15 +101,39 @@ void requireEndpointCell(const world::EnvironmentMap& map, const Eigen::Vector2d
         "point " + point(p) + " lies in an obstacle (" + world::terrainClassName(c) + " cell)");
 }
 
+bool RoutePlanner::groundModeStandsAt(const Eigen::Vector2d& p) const {
+  if (!checker_->map().cellAt(p)) return false;
+  for (int m = 0; m < int(checker_->modes().modes.size()); ++m) {
+    if (checker_->modes().modes[m].kind != ModeModel::Kind::Ground) continue;
+    for (int d = 0; d < 8; ++d)
+      if (checker_->isValid({p.x(), p.y(), d * M_PI / 4, m})) return true;
+  }
+  return false;
+}
+
+std::optional<Eigen::Vector2d> RoutePlanner::nearestStandable(const Eigen::Vector2d& p, double radius) const {
+  const auto& map = checker_->map();
+  const auto cell = map.cellAt(p);
+  if (!cell || !p.allFinite()) return std::nullopt;
+  bool known = true;
+  const world::TerrainClass c = map.terrainClass(cell->x(), cell->y(), &known);
+  if (!known || (c != world::TerrainClass::Ground && c != world::TerrainClass::Rough)) return std::nullopt;
+  if (groundModeStandsAt(p)) return p;
+  const double step = map.resolution();
+  for (int ring = 1; ring * step <= radius + 1e-9; ++ring)
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2.0 * M_PI * k / 16.0;
+      const Eigen::Vector2d q = p + ring * step * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (groundModeStandsAt(q)) return q;
+    }
+  return std::nullopt;
+}
+
 void RoutePlanner::checkEndpoint(const Eigen::Vector2d& p, const std::string& field) const {
   const auto& map = checker_->map();
   requireEndpointCell(map, p, field);
   const world::TerrainClass c = map.terrainClass(map.cellAt(p)->x(), map.cellAt(p)->y());
-  for (int m = 0; m < int(checker_->modes().modes.size()); ++m) {
-    if (checker_->modes().modes[m].kind != ModeModel::Kind::Ground) continue;
-    for (int d = 0; d < 8; ++d)
-      if (checker_->isValid({p.x(), p.y(), d * M_PI / 4, m})) return;
-  }
+  if (groundModeStandsAt(p)) return;
   throw core::InputError(map.source, field,
                          "no ground mode can stand at " + point(p) +
                              " (terrain: " + world::terrainClassName(c) +

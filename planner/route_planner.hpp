@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,13 @@ class RoutePlanner {
   PlanResult plan(const PlanRequest& request);
 
   const ValidityChecker& checker() const { return *checker_; }
+  /// Whether some ground mode may stand at `p` at one of the 8 lattice headings (what a route's start
+  /// and goal need); false off the map.
+  bool groundModeStandsAt(const Eigen::Vector2d& p) const;
+  /// The nearest point to `p`, on rings `resolution` apart out to `radius` [m] (16 per ring), where
+  /// groundModeStandsAt(); nothing when `p` lies on no ground or rough cell (e.g. in the water) or
+  /// no such point is that near.
+  std::optional<Eigen::Vector2d> nearestStandable(const Eigen::Vector2d& p, double radius) const;
   /// The motion-by-motion check the planner guarantees for returned routes.
   bool pathValid(const std::vector<PlanState>& states) const;
   double pathCost(const std::vector<PlanState>& states) const;

@@ -30,7 +30,8 @@ class Traverse {
       : setup_(setup),
         world_(variedWorld(setup)),
         map_(world::EnvironmentMap::fromWorld(setup.plan_world ? *setup.plan_world : world_, setup.resolution)),
-        planner_(std::make_unique<planner::RoutePlanner>(map_, setup.modes)),
+        modes_(withSettles(setup.modes)),
+        planner_(std::make_unique<planner::RoutePlanner>(map_, modes_)),
         registry_(setup.registry ? setup.registry : std::make_shared<ModeRegistry>(ModeRegistry::builtIn())),
         falls_(*setup.model) {}
 
@@ -44,6 +45,8 @@ class Traverse {
   }
   /// Plans from `from`; false (with the result's message) when there is no route.
   bool plan(const Eigen::Vector2d& from);
+  /// [m] how far from where the robot stands a replan may start when no mode can stand there.
+  static constexpr double kStandSearch = 0.6;
   void start(const planner::Route& route);
   /// Runs one leg to its end; true when it succeeded.
   bool runLeg(const Leg& leg);
@@ -78,6 +81,7 @@ class Traverse {
   const TraverseSetup& setup_;
   world::WorldSpec world_;
   world::EnvironmentMap map_;
+  planner::ModeSet modes_;  ///< the setup's, each change from a ground mode with its settle
   std::unique_ptr<planner::RoutePlanner> planner_;  ///< rebuilt when a penalty is added
   std::vector<planner::SpeedPenalty> penalties_;
   std::shared_ptr<const ModeRegistry> registry_;
@@ -125,15 +129,22 @@ bool Traverse::plan(const Eigen::Vector2d& from) {
   request.time_budget = setup_.plan_budget;
   request.seed = setup_.seed;
   planner::PlanResult p;
+  std::optional<Eigen::Vector2d> moved;  // a replan's start moved off where the robot stands
   try {
     p = planner_->plan(request);
   } catch (const core::InputError& e) {
     if (r_.plans.empty()) throw;  // the user's start: a bad input
-    // A replan from where the robot ended up (e.g. in the water after a fall): a reason, not an error.
-    char at[64];
-    std::snprintf(at, sizeof at, "cannot replan from (%.2f, %.2f): ", from.x(), from.y());
-    r_.message = at + std::string(e.what());
-    return false;
+    // A replan from where the robot ended up: on dry ground (e.g. after a fall beside a wall) from
+    // the nearest point a mode can stand on; else (e.g. in the water) a reason, not an error.
+    if ((moved = planner_->nearestStandable(from, kStandSearch)) && *moved != from) {
+      request.from = *moved;
+      p = planner_->plan(request);
+    } else {
+      char at[64];
+      std::snprintf(at, sizeof at, "cannot replan from (%.2f, %.2f): ", from.x(), from.y());
+      r_.message = at + std::string(e.what());
+      return false;
+    }
   }
   if (p.status != planner::PlanResult::Status::Found) {
     char why[160];
@@ -145,8 +156,18 @@ bool Traverse::plan(const Eigen::Vector2d& from) {
   }
   r_.plans.push_back(p.route);
   legs_ = legsOf(p.route, world_);
+  if (moved) {
+    // Walk to the route's start first: it is the first leg's first via point.
+    if (!legs_.empty() && legs_.front().kind == Leg::Kind::Segment && legs_.front().goal.has_target)
+      legs_.front().goal.via.insert(legs_.front().goal.via.begin(), *moved);
+    char text[128];
+    std::snprintf(text, sizeof text, "no mode can stand at (%.2f, %.2f); planned from (%.2f, %.2f), %.2f m away",
+                  from.x(), from.y(), moved->x(), moved->y(), (*moved - from).norm());
+    event("note", text);
+  }
   return true;
 }
+
 
 void Traverse::start(const planner::Route& route) {
   const planner::RouteSegment& first = route.segments.front();
@@ -427,7 +448,7 @@ bool Traverse::recover(const LegReport& failed) {
 bool Traverse::replan(const std::string& why) {
   ++r_.replans;
   event("replan", why);
-  if (!penalties_.empty()) planner_ = std::make_unique<planner::RoutePlanner>(map_, setup_.modes, world::StopFn{}, penalties_);
+  if (!penalties_.empty()) planner_ = std::make_unique<planner::RoutePlanner>(map_, modes_, world::StopFn{}, penalties_);
   if (!plan(com())) return false;
   prependChange(mode_, legs_, com());
   return true;

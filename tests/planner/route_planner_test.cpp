@@ -201,6 +201,27 @@ TEST(RoutePlanner, APenaltyTurnsTheRouteAsideButForbidsNothing) {
   EXPECT_LT(other.cost, through.cost);
 }
 
+// Where no ground mode may stand (beside a wall, after a fall), the nearest point where one may.
+TEST(RoutePlanner, FindsTheNearestPointAGroundModeStandsOn) {
+  const EnvironmentMap map = EnvironmentMap::fromWorld(
+      world::parseWorld("name: wall\nbounds: {min: [-1, -3], max: [7, 3]}\nground: {enabled: true}\n"
+                        "walls:\n  - {name: w, from: [3, -3], to: [3, 3], thickness: 0.1, height: 1}\n"
+                        "water:\n  - {name: pond, area: {min: [5, -1], max: [6, 1]}}\n",
+                        "<test>"),
+      0.1);
+  const RoutePlanner planner(map, ModeSet::defaults());
+  const Eigen::Vector2d beside(2.85, 0.0);  // 0.1 m from the wall's face
+  EXPECT_FALSE(planner.groundModeStandsAt(beside));
+  const auto q = planner.nearestStandable(beside, 0.6);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_TRUE(planner.groundModeStandsAt(*q));
+  EXPECT_LT(q->x(), 2.85) << "away from the wall";
+  EXPECT_LE((*q - beside).norm(), 0.6 + 1e-9);
+  EXPECT_EQ(*planner.nearestStandable({1.0, 0.0}, 0.6), Eigen::Vector2d(1.0, 0.0)) << "already standable";
+  EXPECT_FALSE(planner.nearestStandable({5.5, 0.0}, 0.6).has_value()) << "in the water";
+  EXPECT_FALSE(planner.nearestStandable(beside, 0.1).has_value()) << "too far for the radius";
+}
+
 TEST(RoutePlanner, BadPenaltiesAreInputErrors) {
   const EnvironmentMap map = EnvironmentMap::fromWorld(
       world::parseWorld("name: open\nbounds: {min: [-1, -3], max: [7, 3]}\nground: {enabled: true}\n", "<test>"),

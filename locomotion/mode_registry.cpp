@@ -107,6 +107,14 @@ std::unique_ptr<ModeController> makeGroundToHang(const ModeGoal& goal) {
   return std::make_unique<transitions::GroundToHang>(goal.branches[0], posture);
 }
 
+/// The change off the branches; the goal's last branch (if any) is the one to come down from.
+std::unique_ptr<ModeController> makeHangToGround(bool quadruped, const ModeGoal& g) {
+  auto c = std::make_unique<transitions::HangToGround>(quadruped);
+  if (!g.branches.empty()) c->setBranch(g.branches.back());
+  if (g.has_target) c->setLandingTarget(g.target);
+  return c;
+}
+
 }  // namespace
 
 ModeRegistry ModeRegistry::builtIn() {
@@ -124,10 +132,8 @@ ModeRegistry ModeRegistry::builtIn() {
   r.add("get_up", false, [](const ModeGoal&) { return std::make_unique<transitions::GetUp>(); });
   // Onto and off the branches: no route modes either.
   r.add("ground_to_hang", false, makeGroundToHang);
-  r.add("hang_to_biped", false,
-        [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(false); });
-  r.add("hang_to_quadruped", false,
-        [](const ModeGoal&) { return std::make_unique<transitions::HangToGround>(true); });
+  r.add("hang_to_biped", false, [](const ModeGoal& g) { return makeHangToGround(false, g); });
+  r.add("hang_to_quadruped", false, [](const ModeGoal& g) { return makeHangToGround(true, g); });
   return r;
 }
 

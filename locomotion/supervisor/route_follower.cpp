@@ -142,6 +142,15 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
         throw core::Error(core::ExitCode::Unreachable,
                           "transition at " + point(t.where) + ": no branch above it to hang from");
     }
+    if (t.from == "brachiation") {
+      // The change off the branches starts from the route's last branch (over-hand ends a gap
+      // with the trailing hook still on the branch before it).
+      const int last = nearestBranch(world, route.segments[i].waypoints.back().head<2>());
+      if (last >= 0) leg.goal.branches = {last};
+      // ... and lands on the side the route goes on (the next segment's end).
+      leg.goal.has_target = true;
+      leg.goal.target = route.segments[i + 1].waypoints.back().head<2>();
+    }
     leg.label = t.from + " -> " + t.to + " at " + point(t.where);
     legs.push_back(leg);
   }

@@ -100,7 +100,24 @@ void HangToGround::onConfigure(const ModeContext& context) {
     const int pitch = sem.requireQ(kSides[k], JointRole::ShoulderPitch, name());
     const int shoulder = model_->joints()[model_->movableJoints()[pitch]].child_link;
     arm_length_[k] = (links[hook->link].translation() - links[shoulder].translation()).norm();
+    fold_[k] = foldedElbow(kSides[k], hook->link, shoulder);
   }
+}
+
+double HangToGround::foldedElbow(Side side, int hook, int shoulder) const {
+  // The elbow flexion that brings the grip point within half the arm's length of the shoulder.
+  const int elbow = model_->semantics().requireQ(side, JointRole::Elbow, name());
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model_->dof());
+  double best = 0.0;
+  for (double a = 0.0; a <= M_PI; a += 0.02) {
+    q[elbow] = a;
+    const auto links = model_->linkPoses(Eigen::Isometry3d::Identity(), q);
+    best = a;
+    if ((links[hook].translation() - links[shoulder].translation()).norm() <=
+        0.5 * arm_length_[robots::sideIndex(side)])
+      break;
+  }
+  return best;
 }
 
 Precondition HangToGround::onCanActivate(const RobotState& state) const {
@@ -121,6 +138,58 @@ Eigen::VectorXd HangToGround::legsFlexed(Eigen::VectorXd q, double flex) const {
   return q;
 }
 
+void HangToGround::openOtherHooks(const RobotState& s, ControlOutput& out) const {
+  for (int k = 0; k < 2; ++k)
+    if (s.hooks[k].present && s.hooks[k].holding() && !held_[k]) out.gripper(kSides[k], GripperCommand::Open);
+}
+
+Eigen::Vector3d HangToGround::landingDirection(const RobotState& s) const {
+  const world::BranchSpec& b = world_->branches[branch_];
+  Eigen::Vector3d n = b.direction.cross(Eigen::Vector3d::UnitZ());
+  n.z() = 0.0;
+  n.normalize();
+  const double side = has_landing_ ? (landing_target_ - b.center.head<2>()).dot(n.head<2>())
+                                   : n.dot(s.X_WBase.linear().col(0));
+  return side < 0.0 ? Eigen::Vector3d(-n) : n;
+}
+
+bool HangToGround::swingTurnsBack(const RobotState& s) const {
+  // The one-hand hang as a pendulum about the holding hook: the reach starts where the swing
+  // turns behind the hook (the COM `e` behind it, its rate `v` along the landing direction
+  // just turned forward), so the body swings forward onto feet planted ahead of it and the
+  // ground brakes the swing; or at once when the swing's amplitude sqrt(e^2 + v^2 L / g) is
+  // below `still_amplitude`.
+  const int k = held_[0] ? 0 : 1;
+  const Eigen::Vector3d grip = s.hooks[k].grip_point_W;
+  const double e = (s.com - grip).dot(landing_), v = s.com_velocity.dot(landing_);
+  const double depth = std::max(grip.z() - s.com.z(), 0.1);
+  if (std::sqrt(e * e + v * v * depth / world_->gravity) < params_.still_amplitude) return true;
+  return e < 0.0 && v >= 0.0 && v < params_.turn_speed;
+}
+
+bool HangToGround::braced(const RobotState& s) const {
+  if (!phases_->phaseFinished()) return false;
+  if (phases_->elapsed(s.t) >= params_.brace_time) return true;
+  return staticallyStable(s, false, params_.support_margin, params_.brace_speed, params_.brace_rate);
+}
+
+void HangToGround::releaseHooks(const ControlInput& in, ControlOutput& out, bool down) {
+  const RobotState& s = *in.state;
+  if (phases_->phase() == "brace") t0_ += in.t - phases_->phaseStart();  // the timeout is the landing's
+  released_ = true;
+  released_at_ = in.t;
+  if (standing_since_ < 0.0) standing_since_ = in.t;
+  for (int k = 0; k < 2; ++k) hold_ahead_[k] = handAhead(s, k);
+  hooked_ = false;
+  for (int k = 0; k < 2; ++k) hooked_ = hooked_ || (held_[k] && s.hooks[k].held_branch == branch_);
+  for (int k = 0; k < 2; ++k)
+    if (s.hook(kSides[k]).present) out.gripper(kSides[k], GripperCommand::Open);
+  // Soles already down (a low branch): the legs lift the body and the hands rise off the
+  // branch (it leaves each open hook under the finger only once the grip point is ~6.5 cm
+  // above its axis), then the arms turn forward over it (`clear`) before they swing down.
+  startPhase(down ? "steady" : "release", in.t, s);
+}
+
 bool HangToGround::touchdown(const RobotState& s) const {
   for (const auto& e : s.end_effectors)
     if (e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact) return true;
@@ -135,10 +204,15 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
   released_ = false;
   placing_ = false;
   correction_[0] = correction_[1] = 0.0;
+  standing_since_ = -1.0;
+  let_go_ = false;
   branch_ = -1;
   for (const auto& h : state.hooks)
-    if (h.holding()) branch_ = h.held_branch;
-  startPhase("reach", state.t, state);
+    if (h.holding() && (wanted_branch_ < 0 || branch_ < 0 || h.held_branch == wanted_branch_))
+      branch_ = h.held_branch;
+  for (int k = 0; k < 2; ++k) held_[k] = state.hooks[k].holding() && state.hooks[k].held_branch == branch_;
+  landing_ = landingDirection(state);
+  startPhase(held_[0] && held_[1] ? "reach" : "wait", state.t, state);
 }
 
 double HangToGround::handAhead(const RobotState& s, int side) const {
@@ -157,7 +231,11 @@ double HangToGround::liftCrouch(const RobotState& s) const {
   auto height = [&](double c) {
     return -model_->linkPoses(Eigen::Isometry3d::Identity(), legsFlexed(zero, c))[sole].translation().z();
   };
-  const double grip = 0.5 * (s.hooks[0].grip_point_W.z() + s.hooks[1].grip_point_W.z());
+  double grip = 0.0;
+  int n = 0;
+  for (int k = 0; k < 2; ++k)
+    if (held_[k]) grip += s.hooks[k].grip_point_W.z(), ++n;
+  grip /= std::max(n, 1);
   const double c_now = 0.5 * s.q[model_->semantics().q(Side::Left, JointRole::Knee)] +
                        0.5 * s.q[model_->semantics().q(Side::Right, JointRole::Knee)];
   const double want = height(0.5 * c_now) + world_->branches[branch_].center.z() + params_.lift_above - grip;
@@ -169,7 +247,9 @@ double HangToGround::liftCrouch(const RobotState& s) const {
 
 bool HangToGround::handsAbove(const RobotState& s) const {
   const double z = world_->branches[branch_].center.z() + params_.clear_above;
-  return s.hooks[0].grip_point_W.z() > z && s.hooks[1].grip_point_W.z() > z;
+  for (int k = 0; k < 2; ++k)
+    if (held_[k] && s.hooks[k].grip_point_W.z() <= z) return false;
+  return true;
 }
 
 void HangToGround::servoHands(const ControlInput& in, ControlOutput& out) {
@@ -181,7 +261,7 @@ void HangToGround::servoHands(const ControlInput& in, ControlOutput& out) {
   const auto& sem = model_->semantics();
   for (int k = 0; k < 2; ++k) {
     double rate = 0.0;
-    if (lifting || clearing) {
+    if ((lifting || clearing) && held_[k]) {
       double want = hold_ahead_[k];
       if (clearing) {
         const double u = std::clamp(phases_->elapsed(in.t) / params_.clear_time, 0.0, 1.0);
@@ -201,7 +281,20 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
   const auto& p = params_;
   const auto& sem = model_->semantics();
   double duration = 0.05;
-  if (name == "reach") {
+  if (name == "wait") {
+    // One hand holds, the body still swings: the other hook's fingers open and the free arm
+    // folds and turns down to horizontal in front (its hand passes under the branch, not into
+    // it); then the posture is held until the swing turns back towards the landing side.
+    for (int k = 0; k < 2; ++k) {
+      if (held_[k]) continue;
+      target_[sem.q(kSides[k], JointRole::Gripper)] = 0.0;
+      target_[sem.q(kSides[k], JointRole::ShoulderYaw)] = 0.0;
+      target_[sem.q(kSides[k], JointRole::ShoulderPitch)] = -M_PI / 2;
+      target_[sem.q(kSides[k], JointRole::ShoulderRoll)] = 0.0;
+      target_[sem.q(kSides[k], JointRole::Elbow)] = fold_[k];
+    }
+    duration = p.forward_time;
+  } else if (name == "reach") {
     // The legs hang plumb below the hips whatever the trunk's pitch in the hang, the soles level,
     // so the feet come down under the COM (which hangs below the branch).
     target_ = legsFlexed(target_, p.land_flex);
@@ -211,7 +304,17 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(side, JointRole::HipPitch)] -= pitch;
       target_[sem.q(side, JointRole::AnklePitch)] += 0.0;
     }
+    for (int k = 0; k < 2; ++k)  // a hook on another branch lets go: its fingers open
+      if (!held_[k] && s.hooks[k].holding()) target_[sem.q(kSides[k], JointRole::Gripper)] = 0.0;
     duration = p.reach_time;
+  } else if (name == "brace") {
+    // Touchdown while one hand holds (the hang a brachiation's last catch leaves, still
+    // swinging): the hand keeps holding (it cannot tip forward), the legs stop where they are and
+    // the ground damps the swing; the balance (below) brings the COM over the soles.
+    for (const auto& g : groups_)
+      if (g.name == "left_leg" || g.name == "right_leg")
+        for (int k : g.joints) target_[k] = s.q[k];
+    duration = p.brace_min_time;
   } else if (name == "steady") {
     // Released on touchdown below a low branch: the legs stop pushing (the ground's push ahead
     // of the COM would pitch the body back) and the balance centres the COM over the feet: the
@@ -288,18 +391,24 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
   if (placing_) return placeKnuckles(in, out);
   const std::string phase = phases_->phase();
   const bool down = touchdown(s);
-  if (!released_ && (down || (phase == "reach" && phases_->phaseFinished()))) {
-    released_ = true;
-    released_at_ = in.t;
-    for (int k = 0; k < 2; ++k) hold_ahead_[k] = handAhead(s, k);
-    for (Side side : kSides)
-      if (s.hook(side).present) out.gripper(side, GripperCommand::Open);
-    // Soles already down (a low branch): the legs lift the body and the hands rise off the
-    // branch (it leaves each open hook under the finger only once the grip point is ~6.5 cm
-    // above its axis), then the arms turn forward over it (`clear`) before they swing down.
-    startPhase(down ? "steady" : "release", in.t, s);
+  if (!let_go_) {
+    openOtherHooks(s, out);
+    let_go_ = true;
+  }
+  const bool one_hand = !(held_[0] && held_[1]);
+  if (phase == "wait" && phases_->phaseFinished() &&
+      (swingTurnsBack(s) || phases_->elapsed(in.t) > params_.wait_time)) {
+    t0_ = in.t;  // the timeout is the landing's
+    startPhase("reach", in.t, s);
+  } else if (!released_ && phase == "reach" && down && one_hand) {
+    startPhase("brace", in.t, s);
+    standing_since_ = in.t;
+  } else if (phase == "brace" && braced(s)) {
+    releaseHooks(in, out, true);
+  } else if (!released_ && phase == "reach" && (down || phases_->phaseFinished())) {
+    releaseHooks(in, out, down);
   } else if (phase == "steady" && phases_->phaseFinished()) {
-    startPhase("lift", in.t, s);
+    startPhase(hooked_ ? "lift" : "forward", in.t, s);  // a hand off the branch needs no lift
   } else if (phase == "lift" && phases_->phaseFinished() && handsAbove(s)) {
     startPhase("clear", in.t, s);
   } else if (phase == "lift" && phases_->elapsed(in.t) > params_.lift_time + params_.steady_time) {
@@ -316,11 +425,11 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
   phases_->update(in.t, out.q_des, out.qd_des);
   servoHands(in, out);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
-  if (released_) {
+  if (standing_since_ >= 0.0) {  // released, or braced on the soles while one hand holds
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
                                   params_.trunk_damping, params_.hip_com_gain};
-    body_->balance(s, b, std::clamp((in.t - released_at_) / params_.balance_ramp, 0.0, 1.0), out);
+    body_->balance(s, b, std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0), out);
   }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&
@@ -335,8 +444,9 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
   } else {
     still_since_ = -1.0;
   }
-  if (released_ && tilt(s) > 1.1) return ModeResult::failed(FailureReason::Fell, "the trunk tipped over");
-  if (in.t - t0_ > params_.timeout && !placing_)
+  if (standing_since_ >= 0.0 && tilt(s) > 1.1)
+    return ModeResult::failed(FailureReason::Fell, "the trunk tipped over");
+  if (phases_->phase() != "wait" && in.t - t0_ > params_.timeout && !placing_)
     return ModeResult::failed(FailureReason::Timeout,
                               "not stable after " + std::to_string(params_.timeout) + " s");
   return ModeResult::running();

@@ -5,6 +5,10 @@
 //
 //   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
 //           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
+//   brace   one hand holding at touchdown (the hang a brachiation's last catch leaves, still
+//           swinging; a hook on another branch than the one to come down from lets go at the
+//           start): the hand keeps holding while the legs stop where they are, the ground damps
+//           the swing and the balance brings the COM over the soles; then the release as below
 //   release the hooks open as soon as a sole touches the ground, else at the end of the reach
 //           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
 //   steady  a low branch (soles down while holding): the legs stop pushing for a moment
@@ -44,6 +48,15 @@ class HangToGround : public ModeController {
                         HangToGroundParams params = HangTransitionsParams::defaults().hang_to_ground);
   /// The phase running ("" before the start).
   std::string phase() const { return phases_ ? phases_->phase() : std::string(); }
+  /// World branch index to come down from (the route's last); a hook holding another branch lets
+  /// go at the start. -1 (default): the branch a hook holds.
+  void setBranch(int branch) { wanted_branch_ = branch; }
+  /// A point on the ground [m] on the side of the branch to land on (the route's way on);
+  /// without one, the side the trunk faces.
+  void setLandingTarget(const Eigen::Vector2d& p) {
+    landing_target_ = p;
+    has_landing_ = true;
+  }
 
  protected:
   void onConfigure(const ModeContext& context) override;
@@ -62,6 +75,18 @@ class HangToGround : public ModeController {
   void servoHands(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
   bool touchdown(const RobotState& s) const;
+  /// Opens the hooks that hold a branch other than `branch_` (at the start).
+  void openOtherHooks(const RobotState& s, ControlOutput& out) const;
+  /// The one-hand way down: whether the braced stand may let go (COM over the soles and slow).
+  bool braced(const RobotState& s) const;
+  /// Horizontal unit normal of the branch towards the landing side.
+  Eigen::Vector3d landingDirection(const RobotState& s) const;
+  /// A one-hand hang: whether the reach may start (the swing turns behind the hook, or is still).
+  bool swingTurnsBack(const RobotState& s) const;
+  /// The elbow flexion [rad] that folds the arm of `side` to half its length (model links).
+  double foldedElbow(robots::Side side, int hook, int shoulder) const;
+  /// The release into the low-branch sequence (or the drop from a high one).
+  void releaseHooks(const ControlInput& in, ControlOutput& out, bool down);
   /// The landing into the stand (every phase above).
   ModeResult land(const ControlInput& in, ControlOutput& out);
   /// hang_to_quadruped, once the stand is still: biped_to_quadruped takes the robot from the
@@ -72,11 +97,19 @@ class HangToGround : public ModeController {
   HangToGroundParams params_;
   const robots::RobotModel* model_ = nullptr;
   const world::WorldSpec* world_ = nullptr;
-  int branch_ = -1;                    ///< the branch held at the start
-  double arm_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]
-  double hold_ahead_[2] = {0.0, 0.0};  ///< per side: the grip point ahead of the axis at the release
-  double clear_from_[2] = {0.0, 0.0};  ///< ... where the clear starts
-  double correction_[2] = {0.0, 0.0};  ///< per side: the hand servo's shoulder pitch offset [rad]
+  int branch_ = -1;                ///< the branch held at the start
+  int wanted_branch_ = -1;         ///< setBranch
+  bool held_[2] = {false, false};  ///< per side: the hook holds branch_ at the start
+  bool let_go_ = false;            ///< the hooks on other branches were opened
+  Eigen::Vector2d landing_target_{0.0, 0.0};
+  bool has_landing_ = false;
+  Eigen::Vector3d landing_{1.0, 0.0, 0.0};  ///< landingDirection at the start
+  double fold_[2] = {0.0, 0.0};             ///< per side: foldedElbow
+  bool hooked_ = true;                      ///< a hook still held branch_ at the release
+  double arm_length_[2] = {0.0, 0.0};       ///< per side: shoulder pitch axis to grip point [m]
+  double hold_ahead_[2] = {0.0, 0.0};       ///< per side: the grip point ahead of the axis at the release
+  double clear_from_[2] = {0.0, 0.0};       ///< ... where the clear starts
+  double correction_[2] = {0.0, 0.0};       ///< per side: the hand servo's shoulder pitch offset [rad]
   std::vector<LimbGroup> groups_;
   std::unique_ptr<PhaseSequence> phases_;
   std::unique_ptr<StandingBody> body_;
@@ -88,6 +121,7 @@ class HangToGround : public ModeController {
   bool placing_ = false;                      ///< it has taken over
   Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
   double released_at_ = 0.0;                  ///< [s]
+  double standing_since_ = -1.0;              ///< [s] the balance on the soles since (brace or release)
 };
 
 }  // namespace mloco::locomotion::transitions

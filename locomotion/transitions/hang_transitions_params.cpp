@@ -52,13 +52,14 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
 }
 
 void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
-  n.allowKeys({"reach_time",  "land_flex",   "absorb_flex",       "absorb_time",   "forward_time",
-               "down_time",   "lift_flex",   "lift_time",         "clear_ahead",   "clear_above",
-               "lift_above",  "clear_time",  "servo_gain",        "servo_rate",    "com_gain",
-               "com_damping", "trunk_gain",  "trunk_damping",     "balance_ramp",  "hip_com_gain",
-               "steady_time", "place_after", "ankle_feedforward", "ankle_damping", "gimbal_zone",
-               "gimbal_gain", "still_speed", "still_rate",        "still_time",    "support_margin",
-               "timeout"});
+  n.allowKeys({"reach_time",  "land_flex",      "absorb_flex",       "absorb_time",   "forward_time",
+               "down_time",   "lift_flex",      "lift_time",         "clear_ahead",   "clear_above",
+               "lift_above",  "clear_time",     "servo_gain",        "servo_rate",    "com_gain",
+               "com_damping", "trunk_gain",     "trunk_damping",     "balance_ramp",  "hip_com_gain",
+               "steady_time", "place_after",    "ankle_feedforward", "ankle_damping", "gimbal_zone",
+               "gimbal_gain", "still_speed",    "still_rate",        "still_time",    "support_margin",
+               "timeout",     "brace_min_time", "brace_time",        "brace_speed",   "brace_rate",
+               "wait_time",   "turn_speed",     "still_amplitude"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -94,6 +95,15 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.still_time = n.positive("still_time", p.still_time);
   p.support_margin = n.nonNegative("support_margin", p.support_margin);
   p.timeout = n.positive("timeout", p.timeout);
+  p.brace_min_time = n.positive("brace_min_time", p.brace_min_time);
+  p.brace_time = n.positive("brace_time", p.brace_time);
+  p.brace_speed = n.positive("brace_speed", p.brace_speed);
+  p.brace_rate = n.positive("brace_rate", p.brace_rate);
+  p.turn_speed = n.positive("turn_speed", p.turn_speed);
+  p.still_amplitude = n.positive("still_amplitude", p.still_amplitude);
+  p.wait_time = n.positive("wait_time", p.wait_time);
+  if (p.brace_time < p.brace_min_time)
+    throw core::InputError(n.source(), n.path() + ".brace_time", "must be at least brace_min_time");
   if (p.land_flex > 1.0 || p.absorb_flex > 1.0 || p.lift_flex > 1.0)
     throw core::InputError(n.source(), n.path() + ".absorb_flex", "leg flexes must be at most 1 rad");
 }

@@ -31,6 +31,8 @@ struct HangToGroundParams {
   double hip_com_gain = 0.0, steady_time = 0.0, place_after = 0.0;
   double ankle_feedforward = 0.0, ankle_damping = 0.0, gimbal_zone = 0.0, gimbal_gain = 0.0;
   double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
+  double brace_min_time = 0.0, brace_time = 0.0, brace_speed = 0.0, brace_rate = 0.0;
+  double wait_time = 0.0, turn_speed = 0.0, still_amplitude = 0.0;
 };
 
 struct HangTransitionsParams {

@@ -65,3 +65,13 @@ hang_to_ground:
   place_after: 0.2      # hang_to_quadruped: the stand still this long, then biped_to_quadruped places
                         #   the knuckles (its own phases and end test)
   timeout: 3.5          # fail (timeout) when not stable (the stand; the quadruped: still) by then
+                        #   (not counting the brace below)
+  brace_min_time: 0.3   # one hand holding at touchdown (after a brachiation's last catch): the hand
+  brace_time: 2.0       #   keeps holding, the legs stop where they are, the balance acts; at least
+  brace_speed: 0.1      #   brace_min_time, then until statically stable (COM within support_margin,
+  brace_rate: 0.3       #   slower than brace_speed, trunk slower than brace_rate), at most brace_time
+  wait_time: 3.0        # one hand holding (a brachiation's last catch), still swinging: the free arm
+                        #   folds down to the front (forward_time), then the reach waits at most this
+                        #   long for the swing to turn behind the holding hook:
+  turn_speed: 0.2       #   the COM behind it, moving towards the landing side slower than this [m/s]
+  still_amplitude: 0.03 #   or at once when the swing's amplitude about the hook is below this [m]

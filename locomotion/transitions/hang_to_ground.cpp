@@ -306,6 +306,13 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
     }
     for (int k = 0; k < 2; ++k)  // a hook on another branch lets go: its fingers open
       if (!held_[k] && s.hooks[k].holding()) target_[sem.q(kSides[k], JointRole::Gripper)] = 0.0;
+    if (!(held_[0] && held_[1])) {
+      // A one-hand hang swings (sideways for a side-hand one): the legs plumb in roll too (hip
+      // roll about the trunk's forward axis, +roll moves the feet to the trunk's left).
+      const Eigen::Vector3d y = s.X_WBase.linear().col(1);
+      const double roll = std::atan2(z.x() * y.x() + z.y() * y.y(), z.z());
+      for (Side side : kSides) target_[sem.q(side, JointRole::HipRoll)] += roll;
+    }
     duration = p.reach_time;
   } else if (name == "brace") {
     // Touchdown while one hand holds (the hang a brachiation's last catch leaves, still

@@ -260,5 +260,32 @@ TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
   // fails (docs/supervisor.md, "Not done yet").
 }
 
+TEST(Supervisor, ComesDownFromTheOneHandHangTheDitchCrossingLeaves) {
+  // Over-hand ditch seed 3 (mass x1.015, friction x1.127, as `mloco traverse --seed 3` with the
+  // gate-course variation): the last catch leaves the robot on one hand on the far bank's branch
+  // (the trailing hook on the middle one), swinging. The change off the branch lets the trailing
+  // hook go, starts the reach where the swing turns, keeps the hand on through the touchdown and
+  // places the knuckles: no fall, no get-up. Before (hands let go on touchdown) it tipped over.
+  const int seed = 3;
+  TraverseSetup s;
+  s.world = ditchWorld();
+  s.model = std::make_shared<robots::RobotModel>(
+      robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
+  s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
+  s.seed = seed;
+  s.brachiation_style = "overhand";
+  s.from = {-1.0, 0.0};
+  s.to = {2.5, 0.0};
+  s.time_limit = 120.0;
+  const TraverseResult r = traverse(s);
+  const auto down = std::find_if(r.legs.begin(), r.legs.end(), [](const LegReport& l) {
+    return l.controller == "hang_to_quadruped" || l.controller == "hang_to_biped";
+  });
+  ASSERT_NE(down, r.legs.end()) << r.message;
+  EXPECT_TRUE(down->succeeded) << down->message;
+  EXPECT_EQ(r.falls, 0) << r.message;
+  EXPECT_TRUE(r.reached) << r.message;
+}
+
 }  // namespace
 }  // namespace mloco::locomotion::supervisor

@@ -3,12 +3,17 @@
 // in the biped stance (the semantics' `stand`) or the knuckle stance. Phases (coordinators of a
 // hierarchical behaviour controller, one behaviour per limb group):
 //
+//   wait    one hand on the branch to come down from (the hang a brachiation's last catch
+//           leaves, still swinging; a hook on another branch lets go at the start): the free arm
+//           folds and turns down to horizontal in front, clear of the branch; the reach starts
+//           where the swing turns behind the holding hook (or at once when it is still)
 //   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
 //           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
-//   brace   one hand holding at touchdown (the hang a brachiation's last catch leaves, still
-//           swinging; a hook on another branch than the one to come down from lets go at the
-//           start): the hand keeps holding while the legs stop where they are, the ground damps
-//           the swing and the balance brings the COM over the soles; then the release as below
+//           (and, one hand holding, its roll)
+//   brace   one hand holding at touchdown: the hand keeps holding while the legs stop where they
+//           are and the balance brings the COM over the soles (the feet, planted ahead of the
+//           swinging body, brake it); once the stand is still (or after `brace_time`) the release
+//           as below; a hand that came off the branch in it skips `lift` and `clear`
 //   release the hooks open as soon as a sole touches the ground, else at the end of the reach
 //           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
 //   steady  a low branch (soles down while holding): the legs stop pushing for a moment
@@ -25,7 +30,7 @@
 // hang_to_biped succeeds when the stand is statically stable for `still_time`: both soles on the
 // ground, the COM over the support polygon of their centres of pressure, COM and trunk at rest;
 // hang_to_quadruped when biped_to_quadruped succeeds. Fell when the trunk tips over, Timeout
-// after `timeout` while landing.
+// after `timeout` while landing (the wait and the brace not counted).
 #include <Eigen/Core>
 #include <memory>
 #include <string>

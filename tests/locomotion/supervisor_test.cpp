@@ -256,8 +256,8 @@ TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
            l.label.find("retry from mid") != std::string::npos;
   });
   ASSERT_NE(crossed, r.legs.end()) << r.message;
-  // The change off the far-bank branch that follows is not asserted: from a one-hand hang it
-  // fails (docs/supervisor.md, "Not done yet").
+  // The change off the far-bank branch that follows is not asserted here (the next test does, on
+  // another seed).
 }
 
 TEST(Supervisor, ComesDownFromTheOneHandHangTheDitchCrossingLeaves) {

@@ -3,8 +3,17 @@
 // in the biped stance (the semantics' `stand`) or the knuckle stance. Phases (coordinators of a
 // hierarchical behaviour controller, one behaviour per limb group):
 //
+//   wait    one hand on the branch to come down from (the hang a brachiation's last catch
+//           leaves, still swinging; a hook on another branch lets go at the start): the free arm
+//           folds and turns down to horizontal in front, clear of the branch; the reach starts
+//           where the swing turns behind the holding hook (or at once when it is still)
 //   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
 //           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
+//           (and, one hand holding, its roll)
+//   brace   one hand holding at touchdown: the hand keeps holding while the legs stop where they
+//           are and the balance brings the COM over the soles (the feet, planted ahead of the
+//           swinging body, brake it); once the stand is still (or after `brace_time`) the release
+//           as below; a hand that came off the branch in it skips `lift` and `clear`
 //   release the hooks open as soon as a sole touches the ground, else at the end of the reach
 //           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
 //   steady  a low branch (soles down while holding): the legs stop pushing for a moment
@@ -21,7 +30,7 @@
 // hang_to_biped succeeds when the stand is statically stable for `still_time`: both soles on the
 // ground, the COM over the support polygon of their centres of pressure, COM and trunk at rest;
 // hang_to_quadruped when biped_to_quadruped succeeds. Fell when the trunk tips over, Timeout
-// after `timeout` while landing.
+// after `timeout` while landing (the wait and the brace not counted).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -44,6 +53,15 @@ class HangToGround : public ModeController {
                         HangToGroundParams params = HangTransitionsParams::defaults().hang_to_ground);
   /// The phase running ("" before the start).
   std::string phase() const { return phases_ ? phases_->phase() : std::string(); }
+  /// World branch index to come down from (the route's last); a hook holding another branch lets
+  /// go at the start. -1 (default): the branch a hook holds.
+  void setBranch(int branch) { wanted_branch_ = branch; }
+  /// A point on the ground [m] on the side of the branch to land on (the route's way on);
+  /// without one, the side the trunk faces.
+  void setLandingTarget(const Eigen::Vector2d& p) {
+    landing_target_ = p;
+    has_landing_ = true;
+  }
 
  protected:
   void onConfigure(const ModeContext& context) override;
@@ -62,6 +80,18 @@ class HangToGround : public ModeController {
   void servoHands(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsFlexed(Eigen::VectorXd q, double flex) const;
   bool touchdown(const RobotState& s) const;
+  /// Opens the hooks that hold a branch other than `branch_` (at the start).
+  void openOtherHooks(const RobotState& s, ControlOutput& out) const;
+  /// The one-hand way down: whether the braced stand may let go (COM over the soles and slow).
+  bool braced(const RobotState& s) const;
+  /// Horizontal unit normal of the branch towards the landing side.
+  Eigen::Vector3d landingDirection(const RobotState& s) const;
+  /// A one-hand hang: whether the reach may start (the swing turns behind the hook, or is still).
+  bool swingTurnsBack(const RobotState& s) const;
+  /// The elbow flexion [rad] that folds the arm of `side` to half its length (model links).
+  double foldedElbow(robots::Side side, int hook, int shoulder) const;
+  /// The release into the low-branch sequence (or the drop from a high one).
+  void releaseHooks(const ControlInput& in, ControlOutput& out, bool down);
   /// The landing into the stand (every phase above).
   ModeResult land(const ControlInput& in, ControlOutput& out);
   /// hang_to_quadruped, once the stand is still: biped_to_quadruped takes the robot from the
@@ -72,11 +102,19 @@ class HangToGround : public ModeController {
   HangToGroundParams params_;
   const robots::RobotModel* model_ = nullptr;
   const world::WorldSpec* world_ = nullptr;
-  int branch_ = -1;                    ///< the branch held at the start
-  double arm_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]
-  double hold_ahead_[2] = {0.0, 0.0};  ///< per side: the grip point ahead of the axis at the release
-  double clear_from_[2] = {0.0, 0.0};  ///< ... where the clear starts
-  double correction_[2] = {0.0, 0.0};  ///< per side: the hand servo's shoulder pitch offset [rad]
+  int branch_ = -1;                ///< the branch held at the start
+  int wanted_branch_ = -1;         ///< setBranch
+  bool held_[2] = {false, false};  ///< per side: the hook holds branch_ at the start
+  bool let_go_ = false;            ///< the hooks on other branches were opened
+  Eigen::Vector2d landing_target_{0.0, 0.0};
+  bool has_landing_ = false;
+  Eigen::Vector3d landing_{1.0, 0.0, 0.0};  ///< landingDirection at the start
+  double fold_[2] = {0.0, 0.0};             ///< per side: foldedElbow
+  bool hooked_ = true;                      ///< a hook still held branch_ at the release
+  double arm_length_[2] = {0.0, 0.0};       ///< per side: shoulder pitch axis to grip point [m]
+  double hold_ahead_[2] = {0.0, 0.0};       ///< per side: the grip point ahead of the axis at the release
+  double clear_from_[2] = {0.0, 0.0};       ///< ... where the clear starts
+  double correction_[2] = {0.0, 0.0};       ///< per side: the hand servo's shoulder pitch offset [rad]
   std::vector<LimbGroup> groups_;
   std::unique_ptr<PhaseSequence> phases_;
   std::unique_ptr<StandingBody> body_;
@@ -88,6 +126,7 @@ class HangToGround : public ModeController {
   bool placing_ = false;                      ///< it has taken over
   Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
   double released_at_ = 0.0;                  ///< [s]
+  double standing_since_ = -1.0;              ///< [s] the balance on the soles since (brace or release)
 };
 
 }  // namespace mloco::locomotion::transitions

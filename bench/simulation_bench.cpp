@@ -1,4 +1,5 @@
-// Simulation speed: simulated seconds per wall second for the robot hanging from one hand, from two,
+// Simulation speed: simulated seconds per CPU second (Google Benchmark rates divide by CPU time)
+// for the robot hanging from one hand, from two,
 // and standing (at the world's 1 ms step, one core), and the cost of one step against the number of
 // contacts.
 #include <benchmark/benchmark.h>
@@ -29,7 +30,7 @@ void runEpisode(benchmark::State& state, const world::StartSpec& start, world::W
     simulated += sim.time();
     benchmark::DoNotOptimize(sim.robot().positions().data());
   }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
 world::StartSpec hang(std::vector<world::Hand> hands) {

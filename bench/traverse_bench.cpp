@@ -1,6 +1,7 @@
-// The supervisor's speed: wall time of the main job's first traverse (worlds/gate_course.yaml,
+// The supervisor's speed: wall and CPU time of the main job's first traverse (worlds/gate_course.yaml,
 // west to east: rocks in quadruped, the gate in biped, two changes of mode) and simulated seconds
-// per wall second over the whole episode, planning and changes of mode included. Compare with
+// per CPU second over the whole episode (the rate counter divides by CPU time), planning and changes
+// of mode included. Compare with
 // BM_WalkQuadruped / BM_WalkBiped (walking_bench.cpp) and BM_Stand (simulation_bench.cpp), the
 // same world step without a supervisor, in the same run.
 #include <benchmark/benchmark.h>
@@ -27,7 +28,7 @@ void BM_TraverseGateCourse(benchmark::State& state) {
     planned = r.planned_time;
     executed = r.executed_time;
   }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.counters["reached"] = benchmark::Counter(reached, benchmark::Counter::kAvgIterations);
   state.counters["planned_s"] = planned;
   state.counters["executed_s"] = executed;

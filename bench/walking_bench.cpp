@@ -1,4 +1,5 @@
-// Walking speed of the simulation: simulated seconds per wall second while each ground mode walks
+// Walking speed of the simulation: simulated seconds per CPU second (the rate counter divides by
+// CPU time) while each ground mode walks
 // 4 s on flat ground (one core), beside BM_Stand (simulation_bench.cpp: the robot holding its
 // standing posture), the baseline of the same world step. Issue target: >= 5x real time.
 #include <benchmark/benchmark.h>
@@ -34,7 +35,7 @@ void walk(benchmark::State& state, const std::string& mode, const std::string& p
     simulated += r.duration;
     benchmark::DoNotOptimize(r.distance);
   }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
 void BM_WalkQuadruped(benchmark::State& state) {

@@ -351,6 +351,10 @@ bool World::encloses(const Gripper& g, const GripFrame& f, int b) const {
   const BranchSpec& branch = spec_.branches.at(b);
   const Eigen::Vector3d d_G = f.R_WG.transpose() * branch.direction.normalized();
   if (std::abs(d_G.y()) < kHookMaxAxisCos) return false;
+  // The branch must pass through the hook at the grip point: beyond its end there is nothing to
+  // hold (closestOnAxis clamps to the end, whose offset across the hook can still look inside).
+  const Eigen::Vector3d dir = branch.direction.normalized();
+  if (std::abs((f.p_W - branch.center).dot(dir)) > 0.5 * branch.length) return false;
   const Eigen::Vector3d c_G = branchInGrip(f, b);
   const double r = branch.radius;
   return c_G.x() >= g.hook.behind + r - kHookTolerance && c_G.x() <= g.hook.ahead - r + kHookTolerance &&

@@ -114,6 +114,11 @@ TEST(World, AHookHoldsOnlyABranchInsideIt) {
   WorldSpec thick = branchSpec();
   thick.branches[0].radius = 0.035;
   EXPECT_FALSE(hookHolds(thick, {0, 0, 2}, upright));
+  // Along the branch: up to its end (1 m long, centred at y = 0), not beyond it, where the clamped
+  // closest point (the end) lay inside the hook's cross-section and a grasp formed on nothing.
+  EXPECT_TRUE(hookHolds(spec, {0, 0.49, 2}, upright));
+  EXPECT_FALSE(hookHolds(spec, {0, 0.52, 2}, upright));
+  EXPECT_FALSE(hookHolds(spec, {0, -0.6, 2}, upright));
 }
 
 /// A body of `mass` hanging from the branch by a hook of pinch 100 N with orientation `q`: held

@@ -357,6 +357,70 @@ void BrachiationController::startSwingCycle(double t, double from, bool blend) {
   hc_->startCoordinator(swing_name_, t);
 }
 
+Eigen::Vector2d BrachiationController::freeArmFold(int gap) const {
+  // Straight overhead, the arm that let go brought its open hook onto the branch the other hand
+  // holds during the secondary swing: palm and floor hung on it by contact (100-200 N) and the
+  // next reach could not pull the hand free (docs/brachiation.md, "The free hand after a catch").
+  // Folded, its hook waits straight below that branch in the body frame (on the line from the
+  // branch through the shoulders, whatever the swing angle), its enclosure `free_hook_clearance`
+  // below the branch's underside.
+  const SwingParams& sp = params_.swing;
+  const Eigen::Vector2d straight(sp.return_shoulder_pitch, sp.return_elbow);
+  const Gap& g = gaps_[gap];
+  const int fs = robots::sideIndex(g.free), ss = robots::sideIndex(g.support);
+  if (sp.free_hook_clearance < 0.0 || hook_link_[fs] < 0 || hook_link_[ss] < 0 || !hooks_[fs].valid)
+    return straight;
+  Eigen::VectorXd hanging = Eigen::VectorXd::Zero(model_->dof());
+  for (Side side : {Side::Left, Side::Right}) {
+    hanging[q(side, JointRole::ShoulderPitch)] = sp.return_shoulder_pitch;
+    hanging[q(side, JointRole::ShoulderRoll)] = sp.return_shoulder_roll;
+    hanging[q(side, JointRole::Elbow)] = sp.return_elbow;
+  }
+  const world::HookGeometry& hook = hooks_[fs];
+  const std::array<int, 2> joints{q(g.free, JointRole::ShoulderPitch), q(g.free, JointRole::Elbow)};
+  const double r = world_->branches[g.from_branch].radius;
+  const Eigen::Vector3d support = model_->linkPoses(Eigen::Isometry3d::Identity(), hanging)[hook_link_[ss]].translation();
+  // The free grip point in the base frame (x, z) less its goal: below the support's grip by the
+  // radius, the clearance and how far the hook's enclosure (floor to mouth) reaches above it.
+  const auto residual = [&](const Eigen::Vector2d& a) {
+    Eigen::VectorXd qa = hanging;
+    qa[joints[0]] = a[0];
+    qa[joints[1]] = a[1];
+    const Eigen::Isometry3d X_BH = model_->linkPoses(Eigen::Isometry3d::Identity(), qa)[hook_link_[fs]];
+    const double up = (X_BH.rotation() * hook.R_BG).col(2).z();  // grip z along base z
+    double top = hook.mouth * up;
+    if (std::isfinite(hook.floor)) top = std::max(top, hook.floor * up);
+    const double drop = r + sp.free_hook_clearance + top;
+    return Eigen::Vector2d(X_BH.translation().x() - support.x(), X_BH.translation().z() - (support.z() - drop));
+  };
+  const robots::Joint& elbow = model_->joints()[model_->movableJoints()[joints[1]]];
+  Eigen::Vector2d a(sp.return_shoulder_pitch + 0.3, std::min(elbow.upper, sp.return_elbow + 0.6));
+  for (int it = 0; it < 30; ++it) {
+    const Eigen::Vector2d e = residual(a);
+    if (e.norm() < 1e-6) break;
+    Eigen::Matrix2d J;
+    constexpr double h = 1e-5;
+    for (int k = 0; k < 2; ++k) {
+      Eigen::Vector2d ah = a;
+      ah[k] += h;
+      J.col(k) = (residual(ah) - e) / h;
+    }
+    a -= J.fullPivLu().solve(e);
+    a[1] = std::clamp(a[1], elbow.lower, elbow.upper);
+  }
+  return residual(a).norm() < 1e-3 ? a : straight;
+}
+
+double BrachiationController::restingAt(int gap, Side side, JointRole role, double start) const {
+  // A later gap's free arm starts folded below the branch (freeArmFold); where it comes back to is
+  // the straight hanging posture, the start of the first gap's reach.
+  const SwingParams& sp = params_.swing;
+  if (gap == 0 || side != gaps_[gap].free || sp.free_hook_clearance < 0.0) return start;
+  if (role == JointRole::ShoulderPitch) return sp.return_shoulder_pitch;
+  if (role == JointRole::Elbow) return sp.return_elbow;
+  return start;
+}
+
 void BrachiationController::buildArmReturn(int gap) {
   // Both arms go back to the hanging posture during the secondary swing, so that the next
   // locomotion starts from the posture the preliminary swing gives (mirrored) instead of from
@@ -366,11 +430,13 @@ void BrachiationController::buildArmReturn(int gap) {
   const Eigen::VectorXd& now = hc_->desiredPositions();
   auto arms = std::make_unique<SplineBehaviour>("arm_return" + suffix(gap));
   const double T = sp.arm_return_time;
+  const Eigen::Vector2d fold = freeArmFold(gap);
   for (Side side : {Side::Left, Side::Right}) {
+    const bool free = side == gaps_[gap].free;
     for (const auto& [role, target] :
-         {std::pair<JointRole, double>{JointRole::ShoulderPitch, sp.return_shoulder_pitch},
+         {std::pair<JointRole, double>{JointRole::ShoulderPitch, free ? fold[0] : sp.return_shoulder_pitch},
           {JointRole::ShoulderRoll, sp.return_shoulder_roll},
-          {JointRole::Elbow, sp.return_elbow}}) {
+          {JointRole::Elbow, free ? fold[1] : sp.return_elbow}}) {
       const int j = q(side, role);
       arms->addPrimitive(j, knots(T, {0, 1}, {now[j], target}, "arm return"));
     }
@@ -398,7 +464,10 @@ void BrachiationController::buildLocomotion(int gap) {
         const Side side = p.limb == Limb::Both ? both[k] : one;
         const int j = q(side, p.joint);
         std::vector<double> values;
-        for (const auto& v : p.value) values.push_back(!v ? now[j] : *v == 0.0 ? *v : *v * m);
+        for (const auto& v : p.value)
+          values.push_back(!v ? (values.empty() ? now[j] : restingAt(gap, side, p.joint, now[j]))
+                           : *v == 0.0 ? *v
+                                       : *v * m);
         const core::CubicSpline y = knots(T, p.at, values, spec.name);
         const double tau = coefficient(gap, spec.name, core::CoefficientRef::Kind::RelativeTiming);
         const double r = coefficient(gap, spec.name, core::CoefficientRef::Kind::Activation);
@@ -564,7 +633,10 @@ ModeResult BrachiationController::updateLocomotion(Tick& tick) {
   if (tick.holds(g.free)) {
     if (tick.held(g.free) != g.to_branch) {
       phase_ = Phase::Failed;
-      return ModeResult::failed(FailureReason::MissedGrasp, "the free hand closed on the wrong branch");
+      return ModeResult::failed(FailureReason::MissedGrasp,
+                                "the free hand closed on the wrong branch (" +
+                                    world_->branches[tick.held(g.free)].name + " instead of " +
+                                    world_->branches[g.to_branch].name + ")");
     }
     phase_ = Phase::Caught;
     caught_at_ = t;

@@ -25,6 +25,9 @@ swing:
   extreme_threshold: 0.03   # and at least this far behind the vertical
   arm_return_time: 0.8      # arms back to the hanging posture after a catch
   arm_return: {shoulder_pitch: -3.141592653589793, shoulder_roll: 0.0, elbow: 0.0}
+  # The arm that let go returns folded, its open hook straight below the branch the other hand
+  # holds, this far below it; straight overhead it hung on that branch by contact (-1: straight).
+  free_hook_clearance: 0.06 # [m]
 
 grasp:
   catch_force: 15.0         # |grasp force| on the free hand that confirms a catch

@@ -252,9 +252,10 @@ TEST(Brachiation, ResumedTrialsMatchTheRunPassingThrough) {
 
 /// Continuous locomotion along 3 branches (side-hand): each later gap learned from its own
 /// snapshot (affine model with Broyden updates), then one run from the first snapshot crosses both
-/// gaps. DISABLED: since the branch must come inside the hook, gap 2 is not learned within 14
-/// steps (46 trials); before that it was (29 trials, 1.863 s). Issue 10, items 5 and 6.
-TEST(Brachiation, DISABLED_LearnsEachGapAndCrossesTwoGapsWithoutStopping) {
+/// gaps. Disabled while gap 2 was not learned (64 trials): the arm that let go returned straight
+/// overhead and its open hook hung on the support branch; since it returns folded below it
+/// (freeArmFold) gap 2 is caught at step 0 (2 + 2 trials, 1.376 / 1.359 s).
+TEST(Brachiation, LearnsEachGapAndCrossesTwoGapsWithoutStopping) {
   RunSetup s = defaultSetup();
   s.style = Style::Sidehand;
   s.branches = 3;
@@ -302,6 +303,68 @@ TEST(Brachiation, OverhandLearnsEachGapAndCrossesTwoGapsWithoutStopping) {
     EXPECT_LT(t, 2.5);  // the issue's bound from catch to catch
   }
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
+}
+
+/// A ladder from the default world's first bar: bars `dx` apart at heights 2.0 m + `dz`.
+world::WorldSpec ladderOf(const std::vector<double>& dx, const std::vector<double>& dz) {
+  world::WorldSpec w = world::defaultWorld();
+  for (std::size_t i = 0; i < dx.size(); ++i) {
+    world::BranchSpec& b = w.branches.at(i + 1);
+    b.center = w.branches[i].center + Eigen::Vector3d(dx[i], 0.0, 0.0);
+    b.center.z() = w.branches[0].center.z() + dz[i];
+  }
+  return w;
+}
+
+/// Later gaps start with the free hand that let go at the previous catch. Straight overhead (the
+/// holding arm's posture) its open hook came onto the support branch in the secondary swing and
+/// hung there by contact (100-200 N): the default world's gap 2 missed with the designed motion in
+/// both styles (the hand stayed at the support branch, x_hand -0.65 m side-hand). Folded below that
+/// branch (swing.free_hook_clearance) the designed motion catches it.
+class BrachiationLaterGaps : public ::testing::TestWithParam<Style> {};
+
+TEST_P(BrachiationLaterGaps, TheFreeHookWaitsBelowTheSupportBranch) {
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
+  for (double clearance : {-1.0, BrachiationParams::defaults().swing.free_hook_clearance}) {
+    RunSetup s = defaultSetup();
+    s.style = GetParam();
+    s.branches = 3;
+    s.params.swing.free_hook_clearance = clearance;  // -1: the arm returns straight, as before
+    BrachiationRun run(s);
+    run.prepare();
+    const TrialResult r = run.trial({ones}, 2);
+    EXPECT_EQ(r.gaps_done, clearance < 0.0 ? 1 : 2) << "clearance " << clearance << ": " << r.message;
+    EXPECT_LE(r.max_desired_rate_ratio, 1.1) << r.max_desired_rate_joint;  // the fold does not step
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Styles, BrachiationLaterGaps, ::testing::Values(Style::Overhand, Style::Sidehand),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+/// Side-hand's designed motion (no learning) across the seeded ladders of
+/// scripts/brachiation_ladders.py (seeds 1-4: spacings 0.51-0.69 m, heights +-5 cm, mass
+/// 0.90-1.08): every gap of the four measured (12 of 12); before the fold each stopped at gap 2.
+/// Over-hand's designed motion crosses 3 of 12 (its learner: see docs/brachiation.md).
+TEST(Brachiation, SidehandDesignedMotionCrossesSeededLadders) {
+  struct Ladder {
+    std::vector<double> dx, dz;
+    double mass;
+  };
+  const std::vector<Ladder> ladders = {
+      {{0.53, 0.65, 0.60}, {0.035, -0.024, -0.005}, 1.030}, {{0.69, 0.51, 0.67}, {0.045, -0.042, 0.024}, 1.034},
+      {{0.55, 0.57, 0.63}, {0.004, 0.010, -0.043}, 0.903},  {{0.55, 0.58, 0.51}, {-0.040, -0.035, -0.010}, 1.084}};
+  int crossed = 0;
+  for (const Ladder& l : ladders) {
+    RunSetup s;
+    s.style = Style::Sidehand;
+    s.world = ladderOf(l.dx, l.dz);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(l.mass));
+    s.branches = 4;
+    BrachiationRun run(s);
+    run.prepare();
+    crossed += run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 3).gaps_done;
+  }
+  EXPECT_GE(crossed, 10);  // of 12 gaps
 }
 
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6

@@ -362,14 +362,14 @@ Eigen::Vector2d BrachiationController::freeArmFold(int gap) const {
   // holds during the secondary swing: palm and floor hung on it by contact (100-200 N) and the
   // next reach could not pull the hand free (docs/brachiation.md, "The free hand after a catch").
   // Folded, its hook waits straight below that branch in the body frame (on the line from the
-  // branch through the shoulders, whatever the swing angle), its enclosure `free_hook_clearance`
-  // below the branch's underside.
+  // branch through the shoulders, whatever the swing angle), its enclosure the style's
+  // `free_hook_clearance` below the branch's underside.
   const SwingParams& sp = params_.swing;
   const Eigen::Vector2d straight(sp.return_shoulder_pitch, sp.return_elbow);
   const Gap& g = gaps_[gap];
   const int fs = robots::sideIndex(g.free), ss = robots::sideIndex(g.support);
-  if (sp.free_hook_clearance < 0.0 || hook_link_[fs] < 0 || hook_link_[ss] < 0 || !hooks_[fs].valid)
-    return straight;
+  const double clearance = params_.design(style_).free_hook_clearance;
+  if (clearance < 0.0 || hook_link_[fs] < 0 || hook_link_[ss] < 0 || !hooks_[fs].valid) return straight;
   Eigen::VectorXd hanging = Eigen::VectorXd::Zero(model_->dof());
   for (Side side : {Side::Left, Side::Right}) {
     hanging[q(side, JointRole::ShoulderPitch)] = sp.return_shoulder_pitch;
@@ -390,7 +390,7 @@ Eigen::Vector2d BrachiationController::freeArmFold(int gap) const {
     const double up = (X_BH.rotation() * hook.R_BG).col(2).z();  // grip z along base z
     double top = hook.mouth * up;
     if (std::isfinite(hook.floor)) top = std::max(top, hook.floor * up);
-    const double drop = r + sp.free_hook_clearance + top;
+    const double drop = r + clearance + top;
     return Eigen::Vector2d(X_BH.translation().x() - support.x(), X_BH.translation().z() - (support.z() - drop));
   };
   const robots::Joint& elbow = model_->joints()[model_->movableJoints()[joints[1]]];
@@ -415,7 +415,7 @@ double BrachiationController::restingAt(int gap, Side side, JointRole role, doub
   // A later gap's free arm starts folded below the branch (freeArmFold); where it comes back to is
   // the straight hanging posture, the start of the first gap's reach.
   const SwingParams& sp = params_.swing;
-  if (gap == 0 || side != gaps_[gap].free || sp.free_hook_clearance < 0.0) return start;
+  if (gap == 0 || side != gaps_[gap].free || params_.design(style_).free_hook_clearance < 0.0) return start;
   if (role == JointRole::ShoulderPitch) return sp.return_shoulder_pitch;
   if (role == JointRole::Elbow) return sp.return_elbow;
   return start;

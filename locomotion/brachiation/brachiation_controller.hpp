@@ -112,7 +112,7 @@ class BrachiationController : public ModeController {
   /// with activation r: unchanged, except that from the start it departs from y(0) at rest.
   core::CubicSpline retimedFrom(int j, const core::CubicSpline& y, double s0, double r) const;
   /// Shoulder pitch and elbow [rad] at which the arm that let go (gap `gap`'s free arm) holds its
-  /// open hook straight below the support's branch, `swing.free_hook_clearance` clear of it.
+  /// open hook straight below the support's branch, the style's `free_hook_clearance` clear of it.
   Eigen::Vector2d freeArmFold(int gap) const;
   /// What "from" means past a primitive's first knot for joint `role` on `side` in gap `gap`: the
   /// start value `start` [rad], or for a later gap's folded free arm the straight hanging posture.

@@ -64,8 +64,9 @@ void readServo(const core::YamlNode& n, ReachServo& s) {
 }
 
 void readDesign(const core::YamlNode& n, LocomotionDesign& d) {
-  n.allowKeys({"duration", "behaviours", "reach_servo"});
+  n.allowKeys({"duration", "behaviours", "reach_servo", "free_hook_clearance"});
   d.duration = n.positive("duration", d.duration);
+  d.free_hook_clearance = n.number("free_hook_clearance", d.free_hook_clearance);
   if (auto r = n.find("reach_servo")) readServo(*r, d.reach_servo);
   if (auto list = n.find("behaviours")) {
     d.behaviours.clear();
@@ -83,7 +84,7 @@ void readSwing(const core::YamlNode& n, SwingParams& s) {
   n.allowKeys({"period", "hip_amplitude", "hip_phase", "hip_lift", "knee_amplitude", "knots",
                "required_amplitude", "secondary_required", "max_cycles", "extreme_spacing",
                "extreme_threshold", "arm_return_time", "arm_return", "approach_rate", "clearance_margin",
-               "clearance_swing", "tucked_hip_center", "tucked_hip_amplitude", "free_hook_clearance"});
+               "clearance_swing", "tucked_hip_center", "tucked_hip_amplitude"});
   s.period = n.positive("period", s.period);
   s.hip_amplitude = n.number("hip_amplitude", s.hip_amplitude);
   s.hip_phase = n.number("hip_phase", s.hip_phase);
@@ -106,7 +107,6 @@ void readSwing(const core::YamlNode& n, SwingParams& s) {
   s.extreme_spacing = n.positive("extreme_spacing", s.extreme_spacing);
   s.extreme_threshold = n.nonNegative("extreme_threshold", s.extreme_threshold);
   s.arm_return_time = n.positive("arm_return_time", s.arm_return_time);
-  s.free_hook_clearance = n.number("free_hook_clearance", s.free_hook_clearance);
   if (auto r = n.find("arm_return")) {
     r->allowKeys({"shoulder_pitch", "shoulder_roll", "elbow"});
     s.return_shoulder_pitch = r->number("shoulder_pitch", s.return_shoulder_pitch);

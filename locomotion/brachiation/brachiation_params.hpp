@@ -45,10 +45,6 @@ struct SwingParams {
   double extreme_threshold = 0.0;   ///< and at least this far behind the vertical [rad]
   double arm_return_time = 0.0;     ///< arms back to the hanging posture after a catch [s]
   double return_shoulder_pitch = 0.0, return_shoulder_roll = 0.0, return_elbow = 0.0;  ///< [rad]
-  /// The arm that let go returns folded (shoulder pitch and elbow), its open hook straight below
-  /// the branch the other hand holds, the hook's enclosure this far below the branch [m] (in the
-  /// hanging posture's base frame); negative: it returns straight like the holding arm.
-  double free_hook_clearance = 0.0;
 };
 
 struct GraspParams {
@@ -101,6 +97,10 @@ struct LocomotionDesign {
   double duration = 0.0;  ///< t_st^{m+1} - t_st^m [s]
   std::vector<BehaviourSpec> behaviours;
   ReachServo reach_servo;
+  /// After a catch the arm that let go returns folded (shoulder pitch and elbow), its open hook
+  /// straight below the branch the other hand holds, the hook's enclosure this far below the
+  /// branch [m] (in the hanging posture's base frame); negative: straight, like the holding arm.
+  double free_hook_clearance = -1.0;
 };
 
 struct CoefficientSpec {

@@ -25,9 +25,6 @@ swing:
   extreme_threshold: 0.03   # and at least this far behind the vertical
   arm_return_time: 0.8      # arms back to the hanging posture after a catch
   arm_return: {shoulder_pitch: -3.141592653589793, shoulder_roll: 0.0, elbow: 0.0}
-  # The arm that let go returns folded, its open hook straight below the branch the other hand
-  # holds, this far below it; straight overhead it hung on that branch by contact (-1: straight).
-  free_hook_clearance: 0.06 # [m]
 
 grasp:
   catch_force: 15.0         # |grasp force| on the free hand that confirms a catch
@@ -43,6 +40,7 @@ grasp:
 #left one and -1 when it is the right one(yaw and roll are mirrored between the sides).
 overhand:
   duration: 1.2
+  free_hook_clearance: -1.0 # straight (folded at 0.06 the ditch's gap 2 was not learned, seed 1)
   behaviours:
     - name: leg_stretch     # legs swing forward and straighten: the COG moves toward the target
       primitives:
@@ -74,6 +72,10 @@ overhand:
 
 sidehand:
   duration: 1.4
+  # After a catch the arm that let go returns folded, its open hook straight below the branch the
+  # other hand holds, this far below it; straight overhead it hung on that branch by contact
+  # (-1: straight; docs/brachiation.md, "The free hand after a catch").
+  free_hook_clearance: 0.06 # [m]
   behaviours:
     - name: leg_stretch
       primitives:

@@ -320,16 +320,18 @@ world::WorldSpec ladderOf(const std::vector<double>& dx, const std::vector<doubl
 /// holding arm's posture) its open hook came onto the support branch in the secondary swing and
 /// hung there by contact (100-200 N): the default world's gap 2 missed with the designed motion in
 /// both styles (the hand stayed at the support branch, x_hand -0.65 m side-hand). Folded below that
-/// branch (swing.free_hook_clearance) the designed motion catches it.
+/// branch (free_hook_clearance 0.06 m, side-hand's default; over-hand's is straight) the designed
+/// motion catches it.
 class BrachiationLaterGaps : public ::testing::TestWithParam<Style> {};
 
 TEST_P(BrachiationLaterGaps, TheFreeHookWaitsBelowTheSupportBranch) {
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
-  for (double clearance : {-1.0, BrachiationParams::defaults().swing.free_hook_clearance}) {
+  for (double clearance : {-1.0, 0.06}) {
     RunSetup s = defaultSetup();
     s.style = GetParam();
     s.branches = 3;
-    s.params.swing.free_hook_clearance = clearance;  // -1: the arm returns straight, as before
+    s.params.overhand.free_hook_clearance = clearance;  // -1: the arm returns straight, as before
+    s.params.sidehand.free_hook_clearance = clearance;
     BrachiationRun run(s);
     run.prepare();
     const TrialResult r = run.trial({ones}, 2);

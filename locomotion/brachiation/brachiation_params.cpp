@@ -64,8 +64,9 @@ void readServo(const core::YamlNode& n, ReachServo& s) {
 }
 
 void readDesign(const core::YamlNode& n, LocomotionDesign& d) {
-  n.allowKeys({"duration", "behaviours", "reach_servo"});
+  n.allowKeys({"duration", "behaviours", "reach_servo", "free_hook_clearance"});
   d.duration = n.positive("duration", d.duration);
+  d.free_hook_clearance = n.number("free_hook_clearance", d.free_hook_clearance);
   if (auto r = n.find("reach_servo")) readServo(*r, d.reach_servo);
   if (auto list = n.find("behaviours")) {
     d.behaviours.clear();

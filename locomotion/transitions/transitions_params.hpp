@@ -42,6 +42,8 @@ struct QuadrupedToBipedParams {
 };
 
 struct GetUpParams {
+  double spread_time = 0.6;  ///< [s] prone from the start: the arms spread sideways along the ground
+  double spread_roll = 1.5;  ///< [rad] shoulder roll outward, spread
   double push_time = 1.2;
   double push_pitch = 1.1;    ///< [rad] trunk from vertical after the push
   double hip_height = 0.06;   ///< [m] root above the ground while the legs lie

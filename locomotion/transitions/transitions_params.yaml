@@ -30,6 +30,10 @@ transitions:
     balance_damping: 0.3    #   error over the middle of the soles, and per m/s of COM speed
     max_tilt: 1.2
   get_up:
+    spread_time: 0.6        # prone from the start: the arms spread sideways along the ground (elbows
+    spread_roll: 1.5        #   straight, shoulder roll out this far, pitch and yaw to the push's), not
+                            #   swung forward through the ground beside the hips (that levered the
+                            #   hips up into a pike)
     push_time: 1.2          # prone: the arms push the chest up
     push_pitch: 1.1         # to this trunk pitch from vertical, the legs lying behind
     hip_height: 0.06        # root above the ground while the legs lie

@@ -199,9 +199,7 @@ TEST(Transitions, TheRecordingMarksTheModeChange) {
   EXPECT_NEAR(modes[1].time, r.duration, 0.01);
 }
 
-// Only the nominal robot and start, then the quadruped walks off: over seeded variations the
-// get-up from the front is not yet robust (docs/transitions.md gives the figures), and its impacts
-// spin a joint past its rate limit for a few milliseconds.
+// The nominal robot and start, then the quadruped walks off (the seeded variations: below).
 TEST(Transitions, GetUpFromTheFrontNominalThenTheQuadrupedWalks) {
   TransitionSetup s;
   s.world = flat();
@@ -218,6 +216,7 @@ TEST(Transitions, GetUpFromTheFrontNominalThenTheQuadrupedWalks) {
   EXPECT_LE(r.duration, 8.0);
   EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
   EXPECT_LE(r.over_speed_share, 0.01) << r.max_speed_joint;
+  EXPECT_LE(r.max_speed_ratio, 1.1) << r.max_speed_joint;
   EXPECT_LE(r.max_desired_rate_ratio, 1.0);
   EXPECT_TRUE(r.then_ok) << r.then_message;
 }
@@ -228,7 +227,8 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
   for (const char* bad :
        {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}", "get_up: {roll_hip: 0.8}",
         "get_up: {over_time: 0}", "get_up: {back_angle: 0.7}", "get_up: {half_angle: 2.5}",
-        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}"})
+        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}", "get_up: {spread_roll: 2.5}",
+        "get_up: {spread_time: 0}"})
     EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
   EXPECT_DOUBLE_EQ(
       TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,
@@ -245,6 +245,19 @@ void expectGotUp(const TransitionResult& r, std::uint32_t seed, double max_durat
   EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
   EXPECT_LE(r.over_speed_share, max_over_share) << r.max_speed_joint;
   EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+}
+
+// From the front over the two seeds of the variations whose push, when the arms swung forward
+// through the ground, threw the body into a pike and over onto its back (docs/transitions.md): the
+// arms now spread sideways first; both get up with the joints within 1.1x their rate limits.
+TEST(Transitions, GetUpFromTheFrontOverFixedSeeds) {
+  for (std::uint32_t seed : {8u, 15u}) {
+    TransitionSetup s = varied("lying", "quadruped", seed);
+    s.lying = world::StartSpec::Lying::Front;
+    const TransitionResult r = runTransition(s);
+    expectGotUp(r, seed, 7.0, 0.005);
+    EXPECT_LE(r.max_speed_ratio, 1.1) << "seed " << seed << ": " << r.max_speed_joint;
+  }
 }
 
 // From the back over a fixed seed set of variations: the roll turns the body over onto its front

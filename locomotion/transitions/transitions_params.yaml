@@ -34,7 +34,7 @@ transitions:
     spread_roll: 1.5        #   straight, shoulder roll out this far, pitch and yaw to the push's), not
                             #   swung forward through the ground beside the hips (that levered the
                             #   hips up into a pike)
-    push_time: 1.2          # prone: the arms push the chest up
+    push_time: 1.0          # prone: the arms push the chest up
     push_pitch: 1.1         # to this trunk pitch from vertical, the legs lying behind
     hip_height: 0.06        # root above the ground while the legs lie
     hand_ahead: 0.1         # knuckles this far ahead of the shoulders
@@ -42,7 +42,7 @@ transitions:
     tuck_time: 1.5          # the legs fold under the body
     tuck_pitch: 2.2         # with the trunk this far from vertical (the hips up on the folded legs)
     tuck_extension: 0.8     # legs folded to this hip-to-ankle distance / leg length
-    stance_time: 2.0        # into the knuckle stance
+    stance_time: 1.2        # into the knuckle stance
     roll_time: 1.0          # supine: the roll onto the right side and over onto the front (the push
                             #   waits until the face is down): each of its plant and push phases
     overhead: 2.9           # the right arm's shoulder pitch overhead while rolling

@@ -263,13 +263,13 @@ TEST(Transitions, GetUpFromTheFrontOverFixedSeeds) {
 // From the back over a fixed seed set of variations: the roll turns the body over onto its front
 // and the front get-up follows into the knuckle stance. The body's last fall onto its front drags
 // the left shoulder past its rate limits (up to 1.3x, for about 5 % of the steps) and impacts spin
-// a gripper (docs/transitions.md), so only their share is bounded; the duration is above the
-// issue's 8 s target (about 8.9 s).
+// a gripper (docs/transitions.md), so only their share is bounded. The target is 8 s;
+// over the 20 seeds 7.8-8.4 s (seeds 3 and 11: 7.8 and 7.9 s).
 TEST(Transitions, GetUpFromTheBackOverFixedSeeds) {
   for (std::uint32_t seed : {3u, 11u}) {
     TransitionSetup s = varied("lying", "quadruped", seed);
     s.lying = world::StartSpec::Lying::Back;
-    expectGotUp(runTransition(s), seed, 9.5, 0.08);
+    expectGotUp(runTransition(s), seed, 8.5, 0.08);
   }
 }
 

@@ -229,11 +229,15 @@ std::vector<Keyframe> GetUp::rollFrom(double angle, const Eigen::VectorXd& q0) c
     frames.erase(frames.begin(), frames.begin() + 2);
     frames.front().name = "side_over";
     frames.front().duration = p.side_time;
+    // From a side the upper arm goes forward only to over_pitch, not to pitch -pi/2, where the
+    // shoulder yaw and roll axes line up and their PD loops chatter against each other. (From the
+    // back the roll needs the arm's weight further forward: at over_pitch 2 of 20 stayed on the side.)
+    const auto& ua = kinematics().limb(quadruped::LeftFore).q;
+    for (Keyframe& k : frames) k.q[ua[1]] = -p.over_pitch;
     if (std::abs(angle) < p.half_angle) {
       // Half-way between the side and the front the upper arm held forward would reach into the
       // ground and prop the body: it stays along the body (and folds in the release), so the
       // body falls onto its front.
-      const auto& ua = kinematics().limb(quadruped::LeftFore).q;
       for (Keyframe& k : frames) k.q[ua[1]] = 0.0;
       frames.front().q[ua[3]] = 0.0;
     }

@@ -62,6 +62,7 @@ struct GetUpParams {
   double far_hip = 0.3;        ///< [rad] hip extension of the other leg (its toes pointed)
   double over_time = 0.6;      ///< [s] the arm forward and the leg straight, on the side
   double over_elbow = 0.2;     ///< [rad]
+  double over_pitch = 1.1;     ///< [rad] shoulder flexion of that arm, kept off the gimbal at pi/2
   double release_time = 0.8;   ///< [s] the arm folds off the ground
   double release_elbow = 1.8;  ///< [rad]
   double release_yaw = 0.3;    ///< [rad] shoulder yaw, outward

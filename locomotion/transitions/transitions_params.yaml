@@ -53,6 +53,9 @@ transitions:
     push_knee: 1.0          #   roll at the inner stop, the left arm pressing down behind: onto the side
     over_time: 0.6          # over: the left arm forward (elbow over_elbow), the left leg straight
     over_elbow: 0.2
+    over_pitch: 1.1         # side_over (from a side only): the upper arm's shoulder flexion; not pi/2,
+                            #   where the shoulder yaw and roll axes line up and chatter (from the back
+                            #   the roll keeps pi/2: at 1.1 two of 20 backs stayed on the side)
     release_time: 0.8       # release: the left elbow folds and the arm turns out, so it does not prop
     release_elbow: 1.8      #   the chest and the body falls onto its front
     release_yaw: 0.3

@@ -277,13 +277,13 @@ TEST(Transitions, GetUpFromTheBackOverFixedSeeds) {
 // from the trunk's attitude, swings the upper arm and leg to the front and the lower arm overhead,
 // lets the body fall onto its front and pushes up (the left side is the mirror image). The fall
 // onto the front spins an ankle past its rate limit (docs/transitions.md), so only the share of
-// such steps is bounded.
+// such steps is bounded (3.7 and 3.8 % measured; 13 % with the upper arm forward at pitch pi/2).
 TEST(Transitions, GetUpFromEitherSideOverFixedSeeds) {
   for (const auto& [side, seed] : std::vector<std::pair<world::StartSpec::Lying, std::uint32_t>>{
            {world::StartSpec::Lying::Left, 5u}, {world::StartSpec::Lying::Right, 12u}}) {
     TransitionSetup s = varied("lying", "quadruped", seed);
     s.lying = side;
-    expectGotUp(runTransition(s), seed, 8.0, 0.15);
+    expectGotUp(runTransition(s), seed, 7.0, 0.06);
   }
 }
 

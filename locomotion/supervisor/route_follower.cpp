@@ -118,12 +118,6 @@ Leg settleLeg(const std::string& mode, int index) {
   return leg;
 }
 
-planner::ModeSet withSettles(planner::ModeSet modes) {
-  for (planner::TransitionModel& t : modes.transitions)
-    if (isGround(modes.modes[t.from].name)) t.time += kSettleTime;
-  return modes;
-}
-
 std::string transitionController(const std::string& from, const std::string& to) {
   // The transitions' table names the branch mode's side "hang".
   const auto side = [](const std::string& m) { return m == "brachiation" ? std::string("hang") : m; };
@@ -157,11 +151,10 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
       addBranchLeg(seg, world, static_cast<int>(i), legs);
     if (i >= route.transitions.size() || i + 1 >= route.segments.size()) continue;
     const planner::RouteTransition& t = route.transitions[i];
-    // A change from a ground mode starts with the settle; a route planned withSettles() charges it.
-    double settle = 0.0;
+    // A change from a ground mode starts with the settle, planned at its duration.
     if (isGround(t.from)) {
       legs.push_back(settleLeg(t.from, static_cast<int>(i)));
-      settle = legs.back().planned_time = std::min(kSettleTime, t.time);
+      legs.back().planned_time = kSettleTime;
     }
     Leg leg;
     leg.kind = Leg::Kind::Transition;
@@ -172,7 +165,7 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
                         "transition " + t.from + " -> " + t.to + " has no controller");
     leg.from_mode = t.from;
     leg.to_mode = t.to;
-    leg.planned_time = t.time - settle;
+    leg.planned_time = t.time;
     leg.goal.posture = t.from;
     if (t.to == "brachiation") {
       const planner::RouteSegment& next = route.segments[i + 1];

@@ -40,9 +40,6 @@ constexpr double kLieStillTime = 1.5;
 /// A leg that holds the stance of ground mode `mode` for kSettleTime ("hold" with that posture).
 Leg settleLeg(const std::string& mode, int index);
 
-/// `modes` as the supervisor plans with them: every change from a ground mode takes kSettleTime
-/// longer, the settle that precedes it (legsOf puts a settle leg before it).
-planner::ModeSet withSettles(planner::ModeSet modes);
 
 /// The stance posture a ground mode starts and ends in (a named posture of the semantics).
 std::string stancePosture(const std::string& mode);

@@ -30,8 +30,7 @@ class Traverse {
       : setup_(setup),
         world_(variedWorld(setup)),
         map_(world::EnvironmentMap::fromWorld(setup.plan_world ? *setup.plan_world : world_, setup.resolution)),
-        modes_(withSettles(setup.modes)),
-        planner_(std::make_unique<planner::RoutePlanner>(map_, modes_)),
+        planner_(std::make_unique<planner::RoutePlanner>(map_, setup.modes)),
         registry_(setup.registry ? setup.registry : std::make_shared<ModeRegistry>(ModeRegistry::builtIn())),
         falls_(*setup.model) {}
 
@@ -81,7 +80,6 @@ class Traverse {
   const TraverseSetup& setup_;
   world::WorldSpec world_;
   world::EnvironmentMap map_;
-  planner::ModeSet modes_;  ///< the setup's, each change from a ground mode with its settle
   std::unique_ptr<planner::RoutePlanner> planner_;  ///< rebuilt when a penalty is added
   std::vector<planner::SpeedPenalty> penalties_;
   std::shared_ptr<const ModeRegistry> registry_;
@@ -448,7 +446,7 @@ bool Traverse::recover(const LegReport& failed) {
 bool Traverse::replan(const std::string& why) {
   ++r_.replans;
   event("replan", why);
-  if (!penalties_.empty()) planner_ = std::make_unique<planner::RoutePlanner>(map_, modes_, world::StopFn{}, penalties_);
+  if (!penalties_.empty()) planner_ = std::make_unique<planner::RoutePlanner>(map_, setup_.modes, world::StopFn{}, penalties_);
   if (!plan(com())) return false;
   prependChange(mode_, legs_, com());
   return true;
@@ -458,7 +456,9 @@ TraverseResult Traverse::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   r_.final_position = setup_.from;
   if (plan(setup_.from)) {
-    r_.planned_time = r_.plans.front().totalTime();
+    // The plan's time with the settle before each change from a ground mode (the legs' sum).
+    r_.planned_time = 0.0;
+    for (const Leg& leg : legs_) r_.planned_time += leg.planned_time;
     start(r_.plans.front());
     std::size_t i = 0;
     while (i < legs_.size()) {

@@ -86,7 +86,7 @@ struct TraverseResult {
   bool diverged = false;
   bool unreachable = false;    ///< the planner proved the goal unreachable from the start
   std::string message;         ///< why not reached ("" when reached)
-  double planned_time = 0.0;   ///< [s] of the first plan
+  double planned_time = 0.0;   ///< [s] of the first plan, with a settle (kSettleTime) before each change from a ground mode
   double executed_time = 0.0;  ///< [s] simulated
   double wall_time = 0.0;      ///< [s]
   int replans = 0, falls = 0, missed_grasps = 0, blocked = 0;

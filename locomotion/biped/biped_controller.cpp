@@ -167,7 +167,6 @@ Precondition BipedController::onCanActivate(const RobotState& state) const {
 
 void BipedController::onActivate(const RobotState& s, const Handover& handover) {
   from_ = handover;
-  cop_gain_ = -1.0;
   for (int side = 0; side < 2; ++side) {
     const auto& X = s.endEffector(robots::EndEffectorKind::Sole, sideOf(side))->X_WE;
     feet_[side] = X.translation().head<2>();
@@ -475,19 +474,6 @@ void BipedController::adjustSwing(double left, const RobotState& s, const Eigen:
   swing_target_ = feet_[stance_] + toWorld(rel);
 }
 
-double BipedController::copGain(double dt) {
-  // Stepping, walk_cop_gain may make the DCM-to-CoP loop stiffer: with the standing gain the DCM
-  // lags its plan and the swing adjustment shortens every step (about 0.06 m made of 0.11 m
-  // planned, 0.14 m/s of 0.28). Standing and turning on the spot keep cop_gain (15 there made a
-  // quarter turn overshoot to 2.3 rad). The gain moves between the two over a step_time, so the
-  // ankle torques do not step. (The defaults are equal: docs/biped-walking.md says why.)
-  const double target = phase_ == Phase::Walk ? params_.walk_cop_gain : params_.cop_gain;
-  if (cop_gain_ < 0.0) cop_gain_ = target;
-  const double rate = std::abs(params_.walk_cop_gain - params_.cop_gain) / params_.step_time;
-  cop_gain_ += std::clamp(target - cop_gain_, -rate * dt, rate * dt);
-  return cop_gain_;
-}
-
 void BipedController::balance(const ControlInput& in, const RobotState& s) {
   const double T = params_.step_time;
   const double elapsed = in.t - phase_start_;
@@ -508,7 +494,7 @@ void BipedController::balance(const ControlInput& in, const RobotState& s) {
   // Ankle strategy: the COM command moves against the DCM error.
   x_cmd_ = x_ref_ + clampNorm(-params_.ankle_gain * err, 0.25 * foot);
   // The CoP that returns the DCM to its reference (xi_dot = omega (xi - p)), within the support.
-  cop_des_ = plan_.front() + (1.0 + copGain(in.dt) / omega_) * err;
+  cop_des_ = plan_.front() + (1.0 + params_.cop_gain / omega_) * err;
   if (phase_ == Phase::Walk && stance_ >= 0 && elapsed < params_.freeze_fraction * T)
     adjustSwing(left, s, xi);
 }

@@ -91,9 +91,6 @@ class BipedController : public ModeController {
   Eigen::Vector2d desiredStep(const RobotState& s) const;
   Eigen::Vector2d foothold(int side, const Eigen::Vector2d& stance, const Eigen::Vector2d& step) const;
   void balance(const ControlInput& in, const RobotState& s);
-  /// The DCM-to-CoP gain [1/s] for this tick: walk_cop_gain while stepping, cop_gain otherwise,
-  /// moving between them at a rate that covers the difference in a step_time.
-  double copGain(double dt);
   void adjustSwing(double left, const RobotState& s, const Eigen::Vector2d& xi);
   Eigen::Vector2d measuredCop(const RobotState& s) const;
   Eigen::Vector3d soleTarget(int side) const;
@@ -153,7 +150,6 @@ class BipedController : public ModeController {
   Eigen::Vector2d trunk_rate_{0.0, 0.0};         ///< their rates (approx.) [rad/s]
   std::array<double, 2> landed_at_{-1.0, -1.0};  ///< [s] when each sole last touched down
   Eigen::Vector2d cop_des_{0.0, 0.0};            ///< the CoP the support torques ask for [m] in W
-  double cop_gain_ = -1.0;                       ///< [1/s] the DCM-to-CoP gain in force (< 0: not yet set)
   double weight_ = 0.0;                          ///< the soles' total load, slowly filtered [N]
   double share_ = 0.5;                           ///< of the load on the left sole
   bool stopping_ = false;

@@ -38,13 +38,13 @@ BipedParams BipedParams::parse(const std::string& text, const std::string& sourc
 }
 
 BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
-  n.allowKeys({"ramp_time",       "leg_extension",    "step_time",       "lift_height",      "speed",
-               "max_step_length", "max_side_step",    "max_step_change", "foot_gap",         "step_width",
-               "ankle_gain",      "cop_gain",         "walk_cop_gain",   "trunk_stiffness",  "trunk_damping",
-               "step_gain",       "max_step_adjust",  "freeze_fraction", "arm_swing",        "arm_abduction",
-               "elbow_bend",      "arm_yaw",          "sole_grade",      "goal_tolerance",   "settle_time",
-               "fall_tilt",       "fall_height",      "turn_arm_roll",   "turn_stroke",      "turn_arm_rate",
-               "turn_brake_time", "turn_return_time", "turn_hold_time",  "heading_tolerance"});
+  n.allowKeys({"ramp_time",        "leg_extension",   "step_time",        "lift_height",   "speed",
+               "max_step_length",  "max_side_step",   "max_step_change",  "foot_gap",      "step_width",
+               "ankle_gain",       "cop_gain",        "trunk_stiffness",  "trunk_damping", "step_gain",
+               "max_step_adjust",  "freeze_fraction", "arm_swing",        "arm_abduction", "elbow_bend",
+               "arm_yaw",          "sole_grade",      "goal_tolerance",   "settle_time",   "fall_tilt",
+               "fall_height",      "turn_arm_roll",   "turn_stroke",      "turn_arm_rate", "turn_brake_time",
+               "turn_return_time", "turn_hold_time",  "heading_tolerance"});
   b.ramp_time = n.positive("ramp_time", b.ramp_time);
   b.leg_extension = n.positive("leg_extension", b.leg_extension);
   requireRange(n, "leg_extension", b.leg_extension, 0.5, 0.99, true);
@@ -58,7 +58,6 @@ BipedParams BipedParams::read(const core::YamlNode& n, BipedParams b) {
   b.step_width = n.nonNegative("step_width", b.step_width);
   b.ankle_gain = n.nonNegative("ankle_gain", b.ankle_gain);
   b.cop_gain = n.nonNegative("cop_gain", b.cop_gain);
-  b.walk_cop_gain = n.nonNegative("walk_cop_gain", b.walk_cop_gain);
   b.trunk_stiffness = n.nonNegative("trunk_stiffness", b.trunk_stiffness);
   b.trunk_damping = n.nonNegative("trunk_damping", b.trunk_damping);
   b.step_gain = n.nonNegative("step_gain", b.step_gain);

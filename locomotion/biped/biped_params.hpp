@@ -22,7 +22,6 @@ struct BipedParams {
   double step_width = 0.0;       ///< [m] sole-centre spacing across the heading; 0 = the hip spacing
   double ankle_gain = 0.0;       ///< COM shift per DCM error, >= 0
   double cop_gain = 0.0;         ///< [1/s] DCM error feedback into the desired CoP, >= 0
-  double walk_cop_gain = 0.0;    ///< [1/s] the same while stepping (blended in over a step), >= 0
   double trunk_stiffness = 0.0;  ///< hip torque per trunk tilt, in units of weight x COM height per rad, >= 0
   double trunk_damping = 0.0;    ///< the same per tilt rate [s], >= 0
   double step_gain = 0.0;        ///< swing target shift per predicted DCM error, >= 0

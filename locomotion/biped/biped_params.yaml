@@ -13,12 +13,7 @@ biped:
   foot_gap: 0.04          # least lateral gap between the two soles' edges
   step_width: 0.13        # sole-centre spacing across the heading (0 = the hip spacing 0.16 m); >= foot width + foot_gap
   ankle_gain: 0.6         # COM shift per unit of DCM error (ankle strategy), >= 0
-  cop_gain: 4.0           # [1/s] DCM error fed back into the desired centre of pressure (ankle torques),
-                          #   standing and turning on the spot
-  walk_cop_gain: 4.0      # [1/s] the same while stepping (blended from and to cop_gain over a step_time).
-                          #   At 4 the DCM lags its plan and the swing adjustment shortens every step
-                          #   (0.06 m made of 0.11 m planned); 15 with speed 0.22 walks 0.16-0.18 m/s
-                          #   over 10 m (20/20), but is not the default: docs/biped-walking.md
+  cop_gain: 4.0           # [1/s] DCM error fed back into the desired centre of pressure (ankle torques)
   trunk_stiffness: 1.0    # hip strategy: support-hip torque per trunk tilt [weight x COM height / rad]
   trunk_damping: 0.1      # ... per tilt rate [weight x COM height x s / rad]
   step_gain: 0.6          # swing target shift per unit of predicted end-of-step DCM error, >= 0

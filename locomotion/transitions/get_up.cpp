@@ -95,37 +95,7 @@ std::vector<Keyframe> GetUp::roll(const Eigen::VectorXd& q0) const {
   return frames;
 }
 
-Keyframe GetUp::spreadArms(const Eigen::VectorXd& q0, const Eigen::VectorXd& push) const {
-  // Lying on the front the arms lie along the body (or, after a fall, reach forward under the
-  // chest). The push posture the arm IK gives for the lying trunk has the arm rolled out sideways
-  // with the elbow flexed (the forearm presses down beside the shoulder). Moving there directly,
-  // the pitch and roll together swing the hands down through the ground beside the hips: they
-  // levered the hips up and threw the body into a pike (2 of 20 variations then somersaulted). So
-  // the arms first spread sideways along the ground, elbows straight: the shoulder roll goes out
-  // while the pitch and yaw go to the push's. With the trunk face down the arm's reach towards the
-  // ground, -sin(pitch) cos(roll), then only shrinks (a hand lifts, none digs in), and the push
-  // only rolls and flexes the arm: the forearms press down beside the shoulders, the chest rises.
-  const GetUpParams& p = params().get_up;
-  const auto& kin = kinematics();
-  Eigen::VectorXd q = q0;
-  for (int l : {quadruped::LeftFore, quadruped::RightFore}) {
-    const auto& g = kin.limb(l).q;
-    const double out = l == quadruped::LeftFore ? 1.0 : -1.0;  // the URDF mirrors the roll
-    q[g[0]] = push[g[0]];
-    q[g[1]] = push[g[1]];
-    q[g[2]] = out * p.spread_roll;
-    q[g[3]] = 0.0;
-    q[g[4]] = push[g[4]];  // the fingers fold now: folding as the hands press down, they struck the ground
-  }
-  Keyframe spread;
-  spread.name = "spread";
-  spread.duration = p.spread_time;
-  spread.q = q;
-  spread.gain_scale = p.gain_scale;
-  return spread;
-}
-
-std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0, bool spread) const {
+std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0) const {
   const GetUpParams& p = params().get_up;
   const auto& kin = kinematics();
   const quadruped::Stance& st = stance();
@@ -155,7 +125,6 @@ std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0, bool spread) c
   for (int l = 0; l < kLimbs; ++l)
     if (isFore(l)) kin.solve(l, R_T * (c[l] - base), pitch, push.q);
   push.gain_scale = p.gain_scale;
-  if (spread) frames.push_back(spreadArms(q0, push.q));
   frames.push_back(push);
   // tuck: the soles flat under the hips (legs at tuck_extension), the trunk at tuck_pitch, the
   // knuckles ahead of the shoulders; in the ground frame.
@@ -174,13 +143,6 @@ std::vector<Keyframe> GetUp::fromFront(const Eigen::VectorXd& q0, bool spread) c
                      : Eigen::Vector3d(root.x(), st.contact[l].y(), 0.0);
   }
   tuck.q = solvePosture(kin, push.q, tp, tuck_base, t);
-  if (spread)
-    // Lying on the front from the start the arms hold the push posture through the tuck: the arm
-    // IK's answer for the tuck's head-down trunk lies beyond the shoulder roll's and the elbow's
-    // stops, and swinging the loaded arms there back-drove the weak shoulder yaw (40 N m) past its
-    // rate limit. The stance phase takes them from the push posture into the stance.
-    for (int l : {quadruped::LeftFore, quadruped::RightFore})
-      for (int j : kin.limb(l).q) tuck.q[j] = push.q[j];
   tuck.gain_scale = p.gain_scale;
   for (int l = 0; l < kLimbs; ++l)
     if (isFore(l)) tuck.window[l] = {0.5, 1.0};
@@ -229,15 +191,11 @@ std::vector<Keyframe> GetUp::rollFrom(double angle, const Eigen::VectorXd& q0) c
     frames.erase(frames.begin(), frames.begin() + 2);
     frames.front().name = "side_over";
     frames.front().duration = p.side_time;
-    // From a side the upper arm goes forward only to over_pitch, not to pitch -pi/2, where the
-    // shoulder yaw and roll axes line up and their PD loops chatter against each other. (From the
-    // back the roll needs the arm's weight further forward: at over_pitch 2 of 20 stayed on the side.)
-    const auto& ua = kinematics().limb(quadruped::LeftFore).q;
-    for (Keyframe& k : frames) k.q[ua[1]] = -p.over_pitch;
     if (std::abs(angle) < p.half_angle) {
       // Half-way between the side and the front the upper arm held forward would reach into the
       // ground and prop the body: it stays along the body (and folds in the release), so the
       // body falls onto its front.
+      const auto& ua = kinematics().limb(quadruped::LeftFore).q;
       for (Keyframe& k : frames) k.q[ua[1]] = 0.0;
       frames.front().q[ua[3]] = 0.0;
     }
@@ -267,7 +225,7 @@ std::vector<Keyframe> GetUp::plan(const RobotState& state, const Eigen::VectorXd
   std::vector<Keyframe> frames;
   const bool front_down = std::abs(angle) <= params().get_up.front_angle;
   if (!front_down) frames = rollFrom(angle, q0);
-  auto front = fromFront(front_down ? q0 : frames.back().q, front_down);
+  auto front = fromFront(front_down ? q0 : frames.back().q);
   if (!front_down) {
     const double face_down = -std::cos(params().get_up.face_down_angle);
     front.front().start_when = [face_down](const RobotState& s) {

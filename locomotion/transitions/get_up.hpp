@@ -8,8 +8,6 @@
 //   roll_*     on the back only: the left sole plants and the left leg pushes the hip up and
 //              across while the left arm presses behind (onto the right side), then the left arm
 //              and leg swing to the front and the arm folds (over onto the front);
-//   spread     lying on the front from the start: the arms spread sideways along the ground
-//              (not swung forward through the ground beside the hips);
 //   push       the arms press the knuckles into the ground ahead of the shoulders and push the
 //              chest up (the trunk pitched `push_pitch` from vertical, the legs lying behind);
 //   tuck       the legs fold under the hips, the soles flat on the ground;
@@ -29,12 +27,7 @@ class GetUp : public TransitionController {
   std::optional<std::string> fallen(const RobotState& state) const override;
 
  private:
-  /// The front sequence (push, tuck, stance) from q0; `spread`: lying on the front from the start,
-  /// the arms first spread sideways (spreadArms) and hold the push posture through the tuck.
-  std::vector<Keyframe> fromFront(const Eigen::VectorXd& q0, bool spread) const;
-  /// The spread phase from q0: the arms out sideways along the ground, elbows straight, the
-  /// shoulder pitch and yaw and the fingers already at the `push` posture's.
-  Keyframe spreadArms(const Eigen::VectorXd& q0, const Eigen::VectorXd& push) const;
+  std::vector<Keyframe> fromFront(const Eigen::VectorXd& q0) const;
   /// The roll onto the right side and over onto the front (from the back).
   std::vector<Keyframe> roll(const Eigen::VectorXd& q0) const;
   /// The roll for a body turned `angle` [rad] from the front (lyingAngle): from the back the whole

@@ -63,13 +63,7 @@ GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
                "overhead",    "plant_hip",       "plant_knee",     "push_hip",     "push_knee",
                "far_hip",     "over_time",       "over_elbow",     "release_time", "release_elbow",
                "release_yaw", "gain_scale",      "front_angle",    "back_angle",   "side_time",
-               "half_angle",  "face_down_angle", "standing_tilt",  "spread_time",  "spread_roll",
-               "over_pitch"});
-  p.over_pitch = n.positive("over_pitch", p.over_pitch);
-  requireIn(n, "over_pitch", p.over_pitch, 0.3, 2.8);
-  p.spread_time = n.positive("spread_time", p.spread_time);
-  p.spread_roll = n.positive("spread_roll", p.spread_roll);
-  requireIn(n, "spread_roll", p.spread_roll, 0.3, 2.3);
+               "half_angle",  "face_down_angle", "standing_tilt"});
   p.standing_tilt = n.positive("standing_tilt", p.standing_tilt);
   requireIn(n, "standing_tilt", p.standing_tilt, 0.2, 1.5);
   p.face_down_angle = n.positive("face_down_angle", p.face_down_angle);

@@ -42,8 +42,6 @@ struct QuadrupedToBipedParams {
 };
 
 struct GetUpParams {
-  double spread_time = 0.6;  ///< [s] prone from the start: the arms spread sideways along the ground
-  double spread_roll = 1.5;  ///< [rad] shoulder roll outward, spread
   double push_time = 1.2;
   double push_pitch = 1.1;    ///< [rad] trunk from vertical after the push
   double hip_height = 0.06;   ///< [m] root above the ground while the legs lie
@@ -62,7 +60,6 @@ struct GetUpParams {
   double far_hip = 0.3;        ///< [rad] hip extension of the other leg (its toes pointed)
   double over_time = 0.6;      ///< [s] the arm forward and the leg straight, on the side
   double over_elbow = 0.2;     ///< [rad]
-  double over_pitch = 1.1;     ///< [rad] shoulder flexion of that arm, kept off the gimbal at pi/2
   double release_time = 0.8;   ///< [s] the arm folds off the ground
   double release_elbow = 1.8;  ///< [rad]
   double release_yaw = 0.3;    ///< [rad] shoulder yaw, outward

@@ -30,11 +30,7 @@ transitions:
     balance_damping: 0.3    #   error over the middle of the soles, and per m/s of COM speed
     max_tilt: 1.2
   get_up:
-    spread_time: 0.6        # prone from the start: the arms spread sideways along the ground (elbows
-    spread_roll: 1.5        #   straight, shoulder roll out this far, pitch and yaw to the push's), not
-                            #   swung forward through the ground beside the hips (that levered the
-                            #   hips up into a pike)
-    push_time: 1.0          # prone: the arms push the chest up
+    push_time: 1.2          # prone: the arms push the chest up
     push_pitch: 1.1         # to this trunk pitch from vertical, the legs lying behind
     hip_height: 0.06        # root above the ground while the legs lie
     hand_ahead: 0.1         # knuckles this far ahead of the shoulders
@@ -42,7 +38,7 @@ transitions:
     tuck_time: 1.5          # the legs fold under the body
     tuck_pitch: 2.2         # with the trunk this far from vertical (the hips up on the folded legs)
     tuck_extension: 0.8     # legs folded to this hip-to-ankle distance / leg length
-    stance_time: 1.2        # into the knuckle stance
+    stance_time: 2.0        # into the knuckle stance
     roll_time: 1.0          # supine: the roll onto the right side and over onto the front (the push
                             #   waits until the face is down): each of its plant and push phases
     overhead: 2.9           # the right arm's shoulder pitch overhead while rolling
@@ -53,9 +49,6 @@ transitions:
     push_knee: 1.0          #   roll at the inner stop, the left arm pressing down behind: onto the side
     over_time: 0.6          # over: the left arm forward (elbow over_elbow), the left leg straight
     over_elbow: 0.2
-    over_pitch: 1.1         # side_over (from a side only): the upper arm's shoulder flexion; not pi/2,
-                            #   where the shoulder yaw and roll axes line up and chatter (from the back
-                            #   the roll keeps pi/2: at 1.1 two of 20 backs stayed on the side)
     release_time: 0.8       # release: the left elbow folds and the arm turns out, so it does not prop
     release_elbow: 1.8      #   the chest and the body falls onto its front
     release_yaw: 0.3

@@ -308,7 +308,6 @@ TEST(BipedParams, DefaultsAreValidAndBadValuesAreRefusedByName) {
   refused("biped: {turn_arm_rate: 0}", "turn_arm_rate");
   refused("biped: {turn_arm_roll: 2.5}", "turn_arm_roll");
   refused("biped: {heading_tolerance: -0.1}", "heading_tolerance");
-  refused("biped: {walk_cop_gain: -1}", "walk_cop_gain");
   EXPECT_NEAR(BipedParams::parse("biped: {speed: 0.2}", "p.yaml").speed, 0.2, 1e-12);
 }
 
@@ -356,24 +355,6 @@ TEST(BipedMode, WalksForwardOverAFixedSetOfVariations) {
     EXPECT_LT(std::abs(r.com_end.y() - r.com_start.y()), 0.2) << "seed " << seed;
     EXPECT_LT(r.stats.max_tilt, 0.3) << "seed " << seed;
     EXPECT_LT(r.max_speed_ratio, 1.1) << "seed " << seed;  // 0.92-0.95 measured
-  }
-}
-
-TEST(BipedMode, TheStifferSteppingGainWalksFasterOverAFixedSetOfVariations) {
-  // walk_cop_gain 15 (not the default, docs/biped-walking.md): the DCM keeps up with its plan
-  // (largest error 0.022-0.024 m; the default walk above: 0.055-0.063 m), so the steps land
-  // about as long as planned: 0.193-0.197 m/s at 0.22 m/s commanded (the default: 0.199-0.203
-  // m/s at 0.28 over these first 4 s; over 10 m 0.13-0.15 m/s against 0.16-0.18).
-  const BipedParams p = BipedParams::parse("biped: {walk_cop_gain: 15, speed: 0.22}", "p.yaml");
-  for (std::uint32_t seed : {1u, 2u, 3u}) {
-    const Variation v = variation(seed);
-    const WalkResult r = walk(v, ahead(0.0), 6.0, p);
-    print("forward, stiffer stepping gain", v, r);
-    EXPECT_NE(r.end, LoopEnd::ModeFailed) << r.mode.message;
-    EXPECT_GT(r.com_end.x() - r.com_start.x(), 0.17 * r.walking_time) << "seed " << seed;
-    EXPECT_LT(r.stats.max_dcm_error, 0.04) << "seed " << seed;
-    EXPECT_LT(r.stats.max_tilt, 0.3) << "seed " << seed;
-    EXPECT_LT(r.max_speed_ratio, 1.1) << "seed " << seed;
   }
 }
 

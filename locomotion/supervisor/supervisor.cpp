@@ -166,7 +166,6 @@ bool Traverse::plan(const Eigen::Vector2d& from) {
   return true;
 }
 
-
 void Traverse::start(const planner::Route& route) {
   const planner::RouteSegment& first = route.segments.front();
   if (!isGround(first.mode))

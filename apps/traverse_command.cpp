@@ -105,6 +105,9 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
     j["events"].push_back({{"time", e.time}, {"what", e.what}, {"text", e.text}});
   j["final_position"] = {r.final_position.x(), r.final_position.y()};
   j["max_torque_ratio"] = r.max_torque_ratio;
+  j["max_speed_ratio"] = r.max_speed_ratio;
+  j["max_speed_joint"] = r.max_speed_joint;
+  j["over_speed_share"] = r.over_speed_share;
   j["wall_time"] = r.wall_time;
   if (!r.plans.empty()) j["route"] = planner::routeToJson(r.plans.front());
   return j;

@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
+#include "locomotion/common/joint_rate_meter.hpp"
 #include "locomotion/control_loop.hpp"
 #include "locomotion/supervisor/route_follower.hpp"
 #include "locomotion/walking/fall_detector.hpp"
@@ -96,6 +97,7 @@ class Traverse {
   /// Why the last leg's controller failed in the episode (None: it did not, or never ran).
   FailureReason last_failure_ = FailureReason::None;
   std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
+  JointRateMeter rates_;                      ///< every step of the episode
 };
 
 void Traverse::applyPush(double t) {
@@ -180,6 +182,7 @@ void Traverse::start(const planner::Route& route) {
   options.mocap_noise = setup_.tracker_noise;
   sim_ = std::make_unique<robots::RobotSimulation>(world_, *setup_.model, pose, options);
   loop_ = std::make_unique<ControlLoop>(*sim_);
+  rates_.qd = Eigen::VectorXd::Zero(setup_.model->dof());  // the meter reads into it every step
   if (setup_.record) {
     r_.recorder = std::make_shared<world::Recorder>(robots::recordingHeader(*sim_));
     loop_->record(*r_.recorder);
@@ -255,6 +258,7 @@ bool Traverse::runLeg(const Leg& leg) {
     return result.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
   hooks.after_step = [&](const world::StepResult&) {
+    rates_.update(*sim_);
     if (watch_falls && fall.empty())
       if (auto f = falls_.check(loop_->state(), sim_->world().contacts())) fall = f->cause;
     if (watch_falls && !blocked) blocked = stall.blocked(loop_->state().t, com(), heading());
@@ -476,6 +480,10 @@ TraverseResult Traverse::run() {
     r_.final_position = com();
     r_.executed_time = now();
     r_.max_torque_ratio = sim_->maxEffortRatio();
+    r_.max_speed_ratio = rates_.max_ratio;
+    if (rates_.max_joint >= 0)
+      r_.max_speed_joint = setup_.model->joints()[setup_.model->movableJoints()[rates_.max_joint]].name;
+    r_.over_speed_share = rates_.overShare();
     const double miss = (r_.final_position - setup_.to).norm();
     r_.reached =
         i == legs_.size() && !r_.legs.empty() && r_.legs.back().succeeded && miss <= setup_.goal_tolerance;

@@ -99,6 +99,11 @@ struct TraverseResult {
   std::vector<Eigen::Vector2d> trace;  ///< the COM in the ground plane every 0.1 s [m]
   Eigen::Vector2d final_position{0.0, 0.0};
   double max_torque_ratio = 0.0;
+  /// Over the episode's own steps (not the rehearsals'): the largest joint rate against its limit,
+  /// that joint's name, and the share of steps with some joint beyond its limit.
+  double max_speed_ratio = 0.0;
+  std::string max_speed_joint;
+  double over_speed_share = 0.0;
   std::shared_ptr<world::Recorder> recorder;  ///< when TraverseSetup::record
 };
 

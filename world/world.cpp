@@ -123,9 +123,8 @@ struct World::GeomTag {
   int link;   ///< caller's link id for robot geoms
 };
 
-World::World(const WorldSpec& spec, std::uint32_t seed) : spec_(spec) {
+World::World(const WorldSpec& spec, std::uint32_t seed) : spec_(spec), rng_seed_(seed) {
   ensureOdeReady();
-  dRandSetSeed(seed);
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0, 0, -spec_.gravity);
   dWorldSetERP(world_, 0.2);
@@ -580,10 +579,14 @@ StepResult World::step() {
                  &World::nearCallback);
   last_self_contact_ = SelfContact{};
   if (self_collision_) dSpaceCollide(robot_space_, this, &World::selfNearCallback);
+  // ODE's solver draws from one process-wide generator: each world keeps its own stream, so that
+  // another world stepped in between (a rehearsal from a snapshot) leaves this one's unchanged.
+  dRandSetSeed(rng_seed_);
   if (spec_.solver == WorldSpec::Solver::Direct)
     dWorldStep(world_, spec_.timestep);
   else
     dWorldQuickStep(world_, spec_.timestep);
+  rng_seed_ = dRandGetSeed();
   std::fill(link_forces_.begin(), link_forces_.end(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < contact_feedback_.size(); ++i) {
     const auto& [link, side] = contact_links_[i];
@@ -632,7 +635,7 @@ Snapshot World::snapshot() const {
   Snapshot s;
   s.time = time_;
   s.steps = steps_;
-  s.rng_seed = dRandGetSeed();
+  s.rng_seed = rng_seed_;
   for (const auto& b : bodies_) s.bodies.push_back(readBody(b.id));
   for (const auto& g : grasps_) s.grasps.push_back(g->state);
   for (const auto& g : grippers_) {
@@ -664,7 +667,7 @@ void World::restore(const Snapshot& s) {
   }
   time_ = s.time;
   steps_ = s.steps;
-  dRandSetSeed(s.rng_seed);
+  rng_seed_ = s.rng_seed;
 }
 
 }  // namespace mloco::world

@@ -85,8 +85,8 @@ struct DivergenceLimits {
 
 class World {
  public:
-  /// Builds terrain and branches. Calls dRandSetSeed(seed) so each episode starts the solver's
-  /// random generator alike.
+  /// Builds terrain and branches. The solver's random generator (ODE's is process-wide) starts
+  /// from `seed` and is this world's own: every step draws from the world's stream only.
   World(const WorldSpec& spec, std::uint32_t seed);
   ~World();
   World(const World&) = delete;
@@ -254,6 +254,7 @@ class World {
   DivergenceLimits limits_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
+  unsigned long rng_seed_ = 0;  ///< the solver generator's state between this world's steps
 };
 
 }  // namespace mloco::world

@@ -82,7 +82,10 @@ BrachiationRun::BrachiationRun(RunSetup setup) : setup_(std::move(setup)) {
   start_ = robots::resolveStart(*setup_.model, setup_.world, start);
   robots::SimulationOptions opt;
   opt.seed = setup_.seed;
-  sim_ = std::make_unique<robots::RobotSimulation>(setup_.world, *setup_.model, start_, opt);
+  const bool as_episode = setup_.resume && setup_.resume->built_at;
+  if (as_episode) opt = setup_.resume->options;
+  sim_ = std::make_unique<robots::RobotSimulation>(setup_.world, *setup_.model,
+                                                   as_episode ? *setup_.resume->built_at : start_, opt);
   if (setup_.resume) sim_->restore(setup_.resume->snapshot);
 }
 

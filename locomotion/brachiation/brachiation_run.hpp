@@ -30,6 +30,13 @@ struct ResumeState {
   robots::SimulationSnapshot snapshot;  ///< of a simulation of the same world and model
   Eigen::VectorXd q_des;                ///< the desired positions in force then [rad] (the handover)
   std::vector<Gap> gaps;                ///< the gaps to cross from there
+  /// How the episode's simulation was built: its constructor's start pose and options. ODE keeps
+  /// each joint's anchors and axes in its bodies' frames as computed at construction, so a
+  /// simulation built in another pose and restored differs from the episode in the last bits, and
+  /// over a few gaps of swinging the run from the snapshot parts from the episode's own. Unset:
+  /// built hanging from the first branch (default options with RunSetup's seed).
+  std::optional<robots::StartPose> built_at;
+  robots::SimulationOptions options;  ///< with built_at
 };
 
 struct RunSetup {

@@ -85,6 +85,8 @@ class Traverse {
   std::vector<planner::SpeedPenalty> penalties_;
   std::shared_ptr<const ModeRegistry> registry_;
   walking::FallDetector falls_;
+  robots::StartPose built_at_;            ///< the simulation's construction (rehearsals build alike)
+  robots::SimulationOptions sim_options_;
   std::unique_ptr<robots::RobotSimulation> sim_;
   std::unique_ptr<ControlLoop> loop_;
   std::vector<std::unique_ptr<ModeController>> controllers_;  ///< kept alive: the loop points at them
@@ -176,11 +178,10 @@ void Traverse::start(const planner::Route& route) {
   mode_ = first.mode;
   world::StartSpec spec = world::StartSpec::stand(setup_.from, first.waypoints.front().z());
   spec.posture = stancePosture(mode_) == "stand" ? "" : stancePosture(mode_);
-  const robots::StartPose pose = robots::resolveStart(*setup_.model, world_, spec);
-  robots::SimulationOptions options;
-  options.seed = setup_.seed;
-  options.mocap_noise = setup_.tracker_noise;
-  sim_ = std::make_unique<robots::RobotSimulation>(world_, *setup_.model, pose, options);
+  built_at_ = robots::resolveStart(*setup_.model, world_, spec);
+  sim_options_.seed = setup_.seed;
+  sim_options_.mocap_noise = setup_.tracker_noise;
+  sim_ = std::make_unique<robots::RobotSimulation>(world_, *setup_.model, built_at_, sim_options_);
   loop_ = std::make_unique<ControlLoop>(*sim_);
   rates_.qd = Eigen::VectorXd::Zero(setup_.model->dof());  // the meter reads into it every step
   if (setup_.record) {
@@ -353,6 +354,8 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
   resume.snapshot = sim_->snapshot();
   resume.q_des = loop_->output().q_des;
   resume.gaps = br::gapsAlong(goal.branches, firstFree(goal));
+  resume.built_at = built_at_;
+  resume.options = sim_options_;
   rs.resume = resume;
   event("rehearse",
         "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps from a snapshot of now");

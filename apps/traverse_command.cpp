@@ -36,6 +36,7 @@ struct TraverseOptions {
   double friction = 1.0;
   std::vector<double> push;  ///< FORCE,DURATION,AT
   std::string style = "sidehand";
+  bool single_style = false;
   std::string record;
   std::string out;
   bool json = false;
@@ -54,6 +55,7 @@ sv::TraverseSetup makeSetup(const TraverseOptions& o) {
   s.time_limit = o.time_limit;
   s.friction_scale = o.friction;
   s.brachiation_style = o.style;
+  s.other_style = !o.single_style;
   if (!o.push.empty()) {
     if (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0) || !(std::abs(o.push[0]) <= 2000.0))
       throw core::Error(core::ExitCode::Usage,
@@ -200,8 +202,10 @@ void addTraverseCommand(CLI::App& app, CommandList& commands) {
                   "robot's heading, default 90 = to its left]")
       ->delimiter(',')
       ->expected(3, 4);
-  sub->add_option("--style", o->style, "brachiation style of the branch legs")
+  sub->add_option("--style", o->style,
+                  "brachiation style of the branch legs, rehearsed first (the other one when it does not learn)")
       ->check(CLI::IsMember({"overhand", "sidehand"}));
+  sub->add_flag("--single-style", o->single_style, "rehearse branch legs in --style only");
   sub->add_option("--record", o->record, "write a recording of the episode");
   sub->add_option("--out", o->out, "write the report, route picture, recording, strobe and replay page here");
   sub->add_flag("--json", o->json, "print the report as JSON");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "core/errors.hpp"
 #include "locomotion/brachiation/brachiation_learning.hpp"
@@ -33,7 +34,9 @@ class Traverse {
         map_(world::EnvironmentMap::fromWorld(setup.plan_world ? *setup.plan_world : world_, setup.resolution)),
         planner_(std::make_unique<planner::RoutePlanner>(map_, setup.modes)),
         registry_(setup.registry ? setup.registry : std::make_shared<ModeRegistry>(ModeRegistry::builtIn())),
-        falls_(*setup.model) {}
+        falls_(*setup.model),
+        style_(setup.brachiation_style == "overhand" ? brachiation::Style::Overhand
+                                                      : brachiation::Style::Sidehand) {}
 
   TraverseResult run();
 
@@ -55,6 +58,11 @@ class Traverse {
   /// report's message) when it cannot be made.
   std::unique_ptr<ModeController> makeController(const Leg& leg, LegReport& rep);
   std::unique_ptr<ModeController> rehearseBranchLeg(const ModeGoal& goal, LegReport& rep);
+  /// One style's rehearsal from `resume` (events, trials counted): the coefficients per gap when
+  /// every gap was learned. Appends what it learned to `summary`.
+  std::optional<std::vector<Eigen::VectorXd>> rehearse(brachiation::Style style,
+                                                       const brachiation::ResumeState& resume,
+                                                       std::string& summary);
   /// The hand that reaches first on `goal`'s first gap: the goal's from a two-hand hang, else the
   /// one not on the first branch.
   robots::Side firstFree(const ModeGoal& goal) const;
@@ -96,6 +104,7 @@ class Traverse {
   double next_trace_ = 0.0, next_progress_ = 0.0;
   int grasp_retries_ = 0;
   bool spoiled_ = false;
+  brachiation::Style style_;  ///< of the last branch leg (first: the setup's)
   /// Why the last leg's controller failed in the episode (None: it did not, or never ran).
   FailureReason last_failure_ = FailureReason::None;
   std::optional<Eigen::Vector3d> push_dir_;  ///< fixed when the push starts
@@ -345,20 +354,46 @@ bool Traverse::retryBranchLeg(Leg& leg) {
 
 std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal, LegReport& rep) {
   namespace br = brachiation;
-  br::RunSetup rs;
-  rs.world = world_;
-  rs.model = setup_.model;
-  rs.style = setup_.brachiation_style == "overhand" ? br::Style::Overhand : br::Style::Sidehand;
-  rs.seed = setup_.seed;
   br::ResumeState resume;
   resume.snapshot = sim_->snapshot();
   resume.q_des = loop_->output().q_des;
   resume.gaps = br::gapsAlong(goal.branches, firstFree(goal));
   resume.built_at = built_at_;
   resume.options = sim_options_;
+  // The style the last branch leg ran in first (a retry goes on as it went), then the other one.
+  std::vector<br::Style> styles{style_};
+  if (setup_.other_style) styles.push_back(style_ == br::Style::Overhand ? br::Style::Sidehand : br::Style::Overhand);
+  std::string last;
+  for (br::Style style : styles) {
+    std::optional<std::vector<Eigen::VectorXd>> learned = rehearse(style, resume, last);
+    if (!learned) continue;
+    style_ = style;
+    rep.label += style == br::Style::Overhand ? ", over-hand" : ", side-hand";
+    if (setup_.spoil_first_leg && !spoiled_) {
+      spoiled_ = true;
+      setup_.spoil_first_leg(*learned);
+      event("note", "test hook: the learned coefficients spoilt");
+    }
+    return std::make_unique<br::BrachiationController>(style, resume.gaps, *learned);
+  }
+  rep.message = "missed_grasp: rehearsal did not learn every gap (" + last + ")";
+  ++r_.missed_grasps;
+  return nullptr;
+}
+
+std::optional<std::vector<Eigen::VectorXd>> Traverse::rehearse(brachiation::Style style,
+                                                                const brachiation::ResumeState& resume,
+                                                                std::string& summary) {
+  namespace br = brachiation;
+  br::RunSetup rs;
+  rs.world = world_;
+  rs.model = setup_.model;
+  rs.style = style;
+  rs.seed = setup_.seed;
   rs.resume = resume;
-  event("rehearse",
-        "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps from a snapshot of now");
+  const std::string name = style == br::Style::Overhand ? "over-hand" : "side-hand";
+  event("rehearse", "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps " + name +
+                        " from a snapshot of now");
   br::ContinuousOutcome out;
   try {
     br::BrachiationRun run(rs);
@@ -370,28 +405,20 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
     out.message = e.what();
   }
   r_.learning_trials += out.trials();
-  char text[160];
-  std::snprintf(text, sizeof text, "%d of %d gaps learned in %d trials%s%s",
+  char text[200];
+  std::snprintf(text, sizeof text, "%s: %d of %d gaps learned in %d trials%s%s", name.c_str(),
                 static_cast<int>(std::count_if(out.gaps.begin(), out.gaps.end(),
                                                [](const br::LearningOutcome& g) { return g.learned; })),
                 out.total_gaps, out.trials(), out.message.empty() ? "" : ": ",
                 out.message.substr(0, 80).c_str());
+  summary = summary.empty() ? text : summary + "; " + text;
   event("learned", text);
   for (std::size_t g = 0; g < out.gaps.size(); ++g)
     event("learned", "gap " + std::to_string(g + 1) + ": " + std::to_string(out.gaps[g].trials) +
                          " trials, " +
                          (out.gaps[g].learned ? "caught" : "not caught: " + out.gaps[g].final_trial.message));
-  if (!out.learned()) {
-    rep.message = std::string("missed_grasp: rehearsal did not learn every gap (") + text + ")";
-    ++r_.missed_grasps;
-    return nullptr;
-  }
-  if (setup_.spoil_first_leg && !spoiled_) {
-    spoiled_ = true;
-    setup_.spoil_first_leg(out.coefficients);
-    event("note", "test hook: the learned coefficients spoilt");
-  }
-  return std::make_unique<br::BrachiationController>(rs.style, resume.gaps, out.coefficients);
+  if (!out.learned()) return std::nullopt;
+  return out.coefficients;
 }
 
 void Traverse::penalise() {

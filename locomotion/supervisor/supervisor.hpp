@@ -57,8 +57,11 @@ struct TraverseSetup {
   std::function<void(const std::string& leg, const std::string& mode, double to_go, double t)> progress;
   /// Makes the controllers (default: ModeRegistry::builtIn()).
   std::shared_ptr<const ModeRegistry> registry;
-  /// The brachiation style of branch legs ("overhand" or "sidehand").
+  /// The brachiation style of branch legs ("overhand" or "sidehand"): the one rehearsed first.
   std::string brachiation_style = "sidehand";
+  /// A branch leg whose rehearsal in that style does not learn every gap is rehearsed in the other
+  /// style from the same snapshot (its trials count too), and runs in the style that learned.
+  bool other_style = true;
 };
 
 struct LegReport {

@@ -315,6 +315,36 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
 }
 
+TEST(Supervisor, RehearsesTheOtherStyleWhenTheFirstDoesNotLearn) {
+  // Ditch seed 5 (mass x1.092, friction x0.873, as `mloco traverse --seed 5` with the gate-course
+  // variation): side-hand learns neither gap (82 trials measured), over-hand learns both from the
+  // same snapshot (44) and the leg crosses over-hand. Both rehearsals' trials count.
+  const int seed = 5;
+  TraverseSetup s;
+  s.world = ditchWorld();
+  s.model = std::make_shared<robots::RobotModel>(
+      robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
+  s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
+  s.seed = seed;
+  s.from = {-1.0, 0.0};
+  s.to = {2.5, 0.0};
+  s.time_limit = 75.0;
+  const TraverseResult r = traverse(s);
+  std::vector<std::string> rehearsed;
+  for (const TraverseEvent& e : r.events)
+    if (e.what == "rehearse") rehearsed.push_back(e.text);
+  ASSERT_EQ(rehearsed.size(), 2u) << r.message;
+  EXPECT_NE(rehearsed[0].find("side-hand"), std::string::npos) << rehearsed[0];
+  EXPECT_NE(rehearsed[1].find("over-hand"), std::string::npos) << rehearsed[1];
+  const auto branch = std::find_if(r.legs.begin(), r.legs.end(),
+                                   [](const LegReport& l) { return l.controller == "brachiation"; });
+  ASSERT_NE(branch, r.legs.end()) << r.message;
+  EXPECT_TRUE(branch->succeeded) << branch->message;
+  EXPECT_NE(branch->label.find("over-hand"), std::string::npos) << branch->label;
+  EXPECT_EQ(r.missed_grasps, 0);
+  EXPECT_GT(r.learning_trials, 60) << "the side-hand trials count too";
+}
+
 TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
   // The ditch's second gap runs with its learned coefficients spoilt (a test hook): the free hand
   // misses the far bank, the robot hangs on from the middle branch, and the supervisor rehearses

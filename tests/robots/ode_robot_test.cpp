@@ -210,6 +210,34 @@ TEST(RobotSimulation, SnapshotRestoreReplaysTheRobotIdentically) {
   for (std::size_t i = 0; i < first.size(); ++i) ASSERT_EQ(first[i], second[i]) << "step " << i;
 }
 
+TEST(RobotSimulation, ARehearsalBuiltAsTheEpisodeWasRepeatsTheLiveEpisode) {
+  // The supervisor's rehearsal: a second simulation, built in the pose the episode's was built in,
+  // restores the episode's snapshot and runs ahead; the episode then goes on live. Both must agree
+  // bit for bit (ODE keeps joint frames from construction and one process-wide solver generator).
+  const RobotModel model = defaultRobot();
+  const world::WorldSpec spec = world::defaultWorld();
+  const StartPose pose = resolveStart(model, spec, hangStart({world::Hand::Right}));
+  const auto run = [&](RobotSimulation& sim, int steps) {
+    std::vector<Eigen::VectorXd> qs;
+    Eigen::VectorXd target = pose.q;
+    for (int i = 0; i < steps; ++i) {
+      target[model.qIndex("l_hip_pitch_joint")] = -0.8 * std::sin(4.0 * sim.time());
+      sim.step(target, Eigen::VectorXd::Zero(model.dof()));
+      qs.push_back(sim.robot().positions());
+    }
+    return qs;
+  };
+  RobotSimulation episode(spec, model, pose);
+  run(episode, 500);
+  const SimulationSnapshot snap = episode.snapshot();
+  RobotSimulation rehearsal(spec, model, pose);
+  rehearsal.restore(snap);
+  const auto ahead = run(rehearsal, 1000);
+  const auto live = run(episode, 1000);
+  ASSERT_EQ(ahead.size(), live.size());
+  for (std::size_t i = 0; i < live.size(); ++i) ASSERT_EQ(ahead[i], live[i]) << "step " << i;
+}
+
 TEST(RobotSimulation, ThirdPartyAcrobotLoadsAndSwingsConservingEnergy) {
   const RobotModel model =
       RobotModel::loadFile(std::string(MLOCO_SOURCE_DIR) + "/robots/acrobot/acrobot.urdf");

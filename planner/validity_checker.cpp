@@ -135,6 +135,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   for (auto& v : geometry_->clearance) v = float(std::max(0.0, (v - kHalfDiagonal) * r));
 
   passable_.resize(modes_.modes.size());
+  under_.resize(modes_.modes.size());
   networks_.resize(modes_.modes.size());
   no_steps_.assign(modes_.modes.size(), 0);
   for (int mi = 0; mi < int(modes_.modes.size()); ++mi) {
@@ -148,6 +149,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
                                                   m.max_branch_radius);
       continue;
     }
+    buildTerrainUnder(mi, stop);
     // Ground the mode cannot stand on, apart from solid obstacles (those are FCL geometry).
     std::vector<bool> unsupported(n, false);
     bool any_unsupported = false;
@@ -229,9 +231,41 @@ void ValidityChecker::markWallCells(const world::WallSpec& w) {
 
 ValidityChecker::~ValidityChecker() = default;
 
+void ValidityChecker::buildTerrainUnder(int mode, const StopFn& stop) {
+  // The ground under the footprint sets the speed, not the ground under its centre: beside rocks,
+  // with its feet on them, a mode walks as on rocks. Each passable class slower than a cell's own
+  // reaches reach_[mode] (the circumradius of the footprint with its margin) round its cells.
+  const ModeModel& m = modes_.modes[mode];
+  const int n = map_.cellCount();
+  for (int c = 0; c < world::kTerrainClassCount; ++c) {
+    if (!(m.speed[c] > 0.0)) continue;
+    std::vector<bool> slower(n, false);
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+      slower[i] = class_[i] == c;
+      any = any || slower[i];
+    }
+    if (!any) continue;
+    bool beside_faster = false;
+    for (int i = 0; i < n && !beside_faster; ++i)
+      beside_faster = class_[i] >= 0 && m.speed[class_[i]] > m.speed[c];
+    if (!beside_faster) continue;
+    pollStop(stop);
+    const std::vector<float> d = world::distanceTransform(slower, map_.sizeX(), map_.sizeY(), false, stop);
+    if (under_[mode].empty()) under_[mode] = class_;
+    const double r = map_.resolution();
+    for (int i = 0; i < n; ++i) {
+      const int now = under_[mode][i];
+      if (now < 0 || !(m.speed[now] > m.speed[c])) continue;
+      if ((double(d[i]) - kHalfDiagonal) * r < reach_[mode]) under_[mode][i] = static_cast<std::int8_t>(c);
+    }
+  }
+}
+
 double ValidityChecker::speedAt(int mode, int ix, int iy) const {
   const int cell = map_.linear(ix, iy);
-  const int c = class_[cell];
+  const ModeModel& m0 = modes_.modes[mode];
+  const int c = m0.kind == ModeModel::Kind::Branch ? class_[cell] : classFor(mode, cell);
   if (c < 0) return 0.0;
   const ModeModel& m = modes_.modes[mode];
   return m.kind == ModeModel::Kind::Branch ? m.branch_speed : m.speed[c] / slowAt(mode, cell);
@@ -565,7 +599,7 @@ double ValidityChecker::motionCost(const PlanState& a, const PlanState& b) const
     const auto cell = map_.cellAt({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
     if (!cell) return std::numeric_limits<double>::infinity();
     const int lin = map_.linear(cell->x(), cell->y());
-    const int c = class_[lin];
+    const int c = classFor(a.mode, lin);
     const double v = c < 0 ? 0.0 : m.speed[c] / slowAt(a.mode, lin);
     if (v <= 0.0) return std::numeric_limits<double>::infinity();
     if (v != last_v) {

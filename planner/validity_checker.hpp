@@ -137,6 +137,12 @@ class ValidityChecker {
   std::vector<std::vector<std::uint8_t>> passable_;  ///< per mode, per cell
   std::vector<float> slope_;
   std::vector<std::int8_t> class_;  ///< terrain class code per cell, -1 unknown
+  /// Per ground mode, per cell: the class that sets its speed there, the slowest passable one under
+  /// its footprint (empty: class_ everywhere).
+  std::vector<std::vector<std::int8_t>> under_;
+  int classFor(int mode, int cell) const { return under_[mode].empty() ? class_[cell] : under_[mode][cell]; }
+  /// Fills under_[mode] when slower ground lies within reach_[mode] of faster ground.
+  void buildTerrainUnder(int mode, const StopFn& stop);
   /// Per mode, per cell: the penalties' time factor (empty: the mode has none; all empty: no penalty).
   std::vector<std::vector<float>> slow_;
   std::vector<world::BranchNetwork> networks_;

@@ -278,10 +278,20 @@ void BipedController::beginPhase(double t, const RobotState& s) {
     foot_pitch_[1 - stance_] = swing_pitch_;
     touchDown(1 - stance_, s);
   }
+  const bool standing_up = phase_ == Phase::StandUp;
   const bool closed = was_swing && step_.isZero();
   while (next_via_ < goal_.via.size() && (goal_.via[next_via_] - s.com.head<2>()).norm() < goal_.via_radius)
     ++next_via_;
   planStep(s);
+  // Already at the goal when it stands up (a leg of a few centimetres): no step at all. (A turn at
+  // the goal still steps first: the turn's strokes were measured from the walking stance.)
+  if (standing_up && has_end_ && stopping_ && step_.isZero() && !std::isfinite(goal_.final_heading)) {
+    phase_start_ = t;
+    settle();
+    xi_end_ = endOfPhaseDcm(plan_, decay_);
+    replanned_ = true;
+    return;
+  }
   phase_start_ = t;
   if (closed && step_.isZero()) {
     settle();

@@ -133,7 +133,11 @@ double rectDistance(const world::Rect& r, const Eigen::Vector2d& a, const Eigen:
 }  // namespace
 
 bool QuadrupedController::unevenNear(const std::vector<Eigen::Vector2d>& way, bool rough_only) const {
-  const double m = params_.terrain.path_margin;
+  // Uneven ground counts when a knuckle or sole could land on it: within the stance's reach (its
+  // farthest contact from the root, horizontally) and the allowance for straying off the line.
+  double reach = 0.0;
+  for (const Eigen::Vector3d& c : stance_.contact) reach = std::max(reach, c.head<2>().norm());
+  const double m = reach + params_.terrain.path_margin;
   for (std::size_t k = 0; k + 1 < way.size(); ++k) {
     const Eigen::Vector2d &a = way[k], &b = way[k + 1];
     for (const auto& r : rough_)

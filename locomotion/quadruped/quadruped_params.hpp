@@ -74,9 +74,9 @@ struct TerrainParams {
   double blend_time = 0.5;         ///< [s] of the attitude gain's change
   /// [m] A walk with an end (a target, or a distance along a heading) takes the uneven settings
   /// above, and plans its timing for the rough step height, only when uneven ground lies within
-  /// this of its way (the COM at its start, its via points, its end); a walk without an end, when
-  /// the map has uneven ground anywhere.
-  double path_margin = 0.7;
+  /// the stance's reach (its farthest contact from the root) plus this of its way (the COM at its
+  /// start, its via points, its end); a walk without an end, when the map has uneven ground anywhere.
+  double path_margin = 0.15;
 };
 
 struct QuadrupedParams {

@@ -56,5 +56,6 @@ quadruped:
                             #   ground's settings the robot fell on the rocks and on the 10 deg ramps)
     look_ahead: 0.0
     blend_time: 0.1       # the attitude gain changes over this time
-    path_margin: 0.7      # a walk with an end: uneven settings only with uneven ground this near its
-                          #   way (a walk over open ground on a map with rocks elsewhere is not slowed)
+    path_margin: 0.15     # a walk with an end: uneven settings only with uneven ground within the
+                          #   stance's reach plus this of its way (a walk over open ground on a map
+                          #   with rocks elsewhere is not slowed)

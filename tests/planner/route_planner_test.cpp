@@ -201,6 +201,48 @@ TEST(RoutePlanner, APenaltyTurnsTheRouteAsideButForbidsNothing) {
   EXPECT_LT(other.cost, through.cost);
 }
 
+// The ground under the footprint sets a mode's speed: beside rocks, within the footprint's reach,
+// a mode is as slow as on them; a route along the rocks' edge is charged so and keeps off them.
+TEST(RoutePlanner, TheGroundUnderTheFootprintSetsTheSpeed) {
+  const EnvironmentMap map = EnvironmentMap::fromWorld(
+      world::parseWorld("name: edge\nbounds: {min: [-1, -3], max: [7, 3]}\nground: {enabled: true}\n"
+                        "rough:\n  - {name: rocks, area: {min: [1, -3], max: [5, 0]}, amplitude: 0.02}\n",
+                        "<test>"),
+      0.1);
+  const ModeSet modes = ModeSet::defaults();
+  RoutePlanner planner(map, modes);
+  const ValidityChecker& ck = planner.checker();
+  int slowed = 0;
+  for (const ModeModel& m : modes.modes) {
+    if (m.kind != ModeModel::Kind::Ground) continue;
+    const int mode = modes.index(m.name);
+    const double reach = m.footprint.inflated(m.margin).circumRadius();
+    const double rough = m.speedOn(world::TerrainClass::Rough), flat = m.speedOn(world::TerrainClass::Ground);
+    if (!(rough > 0.0)) continue;  // it cannot stand near the rocks at all (the biped)
+    ++slowed;
+    ASSERT_LT(rough, flat) << m.name;
+    auto speed = [&](double y) {
+      const auto c = map.cellAt({3.0, y});
+      return ck.speedAt(mode, c->x(), c->y());
+    };
+    EXPECT_EQ(speed(-1.0), rough) << m.name << ": on the rocks";
+    EXPECT_EQ(speed(0.05), rough) << m.name << ": its centre off the rocks, its feet on them";
+    EXPECT_EQ(speed(reach - 0.1), rough) << m.name;
+    EXPECT_EQ(speed(reach + 0.15), flat) << m.name << ": beyond its reach";
+  }
+  EXPECT_GE(slowed, 1) << "the default modes have one that walks on rocks";
+  PlanRequest req;
+  req.from = {0.0, 0.2};
+  req.to = {6.0, 0.2};
+  const PlanResult r = planner.plan(req);
+  ASSERT_EQ(r.status, PlanResult::Status::Found);
+  double closest = 1e9;
+  forEachSample(r.states, [&](const Eigen::Vector2d& p, int, int) {
+    if (p.x() > 1.5 && p.x() < 4.5) closest = std::min(closest, p.y());
+  });
+  EXPECT_GT(closest, 0.45) << "the route keeps its feet off the rocks";
+}
+
 // Where no ground mode may stand (beside a wall, after a fall), the nearest point where one may.
 TEST(RoutePlanner, FindsTheNearestPointAGroundModeStandsOn) {
   const EnvironmentMap map = EnvironmentMap::fromWorld(

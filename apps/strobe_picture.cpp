@@ -465,34 +465,50 @@ void drawTimeBar(cairo_t* cr, const Recording& r, const std::vector<std::size_t>
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   drawText(cr, formatTime(t0), left, top + 43, 10, 0.0, 0.0);
   drawText(cr, formatTime(r.endTime()), left + width, top + 43, 10, 1.0, 0.0);
-  // Events: a triangle and its text, each text in the first row where it does not overlap another.
-  // Mode changes are left out: the modes row shows them.
-  std::vector<double> row_end(4, -1e9);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 11);
-  for (const auto& e : r.events) {
-    if (e.kind == world::EventKind::ModeChange) continue;
-    const double x = px(e.time), y = top + 58;
-    const bool bad = e.kind == world::EventKind::Fall || e.kind == world::EventKind::Diverged;
-    if (bad)
-      cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
-    else
-      cairo_set_source_rgb(cr, 0.1, 0.3, 0.7);
-    cairo_move_to(cr, x, y - 6), cairo_line_to(cr, x + 6, y + 5), cairo_line_to(cr, x - 6, y + 5);
-    cairo_close_path(cr);
-    cairo_fill(cr);
-    const std::string label =
-        std::string(world::eventKindName(e.kind)) + ": " + e.text + " (" + formatTime(e.time) + ")";
-    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, 11);
-    cairo_text_extents_t te;
-    cairo_text_extents(cr, label.c_str(), &te);
-    // Right-align texts that would run past the bar's end.
-    const double x0 = x + 8 + te.x_advance > left + width ? x - 8 - te.x_advance : x - 4;
-    std::size_t row = 0;
-    while (row + 1 < row_end.size() && row_end[row] > x0 - 10) ++row;
-    row_end[row] = x0 + te.x_advance;
-    drawText(cr, label, x0, y + 10 + 15 * row, 11, 0.0, 0.0);
+  // Events: a triangle and its text, each text in the first row where it does not overlap another;
+  // a text with no row free is left out (the triangle stays; the replay page lists every event).
+  // Falls and divergence take their rows first. Mode changes are left out: the modes row shows them.
+  std::vector<std::vector<std::pair<double, double>>> rows(4);
+  int hidden = 0;
+  const auto bad = [](const world::EventKind k) {
+    return k == world::EventKind::Fall || k == world::EventKind::Diverged;
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& e : r.events) {
+      if (e.kind == world::EventKind::ModeChange || bad(e.kind) != (pass == 0)) continue;
+      const double x = px(e.time), y = top + 58;
+      if (bad(e.kind))
+        cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+      else
+        cairo_set_source_rgb(cr, 0.1, 0.3, 0.7);
+      cairo_move_to(cr, x, y - 6), cairo_line_to(cr, x + 6, y + 5), cairo_line_to(cr, x - 6, y + 5);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+      const std::string label =
+          std::string(world::eventKindName(e.kind)) + ": " + e.text + " (" + formatTime(e.time) + ")";
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+      cairo_set_font_size(cr, 11);
+      cairo_text_extents_t te;
+      cairo_text_extents(cr, label.c_str(), &te);
+      // Right-align texts that would run past the bar's end.
+      const double x0 = x + 8 + te.x_advance > left + width ? x - 8 - te.x_advance : x - 4;
+      const double x1 = x0 + te.x_advance;
+      std::size_t row = 0;
+      const auto overlaps = [&](const std::pair<double, double>& span) {
+        return x0 < span.second + 10 && span.first < x1 + 10;
+      };
+      while (row < rows.size() && std::any_of(rows[row].begin(), rows[row].end(), overlaps)) ++row;
+      if (row == rows.size()) {
+        ++hidden;
+        continue;
+      }
+      rows[row].push_back({x0, x1});
+      drawText(cr, label, x0, y + 10 + 15 * row, 11, 0.0, 0.0);
+    }
+  if (hidden > 0) {
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    drawText(cr, "+" + std::to_string(hidden) + " more", left - 8, top + 76, 10, 1.0, 0.5);
+    drawText(cr, "(replay page)", left - 8, top + 90, 9, 1.0, 0.5);
   }
 }
 

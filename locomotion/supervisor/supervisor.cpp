@@ -129,7 +129,7 @@ void Traverse::event(const std::string& what, const std::string& text) {
   r_.events.push_back({now(), what, text});
   if (r_.recorder) {
     const world::EventKind kind = what == "fall" ? world::EventKind::Fall : world::EventKind::Note;
-    r_.recorder->addEvent(now(), kind, what + ": " + text);
+    r_.recorder->addEvent(now(), kind, kind == world::EventKind::Fall ? text : what + ": " + text);
   }
 }
 

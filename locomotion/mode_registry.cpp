@@ -1,5 +1,7 @@
 #include "locomotion/mode_registry.hpp"
 
+#include <limits>
+
 #include "core/check.hpp"
 #include "core/errors.hpp"
 #include "locomotion/biped/biped_controller.hpp"
@@ -60,6 +62,9 @@ std::unique_ptr<ModeController> makeHold(const ModeGoal& goal) {
   if (goal.posture == kMeasuredPosture) return std::make_unique<hold::HoldPosture>(Eigen::VectorXd());
   const Eigen::VectorXd q =
       goal.model->semantics().apply(goal.posture, Eigen::VectorXd::Zero(goal.model->dof()));
+  if (goal.open_hooks)
+    return std::make_unique<hold::HoldPosture>(q, std::vector<robots::Side>{},
+                                               -std::numeric_limits<double>::infinity());
   return std::make_unique<hold::HoldPosture>(q);
 }
 

@@ -25,6 +25,7 @@ struct ModeGoal {
   /// hold: the named posture of the robot's semantics, or kMeasuredPosture (the posture measured
   /// when it takes over)
   std::string posture = "stand";
+  bool open_hooks = false;  ///< hold: both hooks open (and disarmed) at the first tick
   std::string style;  ///< a mode's variant ("overhand", "sidehand"); "" = its default
 
   // Ground modes (biped, quadruped): where to walk, in the world frame.

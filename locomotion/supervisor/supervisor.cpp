@@ -50,6 +50,8 @@ class Traverse {
   bool plan(const Eigen::Vector2d& from);
   /// [m] how far from where the robot stands a replan may start when no mode can stand there.
   static constexpr double kStandSearch = 0.6;
+  /// Share of the weight on the soles that counts as standing (a get-on retried from there).
+  static constexpr double kStandingShare = 0.5;
   void start(const planner::Route& route);
   /// Runs one leg to its end; true when it succeeded.
   bool runLeg(const Leg& leg);
@@ -76,6 +78,10 @@ class Traverse {
   /// After a branch leg's missed grasp in the episode: `leg` again from the branch a hook still
   /// holds (rehearsed from a snapshot of that hang), within the retry budget; true when it is set.
   bool retryBranchLeg(Leg& leg);
+  /// After a change onto a branch whose hooks did not both close, the robot still on its feet:
+  /// back into the stance with the hooks open, then the same change again (true), within the
+  /// retry budget.
+  bool retryGetOn(const Leg& leg);
   void event(const std::string& what, const std::string& text);
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
@@ -352,6 +358,22 @@ bool Traverse::retryBranchLeg(Leg& leg) {
   return true;
 }
 
+bool Traverse::retryGetOn(const Leg& leg) {
+  if (leg.controller != "ground_to_hang" || last_failure_ != FailureReason::MissedGrasp) return false;
+  if (grasp_retries_ >= setup_.max_grasp_retries || r_.diverged || now() >= setup_.time_limit) return false;
+  // On its feet: the soles carry a good share of the weight (a hook that did close may hold too).
+  double on_soles = 0.0;
+  for (const auto& e : loop_->state().end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole) on_soles += e.contact.normal_force;
+  if (on_soles < kStandingShare * setup_.model->totalMass() * world_.gravity) return false;
+  ++grasp_retries_;
+  event("retry", "the change onto the branch again, after its hooks did not close");
+  Leg back = settleLeg(leg.from_mode, leg.index);
+  back.goal.open_hooks = true;
+  back.label = "back into the " + leg.from_mode + " stance, hooks open";
+  return runLeg(back);
+}
+
 std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal, LegReport& rep) {
   namespace br = brachiation;
   br::ResumeState resume;
@@ -499,7 +521,7 @@ TraverseResult Traverse::run() {
         ++i;
         continue;
       }
-      if (retryBranchLeg(legs_[i])) continue;
+      if (retryBranchLeg(legs_[i]) || retryGetOn(legs_[i])) continue;
       const LegReport failed = r_.legs.back();
       if (!recover(failed)) {
         if (r_.message.empty()) r_.message = failed.label + ": " + failed.message;

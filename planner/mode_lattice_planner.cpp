@@ -63,6 +63,9 @@ ModeLattice::ModeLattice(const ValidityChecker& checker, const StopFn& stop)
       ground_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Ground)),
       branch_modes_(modesOfKind(checker.modes(), ModeModel::Kind::Branch)),
       steps_(latticeSteps(checker, ground_modes_, stop)) {
+  moved_ = narrowOpeningNodes(checker, ground_modes_, steps_);
+  retestMovedSteps(checker, ground_modes_, moved_, steps_);
+  pollStop(stop);
   if (ground_modes_.size() != 1 || !branch_modes_.empty())
     heuristic_ = std::make_unique<LatticeHeuristic>(checker, ground_modes_, steps_, stop);
   for (int m : ground_modes_) inv_top_speed_ = std::max(inv_top_speed_, checker.modes().modes[m].topSpeed());
@@ -119,11 +122,17 @@ bool ModeLattice::headingFree(int node, int dir) const {
   return steps_[node] & (1u << (8 + dir % 4));
 }
 
-Eigen::Vector2d ModeLattice::nodePosition(int node) const {
-  if (node < int(ground_modes_.size()) * cells_) {
-    const int cell = node % cells_;
-    return map_.cellCenter(cell % map_.sizeX(), cell / map_.sizeX());
+Eigen::Vector2d ModeLattice::cellPoint(int cell) const {
+  if (!moved_.empty()) {
+    const auto it = std::lower_bound(moved_.begin(), moved_.end(), cell,
+                                     [](const MovedNode& n, int c) { return n.cell < c; });
+    if (it != moved_.end() && it->cell == cell) return it->point;
   }
+  return map_.cellCenter(cell % map_.sizeX(), cell / map_.sizeX());
+}
+
+Eigen::Vector2d ModeLattice::nodePosition(int node) const {
+  if (node < int(ground_modes_.size()) * cells_) return cellPoint(node % cells_);
   for (int bi = int(branch_base_.size()) - 1; bi >= 0; --bi)
     if (node >= branch_base_[bi])
       return checker_.network(branch_modes_[bi]).points[node - branch_base_[bi]].position.head<2>();
@@ -217,8 +226,8 @@ bool ModeLattice::seedQuery(Query& q, const Eigen::Vector2d& from, const Eigen::
   if (!cs || !cg) return false;
   const int start_cell = map_.linear(cs->x(), cs->y());
   q.goal_cell = map_.linear(cg->x(), cg->y());
-  const Eigen::Vector2d start_centre = map_.cellCenter(cs->x(), cs->y());
-  const Eigen::Vector2d goal_centre = map_.cellCenter(cg->x(), cg->y());
+  const Eigen::Vector2d start_centre = cellPoint(start_cell);
+  const Eigen::Vector2d goal_centre = cellPoint(q.goal_cell);
   q.goal_link.assign(ground_modes_.size(), kInf);
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
     const int m = ground_modes_[gi];
@@ -308,7 +317,7 @@ void ModeLattice::expandBranch(const Query& q, int u, const Eigen::Vector2d& pu)
   const auto cell = map_.cellAt(pu);
   if (!cell) return;
   const int c = map_.linear(cell->x(), cell->y());
-  const Eigen::Vector2d centre = map_.cellCenter(cell->x(), cell->y());
+  const Eigen::Vector2d centre = cellPoint(c);
   for (int gi = 0; gi < int(ground_modes_.size()); ++gi) {
     const int m = ground_modes_[gi];
     const int v = gi * cells_ + c;

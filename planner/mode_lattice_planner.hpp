@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "planner/lattice_heuristic.hpp"
+#include "planner/narrow_openings.hpp"
 #include "planner/validity_checker.hpp"
 #include "planner/zeroed_array.hpp"
 
@@ -50,6 +51,8 @@ class ModeLattice {
  private:
   /// Whether the footprint of ground node `node` is free at heading `dir` x 45 degrees.
   bool headingFree(int node, int dir) const;
+  /// Where the lattice node of `cell` lies: its centre, or its point on a narrow opening's middle line.
+  Eigen::Vector2d cellPoint(int cell) const;
   Eigen::Vector2d nodePosition(int node) const;
   int nodeMode(int node) const;
   /// The heuristic's node for lattice node `node` (its cell, or its grasp point).
@@ -89,7 +92,8 @@ class ModeLattice {
   int cells_ = 0;
   int ground_nodes_ = 0;  ///< ground modes x cells; the grasp points follow
   int node_count_ = 0;
-  std::vector<std::uint16_t> steps_;               ///< per ground node: latticeSteps()
+  std::vector<std::uint16_t> steps_;               ///< per ground node: latticeSteps(), moved nodes retested
+  std::vector<MovedNode> moved_;                   ///< nodes on narrow openings' middle lines, by cell
   ZeroedArray<std::uint8_t> forbidden_;            ///< per node (+ the goal node)
   std::vector<std::array<int, 3>> grasp_by_cell_;  ///< (cell, branch mode slot, point), sorted by cell
   MapTable<float> inv_speed_;                      ///< per ground node, 1/speed [s/m]

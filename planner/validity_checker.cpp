@@ -195,7 +195,7 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
       if (!std::isnan(ec)) base = ec;
     }
     geometry_->walls.push_back(Geometry::box(c.x(), c.y(), base + 0.5 * w.height, std::atan2(d.y(), d.x()),
-                                             std::max(d.norm(), 1e-3), w.thickness, w.height));
+                                             std::max(w.boxLength(), 1e-3), w.thickness, w.height));
   }
   std::vector<fcl::CollisionObjectd*> raw;
   for (auto& o : geometry_->walls) raw.push_back(o.get());
@@ -203,27 +203,34 @@ ValidityChecker::ValidityChecker(const world::EnvironmentMap& map, const ModeSet
   geometry_->manager.setup();
 }
 
-// Obstacle cells within half a wall's thickness (plus half a cell diagonal) of its axis belong to the
-// wall: the wall's FCL box decides there, not the cell's square.
+// Obstacle cells within half a wall's thickness (plus half a cell diagonal) of its axis, which runs on
+// through the caps (half a thickness beyond each end), belong to the wall: the wall's FCL box decides
+// there, not the cell's square.
 void ValidityChecker::markWallCells(const world::WallSpec& w) {
   const double r = map_.resolution();
   const double reach = 0.5 * w.thickness + kHalfDiagonal * r + 1e-9;
-  const Eigen::Vector2d lo = w.from.cwiseMin(w.to) - Eigen::Vector2d::Constant(reach);
-  const Eigen::Vector2d hi = w.from.cwiseMax(w.to) + Eigen::Vector2d::Constant(reach);
+  const Eigen::Vector2d axis = w.to - w.from;
+  const double len = axis.norm();
+  const Eigen::Vector2d cap =
+      0.5 * w.thickness * (len > 0.0 ? Eigen::Vector2d(axis / len) : Eigen::Vector2d(1.0, 0.0));
+  const Eigen::Vector2d from = w.from - cap;
+  const Eigen::Vector2d to = w.to + cap;
+  const Eigen::Vector2d lo = from.cwiseMin(to) - Eigen::Vector2d::Constant(reach);
+  const Eigen::Vector2d hi = from.cwiseMax(to) + Eigen::Vector2d::Constant(reach);
   const Eigen::Vector2d o = map_.origin();
   const int x0 = int(std::clamp(std::floor((lo.x() - o.x()) / r), 0.0, double(map_.sizeX() - 1)));
   const int x1 = int(std::clamp(std::floor((hi.x() - o.x()) / r), -1.0, double(map_.sizeX() - 1)));
   const int y0 = int(std::clamp(std::floor((lo.y() - o.y()) / r), 0.0, double(map_.sizeY() - 1)));
   const int y1 = int(std::clamp(std::floor((hi.y() - o.y()) / r), -1.0, double(map_.sizeY() - 1)));
-  const Eigen::Vector2d ab = w.to - w.from;
+  const Eigen::Vector2d ab = to - from;
   const double l2 = ab.squaredNorm();
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
       const int i = map_.linear(ix, iy);
       if (geometry_->kind[i] == Geometry::kFree || class_[i] != int(TerrainClass::Obstacle)) continue;
       const Eigen::Vector2d p = map_.cellCenter(ix, iy);
-      const double t = l2 > 0.0 ? std::clamp((p - w.from).dot(ab) / l2, 0.0, 1.0) : 0.0;
-      if ((w.from + t * ab - p).norm() <= reach) geometry_->kind[i] = Geometry::kWall;
+      const double t = l2 > 0.0 ? std::clamp((p - from).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      if ((from + t * ab - p).norm() <= reach) geometry_->kind[i] = Geometry::kWall;
     }
 }
 

@@ -57,21 +57,23 @@ void transform1d(const std::vector<float>& f, std::vector<float>& d, std::vector
   }
 }
 
-// Marks every cell the oriented wall box overlaps (a conservative raster).
+// Marks every cell the oriented wall box (square caps included: WallSpec::boxLength) overlaps (a
+// conservative raster).
 void rasteriseWall(EnvironmentMap& map, const WallSpec& wall, std::vector<float>& cls) {
   const Eigen::Vector2d axis = wall.to - wall.from;
   const double len = axis.norm();
   const Eigen::Vector2d u = len > 0.0 ? Eigen::Vector2d(axis / len) : Eigen::Vector2d(1.0, 0.0);
   const Eigen::Vector2d n(-u.y(), u.x());
   const Eigen::Vector2d centre = 0.5 * (wall.from + wall.to);
-  const double hl = 0.5 * len;
   const double hw = 0.5 * wall.thickness;
+  const double hl = 0.5 * wall.boxLength();
   const double r = map.resolution();
-  // Separating-axis test of the cell square against the wall rectangle.
-  const double lo_x = std::min(wall.from.x(), wall.to.x()) - hw - r;
-  const double hi_x = std::max(wall.from.x(), wall.to.x()) + hw + r;
-  const double lo_y = std::min(wall.from.y(), wall.to.y()) - hw - r;
-  const double hi_y = std::max(wall.from.y(), wall.to.y()) + hw + r;
+  // Separating-axis test of the cell square against the wall rectangle (the caps reach hw * sqrt 2
+  // beyond an end in x or y at most).
+  const double lo_x = std::min(wall.from.x(), wall.to.x()) - 2.0 * hw - r;
+  const double hi_x = std::max(wall.from.x(), wall.to.x()) + 2.0 * hw + r;
+  const double lo_y = std::min(wall.from.y(), wall.to.y()) - 2.0 * hw - r;
+  const double hi_y = std::max(wall.from.y(), wall.to.y()) + 2.0 * hw + r;
   const int ix0 = std::max(0, int(std::floor((lo_x - map.origin().x()) / r)));
   const int ix1 = std::min(map.sizeX() - 1, int(std::floor((hi_x - map.origin().x()) / r)));
   const int iy0 = std::max(0, int(std::floor((lo_y - map.origin().y()) / r)));

@@ -664,7 +664,7 @@ RecordedScene sceneFromWorld(const WorldSpec& spec) {
     const Eigen::Vector2d d = w.to - w.from;
     const Eigen::Vector2d c = 0.5 * (w.from + w.to);
     box.center = {c.x(), c.y(), spec.ground.height + 0.5 * w.height};
-    box.size = {std::max(d.norm(), 1e-3), w.thickness, w.height};
+    box.size = {std::max(w.boxLength(), 1e-3), w.thickness, w.height};
     box.yaw = std::atan2(d.y(), d.x());
     scene.boxes.push_back(box);
   }

@@ -199,7 +199,7 @@ void World::buildTerrain() {
   for (const auto& w : spec_.walls) {
     const Eigen::Vector2d d = w.to - w.from;
     const Eigen::Vector2d c = 0.5 * (w.from + w.to);
-    dGeomID box = dCreateBox(env_space_, d.norm() + w.thickness, w.thickness, w.height);
+    dGeomID box = dCreateBox(env_space_, w.boxLength(), w.thickness, w.height);
     dGeomSetPosition(box, c.x(), c.y(), g + 0.5 * w.height);
     setQuat(box, Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ())));
     addStaticGeom(box, GeomTag::Terrain, -1);

@@ -42,13 +42,17 @@ struct RoughSpec {
   std::uint32_t seed = 1;
 };
 
-/// A vertical wall from `from` to `to` (centre line), making e.g. a narrow passage.
+/// A vertical wall from `from` to `to` (centre line), making e.g. a narrow passage. Its solid is a box
+/// with square caps: it runs half its thickness beyond each end of the centre line (boxLength()); the
+/// physics, the map's raster, the planner's checker and the recording all build that box.
 struct WallSpec {
   std::string name;
   Eigen::Vector2d from{0.0, 0.0};
   Eigen::Vector2d to{0.0, 0.0};
   double thickness = 0.1;  ///< [m]
   double height = 1.5;     ///< [m] above the ground
+  /// Length of the wall's box along its centre line [m]: the centre line's length plus the two caps.
+  double boxLength() const { return (to - from).norm() + thickness; }
 };
 
 /// A region without ground support: water (a river) or a gap. Ground modes cannot cross it.

@@ -151,7 +151,7 @@ TEST(Recording, SceneFromWorldConvertsStaticGeometry) {
   EXPECT_NEAR(scene.boxes[0].center.z(), 0.2, 1e-12);
   EXPECT_NEAR(scene.boxes[0].size.z(), 0.2, 1e-12);
   EXPECT_NEAR(scene.boxes[1].yaw, M_PI / 2, 1e-12);
-  EXPECT_NEAR(scene.boxes[1].size.x(), 2.0, 1e-12);
+  EXPECT_NEAR(scene.boxes[1].size.x(), 2.1, 1e-12);  // the centre line and the two caps
   ASSERT_EQ(scene.branches.size(), 1u);
   EXPECT_NEAR(scene.branches[0].direction.y(), 1.0, 1e-12);
   EXPECT_EQ(scene.water[0].kind, WaterSpec::Kind::Gap);

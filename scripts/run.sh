@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The main job: build; the supervisor plans a route across worlds/gate_course.yaml and traverses it
-# in one physics episode (rocks on four limbs, a gate only the biped fits through on two, then four
+# The main job: build; the supervisor plans a route across the embedded default world from west to
+# east and traverses it in one physics episode (four limbs round the narrow passage, up onto a
+# branch, brachiation over the river, down again and over the rocks); then across
+# worlds/gate_course.yaml (rocks on four limbs, a gate only the biped fits through on two, then four
 # again); hang the robot from its branch of the embedded default world for 10 s; learn side-hand and
 # over-hand brachiation to the next branch; knuckle-walk as a quadruped across the default world's
 # rocks; walk 3 m as a biped on flat ground (worlds/flat.yaml); change from biped to quadruped.
@@ -11,7 +13,9 @@ bash "$root/scripts/build.sh"
 mkdir -p "$root/out"
 mloco="$root/build/bin/mloco"
 status=0
-"$mloco" traverse --world "$root/worlds/gate_course.yaml" --from 0,0 --to 12,0 --out "$root/out/traverse" || status=$?
+"$mloco" traverse --from -7,0 --to 7,0 --out "$root/out/traverse" || status=$?
+echo
+"$mloco" traverse --world "$root/worlds/gate_course.yaml" --from 0,0 --to 12,0 --out "$root/out/traverse_gate" || status=$?
 echo
 "$mloco" sim --start hang --hands both --duration 10 --record "$root/out/hang.bin" "$@" || status=$?
 if [ -f "$root/out/hang.bin" ]; then

@@ -361,17 +361,34 @@ bool Traverse::retryBranchLeg(Leg& leg) {
 bool Traverse::retryGetOn(const Leg& leg) {
   if (leg.controller != "ground_to_hang" || last_failure_ != FailureReason::MissedGrasp) return false;
   if (grasp_retries_ >= setup_.max_grasp_retries || r_.diverged || now() >= setup_.time_limit) return false;
-  // On its feet: the soles carry a good share of the weight (a hook that did close may hold too).
+  // On its feet (the soles carry a good share of the weight), or hanging from the one hook that
+  // closed, its feet lifted by the crouch.
   double on_soles = 0.0;
   for (const auto& e : loop_->state().end_effectors)
     if (e.effector->kind == robots::EndEffectorKind::Sole) on_soles += e.contact.normal_force;
-  if (on_soles < kStandingShare * setup_.model->totalMass() * world_.gravity) return false;
+  const bool standing = on_soles >= kStandingShare * setup_.model->totalMass() * world_.gravity;
+  int held = -1;
+  for (const auto& h : loop_->state().hooks)
+    if (h.holding()) held = h.held_branch;
+  if (!standing && held < 0) return false;
   ++grasp_retries_;
-  event("retry", "the change onto the branch again, after its hooks did not close");
-  Leg back = settleLeg(leg.from_mode, leg.index);
-  back.goal.open_hooks = true;
-  back.label = "back into the " + leg.from_mode + " stance, hooks open";
-  return runLeg(back);
+  event("retry", "the change onto the branch again, after its hooks did not both close");
+  if (standing) {
+    Leg back = settleLeg(leg.from_mode, leg.index);
+    back.goal.open_hooks = true;
+    back.label = "back into the " + leg.from_mode + " stance, hooks open";
+    return runLeg(back);
+  }
+  Leg down;
+  down.kind = Leg::Kind::Transition;
+  down.index = leg.index;
+  down.controller = transitionController("brachiation", leg.from_mode);
+  down.from_mode = "brachiation";
+  down.to_mode = leg.from_mode;
+  down.goal.posture = "brachiation";
+  down.goal.branches = {held};
+  down.label = "down from " + world_.branches[held].name + " (one hook held)";
+  return runLeg(down);
 }
 
 std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal, LegReport& rep) {

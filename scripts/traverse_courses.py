@@ -16,7 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def run(a, seed):
-    d = "/tmp/mloco_courses"
+    d = a.dir
     os.makedirs(d, exist_ok=True)
     world = f"{d}/course_{seed}.yaml"
     gen = subprocess.run(["python3", f"{HERE}/course.py", str(seed), "--rivers", str(a.rivers)],
@@ -44,6 +44,7 @@ def main():
     ap.add_argument("--rivers", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--mloco", default="build/bin/mloco")
+    ap.add_argument("--dir", default="/tmp/mloco_courses", help="where the courses and their reports go")
     a = ap.parse_args()
     with ThreadPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(lambda s: run(a, s), range(a.first, a.first + a.n)))

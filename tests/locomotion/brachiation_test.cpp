@@ -220,8 +220,10 @@ TEST(Brachiation, ResumedTrialsMatchTheRunPassingThrough) {
   hang.mode = world::StartSpec::Mode::Hang;
   hang.branch = s.world.branches[hanging.gaps().front().from_branch].name;
   hang.hands = {world::Hand::Left, world::Hand::Right};
-  ResumeState resume{hanging.simulation().snapshot(), robots::resolveStart(*s.model, s.world, hang).q,
-                     hanging.gaps()};
+  ResumeState resume;
+  resume.snapshot = hanging.simulation().snapshot();
+  resume.q_des = robots::resolveStart(*s.model, s.world, hang).q;
+  resume.gaps = hanging.gaps();
   RunSetup r = s;
   r.resume = resume;
   const std::vector<Eigen::VectorXd> coefficients(2, Eigen::VectorXd::Ones(kCoefficientCount));

@@ -305,6 +305,9 @@ bool Traverse::runLeg(const Leg& leg) {
     if (result.reason == FailureReason::MissedGrasp) ++r_.missed_grasps;
     rep.message = std::string(toString(result.reason)) + ": " + result.message;
     if (result.reason == FailureReason::MissedGrasp) event("missed_grasp", leg.label + ": " + result.message);
+  } else if (end.end == LoopEnd::ModeFailed) {  // the loop's own: the mode could not take over
+    last_failure_ = FailureReason::PreconditionLost;
+    rep.message = end.message;
   } else if (!rep.succeeded) {
     rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
   }

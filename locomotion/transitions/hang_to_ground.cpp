@@ -212,6 +212,8 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
       branch_ = h.held_branch;
   for (int k = 0; k < 2; ++k) held_[k] = state.hooks[k].holding() && state.hooks[k].held_branch == branch_;
   landing_ = landingDirection(state);
+  const Eigen::Matrix3d R = state.X_WBase.linear();
+  across_ = !(held_[0] && held_[1]) && std::abs(landing_.dot(R.col(1))) > std::abs(landing_.dot(R.col(0)));
   startPhase(held_[0] && held_[1] ? "reach" : "wait", state.t, state);
 }
 
@@ -293,6 +295,9 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(kSides[k], JointRole::ShoulderRoll)] = 0.0;
       target_[sem.q(kSides[k], JointRole::Elbow)] = fold_[k];
     }
+    // Swinging sideways on a low branch the soles would strike the ground at the swing's bottom
+    // (the braked legs pivot the body and the hook lets the branch go): the legs tuck up.
+    if (across_ && p.wait_tuck > 0.0) target_ = legsFlexed(target_, p.wait_tuck);
     duration = p.forward_time;
   } else if (name == "reach") {
     // The legs hang plumb below the hips whatever the trunk's pitch in the hang, the soles level,
@@ -312,6 +317,12 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       const Eigen::Vector3d y = s.X_WBase.linear().col(1);
       const double roll = std::atan2(z.x() * y.x() + z.y() * y.y(), z.z());
       for (Side side : kSides) target_[sem.q(side, JointRole::HipRoll)] += roll;
+      // Landing across the trunk: the stance widened along the swing (abduction, soles level).
+      for (int k = 0; k < 2 && across_; ++k) {
+        const double out_roll = k == 0 ? p.stance_roll : -p.stance_roll;
+        target_[sem.q(kSides[k], JointRole::HipRoll)] += out_roll;
+        target_[sem.q(kSides[k], JointRole::AnkleRoll)] -= out_roll;
+      }
     }
     duration = p.reach_time;
   } else if (name == "brace") {
@@ -357,7 +368,9 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
     }
     target_ = body_->leanedBack(legsFlexed(target_, p.absorb_flex));
     for (int k = 0; k < 2; ++k) target_[sem.q(kSides[k], JointRole::ShoulderPitch)] -= correction_[k];
-    duration = p.forward_time;
+    // The side-hand hold's arm comes from overhead beside the head: swung to the front as fast,
+    // its reaction turns the standing body about the vertical (the soles slip): slower.
+    duration = across_ && p.across_forward_time > 0.0 ? p.across_forward_time : p.forward_time;
   } else if (name == "recover") {
     for (const auto& g : groups_)
       for (int k : g.joints) target_[k] = end_posture_[k];
@@ -436,7 +449,9 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
                                   params_.trunk_damping, params_.hip_com_gain};
-    body_->balance(s, b, std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0), out);
+    const double share = std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0);
+    body_->balance(s, b, share, out);
+    if (across_) body_->balanceRoll(s, params_.roll_gain, params_.roll_damping, share, out);
   }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&

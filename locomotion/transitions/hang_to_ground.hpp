@@ -109,6 +109,8 @@ class HangToGround : public ModeController {
   Eigen::Vector2d landing_target_{0.0, 0.0};
   bool has_landing_ = false;
   Eigen::Vector3d landing_{1.0, 0.0, 0.0};  ///< landingDirection at the start
+  /// One hand holds and the landing lies across the trunk (a side-hand hang: the swing sideways).
+  bool across_ = false;
   double fold_[2] = {0.0, 0.0};             ///< per side: foldedElbow
   bool hooked_ = true;                      ///< a hook still held branch_ at the release
   double arm_length_[2] = {0.0, 0.0};       ///< per side: shoulder pitch axis to grip point [m]

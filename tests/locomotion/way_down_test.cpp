@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/yaml_node.hpp"
+#include "locomotion/common/joint_rate_meter.hpp"
 #include "locomotion/control_loop.hpp"
 #include "locomotion/supervisor/supervisor.hpp"
 #include "locomotion/transitions/hang_to_ground.hpp"
@@ -59,6 +60,9 @@ struct Replay {
   bool fell = false;
   double duration = 0.0;
   std::string message;
+  int hooks_at_start = -1;  ///< hooks holding a branch at the way down's first tick
+  double max_speed_ratio = 0.0;     ///< largest measured joint rate against its limit
+  std::string max_speed_joint;
 };
 
 double rollOf(const RobotState& st) {
@@ -82,9 +86,12 @@ Replay replayWayDown(const WayDownStart& w, const std::shared_ptr<const robots::
   mode.configure(context);
   loop.switchTo(mode, w.handover);
   double next = 0.0;
+  int hooks_at_start = -1;
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& r) {
     const RobotState& st = loop.state();
+    if (hooks_at_start < 0)
+      hooks_at_start = st.hook(robots::Side::Left).holding() + st.hook(robots::Side::Right).holding();
     if (trace && st.t >= next) {
       next = st.t + 0.1;
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -105,6 +112,9 @@ Replay replayWayDown(const WayDownStart& w, const std::shared_ptr<const robots::
     }
     return r.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
+  JointRateMeter rates;
+  rates.qd = Eigen::VectorXd::Zero(model->dof());  // the meter reads into it every step
+  hooks.after_step = [&](const world::StepResult&) { rates.update(sim); };
   loop.run(w.handover.t + 16.0, hooks);
   Replay out;
   const ModeResult& r = mode.result();
@@ -112,6 +122,9 @@ Replay replayWayDown(const WayDownStart& w, const std::shared_ptr<const robots::
   out.fell = r.failed() && r.reason == FailureReason::Fell;
   out.duration = sim.time() - w.handover.t;
   out.message = r.message;
+  out.hooks_at_start = hooks_at_start;
+  out.max_speed_ratio = rates.max_ratio;
+  if (rates.max_joint >= 0) out.max_speed_joint = model->joints()[model->movableJoints()[rates.max_joint]].name;
   return out;
 }
 
@@ -121,6 +134,31 @@ std::vector<int> seedList(const char* text, std::vector<int> fallback) {
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) seeds.push_back(std::atoi(item.c_str()));
   return seeds;
+}
+
+TEST(WayDown, SideHandComesDownFromTheLastCatchOverTheDitch) {
+  // Side-hand over worlds/ditch.yaml (seeds 1 and 2 of the gate-course variation): the last catch
+  // leaves the robot swinging sideways on one hand from the far bank's branch, its soles reaching
+  // the ground at the swing's bottom. The way down (legs tucked in the wait, the widened stance,
+  // the balance across the trunk) lands and places the knuckles; before, it tipped over in both.
+  const world::WorldSpec ditch = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/worlds/ditch.yaml");
+  int ok = 0;
+  for (int seed : {1, 2}) {
+    TraverseSetup s = variedTraverse(ditch, seed, "sidehand");
+    s.from = {-1.0, 0.0};
+    s.to = {2.5, 0.0};
+    WayDownStart w;
+    ASSERT_TRUE(wayDownStart(s, w)) << "seed " << seed;
+    EXPECT_EQ(w.controller, "hang_to_quadruped");
+    const Replay r = replayWayDown(w, s.model, transitions::HangTransitionsParams::defaults().hang_to_ground, false);
+    EXPECT_EQ(r.hooks_at_start, 1) << "seed " << seed;  // the one-hand hang the catch leaves
+    EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    std::printf("seed %d: %s %.2f s, joint rates at most %.2f of their limits (%s)\n", seed,
+                r.succeeded ? "landed" : "failed", r.duration, r.max_speed_ratio, r.max_speed_joint.c_str());
+    ok += r.succeeded;
+  }
+  EXPECT_EQ(ok, 2);
 }
 
 /// WAYDOWN_WORLD (default | ditch), WAYDOWN_STYLE, WAYDOWN_SEEDS (1,2,..), WAYDOWN_PARAMS (YAML
@@ -154,8 +192,9 @@ TEST(WayDownDev, DISABLED_ReplayOverSeeds) {
             core::YamlNode::parse("hang_to_ground: {" + variants[k] + "}\n", "WAYDOWN_PARAMS"), params);
       const Replay r = replayWayDown(w, s.model, params.hang_to_ground, trace);
       ok[k] += r.succeeded;
-      std::printf("seed %d variant %zu {%s}: %s %.2f s %s\n", seed, k, variants[k].c_str(),
-                  r.succeeded ? "OK" : r.fell ? "FELL" : "FAIL", r.duration, r.message.c_str());
+      std::printf("seed %d variant %zu {%s}: %s %.2f s speed %.2f (%s) %s\n", seed, k, variants[k].c_str(),
+                  r.succeeded ? "OK" : r.fell ? "FELL" : "FAIL", r.duration, r.max_speed_ratio,
+                  r.max_speed_joint.c_str(), r.message.c_str());
       std::fflush(stdout);
     }
   }

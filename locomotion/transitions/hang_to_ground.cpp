@@ -295,8 +295,8 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(kSides[k], JointRole::ShoulderRoll)] = 0.0;
       target_[sem.q(kSides[k], JointRole::Elbow)] = fold_[k];
     }
-    // Swinging sideways on a low branch the soles would strike the ground at the swing's bottom
-    // (the braked legs pivot the body and the hook lets the branch go): the legs tuck up.
+    // Swinging sideways below a low branch the soles strike the ground at the swing's bottom (the
+    // braked legs pivot the body and the hook lets the branch go): the legs fold (any branch).
     if (across_ && p.wait_tuck > 0.0) target_ = legsFlexed(target_, p.wait_tuck);
     duration = p.forward_time;
   } else if (name == "reach") {
@@ -368,9 +368,7 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
     }
     target_ = body_->leanedBack(legsFlexed(target_, p.absorb_flex));
     for (int k = 0; k < 2; ++k) target_[sem.q(kSides[k], JointRole::ShoulderPitch)] -= correction_[k];
-    // The side-hand hold's arm comes from overhead beside the head: swung to the front as fast,
-    // its reaction turns the standing body about the vertical (the soles slip): slower.
-    duration = across_ && p.across_forward_time > 0.0 ? p.across_forward_time : p.forward_time;
+    duration = p.forward_time;
   } else if (name == "recover") {
     for (const auto& g : groups_)
       for (int k : g.joints) target_[k] = end_posture_[k];

@@ -60,7 +60,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
                "gimbal_gain", "still_speed",    "still_rate",        "still_time",    "support_margin",
                "timeout",     "brace_min_time", "brace_time",        "brace_speed",   "brace_rate",
                "wait_time",   "turn_speed",     "still_amplitude",   "stance_roll",   "roll_gain",
-               "roll_damping", "wait_tuck",         "across_forward_time"});
+               "roll_damping", "wait_tuck"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -107,7 +107,6 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.roll_gain = n.nonNegative("roll_gain", p.roll_gain);
   p.roll_damping = n.nonNegative("roll_damping", p.roll_damping);
   p.wait_tuck = n.nonNegative("wait_tuck", p.wait_tuck);
-  p.across_forward_time = n.nonNegative("across_forward_time", p.across_forward_time);
   if (p.wait_tuck > 1.0) throw core::InputError(n.source(), n.path() + ".wait_tuck", "must be at most 1 rad");
   if (p.stance_roll > 0.4)
     throw core::InputError(n.source(), n.path() + ".stance_roll", "must be at most 0.4 rad");

@@ -37,8 +37,7 @@ struct HangToGroundParams {
   /// the balance across the trunk, ankle and hip roll [rad] per metre of the COM's offset to the
   /// side of the soles' centre and per m/s of its rate.
   double stance_roll = 0.0, roll_gain = 0.0, roll_damping = 0.0;
-  double wait_tuck = 0.0, across_forward_time = 0.0;  ///< [rad] the legs' crouch in the wait (swinging sideways), 0: as handed
-  ///< over; [s] the arms' swing to the front after the release (0: forward_time)
+  double wait_tuck = 0.0;  ///< [rad] the legs' crouch in the wait (swinging sideways), 0: as handed over
 };
 
 struct HangTransitionsParams {

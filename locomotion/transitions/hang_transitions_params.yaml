@@ -82,4 +82,3 @@ hang_to_ground:
   stance_roll: 0.2      # the landing stance's hip abduction [rad] (ankles against it: soles level)
   roll_gain: 3.0        # the balance across the trunk on the soles (brace and after): ankle roll (hip
   roll_damping: 0.5     #   roll against it) per metre of the COM to the side of the soles' centre, per m/s
-  across_forward_time: 0.0 # the arms' swing to the front after the release (0: forward_time)

@@ -60,7 +60,7 @@ struct Replay {
   bool fell = false;
   double duration = 0.0;
   std::string message;
-  int hooks_at_start = -1;  ///< hooks holding a branch at the way down's first tick
+  int hooks_at_start = -1;  ///< hooks holding the branch to come down from at the first tick
   double max_speed_ratio = 0.0;     ///< largest measured joint rate against its limit
   std::string max_speed_joint;
 };
@@ -87,11 +87,14 @@ Replay replayWayDown(const WayDownStart& w, const std::shared_ptr<const robots::
   loop.switchTo(mode, w.handover);
   double next = 0.0;
   int hooks_at_start = -1;
+  const int mode_branch = w.goal.branches.empty() ? -1 : w.goal.branches.back();
   TickHooks hooks;
   hooks.before_step = [&](const ModeResult& r) {
     const RobotState& st = loop.state();
-    if (hooks_at_start < 0)
-      hooks_at_start = st.hook(robots::Side::Left).holding() + st.hook(robots::Side::Right).holding();
+    if (hooks_at_start < 0) {
+      hooks_at_start = 0;
+      for (const auto& h : st.hooks) hooks_at_start += h.holding() && h.held_branch == mode_branch;
+    }
     if (trace && st.t >= next) {
       next = st.t + 0.1;
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -151,7 +154,7 @@ TEST(WayDown, SideHandComesDownFromTheLastCatchOverTheDitch) {
     ASSERT_TRUE(wayDownStart(s, w)) << "seed " << seed;
     EXPECT_EQ(w.controller, "hang_to_quadruped");
     const Replay r = replayWayDown(w, s.model, transitions::HangTransitionsParams::defaults().hang_to_ground, false);
-    EXPECT_EQ(r.hooks_at_start, 1) << "seed " << seed;  // the one-hand hang the catch leaves
+    EXPECT_EQ(r.hooks_at_start, 1) << "seed " << seed;  // one hand on the last branch: the catch
     EXPECT_TRUE(r.succeeded) << "seed " << seed << ": " << r.message;
     EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
     std::printf("seed %d: %s %.2f s, joint rates at most %.2f of their limits (%s)\n", seed,

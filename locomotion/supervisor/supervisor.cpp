@@ -83,8 +83,6 @@ class Traverse {
   /// retry budget.
   bool retryGetOn(const Leg& leg);
   void event(const std::string& what, const std::string& text);
-  /// TraverseSetup::at_way_down for `leg`, from now: true to stop.
-  bool wayDownHook(const Leg& leg) const;
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
   double heading() const {
@@ -131,20 +129,6 @@ void Traverse::applyPush(double t) {
     event("push", text);
   }
   walking::pushTrunk(*sim_, p->force * *push_dir_);
-}
-
-bool Traverse::wayDownHook(const Leg& leg) const {
-  WayDownStart w;
-  w.world = world_;
-  w.snapshot = sim_->snapshot();
-  w.built_at = built_at_;
-  w.options = sim_options_;
-  w.handover.t = now();
-  w.handover.q_des = loop_->output().q_des;
-  w.handover.qd_des = loop_->output().qd_des;
-  w.controller = leg.controller;
-  w.goal = leg.goal;
-  return setup_.at_way_down(w);
 }
 
 void Traverse::event(const std::string& what, const std::string& text) {
@@ -263,11 +247,6 @@ bool Traverse::runLeg(const Leg& leg) {
   context.world = &world_;
   context.dt = world_.timestep;
   made->configure(context);
-  if (setup_.at_way_down && leg.controller.rfind("hang_to_", 0) == 0 && wayDownHook(leg)) {
-    rep.message = "stopped by the test hook";
-    r_.legs.push_back(rep);
-    return false;
-  }
   ModeController& mode = *made;
   controllers_.push_back(std::move(made));
   loop_->switchTo(mode);

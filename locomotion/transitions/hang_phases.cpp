@@ -99,31 +99,6 @@ void StandingBody::balance(const RobotState& s, const Balance& b, double share, 
   }
 }
 
-void StandingBody::balanceRoll(const RobotState& s, double gain, double damping, double share,
-                               ControlOutput& out) const {
-  const auto& sem = model_.semantics();
-  Eigen::Vector3d left = s.X_WBase.linear().col(1);
-  left.z() = 0.0;
-  left.normalize();
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int loaded = 0;
-  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
-    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
-    if (!sole || !sole->contact.in_contact) continue;
-    centre += sole->X_WE.translation();
-    ++loaded;
-  }
-  if (loaded == 0 || share <= 0.0) return;
-  centre /= loaded;
-  // Ankle roll +a leans the shank (on its planted foot) to the trunk's left, hip roll -a keeps
-  // the trunk's attitude: the hips move left by about a times the leg's length.
-  const double lean = -share * (gain * (s.com - centre).dot(left) + damping * s.com_velocity.dot(left));
-  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
-    out.q_des[sem.q(side, robots::JointRole::AnkleRoll)] += lean;
-    out.q_des[sem.q(side, robots::JointRole::HipRoll)] -= lean;
-  }
-}
-
 void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain,
                                       ControlOutput& out) const {
   const auto& sem = model_.semantics();

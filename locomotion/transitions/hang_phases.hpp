@@ -49,11 +49,6 @@ class StandingBody {
     double hip_com_gain = 0.0;  ///< [rad/m] hip pitch per metre of COM offset (hip strategy)
   };
   void balance(const RobotState& s, const Balance& b, double share, ControlOutput& out) const;
-  /// The same across the trunk (each loaded sole): both legs lean as a parallelogram, the ankles'
-  /// desired roll moved by -(`gain` [rad/m] times the COM's offset to the trunk's left of the
-  /// soles' centre plus `damping` [rad s/m] times its rate) and the hips' roll against it (the
-  /// trunk kept as it is), so the legs carry the body back over the feet. Scaled by `share`.
-  void balanceRoll(const RobotState& s, double gain, double damping, double share, ControlOutput& out) const;
   /// Near shoulder pitch -90 deg the shoulder yaw and roll axes line up on the light shoulder
   /// link and their stiff PD loops drive it into a chatter (each motor saturating against the
   /// other at the step rate); a sagittal arm swing needs next to no yaw or roll torque there:

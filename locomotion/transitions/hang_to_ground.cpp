@@ -212,8 +212,6 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
       branch_ = h.held_branch;
   for (int k = 0; k < 2; ++k) held_[k] = state.hooks[k].holding() && state.hooks[k].held_branch == branch_;
   landing_ = landingDirection(state);
-  const Eigen::Matrix3d R = state.X_WBase.linear();
-  across_ = !(held_[0] && held_[1]) && std::abs(landing_.dot(R.col(1))) > std::abs(landing_.dot(R.col(0)));
   startPhase(held_[0] && held_[1] ? "reach" : "wait", state.t, state);
 }
 
@@ -295,9 +293,6 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(kSides[k], JointRole::ShoulderRoll)] = 0.0;
       target_[sem.q(kSides[k], JointRole::Elbow)] = fold_[k];
     }
-    // Swinging sideways below a low branch the soles strike the ground at the swing's bottom (the
-    // braked legs pivot the body and the hook lets the branch go): the legs fold (any branch).
-    if (across_ && p.wait_tuck > 0.0) target_ = legsFlexed(target_, p.wait_tuck);
     duration = p.forward_time;
   } else if (name == "reach") {
     // The legs hang plumb below the hips whatever the trunk's pitch in the hang, the soles level,
@@ -317,12 +312,6 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       const Eigen::Vector3d y = s.X_WBase.linear().col(1);
       const double roll = std::atan2(z.x() * y.x() + z.y() * y.y(), z.z());
       for (Side side : kSides) target_[sem.q(side, JointRole::HipRoll)] += roll;
-      // Landing across the trunk: the stance widened along the swing (abduction, soles level).
-      for (int k = 0; k < 2 && across_; ++k) {
-        const double out_roll = k == 0 ? p.stance_roll : -p.stance_roll;
-        target_[sem.q(kSides[k], JointRole::HipRoll)] += out_roll;
-        target_[sem.q(kSides[k], JointRole::AnkleRoll)] -= out_roll;
-      }
     }
     duration = p.reach_time;
   } else if (name == "brace") {
@@ -447,9 +436,7 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
                                   params_.trunk_damping, params_.hip_com_gain};
-    const double share = std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0);
-    body_->balance(s, b, share, out);
-    if (across_) body_->balanceRoll(s, params_.roll_gain, params_.roll_damping, share, out);
+    body_->balance(s, b, std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0), out);
   }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&

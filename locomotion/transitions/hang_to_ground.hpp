@@ -23,9 +23,6 @@
 //   clear   the servo takes the hands forward, out of the passage, ahead of the branch
 //   forward arms down to horizontal in front (the only way past the shoulders' limits)
 //   recover arms down and legs up into the stand
-// One hand holding with the landing across the trunk (a side-hand hang, swinging sideways): the
-// legs fold in the wait, the reach's stance is widened (hip abduction) and the standing balance
-// acts across the trunk too (StandingBody::balanceRoll).
 // After the release the COM is balanced on the measured state (StandingBody: ankle feed-forward
 // and damping, ankle and hip strategy). hang_to_quadruped then hands the still stand to an
 // embedded biped_to_quadruped, which places the knuckles (its phases, its end test).
@@ -112,8 +109,6 @@ class HangToGround : public ModeController {
   Eigen::Vector2d landing_target_{0.0, 0.0};
   bool has_landing_ = false;
   Eigen::Vector3d landing_{1.0, 0.0, 0.0};  ///< landingDirection at the start
-  /// One hand holds and the landing lies across the trunk (a side-hand hang: the swing sideways).
-  bool across_ = false;
   double fold_[2] = {0.0, 0.0};             ///< per side: foldedElbow
   bool hooked_ = true;                      ///< a hook still held branch_ at the release
   double arm_length_[2] = {0.0, 0.0};       ///< per side: shoulder pitch axis to grip point [m]

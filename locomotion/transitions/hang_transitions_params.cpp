@@ -59,8 +59,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
                "steady_time", "place_after",    "ankle_feedforward", "ankle_damping", "gimbal_zone",
                "gimbal_gain", "still_speed",    "still_rate",        "still_time",    "support_margin",
                "timeout",     "brace_min_time", "brace_time",        "brace_speed",   "brace_rate",
-               "wait_time",   "turn_speed",     "still_amplitude",   "stance_roll",   "roll_gain",
-               "roll_damping", "wait_tuck"});
+               "wait_time",   "turn_speed",     "still_amplitude"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -103,13 +102,6 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.turn_speed = n.positive("turn_speed", p.turn_speed);
   p.still_amplitude = n.positive("still_amplitude", p.still_amplitude);
   p.wait_time = n.positive("wait_time", p.wait_time);
-  p.stance_roll = n.nonNegative("stance_roll", p.stance_roll);
-  p.roll_gain = n.nonNegative("roll_gain", p.roll_gain);
-  p.roll_damping = n.nonNegative("roll_damping", p.roll_damping);
-  p.wait_tuck = n.nonNegative("wait_tuck", p.wait_tuck);
-  if (p.wait_tuck > 1.0) throw core::InputError(n.source(), n.path() + ".wait_tuck", "must be at most 1 rad");
-  if (p.stance_roll > 0.4)
-    throw core::InputError(n.source(), n.path() + ".stance_roll", "must be at most 0.4 rad");
   if (p.brace_time < p.brace_min_time)
     throw core::InputError(n.source(), n.path() + ".brace_time", "must be at least brace_min_time");
   if (p.land_flex > 1.0 || p.absorb_flex > 1.0 || p.lift_flex > 1.0)

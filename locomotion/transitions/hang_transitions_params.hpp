@@ -33,11 +33,6 @@ struct HangToGroundParams {
   double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
   double brace_min_time = 0.0, brace_time = 0.0, brace_speed = 0.0, brace_rate = 0.0;
   double wait_time = 0.0, turn_speed = 0.0, still_amplitude = 0.0;
-  /// One hand holding (a brachiation's last catch): the landing stance's hip abduction [rad] and
-  /// the balance across the trunk, ankle and hip roll [rad] per metre of the COM's offset to the
-  /// side of the soles' centre and per m/s of its rate.
-  double stance_roll = 0.0, roll_gain = 0.0, roll_damping = 0.0;
-  double wait_tuck = 0.0;  ///< [rad] the legs' crouch in the wait (swinging sideways), 0: as handed over
 };
 
 struct HangTransitionsParams {

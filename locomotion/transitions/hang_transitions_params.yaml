@@ -75,10 +75,3 @@ hang_to_ground:
                         #   long for the swing to turn behind the holding hook:
   turn_speed: 0.2       #   the COM behind it, moving towards the landing side slower than this [m/s]
   still_amplitude: 0.03 #   or at once when the swing's amplitude about the hook is below this [m]
-  # One hand holding with the landing across the trunk (a side-hand hang: the swing sideways;
-  # docs/transitions.md "From a one-hand hang"); 0 turns each off (the over-hand way down has none):
-  wait_tuck: 0.9        # the legs' crouch in the wait (hip -c, knee 2c, ankle -c): the soles clear of
-                        #   the ground at the swing's bottom below a low branch
-  stance_roll: 0.2      # the landing stance's hip abduction [rad] (ankles against it: soles level)
-  roll_gain: 3.0        # the balance across the trunk on the soles (brace and after): ankle roll (hip
-  roll_damping: 0.5     #   roll against it) per metre of the COM to the side of the soles' centre, per m/s

@@ -246,16 +246,23 @@ double BrachiationController::swingHip(int gap, double phase) const {
 }
 
 double BrachiationController::buildApproach() {
-  // The swing's first posture: its leg primitives at t = 0, the rest as handed over.
+  // The swing's first posture: its leg primitives at t = 0, the hooks' fingers open (at their
+  // lower stop, as in the hanging start; a mode that hands over closed fingers, such as
+  // ground_to_hang, would otherwise leave the free hook closed for the reach), the rest as handed
+  // over.
   Eigen::VectorXd target = q0_;
   const SwingParams& sp = params_.swing;
   const double hip0 = swingHip(0, 0.0), knee0 = knee_floor_[0];
   double T = 0.0;
   for (Side side : {Side::Left, Side::Right}) {
+    const int finger = semantics_->q(side, JointRole::Gripper);
+    const double open = finger < 0 ? 0.0 : model_->joints()[model_->movableJoints()[finger]].lower;
     for (const auto& [role, value] : {std::pair<JointRole, double>{JointRole::HipPitch, hip0},
                                       {JointRole::Knee, knee0},
-                                      {JointRole::ShoulderYaw, 0.0}}) {
+                                      {JointRole::ShoulderYaw, 0.0},
+                                      {JointRole::Gripper, open}}) {
       const int j = q(side, role);
+      if (j < 0) continue;
       target[j] = value;
       // A clamped cubic from a to b over T peaks at 1.5 |b - a| / T.
       T = std::max(T, 1.5 * std::abs(value - q0_[j]) / (sp.approach_rate * velocity_limit_[j]));
@@ -769,6 +776,17 @@ void BrachiationController::applyKneeFloor(double dt, ControlOutput& out) {
   }
 }
 
+void BrachiationController::pressFingersOpen(ControlOutput& out) const {
+  // A finger commanded to its open stop is pressed against it (ODE's stop constraint holds it
+  // there), so an impact on the palm carries the finger along instead of swinging it on its joint.
+  for (Side side : {Side::Left, Side::Right}) {
+    const int j = semantics_->q(side, JointRole::Gripper);
+    if (j < 0) continue;
+    const robots::Joint& finger = model_->joints()[model_->movableJoints()[j]];
+    if (out.q_des[j] <= finger.lower) out.tau_ff[j] -= params_.grasp.finger_preload * finger.effort;
+  }
+}
+
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
   Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
@@ -791,6 +809,7 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
     out.qd_des.setZero();
   }
   applyKneeFloor(in.dt, out);
+  pressFingersOpen(out);
   if (phase_ == Phase::Done) return ModeResult::succeeded("caught the last branch");
   return result;
 }

@@ -105,6 +105,8 @@ class BrachiationController : public ModeController {
   std::vector<double> kneeFloors(const RobotState& state, std::string* why) const;
   Eigen::Vector3d gripOn(int branch, const Eigen::Vector3d& grip, int held) const;
   void applyKneeFloor(double dt, ControlOutput& out);
+  /// Feed-forward that presses each finger commanded open against its open stop (finger_preload).
+  void pressFingersOpen(ControlOutput& out) const;
   void buildLocomotion(int gap);
   /// Gap `gap`'s coefficient of `kind` for `behaviour` (its base name); 1 when none is learned.
   double coefficient(int gap, const std::string& behaviour, core::CoefficientRef::Kind kind) const;

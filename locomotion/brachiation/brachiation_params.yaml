@@ -32,6 +32,10 @@ grasp:
   confirm_timeout: 0.5      # a catch the force sensor does not confirm in this time fails
   arm_clearance: 0.08       # arm the free gripper once this far from the branches it left
   give_up_after: 0.6        # no catch this long after the locomotion window: a miss
+  # The open fingers are pressed against their open stop by this share of their effort limit: the
+  # palm striking a branch stops the hand within a step, and a finger resting just off its stop
+  # swung on relative to it (4.1x its velocity limit); against the stop it moves with the hand.
+  finger_preload: 0.1
 
 #The locomotion coordinator of each style : behaviours and their primitives(eq.1 - 3).A
 #primitive drives one joint role on `side` (support, free, or both = left and right), through

@@ -131,6 +131,69 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
   EXPECT_GT(std::abs(r.performance.p[kThetaShld]), 1.2);
 }
 
+// The palm strikes the branch at the catch and stops within a step (contact forces of 2-4 kN on
+// the hand, none on the finger). A finger resting just off its open stop (q 0.009 rad, held by
+// its PD at q = 0) swung on relative to the stopped hand: 0.021 rad in one step, 4.1x its velocity
+// limit over-hand, 3.3x side-hand, its motor at 1 N m of its 10. Pressed against the stop
+// (grasp.finger_preload) the stop carries it with the hand.
+TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
+  for (Style style : {Style::Overhand, Style::Sidehand}) {
+    for (double preload : {0.0, BrachiationParams::defaults().grasp.finger_preload}) {
+      RunSetup s = defaultSetup();
+      s.style = style;
+      s.params.grasp.finger_preload = preload;
+      BrachiationRun run(s);
+      run.prepare();
+      const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
+      EXPECT_TRUE(r.caught) << r.message;
+      const bool finger = r.max_speed_joint.find("gripper") != std::string::npos;
+      if (preload == 0.0) {
+        EXPECT_TRUE(finger && r.max_speed_ratio > 3.0) << r.max_speed_joint << " " << r.max_speed_ratio;
+      } else {
+        EXPECT_FALSE(finger) << r.max_speed_joint << " " << r.max_speed_ratio;
+        EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;  // 1.93 over-hand, 1.07 side-hand (elbows)
+      }
+    }
+  }
+}
+
+// ground_to_hang hands over with both fingers closed on the branch (0.9 of their range). The
+// brachiation controller kept them so: the free hook reached with its finger closed across its
+// opening. Its approach now opens them to the open stop (the hanging start's posture), at the
+// approach rate, before the swing starts.
+TEST(Brachiation, OpensTheFingersAHandoverLeftClosed) {
+  RunSetup s = defaultSetup();
+  s.style = Style::Overhand;
+  BrachiationRun hanging(s);
+  world::StartSpec hang;
+  hang.mode = world::StartSpec::Mode::Hang;
+  hang.branch = s.world.branches[hanging.gaps().front().from_branch].name;
+  hang.hands = {world::Hand::Left, world::Hand::Right};
+  Eigen::VectorXd closed = robots::resolveStart(*s.model, s.world, hang).q;
+  std::vector<int> fingers;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const int j = s.model->semantics().q(side, robots::JointRole::Gripper);
+    ASSERT_GE(j, 0);
+    fingers.push_back(j);
+    closed[j] = 0.9 * s.model->joints()[s.model->movableJoints()[j]].upper;
+  }
+  RunSetup r = s;
+  ResumeState resume;
+  resume.snapshot = hanging.simulation().snapshot();
+  resume.q_des = closed;
+  resume.gaps = hanging.gaps();
+  r.resume = resume;
+  BrachiationRun run(r);
+  run.prepare();  // stops where the swing is ready: the approach has ended
+  for (int j : fingers) {
+    const double lower = s.model->joints()[s.model->movableJoints()[j]].lower;
+    EXPECT_NEAR(run.simulation().robot().positions()[j], lower, 0.01) << "finger " << j;
+  }
+  const TrialResult t = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
+  EXPECT_TRUE(t.caught) << t.message;
+  EXPECT_LE(t.max_desired_rate_ratio, 1.1) << t.max_desired_rate_joint;
+}
+
 TEST(Brachiation, RestoredTrialsAreBitIdentical) {
   BrachiationRun run(defaultSetup());
   run.prepare();

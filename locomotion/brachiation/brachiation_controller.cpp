@@ -246,23 +246,16 @@ double BrachiationController::swingHip(int gap, double phase) const {
 }
 
 double BrachiationController::buildApproach() {
-  // The swing's first posture: its leg primitives at t = 0, the hooks' fingers open (at their
-  // lower stop, as in the hanging start; a mode that hands over closed fingers, such as
-  // ground_to_hang, would otherwise leave the free hook closed for the reach), the rest as handed
-  // over.
+  // The swing's first posture: its leg primitives at t = 0, the rest as handed over.
   Eigen::VectorXd target = q0_;
   const SwingParams& sp = params_.swing;
   const double hip0 = swingHip(0, 0.0), knee0 = knee_floor_[0];
   double T = 0.0;
   for (Side side : {Side::Left, Side::Right}) {
-    const int finger = semantics_->q(side, JointRole::Gripper);
-    const double open = finger < 0 ? 0.0 : model_->joints()[model_->movableJoints()[finger]].lower;
     for (const auto& [role, value] : {std::pair<JointRole, double>{JointRole::HipPitch, hip0},
                                       {JointRole::Knee, knee0},
-                                      {JointRole::ShoulderYaw, 0.0},
-                                      {JointRole::Gripper, open}}) {
+                                      {JointRole::ShoulderYaw, 0.0}}) {
       const int j = q(side, role);
-      if (j < 0) continue;
       target[j] = value;
       // A clamped cubic from a to b over T peaks at 1.5 |b - a| / T.
       T = std::max(T, 1.5 * std::abs(value - q0_[j]) / (sp.approach_rate * velocity_limit_[j]));
@@ -484,9 +477,28 @@ void BrachiationController::buildLocomotion(int gap) {
     }
     c.drive(std::move(behaviour));
   }
+  addOpenHook(gap, c);
   std::vector<core::CoefficientRef> refs;
   for (const CoefficientSpec& cs : params_.coefficients) refs.push_back({cs.behaviour + sf, cs.kind});
   core::applyCoefficients(c, refs, coefficients_[gap]);
+}
+
+void BrachiationController::addOpenHook(int gap, core::BehaviourCoordinator& c) {
+  // The free hook reaches with its finger open: the enclosure the grasp tests and the reach servo
+  // aims at is the hook's at q = 0. A handover can leave the finger closed (ground_to_hang closes
+  // both on the branch): it opens from the start of the window, along a clamped cubic whose peak
+  // rate is grasp.finger_open_rate of its velocity limit (a clamped cubic over T peaks at
+  // 1.5 |b - a| / T).
+  const int j = semantics_->q(gaps_[gap].free, JointRole::Gripper);
+  if (j < 0) return;
+  const double open = model_->joints()[model_->movableJoints()[j]].lower;
+  const double from = hc_->desiredPositions()[j], T = duration();
+  if (from <= open) return;
+  const double Tb = std::min(T, 1.5 * (from - open) / (params_.grasp.finger_open_rate * velocity_limit_[j]));
+  auto hook = std::make_unique<SplineBehaviour>("open_hook" + suffix(gap));
+  hook->addPrimitive(j, Tb >= T ? knots(T, {0, 1}, {from, open}, "open hook")
+                                : knots(T, {0, Tb / T, 1}, {from, open, open}, "open hook"));
+  c.drive(std::move(hook));
 }
 
 double BrachiationController::coefficient(int gap, const std::string& behaviour,

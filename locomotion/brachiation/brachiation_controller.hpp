@@ -108,6 +108,9 @@ class BrachiationController : public ModeController {
   /// Feed-forward that presses each finger commanded open against its open stop (finger_preload).
   void pressFingersOpen(ControlOutput& out) const;
   void buildLocomotion(int gap);
+  /// Behaviour "open_hook" of coordinator `c`: gap `gap`'s free finger from its desired position
+  /// to its open stop, when it is not there (grasp.finger_open_rate).
+  void addOpenHook(int gap, core::BehaviourCoordinator& c);
   /// Gap `gap`'s coefficient of `kind` for `behaviour` (its base name); 1 when none is learned.
   double coefficient(int gap, const std::string& behaviour, core::CoefficientRef::Kind kind) const;
   /// Joint j's primitive `y` for a window opening s0 [s] before its coordinator starts (tau < 1)

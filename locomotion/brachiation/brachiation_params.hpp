@@ -56,6 +56,9 @@ struct GraspParams {
   /// The open fingers are pressed against their open stop by this share of their effort limit, so
   /// that the stop (not the finger's motor) carries the finger when the palm strikes a branch.
   double finger_preload = 0.0;
+  /// A free finger not open at the start of a locomotion window opens at most at this share of its
+  /// velocity limit.
+  double finger_open_rate = 0.0;
 };
 
 /// Which arm a primitive drives: the supporting one, the free one, or both sides.

@@ -36,6 +36,9 @@ grasp:
   # palm striking a branch stops the hand within a step, and a finger resting just off its stop
   # swung on relative to it (4.1x its velocity limit); against the stop it moves with the hand.
   finger_preload: 0.1
+  # A free finger that is not open when its locomotion starts (ground_to_hang hands over both
+  # closed on the branch) opens from the window's start at most at this share of its rate limit.
+  finger_open_rate: 0.9
 
 #The locomotion coordinator of each style : behaviours and their primitives(eq.1 - 3).A
 #primitive drives one joint role on `side` (support, free, or both = left and right), through

@@ -158,10 +158,9 @@ TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
 }
 
 // ground_to_hang hands over with both fingers closed on the branch (0.9 of their range). The
-// brachiation controller kept them so: the free hook reached with its finger closed across its
-// opening. Its approach now opens them to the open stop (the hanging start's posture), at the
-// approach rate, before the swing starts.
-TEST(Brachiation, OpensTheFingersAHandoverLeftClosed) {
+// brachiation controller held them so: the free hook reached with its finger closed across its
+// opening. Now the free finger opens from the start of its locomotion window (open_hook).
+TEST(Brachiation, OpensTheFreeFingerAHandoverLeftClosed) {
   RunSetup s = defaultSetup();
   s.style = Style::Overhand;
   BrachiationRun hanging(s);
@@ -170,28 +169,39 @@ TEST(Brachiation, OpensTheFingersAHandoverLeftClosed) {
   hang.branch = s.world.branches[hanging.gaps().front().from_branch].name;
   hang.hands = {world::Hand::Left, world::Hand::Right};
   Eigen::VectorXd closed = robots::resolveStart(*s.model, s.world, hang).q;
-  std::vector<int> fingers;
   for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
     const int j = s.model->semantics().q(side, robots::JointRole::Gripper);
     ASSERT_GE(j, 0);
-    fingers.push_back(j);
     closed[j] = 0.9 * s.model->joints()[s.model->movableJoints()[j]].upper;
   }
-  RunSetup r = s;
-  ResumeState resume;
-  resume.snapshot = hanging.simulation().snapshot();
-  resume.q_des = closed;
-  resume.gaps = hanging.gaps();
-  r.resume = resume;
-  BrachiationRun run(r);
-  run.prepare();  // stops where the swing is ready: the approach has ended
-  for (int j : fingers) {
-    const double lower = s.model->joints()[s.model->movableJoints()[j]].lower;
-    EXPECT_NEAR(run.simulation().robot().positions()[j], lower, 0.01) << "finger " << j;
-  }
-  const TrialResult t = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
-  EXPECT_TRUE(t.caught) << t.message;
-  EXPECT_LE(t.max_desired_rate_ratio, 1.1) << t.max_desired_rate_joint;
+  robots::RobotSimulation& sim = hanging.simulation();
+  BrachiationController c(s.style, hanging.gaps(), {Eigen::VectorXd::Ones(kCoefficientCount)}, s.params);
+  ModeContext context;
+  context.model = s.model.get();
+  context.world = &s.world;
+  context.dt = sim.timestep();
+  c.configure(context);
+  ControlLoop loop(sim);
+  loop.switchTo(c, Handover{sim.time(), closed, Eigen::VectorXd::Zero(closed.size())});
+  const Gap& g = hanging.gaps().front();
+  const int free = s.model->semantics().q(g.free, robots::JointRole::Gripper);
+  const int support = s.model->semantics().q(g.support, robots::JointRole::Gripper);
+  const double limit = s.model->joints()[s.model->movableJoints()[free]].velocity;
+  double last = closed[free], fastest = 0.0;  // the free finger's desired rate against its limit
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult& m) {
+    const double q_des = loop.output().q_des[free];
+    fastest = std::max(fastest, std::abs(q_des - last) / sim.timestep() / limit);
+    last = q_des;
+    const bool caught = !c.events().catch_time.empty() && !std::isnan(c.events().catch_time[0]);
+    return m.status == ModeStatus::Running && !caught ? TickAction::Continue : TickAction::Stop;
+  };
+  loop.run(sim.time() + 40.0, hooks);
+  ASSERT_FALSE(std::isnan(c.events().catch_time[0])) << "no catch";
+  EXPECT_NEAR(sim.robot().positions()[free], s.model->joints()[s.model->movableJoints()[free]].lower, 0.02);
+  EXPECT_GT(sim.robot().positions()[support], 0.5);  // the hand that holds keeps its finger closed
+  EXPECT_LE(fastest, 1.0);  // it opened along a trajectory within its limit, no step
+  EXPECT_GT(fastest, 0.5);  // and it did move
 }
 
 TEST(Brachiation, RestoredTrialsAreBitIdentical) {

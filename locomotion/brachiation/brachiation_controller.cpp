@@ -490,7 +490,7 @@ void BrachiationController::addOpenHook(int gap, core::BehaviourCoordinator& c) 
   // rate is grasp.finger_open_rate of its velocity limit (a clamped cubic over T peaks at
   // 1.5 |b - a| / T).
   const int j = semantics_->q(gaps_[gap].free, JointRole::Gripper);
-  if (j < 0) return;
+  if (j < 0 || !params_.grasp.open_free_finger) return;
   const double open = model_->joints()[model_->movableJoints()[j]].lower;
   const double from = hc_->desiredPositions()[j], T = duration();
   if (from <= open) return;

@@ -59,6 +59,8 @@ struct GraspParams {
   /// A free finger not open at the start of a locomotion window opens at most at this share of its
   /// velocity limit.
   double finger_open_rate = 0.0;
+  /// Whether the free finger opens at all (off: every finger stays as handed over).
+  bool open_free_finger = false;
 };
 
 /// Which arm a primitive drives: the supporting one, the free one, or both sides.

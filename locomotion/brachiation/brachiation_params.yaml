@@ -37,7 +37,11 @@ grasp:
   # swung on relative to it (4.1x its velocity limit); against the stop it moves with the hand.
   finger_preload: 0.1
   # A free finger that is not open when its locomotion starts (ground_to_hang hands over both
-  # closed on the branch) opens from the window's start at most at this share of its rate limit.
+  # closed on the branch) opens from the window's start at most at this share of its rate limit,
+  # when open_free_finger is on. Off by default: on, the default world's ladder is learned from
+  # the tucked hang, but the ditch's first gap (caught on main by the closed finger knocked open,
+  # a latch) and the way down after it got worse (docs/brachiation.md, "The hooks' fingers").
+  open_free_finger: false
   finger_open_rate: 0.9
 
 #The locomotion coordinator of each style : behaviours and their primitives(eq.1 - 3).A

@@ -158,11 +158,13 @@ TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
 }
 
 // ground_to_hang hands over with both fingers closed on the branch (0.9 of their range). The
-// brachiation controller held them so: the free hook reached with its finger closed across its
-// opening. Now the free finger opens from the start of its locomotion window (open_hook).
+// brachiation controller holds them so: the free hook reaches with its finger closed across its
+// opening. With grasp.open_free_finger the free finger opens from the start of its locomotion
+// window (open_hook).
 TEST(Brachiation, OpensTheFreeFingerAHandoverLeftClosed) {
   RunSetup s = defaultSetup();
   s.style = Style::Overhand;
+  s.params.grasp.open_free_finger = true;  // off by default (docs/brachiation.md, "The hooks' fingers")
   BrachiationRun hanging(s);
   world::StartSpec hang;
   hang.mode = world::StartSpec::Mode::Hang;

@@ -53,8 +53,8 @@ struct GraspParams {
   double confirm_timeout = 0.0;  ///< an unconfirmed catch fails after this [s]
   double arm_clearance = 0.0;    ///< arm the free gripper once this far from the old branch [m]
   double give_up_after = 0.0;    ///< after the coordinator's window without a catch [s]
-  /// The open fingers are pressed against their open stop by this share of their effort limit, so
-  /// that the stop (not the finger's motor) carries the finger when the palm strikes a branch.
+  /// The open fingers are pressed against their open stop by this share of their effort limit,
+  /// so that the stop (not the finger's motor) carries a finger when the palm strikes a branch.
   double finger_preload = 0.0;
   /// A free finger not open at the start of a locomotion window opens at most at this share of its
   /// velocity limit.

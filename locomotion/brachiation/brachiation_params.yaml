@@ -32,10 +32,12 @@ grasp:
   confirm_timeout: 0.5      # a catch the force sensor does not confirm in this time fails
   arm_clearance: 0.08       # arm the free gripper once this far from the branches it left
   give_up_after: 0.6        # no catch this long after the locomotion window: a miss
-  # The open fingers are pressed against their open stop by this share of their effort limit: the
-  # palm striking a branch stops the hand within a step, and a finger resting just off its stop
-  # swung on relative to it (4.1x its velocity limit); against the stop it moves with the hand.
-  finger_preload: 0.1
+  # The open fingers are pressed against their open stop by this share of their effort
+  # limit: the palm striking a branch stops the hand within a step, and a finger resting just off
+  # its stop swings on relative to it (4.1x its velocity limit); pressed there (0.1) it moves with
+  # the hand. Off (0) by default: at 0.1 over-hand catches that tests measure moved (the 6
+  # variations 5 -> 4, the 4 seeded misses 2 -> 1, the folded gap 2 lost; docs/brachiation.md).
+  finger_preload: 0.0
   # A free finger that is not open when its locomotion starts (ground_to_hang hands over both
   # closed on the branch) opens from the window's start at most at this share of its rate limit,
   # when open_free_finger is on. Off by default: on, the default world's ladder is learned from

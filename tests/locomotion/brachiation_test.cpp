@@ -135,10 +135,10 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
 // the hand, none on the finger). A finger resting just off its open stop (q 0.009 rad, held by
 // its PD at q = 0) swung on relative to the stopped hand: 0.021 rad in one step, 4.1x its velocity
 // limit over-hand, 3.3x side-hand, its motor at 1 N m of its 10. Pressed against the stop
-// (grasp.finger_preload) the stop carries it with the hand.
+// (grasp.finger_preload 0.1; off by default) the stop carries it with the hand.
 TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
   for (Style style : {Style::Overhand, Style::Sidehand}) {
-    for (double preload : {0.0, BrachiationParams::defaults().grasp.finger_preload}) {
+    for (double preload : {0.0, 0.1}) {  // off (the default) and pressed at 0.1 of the effort
       RunSetup s = defaultSetup();
       s.style = style;
       s.params.grasp.finger_preload = preload;

@@ -116,8 +116,8 @@ void readSwing(const core::YamlNode& n, SwingParams& s) {
 }
 
 void readGrasp(const core::YamlNode& n, GraspParams& g) {
-  n.allowKeys({"catch_force", "confirm_time", "confirm_timeout", "arm_clearance", "give_up_after", "finger_preload",
-               "finger_open_rate", "open_free_finger"});
+  n.allowKeys({"catch_force", "confirm_time", "confirm_timeout", "arm_clearance", "give_up_after",
+               "finger_preload", "finger_open_rate", "open_free_finger"});
   g.catch_force = n.positive("catch_force", g.catch_force);
   g.confirm_time = n.nonNegative("confirm_time", g.confirm_time);
   g.confirm_timeout = n.positive("confirm_timeout", g.confirm_timeout);
@@ -126,7 +126,8 @@ void readGrasp(const core::YamlNode& n, GraspParams& g) {
   g.finger_preload = n.nonNegative("finger_preload", g.finger_preload);
   if (g.finger_preload > 1.0) n.fail("finger_preload is a share of the finger's effort limit, at most 1");
   g.finger_open_rate = n.positive("finger_open_rate", g.finger_open_rate);
-  if (g.finger_open_rate > 1.0) n.fail("finger_open_rate is a share of the finger's velocity limit, at most 1");
+  if (g.finger_open_rate > 1.0)
+    n.fail("finger_open_rate is a share of the finger's velocity limit, at most 1");
   g.open_free_finger = n.flag("open_free_finger", g.open_free_finger);
 }
 

@@ -477,9 +477,28 @@ void BrachiationController::buildLocomotion(int gap) {
     }
     c.drive(std::move(behaviour));
   }
+  addOpenHook(gap, c);
   std::vector<core::CoefficientRef> refs;
   for (const CoefficientSpec& cs : params_.coefficients) refs.push_back({cs.behaviour + sf, cs.kind});
   core::applyCoefficients(c, refs, coefficients_[gap]);
+}
+
+void BrachiationController::addOpenHook(int gap, core::BehaviourCoordinator& c) {
+  // The free hook reaches with its finger open: the enclosure the grasp tests and the reach servo
+  // aims at is the hook's at q = 0. A handover can leave the finger closed (ground_to_hang closes
+  // both on the branch): it opens from the start of the window, along a clamped cubic whose peak
+  // rate is grasp.finger_open_rate of its velocity limit (a clamped cubic over T peaks at
+  // 1.5 |b - a| / T).
+  const int j = semantics_->q(gaps_[gap].free, JointRole::Gripper);
+  if (j < 0 || !params_.grasp.open_free_finger) return;
+  const double open = model_->joints()[model_->movableJoints()[j]].lower;
+  const double from = hc_->desiredPositions()[j], T = duration();
+  if (from <= open) return;
+  const double Tb = std::min(T, 1.5 * (from - open) / (params_.grasp.finger_open_rate * velocity_limit_[j]));
+  auto hook = std::make_unique<SplineBehaviour>("open_hook" + suffix(gap));
+  hook->addPrimitive(j, Tb >= T ? knots(T, {0, 1}, {from, open}, "open hook")
+                                : knots(T, {0, Tb / T, 1}, {from, open, open}, "open hook"));
+  c.drive(std::move(hook));
 }
 
 double BrachiationController::coefficient(int gap, const std::string& behaviour,
@@ -769,6 +788,17 @@ void BrachiationController::applyKneeFloor(double dt, ControlOutput& out) {
   }
 }
 
+void BrachiationController::pressFingersOpen(ControlOutput& out) const {
+  // A finger commanded to its open stop is pressed against it (ODE's stop constraint holds it
+  // there), so an impact on the palm carries the finger along instead of swinging it on its joint.
+  for (Side side : {Side::Left, Side::Right}) {
+    const int j = semantics_->q(side, JointRole::Gripper);
+    if (j < 0) continue;
+    const robots::Joint& finger = model_->joints()[model_->movableJoints()[j]];
+    if (out.q_des[j] <= finger.lower) out.tau_ff[j] -= params_.grasp.finger_preload * finger.effort;
+  }
+}
+
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
   Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
@@ -791,6 +821,7 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
     out.qd_des.setZero();
   }
   applyKneeFloor(in.dt, out);
+  pressFingersOpen(out);
   if (phase_ == Phase::Done) return ModeResult::succeeded("caught the last branch");
   return result;
 }

@@ -131,6 +131,81 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
   EXPECT_GT(std::abs(r.performance.p[kThetaShld]), 1.2);
 }
 
+// The palm strikes the branch at the catch and stops within a step (contact forces of 2-4 kN on
+// the hand, none on the finger). A finger resting just off its open stop (q 0.009 rad, held by
+// its PD at q = 0) swung on relative to the stopped hand: 0.021 rad in one step, 4.1x its velocity
+// limit over-hand, 3.3x side-hand, its motor at 1 N m of its 10. Pressed against the stop
+// (grasp.finger_preload 0.1; off by default) the stop carries it with the hand.
+TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
+  for (Style style : {Style::Overhand, Style::Sidehand}) {
+    for (double preload : {0.0, 0.1}) {  // off (the default) and pressed at 0.1 of the effort
+      RunSetup s = defaultSetup();
+      s.style = style;
+      s.params.grasp.finger_preload = preload;
+      BrachiationRun run(s);
+      run.prepare();
+      const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
+      EXPECT_TRUE(r.caught) << r.message;
+      const bool finger = r.max_speed_joint.find("gripper") != std::string::npos;
+      if (preload == 0.0) {
+        EXPECT_TRUE(finger && r.max_speed_ratio > 3.0) << r.max_speed_joint << " " << r.max_speed_ratio;
+      } else {
+        EXPECT_FALSE(finger) << r.max_speed_joint << " " << r.max_speed_ratio;
+        EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;  // 1.93 over-hand, 1.07 side-hand (elbows)
+      }
+    }
+  }
+}
+
+// ground_to_hang hands over with both fingers closed on the branch (0.9 of their range). The
+// brachiation controller holds them so: the free hook reaches with its finger closed across its
+// opening. With grasp.open_free_finger the free finger opens from the start of its locomotion
+// window (open_hook).
+TEST(Brachiation, OpensTheFreeFingerAHandoverLeftClosed) {
+  RunSetup s = defaultSetup();
+  s.style = Style::Overhand;
+  s.params.grasp.open_free_finger = true;  // off by default (docs/brachiation.md, "The hooks' fingers")
+  BrachiationRun hanging(s);
+  world::StartSpec hang;
+  hang.mode = world::StartSpec::Mode::Hang;
+  hang.branch = s.world.branches[hanging.gaps().front().from_branch].name;
+  hang.hands = {world::Hand::Left, world::Hand::Right};
+  Eigen::VectorXd closed = robots::resolveStart(*s.model, s.world, hang).q;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const int j = s.model->semantics().q(side, robots::JointRole::Gripper);
+    ASSERT_GE(j, 0);
+    closed[j] = 0.9 * s.model->joints()[s.model->movableJoints()[j]].upper;
+  }
+  robots::RobotSimulation& sim = hanging.simulation();
+  BrachiationController c(s.style, hanging.gaps(), {Eigen::VectorXd::Ones(kCoefficientCount)}, s.params);
+  ModeContext context;
+  context.model = s.model.get();
+  context.world = &s.world;
+  context.dt = sim.timestep();
+  c.configure(context);
+  ControlLoop loop(sim);
+  loop.switchTo(c, Handover{sim.time(), closed, Eigen::VectorXd::Zero(closed.size())});
+  const Gap& g = hanging.gaps().front();
+  const int free = s.model->semantics().q(g.free, robots::JointRole::Gripper);
+  const int support = s.model->semantics().q(g.support, robots::JointRole::Gripper);
+  const double limit = s.model->joints()[s.model->movableJoints()[free]].velocity;
+  double last = closed[free], fastest = 0.0;  // the free finger's desired rate against its limit
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult& m) {
+    const double q_des = loop.output().q_des[free];
+    fastest = std::max(fastest, std::abs(q_des - last) / sim.timestep() / limit);
+    last = q_des;
+    const bool caught = !c.events().catch_time.empty() && !std::isnan(c.events().catch_time[0]);
+    return m.status == ModeStatus::Running && !caught ? TickAction::Continue : TickAction::Stop;
+  };
+  loop.run(sim.time() + 40.0, hooks);
+  ASSERT_FALSE(std::isnan(c.events().catch_time[0])) << "no catch";
+  EXPECT_NEAR(sim.robot().positions()[free], s.model->joints()[s.model->movableJoints()[free]].lower, 0.02);
+  EXPECT_GT(sim.robot().positions()[support], 0.5);  // the hand that holds keeps its finger closed
+  EXPECT_LE(fastest, 1.0);  // it opened along a trajectory within its limit, no step
+  EXPECT_GT(fastest, 0.5);  // and it did move
+}
+
 TEST(Brachiation, RestoredTrialsAreBitIdentical) {
   BrachiationRun run(defaultSetup());
   run.prepare();

@@ -19,11 +19,9 @@ FallLimits FallLimits::defaults() {
 }
 
 FallLimits FallLimits::read(const core::YamlNode& node, FallLimits base) {
-  node.allowKeys({"max_tilt", "min_contact_force", "min_ground_normal"});
+  node.allowKeys({"max_tilt", "min_contact_force"});
   base.max_tilt = node.positive("max_tilt", base.max_tilt);
   base.min_contact_force = node.nonNegative("min_contact_force", base.min_contact_force);
-  base.min_ground_normal = node.nonNegative("min_ground_normal", base.min_ground_normal);
-  if (!(base.min_ground_normal <= 1.0)) node.at("min_ground_normal").fail("must lie in [0, 1] (a unit normal's z)");
   return base;
 }
 
@@ -53,7 +51,6 @@ std::optional<Fall> FallDetector::check(const RobotState& state,
   for (const auto& p : contacts) {
     if (p.branch || p.link < 0 || p.link >= static_cast<int>(allowed_.size()) || allowed_[p.link]) continue;
     if (p.force.dot(p.normal) < limits_.min_contact_force) continue;
-    if (p.normal.z() < limits_.min_ground_normal) continue;  // a wall, not the ground
     return Fall{state.t, "link " + model_.links()[p.link].name + " touched the ground"};
   }
   return std::nullopt;

@@ -21,9 +21,6 @@ namespace mloco::locomotion::walking {
 struct FallLimits {
   double max_tilt = 1.1;           ///< [rad]
   double min_contact_force = 5.0;  ///< [N]
-  /// A contact counts as the ground only when its normal's vertical component is at least this (a
-  /// wall's is about 0: an elbow brushing a gate's wall end is no fall).
-  double min_ground_normal = 0.5;
 
   /// The embedded walking_params.yaml (`walking.fall`).
   static FallLimits defaults();

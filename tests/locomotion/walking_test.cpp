@@ -53,13 +53,6 @@ TEST(FallDetector, TheGroundOnALinkThatIsNoContactLinkIsAFall) {
   p.force = Eigen::Vector3d(0, 0, 50);
   p.branch = true;  // a branch is no ground
   EXPECT_FALSE(d.check(s, {p}).has_value());
-  p.branch = false;
-  p.normal = Eigen::Vector3d(0.98, 0.0, 0.2).normalized();  // a wall's face pushing the link
-  p.force = 50.0 * p.normal;
-  EXPECT_FALSE(d.check(s, {p}).has_value()) << "a wall is no ground";
-  p.normal = Eigen::Vector3d(0.5, 0.0, 0.866);  // a 30 deg slope of the ground
-  p.force = 50.0 * p.normal;
-  EXPECT_TRUE(d.check(s, {p}).has_value());
 }
 
 WalkSetup setup(double seconds) {

@@ -297,6 +297,20 @@ world::WorldSpec ditchWorld() {
       "<test>");
 }
 
+/// The ditch from -1 to 2.5 with `mloco traverse --seed N`'s gate-course variation of mass and
+/// friction (docs/supervisor.md).
+TraverseSetup seededDitch(int seed) {
+  TraverseSetup s;
+  s.world = ditchWorld();
+  s.model = std::make_shared<robots::RobotModel>(
+      robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
+  s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
+  s.seed = seed;
+  s.from = {-1.0, 0.0};
+  s.to = {2.5, 0.0};
+  return s;
+}
+
 TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   TraverseSetup s;
   s.world = ditchWorld();
@@ -319,15 +333,7 @@ TEST(Supervisor, RehearsesTheOtherStyleWhenTheFirstDoesNotLearn) {
   // Ditch seed 5 (mass x1.092, friction x0.873, as `mloco traverse --seed 5` with the gate-course
   // variation): side-hand learns neither gap (82 trials measured), over-hand learns both from the
   // same snapshot (44) and the leg crosses over-hand. Both rehearsals' trials count.
-  const int seed = 5;
-  TraverseSetup s;
-  s.world = ditchWorld();
-  s.model = std::make_shared<robots::RobotModel>(
-      robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
-  s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
-  s.seed = seed;
-  s.from = {-1.0, 0.0};
-  s.to = {2.5, 0.0};
+  TraverseSetup s = seededDitch(5);
   s.time_limit = 75.0;
   const TraverseResult r = traverse(s);
   std::vector<std::string> rehearsed;
@@ -377,16 +383,8 @@ TEST(Supervisor, ComesDownFromTheOneHandHangTheDitchCrossingLeaves) {
   // (the trailing hook on the middle one), swinging. The change off the branch lets the trailing
   // hook go, starts the reach where the swing turns, keeps the hand on through the touchdown and
   // places the knuckles: no fall, no get-up. Before (hands let go on touchdown) it tipped over.
-  const int seed = 3;
-  TraverseSetup s;
-  s.world = ditchWorld();
-  s.model = std::make_shared<robots::RobotModel>(
-      robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
-  s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
-  s.seed = seed;
+  TraverseSetup s = seededDitch(3);
   s.brachiation_style = "overhand";
-  s.from = {-1.0, 0.0};
-  s.to = {2.5, 0.0};
   s.time_limit = 120.0;
   const TraverseResult r = traverse(s);
   const auto down = std::find_if(r.legs.begin(), r.legs.end(), [](const LegReport& l) {

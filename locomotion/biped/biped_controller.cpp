@@ -285,15 +285,9 @@ void BipedController::beginPhase(double t, const RobotState& s) {
   planStep(s);
   // Already at the goal when it stands up (a leg of a few centimetres): no step at all. (A turn at
   // the goal still steps first: the turn's strokes were measured from the walking stance.)
-  if (standing_up && has_end_ && stopping_ && step_.isZero() && !std::isfinite(goal_.final_heading)) {
-    phase_start_ = t;
-    settle();
-    xi_end_ = endOfPhaseDcm(plan_, decay_);
-    replanned_ = true;
-    return;
-  }
+  const bool there = standing_up && has_end_ && stopping_ && !std::isfinite(goal_.final_heading);
   phase_start_ = t;
-  if (closed && step_.isZero()) {
+  if ((closed || there) && step_.isZero()) {
     settle();
   } else {
     startSupport(t);

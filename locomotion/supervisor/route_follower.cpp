@@ -118,6 +118,19 @@ Leg settleLeg(const std::string& mode, int index) {
   return leg;
 }
 
+Leg transitionLeg(const std::string& from, const std::string& to, int index) {
+  Leg leg;
+  leg.kind = Leg::Kind::Transition;
+  leg.index = index;
+  leg.controller = transitionController(from, to);
+  if (leg.controller.empty())
+    throw core::Error(core::ExitCode::Unreachable, "transition " + from + " -> " + to + " has no controller");
+  leg.from_mode = from;
+  leg.to_mode = to;
+  leg.goal.posture = from;
+  return leg;
+}
+
 std::string transitionController(const std::string& from, const std::string& to) {
   // The transitions' table names the branch mode's side "hang".
   const auto side = [](const std::string& m) { return m == "brachiation" ? std::string("hang") : m; };
@@ -156,17 +169,8 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
       legs.push_back(settleLeg(t.from, static_cast<int>(i)));
       legs.back().planned_time = kSettleTime;
     }
-    Leg leg;
-    leg.kind = Leg::Kind::Transition;
-    leg.index = static_cast<int>(i);
-    leg.controller = transitionController(t.from, t.to);
-    if (leg.controller.empty())
-      throw core::Error(core::ExitCode::Unreachable,
-                        "transition " + t.from + " -> " + t.to + " has no controller");
-    leg.from_mode = t.from;
-    leg.to_mode = t.to;
+    Leg leg = transitionLeg(t.from, t.to, static_cast<int>(i));
     leg.planned_time = t.time;
-    leg.goal.posture = t.from;
     if (t.to == "brachiation") {
       const planner::RouteSegment& next = route.segments[i + 1];
       leg.goal.branches = {nearestBranch(world, next.waypoints.front().head<2>())};

@@ -39,6 +39,9 @@ constexpr double kLieStillTime = 1.5;
 
 /// A leg that holds the stance of ground mode `mode` for kSettleTime ("hold" with that posture).
 Leg settleLeg(const std::string& mode, int index);
+/// The change from planner mode `from` to `to` (its controller from the transitions' table; throws
+/// core::Error(Unreachable) when there is none), started from `from`'s posture.
+Leg transitionLeg(const std::string& from, const std::string& to, int index);
 
 
 /// The stance posture a ground mode starts and ends in (a named posture of the semantics).

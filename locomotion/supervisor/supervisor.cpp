@@ -25,6 +25,11 @@ bool isGround(const std::string& mode) {
   return mode == "biped" || mode == "quadruped";
 }
 
+/// How the reports name a brachiation style.
+const char* styleLabel(brachiation::Style style) {
+  return style == brachiation::Style::Overhand ? "over-hand" : "side-hand";
+}
+
 /// Everything one traverse episode holds: the world, the plan, the simulation and the loop.
 class Traverse {
  public:
@@ -382,13 +387,7 @@ bool Traverse::retryGetOn(const Leg& leg) {
     back.label = "back into the " + leg.from_mode + " stance, hooks open";
     return runLeg(back);
   }
-  Leg down;
-  down.kind = Leg::Kind::Transition;
-  down.index = leg.index;
-  down.controller = transitionController("brachiation", leg.from_mode);
-  down.from_mode = "brachiation";
-  down.to_mode = leg.from_mode;
-  down.goal.posture = "brachiation";
+  Leg down = transitionLeg("brachiation", leg.from_mode, leg.index);
   down.goal.branches = {held};
   down.label = "down from " + world_.branches[held].name + " (one hook held)";
   return runLeg(down);
@@ -410,7 +409,7 @@ std::unique_ptr<ModeController> Traverse::rehearseBranchLeg(const ModeGoal& goal
     std::optional<std::vector<Eigen::VectorXd>> learned = rehearse(style, resume, last);
     if (!learned) continue;
     style_ = style;
-    rep.label += style == br::Style::Overhand ? ", over-hand" : ", side-hand";
+    rep.label += std::string(", ") + styleLabel(style);
     if (setup_.spoil_first_leg && !spoiled_) {
       spoiled_ = true;
       setup_.spoil_first_leg(*learned);
@@ -433,7 +432,7 @@ std::optional<std::vector<Eigen::VectorXd>> Traverse::rehearse(brachiation::Styl
   rs.style = style;
   rs.seed = setup_.seed;
   rs.resume = resume;
-  const std::string name = style == br::Style::Overhand ? "over-hand" : "side-hand";
+  const std::string name = styleLabel(style);
   event("rehearse", "learning the branch leg's " + std::to_string(resume.gaps.size()) + " gaps " + name +
                         " from a snapshot of now");
   br::ContinuousOutcome out;

@@ -315,6 +315,8 @@ bool Traverse::runLeg(const Leg& leg) {
     rep.message = end.message;
   } else if (!rep.succeeded) {
     rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
+  } else {
+    rep.message = result.message;  // the controller's own account of how it went
   }
   r_.legs.push_back(rep);
   if (rep.succeeded) mode_ = leg.to_mode;

@@ -201,9 +201,10 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
     target_ = back.q;
     duration = p.hook_time;
   } else if (name == "sink") {
-    const double want = crouchDrop(crouch_) - p.entry_above - p.sink_extra;
+    // Towards the deep crouch, in the 0.002 rad steps the target has always been rounded to: the
+    // hooks close on the way (the phase then ends), well before it is reached.
     double c = crouch_;
-    while (c < 1.2 && crouchDrop(c) > want) c += 0.002;
+    while (c < p.sink_crouch) c += 0.002;
     crouch_ = c;
     target_ = legsCrouched(target_, crouch_);
     duration = p.lower_time;

@@ -12,7 +12,7 @@ namespace {
 void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   n.allowKeys({"rise_time",        "forward_time", "raise_time",   "hook_time",         "servo_gain",
                "servo_rate",       "lower_time",   "tuck_time",    "settle_time",       "entry_ahead",
-               "entry_above",      "hook_ahead",   "sink_extra",   "tuck_crouch",       "shoulder_gain",
+               "entry_above",      "hook_ahead",   "sink_crouch",  "tuck_crouch",       "shoulder_gain",
                "shoulder_damping", "gimbal_zone",  "gimbal_gain",  "ankle_feedforward", "still_rate",
                "still_time",       "timeout",      "ankle_damping"});
   p.rise_time = n.positive("rise_time", p.rise_time);
@@ -27,7 +27,9 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   p.entry_ahead = n.positive("entry_ahead", p.entry_ahead);
   p.entry_above = n.positive("entry_above", p.entry_above);
   p.hook_ahead = n.number("hook_ahead", p.hook_ahead);
-  p.sink_extra = n.nonNegative("sink_extra", p.sink_extra);
+  p.sink_crouch = n.positive("sink_crouch", p.sink_crouch);
+  if (p.sink_crouch > 1.2)
+    throw core::InputError(n.source(), n.path() + ".sink_crouch", "must be at most 1.2 rad");
   p.tuck_crouch = n.positive("tuck_crouch", p.tuck_crouch);
   if (p.tuck_crouch > 1.2)
     throw core::InputError(n.source(), n.path() + ".tuck_crouch", "must be at most 1.2 rad");

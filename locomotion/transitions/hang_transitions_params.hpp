@@ -13,7 +13,7 @@ struct GroundToHangParams {
   double rise_time = 0.0, forward_time = 0.0;
   double servo_gain = 0.0, servo_rate = 0.0;
   double raise_time = 0.0, hook_time = 0.0, lower_time = 0.0, tuck_time = 0.0, settle_time = 0.0;
-  double entry_ahead = 0.0, entry_above = 0.0, hook_ahead = 0.0, sink_extra = 0.0;
+  double entry_ahead = 0.0, entry_above = 0.0, hook_ahead = 0.0, sink_crouch = 0.0;
   double tuck_crouch = 0.0;
   double shoulder_gain = 0.0, shoulder_damping = 0.0;
   double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0, ankle_damping = 0.0;

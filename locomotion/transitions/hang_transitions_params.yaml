@@ -18,7 +18,8 @@ ground_to_hang:
   hook_ahead: 0.012     # the grip point ahead of the axis at the end of the hook: the middle of the
                         # window from which the palm's and the finger's lower corners guide the
                         # branch into the hook as the body sinks (about -0.02 to +0.045)
-  sink_extra: 0.02      # the body sinks this much below the grasp height (a margin)
+  sink_crouch: 1.2      # the sink bends the legs towards this crouch [rad] over lower_time; it ends
+                        #   when both hooks hold, on the way (no fixed depth)
   tuck_crouch: 1.1      # the folded legs: hip -c, knee 2c, ankle -c (the feet below the hips)
   shoulder_gain: 0.1    # settle: shoulder pitch PD gains scaled by this (soft shoulders)
   shoulder_damping: 8.0 # settle: extra shoulder pitch damping [N m s/rad]

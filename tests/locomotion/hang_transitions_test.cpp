@@ -184,6 +184,8 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("ground_to_hang: {raise_tim: 1.0}\n"), core::InputError);
   EXPECT_THROW(parse("hang_to_ground: {absorb_flex: 1.5}\n"), core::InputError);
   EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
+  EXPECT_THROW(parse("ground_to_hang: {sink_crouch: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("ground_to_hang: {sink_extra: 0.02}\n"), core::InputError);  // gone: had no effect
   EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
   EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);

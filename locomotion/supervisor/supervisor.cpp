@@ -88,6 +88,8 @@ class Traverse {
   /// retry budget.
   bool retryGetOn(const Leg& leg);
   void event(const std::string& what, const std::string& text);
+  /// TraverseSetup::at_change for `leg`, from now: true to stop.
+  bool changeHook(const Leg& leg) const;
   double now() const { return sim_ ? sim_->time() : 0.0; }
   Eigen::Vector2d com() const { return loop_->state().com.head<2>(); }
   double heading() const {
@@ -134,6 +136,20 @@ void Traverse::applyPush(double t) {
     event("push", text);
   }
   walking::pushTrunk(*sim_, p->force * *push_dir_);
+}
+
+bool Traverse::changeHook(const Leg& leg) const {
+  ChangeStart c;
+  c.world = world_;
+  c.snapshot = sim_->snapshot();
+  c.built_at = built_at_;
+  c.options = sim_options_;
+  c.handover.t = now();
+  c.handover.q_des = loop_->output().q_des;
+  c.handover.qd_des = loop_->output().qd_des;
+  c.controller = leg.controller;
+  c.goal = leg.goal;
+  return setup_.at_change(c);
 }
 
 void Traverse::event(const std::string& what, const std::string& text) {
@@ -252,6 +268,11 @@ bool Traverse::runLeg(const Leg& leg) {
   context.world = &world_;
   context.dt = world_.timestep;
   made->configure(context);
+  if (setup_.at_change && leg.kind == Leg::Kind::Transition && changeHook(leg)) {
+    rep.message = "stopped by the test hook";
+    r_.legs.push_back(rep);
+    return false;
+  }
   ModeController& mode = *made;
   controllers_.push_back(std::move(made));
   loop_->switchTo(mode);

@@ -19,10 +19,25 @@
 #include "planner/mode_models.hpp"
 #include "planner/route.hpp"
 #include "robots/robot_model.hpp"
+#include "robots/robot_simulation.hpp"
 #include "world/recording.hpp"
 #include "world/world_spec.hpp"
 
 namespace mloco::locomotion::supervisor {
+
+/// Where a change of mode (a transition leg: the way down off a branch, the get-up after a fall,
+/// ...) starts in a traverse: what a replay of it alone needs (a simulation built as the
+/// episode's, restored to the snapshot, the controller made from `goal` and handed `handover`).
+/// A test hook (TraverseSetup::at_change).
+struct ChangeStart {
+  world::WorldSpec world;  ///< as simulated (the ground's friction varied)
+  robots::SimulationSnapshot snapshot;
+  robots::StartPose built_at;
+  robots::SimulationOptions options;
+  Handover handover;
+  std::string controller;
+  ModeGoal goal;  ///< its model and world pointers are the traverse's: set them again
+};
 
 struct TraverseSetup {
   world::WorldSpec world;
@@ -46,6 +61,9 @@ struct TraverseSetup {
   /// Test hook (a forced missed grasp): called with the first branch leg's learned coefficients
   /// (one vector per gap) before the episode runs them; it may spoil them.
   std::function<void(std::vector<Eigen::VectorXd>&)> spoil_first_leg;
+  /// Test hook: called as each transition leg starts (before its controller takes over); true
+  /// stops the traverse there (not reached, "stopped by the test hook").
+  std::function<bool(const ChangeStart&)> at_change;
   double friction_scale = 1.0;  ///< on the ground's friction
   double tracker_noise = 0.0;   ///< [m] per axis
   /// A disturbance to test recovery: a horizontal force on the trunk from `push->at` [s], in the

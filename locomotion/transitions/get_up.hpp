@@ -25,6 +25,7 @@ class GetUp : public TransitionController {
   std::vector<Keyframe> plan(const RobotState& state, const Eigen::VectorXd& q0) override;
   EndCondition endCondition() const override;
   std::optional<std::string> fallen(const RobotState& state) const override;
+  int attempts() const override { return params().get_up.attempts; }
 
  private:
   std::vector<Keyframe> fromFront(const Eigen::VectorXd& q0) const;

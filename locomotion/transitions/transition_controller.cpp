@@ -219,16 +219,32 @@ void TransitionController::build(const Eigen::VectorXd& q0, double) {
   }
 }
 
-void TransitionController::onActivate(const RobotState& state, const Handover& handover) {
-  frames_ = plan(state, handover.q_des);
+void TransitionController::begin(const RobotState& state, const Eigen::VectorXd& q0) {
+  frames_ = plan(state, q0);
   MLOCO_DEMAND(!frames_.empty(), "a transition without phases");
-  build(handover.q_des, state.t);
+  build(q0, state.t);
   next_ = 0;
   phase_end_ = state.t;
   sequence_end_ = -1.0;
   stable_since_ = -1.0;
-  gain_ = ankle_gain_ = 1.0;
   last_why_.clear();
+}
+
+void TransitionController::onActivate(const RobotState& state, const Handover& handover) {
+  attempt_ = 1;
+  gain_ = ankle_gain_ = 1.0;
+  begin(state, handover.q_des);
+}
+
+ModeResult TransitionController::attemptFailed(const RobotState& state, const std::string& why) {
+  if (attempt_ >= attempts()) {
+    const std::string tries = attempt_ > 1 ? " (attempt " + std::to_string(attempt_) + ")" : "";
+    return ModeResult::failed(FailureReason::Timeout, why + tries);
+  }
+  ++attempt_;
+  const Eigen::VectorXd q = hc_->desiredPositions();  // a copy: begin() replaces hc_
+  begin(state, q);
+  return ModeResult::running();
 }
 
 void TransitionController::schedule(const RobotState& state) {
@@ -259,9 +275,8 @@ ModeResult TransitionController::onUpdate(const ControlInput& in, ControlOutput&
   balance(state, out);
   const double waiting = sequence_end_ < 0.0 ? in.t - phase_end_ : 0.0;
   if (waiting > params_.settle.timeout)
-    return ModeResult::failed(FailureReason::Timeout, "phase '" + frames_[next_].name + "' waited " +
-                                                          std::to_string(waiting) +
-                                                          " s for its start condition");
+    return attemptFailed(state, "phase '" + frames_[next_].name + "' waited " + std::to_string(waiting) +
+                                    " s for its start condition");
   if (sequence_end_ < 0.0) return ModeResult::running();
   const Stability s = checkStability(state, endCondition(), params_.settle);
   if (!s.ok) {
@@ -271,9 +286,10 @@ ModeResult TransitionController::onUpdate(const ControlInput& in, ControlOutput&
     stable_since_ = in.t;
   }
   if (stable_since_ >= 0.0 && in.t - stable_since_ >= params_.settle.time)
-    return ModeResult::succeeded("the end posture is statically stable");
+    return ModeResult::succeeded(std::string("the end posture is statically stable") +
+                                 (attempt_ > 1 ? " (attempt " + std::to_string(attempt_) + ")" : ""));
   if (in.t - sequence_end_ > params_.settle.timeout)
-    return ModeResult::failed(FailureReason::Timeout, "the end posture did not settle: " + last_why_);
+    return attemptFailed(state, "the end posture did not settle: " + last_why_);
   return ModeResult::running();
 }
 

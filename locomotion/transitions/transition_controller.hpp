@@ -102,6 +102,11 @@ class TransitionController : public ModeController {
   virtual std::optional<std::string> fallen(const RobotState& state) const = 0;
   /// Feedback on the planned commands (every tick, after the primitives); none by default.
   virtual void balance(const RobotState& /*state*/, ControlOutput& /*out*/) {}
+  /// How many attempts the transition makes (1 by default). After a failed one (a phase waited
+  /// past the settle timeout for its start condition, or the end posture did not settle) the next
+  /// is planned afresh: plan() from the state then and the commands in force (at rest: every
+  /// phase had ended), so the desired trajectory goes on without a step.
+  virtual int attempts() const { return 1; }
 
   const quadruped::QuadrupedKinematics& kinematics() const { return *kin_; }
   const robots::RobotModel& model() const { return *model_; }
@@ -114,6 +119,10 @@ class TransitionController : public ModeController {
   /// Starts the next phase when it is due (its event holds); true once all have started.
   void schedule(const RobotState& state);
   double stretched(const Keyframe& k, const Eigen::VectorXd& from) const;
+  /// Plans and builds the phases from `state` and the posture `q0` at its time.
+  void begin(const RobotState& state, const Eigen::VectorXd& q0);
+  /// A failed attempt (`why`): the next one begins when attempts() allows, else Timeout.
+  ModeResult attemptFailed(const RobotState& state, const std::string& why);
 
   TransitionsParams params_;
   const robots::RobotModel* model_ = nullptr;
@@ -128,6 +137,7 @@ class TransitionController : public ModeController {
   double stable_since_ = -1;  ///< [s] since when the end posture is stable (< 0: not)
   double gain_ = 1.0, ankle_gain_ = 1.0;
   std::string last_why_;
+  int attempt_ = 1;  ///< the running attempt (1 = the first)
 };
 
 }  // namespace mloco::locomotion::transitions

@@ -63,7 +63,9 @@ GetUpParams readGetUp(const core::YamlNode& n, GetUpParams p) {
                "overhead",    "plant_hip",       "plant_knee",     "push_hip",     "push_knee",
                "far_hip",     "over_time",       "over_elbow",     "release_time", "release_elbow",
                "release_yaw", "gain_scale",      "front_angle",    "back_angle",   "side_time",
-               "half_angle",  "face_down_angle", "standing_tilt"});
+               "half_angle",  "face_down_angle", "standing_tilt",  "attempts"});
+  p.attempts = static_cast<int>(n.integer("attempts", p.attempts));
+  requireIn(n, "attempts", p.attempts, 1, 5);
   p.standing_tilt = n.positive("standing_tilt", p.standing_tilt);
   requireIn(n, "standing_tilt", p.standing_tilt, 0.2, 1.5);
   p.face_down_angle = n.positive("face_down_angle", p.face_down_angle);

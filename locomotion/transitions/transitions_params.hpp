@@ -73,6 +73,9 @@ struct GetUpParams {
   /// stands (a "fall" that was a link touching a wall): only the stance phase
   double standing_tilt = 1.2;
   double gain_scale = 1.0;
+  /// Attempts in all: after one that fails (the face not down for the push, the stance not
+  /// settling) the next starts from how the body lies then.
+  int attempts = 1;
 };
 
 struct TransitionsParams {

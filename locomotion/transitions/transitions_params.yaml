@@ -64,3 +64,6 @@ transitions:
     standing_tilt: 1.2      # still standing (both soles and a knuckle down, the trunk's long axis at most
                             #   this far from vertical; lying it is ~pi/2): only the stance phase
     gain_scale: 1.0         # on the PD gains while getting up
+    attempts: 3             # in all: after one that fails (the push waits for a face that is not down,
+                            #   the stance does not settle) the next is planned from how the body lies
+                            #   then (a roll that went past the front onto the back, a somersault)

@@ -291,5 +291,28 @@ TEST(Transitions, GetUpHalfWayBetweenTheFrontAndASide) {
   EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
 }
 
+// Where one attempt fails (nominal robot; docs/transitions.md, "Trying again"): turned 30 deg from
+// face down the front sequence somersaults the body onto its back; turned 65 deg (either way) the
+// side roll carries it past the front onto its back, and the push waits for a face that is not
+// down. The next attempt starts from how the body lies then (the back roll) and gets up.
+TEST(Transitions, GetUpTriesAgainFromHowTheBodyLiesAfterAFailedAttempt) {
+  for (double turn : {30.0, 65.0, -65.0}) {
+    TransitionSetup s;
+    s.world = flat();
+    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+    s.from = "lying";
+    s.to = "quadruped";
+    s.lying = world::StartSpec::Lying::Front;
+    s.lying_turn = turn * M_PI / 180.0;
+    s.duration = 25.0;
+    const TransitionResult r = runTransition(s);
+    EXPECT_TRUE(r.succeeded) << turn << " deg: " << r.message;
+    EXPECT_NE(r.message.find("(attempt 2)"), std::string::npos) << turn << " deg: " << r.message;
+    EXPECT_FALSE(r.fell) << r.fall_cause;
+    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace mloco::locomotion::transitions

@@ -228,7 +228,8 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
   for (const char* bad :
        {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}", "get_up: {roll_hip: 0.8}",
         "get_up: {over_time: 0}", "get_up: {back_angle: 0.7}", "get_up: {half_angle: 2.5}",
-        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}"})
+        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}", "get_up: {attempts: 0}",
+        "get_up: {attempts: 6}", "get_up: {attempts: 1.5}"})
     EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
   EXPECT_DOUBLE_EQ(
       TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,

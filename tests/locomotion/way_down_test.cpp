@@ -18,6 +18,9 @@
 #include "locomotion/control_loop.hpp"
 #include "locomotion/mode_registry.hpp"
 #include "locomotion/supervisor/supervisor.hpp"
+#include "locomotion/transitions/hang_to_ground.hpp"
+#include "locomotion/transitions/hang_transitions_params.hpp"
+#include "locomotion/transitions/transition_controller.hpp"
 #include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
 
@@ -68,16 +71,35 @@ struct Replay {
   std::string max_speed_joint;
 };
 
+/// The phase `mode` runs (the way down's, the ground transitions'), else "".
+std::string phaseOf(const ModeController& mode) {
+  if (const auto* h = dynamic_cast<const transitions::HangToGround*>(&mode)) return h->phase();
+  if (const auto* t = dynamic_cast<const transitions::TransitionController*>(&mode)) return t->phaseName();
+  return "";
+}
+
 /// The change alone from `c` (its controller from the built-in registry); `trace` prints the
 /// phase and the trunk every 0.1 s.
-Replay replayChange(const ChangeStart& c, const std::shared_ptr<const robots::RobotModel>& model, bool trace) {
+Replay replayChange(const ChangeStart& c, const std::shared_ptr<const robots::RobotModel>& model, bool trace,
+                    const std::string& params = "") {
   robots::RobotSimulation sim(c.world, *model, c.built_at, c.options);
   sim.restore(c.snapshot);
   ControlLoop loop(sim);
   ModeGoal goal = c.goal;
   goal.model = model.get();
   goal.world = &c.world;
-  std::unique_ptr<ModeController> mode = ModeRegistry::builtIn().create(c.controller, goal);
+  std::unique_ptr<ModeController> mode;
+  if (c.controller.rfind("hang_to_", 0) == 0 && !params.empty()) {
+    auto p = transitions::HangTransitionsParams::read(
+        core::YamlNode::parse("hang_to_ground: {" + params + "}\n", "CHANGE_PARAMS"),
+        transitions::HangTransitionsParams::defaults());
+    auto h = std::make_unique<transitions::HangToGround>(c.controller == "hang_to_quadruped", p.hang_to_ground);
+    if (!goal.branches.empty()) h->setBranch(goal.branches.back());
+    if (goal.has_target) h->setLandingTarget(goal.target);
+    mode = std::move(h);
+  } else {
+    mode = ModeRegistry::builtIn().create(c.controller, goal);
+  }
   ModeContext context;
   context.model = model.get();
   context.world = &c.world;
@@ -97,7 +119,7 @@ Replay replayChange(const ChangeStart& c, const std::shared_ptr<const robots::Ro
         knuckles += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;
       }
       std::printf("  t %.2f %-14s x %+.2f %+.2f %+.2f | z %+.2f %+.2f %+.2f soles %d knuckles %d com %.2f %.2f %.2f\n",
-                  st.t - c.handover.t, r.message.substr(0, 14).c_str(), R(0, 0), R(1, 0), R(2, 0), R(0, 2),
+                  st.t - c.handover.t, phaseOf(*mode).c_str(), R(0, 0), R(1, 0), R(2, 0), R(0, 2),
                   R(1, 2), R(2, 2), soles, knuckles, st.com.x(), st.com.y(), st.com.z());
     }
     return r.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
@@ -125,25 +147,36 @@ std::vector<int> seedList(const char* text, std::vector<int> fallback) {
   return seeds;
 }
 
-/// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE.
+/// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE,
+/// CHANGE_PARAMS (the way down: hang_to_ground overrides in YAML, variants separated by '|').
 TEST(WayDownDev, DISABLED_ReplayOverSeeds) {
   const char* which = std::getenv("CHANGE_CONTROLLER");
   const std::string controller = which ? which : "hang_to_";
   const bool trace = std::getenv("CHANGE_TRACE") != nullptr;
-  int ok = 0, n = 0;
+  std::vector<std::string> variants{""};
+  if (const char* p = std::getenv("CHANGE_PARAMS")) {
+    variants.clear();
+    std::stringstream in(p);
+    for (std::string v; std::getline(in, v, '|');) variants.push_back(v);
+  }
+  std::vector<int> ok(variants.size(), 0);
+  int n = 0;
   for (int seed : seedList(std::getenv("CHANGE_SEEDS"), {1, 2, 3, 4})) {
     TraverseSetup s = variedTraverse(world::defaultWorld(), seed);
     ChangeStart c;
     if (!changeStart(s, controller, c)) continue;
     ++n;
-    const Replay r = replayChange(c, s.model, trace);
-    ok += r.succeeded;
-    std::printf("seed %d %s at t %.1f: %s %.2f s speed %.2f (%s) %s\n", seed, c.controller.c_str(), c.handover.t,
-                r.succeeded ? "OK" : r.fell ? "FELL" : "FAIL", r.duration, r.max_speed_ratio,
-                r.max_speed_joint.c_str(), r.message.c_str());
-    std::fflush(stdout);
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      const Replay r = replayChange(c, s.model, trace, variants[k]);
+      ok[k] += r.succeeded;
+      std::printf("seed %d %s {%s} at t %.1f: %s %.2f s speed %.2f (%s) %s\n", seed, c.controller.c_str(),
+                  variants[k].c_str(), c.handover.t, r.succeeded ? "OK" : r.fell ? "FELL" : "FAIL", r.duration,
+                  r.max_speed_ratio, r.max_speed_joint.c_str(), r.message.c_str());
+      std::fflush(stdout);
+    }
   }
-  std::printf("%s: %d of %d\n", controller.c_str(), ok, n);
+  for (std::size_t k = 0; k < variants.size(); ++k)
+    std::printf("%s {%s}: %d of %d\n", controller.c_str(), variants[k].c_str(), ok[k], n);
 }
 
 }  // namespace

@@ -147,6 +147,33 @@ std::vector<int> seedList(const char* text, std::vector<int> fallback) {
   return seeds;
 }
 
+// The replay's faithfulness (what the dev loop below relies on): a forced fall on flat ground (the
+// supervisor test's push), the get-up after it replayed alone from the traverse's snapshot where
+// it starts, runs as in the episode: it succeeds, as long within a few ticks.
+TEST(WayDown, TheGetUpReplayedFromTheTraversesSnapshotRunsAsInTheEpisode) {
+  TraverseSetup s;
+  s.world = world::parseWorld("name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n",
+                              "<test>");
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.from = {0.0, 0.0};
+  s.to = {6.0, 0.0};
+  s.time_limit = 90.0;
+  s.push = walking::Push{300.0, 0.1, 4.0};
+  s.push_angle = 0.0;
+  const TraverseResult whole = traverse(s);
+  double in_episode = -1.0;
+  for (const LegReport& leg : whole.legs)
+    if (leg.controller == "get_up" && leg.succeeded) in_episode = leg.executed_time;
+  ASSERT_GT(in_episode, 0.0) << whole.message;
+  ChangeStart c;
+  ASSERT_TRUE(changeStart(s, "get_up", c));
+  EXPECT_EQ(c.controller, "get_up");
+  const Replay r = replayChange(c, s.model, false);
+  EXPECT_TRUE(r.succeeded) << r.message;
+  EXPECT_NEAR(r.duration, in_episode, 5.0 * s.world.timestep);
+  std::printf("get-up: %.4f s in the episode, %.4f s replayed\n", in_episode, r.duration);
+}
+
 /// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE,
 /// CHANGE_PARAMS (the way down: hang_to_ground overrides in YAML, variants separated by '|').
 TEST(WayDownDev, DISABLED_ReplayOverSeeds) {

@@ -228,7 +228,8 @@ TEST(Transitions, GetUpRollKeysAreValidated) {
   for (const char* bad :
        {"get_up: {plant_knee: 2.6}", "get_up: {release_yaw: 2.0}", "get_up: {roll_hip: 0.8}",
         "get_up: {over_time: 0}", "get_up: {back_angle: 0.7}", "get_up: {half_angle: 2.5}",
-        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}"})
+        "get_up: {face_down_angle: 0}", "get_up: {standing_tilt: 2.0}", "get_up: {attempts: 0}",
+        "get_up: {attempts: 6}", "get_up: {attempts: 1.5}"})
     EXPECT_THROW(TransitionsParams::read(core::YamlNode::parse(bad, "<test>"), p), core::InputError) << bad;
   EXPECT_DOUBLE_EQ(
       TransitionsParams::read(core::YamlNode::parse("get_up: {push_hip: 0.4}", "<test>"), p).get_up.push_hip,
@@ -289,6 +290,29 @@ TEST(Transitions, GetUpHalfWayBetweenTheFrontAndASide) {
   EXPECT_TRUE(r.succeeded) << r.message;
   EXPECT_LE(r.duration, 8.0);
   EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+}
+
+// Where one attempt fails (nominal robot; docs/transitions.md, "Trying again"): turned 30 deg from
+// face down the front sequence somersaults the body onto its back; turned 65 deg (either way) the
+// side roll carries it past the front onto its back, and the push waits for a face that is not
+// down. The next attempt starts from how the body lies then (the back roll) and gets up.
+TEST(Transitions, GetUpTriesAgainFromHowTheBodyLiesAfterAFailedAttempt) {
+  for (double turn : {30.0, 65.0, -65.0}) {
+    TransitionSetup s;
+    s.world = flat();
+    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+    s.from = "lying";
+    s.to = "quadruped";
+    s.lying = world::StartSpec::Lying::Front;
+    s.lying_turn = turn * M_PI / 180.0;
+    s.duration = 25.0;
+    const TransitionResult r = runTransition(s);
+    EXPECT_TRUE(r.succeeded) << turn << " deg: " << r.message;
+    EXPECT_NE(r.message.find("(attempt 2)"), std::string::npos) << turn << " deg: " << r.message;
+    EXPECT_FALSE(r.fell) << r.fall_cause;
+    EXPECT_LE(r.max_torque_ratio, 1.0 + 1e-9);
+    EXPECT_LE(r.max_desired_rate_ratio, 1.0);
+  }
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ struct CalibrateOptions {
   bool no_brachiation = false;
   bool no_ground = false;
   bool no_transitions = false;
+  bool passage_only = false;
   std::vector<std::string> modes{"biped", "quadruped"};
   bool json = false;
 };
@@ -97,6 +98,7 @@ std::string commandLine(const CalibrateOptions& o) {
   if (o.no_brachiation) s += " --no-brachiation";
   if (o.no_ground) s += " --no-ground";
   if (o.no_transitions) s += " --no-transitions";
+  if (o.passage_only) s += " --passage-only";
   return s;
 }
 
@@ -109,6 +111,7 @@ int runCalibrate(const CalibrateOptions& o) {
   co.quick = o.quick;
   co.brachiation = !o.no_brachiation;
   co.transitions = !o.no_transitions;
+  co.passage_only = o.passage_only;
   co.modes = o.no_ground ? std::vector<std::string>{} : o.modes;
   Progress progress("calibrating", 0);
   int done = 0;
@@ -150,6 +153,7 @@ void addCalibrateCommand(CLI::App& app, CommandList& commands) {
   sub->add_flag("--no-ground", o->no_ground, "do not measure the ground modes");
   sub->add_flag("--no-transitions", o->no_transitions,
                 "do not measure the grasp heights and the changes of mode");
+  sub->add_flag("--passage-only", o->passage_only, "ground modes: measure the narrowest passage only");
   sub->add_flag("--json", o->json, "print the figures as JSON");
   commands.push_back({sub, [o] { return runCalibrate(*o); }});
 }

@@ -220,19 +220,6 @@ Measure largestPassing(const Probe& p, const std::vector<double>& levels,
   return m;
 }
 
-/// The smallest of `levels` (increasing) that most runs pass; 0 when none does.
-Measure smallestPassing(const Probe& p, const std::vector<double>& levels,
-                        const std::function<world::WorldSpec(double)>& make, double distance,
-                        const std::function<std::string(double)>& label) {
-  Measure m;
-  for (double level : levels)
-    if (tryLevel(p, level, make, distance, label, m)) {
-      m.value = level;
-      break;
-    }
-  return m;
-}
-
 /// Half a turn on the spot: |heading change| / time; 0 when the mode does not turn.
 Measure turnRate(const Probe& p) {
   Measure m;
@@ -269,10 +256,43 @@ Measure turnRate(const Probe& p) {
   return m;
 }
 
+/// The passage search's step below the designed width and how far below it goes [m].
+constexpr double kPassageStep = 0.02;
+constexpr int kPassageStepsDown = 10;
+
+/// The narrowest passage walked through: from the designed footprint's width (with its margins)
+/// down in kPassageStep steps while most runs pass (the stance and the arms decide where it
+/// stops), or, when the designed width fails, up from it in 0.1 m steps.
+Measure narrowestPassage(const Probe& p, double designed) {
+  const auto label = [](double w) { return fmt(w) + " m"; };
+  Measure m;
+  if (tryLevel(p, designed, passagePatch, 4.0, label, m)) {
+    m.value = designed;
+    for (int k = 1; k <= kPassageStepsDown; ++k) {
+      const double w = designed - k * kPassageStep;
+      if (!tryLevel(p, w, passagePatch, 4.0, label, m)) break;
+      m.value = w;
+    }
+  } else {
+    for (int k = 1; k <= 4; ++k)
+      if (tryLevel(p, designed + 0.1 * k, passagePatch, 4.0, label, m)) {
+        m.value = designed + 0.1 * k;
+        break;
+      }
+  }
+  m.note = "narrowest passage walked through: " + m.note;
+  return m;
+}
+
 GroundCalibration calibrateGround(const Probe& p, const planner::ModeModel& designed) {
   const bool quick = p.options->quick;
   GroundCalibration g;
   g.mode = p.mode;
+  const double width = 2.0 * (designed.footprint.halfWidth() + designed.margin);
+  if (p.options->passage_only) {
+    g.passage = narrowestPassage(p, width);
+    return g;
+  }
   const double flat = quick ? 2.5 : 6.0;
   g.flat_speed = speedOver(
       p, [](std::uint32_t) { return flatPatch(); }, flat, 1.0, flat - 0.2, "flat");
@@ -287,11 +307,7 @@ GroundCalibration calibrateGround(const Probe& p, const planner::ModeModel& desi
   g.max_slope = largestPassing(p, grades, slopePatch, 6.0, deg);
   const auto cm = [](double h) { return fmt(h * 100.0, 3) + " cm"; };
   g.max_step = largestPassing(p, {0.02, 0.04, 0.06, 0.08, 0.1, 0.12}, stepPatch, 3.4, cm);
-  // The narrowest passage walked through, from the designed footprint's up in 0.1 m steps.
-  const double width = 2.0 * (designed.footprint.halfWidth() + designed.margin);
-  g.passage = smallestPassing(p, {width, width + 0.1, width + 0.2, width + 0.3, width + 0.4}, passagePatch,
-                              4.0, [](double w) { return fmt(w) + " m"; });
-  g.passage.note = "narrowest passage walked through: " + g.passage.note;
+  g.passage = narrowestPassage(p, width);
   return g;
 }
 

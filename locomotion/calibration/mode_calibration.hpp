@@ -1,7 +1,7 @@
 #pragma once
 // Mode models measured from the controllers (`mloco calibrate`): each ground mode walks standard
 // terrain patches (flat ground, rough ground, ramps of growing grade, steps of growing height, the
-// narrow passage its footprint claims, a turn on the spot) over seeded variations of the robot and
+// narrowest passage walked through (from the designed footprint down), a turn on the spot) over seeded variations of the robot and
 // the ground; the branch mode learns gaps of growing spacing. The figures become the planner's mode
 // models (planner::ModeModel), each with the runs behind it. The patches are built here from the
 // model and the mode's designed footprint, never from a world under test (docs/calibration.md).
@@ -66,6 +66,7 @@ struct CalibrationOptions {
   bool quick = false;       ///< shorter walks and fewer grades (tests)
   bool brachiation = true;  ///< measure the branch mode (minutes)
   bool transitions = true;  ///< measure the grasp-height range and the planner's changes of mode
+  bool passage_only = false;  ///< ground modes: the narrowest passage only
   std::vector<std::string> modes{"biped", "quadruped"};
   /// Called before each episode with what it measures.
   std::function<void(const std::string& what)> progress;

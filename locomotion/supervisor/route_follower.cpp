@@ -76,6 +76,22 @@ void addBranchLeg(const planner::RouteSegment& seg, const world::WorldSpec& worl
   if (leg.goal.branches.size() >= 2) legs.push_back(leg);
 }
 
+/// The direction [rad] of a segment's first stretch; NaN when it has none.
+double firstHeading(const planner::RouteSegment& seg) {
+  for (std::size_t k = 1; k < seg.waypoints.size(); ++k) {
+    const Eigen::Vector2d d = (seg.waypoints[k] - seg.waypoints.front()).head<2>();
+    if (d.norm() > 1e-6) return std::atan2(d.y(), d.x());
+  }
+  return std::nan("");
+}
+
+/// A ground leg that ends in a change to the biped ends facing the biped's first stretch: the
+/// biped has no hip yaw and walks in the heading it is handed (docs/supervisor.md, "Narrow gates").
+void faceNextBipedSegment(int index, const planner::RouteSegment& next, std::vector<Leg>& legs) {
+  if (legs.empty() || legs.back().kind != Leg::Kind::Segment || legs.back().index != index) return;
+  legs.back().goal.final_heading = firstHeading(next);
+}
+
 }  // namespace
 
 double lengthToGo(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
@@ -164,6 +180,8 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
       addBranchLeg(seg, world, static_cast<int>(i), legs);
     if (i >= route.transitions.size() || i + 1 >= route.segments.size()) continue;
     const planner::RouteTransition& t = route.transitions[i];
+    if (isGround(seg.mode) && t.to == "biped" && t.from != "biped")
+      faceNextBipedSegment(static_cast<int>(i), route.segments[i + 1], legs);
     // A change from a ground mode starts with the settle, planned at its duration.
     if (isGround(t.from)) {
       legs.push_back(settleLeg(t.from, static_cast<int>(i)));

@@ -67,6 +67,21 @@ TEST(RouteFollower, TurnsARouteIntoLegsForTheRegistrysControllers) {
   EXPECT_EQ(legs[3].to_mode, "quadruped");
 }
 
+TEST(RouteFollower, AGroundLegBeforeTheBipedEndsFacingTheBipedsFirstStretch) {
+  planner::Route r;
+  r.segments.push_back(segment("quadruped", {{0, 0, 0}, {2, 1, 0}}, 8.0));
+  r.segments.push_back(segment("biped", {{2, 1, 0}, {2.9, 1.9, 0}, {3.5, 1.9, 0}}, 6.0));
+  r.segments.push_back(segment("quadruped", {{3.5, 1.9, 0}, {6, 0, 0}}, 9.0));
+  r.transitions.push_back({{2, 1}, "quadruped", "biped", 2.7});
+  r.transitions.push_back({{3.5, 1.9}, "biped", "quadruped", 2.7});
+  const std::vector<Leg> legs = legsOf(r, ladderWorld());
+  ASSERT_EQ(legs.front().controller, "quadruped");
+  EXPECT_NEAR(legs.front().goal.final_heading, M_PI / 4, 1e-9);  // not the 0.46 rad it walked in
+  // The biped's own leg and the quadruped after it keep any heading (the quadruped turns as it walks).
+  for (const Leg& l : legs)
+    if (l.kind == Leg::Kind::Segment && l.index > 0) EXPECT_TRUE(std::isnan(l.goal.final_heading)) << l.label;
+}
+
 TEST(RouteFollower, AGraspPointOnNoBranchIsUnreachable) {
   planner::Route r = mixedRoute();
   r.segments[1].waypoints[2] = Eigen::Vector3d(1.3, 2.5, 0);  // beyond every branch's end

@@ -82,6 +82,17 @@ TEST(ModeCalibration, WhatItWritesThePlannerReadsWithTheMeasuredFigures) {
   EXPECT_EQ(read.transitions.size(), base.transitions.size());
 }
 
+TEST(ModeCalibration, APassageNarrowerThanTheDesignedNarrowsTheFootprint) {
+  // The passage search goes below the designed width (docs/calibration.md): what it measured,
+  // less the margins, is the footprint's width across the heading.
+  Calibration c = synthetic();
+  c.ground.front().passage = {0.64, 15, 14, "narrowest passage walked through: 0.7 m 5/5, 0.68 m 5/5, ..."};
+  const ModeSet read = ModeSet::parse(toModesYaml(c, ModeSet::defaults(), "test"), "<test>");
+  const planner::ModeModel& q = read.modes[read.index("quadruped")];
+  ASSERT_EQ(q.footprint.shape, planner::Footprint::Shape::Box);
+  EXPECT_NEAR(q.footprint.width + 2.0 * q.margin, 0.64, 1e-9);
+}
+
 TEST(ModeCalibration, RefusesNoRunsAndModesThatAreNotGroundModes) {
   CalibrationOptions o;
   o.runs = 0;

@@ -78,8 +78,10 @@ TEST(RouteFollower, AGroundLegBeforeTheBipedEndsFacingTheBipedsFirstStretch) {
   ASSERT_EQ(legs.front().controller, "quadruped");
   EXPECT_NEAR(legs.front().goal.final_heading, M_PI / 4, 1e-9);  // not the 0.46 rad it walked in
   // The biped's own leg and the quadruped after it keep any heading (the quadruped turns as it walks).
-  for (const Leg& l : legs)
-    if (l.kind == Leg::Kind::Segment && l.index > 0) EXPECT_TRUE(std::isnan(l.goal.final_heading)) << l.label;
+  for (const Leg& l : legs) {
+    if (l.kind != Leg::Kind::Segment || l.index == 0) continue;
+    EXPECT_TRUE(std::isnan(l.goal.final_heading)) << l.label;
+  }
 }
 
 TEST(RouteFollower, AGraspPointOnNoBranchIsUnreachable) {
@@ -177,6 +179,41 @@ TEST(Supervisor, ChangesModeAtAGateOnlyTheBipedFitsThroughAndBack) {
                                            "quadruped"}));
   EXPECT_LE(r.executed_time, 1.5 * r.planned_time);
   EXPECT_EQ(r.falls, 0);
+}
+
+TEST(Supervisor, TheBipedGoesThroughAGateOffTheWayFacingItOverSeeds) {
+  // A 0.68 m gate 1.5 m to the side of the straight line: the quadruped reaches it at an angle
+  // (about 0.4 rad). The biped has no hip yaw and walks through in the heading it is handed, so the
+  // quadruped's leg ends facing the biped's stretch; handed the 0.4 rad instead, its arms caught the
+  // wall end (docs/supervisor.md, "Narrow gates"). The quadruped is modelled 0.70 m wide here, as
+  // designed, so that the gate is the biped's.
+  planner::ModeSet modes = planner::ModeSet::defaults();
+  planner::ModeModel& quadruped = modes.modes[modes.index("quadruped")];
+  quadruped.footprint.width = 0.70 - 2.0 * quadruped.margin;
+  for (int seed : {1, 2, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    TraverseSetup s;
+    s.world = world::parseWorld(
+        "name: gate\nbounds: {min: [-1, -3], max: [9, 3]}\nground: {enabled: true}\n"
+        "walls:\n  - {name: n, from: [4, 1.89], to: [4, 3], thickness: 0.1, height: 1.5}\n"
+        "  - {name: s, from: [4, 1.11], to: [4, -3], thickness: 0.1, height: 1.5}\n",
+        "<test>");
+    s.modes = modes;
+    s.model = std::make_shared<robots::RobotModel>(
+        robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
+    s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
+    s.seed = seed;
+    s.from = {0.0, 0.0};
+    s.to = {8.0, 0.0};
+    s.time_limit = 200.0;
+    const TraverseResult r = traverse(s);
+    EXPECT_TRUE(r.reached) << r.message;
+    EXPECT_EQ(r.falls, 0);  // a wall touching any link but a sole or a knuckle is a fall
+    const bool biped = std::any_of(r.legs.begin(), r.legs.end(), [](const LegReport& l) {
+      return l.controller == "biped" && l.succeeded;
+    });
+    EXPECT_TRUE(biped) << "the gate was the biped's";
+  }
 }
 
 TEST(Supervisor, RecoversFromAForcedFallAndStillReachesTheGoal) {

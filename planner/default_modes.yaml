@@ -15,6 +15,9 @@ modes:
   - name: quadruped
     kind: ground
     footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}  # narrowest passage walked through: 0.7 m 5/5
+    # straight through a 2 m corridor it walks 0.54 m (0.56-0.7 m 5/5 each, 0.54 m 4/5, 0.52 m 3/5; `mloco
+    # calibrate --modes quadruped --no-brachiation --no-transitions --passage-only`, 50 episodes); not the
+    # footprint: planned at width 0.44 its arms touched wall ends in turns (docs/calibration.md)
     margin: 0.05
     speed: {ground: 0.2735, rough: 0.1634}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 5/5 reached
     max_slope: 0.1745  # 5 deg 4/5, 10 deg 4/5, 15 deg 0/5

@@ -545,11 +545,15 @@ const BranchCalibration* bestBranch(const Calibration& c) {
   return best;
 }
 
-/// The footprint's width across the heading made what the narrowest passage walked through allows
-/// (with the mode's margin on each side); unchanged when no passage tried was walked through.
+/// The footprint's width across the heading widened to what the narrowest passage walked through
+/// needs (with the mode's margin on each side); unchanged when no passage tried was walked through,
+/// and never narrowed: the passage is walked straight down a corridor, while the planner places the
+/// footprint at every heading and in turns (the quadruped planned at its straight 0.54 m touched
+/// wall ends in turns on the seeded courses, docs/calibration.md).
 void applyPassage(const Measure& passage, planner::ModeModel& m) {
   if (!(passage.value > 0.0)) return;
   const double half = std::max(0.5 * passage.value - m.margin, 0.05);
+  if (half <= m.footprint.halfWidth()) return;
   if (m.footprint.shape == planner::Footprint::Shape::Box)
     m.footprint.width = 2.0 * half;
   else

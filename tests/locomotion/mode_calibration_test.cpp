@@ -82,15 +82,19 @@ TEST(ModeCalibration, WhatItWritesThePlannerReadsWithTheMeasuredFigures) {
   EXPECT_EQ(read.transitions.size(), base.transitions.size());
 }
 
-TEST(ModeCalibration, APassageNarrowerThanTheDesignedNarrowsTheFootprint) {
-  // The passage search goes below the designed width (docs/calibration.md): what it measured,
-  // less the margins, is the footprint's width across the heading.
-  Calibration c = synthetic();
-  c.ground.front().passage = {0.64, 15, 14, "narrowest passage walked through: 0.7 m 5/5, 0.68 m 5/5, ..."};
-  const ModeSet read = ModeSet::parse(toModesYaml(c, ModeSet::defaults(), "test"), "<test>");
-  const planner::ModeModel& q = read.modes[read.index("quadruped")];
-  ASSERT_EQ(q.footprint.shape, planner::Footprint::Shape::Box);
-  EXPECT_NEAR(q.footprint.width + 2.0 * q.margin, 0.64, 1e-9);
+TEST(ModeCalibration, AWiderPassageWidensTheFootprintANarrowerOneDoesNotNarrowIt) {
+  // The passage search also goes below the designed width (docs/calibration.md); the footprint
+  // takes a wider measured passage, less the margins, and keeps its width for a narrower one.
+  const ModeSet base = ModeSet::defaults();
+  const planner::ModeModel& q0 = base.modes[base.index("quadruped")];
+  for (double passage : {0.64, 0.80}) {
+    Calibration c = synthetic();
+    c.ground.front().passage = {passage, 15, 14, "narrowest passage walked through: ..."};
+    const ModeSet read = ModeSet::parse(toModesYaml(c, base, "test"), "<test>");
+    const planner::ModeModel& q = read.modes[read.index("quadruped")];
+    ASSERT_EQ(q.footprint.shape, planner::Footprint::Shape::Box);
+    EXPECT_NEAR(q.footprint.width, std::max(q0.footprint.width, passage - 2.0 * q.margin), 1e-9) << passage;
+  }
 }
 
 TEST(ModeCalibration, RefusesNoRunsAndModesThatAreNotGroundModes) {

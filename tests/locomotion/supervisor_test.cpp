@@ -185,11 +185,7 @@ TEST(Supervisor, TheBipedGoesThroughAGateOffTheWayFacingItOverSeeds) {
   // A 0.68 m gate 1.5 m to the side of the straight line: the quadruped reaches it at an angle
   // (about 0.4 rad). The biped has no hip yaw and walks through in the heading it is handed, so the
   // quadruped's leg ends facing the biped's stretch; handed the 0.4 rad instead, its arms caught the
-  // wall end (docs/supervisor.md, "Narrow gates"). The quadruped is modelled 0.70 m wide here, as
-  // designed, so that the gate is the biped's.
-  planner::ModeSet modes = planner::ModeSet::defaults();
-  planner::ModeModel& quadruped = modes.modes[modes.index("quadruped")];
-  quadruped.footprint.width = 0.70 - 2.0 * quadruped.margin;
+  // wall end (docs/supervisor.md, "Narrow gates").
   for (int seed : {1, 2, 3}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     TraverseSetup s;
@@ -198,7 +194,6 @@ TEST(Supervisor, TheBipedGoesThroughAGateOffTheWayFacingItOverSeeds) {
         "walls:\n  - {name: n, from: [4, 1.89], to: [4, 3], thickness: 0.1, height: 1.5}\n"
         "  - {name: s, from: [4, 1.11], to: [4, -3], thickness: 0.1, height: 1.5}\n",
         "<test>");
-    s.modes = modes;
     s.model = std::make_shared<robots::RobotModel>(
         robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
     s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);

@@ -45,7 +45,7 @@ def run(a, seed):
 
 
 def gate_modes(world, report):
-    """Per wall line of the course (x, opening [m]): the mode of the last plan's segment that crosses it."""
+    """Per wall line of the course (x, opening [m]): the mode of the first plan's segment that crosses it."""
     walls = {}
     with open(world) as f:
         doc = yaml.safe_load(f)

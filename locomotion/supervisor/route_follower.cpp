@@ -87,6 +87,7 @@ double firstHeading(const planner::RouteSegment& seg) {
 
 /// A ground leg that ends in a change to the biped ends facing the biped's first stretch: the
 /// biped has no hip yaw and walks in the heading it is handed (docs/supervisor.md, "Narrow gates").
+/// `index` is the ground segment's; its leg is the last one so far, or it has none (too short).
 void faceNextBipedSegment(int index, const planner::RouteSegment& next, std::vector<Leg>& legs) {
   if (legs.empty() || legs.back().kind != Leg::Kind::Segment || legs.back().index != index) return;
   legs.back().goal.final_heading = firstHeading(next);
@@ -180,7 +181,10 @@ std::vector<Leg> legsOf(const planner::Route& route, const world::WorldSpec& wor
       addBranchLeg(seg, world, static_cast<int>(i), legs);
     if (i >= route.transitions.size() || i + 1 >= route.segments.size()) continue;
     const planner::RouteTransition& t = route.transitions[i];
-    if (isGround(seg.mode) && t.to == "biped" && t.from != "biped")
+    // Not when the biped's segment leads to a branch: the change onto it wants the heading the
+    // route arrives in (the ditch's bank: a 7 cm biped stretch back beside the branch).
+    const bool onto_branch = i + 1 < route.transitions.size() && !isGround(route.transitions[i + 1].to);
+    if (isGround(seg.mode) && t.to == "biped" && t.from != "biped" && !onto_branch)
       faceNextBipedSegment(static_cast<int>(i), route.segments[i + 1], legs);
     // A change from a ground mode starts with the settle, planned at its duration.
     if (isGround(t.from)) {

@@ -82,6 +82,14 @@ TEST(RouteFollower, AGroundLegBeforeTheBipedEndsFacingTheBipedsFirstStretch) {
     if (l.kind != Leg::Kind::Segment || l.index == 0) continue;
     EXPECT_TRUE(std::isnan(l.goal.final_heading)) << l.label;
   }
+  // A biped stretch that leads onto a branch: the change onto it keeps the heading it arrives in.
+  planner::Route r2 = mixedRoute();
+  r2.segments.insert(r2.segments.begin(), segment("quadruped", {{-4, 0, 0}, {-2, 0, 0}}, 8.0));
+  r2.segments[1].waypoints = {{-2, 0, 0}, {-2.05, -0.05, 0}, {1, 0.2, 0}};
+  r2.transitions.insert(r2.transitions.begin(), {{-2, 0}, "quadruped", "biped", 2.7});
+  const std::vector<Leg> legs2 = legsOf(r2, ladderWorld());
+  ASSERT_EQ(legs2.front().controller, "quadruped");
+  EXPECT_TRUE(std::isnan(legs2.front().goal.final_heading));
 }
 
 TEST(RouteFollower, AGraspPointOnNoBranchIsUnreachable) {

@@ -67,6 +67,31 @@ TEST(RouteFollower, TurnsARouteIntoLegsForTheRegistrysControllers) {
   EXPECT_EQ(legs[3].to_mode, "quadruped");
 }
 
+TEST(RouteFollower, AGroundLegBeforeTheBipedEndsFacingTheBipedsFirstStretch) {
+  planner::Route r;
+  r.segments.push_back(segment("quadruped", {{0, 0, 0}, {2, 1, 0}}, 8.0));
+  r.segments.push_back(segment("biped", {{2, 1, 0}, {2.9, 1.9, 0}, {3.5, 1.9, 0}}, 6.0));
+  r.segments.push_back(segment("quadruped", {{3.5, 1.9, 0}, {6, 0, 0}}, 9.0));
+  r.transitions.push_back({{2, 1}, "quadruped", "biped", 2.7});
+  r.transitions.push_back({{3.5, 1.9}, "biped", "quadruped", 2.7});
+  const std::vector<Leg> legs = legsOf(r, ladderWorld());
+  ASSERT_EQ(legs.front().controller, "quadruped");
+  EXPECT_NEAR(legs.front().goal.final_heading, M_PI / 4, 1e-9);  // not the 0.46 rad it walked in
+  // The biped's own leg and the quadruped after it keep any heading (the quadruped turns as it walks).
+  for (const Leg& l : legs) {
+    if (l.kind != Leg::Kind::Segment || l.index == 0) continue;
+    EXPECT_TRUE(std::isnan(l.goal.final_heading)) << l.label;
+  }
+  // A biped stretch that leads onto a branch: the change onto it keeps the heading it arrives in.
+  planner::Route r2 = mixedRoute();
+  r2.segments.insert(r2.segments.begin(), segment("quadruped", {{-4, 0, 0}, {-2, 0, 0}}, 8.0));
+  r2.segments[1].waypoints = {{-2, 0, 0}, {-2.05, -0.05, 0}, {1, 0.2, 0}};
+  r2.transitions.insert(r2.transitions.begin(), {{-2, 0}, "quadruped", "biped", 2.7});
+  const std::vector<Leg> legs2 = legsOf(r2, ladderWorld());
+  ASSERT_EQ(legs2.front().controller, "quadruped");
+  EXPECT_TRUE(std::isnan(legs2.front().goal.final_heading));
+}
+
 TEST(RouteFollower, AGraspPointOnNoBranchIsUnreachable) {
   planner::Route r = mixedRoute();
   r.segments[1].waypoints[2] = Eigen::Vector3d(1.3, 2.5, 0);  // beyond every branch's end
@@ -162,6 +187,36 @@ TEST(Supervisor, ChangesModeAtAGateOnlyTheBipedFitsThroughAndBack) {
                                            "quadruped"}));
   EXPECT_LE(r.executed_time, 1.5 * r.planned_time);
   EXPECT_EQ(r.falls, 0);
+}
+
+TEST(Supervisor, TheBipedGoesThroughAGateOffTheWayFacingItOverSeeds) {
+  // A 0.68 m gate 1.5 m to the side of the straight line: the quadruped reaches it at an angle
+  // (about 0.4 rad). The biped has no hip yaw and walks through in the heading it is handed, so the
+  // quadruped's leg ends facing the biped's stretch; handed the 0.4 rad instead, its arms caught the
+  // wall end (docs/supervisor.md, "Narrow gates").
+  for (int seed : {1, 2, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    TraverseSetup s;
+    s.world = world::parseWorld(
+        "name: gate\nbounds: {min: [-1, -3], max: [9, 3]}\nground: {enabled: true}\n"
+        "walls:\n  - {name: n, from: [4, 1.89], to: [4, 3], thickness: 0.1, height: 1.5}\n"
+        "  - {name: s, from: [4, 1.11], to: [4, -3], thickness: 0.1, height: 1.5}\n",
+        "<test>");
+    s.model = std::make_shared<robots::RobotModel>(
+        robots::scaledDefaultRobot(0.9 + 0.2 * ((7919 * seed % 100) / 99.0)));
+    s.friction_scale = 0.6 + 0.6 * ((104729 * seed % 100) / 99.0);
+    s.seed = seed;
+    s.from = {0.0, 0.0};
+    s.to = {8.0, 0.0};
+    s.time_limit = 200.0;
+    const TraverseResult r = traverse(s);
+    EXPECT_TRUE(r.reached) << r.message;
+    EXPECT_EQ(r.falls, 0);  // a wall touching any link but a sole or a knuckle is a fall
+    const bool biped = std::any_of(r.legs.begin(), r.legs.end(), [](const LegReport& l) {
+      return l.controller == "biped" && l.succeeded;
+    });
+    EXPECT_TRUE(biped) << "the gate was the biped's";
+  }
 }
 
 TEST(Supervisor, RecoversFromAForcedFallAndStillReachesTheGoal) {

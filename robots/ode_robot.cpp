@@ -188,12 +188,21 @@ void OdeRobot::addGrippers() {
     const Eigen::Vector3d grip_B =
         model_.linkInBody(hook.link).translation() - model_.bodies()[body].inertial.com;
     const int g = world_.addGripper(model_.links()[hook.link].name, world_bodies_[body], grip_B);
-    if (hook.finger_link >= 0 && model_.bodyOfLink(hook.finger_link) != body)
-      world_.addGripperBody(g, world_bodies_[model_.bodyOfLink(hook.finger_link)]);
+    const int finger = hook.finger_link >= 0 ? model_.bodyOfLink(hook.finger_link) : -1;
+    if (finger >= 0 && finger != body) world_.addGripperBody(g, world_bodies_[finger]);
     world::HookGeometry geometry = model_.semantics().hookGeometry(model_, hook.side);
     if (geometry.valid) {
       geometry.R_BG = model_.linkInBody(hook.link).rotation();
-      world_.setGripperHook(g, geometry);
+      if (geometry.has_finger_face && finger >= 0 && finger != body) {
+        // The face from the finger link's frame into its body's (ODE's frame sits at the COM).
+        const Eigen::Isometry3d X_FL = model_.linkInBody(hook.finger_link);
+        geometry.finger_face_F = X_FL * geometry.finger_face_F - model_.bodies()[finger].inertial.com;
+        geometry.finger_normal_F = X_FL.rotation() * geometry.finger_normal_F;
+        world_.setGripperHook(g, geometry, world_bodies_[finger]);
+      } else {
+        geometry.has_finger_face = false;  // a finger fixed to the hand is a wall at `ahead`
+        world_.setGripperHook(g, geometry);
+      }
     }
     grippers_[sideIndex(hook.side)] = g;
   }

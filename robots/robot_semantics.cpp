@@ -275,6 +275,7 @@ world::HookGeometry RobotSemantics::hookGeometry(const RobotModel& model, Side s
   if (e->finger_link >= 0) links.push_back(e->finger_link);
   constexpr double inf = std::numeric_limits<double>::infinity();
   double behind = -inf, ahead = inf, floor = -inf, behind_top = inf, ahead_top = inf;
+  int ahead_link = -1;
   for (int l : links)
     for (const Shape& shape : model.links()[l].collisions) {
       const Eigen::AlignedBox3d b = shapeBounds(shape, X_GW * poses[l] * shape.pose);
@@ -287,6 +288,7 @@ world::HookGeometry RobotSemantics::hookGeometry(const RobotModel& model, Side s
       if (spans_z && b.min().x() >= 0.0 && b.min().x() < ahead) {
         ahead = b.min().x();
         ahead_top = b.max().z();
+        ahead_link = l;
       }
       if (b.min().x() <= 0.0 && b.max().x() >= 0.0 && b.max().z() <= 0.0)
         floor = std::max(floor, b.max().z());
@@ -297,6 +299,13 @@ world::HookGeometry RobotSemantics::hookGeometry(const RobotModel& model, Side s
   hook.ahead = ahead;
   hook.floor = std::isfinite(floor) ? floor : -inf;
   hook.mouth = std::min(behind_top, ahead_top);
+  if (e->finger_link >= 0 && ahead_link == e->finger_link) {
+    // The finger's wall moves with it: its face (x = ahead in G at q = 0) in the finger's frame.
+    const Eigen::Isometry3d X_FG = poses[e->finger_link].inverse() * poses[e->link];
+    hook.has_finger_face = true;
+    hook.finger_face_F = X_FG * Eigen::Vector3d(ahead, 0.0, 0.0);
+    hook.finger_normal_F = X_FG.rotation() * -Eigen::Vector3d::UnitX();
+  }
   if (e->finger_link >= 0) {
     for (const Joint& j : model.joints())
       if (j.child_link == e->finger_link && j.actuated) {

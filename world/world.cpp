@@ -357,7 +357,27 @@ bool World::encloses(const Gripper& g, const GripFrame& f, int b) const {
   const Eigen::Vector3d c_G = branchInGrip(f, b);
   const double r = branch.radius;
   return c_G.x() >= g.hook.behind + r - kHookTolerance && c_G.x() <= g.hook.ahead - r + kHookTolerance &&
-         c_G.z() >= g.hook.floor + r - kHookTolerance && c_G.z() <= g.hook.mouth - r;
+         c_G.z() >= g.hook.floor + r - kHookTolerance && c_G.z() <= g.hook.mouth - r &&
+         clearOfFinger(g, f, c_G, r);
+}
+
+bool World::clearOfFinger(const Gripper& g, const GripFrame& f, const Eigen::Vector3d& c_G, double r) const {
+  if (!g.hook.has_finger_face || g.finger_body < 0) return true;
+  // The finger's inner face where the finger is now, in G: at its open stop this is the wall at
+  // `ahead`; swung in across the opening its plane cuts the hook, and the branch must lie on the
+  // palm's side of it (a closed finger leaves no room; the branch gets in only past it).
+  const BodyState finger = readBody(body(g.finger_body));
+  const Eigen::Matrix3d R_GF = f.R_WG.transpose() * finger.orientation.toRotationMatrix();
+  const Eigen::Vector3d face_G = R_GF * g.hook.finger_face_F + f.R_WG.transpose() * (finger.position - f.p_W);
+  const Eigen::Vector3d normal_G = R_GF * g.hook.finger_normal_F;
+  return normal_G.dot(c_G - face_G) >= r - kHookTolerance;
+}
+
+void World::setGripperHook(int gripper, const HookGeometry& hook, int finger_body) {
+  Gripper& g = grippers_.at(gripper);
+  g.hook = hook;
+  g.finger_body = hook.has_finger_face ? finger_body : -1;
+  if (g.finger_body >= 0 && !g.owns(finger_body)) g.fingers.push_back(finger_body);
 }
 
 bool World::tryGrasp(int gripper) {

@@ -129,7 +129,10 @@ class World {
   /// Gives the gripper a hook: from now on it holds a branch only when the branch's cross-section
   /// is inside `hook` (HookGeometry; G has the axes of the body frame), at the pose the hand has
   /// reached, instead of within the capture distance.
-  void setGripperHook(int gripper, const HookGeometry& hook) { grippers_.at(gripper).hook = hook; }
+  /// `finger_body` (a body index, or -1) carries the hook's finger face (hook.has_finger_face, in
+  /// that body's frame): the enclosure then follows the finger's pose; it is also added as a body
+  /// of the hand (addGripperBody).
+  void setGripperHook(int gripper, const HookGeometry& hook, int finger_body = -1);
   /// Another body of the same hand (a finger): it shares the hook's contact rules with the branch.
   void addGripperBody(int gripper, int body) { grippers_.at(gripper).fingers.push_back(body); }
   int gripperCount() const { return static_cast<int>(grippers_.size()); }
@@ -191,6 +194,7 @@ class World {
     int releasing = -1;
     std::vector<int> fingers;  ///< other bodies of the hand
     HookGeometry hook;         ///< the enclosure test, when valid
+    int finger_body = -1;      ///< the body carrying hook's finger face, or -1
     bool owns(int b) const {
       return b == body || std::find(fingers.begin(), fingers.end(), b) != fingers.end();
     }
@@ -215,6 +219,9 @@ class World {
   GripFrame gripFrame(const Gripper& g) const;
   /// Whether branch `b` lies inside the hook of gripper `g` (grip frame `f`).
   bool encloses(const Gripper& g, const GripFrame& f, int b) const;
+  /// Whether a cross-section of radius `r` at `c_G` (grip frame `f`) lies on the palm's side of
+  /// the finger's inner face where the finger is now (true when the hook has no moving finger).
+  bool clearOfFinger(const Gripper& g, const GripFrame& f, const Eigen::Vector3d& c_G, double r) const;
   bool formGrasp(int gripper, int branch);
   Eigen::Vector3d branchInGrip(const GripFrame& f, int b) const;
   void releaseSlippingGrasps();

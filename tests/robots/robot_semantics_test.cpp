@@ -56,6 +56,25 @@ TEST(RobotSemantics, TheHookEnclosesBranchesUpToHalfItsOpening) {
   EXPECT_EQ(RobotSemantics().graspableRadius(model, Side::Left), 0.0);
 }
 
+TEST(RobotSemantics, TheHookKnowsItsFingersFaceWhereverTheFingerIs) {
+  const RobotModel model = defaultRobot();
+  const RobotSemantics& sem = model.semantics();
+  const world::HookGeometry hook = sem.hookGeometry(model, Side::Left);
+  ASSERT_TRUE(hook.has_finger_face);
+  const EndEffector* e = sem.find(EndEffectorKind::Hook, Side::Left);
+  // The face's distance from the grip point along its normal, the finger at `closed` [rad].
+  auto faceDistance = [&](double closed) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof());
+    q[sem.q(Side::Left, JointRole::Gripper)] = closed;
+    const auto poses = model.linkPoses(Eigen::Isometry3d::Identity(), q);
+    const Eigen::Isometry3d X_GF = poses[e->link].inverse() * poses[e->finger_link];
+    return (X_GF.rotation() * hook.finger_normal_F).dot(-(X_GF * hook.finger_face_F));
+  };
+  EXPECT_NEAR(faceDistance(0.0), hook.ahead, 1e-9);  // open: the wall at `ahead`
+  // Closed (0.9 of its range, as ground_to_hang leaves it) the face cuts the grip point off.
+  EXPECT_LT(faceDistance(1.08), 0.0);
+}
+
 TEST(RobotSemantics, BadFilesNameTheFieldAndTheReason) {
   struct Case {
     const char* yaml;

@@ -121,6 +121,45 @@ TEST(World, AHookHoldsOnlyABranchInsideIt) {
   EXPECT_FALSE(hookHolds(spec, {0, -0.6, 2}, upright));
 }
 
+/// Whether the hook of testHook() at the branch (grip point on its axis, mouth up) holds it when
+/// its finger, a second body hinged about y at (0.035, 0, 0.05) in G whose inner face is the
+/// wall at `ahead` when open, is swung in by `closed` [rad] (gorilla2's finger closes about +y).
+bool hookWithFingerHolds(double closed) {
+  World world(branchSpec(), 1);
+  auto box = [&](const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+    dBodyID b = dBodyCreate(world.ode());
+    dMass m;
+    dMassSetBoxTotal(&m, 0.1, 0.02, 0.02, 0.02);
+    dBodySetMass(b, &m);
+    dBodySetPosition(b, p.x(), p.y(), p.z());
+    const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+    dBodySetQuaternion(b, dq);
+    return b;
+  };
+  const int hand = world.addBody(box({0, 0, 2}, Eigen::Quaterniond::Identity()), "hand");
+  const Eigen::Vector3d hinge(0.035, 0, 0.05);
+  const int finger = world.addBody(
+      box(Eigen::Vector3d(0, 0, 2) + hinge, Eigen::Quaterniond(Eigen::AngleAxisd(closed, Eigen::Vector3d::UnitY()))),
+      "finger");
+  const int g = world.addGripper("hand", hand, Eigen::Vector3d::Zero());
+  HookGeometry hook = testHook();
+  hook.has_finger_face = true;
+  hook.finger_face_F = Eigen::Vector3d(hook.ahead, 0, 0) - hinge;
+  hook.finger_normal_F = -Eigen::Vector3d::UnitX();
+  world.setGripperHook(g, hook, finger);
+  return world.closeGripper(g);
+}
+
+TEST(World, AClosedFingerLeavesTheBranchNoRoomInTheHook) {
+  // The branch (radius 0.02) on the grip point, where the open hook holds it (test above): with
+  // the finger at its open stop, or resting just off it, it is held; swung in across the opening
+  // (gorilla2's closed finger: 1.08 rad; half of that) the finger's face cuts through the branch.
+  EXPECT_TRUE(hookWithFingerHolds(0.0));
+  EXPECT_TRUE(hookWithFingerHolds(0.01));
+  EXPECT_FALSE(hookWithFingerHolds(0.54));
+  EXPECT_FALSE(hookWithFingerHolds(1.08));
+}
+
 /// A body of `mass` hanging from the branch by a hook of pinch 100 N with orientation `q`: held
 /// after 0.5 s?
 bool hookStillHolds(double mass, const Eigen::Quaterniond& q) {

@@ -34,16 +34,15 @@ grasp:
   give_up_after: 0.6        # no catch this long after the locomotion window: a miss
   # The open fingers are pressed against their open stop by this share of their effort
   # limit: the palm striking a branch stops the hand within a step, and a finger resting just off
-  # its stop swings on relative to it (4.1x its velocity limit); pressed there (0.1) it moves with
-  # the hand. Off (0) by default: at 0.1 over-hand catches that tests measure moved (the 6
-  # variations 5 -> 4, the 4 seeded misses 2 -> 1, the folded gap 2 lost; docs/brachiation.md).
-  finger_preload: 0.0
+  # its stop swings on relative to it; pressed there (ODE's stop constraint active) it moves with
+  # the hand (ODE's stop acts only once the joint is at it). 0.3 (3 N m): the finger stays within
+  # its velocity limit at the default world's catches (4.1x without; docs/brachiation.md).
+  finger_preload: 0.3
   # A free finger that is not open when its locomotion starts (ground_to_hang hands over both
-  # closed on the branch) opens from the window's start at most at this share of its rate limit,
-  # when open_free_finger is on. Off by default: on, the default world's ladder is learned from
-  # the tucked hang, but the ditch's first gap (caught on main by the closed finger knocked open,
-  # a latch) and the way down after it got worse (docs/brachiation.md, "The hooks' fingers").
-  open_free_finger: false
+  # closed on the branch) opens from the window's start at most at this share of its rate limit.
+  # On: a closed finger lies across the hook's opening and the grasp test follows the finger
+  # (World::encloses), so a hook that reached closed could not catch (docs/brachiation.md).
+  open_free_finger: true
   finger_open_rate: 0.9
 
 #The locomotion coordinator of each style : behaviours and their primitives(eq.1 - 3).A

@@ -132,26 +132,28 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
 }
 
 // The palm strikes the branch at the catch and stops within a step (contact forces of 2-4 kN on
-// the hand, none on the finger). A finger resting just off its open stop (q 0.009 rad, held by
-// its PD at q = 0) swung on relative to the stopped hand: 0.021 rad in one step, 4.1x its velocity
-// limit over-hand, 3.3x side-hand, its motor at 1 N m of its 10. Pressed against the stop
-// (grasp.finger_preload 0.1; off by default) the stop carries it with the hand.
+// the hand, none on the finger). A finger resting just off its open stop swings on relative to
+// the stopped hand: 0.021 rad in one step, 4.1x its velocity limit over-hand, 3.3x side-hand, its
+// motor at 1 N m of its 10. Pressed against the stop (grasp.finger_preload, 0.3 of its effort by
+// default) the stop carries it with the hand.
 TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
   for (Style style : {Style::Overhand, Style::Sidehand}) {
-    for (double preload : {0.0, 0.1}) {  // off (the default) and pressed at 0.1 of the effort
+    for (bool pressed : {false, true}) {
       RunSetup s = defaultSetup();
       s.style = style;
-      s.params.grasp.finger_preload = preload;
+      if (!pressed) s.params.grasp.finger_preload = 0.0;
       BrachiationRun run(s);
       run.prepare();
       const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 1);
       EXPECT_TRUE(r.caught) << r.message;
       const bool finger = r.max_speed_joint.find("gripper") != std::string::npos;
-      if (preload == 0.0) {
+      if (!pressed) {
         EXPECT_TRUE(finger && r.max_speed_ratio > 3.0) << r.max_speed_joint << " " << r.max_speed_ratio;
       } else {
+        // The fastest joint is no finger: 1.93 over-hand (l_elbow, the same impact on the arm),
+        // 1.07 side-hand (l_elbow).
         EXPECT_FALSE(finger) << r.max_speed_joint << " " << r.max_speed_ratio;
-        EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;  // 1.93 over-hand, 1.07 side-hand (elbows)
+        EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;
       }
     }
   }
@@ -159,12 +161,13 @@ TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
 
 // ground_to_hang hands over with both fingers closed on the branch (0.9 of their range). The
 // brachiation controller holds them so: the free hook reaches with its finger closed across its
-// opening. With grasp.open_free_finger the free finger opens from the start of its locomotion
-// window (open_hook).
+// opening, where the grasp test (World::encloses, which follows the finger) finds no room for a
+// branch. With grasp.open_free_finger (on by default) the free finger opens from the start of its
+// locomotion window (open_hook).
 TEST(Brachiation, OpensTheFreeFingerAHandoverLeftClosed) {
   RunSetup s = defaultSetup();
   s.style = Style::Overhand;
-  s.params.grasp.open_free_finger = true;  // off by default (docs/brachiation.md, "The hooks' fingers")
+  s.params.grasp.open_free_finger = true;  // the default (docs/brachiation.md, "The hooks' fingers")
   BrachiationRun hanging(s);
   world::StartSpec hang;
   hang.mode = world::StartSpec::Mode::Hang;

@@ -36,9 +36,9 @@ grasp:
   # limit: the palm striking a branch stops the hand within a step, and a finger resting just off
   # its stop swings on relative to it (4.1x its velocity limit over-hand); pressed there (ODE's
   # stop acts only once the joint is at it) it moves with the hand: at 0.3 (3 N m) no finger
-  # exceeds its limit in `mloco brachiate`. Off (0) by default: at 0.1 and 0.3 over-hand catches
-  # that tests measure moved (the 6 variations 5 -> 4, the folded gap 2 lost; docs/brachiation.md).
-  finger_preload: 0.0
+  # exceeds its limit in `mloco brachiate`. Costs: over-hand catches that two tests measure moved
+  # (the 6 variations 5 -> 4, the folded gap 2 lost; docs/brachiation.md, "The hooks' fingers").
+  finger_preload: 0.3
   # A free finger that is not open when its locomotion starts (ground_to_hang hands over both
   # closed on the branch) opens from the window's start at most at this share of its rate limit.
   # On: a closed finger lies across the hook's opening and the grasp test follows the finger

@@ -134,8 +134,8 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
 // The palm strikes the branch at the catch and stops within a step (contact forces of 2-4 kN on
 // the hand, none on the finger). A finger resting just off its open stop swings on relative to
 // the stopped hand: 0.021 rad in one step, 4.1x its velocity limit over-hand, 3.3x side-hand, its
-// motor at 1 N m of its 10. Pressed against the stop (grasp.finger_preload 0.3 of its effort; off
-// by default) the stop carries it with the hand.
+// motor at 1 N m of its 10. Pressed against the stop (grasp.finger_preload 0.3 of its effort, the
+// default) the stop carries it with the hand.
 TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
   for (Style style : {Style::Overhand, Style::Sidehand}) {
     for (bool pressed : {false, true}) {

@@ -11,6 +11,7 @@
 #include "locomotion/supervisor/supervisor.hpp"
 #include "robots/robot_model.hpp"
 #include "robots/robot_variants.hpp"
+#include "tests/locomotion/traverse_setups.hpp"
 #include "world/world_file.hpp"
 
 namespace mloco::locomotion::supervisor {
@@ -220,16 +221,7 @@ TEST(Supervisor, TheBipedGoesThroughAGateOffTheWayFacingItOverSeeds) {
 }
 
 TEST(Supervisor, RecoversFromAForcedFallAndStillReachesTheGoal) {
-  TraverseSetup s;
-  s.world = world::parseWorld("name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n",
-                              "<test>");
-  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
-  s.from = {0.0, 0.0};
-  s.to = {6.0, 0.0};
-  s.time_limit = 90.0;
-  // 30 N s from behind while knuckle-walking: the robot falls onto its front.
-  s.push = walking::Push{300.0, 0.1, 4.0};
-  s.push_angle = 0.0;
+  const TraverseSetup s = testing::pushedOnFlatGround();
   const TraverseResult r = traverse(s);
   EXPECT_TRUE(r.reached) << r.message;
   EXPECT_EQ(r.falls, 1);

@@ -202,14 +202,21 @@ TEST(Transitions, TheRecordingMarksTheModeChange) {
 // Only the nominal robot and start, then the quadruped walks off: over seeded variations the
 // get-up from the front is not yet robust (docs/transitions.md gives the figures), and its impacts
 // spin a joint past its rate limit for a few milliseconds.
-TEST(Transitions, GetUpFromTheFrontNominalThenTheQuadrupedWalks) {
+/// The nominal robot lying on its front on flat ground, to get up into the knuckle stance within
+/// `duration` [s].
+TransitionSetup lyingOnItsFront(double duration) {
   TransitionSetup s;
   s.world = flat();
   s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
   s.from = "lying";
   s.to = "quadruped";
   s.lying = world::StartSpec::Lying::Front;
-  s.duration = 12.0;
+  s.duration = duration;
+  return s;
+}
+
+TEST(Transitions, GetUpFromTheFrontNominalThenTheQuadrupedWalks) {
+  TransitionSetup s = lyingOnItsFront(12.0);
   s.then_mode = "quadruped";
   s.then_goal.distance = 0.3;
   s.then_duration = 6.0;
@@ -298,14 +305,8 @@ TEST(Transitions, GetUpHalfWayBetweenTheFrontAndASide) {
 // down. The next attempt starts from how the body lies then (the back roll) and gets up.
 TEST(Transitions, GetUpTriesAgainFromHowTheBodyLiesAfterAFailedAttempt) {
   for (double turn : {30.0, 65.0, -65.0}) {
-    TransitionSetup s;
-    s.world = flat();
-    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
-    s.from = "lying";
-    s.to = "quadruped";
-    s.lying = world::StartSpec::Lying::Front;
+    TransitionSetup s = lyingOnItsFront(25.0);
     s.lying_turn = turn * M_PI / 180.0;
-    s.duration = 25.0;
     const TransitionResult r = runTransition(s);
     EXPECT_TRUE(r.succeeded) << turn << " deg: " << r.message;
     EXPECT_NE(r.message.find("(attempt 2)"), std::string::npos) << turn << " deg: " << r.message;

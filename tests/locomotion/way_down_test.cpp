@@ -22,6 +22,7 @@
 #include "locomotion/transitions/hang_transitions_params.hpp"
 #include "locomotion/transitions/transition_controller.hpp"
 #include "robots/robot_variants.hpp"
+#include "tests/locomotion/traverse_setups.hpp"
 #include "world/world_file.hpp"
 
 namespace mloco::locomotion::supervisor {
@@ -151,15 +152,7 @@ std::vector<int> seedList(const char* text, std::vector<int> fallback) {
 // supervisor test's push), the get-up after it replayed alone from the traverse's snapshot where
 // it starts, runs as in the episode: it succeeds, as long within a few ticks.
 TEST(WayDown, TheGetUpReplayedFromTheTraversesSnapshotRunsAsInTheEpisode) {
-  TraverseSetup s;
-  s.world = world::parseWorld("name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n",
-                              "<test>");
-  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
-  s.from = {0.0, 0.0};
-  s.to = {6.0, 0.0};
-  s.time_limit = 90.0;
-  s.push = walking::Push{300.0, 0.1, 4.0};
-  s.push_angle = 0.0;
+  const TraverseSetup s = testing::pushedOnFlatGround();
   const TraverseResult whole = traverse(s);
   double in_episode = -1.0;
   for (const LegReport& leg : whole.legs)

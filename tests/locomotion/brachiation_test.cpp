@@ -136,6 +136,17 @@ TEST(Brachiation, DesignedSidehandMotionTurnsTheBodyAndCatchesTheNextBranch) {
 // the stopped hand: 0.021 rad in one step, 4.1x its velocity limit over-hand, 3.3x side-hand, its
 // motor at 1 N m of its 10. Pressed against the stop (grasp.finger_preload 0.3 of its effort, the
 // default) the stop carries it with the hand.
+/// Configures `c` for setup `s` and hands it `loop`'s simulation at rest with desired posture
+/// `q_des`.
+void takeOver(BrachiationController& c, const RunSetup& s, ControlLoop& loop, const Eigen::VectorXd& q_des) {
+  ModeContext context;
+  context.model = s.model.get();
+  context.world = &s.world;
+  context.dt = loop.simulation().timestep();
+  c.configure(context);
+  loop.switchTo(c, Handover{loop.simulation().time(), q_des, Eigen::VectorXd::Zero(q_des.size())});
+}
+
 TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
   for (Style style : {Style::Overhand, Style::Sidehand}) {
     for (bool pressed : {false, true}) {
@@ -181,13 +192,8 @@ TEST(Brachiation, OpensTheFreeFingerAHandoverLeftClosed) {
   }
   robots::RobotSimulation& sim = hanging.simulation();
   BrachiationController c(s.style, hanging.gaps(), {Eigen::VectorXd::Ones(kCoefficientCount)}, s.params);
-  ModeContext context;
-  context.model = s.model.get();
-  context.world = &s.world;
-  context.dt = sim.timestep();
-  c.configure(context);
   ControlLoop loop(sim);
-  loop.switchTo(c, Handover{sim.time(), closed, Eigen::VectorXd::Zero(closed.size())});
+  takeOver(c, s, loop, closed);
   const Gap& g = hanging.gaps().front();
   const int free = s.model->semantics().q(g.free, robots::JointRole::Gripper);
   const int support = s.model->semantics().q(g.support, robots::JointRole::Gripper);
@@ -312,13 +318,8 @@ TEST(Brachiation, ResumedTrialsMatchTheRunPassingThrough) {
   BrachiationRun live(r);                          // its simulation restored from the same snapshot
   robots::RobotSimulation& sim = live.simulation();
   BrachiationController c(s.style, resume.gaps, coefficients, s.params);
-  ModeContext context;
-  context.model = s.model.get();
-  context.world = &s.world;
-  context.dt = sim.timestep();
-  c.configure(context);
   ControlLoop loop(sim);
-  loop.switchTo(c, Handover{sim.time(), resume.q_des, Eigen::VectorXd::Zero(resume.q_des.size())});
+  takeOver(c, s, loop, resume.q_des);
   TickHooks hooks;
   hooks.before_step = [](const ModeResult& m) {
     return m.status == ModeStatus::Running ? TickAction::Continue : TickAction::Stop;

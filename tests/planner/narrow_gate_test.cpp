@@ -17,7 +17,18 @@ using world::TerrainClass;
 
 // The measured passage widths of planner/default_modes.yaml: biped 0.66 m, quadruped 0.70 m (footprint
 // width plus twice the margin); the quadruped is faster, so a route takes it wherever it fits.
-constexpr const char* kModes = R"(
+/// The quadruped's mode model (the designed footprint), shared by both mode sets below.
+const std::string kQuadrupedMode = R"(
+  - name: quadruped
+    kind: ground
+    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}
+    margin: 0.05
+    speed: {ground: 0.27}
+    max_slope: 0.2
+    max_step: 0.05
+)";
+
+const std::string kModes = R"(
 modes:
   - name: biped
     kind: ground
@@ -25,29 +36,13 @@ modes:
     margin: 0.05
     speed: {ground: 0.15}
     max_slope: 0.2
-    max_step: 0.05
-  - name: quadruped
-    kind: ground
-    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}
-    margin: 0.05
-    speed: {ground: 0.27}
-    max_slope: 0.2
-    max_step: 0.05
-transitions:
+    max_step: 0.05)" + kQuadrupedMode +
+                           R"(transitions:
   - {from: biped, to: quadruped, time: 2.7, on: [ground]}
   - {from: quadruped, to: biped, time: 2.7, on: [ground]}
 )";
 
-constexpr const char* kQuadrupedOnly = R"(
-modes:
-  - name: quadruped
-    kind: ground
-    footprint: {shape: box, length: 0.8, width: 0.6, height: 0.7}
-    margin: 0.05
-    speed: {ground: 0.27}
-    max_slope: 0.2
-    max_step: 0.05
-)";
+const std::string kQuadrupedOnly = "modes:" + kQuadrupedMode;
 
 constexpr double kThickness = 0.1;
 
@@ -69,7 +64,7 @@ struct Plan {
   ModeSet modes;
   RoutePlanner planner;
   PlanResult result;
-  Plan(const world::WorldSpec& world, const char* modes_yaml)
+  Plan(const world::WorldSpec& world, const std::string& modes_yaml)
       : map(EnvironmentMap::fromWorld(world, 0.1)),
         modes(ModeSet::parse(modes_yaml, "<narrow gate modes>")),
         planner(map, modes) {

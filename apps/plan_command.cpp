@@ -19,6 +19,7 @@
 #include "apps/plot.hpp"
 #include "apps/route_picture.hpp"
 #include "core/errors.hpp"
+#include "core/process_clock.hpp"
 #include "planner/route_planner.hpp"
 #include "world/map_import.hpp"
 #include "world/world_file.hpp"
@@ -340,6 +341,7 @@ planner::PlanResult timedOut(double elapsed) {
 }
 
 int runPlan(const PlanOptions& o) {
+  const Clock::time_point started = core::processStart();  // before anything may block
   const Clock::time_point t0 = Clock::now();
   checkOptions(o);
   std::vector<Query> queries;
@@ -348,10 +350,11 @@ int runPlan(const PlanOptions& o) {
   if (!o.queries.empty()) queries = readQueries(o.queries);
   const planner::ModeSet modes =
       o.modes.empty() ? planner::ModeSet::defaults() : planner::ModeSet::loadFile(o.modes);
-  // One query: the budget covers everything from here on, map reading and preparation included.
-  // Many: reading and preparation get one budget, each query its own.
+  // One query: the budget covers the whole process, from its start (the loader's binding of the
+  // libraries' symbols included) to the answer; many: reading and preparation get one budget counted
+  // the same way, each query its own.
   const Clock::time_point deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_budget));
+      started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_budget));
   const world::StopFn stop = [deadline] { return Clock::now() >= deadline; };
   auto timeout = [&] {  // the budget ran out while reading the map
     if (queries.size() != 1) throw world::Cancelled();
@@ -413,10 +416,9 @@ void addPlanCommand(CLI::App& app, CommandList& commands) {
   sub->add_option("--queries", o->queries, "File of queries, one 'X,Y X,Y' (from, to [m]) per line");
   sub->add_option("--scen", o->scen, "Moving AI scenario file (.scen); its map unless --map is given");
   sub->add_option("--bucket", o->bucket, "Only this bucket of the scenario file");
-  sub->add_option(
-      "--time-budget", o->time_budget,
-      "Time limit [s] (default 1): map preparation plus planning for one query; with --queries or "
-      "--scen, preparation and each query");
+  sub->add_option("--time-budget", o->time_budget,
+                  "Time limit [s] (default 1): the whole process for one query, counted from its start; with "
+                  "--queries or --scen, the start and preparation, then each query");
   sub->add_option("--max-cells", o->max_cells,
                   "Largest map accepted [cells] (default 4194304 = 2048 x 2048)");
   sub->add_option("--seed", o->seed, "Seed of the randomised refinement (default 1)");

@@ -263,25 +263,30 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int reportMany(const PlanOptions& o, const std::vector<Query>& queries,
-               const std::vector<planner::PlanResult>& results, double resolution, double preparation_time) {
+               const std::vector<planner::PlanResult>& results, const std::vector<std::string>& invalid,
+               double resolution, double preparation_time) {
   nlohmann::json list = nlohmann::json::array();
   std::vector<double> times, ratios;
-  int found = 0, unreachable = 0, timeout = 0;
+  int found = 0, unreachable = 0, timeout = 0, bad = 0;
   if (!o.json)
     std::printf("%5s %-24s %-24s %-11s %10s %10s %7s %9s\n", "#", "from [m]", "to [m]", "status",
                 "length [m]", "optimal", "ratio", "time [ms]");
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Query& q = queries[i];
     const planner::PlanResult& r = results[i];
-    const bool ok = r.status == planner::PlanResult::Status::Found;
+    const bool valid = invalid[i].empty();
+    const bool ok = valid && r.status == planner::PlanResult::Status::Found;
+    const char* status = valid ? planner::statusName(r.status) : "invalid";
     found += ok;
-    unreachable += r.status == planner::PlanResult::Status::Unreachable;
-    timeout += r.status == planner::PlanResult::Status::Timeout;
-    times.push_back(r.planning_time);
+    unreachable += valid && r.status == planner::PlanResult::Status::Unreachable;
+    timeout += valid && r.status == planner::PlanResult::Status::Timeout;
+    bad += !valid;
+    if (valid) times.push_back(r.planning_time);
     nlohmann::json j = {{"from", {q.from.x(), q.from.y()}},
                         {"to", {q.to.x(), q.to.y()}},
-                        {"status", planner::statusName(r.status)},
-                        {"planning_time", r.planning_time}};
+                        {"status", status},
+                        {"planning_time", valid ? r.planning_time : 0.0}};
+    if (!valid) j["reason"] = invalid[i];
     double optimal = std::nan(""), ratio = std::nan("");
     if (q.scenario) {
       optimal = q.scenario->optimal_length * resolution;
@@ -297,20 +302,23 @@ int reportMany(const PlanOptions& o, const std::vector<Query>& queries,
         j["ratio"] = ratio;
       }
     }
-    if (r.status == planner::PlanResult::Status::Unreachable)
+    if (valid && r.status == planner::PlanResult::Status::Unreachable)
       j["closest"] = {{"point", {r.closest.x(), r.closest.y()}}, {"distance_to_goal", r.closest_distance}};
     list.push_back(j);
     if (!o.json)
       std::printf("%5zu %-24s %-24s %-11s %10.2f %10.2f %7.4f %9.2f\n", i + 1,
                   fmt("(%.2f, %.2f)", q.from.x(), q.from.y()).c_str(),
-                  fmt("(%.2f, %.2f)", q.to.x(), q.to.y()).c_str(), planner::statusName(r.status),
-                  ok ? r.route.length() : std::nan(""), optimal, ratio, 1e3 * r.planning_time);
+                  fmt("(%.2f, %.2f)", q.to.x(), q.to.y()).c_str(), status,
+                  ok ? r.route.length() : std::nan(""), optimal, ratio, valid ? 1e3 * r.planning_time : 0.0);
   }
+  for (std::size_t i = 0; i < queries.size() && !o.json; ++i)
+    if (!invalid[i].empty()) std::fprintf(stderr, "query %zu: %s\n", i + 1, invalid[i].c_str());
   const nlohmann::json summary = {
       {"queries", queries.size()},
       {"found", found},
       {"unreachable", unreachable},
       {"timeout", timeout},
+      {"invalid", bad},
       {"preparation_time", preparation_time},
       {"planning_time_median", percentile(times, 0.5)},
       {"planning_time_p95", percentile(times, 0.95)},
@@ -320,16 +328,17 @@ int reportMany(const PlanOptions& o, const std::vector<Query>& queries,
     std::cout << nlohmann::json{{"summary", summary}, {"queries", list}}.dump(2) << "\n";
   } else {
     std::printf(
-        "summary: %zu queries, %d found, %d unreachable, %d timeout; preparation %.1f ms; planning median "
-        "%.2f ms, p95 %.2f ms",
-        queries.size(), found, unreachable, timeout, 1e3 * preparation_time, 1e3 * percentile(times, 0.5),
-        1e3 * percentile(times, 0.95));
+        "summary: %zu queries, %d found, %d unreachable, %d timeout, %d invalid; preparation %.1f ms; "
+        "planning median %.2f ms, p95 %.2f ms",
+        queries.size(), found, unreachable, timeout, bad, 1e3 * preparation_time,
+        1e3 * percentile(times, 0.5), 1e3 * percentile(times, 0.95));
     if (!ratios.empty())
       std::printf("; length / optimal median %.4f, max %.4f", percentile(ratios, 0.5),
                   percentile(ratios, 1.0));
     std::printf("\n");
   }
   if (timeout > 0) return int(core::ExitCode::Failure);
+  if (bad > 0) return int(core::ExitCode::BadInput);
   return unreachable > 0 ? int(core::ExitCode::Unreachable) : int(core::ExitCode::Ok);
 }
 
@@ -338,6 +347,22 @@ planner::PlanResult timedOut(double elapsed) {
   r.status = planner::PlanResult::Status::Timeout;
   r.planning_time = elapsed;
   return r;
+}
+
+/// One query of a run: skipped when `invalid` names why its endpoints are unusable; an endpoint
+/// where no ground mode can stand (found by the planner) is the input's error for a single query
+/// and recorded in `invalid` for one of many.
+planner::PlanResult planOrInvalid(planner::RoutePlanner& planner, const planner::PlanRequest& req,
+                                  std::string& invalid, bool one, Clock::time_point t0) {
+  if (!invalid.empty()) return planner::PlanResult{};
+  if (req.time_budget <= 0.0) return timedOut(seconds(t0));
+  try {
+    return planner.plan(req);
+  } catch (const core::InputError& e) {
+    if (one) throw;
+    invalid = e.what();
+    return planner::PlanResult{};
+  }
 }
 
 int runPlan(const PlanOptions& o) {
@@ -372,10 +397,19 @@ int runPlan(const PlanOptions& o) {
   }
   const world::EnvironmentMap& map = *loaded;
   if (!o.scen.empty()) queries = scenarioQueries(o, map);
-  // Cheap endpoint checks before the heavy preparation.
-  for (const Query& q : queries) {
-    planner::requireEndpointCell(map, q.from, "from");
-    planner::requireEndpointCell(map, q.to, "to");
+  // Cheap endpoint checks before the heavy preparation. One query: a bad endpoint is the input's
+  // error. Many (a benchmark file may hold a few scenarios that start on water or trees): that query
+  // is reported invalid with the reason, and the others run.
+  const bool one = queries.size() == 1 && o.queries.empty() && o.scen.empty();
+  std::vector<std::string> invalid(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    try {
+      planner::requireEndpointCell(map, queries[i].from, "from");
+      planner::requireEndpointCell(map, queries[i].to, "to");
+    } catch (const core::InputError& e) {
+      if (one) throw;
+      invalid[i] = e.what();
+    }
   }
   std::unique_ptr<planner::RoutePlanner> planner;
   const Clock::time_point prep0 = Clock::now();
@@ -395,11 +429,10 @@ int runPlan(const PlanOptions& o) {
     req.seed = o.seed;
     req.time_budget =
         queries.size() == 1 ? std::chrono::duration<double>(deadline - Clock::now()).count() : o.time_budget;
-    results.push_back(req.time_budget > 0.0 ? planner->plan(req) : timedOut(seconds(t0)));
+    results.push_back(planOrInvalid(*planner, req, invalid[i], one, t0));
   }
-  if (queries.size() == 1 && o.queries.empty() && o.scen.empty())
-    return reportOne(o, map, modes, queries.front(), results.front(), preparation_time);
-  return reportMany(o, queries, results, map.resolution(), preparation_time);
+  if (one) return reportOne(o, map, modes, queries.front(), results.front(), preparation_time);
+  return reportMany(o, queries, results, invalid, map.resolution(), preparation_time);
 }
 
 }  // namespace

@@ -225,7 +225,9 @@ class PlanCommand : public ::testing::Test {
 
 TEST_F(PlanCommand, QueriesShareOnePreparation) {
   const std::string q = write("q.txt", "# from to\n-6,0 6,0\n-6,1 -5,1\n\n");
-  const CliRun r = mloco("plan --queries " + q + " --modes " MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml --json", false);
+  const CliRun r =
+      mloco("plan --queries " + q + " --modes " MLOCO_SOURCE_DIR "/tests/data/planner_test_modes.yaml --json",
+            false);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   ASSERT_EQ(j["queries"].size(), 2u);
@@ -254,6 +256,29 @@ TEST_F(PlanCommand, ScenarioFileGivesRatiosToTheOptimum) {
       mloco("plan --map " + map + " --scen " + (dir_ / "t.map.scen").string() + " --modes " + modes);
   EXPECT_EQ(table.code, 0) << table.output;
   EXPECT_NE(table.output.find("length / optimal"), std::string::npos) << table.output;
+}
+
+TEST_F(PlanCommand, AScenarioStartingOnTreesIsReportedInvalidAndTheOthersRun) {
+  // Moving AI files hold a few scenarios that start on trees or water (bloodvenomfalls): that one is
+  // reported with its reason, the rest are planned, and the exit code says the input was bad.
+  write("t.map", "type octile\nheight 3\nwidth 4\nmap\n....\n.T..\n....\n");
+  write("t.map.scen",
+        "version 1\n0\tt.map\t4\t3\t1\t1\t3\t2\t2.41421356\n0\tt.map\t4\t3\t0\t1\t3\t1\t4.41421356\n");
+  const std::string modes = write("m.yaml",
+                                  "modes:\n  - {name: w, kind: ground, footprint: {shape: cylinder, "
+                                  "radius: 0.1}, speed: {ground: 1}, max_step: 0.5}\n");
+  const CliRun r =
+      mloco("plan --scen " + (dir_ / "t.map.scen").string() + " --modes " + modes + " --json", false);
+  ASSERT_EQ(r.code, 4) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["queries"].size(), 2u);
+  EXPECT_EQ(j["queries"][0]["status"], "invalid");
+  EXPECT_NE(j["queries"][0]["reason"].get<std::string>().find("from: point (1.5, 1.5) lies in an obstacle"),
+            std::string::npos)
+      << j["queries"][0]["reason"];
+  EXPECT_EQ(j["queries"][1]["status"], "found");
+  EXPECT_EQ(j["summary"]["invalid"], 1);
+  EXPECT_EQ(j["summary"]["found"], 1);
 }
 
 TEST_F(PlanCommand, TimeoutJsonHasNoClosestPoint) {

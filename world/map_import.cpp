@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -171,6 +172,45 @@ Eigen::Vector2d movingAiCellCenter(const EnvironmentMap& map, int x, int y) {
   return map.cellCenter(x, map.sizeY() - 1 - y);
 }
 
+namespace {
+
+/// One scenario line: nine whitespace-separated fields, each checked, the bad one named.
+MovingAiScenario parseScenarioLine(const std::string& line, const std::string& path,
+                                   const std::string& where) {
+  static const char* const kNames[] = {"bucket", "map", "width", "height", "sx", "sy", "gx", "gy", "length"};
+  std::istringstream ss(line);
+  std::vector<std::string> f;
+  for (std::string t; ss >> t;) f.push_back(t);
+  if (f.size() != 9)
+    throw core::InputError(
+        path, where,
+        "expected 9 fields: bucket map width height sx sy gx gy length, found " + std::to_string(f.size()));
+  double v[9] = {};
+  for (int i = 0; i < 9; ++i) {
+    if (i == 1) continue;
+    const bool integer = i != 8;
+    char* end = nullptr;
+    v[i] = std::strtod(f[std::size_t(i)].c_str(), &end);
+    const bool ok = end && *end == '\0' && std::isfinite(v[i]) && v[i] >= 0.0 && v[i] < 1e9 &&
+                    (!integer || v[i] == std::floor(v[i]));
+    if (!ok)
+      throw core::InputError(path, where + " " + kNames[i],
+                             "'" + printable(f[std::size_t(i)]) + "' is not " +
+                                 (integer ? "a whole number >= 0" : "a finite length >= 0"));
+  }
+  MovingAiScenario s;
+  s.bucket = int(v[0]);
+  s.map = f[1];
+  s.width = int(v[2]);
+  s.height = int(v[3]);
+  s.start = {int(v[4]), int(v[5])};
+  s.goal = {int(v[6]), int(v[7])};
+  s.optimal_length = v[8];
+  return s;
+}
+
+}  // namespace
+
 std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path) {
   std::istringstream in(readAll(path, maxFileBytes(limits::kDefaultMaxCells)));
   std::string line;
@@ -180,13 +220,7 @@ std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path) {
     ++n;
     line = trimCr(line);
     if (line.empty() || line.rfind("version", 0) == 0) continue;
-    std::istringstream ss(line);
-    MovingAiScenario s;
-    if (!(ss >> s.bucket >> s.map >> s.width >> s.height >> s.start.x() >> s.start.y() >> s.goal.x() >>
-          s.goal.y() >> s.optimal_length))
-      throw core::InputError(path, "line " + std::to_string(n),
-                             "expected 9 fields: bucket map width height sx sy gx gy length");
-    out.push_back(s);
+    out.push_back(parseScenarioLine(line, path, "line " + std::to_string(n)));
   }
   return out;
 }

@@ -57,6 +57,26 @@ void transform1d(const std::vector<float>& f, std::vector<float>& d, std::vector
   }
 }
 
+// The first pass of the transform on a binary image (0 blocked, infinity free), along the columns:
+// each cell's distance along its column to the nearest blocked cell, by a scan down and a scan up,
+// squared. It gives what transform1d gives on each column (squares of whole numbers, exact in
+// float), but walks the grid row by row instead of striding down each column.
+void columnPass(std::vector<float>& grid, int wx, int wy, const StopFn& stop) {
+  for (int iy = 1; iy < wy; ++iy) {
+    if ((iy & 63) == 0) pollStop(stop);
+    float* row = grid.data() + std::size_t(iy) * wx;
+    const float* above = row - wx;
+    for (int ix = 0; ix < wx; ++ix) row[ix] = std::min(row[ix], above[ix] + 1.0f);
+  }
+  for (int iy = wy - 2; iy >= 0; --iy) {
+    if ((iy & 63) == 0) pollStop(stop);
+    float* row = grid.data() + std::size_t(iy) * wx;
+    const float* below = row + wx;
+    for (int ix = 0; ix < wx; ++ix) row[ix] = std::min(row[ix], below[ix] + 1.0f);
+  }
+  for (float& g : grid) g *= g;
+}
+
 // Marks every cell the oriented wall box (square caps included: WallSpec::boxLength) overlaps (a
 // conservative raster).
 void rasteriseWall(EnvironmentMap& map, const WallSpec& wall, std::vector<float>& cls) {
@@ -327,19 +347,9 @@ std::vector<float> distanceTransform(const std::vector<bool>& blocked, int size_
           (x < 0 || y < 0 || x >= size_x || y >= size_y) ? true : bool(blocked[std::size_t(y) * size_x + x]);
       if (b) grid[std::size_t(iy) * wx + ix] = 0.0f;
     }
-  const int n = std::max(wx, wy);
-  std::vector<float> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  for (int ix = 0; ix < wx; ++ix) {
-    if ((ix & 63) == 0) pollStop(stop);
-    f.resize(wy);
-    d.resize(wy);
-    for (int iy = 0; iy < wy; ++iy) f[iy] = grid[std::size_t(iy) * wx + ix];
-    transform1d(f, d, v, z);
-    for (int iy = 0; iy < wy; ++iy) grid[std::size_t(iy) * wx + ix] = d[iy];
-  }
-  f.resize(wx);
-  d.resize(wx);
+  columnPass(grid, wx, wy, stop);
+  std::vector<float> f(wx), d(wx), z(wx + 1);
+  std::vector<int> v(wx);
   for (int iy = 0; iy < wy; ++iy) {
     if ((iy & 63) == 0) pollStop(stop);
     for (int ix = 0; ix < wx; ++ix) f[ix] = grid[std::size_t(iy) * wx + ix];

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "core/errors.hpp"
 
@@ -182,6 +183,49 @@ TEST(EnvironmentMap, CellCountIsWide) {
   EXPECT_THROW(EnvironmentMap(1.0, Eigen::Vector2d::Zero(), 65536, 65537), core::InputError);
   EXPECT_THROW(EnvironmentMap(0.0, Eigen::Vector2d::Zero(), 2, 2), core::InputError);
   EXPECT_THROW(EnvironmentMap(1.0, Eigen::Vector2d(1e300, 0.0), 2, 2), core::InputError);
+}
+
+}  // namespace
+}  // namespace mloco::world
+
+namespace mloco::world {
+namespace {
+
+// The distance to the nearest blocked cell centre, by brute force; the border beyond the map counts
+// as blocked when asked.
+float bruteDistance(const std::vector<bool>& blocked, int sx, int sy, bool edge, int x, int y) {
+  double best = std::numeric_limits<double>::infinity();
+  const int pad = edge ? 1 : 0;
+  for (int by = -pad; by < sy + pad; ++by)
+    for (int bx = -pad; bx < sx + pad; ++bx) {
+      const bool outside = bx < 0 || by < 0 || bx >= sx || by >= sy;
+      if (!(outside || blocked[std::size_t(by) * sx + bx])) continue;
+      best = std::min(best, std::hypot(double(bx - x), double(by - y)));
+    }
+  return float(best);
+}
+
+TEST(DistanceTransform, EqualsTheBruteForceDistanceOnSeededGrids) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int sx = 5 + int(rng() % 40), sy = 5 + int(rng() % 40);
+    const double density = trial < 2 ? 0.0 : 0.02 * double(rng() % 20);
+    std::bernoulli_distribution cell(density);
+    std::vector<bool> blocked(std::size_t(sx) * sy);
+    for (std::size_t i = 0; i < blocked.size(); ++i) blocked[i] = cell(rng);
+    for (bool edge : {false, true}) {
+      const std::vector<float> d = distanceTransform(blocked, sx, sy, edge);
+      for (int y = 0; y < sy; ++y)
+        for (int x = 0; x < sx; ++x) {
+          const float want = bruteDistance(blocked, sx, sy, edge, x, y);
+          const float got = d[std::size_t(y) * sx + x];
+          if (std::isinf(want))
+            ASSERT_TRUE(std::isinf(got)) << trial << " " << x << "," << y;
+          else
+            ASSERT_FLOAT_EQ(got, want) << "trial " << trial << " edge " << edge << " at " << x << "," << y;
+        }
+    }
+  }
 }
 
 }  // namespace

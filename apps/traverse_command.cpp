@@ -89,10 +89,13 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
                                {"executed_time", leg.executed_time},
                                {"succeeded", leg.succeeded},
                                {"plan", leg.plan},
+                               {"max_speed_ratio", leg.max_speed_ratio},
+                               {"max_speed_joint", leg.max_speed_joint},
                                {"message", leg.message}});
     else if (leg.kind == "settle")
       j["settles"].push_back(
-          {{"mode", leg.from}, {"duration", leg.executed_time}, {"succeeded", leg.succeeded}});
+          {{"mode", leg.from}, {"duration", leg.executed_time}, {"succeeded", leg.succeeded},
+           {"max_speed_ratio", leg.max_speed_ratio}, {"max_speed_joint", leg.max_speed_joint}});
     else
       j["transitions"].push_back({{"from", leg.from},
                                   {"to", leg.to},
@@ -100,6 +103,8 @@ nlohmann::json reportJson(const sv::TraverseResult& r) {
                                   {"succeeded", leg.succeeded},
                                   {"duration", leg.executed_time},
                                   {"planned_time", leg.planned_time},
+                                  {"max_speed_ratio", leg.max_speed_ratio},
+                                  {"max_speed_joint", leg.max_speed_joint},
                                   {"message", leg.message}});
   }
   j["events"] = nlohmann::json::array();

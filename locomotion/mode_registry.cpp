@@ -21,6 +21,15 @@ void ModeRegistry::add(const std::string& name, bool route_mode, Factory factory
   entries_.push_back({name, route_mode, std::move(factory)});
 }
 
+void ModeRegistry::replace(const std::string& name, Factory factory) {
+  for (auto& e : entries_)
+    if (e.name == name) {
+      e.factory = std::move(factory);
+      return;
+    }
+  MLOCO_DEMAND(false, "mode '" + name + "' replaced but never registered");
+}
+
 bool ModeRegistry::has(const std::string& name) const {
   for (const auto& e : entries_)
     if (e.name == name) return true;

@@ -49,6 +49,9 @@ class ModeRegistry {
   /// Registers `factory` for `name`; `route_mode` says whether the planner's routes use it.
   /// Registering a name twice is a programmer error.
   void add(const std::string& name, bool route_mode, Factory factory);
+  /// A registered mode's factory swapped for `factory` (e.g. a test's variant of a built-in mode);
+  /// replacing a name never registered is a programmer error.
+  void replace(const std::string& name, Factory factory);
   bool has(const std::string& name) const;
   /// A new, unconfigured controller for `name`; InputError("mode", ...) naming the known modes
   /// when there is none.

@@ -55,8 +55,6 @@ class Traverse {
   bool plan(const Eigen::Vector2d& from);
   /// [m] how far from where the robot stands a replan may start when no mode can stand there.
   static constexpr double kStandSearch = 0.6;
-  /// Share of the weight on the soles that counts as standing (a get-on retried from there).
-  static constexpr double kStandingShare = 0.5;
   void start(const planner::Route& route);
   /// Runs one leg to its end; true when it succeeded.
   bool runLeg(const Leg& leg);
@@ -258,6 +256,11 @@ bool Traverse::runLeg(const Leg& leg) {
   LegReport rep = reportOf(leg, static_cast<int>(r_.plans.size()) - 1);
   last_failure_ = FailureReason::None;
   const double t0 = now();
+  if (t0 >= setup_.time_limit) {  // no leg starts (nor is rehearsed) after the time limit
+    rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
+    r_.legs.push_back(rep);
+    return false;
+  }
   std::unique_ptr<ModeController> made = makeController(leg, rep);
   if (!made) {
     r_.legs.push_back(rep);
@@ -281,6 +284,8 @@ bool Traverse::runLeg(const Leg& leg) {
   line.insert(line.end(), leg.goal.via.begin(), leg.goal.via.end());
   if (leg.goal.has_target) line.push_back(leg.goal.target);
   StallWatch stall(setup_.blocked, line);
+  JointRateMeter leg_rates;
+  leg_rates.qd = Eigen::VectorXd::Zero(setup_.model->dof());
   std::string fall;
   bool blocked = false;
   TickHooks hooks;
@@ -301,6 +306,7 @@ bool Traverse::runLeg(const Leg& leg) {
   };
   hooks.after_step = [&](const world::StepResult&) {
     rates_.update(*sim_);
+    leg_rates.update(*sim_);
     if (watch_falls && fall.empty())
       if (auto f = falls_.check(loop_->state(), sim_->world().contacts())) fall = f->cause;
     if (watch_falls && !blocked) blocked = stall.blocked(loop_->state().t, com(), heading());
@@ -309,6 +315,9 @@ bool Traverse::runLeg(const Leg& leg) {
   const ModeResult& result = mode.result();
   if (result.failed()) last_failure_ = result.reason;
   rep.executed_time = now() - t0;
+  rep.max_speed_ratio = leg_rates.max_ratio;
+  if (leg_rates.max_joint >= 0)
+    rep.max_speed_joint = setup_.model->joints()[setup_.model->movableJoints()[leg_rates.max_joint]].name;
   const bool held = leg.hold_for > 0.0 && !result.failed() && now() >= t0 + leg.hold_for - 1e-9;
   rep.succeeded = fall.empty() && !blocked && (result.status == ModeStatus::Succeeded || held);
   if (fall.empty() && result.failed() && result.reason == FailureReason::Fell) fall = result.message;
@@ -392,15 +401,19 @@ bool Traverse::retryBranchLeg(Leg& leg) {
 bool Traverse::retryGetOn(const Leg& leg) {
   if (leg.controller != "ground_to_hang" || last_failure_ != FailureReason::MissedGrasp) return false;
   if (grasp_retries_ >= setup_.max_grasp_retries || r_.diverged || now() >= setup_.time_limit) return false;
-  // On its feet (the soles carry a good share of the weight), or hanging from the one hook that
-  // closed, its feet lifted by the crouch.
-  double on_soles = 0.0;
-  for (const auto& e : loop_->state().end_effectors)
-    if (e.effector->kind == robots::EndEffectorKind::Sole) on_soles += e.contact.normal_force;
-  const bool standing = on_soles >= kStandingShare * setup_.model->totalMass() * world_.gravity;
+  // On its feet, or hanging from the one hook that closed. A step's contact forces are spiky
+  // (166 - 5600 N summed over the sole's points for a 196 N robot standing still), so a share of
+  // the weight at the failing step says little: standing is both soles on the ground, the hands
+  // touching nothing (not resting on the branch) and no hook holding.
+  bool standing = true;
+  for (const auto& e : loop_->state().end_effectors) {
+    if (e.effector->kind == robots::EndEffectorKind::Sole) standing = standing && e.contact.in_contact;
+    if (e.effector->kind == robots::EndEffectorKind::Knuckle) standing = standing && !e.contact.in_contact;
+  }
   int held = -1;
   for (const auto& h : loop_->state().hooks)
     if (h.holding()) held = h.held_branch;
+  standing = standing && held < 0;
   if (!standing && held < 0) return false;
   ++grasp_retries_;
   event("retry", "the change onto the branch again, after its hooks did not both close");

@@ -92,6 +92,8 @@ struct LegReport {
   bool succeeded = false;
   std::string message;
   int plan = 0;  ///< which plan it came from (0 = the first, k = after the k-th replan)
+  double max_speed_ratio = 0.0;  ///< the leg's largest measured joint rate against its limit
+  std::string max_speed_joint;   ///< ... and its joint ("" when the leg ran no step)
 };
 
 struct TraverseEvent {

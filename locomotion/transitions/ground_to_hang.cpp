@@ -77,6 +77,7 @@ void GroundToHang::onConfigure(const ModeContext& context) {
     reach_length_[s] = (links[grip_link_[s]].translation() - links[shoulder].translation()).norm();
   }
   body_ = std::make_unique<StandingBody>(*model_, context.world->gravity);
+  weight_ = model_->totalMass() * context.world->gravity;
   if (!sem.find(robots::EndEffectorKind::Sole, Side::Left))
     throw core::InputError(sem.source(), "end_effectors", "ground_to_hang needs a left sole");
 }
@@ -171,7 +172,10 @@ Precondition GroundToHang::onCanActivate(const RobotState& state) const {
 void GroundToHang::onActivate(const RobotState& state, const Handover& handover) {
   phases_ = std::make_unique<PhaseSequence>(*model_, groups_, handover.q_des);
   t0_ = state.t;
-  still_since_ = -1.0;
+  still_since_ = unloaded_since_ = back_start_ = -1.0;
+  sole_share_ = 1.0;
+  level_ = level_rate_ = 0.0;
+  balance_since_ = back_still_since_ = -1.0;
   correction_[0] = correction_[1] = 0.0;
   startPhase(start_posture_ == "knuckle_stance" ? "rise" : "forward", state.t, state);
 }
@@ -203,11 +207,35 @@ void GroundToHang::startPhase(const std::string& name, double t, const RobotStat
   } else if (name == "sink") {
     // Towards the deep crouch, in the 0.002 rad steps the target has always been rounded to: the
     // hooks close on the way (the phase then ends), well before it is reached.
+    sink_from_ = crouch_;
     double c = crouch_;
     while (c < p.sink_crouch) c += 0.002;
     crouch_ = c;
     target_ = legsCrouched(target_, crouch_);
     duration = p.lower_time;
+  } else if (name == "unsink") {
+    // From the desired posture in force (the sink stopped where it was) back up.
+    target_ = legsCrouched(phases_->desired(), sink_from_);
+    crouch_ = sink_from_;
+    duration = p.unsink_time;
+    back_start_ = t;
+  } else if (name == "unhook") {
+    const ReachSolution up = reach(state, p.entry_ahead, p.entry_above);
+    crouch_ = up.crouch;
+    target_ = up.q;
+    duration = p.hook_time;
+  } else if (name == "unraise" || name == "lower") {
+    // The raise and the forward in reverse: arms forward to horizontal (leaning back over the
+    // feet), then down into the stand.
+    target_ = name == "lower" ? sem.apply("stand", state.q) : legsCrouched(phases_->desired(), crouch_);
+    for (Side side : kSides) {
+      target_[sem.q(side, JointRole::ShoulderYaw)] = 0.0;
+      target_[sem.q(side, JointRole::ShoulderPitch)] = name == "lower" ? 0.0 : -M_PI / 2;
+      target_[sem.q(side, JointRole::ShoulderRoll)] = 0.0;
+      target_[sem.q(side, JointRole::Elbow)] = 0.0;
+    }
+    if (name == "unraise") target_ = body_->leanedBack(target_);
+    duration = name == "lower" ? p.forward_time : p.raise_time;
   } else if (name == "tuck") {
     target_ = legsCrouched(target_, p.tuck_crouch);
     duration = p.tuck_time;
@@ -248,10 +276,13 @@ void GroundToHang::servoHands(const ControlInput& in, ControlOutput& out) {
   const RobotState& s = *in.state;
   const auto& sem = model_->semantics();
   const std::string& phase = phases_->phase();
-  const bool servo = phase == "hook" || phase == "sink";
+  // A miss's way back servos too: the hands rise at the hook's middle (unsink), then move ahead
+  // of the branch as the hook moved them back (unhook).
+  const bool servo = phase == "hook" || phase == "sink" || phase == "unsink" || phase == "unhook";
   double ahead = params_.hook_ahead;
-  if (phase == "hook") {
-    const double u = std::clamp(phases_->elapsed(in.t) / params_.hook_time, 0.0, 1.0);
+  if (phase == "hook" || phase == "unhook") {
+    double u = std::clamp(phases_->elapsed(in.t) / params_.hook_time, 0.0, 1.0);
+    if (phase == "unhook") u = 1.0 - u;
     ahead = params_.entry_ahead + (params_.hook_ahead - params_.entry_ahead) * u * u * (3.0 - 2.0 * u);
   }
   const Eigen::Vector3d n = acrossBranch(branch_, s.X_WBase);
@@ -268,10 +299,134 @@ void GroundToHang::servoHands(const ControlInput& in, ControlOutput& out) {
   }
 }
 
+double GroundToHang::soleShare(const RobotState& s) const {
+  double f = 0.0;
+  for (const auto& e : s.end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole) f += e.contact.normal_force;
+  return f / weight_;
+}
+
+bool GroundToHang::unloaded(const RobotState& s, bool both) {
+  if (both || soleShare(s) >= params_.unload_share) {
+    unloaded_since_ = -1.0;
+    return false;
+  }
+  if (unloaded_since_ < 0.0) unloaded_since_ = s.t;
+  return s.t - unloaded_since_ >= params_.unload_time;
+}
+
+std::optional<ModeResult> GroundToHang::backOut(const ControlInput& in, ControlOutput& out) {
+  const RobotState& s = *in.state;
+  const bool standing = sole_share_ >= params_.stand_share;
+  bool holding = false;
+  for (Side side : kSides) {
+    const bool held = s.hook(side).holding();
+    holding = holding || held;
+    // An open hook is disarmed at once; a holding one lets go once the feet carry the body.
+    if (held ? standing : s.hook(side).armed) out.gripper(side, GripperCommand::Open);
+  }
+  const std::string miss = "a hook did not close on branch '" + branch_.name + "'";
+  if (phases_->phase() == "unsink") {
+    const bool level = std::abs(gripHeight(s) - params_.entry_above) <= params_.level_tolerance;
+    if (phases_->phaseFinished() && standing && !holding && clearAhead(s))
+      startPhase("unraise", in.t, s);  // the hands went down past the branch, ahead of it
+    else if (phases_->phaseFinished() && standing && !holding && level)
+      startPhase("unhook", in.t, s);
+    else if (phases_->elapsed(in.t) > params_.unsink_time + params_.lower_time)
+      return ModeResult::failed(FailureReason::MissedGrasp, miss + "; the feet did not come back down");
+  } else if (phases_->phase() == "unhook") {
+    // The arms come down in front only once both hands are clear ahead of the branch.
+    if (phases_->phaseFinished() && clearAhead(s))
+      startPhase("unraise", in.t, s);
+    else if (phases_->elapsed(in.t) > params_.hook_time + params_.unsink_time)
+      return ModeResult::failed(FailureReason::MissedGrasp, miss + "; the hands did not come clear of it");
+  } else if (phases_->phaseFinished() && phases_->phase() == "unraise") {
+    startPhase("lower", in.t, s);
+  } else if (phases_->phaseFinished()) {
+    // In the stand, balanced: it ends once the trunk has been still for still_time.
+    const bool still = s.w_WBase.norm() < params_.still_rate;
+    if (!still) back_still_since_ = -1.0;
+    else if (back_still_since_ < 0.0) back_still_since_ = in.t;
+    if (still && in.t - back_still_since_ >= params_.still_time)
+      return ModeResult::failed(FailureReason::MissedGrasp, miss + "; back in the stand, both hooks open");
+    if (phases_->elapsed(in.t) > params_.forward_time + params_.unsink_time + params_.still_time)
+      return ModeResult::failed(FailureReason::MissedGrasp, miss + "; back in the stand, not still");
+  }
+  return std::nullopt;
+}
+
+void GroundToHang::balanceBack(const ControlInput& in, ControlOutput& out) {
+  // A miss's arms come down clear of the branch: the COM is balanced over the feet as after the
+  // way down's release (hang_to_ground's balance, ramped in over its balance_ramp).
+  const auto& h = HangTransitionsParams::defaults().hang_to_ground;
+  if (balance_since_ < 0.0) balance_since_ = in.t;
+  const StandingBody::Balance b{h.com_gain, h.com_damping, h.trunk_gain, h.trunk_damping, h.hip_com_gain};
+  body_->balance(*in.state, b, std::clamp((in.t - balance_since_) / h.balance_ramp, 0.0, 1.0), out);
+}
+
+bool GroundToHang::clearAhead(const RobotState& s) const {
+  const Eigen::Vector3d n = acrossBranch(branch_, s.X_WBase);
+  bool clear = true;
+  for (const auto& h : s.hooks) clear = clear && (h.grip_point_W - branch_.center).dot(n) >= params_.clear_ahead;
+  return clear;
+}
+
+double GroundToHang::gripHeight(const RobotState& s) const {
+  double h = 0.0;
+  for (const auto& hook : s.hooks) h += 0.5 * (hook.grip_point_W - branch_.center).z();
+  return h;
+}
+
+void GroundToHang::levelHands(const ControlInput& in, ControlOutput& out) {
+  // A miss's way back, standing with no hook holding: the legs' crouch is servoed so that the
+  // measured grip points are entry_above over the branch axis, inside the hook's passage (under
+  // the finger tip, above the forearm's end, whose corner would catch the branch from below as
+  // the hands move ahead). The offset is kept through the unraise and faded out in the lower.
+  const RobotState& s = *in.state;
+  const std::string& phase = phases_->phase();
+  const bool free = !s.hook(Side::Left).holding() && !s.hook(Side::Right).holding();
+  const bool standing = sole_share_ >= params_.stand_share;
+  if (phase == "unsink" && free && !standing && phases_->phaseFinished()) {
+    level_rate_ = -params_.servo_rate;  // the hands rest on the branch: the legs extend until the feet carry
+  } else if ((phase == "unsink" && free && standing && !clearAhead(s)) || phase == "unhook") {
+    const double slope = (crouchDrop(crouch_ + level_ + 1e-3) - crouchDrop(crouch_ + level_ - 1e-3)) / 2e-3;
+    level_rate_ = std::clamp(params_.servo_gain * (gripHeight(s) - params_.entry_above) / std::max(slope, 1e-3),
+                             -params_.servo_rate, params_.servo_rate);
+    if (!standing) level_rate_ = std::min(level_rate_, 0.0);  // never down onto the hands
+  } else {
+    level_rate_ = 0.0;
+  }
+  level_ += level_rate_ * in.dt;
+  double scale = 1.0, rate = level_rate_;
+  if (phase == "lower") {  // faded out along a smoothstep over the phase
+    const double u = std::clamp(phases_->elapsed(in.t) / params_.forward_time, 0.0, 1.0);
+    scale = 1.0 - u * u * (3.0 - 2.0 * u);
+    rate = -6.0 * u * (1.0 - u) / params_.forward_time * level_;
+  }
+  const auto& sem = model_->semantics();
+  // Hanging on the hands (the feet up), the legs are kept plumb whatever the trunk's pitch, so
+  // that they extend down to the ground (as the way down's reach does).
+  double plumb = 0.0;
+  if (phase == "unsink" && !standing) {
+    const Eigen::Vector3d x = s.X_WBase.linear().col(0);
+    plumb = std::atan2(x.z(), x.head<2>().norm());
+  }
+  for (Side side : kSides) {
+    out.q_des[sem.q(side, JointRole::HipPitch)] += plumb;
+    const double c = scale * level_, cd = rate;
+    out.q_des[sem.q(side, JointRole::HipPitch)] -= c;
+    out.q_des[sem.q(side, JointRole::Knee)] += 2.0 * c;
+    out.q_des[sem.q(side, JointRole::AnklePitch)] -= c;
+    out.qd_des[sem.q(side, JointRole::HipPitch)] -= cd;
+    out.qd_des[sem.q(side, JointRole::Knee)] += 2.0 * cd;
+    out.qd_des[sem.q(side, JointRole::AnklePitch)] -= cd;
+  }
+}
+
 ModeResult GroundToHang::checkFailures(const RobotState& s) const {
   const bool held = s.hook(Side::Left).holding() || s.hook(Side::Right).holding();
   if (!held && tilt(s) > 1.0) return ModeResult::failed(FailureReason::Fell, "the trunk tipped over");
-  if (s.t - t0_ > params_.timeout)
+  if (back_start_ < 0.0 && s.t - t0_ > params_.timeout)
     return ModeResult::failed(FailureReason::Timeout,
                               "not hanging still after " + std::to_string(params_.timeout) + " s");
   return ModeResult::running();
@@ -279,10 +434,17 @@ ModeResult GroundToHang::checkFailures(const RobotState& s) const {
 
 ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
   const RobotState& s = *in.state;
+  // The soles' share of the weight, low-passed over unload_time: a step's contact forces are
+  // spiky (166 - 5600 N summed over the points for 196 N of weight, standing still).
+  sole_share_ += std::min(1.0, in.dt / params_.unload_time) * (soleShare(s) - sole_share_);
   const bool both = s.hook(Side::Left).holding() && s.hook(Side::Right).holding();
   const std::string& phase = phases_->phase();
   if (phase == "sink" && both) {
     startPhase("tuck", in.t, s);
+  } else if (phase == "sink" && (unloaded(s, both) || (!both && gripHeight(s) < -params_.below_axis))) {
+    startPhase("unsink", in.t, s);
+  } else if (phase == "unsink" || phase == "unhook" || phase == "unraise" || phase == "lower") {
+    if (auto end = backOut(in, out)) return *end;
   } else if (phases_->phaseFinished()) {
     if (phase == "rise")
       startPhase("forward", in.t, s);
@@ -293,8 +455,7 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
     else if (phase == "hook")
       startPhase("sink", in.t, s);
     else if (phase == "sink" && phases_->elapsed(in.t) > params_.lower_time + 0.3)
-      return ModeResult::failed(FailureReason::MissedGrasp,
-                                "a hook did not close on branch '" + branch_.name + "'");
+      startPhase("unsink", in.t, s);  // the hooks missed, the feet still down: back up all the same
     else if (phase == "tuck")
       startPhase("settle", in.t, s);
   }
@@ -303,11 +464,13 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
       if (!s.hook(side).holding() && !s.hook(side).armed) out.gripper(side, GripperCommand::Arm);
   phases_->update(in.t, out.q_des, out.qd_des);
   servoHands(in, out);
+  levelHands(in, out);
   if (phases_->phase() == "settle") soften(s, out);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
   const std::string& now = phases_->phase();
   if (now != "tuck" && now != "settle" && !(s.hook(Side::Left).holding() || s.hook(Side::Right).holding()))
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
+  if (now == "unraise" || now == "lower") balanceBack(in, out);
 
   const bool hanging_phase = phases_->phase() == "tuck" || phases_->phase() == "settle";
   if (hanging_phase && !both)

@@ -20,11 +20,28 @@
 //   settle the arms straighten to the hanging posture with soft, damped shoulders (the swing the
 //          lift-off leaves dies out); it succeeds once the trunk is still
 //
+// A miss backs out standing: when the soles unload during the sink with a hook still open (the
+// crouch lifts the feet: the hands rest on the branch, or one hook carries the body), when the
+// grip points go `below_axis` below the branch axis (past it), or when the sink ends without both
+// hooks:
+//   unsink the legs go back to the crouch the sink started from; the open hooks are disarmed, a
+//          holding one opens once the soles carry the weight again (the feet down first); then
+//          the crouch is servoed until the measured grip points are entry_above over the axis (the
+//          legs first extend further while the hands still carry the body); with both hands
+//          already `clear_ahead` ahead of the branch it goes on to the unraise
+//   unhook the hands go back ahead of the branch (the raise's end, solved again; servoed on the
+//          measured grip points, as the hook); on once both are `clear_ahead` ahead of its axis
+//   unraise, lower  the raise and the forward in reverse: arms forward to horizontal, then down
+//          into the stand, the COM balanced over the feet; once the trunk has been still for
+//          still_time the mode fails (MissedGrasp) standing, both hooks open
+//
 // The reach is computed from the branch (the map in the WorldSpec), the measured trunk pose and
-// the model's kinematics at the start of each reaching phase. Fails with MissedGrasp when a hook
-// has not closed by the end of the sink, Fell when the trunk tips over, Timeout after `timeout`.
+// the model's kinematics at the start of each reaching phase. Fails with MissedGrasp after the
+// back-out above (also run when a hook has not closed 0.3 s after the sink's end, the feet
+// loaded), Fell when the trunk tips over, Timeout after `timeout` (the back-out not counted).
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "locomotion/mode_controller.hpp"
@@ -63,7 +80,20 @@ class GroundToHang : public ModeController {
   ModeResult checkFailures(const RobotState& s) const;
   void soften(const RobotState& s, ControlOutput& out) const;
   void servoHands(const ControlInput& in, ControlOutput& out);
+  /// The mean height of the measured grip points over the branch axis [m].
+  double gripHeight(const RobotState& s) const;
+  /// Both measured grip points clear_ahead ahead of the branch axis.
+  bool clearAhead(const RobotState& s) const;
+  void balanceBack(const ControlInput& in, ControlOutput& out);
+  void levelHands(const ControlInput& in, ControlOutput& out);
   double crouchDrop(double crouch) const;
+  /// The soles' share of the weight [1].
+  double soleShare(const RobotState& s) const;
+  /// During the sink: true once the soles have carried less than unload_share of the weight for
+  /// unload_time with a hook still open.
+  bool unloaded(const RobotState& s, bool both);
+  /// The miss's way back (unsink, unhook); a result when the mode ends.
+  std::optional<ModeResult> backOut(const ControlInput& in, ControlOutput& out);
   Eigen::VectorXd legsCrouched(Eigen::VectorXd q, double crouch) const;
 
   int branch_index_;
@@ -77,6 +107,13 @@ class GroundToHang : public ModeController {
   double crouch_ = 0.0;     ///< of the current phase
   double t0_ = 0.0;
   double still_since_ = -1.0;
+  double unloaded_since_ = -1.0;
+  double sink_from_ = 0.0;  ///< the crouch the sink started from [rad]
+  double back_start_ = -1.0;  ///< when the miss's way back started (-1: it has not) [s]
+  double weight_ = 0.0;     ///< [N]
+  double sole_share_ = 1.0;  ///< the soles' share of the weight, low-passed [1]
+  double balance_since_ = -1.0, back_still_since_ = -1.0;  ///< a miss's way back: when the COM balance started [s]
+  double level_ = 0.0, level_rate_ = 0.0;  ///< a miss's way back: the legs' crouch offset [rad], rate
   int grip_link_[2] = {-1, -1};
   ReachSolution entry_;                  ///< the posture the raise ends in
   double reach_length_[2] = {0.0, 0.0};  ///< per side: shoulder pitch axis to grip point [m]

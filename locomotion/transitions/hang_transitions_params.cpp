@@ -14,7 +14,8 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
                "servo_rate",       "lower_time",   "tuck_time",    "settle_time",       "entry_ahead",
                "entry_above",      "hook_ahead",   "sink_crouch",  "tuck_crouch",       "shoulder_gain",
                "shoulder_damping", "gimbal_zone",  "gimbal_gain",  "ankle_feedforward", "still_rate",
-               "still_time",       "timeout",      "ankle_damping"});
+               "still_time",       "timeout",      "ankle_damping", "unload_share",     "unload_time",
+               "unsink_time",      "stand_share",  "clear_ahead",  "level_tolerance", "below_axis"});
   p.rise_time = n.positive("rise_time", p.rise_time);
   p.forward_time = n.positive("forward_time", p.forward_time);
   p.raise_time = n.positive("raise_time", p.raise_time);
@@ -47,6 +48,18 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   p.still_rate = n.positive("still_rate", p.still_rate);
   p.still_time = n.positive("still_time", p.still_time);
   p.timeout = n.positive("timeout", p.timeout);
+  p.unload_share = n.positive("unload_share", p.unload_share);
+  p.unload_time = n.positive("unload_time", p.unload_time);
+  p.unsink_time = n.positive("unsink_time", p.unsink_time);
+  p.stand_share = n.positive("stand_share", p.stand_share);
+  p.clear_ahead = n.positive("clear_ahead", p.clear_ahead);
+  p.level_tolerance = n.positive("level_tolerance", p.level_tolerance);
+  p.below_axis = n.positive("below_axis", p.below_axis);
+  if (p.clear_ahead > p.entry_ahead)
+    throw core::InputError(n.source(), n.path() + ".clear_ahead", "must be at most entry_ahead");
+  if (p.unload_share >= p.stand_share || p.stand_share > 1.0)
+    throw core::InputError(n.source(), n.path() + ".stand_share",
+                           "must be in (unload_share, 1]: standing carries more than unloaded");
   const double phases =
       p.forward_time + p.raise_time + p.hook_time + p.lower_time + p.tuck_time + p.settle_time;
   if (!(p.timeout > phases))

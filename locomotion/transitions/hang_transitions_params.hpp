@@ -18,6 +18,13 @@ struct GroundToHangParams {
   double shoulder_gain = 0.0, shoulder_damping = 0.0;
   double gimbal_zone = 0.0, gimbal_gain = 0.0, ankle_feedforward = 0.0, ankle_damping = 0.0;
   double still_rate = 0.0, still_time = 0.0, timeout = 0.0;
+  /// A miss: the sink stops once the soles carry less than `unload_share` of the weight for
+  /// `unload_time` with a hook still open; the legs go back over `unsink_time`, the hooks open
+  /// once the soles carry `stand_share` of it again.
+  double unload_share = 0.0, unload_time = 0.0, unsink_time = 0.0, stand_share = 0.0;
+  double below_axis = 0.0;  ///< [m] the grip points this far below the branch axis: past it, a miss
+  double level_tolerance = 0.0;  ///< [m] the grip points this near entry_above: the hands move ahead
+  double clear_ahead = 0.0;  ///< [m] both grip points this far ahead of the axis: the arms come down
 };
 
 /// HangToGround: phase times [s], leg flexes [rad], the static-stability test.

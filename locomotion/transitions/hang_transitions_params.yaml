@@ -30,7 +30,19 @@ ground_to_hang:
   ankle_damping: 6.0    # standing: ankle torque against the trunk's pitch rate [N m s/rad]
   still_rate: 0.35      # hanging still: trunk rate below this
   still_time: 0.5       # ... for this long
-  timeout: 6.0          # fail (timeout) when not hanging still by then
+  timeout: 6.0          # fail (timeout) when not hanging still by then (not counting a miss's way back)
+  below_axis: 0.03      # a miss: the grip points this far below the branch axis (the hook's enclosure
+                        #   reaches 2.5 cm below the grip point: the hands went down past the branch); or
+  unload_share: 0.25    #   the soles carry less than this share of the weight with a hook still
+  unload_time: 0.1      #   open, for this long (the crouch lifts the feet, the hands on the branch or one
+                        #   hook carry the body): the sink stops, the legs go back to the crouch the sink
+  unsink_time: 1.0      #   started from over this time; once the soles carry stand_share of the weight
+  stand_share: 0.5      #   (low-passed over unload_time) the hooks open; the crouch is servoed until the
+  level_tolerance: 0.005 #  grip points are this near entry_above (the passage is 6.5 - 9 cm over the axis),
+                        #   then the hands go back ahead of the branch (hook_time, the raise's end,
+                        #   servoed) and, once both are
+  clear_ahead: 0.06     #   this far ahead of its axis (beyond the hook's window), the arms come down in
+                        #   front (raise_time, forward_time); the mode fails (missed grasp) standing
 hang_to_ground:
   reach_time: 0.5       # legs from the hang into the landing posture, still holding
   land_flex: 0.3        # hip flex of the landing posture (knee twice, ankle keeps the sole level)

@@ -320,7 +320,9 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
               std::printf("  %s x %.3f z %.3f cop %.3f in %d\n", e.effector->name.c_str(),
                           e.X_WE.translation().x(), e.X_WE.translation().z(), e.contact.cop.x(),
                           e.contact.in_contact);
+        double sole_force = 0.0;
         for (const auto& e : st.end_effectors) {
+          if (e.effector->kind == robots::EndEffectorKind::Sole) sole_force += e.contact.normal_force;
           soles += e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact;
           pads += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;
         }
@@ -339,12 +341,13 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
         }
         std::printf(
             "t %.2f %s/%s pitch %.3f base %.3f %.3f %.3f com %.3f %.3f %.3f w %.2f grip L %.3f %.3f %.3f R "
-            "%.3f %.3f %.3f hold %d%d arm %d%d soles %d pads %d\n",
+            "%.3f %.3f %.3f hold %d%d arm %d%d soles %d (%.0f N) pads %d\n",
             st.t, m.name().c_str(), ph.c_str(),
             std::atan2(st.X_WBase.linear()(0, 2), st.X_WBase.linear()(2, 2)), st.X_WBase.translation().x(),
             st.X_WBase.translation().y(), st.X_WBase.translation().z(), st.com.x(), st.com.y(), st.com.z(),
             st.w_WBase.norm(), L.grip_point_W.x(), L.grip_point_W.y(), L.grip_point_W.z(), R.grip_point_W.x(),
-            R.grip_point_W.y(), R.grip_point_W.z(), L.holding(), R.holding(), L.armed, R.armed, soles, pads);
+            R.grip_point_W.y(), R.grip_point_W.z(), L.holding(), R.holding(), L.armed, R.armed, soles, sole_force,
+            pads);
       };
     const HangEpisodeResult r = runHangEpisode(s);
     ok += r.succeeded;

@@ -3,11 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <algorithm>
 
 #include "core/errors.hpp"
+#include "locomotion/control_loop.hpp"
+#include "locomotion/mode_registry.hpp"
 #include "locomotion/supervisor/route_follower.hpp"
+#include "locomotion/transitions/ground_to_hang.hpp"
+#include "locomotion/transitions/hang_transitions_params.hpp"
 #include "locomotion/supervisor/supervisor.hpp"
 #include "robots/robot_model.hpp"
 #include "robots/robot_variants.hpp"
@@ -425,6 +431,150 @@ TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
   ASSERT_NE(crossed, r.legs.end()) << r.message;
   // The change off the far-bank branch that follows is not asserted here (the next test does, on
   // another seed).
+}
+
+/// The built-in registry with the first ground_to_hang's `hook_ahead` moved by `shift` [m] (a
+/// forced miss: the hands come down off the hook's window); later ones run as built in.
+std::shared_ptr<ModeRegistry> firstGetOnShifted(double shift) {
+  auto registry = std::make_shared<ModeRegistry>(ModeRegistry::builtIn());
+  auto made = std::make_shared<int>(0);
+  registry->replace("ground_to_hang", [shift, made](const ModeGoal& g) -> std::unique_ptr<ModeController> {
+    auto p = transitions::HangTransitionsParams::defaults().ground_to_hang;
+    if ((*made)++ == 0) p.hook_ahead += shift;
+    const std::string posture = g.posture == "quadruped" ? "knuckle_stance" : "stand";
+    return std::make_unique<transitions::GroundToHang>(g.branches.at(0), posture, p);
+  });
+  return registry;
+}
+
+struct GetOnRetry {
+  bool retried = false;    ///< a retry event after the first get-on's missed grasp
+  bool got_on = false;     ///< a later ground_to_hang succeeded
+  bool fell = false;
+  std::string first;       ///< the first get-on's message
+  double max_speed = 0.0;  ///< the get-on legs' largest joint rate against its limit
+  std::string max_joint;
+};
+
+/// The ditch with seed `seed`'s variation (seed 1 nominal, as the ten-seed tables).
+TraverseSetup getOnDitch(int seed) {
+  TraverseSetup s = seededDitch(seed);
+  if (seed == 1) {
+    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+    s.friction_scale = 1.0;
+  }
+  return s;
+}
+
+/// The ditch (seed `seed`'s variation) with the first get-on forced to miss by `shift`, run until
+/// just after a second get-on could have ended (no branch leg is rehearsed after the time limit).
+GetOnRetry forcedGetOnMiss(int seed, double shift) {
+  TraverseSetup s = getOnDitch(seed);
+  s.registry = firstGetOnShifted(shift);
+  s.time_limit = 45.0;
+  const TraverseResult r = traverse(s);
+  GetOnRetry out;
+  int get_ons = 0;
+  for (const LegReport& l : r.legs) {
+    if (l.controller != "ground_to_hang") continue;
+    if (get_ons++ == 0) out.first = l.message;
+    else out.got_on = out.got_on || l.succeeded;
+    if (l.max_speed_ratio > out.max_speed) {
+      out.max_speed = l.max_speed_ratio;
+      out.max_joint = l.max_speed_joint;
+    }
+  }
+  for (const TraverseEvent& e : r.events) out.retried = out.retried || e.what == "retry";
+  out.fell = r.falls > 0;
+  std::printf("seed %d shift %+.3f: retried %d got on %d fell %d speed %.2f (%s); first: %s; end: %s\n", seed,
+              shift, out.retried, out.got_on, out.fell, out.max_speed, out.max_joint.c_str(), out.first.c_str(),
+              r.message.c_str());
+  for (const LegReport& l : r.legs)
+    std::printf("   %-12s %-50s %6.2f s %s speed %.2f (%s) %s\n", l.controller.c_str(), l.label.c_str(),
+                l.executed_time, l.succeeded ? "ok" : "FAIL", l.max_speed_ratio, l.max_speed_joint.c_str(),
+                l.message.c_str());
+  std::fflush(stdout);
+  return out;
+}
+
+/// GETON_SHIFTS (metres, comma separated; default the docs' three), GETON_SEEDS (default 1).
+TEST(SupervisorDev, DISABLED_ForcedGetOnMisses) {
+  std::vector<double> shifts{0.09, 0.13, -0.05};
+  if (const char* t = std::getenv("GETON_SHIFTS")) {
+    shifts.clear();
+    for (const char* c = t; *c;) {
+      char* end = nullptr;
+      shifts.push_back(std::strtod(c, &end));
+      c = *end == ',' ? end + 1 : end;
+    }
+  }
+  std::vector<int> seeds{1};
+  if (const char* t = std::getenv("GETON_SEEDS")) {
+    seeds.clear();
+    for (const char* c = t; *c;) {
+      char* end = nullptr;
+      seeds.push_back(static_cast<int>(std::strtol(c, &end, 10)));
+      c = *end == ',' ? end + 1 : end;
+    }
+  }
+  int ok = 0, n = 0;
+  for (int seed : seeds)
+    for (double shift : shifts) {
+      ++n;
+      ok += forcedGetOnMiss(seed, shift).got_on;
+    }
+  std::printf("recovered %d of %d\n", ok, n);
+}
+
+/// The first get-on of the ditch (GETON_SEEDS' first seed) replayed alone from the traverse's
+/// snapshot with `hook_ahead` moved by GETON_SHIFTS' first shift, traced every 0.1 s.
+TEST(SupervisorDev, DISABLED_TraceAForcedGetOnMiss) {
+  const int seed = std::getenv("GETON_SEEDS") ? std::atoi(std::getenv("GETON_SEEDS")) : 1;
+  const double shift = std::getenv("GETON_SHIFTS") ? std::atof(std::getenv("GETON_SHIFTS")) : -0.05;
+  TraverseSetup s = getOnDitch(seed);
+  ChangeStart c;
+  bool got = false;
+  s.at_change = [&](const ChangeStart& start) {
+    if (start.controller != "ground_to_hang") return false;
+    c = start;
+    got = true;
+    return true;
+  };
+  traverse(s);
+  ASSERT_TRUE(got);
+  robots::RobotSimulation sim(c.world, *s.model, c.built_at, c.options);
+  sim.restore(c.snapshot);
+  ControlLoop loop(sim);
+  auto p = transitions::HangTransitionsParams::defaults().ground_to_hang;
+  p.hook_ahead += shift;
+  transitions::GroundToHang mode(c.goal.branches.at(0), "stand", p);
+  ModeContext context;
+  context.model = s.model.get();
+  context.world = &c.world;
+  context.dt = c.world.timestep;
+  mode.configure(context);
+  loop.switchTo(mode, c.handover);
+  double next = 0.0;
+  TickHooks hooks;
+  hooks.before_step = [&](const ModeResult&) {
+    const RobotState& st = loop.state();
+    if (st.t < next) return TickAction::Continue;
+    next = st.t + 0.1;
+    double soles = 0.0;
+    for (const auto& e : st.end_effectors)
+      if (e.effector->kind == robots::EndEffectorKind::Sole) soles += e.contact.normal_force;
+    const auto& L = st.hook(robots::Side::Left);
+    const auto& R = st.hook(robots::Side::Right);
+    const Eigen::Vector3d b = c.world.branches[c.goal.branches[0]].center;
+    const Eigen::Vector3d x = st.X_WBase.rotation().col(0);
+    std::printf("t %.2f %-8s pitch %+.3f soles %5.0f N hold %d%d arm %d%d grip L %+.3f %+.3f R %+.3f %+.3f\n",
+                st.t - c.handover.t, mode.phase().c_str(), std::atan2(x.z(), x.head<2>().norm()), soles,
+                L.holding(), R.holding(), L.armed, R.armed, (L.grip_point_W - b).x(), (L.grip_point_W - b).z(),
+                (R.grip_point_W - b).x(), (R.grip_point_W - b).z());
+    return TickAction::Continue;
+  };
+  loop.run(c.handover.t + 12.0, hooks);
+  std::printf("%s\n", mode.result().message.c_str());
 }
 
 // Disabled since the grasp follows the finger (issue 10): the crossing is now an honest catch

@@ -6,6 +6,7 @@
 
 #include "core/check.hpp"
 #include "core/errors.hpp"
+#include "locomotion/common/finger_preload.hpp"
 
 namespace mloco::locomotion::transitions {
 namespace {
@@ -471,6 +472,7 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
   if (now != "tuck" && now != "settle" && !(s.hook(Side::Left).holding() || s.hook(Side::Right).holding()))
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
   if (now == "unraise" || now == "lower") balanceBack(in, out);
+  pressFingersOpen(*model_, params_.finger_preload, out);
 
   const bool hanging_phase = phases_->phase() == "tuck" || phases_->phase() == "settle";
   if (hanging_phase && !both)

@@ -15,7 +15,7 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
                "entry_above",      "hook_ahead",   "sink_crouch",  "tuck_crouch",       "shoulder_gain",
                "shoulder_damping", "gimbal_zone",  "gimbal_gain",  "ankle_feedforward", "still_rate",
                "still_time",       "timeout",      "ankle_damping", "unload_share",     "unload_time",
-               "unsink_time",      "stand_share",  "clear_ahead",  "level_tolerance", "below_axis"});
+               "unsink_time",      "stand_share",  "clear_ahead",  "level_tolerance", "below_axis", "finger_preload"});
   p.rise_time = n.positive("rise_time", p.rise_time);
   p.forward_time = n.positive("forward_time", p.forward_time);
   p.raise_time = n.positive("raise_time", p.raise_time);
@@ -55,6 +55,9 @@ void readGroundToHang(const core::YamlNode& n, GroundToHangParams& p) {
   p.clear_ahead = n.positive("clear_ahead", p.clear_ahead);
   p.level_tolerance = n.positive("level_tolerance", p.level_tolerance);
   p.below_axis = n.positive("below_axis", p.below_axis);
+  p.finger_preload = n.nonNegative("finger_preload", p.finger_preload);
+  if (p.finger_preload > 1.0)
+    throw core::InputError(n.source(), n.path() + ".finger_preload", "a share of the finger's effort, at most 1");
   if (p.clear_ahead > p.entry_ahead)
     throw core::InputError(n.source(), n.path() + ".clear_ahead", "must be at most entry_ahead");
   if (p.unload_share >= p.stand_share || p.stand_share > 1.0)

@@ -115,6 +115,24 @@ TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
   EXPECT_EQ(ok, 4);
 }
 
+TEST(HangTransitions, AMissedGetOnBacksOutIntoTheStandWithTheHooksOpen) {
+  // Seed 19 is the one miss of the 20 seeds (the hands come down 3-4 cm ahead of the hook's
+  // window): the crouch lifts the feet with no hook closed, the sink stops, the feet come back
+  // down, the hands are levelled into the hook's passage and moved ahead of the branch, the arms
+  // come down into the stand. Before, the mode failed with the feet in the air (0 N on the soles)
+  // and a finger at 1.49x its rate limit; with the fingers pressed on their stops 1.06x.
+  HangEpisodeSetup s = groundToHang(bankWorld(), "bank", 19);
+  s.limit = 12.0;
+  const HangEpisodeResult r = runHangEpisode(s);
+  EXPECT_FALSE(r.succeeded);
+  EXPECT_FALSE(r.fell) << r.message;
+  EXPECT_NE(r.message.find("missed grasp"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("back in the stand, both hooks open"), std::string::npos) << r.message;
+  EXPECT_EQ(r.soles_on_ground_at_end, 2);
+  EXPECT_FALSE(r.hooks_holding_at_end);
+  EXPECT_LE(r.max_speed_ratio, 1.1) << r.max_speed_joint;
+}
+
 TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
   const world::WorldSpec bank = bankWorld();
   int ok = 0;
@@ -186,6 +204,9 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
   EXPECT_THROW(parse("ground_to_hang: {sink_crouch: 1.5}\n"), core::InputError);
   EXPECT_THROW(parse("ground_to_hang: {sink_extra: 0.02}\n"), core::InputError);  // gone: had no effect
+  EXPECT_THROW(parse("ground_to_hang: {stand_share: 0.2}\n"), core::InputError);   // below unload_share
+  EXPECT_THROW(parse("ground_to_hang: {finger_preload: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("ground_to_hang: {clear_ahead: 0.2}\n"), core::InputError);  // beyond entry_ahead
   EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
   EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);

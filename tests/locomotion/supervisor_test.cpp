@@ -468,10 +468,10 @@ TraverseSetup getOnDitch(int seed) {
 
 /// The ditch (seed `seed`'s variation) with the first get-on forced to miss by `shift`, run until
 /// just after a second get-on could have ended (no branch leg is rehearsed after the time limit).
-GetOnRetry forcedGetOnMiss(int seed, double shift) {
+GetOnRetry forcedGetOnMiss(int seed, double shift, double time_limit = 45.0) {
   TraverseSetup s = getOnDitch(seed);
   s.registry = firstGetOnShifted(shift);
-  s.time_limit = 45.0;
+  s.time_limit = time_limit;
   const TraverseResult r = traverse(s);
   GetOnRetry out;
   int get_ons = 0;
@@ -495,6 +495,22 @@ GetOnRetry forcedGetOnMiss(int seed, double shift) {
                 l.message.c_str());
   std::fflush(stdout);
   return out;
+}
+
+TEST(Supervisor, RetriesAForcedMissedGetOnFromTheStandItBacksInto) {
+  // The ditch's first get-on with the hook point 5 cm behind the hook's window (a test registry):
+  // the hands come down on the branch behind it, the crouch lifts the feet. The sink stops, the
+  // feet come back down, the hands move ahead of the branch and the arms come down into the stand;
+  // the supervisor settles the stance (hooks open) and runs the change again, which gets on.
+  // Before (main at c78176d) the mode failed with 0 N on the soles and no retry ran. The run
+  // stops before the branch leg (no rehearsal after the time limit): the second get-on ends
+  // 28.3 s in.
+  const GetOnRetry r = forcedGetOnMiss(1, -0.05, 30.0);
+  EXPECT_NE(r.first.find("back in the stand, both hooks open"), std::string::npos) << r.first;
+  EXPECT_TRUE(r.retried);
+  EXPECT_TRUE(r.got_on);
+  EXPECT_FALSE(r.fell);
+  EXPECT_LE(r.max_speed, 1.1) << r.max_joint;  // the get-ons' joints (the fingers too) within their limits
 }
 
 /// GETON_SHIFTS (metres, comma separated; default the docs' three), GETON_SEEDS (default 1).

@@ -472,7 +472,7 @@ ModeResult GroundToHang::onUpdate(const ControlInput& in, ControlOutput& out) {
   if (now != "tuck" && now != "settle" && !(s.hook(Side::Left).holding() || s.hook(Side::Right).holding()))
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
   if (now == "unraise" || now == "lower") balanceBack(in, out);
-  pressFingersOpen(*model_, params_.finger_preload, out);
+  if (back_start_ >= 0.0) pressFingersOpen(*model_, params_.finger_preload, out);
 
   const bool hanging_phase = phases_->phase() == "tuck" || phases_->phase() == "settle";
   if (hanging_phase && !both)

@@ -22,7 +22,7 @@ struct GroundToHangParams {
   /// `unload_time` with a hook still open; the legs go back over `unsink_time`, the hooks open
   /// once the soles carry `stand_share` of it again.
   double unload_share = 0.0, unload_time = 0.0, unsink_time = 0.0, stand_share = 0.0;
-  double finger_preload = 0.0;  ///< share of a finger's effort pressing it on its open stop
+  double finger_preload = 0.0;  ///< a miss's back-out: share of a finger's effort pressing it open
   double below_axis = 0.0;  ///< [m] the grip points this far below the branch axis: past it, a miss
   double level_tolerance = 0.0;  ///< [m] the grip points this near entry_above: the hands move ahead
   double clear_ahead = 0.0;  ///< [m] both grip points this far ahead of the axis: the arms come down

@@ -31,9 +31,10 @@ ground_to_hang:
   still_rate: 0.35      # hanging still: trunk rate below this
   still_time: 0.5       # ... for this long
   timeout: 6.0          # fail (timeout) when not hanging still by then (not counting a miss's way back)
-  finger_preload: 0.3   # the open fingers pressed on their stops by this share of their effort limit
-                        #   (brachiation's grasp.finger_preload): the hands meeting the branch do not
-                        #   swing them on their joints
+  finger_preload: 0.3   # a miss's back-out: the open fingers pressed on their stops by this share of
+                        #   their effort limit (brachiation's grasp.finger_preload), so the hands meeting
+                        #   the branch do not swing them on their joints (not in the approach: it changes
+                        #   every get-on's state, docs/transitions.md)
   below_axis: 0.03      # a miss: the grip points this far below the branch axis (the hook's enclosure
                         #   reaches 2.5 cm below the grip point: the hands went down past the branch); or
   unload_share: 0.25    #   the soles carry less than this share of the weight with a hook still

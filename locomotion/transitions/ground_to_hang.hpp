@@ -34,6 +34,7 @@
 //   unraise, lower  the raise and the forward in reverse: arms forward to horizontal, then down
 //          into the stand, the COM balanced over the feet; once the trunk has been still for
 //          still_time the mode fails (MissedGrasp) standing, both hooks open
+// Through the back-out the open fingers are pressed on their stops (finger_preload).
 //
 // The reach is computed from the branch (the map in the WorldSpec), the measured trunk pose and
 // the model's kinematics at the start of each reaching phase. Fails with MissedGrasp after the

@@ -115,6 +115,26 @@ TEST(HangTransitions, GroundToHangHooksTheLowBranchAndHoldsTwoSeconds) {
   EXPECT_EQ(ok, 4);
 }
 
+TEST(HangTransitions, AMissedGetOnBacksOutIntoTheStandWithTheHooksOpen) {
+  // Seed 19 is the one miss of the 20 seeds (the hands come down 3-4 cm ahead of the hook's
+  // window): the crouch lifts the feet with no hook closed, the sink stops, the feet come back
+  // down, the hands are levelled into the hook's passage and moved ahead of the branch, the arms
+  // come down into the stand. Before, the mode failed with the feet in the air (0 N on the soles).
+  // (A finger reaches 1.49x its rate limit before the miss shows, as before: pressing the open
+  // fingers on their stops through the whole approach brought it to 1.06x but changed every
+  // get-on's state, docs/transitions.md.) The back-out itself stays within the limits.
+  HangEpisodeSetup s = groundToHang(bankWorld(), "bank", 19);
+  s.limit = 12.0;
+  const HangEpisodeResult r = runHangEpisode(s);
+  EXPECT_FALSE(r.succeeded);
+  EXPECT_FALSE(r.fell) << r.message;
+  EXPECT_NE(r.message.find("missed grasp"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("back in the stand, both hooks open"), std::string::npos) << r.message;
+  EXPECT_EQ(r.soles_on_ground_at_end, 2);
+  EXPECT_FALSE(r.hooks_holding_at_end);
+  EXPECT_LE(r.max_torque_ratio, 1.0);
+}
+
 TEST(HangTransitions, HangToBipedFromTheLowBranchLandsAndStands) {
   const world::WorldSpec bank = bankWorld();
   int ok = 0;
@@ -186,6 +206,9 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("ground_to_hang: {timeout: 2.0}\n"), core::InputError);
   EXPECT_THROW(parse("ground_to_hang: {sink_crouch: 1.5}\n"), core::InputError);
   EXPECT_THROW(parse("ground_to_hang: {sink_extra: 0.02}\n"), core::InputError);  // gone: had no effect
+  EXPECT_THROW(parse("ground_to_hang: {stand_share: 0.2}\n"), core::InputError);   // below unload_share
+  EXPECT_THROW(parse("ground_to_hang: {finger_preload: 1.5}\n"), core::InputError);
+  EXPECT_THROW(parse("ground_to_hang: {clear_ahead: 0.2}\n"), core::InputError);  // beyond entry_ahead
   EXPECT_THROW(parse("sideways: {}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {reach_time: 0.7}\n").hang_to_ground.reach_time, 0.7);
   EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);
@@ -320,7 +343,9 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
               std::printf("  %s x %.3f z %.3f cop %.3f in %d\n", e.effector->name.c_str(),
                           e.X_WE.translation().x(), e.X_WE.translation().z(), e.contact.cop.x(),
                           e.contact.in_contact);
+        double sole_force = 0.0;
         for (const auto& e : st.end_effectors) {
+          if (e.effector->kind == robots::EndEffectorKind::Sole) sole_force += e.contact.normal_force;
           soles += e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact;
           pads += e.effector->kind == robots::EndEffectorKind::Knuckle && e.contact.in_contact;
         }
@@ -339,12 +364,13 @@ TEST(HangTransitionsDev, DISABLED_Loop) {
         }
         std::printf(
             "t %.2f %s/%s pitch %.3f base %.3f %.3f %.3f com %.3f %.3f %.3f w %.2f grip L %.3f %.3f %.3f R "
-            "%.3f %.3f %.3f hold %d%d arm %d%d soles %d pads %d\n",
+            "%.3f %.3f %.3f hold %d%d arm %d%d soles %d (%.0f N) pads %d\n",
             st.t, m.name().c_str(), ph.c_str(),
             std::atan2(st.X_WBase.linear()(0, 2), st.X_WBase.linear()(2, 2)), st.X_WBase.translation().x(),
             st.X_WBase.translation().y(), st.X_WBase.translation().z(), st.com.x(), st.com.y(), st.com.z(),
             st.w_WBase.norm(), L.grip_point_W.x(), L.grip_point_W.y(), L.grip_point_W.z(), R.grip_point_W.x(),
-            R.grip_point_W.y(), R.grip_point_W.z(), L.holding(), R.holding(), L.armed, R.armed, soles, pads);
+            R.grip_point_W.y(), R.grip_point_W.z(), L.holding(), R.holding(), L.armed, R.armed, soles, sole_force,
+            pads);
       };
     const HangEpisodeResult r = runHangEpisode(s);
     ok += r.succeeded;

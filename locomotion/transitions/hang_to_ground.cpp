@@ -170,7 +170,26 @@ bool HangToGround::swingTurnsBack(const RobotState& s) const {
 bool HangToGround::braced(const RobotState& s) const {
   if (!phases_->phaseFinished()) return false;
   if (phases_->elapsed(s.t) >= params_.brace_time) return true;
+  // The hook has lost the branch (it slips out through its mouth when the touchdown pushes the
+  // hand up): nothing holds the body, and waiting for a still stand on the one planted sole only
+  // keeps it on one leg until brace_time.
+  bool holding = false;
+  for (int k = 0; k < 2; ++k) holding = holding || (held_[k] && s.hooks[k].held_branch == branch_);
+  if (!holding) return true;
   return staticallyStable(s, false, params_.support_margin, params_.brace_speed, params_.brace_rate);
+}
+
+void HangToGround::softenLegs(const ControlInput& in, ControlOutput& out) const {
+  // The one-hand touchdown: the legs' sagittal PD gains go down to brace_leg_gain (in over
+  // brace_leg_ramp) for brace_min_time and back up over another brace_min_time.
+  if (touched_at_ < 0.0 || params_.brace_leg_gain >= 1.0) return;
+  const double in_share = std::clamp((in.t - touched_at_) / params_.brace_leg_ramp, 0.0, 1.0);
+  const double back = std::clamp((in.t - touched_at_ - params_.brace_min_time) / params_.brace_min_time, 0.0, 1.0);
+  const double scale = 1.0 - (1.0 - params_.brace_leg_gain) * in_share * (1.0 - back);
+  const auto& sem = model_->semantics();
+  for (Side side : kSides)
+    for (JointRole role : {JointRole::HipPitch, JointRole::Knee, JointRole::AnklePitch})
+      out.gain_scale[sem.q(side, role)] *= scale;
 }
 
 void HangToGround::releaseHooks(const ControlInput& in, ControlOutput& out, bool down) {
@@ -205,6 +224,7 @@ void HangToGround::onActivate(const RobotState& state, const Handover& handover)
   placing_ = false;
   correction_[0] = correction_[1] = 0.0;
   standing_since_ = -1.0;
+  touched_at_ = -1.0;
   let_go_ = false;
   branch_ = -1;
   for (const auto& h : state.hooks)
@@ -410,6 +430,7 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
   } else if (!released_ && phase == "reach" && down && one_hand) {
     startPhase("brace", in.t, s);
     standing_since_ = in.t;
+    touched_at_ = in.t;
   } else if (phase == "brace" && braced(s)) {
     releaseHooks(in, out, true);
   } else if (!released_ && phase == "reach" && (down || phases_->phaseFinished())) {
@@ -432,6 +453,7 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
   phases_->update(in.t, out.q_des, out.qd_des);
   servoHands(in, out);
   body_->easeShoulderGimbal(s, params_.gimbal_zone, params_.gimbal_gain, out);
+  softenLegs(in, out);
   if (standing_since_ >= 0.0) {  // released, or braced on the soles while one hand holds
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,

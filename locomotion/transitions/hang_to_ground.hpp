@@ -11,9 +11,10 @@
 //           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
 //           (and, one hand holding, its roll)
 //   brace   one hand holding at touchdown: the hand keeps holding while the legs stop where they
-//           are and the balance brings the COM over the soles (the feet, planted ahead of the
-//           swinging body, brake it); once the stand is still (or after `brace_time`) the release
-//           as below; a hand that came off the branch in it skips `lift` and `clear`
+//           are (their gains lowered for a moment: they give) and the balance brings the COM over
+//           the soles (the feet, planted ahead of the swinging body, brake it); once the stand is
+//           still, the hook has lost the branch, or after `brace_time`, the release as below; a
+//           hand that came off the branch in it skips `lift` and `clear`
 //   release the hooks open as soon as a sole touches the ground, else at the end of the reach
 //           (the robot drops onto its feet; then `absorb`: the legs give into a crouch)
 //   steady  a low branch (soles down while holding): the legs stop pushing for a moment
@@ -90,6 +91,11 @@ class HangToGround : public ModeController {
   bool swingTurnsBack(const RobotState& s) const;
   /// The elbow flexion [rad] that folds the arm of `side` to half its length (model links).
   double foldedElbow(robots::Side side, int hook, int shoulder) const;
+  /// The one-hand touchdown: the legs' hip pitch, knee and ankle pitch PD gains scaled down to
+  /// `brace_leg_gain` for `brace_min_time` (ramped in and out), so the legs give instead of
+  /// stopping the swinging body on stiff legs, whose push drives the holding hand up out of its
+  /// hook's mouth (the hook's slip limit).
+  void softenLegs(const ControlInput& in, ControlOutput& out) const;
   /// The release into the low-branch sequence (or the drop from a high one).
   void releaseHooks(const ControlInput& in, ControlOutput& out, bool down);
   /// The landing into the stand (every phase above).
@@ -127,6 +133,7 @@ class HangToGround : public ModeController {
   Eigen::VectorXd last_q_des_;                ///< the commands in force at the last tick
   double released_at_ = 0.0;                  ///< [s]
   double standing_since_ = -1.0;              ///< [s] the balance on the soles since (brace or release)
+  double touched_at_ = -1.0;                  ///< [s] the one-hand touchdown (the brace's start)
 };
 
 }  // namespace mloco::locomotion::transitions

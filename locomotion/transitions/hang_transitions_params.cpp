@@ -61,7 +61,7 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
                "steady_time", "place_after",    "ankle_feedforward", "ankle_damping", "gimbal_zone",
                "gimbal_gain", "still_speed",    "still_rate",        "still_time",    "support_margin",
                "timeout",     "brace_min_time", "brace_time",        "brace_speed",   "brace_rate",
-               "wait_time",   "turn_speed",     "still_amplitude"});
+               "wait_time",   "turn_speed",     "still_amplitude",   "brace_leg_gain", "brace_leg_ramp"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -104,6 +104,10 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.turn_speed = n.positive("turn_speed", p.turn_speed);
   p.still_amplitude = n.positive("still_amplitude", p.still_amplitude);
   p.wait_time = n.positive("wait_time", p.wait_time);
+  p.brace_leg_gain = n.positive("brace_leg_gain", p.brace_leg_gain);
+  p.brace_leg_ramp = n.positive("brace_leg_ramp", p.brace_leg_ramp);
+  if (p.brace_leg_gain > 1.0)
+    throw core::InputError(n.source(), n.path() + ".brace_leg_gain", "is a share of the legs' gains, at most 1");
   if (p.brace_time < p.brace_min_time)
     throw core::InputError(n.source(), n.path() + ".brace_time", "must be at least brace_min_time");
   if (p.land_flex > 1.0 || p.absorb_flex > 1.0 || p.lift_flex > 1.0)

@@ -33,6 +33,7 @@ struct HangToGroundParams {
   double still_speed = 0.0, still_rate = 0.0, still_time = 0.0, support_margin = 0.0, timeout = 0.0;
   double brace_min_time = 0.0, brace_time = 0.0, brace_speed = 0.0, brace_rate = 0.0;
   double wait_time = 0.0, turn_speed = 0.0, still_amplitude = 0.0;
+  double brace_leg_gain = 1.0, brace_leg_ramp = 0.0;  ///< the legs' gains at a one-hand touchdown
 };
 
 struct HangTransitionsParams {

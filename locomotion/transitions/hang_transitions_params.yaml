@@ -71,6 +71,10 @@ hang_to_ground:
   brace_time: 2.0       #   keeps holding, the legs stop where they are, the balance acts; at least
   brace_speed: 0.1      #   brace_min_time, then until statically stable (COM within support_margin,
   brace_rate: 0.3       #   slower than brace_speed, trunk slower than brace_rate), at most brace_time
+                        #   (or until the hook has lost the branch)
+  brace_leg_gain: 0.05  # the touchdown of a one-hand hang: the legs' sagittal PD gains scaled to this
+  brace_leg_ramp: 0.05  #   (in over brace_leg_ramp [s]) for brace_min_time, back over another: the legs
+                        #   give; stiff, the swinging body's stop pushed the hand out of its hook
   wait_time: 3.0        # one hand holding (a brachiation's last catch), still swinging: the free arm
                         #   folds down to the front (forward_time), then the reach waits at most this
                         #   long for the swing to turn behind the holding hook:

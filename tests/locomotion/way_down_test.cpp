@@ -48,6 +48,38 @@ TraverseSetup variedTraverse(const world::WorldSpec& world, int seed) {
   return s;
 }
 
+/// `world` from `from` to `to` with seed `seed`'s variation, every seed varied (the ditch's table in
+/// docs/supervisor.md: `--mass-scale M --friction F` from the seed, rounded to 4 decimals).
+TraverseSetup everySeedVaried(const world::WorldSpec& world, int seed, const Eigen::Vector2d& from,
+                              const Eigen::Vector2d& to) {
+  TraverseSetup s = variedTraverse(world, seed);
+  s.model = std::make_shared<robots::RobotModel>(
+      robots::scaledDefaultRobot(fourDecimals(0.9 + 0.2 * ((7919 * seed % 100) / 99.0))));
+  s.friction_scale = fourDecimals(0.6 + 0.6 * ((104729 * seed % 100) / 99.0));
+  s.from = from;
+  s.to = to;
+  return s;
+}
+
+/// The dev loop's traverse for `seed`: the default world west to east (variedTraverse), or with
+/// CHANGE_WORLD (a world file) from CHANGE_FROM to CHANGE_TO ("x,y"), every seed varied as the
+/// ditch's table in docs/supervisor.md; CHANGE_STYLE: the brachiation style first tried.
+TraverseSetup changeSetup(int seed) {
+  const char* file = std::getenv("CHANGE_WORLD");
+  TraverseSetup s = variedTraverse(world::defaultWorld(), seed);
+  if (file) {
+    auto point = [](const char* text, Eigen::Vector2d fallback) {
+      if (!text) return fallback;
+      Eigen::Vector2d p;
+      return std::sscanf(text, "%lf,%lf", &p.x(), &p.y()) == 2 ? p : fallback;
+    };
+    s = everySeedVaried(world::loadWorldFile(file), seed, point(std::getenv("CHANGE_FROM"), s.from),
+                        point(std::getenv("CHANGE_TO"), s.to));
+  }
+  if (const char* style = std::getenv("CHANGE_STYLE")) s.brachiation_style = style;
+  return s;
+}
+
 /// Runs the traverse up to the first change run by `controller` (a prefix, e.g. "hang_to_");
 /// false when it does not get there.
 bool changeStart(TraverseSetup s, const std::string& controller, ChangeStart& out) {
@@ -77,6 +109,36 @@ std::string phaseOf(const ModeController& mode) {
   if (const auto* h = dynamic_cast<const transitions::HangToGround*>(&mode)) return h->phase();
   if (const auto* t = dynamic_cast<const transitions::TransitionController*>(&mode)) return t->phaseName();
   return "";
+}
+
+/// The hooks in the trace: the branch each holds, where in the hook (the grasp's branch_in_grip x,
+/// z [m]), the finger's angle and its desired one, the grip point; then the COM's velocity.
+void traceHooks(const robots::RobotSimulation& sim, const robots::RobotModel& model, const RobotState& st) {
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const HookState& h = st.hook(side);
+    const int g = sim.robot().gripper(side);
+    const world::GraspState* grasp = g >= 0 ? sim.world().grasp(g) : nullptr;
+    const int f = model.semantics().q(side, robots::JointRole::Gripper);
+    std::printf("    %s: branch %d in grip %+.3f %+.3f mouth load %+.0f finger %+.2f rate %+.2f grip %.2f %.2f %.2f force %.0f\n",
+                robots::sideName(side), h.held_branch, grasp ? grasp->branch_in_grip.x() : 0.0,
+                grasp ? grasp->branch_in_grip.z() : 0.0, grasp ? grasp->mouth_load : 0.0, f >= 0 ? st.q[f] : 0.0,
+                f >= 0 ? st.qd[f] : 0.0, h.grip_point_W.x(), h.grip_point_W.y(), h.grip_point_W.z(),
+                h.grasp_force.norm());
+  }
+  double sole_force = 0.0, sole_x = 0.0;
+  for (const auto& e : st.end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole && e.contact.in_contact) {
+      sole_force += e.contact.force.z();
+      sole_x += e.contact.force.z() * e.contact.cop.x();
+    }
+  for (const auto& e : st.end_effectors)
+    if (e.effector->kind == robots::EndEffectorKind::Sole)
+      std::printf("    sole %s: %s at %.2f %.2f %.2f\n", robots::sideName(e.effector->side),
+                  e.contact.in_contact ? "down" : "up", e.X_WE.translation().x(), e.X_WE.translation().y(),
+                  e.X_WE.translation().z());
+  std::printf("    com velocity %+.2f %+.2f %+.2f slips %d soles %.0f N at x %.2f\n", st.com_velocity.x(),
+              st.com_velocity.y(), st.com_velocity.z(), sim.world().slips(), sole_force,
+              sole_force > 0.0 ? sole_x / sole_force : 0.0);
 }
 
 /// The change alone from `c` (its controller from the built-in registry); `trace` prints the
@@ -109,10 +171,19 @@ Replay replayChange(const ChangeStart& c, const std::shared_ptr<const robots::Ro
   loop.switchTo(*mode, c.handover);
   double next = 0.0;
   TickHooks hooks;
+  int held[2] = {-2, -2};
+  const char* dt_text = std::getenv("CHANGE_TRACE_DT");
+  const double period = dt_text ? std::atof(dt_text) : 0.1;
   hooks.before_step = [&](const ModeResult& r) {
     const RobotState& st = loop.state();
+    for (int k = 0; trace && k < 2; ++k)
+      if (st.hooks[k].held_branch != held[k]) {
+        held[k] = st.hooks[k].held_branch;
+        std::printf("  t %.3f %s hook: branch %d (%s, slips %d)\n", st.t - c.handover.t, k == 0 ? "left" : "right",
+                    held[k], phaseOf(*mode).c_str(), sim.world().slips());
+      }
     if (trace && st.t >= next) {
-      next = st.t + 0.1;
+      next = st.t + period;
       const Eigen::Matrix3d R = st.X_WBase.linear();
       int soles = 0, knuckles = 0;
       for (const auto& e : st.end_effectors) {
@@ -122,6 +193,7 @@ Replay replayChange(const ChangeStart& c, const std::shared_ptr<const robots::Ro
       std::printf("  t %.2f %-14s x %+.2f %+.2f %+.2f | z %+.2f %+.2f %+.2f soles %d knuckles %d com %.2f %.2f %.2f\n",
                   st.t - c.handover.t, phaseOf(*mode).c_str(), R(0, 0), R(1, 0), R(2, 0), R(0, 2),
                   R(1, 2), R(2, 2), soles, knuckles, st.com.x(), st.com.y(), st.com.z());
+      traceHooks(sim, *model, st);
     }
     return r.status == ModeStatus::Succeeded ? TickAction::Stop : TickAction::Continue;
   };
@@ -167,8 +239,35 @@ TEST(WayDown, TheGetUpReplayedFromTheTraversesSnapshotRunsAsInTheEpisode) {
   std::printf("get-up: %.4f s in the episode, %.4f s replayed\n", in_episode, r.duration);
 }
 
-/// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE,
-/// CHANGE_PARAMS (the way down: hang_to_ground overrides in YAML, variants separated by '|').
+// The way down off the ditch's far bank after the side-hand crossing (the one-hand hang its last
+// catch leaves, still swinging), replayed from each seed's traverse snapshot, seeds 1-8 of
+// `mloco traverse --world worlds/ditch.yaml ... --seed N --mass-scale M --friction F`. At the
+// touchdown the stiff legs stopped the body and pushed the holding hand up out of its hook's mouth
+// (the slip) in 8 of 8, and the robot then stood on one sole until the brace's time ran out: the
+// way down landed in 0 of 8. With the legs giving at the touchdown and the brace ending once the
+// hook has lost the branch, 5 of 8 (docs/supervisor.md, "The way down after the honest crossing").
+TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
+  const world::WorldSpec ditch = world::loadWorldFile(MLOCO_SOURCE_DIR "/worlds/ditch.yaml");
+  int landed = 0, runs = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    const TraverseSetup s = everySeedVaried(ditch, seed, {-1.0, 0.0}, {2.5, 0.0});
+    ChangeStart c;
+    if (!changeStart(s, "hang_to_", c)) continue;
+    ++runs;
+    const Replay r = replayChange(c, s.model, false);
+    landed += r.succeeded;
+    std::printf("seed %d: %s (%.2f s) %s\n", seed, r.succeeded ? "landed" : "not", r.duration, r.message.c_str());
+  }
+  EXPECT_EQ(runs, 8) << "every seed's crossing reaches the way down";
+  EXPECT_GE(landed, 4) << landed << " of " << runs;
+}
+
+/// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE
+/// (every CHANGE_TRACE_DT s, 0.1 default: the trunk, the hooks with the branch's place in the grip
+/// and the pull out through the mouth, the fingers, the soles; and each grasp change),
+/// CHANGE_PARAMS (the way down: hang_to_ground overrides in YAML, variants separated by '|'),
+/// CHANGE_WORLD (a world file; then CHANGE_FROM, CHANGE_TO as "x,y" and every seed varied),
+/// CHANGE_STYLE (the brachiation style tried first).
 TEST(WayDownDev, DISABLED_ReplayOverSeeds) {
   const char* which = std::getenv("CHANGE_CONTROLLER");
   const std::string controller = which ? which : "hang_to_";
@@ -182,7 +281,7 @@ TEST(WayDownDev, DISABLED_ReplayOverSeeds) {
   std::vector<int> ok(variants.size(), 0);
   int n = 0;
   for (int seed : seedList(std::getenv("CHANGE_SEEDS"), {1, 2, 3, 4})) {
-    TraverseSetup s = variedTraverse(world::defaultWorld(), seed);
+    TraverseSetup s = changeSetup(seed);
     ChangeStart c;
     if (!changeStart(s, controller, c)) continue;
     ++n;

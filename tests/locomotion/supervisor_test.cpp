@@ -430,6 +430,10 @@ TEST(Supervisor, RetriesAForcedMissedGraspFromTheHangItLeaves) {
 // Disabled since the grasp follows the finger (issue 10): the crossing is now an honest catch
 // with the free finger opened, and the way down after it fails (docs/brachiation.md, "The hooks'
 // fingers": the ditch traverses fall or time out in hang_to_quadruped in every seed measured).
+// Traced (docs/supervisor.md, "The way down after the honest crossing"): over-hand no sole
+// touches within the reach and the release at its end drops the swinging robot; still so since
+// the legs give at a one-hand touchdown (which brings the side-hand way down to 5 of 8:
+// WayDown.TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds).
 TEST(Supervisor, DISABLED_ComesDownFromTheOneHandHangTheDitchCrossingLeaves) {
   // Over-hand ditch seed 3 (mass x1.015, friction x1.127, as `mloco traverse --seed 3` with the
   // gate-course variation): the last catch leaves the robot on one hand on the far bank's branch

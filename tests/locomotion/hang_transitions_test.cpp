@@ -191,6 +191,9 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("hang_to_ground: {lift_flex: 1.5}\n"), core::InputError);
   EXPECT_THROW(parse("hang_to_ground: {clear_time: 0}\n"), core::InputError);
   EXPECT_THROW(parse("hang_to_ground: {com_gain: -1}\n"), core::InputError);
+  EXPECT_THROW(parse("hang_to_ground: {brace_leg_gain: 1.5}\n"), core::InputError);  // a share
+  EXPECT_THROW(parse("hang_to_ground: {brace_leg_ramp: 0}\n"), core::InputError);
+  EXPECT_DOUBLE_EQ(parse("hang_to_ground: {brace_leg_gain: 1}\n").hang_to_ground.brace_leg_gain, 1.0);
 }
 
 TEST(HangTransitions, TheRegistryMakesTheThreeModesAndRefusesBadGoals) {

@@ -7,7 +7,7 @@ Newton learner (affine + Broyden), the paper's learner and the ES baseline, and 
 and in sum: caught within the step / trial budget, and the trials (the p* trial included).
 
 usage: scripts/brachiation_misses.py STYLE [N] [SEED] [--mloco build/bin/mloco] [--jobs P]
-       [--learners newton,coordinate,paper,es]
+       [--learners newton,coordinate,paper,es] [--extra=FLAGS] [--save FILE]
 """
 import argparse
 import json
@@ -42,6 +42,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--learners", default="newton,coordinate,paper,es")
     ap.add_argument("--extra", default="", help="more brachiate flags for every learner, e.g. '--alpha 0.3'")
+    ap.add_argument("--save", default="", help="write the starts and every learner's JSON report to this file")
     a = ap.parse_args()
     extra = a.extra.split()
     learners = {}
@@ -67,6 +68,9 @@ def main():
         results = {}
         for name, extra in learners.items():
             results[name] = list(pool.map(lambda r: brachiate(a.mloco, a.style, r, extra), starts))
+    if a.save:
+        with open(a.save, "w") as f:
+            json.dump({"style": a.style, "seed": a.seed, "draws": drawn, "starts": starts, "results": results}, f)
     for i, r in enumerate(starts):
         row = " ".join(f"{x:.3f}" for x in r)
         cells = []

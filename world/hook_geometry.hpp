@@ -6,6 +6,9 @@
 
 namespace mloco::world {
 
+/// Coulomb friction between a branch and anything touching it (the hook's hold, the reach's rim).
+constexpr double kBranchFriction = 0.9;
+
 /// A hook's enclosure in its grip frame G (origin at the grip point; x from the palm towards the
 /// finger, z from the floor towards the mouth, y along the hook) [m]. A branch is held only when
 /// its cross-section lies inside: between palm and finger, above the floor, below the mouth, its

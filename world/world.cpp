@@ -16,7 +16,6 @@ namespace {
 
 constexpr int kMaxContactsPerPair = 8;
 constexpr std::size_t kMaxFeedback = 8192;
-constexpr double kBranchFriction = 0.9;
 constexpr double kSelfFriction = 0.5;
 constexpr double kSlipTimeConstant = 0.02;  // [s] of the mouth-load filter
 constexpr double kHookTolerance = 0.003;    // [m] contacts are soft: a branch may press this far into a wall

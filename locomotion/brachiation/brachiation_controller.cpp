@@ -42,6 +42,18 @@ double sign(Side side) {
   return side == Side::Left ? 1.0 : -1.0;
 }
 
+/// How far off the hook's middle, across it, the branch may be for the reach to come down onto it.
+double entryWidth(const world::HookGeometry& hook, double r) {
+  // Off the middle by up to the free width (half the opening less the radius) the branch passes
+  // the mouth untouched. Farther off it meets a wall's top edge; that contact's normal leans
+  // towards the middle by asin(d / r) (d: the edge's distance across from the branch's axis), and
+  // the branch slides off the edge into the hook while that lean exceeds the friction angle,
+  // d > r sin(atan mu). Within that offset the approach comes down onto the branch.
+  const double half = 0.5 * (hook.ahead - hook.behind);
+  const double mu = world::kBranchFriction;
+  return std::max(half - r, half - r * mu / std::sqrt(1.0 + mu * mu));
+}
+
 }  // namespace
 
 std::vector<Gap> gapsAlong(const std::vector<int>& branches, robots::Side first_free) {
@@ -724,23 +736,46 @@ Eigen::Vector2d BrachiationController::servoStep(const RobotState& state, const 
   const Eigen::Vector3d c = R_WG.transpose() * (on_axis - p);
   const double r = branch.radius;
   const double x_mid = 0.5 * (hook.behind + hook.ahead);
-  const double across = 0.5 * (hook.ahead - hook.behind) - r;
   double z_goal = std::isfinite(hook.floor) ? 0.5 * (hook.floor + hook.mouth) : hook.mouth - 2.0 * r;
-  if (std::abs(c.x() - x_mid) > across) z_goal = hook.mouth + r + rs.clearance;
+  if (std::abs(c.x() - x_mid) > entryWidth(hook, r)) z_goal = hook.mouth + r + rs.clearance;
   Eigen::Vector3d e = R_WG * Eigen::Vector3d(c.x() - x_mid, 0.0, c.z() - z_goal);
   e -= axis * axis.dot(e);  // along the branch the hook may sit anywhere
-  // Jacobian of the grip point over the free shoulder pitch and elbow, across the branch.
-  const std::array<int, 2> joints{q(g.free, JointRole::ShoulderPitch), q(g.free, JointRole::Elbow)};
-  Eigen::Matrix<double, 3, 2> J;
-  constexpr double h = 1e-4;
-  for (int k = 0; k < 2; ++k) {
+  return reachStep(state, hook_link_[side], {q(g.free, JointRole::ShoulderPitch), q(g.free, JointRole::Elbow)},
+                   p + e, axis, rs.damping);
+}
+
+Eigen::Vector2d BrachiationController::reachStep(const RobotState& state, int hook_link, std::array<int, 2> joints,
+                                                 const Eigen::Vector3d& goal, const Eigen::Vector3d& axis,
+                                                 double damping) const {
+  // The shoulder's joints meet in one point s, so the grip point's distance from s depends on the
+  // elbow alone: the elbow comes from the reach |goal - s| (bisection over its range on the
+  // model's forward kinematics), the shoulder pitch then turns the arm towards the goal (damped,
+  // across the branch). A Jacobian of both joints at once is singular with the arm straight: it
+  // cannot shorten the reach there, and the hook hung over the branch out of reach of its mouth.
+  const robots::Joint& pitch = model_->joints()[model_->movableJoints()[joints[0]]];
+  const robots::Joint& elbow = model_->joints()[model_->movableJoints()[joints[1]]];
+  const Eigen::Vector3d s = model_->linkPoses(state.X_WBase, state.q)[pitch.child_link].translation();
+  const auto grip = [&](double qe, double dp) {
     Eigen::VectorXd qh = state.q;
-    qh[joints[k]] += h;
-    Eigen::Vector3d col = (model_->linkPoses(state.X_WBase, qh)[hook_link_[side]].translation() - p) / h;
-    J.col(k) = col - axis * axis.dot(col);
+    qh[joints[1]] = qe;
+    qh[joints[0]] += dp;
+    return Eigen::Vector3d(model_->linkPoses(state.X_WBase, qh)[hook_link].translation());
+  };
+  const double reach = (goal - s).norm();
+  double lo = elbow.lower, hi = elbow.upper;  // the reach shortens as the elbow flexes
+  const bool shortens = (grip(hi, 0.0) - s).norm() < (grip(lo, 0.0) - s).norm();
+  for (int k = 0; k < 30; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (((grip(mid, 0.0) - s).norm() > reach) == shortens ? lo : hi) = mid;
   }
-  const Eigen::Matrix2d A = J.transpose() * J + rs.damping * rs.damping * Eigen::Matrix2d::Identity();
-  return A.ldlt().solve(J.transpose() * e);
+  const double qe = 0.5 * (lo + hi);
+  const Eigen::Vector3d p1 = grip(qe, 0.0);
+  constexpr double h = 1e-4;
+  Eigen::Vector3d v = (grip(qe, h) - p1) / h;
+  v -= axis * axis.dot(v);
+  Eigen::Vector3d d = goal - p1;
+  d -= axis * axis.dot(d);
+  return {v.dot(d) / (v.squaredNorm() + damping * damping), qe - state.q[joints[1]]};
 }
 
 void BrachiationController::updateServo(const Tick& tick) {

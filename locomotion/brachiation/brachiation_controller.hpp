@@ -133,6 +133,9 @@ class BrachiationController : public ModeController {
   void updateServo(const Tick& tick);
   /// Joint correction [rad] that moves the target branch toward the middle of the free hook.
   Eigen::Vector2d servoStep(const RobotState& state, const ReachServo& rs) const;
+  /// Joint errors (shoulder pitch, elbow) that bring the hook's grip point to goal across axis.
+  Eigen::Vector2d reachStep(const RobotState& state, int hook_link, std::array<int, 2> joints,
+                            const Eigen::Vector3d& goal, const Eigen::Vector3d& axis, double damping) const;
   int q(robots::Side side, robots::JointRole role) const { return semantics_->q(side, role); }
   double duration() const { return params_.design(style_).duration; }
 

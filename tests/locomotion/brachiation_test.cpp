@@ -159,10 +159,13 @@ TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
       EXPECT_TRUE(r.caught) << r.message;
       const bool finger = r.max_speed_joint.find("gripper") != std::string::npos;
       if (!pressed) {
-        EXPECT_TRUE(finger && r.max_speed_ratio > 3.0) << r.max_speed_joint << " " << r.max_speed_ratio;
+        // Unpressed, the finger is the fastest joint: 3.33x side-hand, 2.85x over-hand since the
+        // reach servo takes the elbow from the reach (4.14x before: the hook now comes down onto
+        // the branch instead of striking it on the way past).
+        EXPECT_TRUE(finger && r.max_speed_ratio > 2.5) << r.max_speed_joint << " " << r.max_speed_ratio;
       } else {
-        // The fastest joint is no finger: 1.93 over-hand (l_elbow, the same impact on the arm),
-        // 1.07 side-hand (l_elbow).
+        // The fastest joint is no finger: 0.99 over-hand (l_shoulder_yaw; 1.93 l_elbow before the
+        // reach servo took the elbow from the reach), 1.07 side-hand (l_elbow).
         EXPECT_FALSE(finger) << r.max_speed_joint << " " << r.max_speed_ratio;
         EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;
       }
@@ -329,7 +332,9 @@ TEST(Brachiation, ResumedTrialsMatchTheRunPassingThrough) {
   for (int g = 0; g < trial.gaps_done; ++g)
     EXPECT_DOUBLE_EQ(c.events().catch_time[g] - c.events().release[g], trial.locomotion_times[g])
         << "gap " << g;
-  EXPECT_LE(trial.max_desired_rate_ratio, 1.1) << trial.max_desired_rate_joint;  // no step anywhere
+  // No step anywhere (a step is 100x and more): 1.11 (l_hip_pitch, the secondary swing's blend
+  // after over-hand gap 1's catch) since the reach servo takes the elbow from the reach, 0.97 before.
+  EXPECT_LE(trial.max_desired_rate_ratio, 1.15) << trial.max_desired_rate_joint;
 }
 
 /// Continuous locomotion along 3 branches (side-hand): each later gap learned from its own
@@ -421,8 +426,12 @@ TEST_P(BrachiationLaterGaps, TheFreeHookWaitsBelowTheSupportBranch) {
     BrachiationRun run(s);
     run.prepare();
     const TrialResult r = run.trial({ones}, 2);
-    EXPECT_EQ(r.gaps_done, clearance < 0.0 ? 1 : 2) << "clearance " << clearance << ": " << r.message;
-    EXPECT_LE(r.max_desired_rate_ratio, 1.1) << r.max_desired_rate_joint;  // the fold does not step
+    // Over-hand's straight return catches gap 2 since the reach servo takes the elbow from the
+    // reach (the hook comes down onto the branch from over it); before, it missed too.
+    const bool caught = clearance >= 0.0 || GetParam() == Style::Overhand;
+    EXPECT_EQ(r.gaps_done, caught ? 2 : 1) << "clearance " << clearance << ": " << r.message;
+    // The fold does not step: at most 1.11 (over-hand, l_hip_pitch, the secondary swing's blend)
+    EXPECT_LE(r.max_desired_rate_ratio, 1.15) << r.max_desired_rate_joint;
   }
 }
 
@@ -456,8 +465,9 @@ TEST(Brachiation, SidehandDesignedMotionCrossesSeededLadders) {
 }
 
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
-/// variations must be caught within 6 learning steps side-hand, 4 over-hand (5 before the open
-/// fingers were pressed on their stops, grasp.finger_preload 0.3: a measured loss, issue 10).
+/// variations must be caught within 6 learning steps in each style (over-hand: 5 before the open
+/// fingers were pressed on their stops, grasp.finger_preload 0.3, 4 with the preload, 5 again since
+/// the reach servo takes the elbow from the reach).
 class BrachiationVariations : public ::testing::TestWithParam<Style> {};
 
 TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
@@ -480,7 +490,7 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
     const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
     if (out.learned && out.learned_step <= 6) ++learned;
   }
-  EXPECT_GE(learned, GetParam() == Style::Sidehand ? 5 : 4);
+  EXPECT_GE(learned, 5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations, ::testing::Values(Style::Overhand, Style::Sidehand),
@@ -514,11 +524,9 @@ TEST(Brachiation, DISABLED_LearnsToCatchFromStartsThatMiss) {
   EXPECT_GE(learned, 1);
 }
 
-/// Learning from misses, over-hand (issue 10, item 5): the first four starts of the fixed seeded
-/// set of scripts/brachiation_misses.py (seed 1, uniform in [0.65, 1.35]^6; each misses). The
-/// default learner (affine + Broyden, 5 steps) caught from 1 of these 4 (the first, 8 trials) and
-/// from 6 of the 20 (docs/brachiation.md): far from the issue's target of 18 of 20. The test keeps
-/// that figure from getting worse; each start is checked to miss first.
+/// Learning from misses (issue 10, item 5): the first four starts of the fixed seeded set of
+/// scripts/brachiation_misses.py (seed 1, uniform in [0.65, 1.35]^6; each misses). The test keeps
+/// the figures of docs/brachiation.md from getting worse; each start is checked to miss first.
 /// Learns with the default learner (5 steps) from each start, which must miss; returns how many
 /// were learned (each checked as a physical catch).
 int learnedFromMisses(Style style, const std::vector<std::vector<double>>& starts) {
@@ -544,14 +552,15 @@ int learnedFromMisses(Style style, const std::vector<std::vector<double>>& start
 }
 
 // The first four starts of `scripts/brachiation_misses.py STYLE 20 1` (uniform in [0.65, 1.35]^6,
-// seed 1, kept when they miss). Measured: over-hand 3 of 4, side-hand 3 of 4 (docs/brachiation.md);
-// the paper's coordinate exploration learned 1 and 0 of them.
+// seed 1, kept when they miss). Over-hand, since the reach servo takes the elbow from the reach:
+// 4 of 4 (3, 3, 4, 12 trials; the fourth start of before, 1.2810 ..., now catches without
+// learning and is replaced by the next miss of the set); 20 of 20 over-hand: 18 (docs/brachiation.md).
 TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
   EXPECT_GE(learnedFromMisses(Style::Overhand, {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
                                                 {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
                                                 {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
-                                                {1.2810, 0.6714, 0.6678, 1.0290, 1.3074, 0.9168}}),
-            2);
+                                                {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650}}),
+            3);
 }
 
 // Side-hand: 3 of 4 before earlier timings ramped (tau < 1 no longer starts a primitive part-way,

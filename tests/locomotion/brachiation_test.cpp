@@ -551,16 +551,34 @@ int learnedFromMisses(Style style, const std::vector<std::vector<double>>& start
   return learned;
 }
 
-// The first four starts of `scripts/brachiation_misses.py STYLE 20 1` (uniform in [0.65, 1.35]^6,
-// seed 1, kept when they miss). Over-hand, since the reach servo takes the elbow from the reach:
-// 4 of 4 (3, 3, 4, 12 trials; the fourth start of before, 1.2810 ..., now catches without
-// learning and is replaced by the next miss of the set); 20 of 20 over-hand: 18 (docs/brachiation.md).
+// The twenty starts of `scripts/brachiation_misses.py overhand 20 1` (uniform in [0.65, 1.35]^6,
+// seed 1, kept when they miss), the issue's statistic on its fixed seed set: since the reach servo
+// takes the elbow from the reach the default learner catches from 18 of them within 5 steps
+// (median 7 trials; the ES 19; docs/brachiation.md, "Learning from a miss"). Issue 10's target is
+// 18 of 20. (Before, the first four of that set's misses were run, 1-3 of 4 learned.)
 TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
-  EXPECT_GE(learnedFromMisses(Style::Overhand, {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
-                                                {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
-                                                {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
-                                                {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650}}),
-            3);
+  const std::vector<std::vector<double>> starts = {
+      {0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
+      {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
+      {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
+      {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650},
+      {1.2363, 1.0395, 1.0996, 0.7801, 1.3448, 1.2520},
+      {1.2310, 1.1192, 0.8624, 1.0613, 1.2677, 1.2423},
+      {1.0059, 1.1949, 1.0147, 0.9253, 0.9928, 0.6707},
+      {0.6804, 1.1424, 1.3382, 1.0652, 0.9255, 0.7692},
+      {1.0016, 1.3375, 1.1894, 1.0277, 1.2522, 0.8125},
+      {1.3200, 0.6540, 1.1986, 1.2243, 1.2703, 1.1684},
+      {1.2164, 1.0131, 1.0430, 0.9483, 0.6893, 1.2590},
+      {1.0269, 1.0864, 1.0787, 0.9707, 0.6696, 0.8107},
+      {0.8287, 1.2392, 1.1212, 0.7083, 0.6617, 0.6602},
+      {1.1789, 0.8247, 0.7266, 1.0874, 0.8911, 0.6987},
+      {0.8754, 0.9816, 0.6665, 0.9206, 0.9446, 0.7816},
+      {0.7261, 1.2799, 1.0071, 0.7964, 1.0740, 1.2219},
+      {1.1247, 1.0313, 0.8044, 1.3329, 1.2085, 1.0116},
+      {0.6911, 0.8590, 1.3275, 1.2629, 0.8645, 1.2510},
+      {0.8673, 1.3075, 1.1707, 0.9413, 0.8267, 0.6559},
+      {0.7940, 1.1219, 0.9531, 0.7859, 0.7231, 1.1162}};
+  EXPECT_GE(learnedFromMisses(Style::Overhand, starts), 18);
 }
 
 // Side-hand: 3 of 4 before earlier timings ramped (tau < 1 no longer starts a primitive part-way,

@@ -159,10 +159,13 @@ TEST(Brachiation, TheOpenFingersMoveWithThePalmAtTheCatch) {
       EXPECT_TRUE(r.caught) << r.message;
       const bool finger = r.max_speed_joint.find("gripper") != std::string::npos;
       if (!pressed) {
-        EXPECT_TRUE(finger && r.max_speed_ratio > 3.0) << r.max_speed_joint << " " << r.max_speed_ratio;
+        // Unpressed, the finger is the fastest joint: 3.33x side-hand, 2.85x over-hand since the
+        // reach servo takes the elbow from the reach (4.14x before: the hook now comes down onto
+        // the branch instead of striking it on the way past).
+        EXPECT_TRUE(finger && r.max_speed_ratio > 2.5) << r.max_speed_joint << " " << r.max_speed_ratio;
       } else {
-        // The fastest joint is no finger: 1.93 over-hand (l_elbow, the same impact on the arm),
-        // 1.07 side-hand (l_elbow).
+        // The fastest joint is no finger: 0.99 over-hand (l_shoulder_yaw; 1.93 l_elbow before the
+        // reach servo took the elbow from the reach), 1.07 side-hand (l_elbow).
         EXPECT_FALSE(finger) << r.max_speed_joint << " " << r.max_speed_ratio;
         EXPECT_LT(r.max_speed_ratio, 2.5) << r.max_speed_joint;
       }
@@ -329,7 +332,9 @@ TEST(Brachiation, ResumedTrialsMatchTheRunPassingThrough) {
   for (int g = 0; g < trial.gaps_done; ++g)
     EXPECT_DOUBLE_EQ(c.events().catch_time[g] - c.events().release[g], trial.locomotion_times[g])
         << "gap " << g;
-  EXPECT_LE(trial.max_desired_rate_ratio, 1.1) << trial.max_desired_rate_joint;  // no step anywhere
+  // No step anywhere (a step is 100x and more): 1.11 (l_hip_pitch, the secondary swing's blend
+  // after over-hand gap 1's catch) since the reach servo takes the elbow from the reach, 0.97 before.
+  EXPECT_LE(trial.max_desired_rate_ratio, 1.15) << trial.max_desired_rate_joint;
 }
 
 /// Continuous locomotion along 3 branches (side-hand): each later gap learned from its own
@@ -421,8 +426,12 @@ TEST_P(BrachiationLaterGaps, TheFreeHookWaitsBelowTheSupportBranch) {
     BrachiationRun run(s);
     run.prepare();
     const TrialResult r = run.trial({ones}, 2);
-    EXPECT_EQ(r.gaps_done, clearance < 0.0 ? 1 : 2) << "clearance " << clearance << ": " << r.message;
-    EXPECT_LE(r.max_desired_rate_ratio, 1.1) << r.max_desired_rate_joint;  // the fold does not step
+    // Over-hand's straight return catches gap 2 since the reach servo takes the elbow from the
+    // reach (the hook comes down onto the branch from over it); before, it missed too.
+    const bool caught = clearance >= 0.0 || GetParam() == Style::Overhand;
+    EXPECT_EQ(r.gaps_done, caught ? 2 : 1) << "clearance " << clearance << ": " << r.message;
+    // The fold does not step: at most 1.11 (over-hand, l_hip_pitch, the secondary swing's blend)
+    EXPECT_LE(r.max_desired_rate_ratio, 1.15) << r.max_desired_rate_joint;
   }
 }
 
@@ -456,8 +465,9 @@ TEST(Brachiation, SidehandDesignedMotionCrossesSeededLadders) {
 }
 
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6
-/// variations must be caught within 6 learning steps side-hand, 4 over-hand (5 before the open
-/// fingers were pressed on their stops, grasp.finger_preload 0.3: a measured loss, issue 10).
+/// variations must be caught within 6 learning steps in each style (over-hand: 5 before the open
+/// fingers were pressed on their stops, grasp.finger_preload 0.3, 4 with the preload, 5 again since
+/// the reach servo takes the elbow from the reach).
 class BrachiationVariations : public ::testing::TestWithParam<Style> {};
 
 TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
@@ -480,7 +490,7 @@ TEST_P(BrachiationVariations, LearnsUnderVariationsOfWorldAndRobot) {
     const LearningOutcome out = learnLocomotion(run, o, Eigen::VectorXd::Ones(kCoefficientCount));
     if (out.learned && out.learned_step <= 6) ++learned;
   }
-  EXPECT_GE(learned, GetParam() == Style::Sidehand ? 5 : 4);
+  EXPECT_GE(learned, 5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, BrachiationVariations, ::testing::Values(Style::Overhand, Style::Sidehand),
@@ -514,11 +524,9 @@ TEST(Brachiation, DISABLED_LearnsToCatchFromStartsThatMiss) {
   EXPECT_GE(learned, 1);
 }
 
-/// Learning from misses, over-hand (issue 10, item 5): the first four starts of the fixed seeded
-/// set of scripts/brachiation_misses.py (seed 1, uniform in [0.65, 1.35]^6; each misses). The
-/// default learner (affine + Broyden, 5 steps) caught from 1 of these 4 (the first, 8 trials) and
-/// from 6 of the 20 (docs/brachiation.md): far from the issue's target of 18 of 20. The test keeps
-/// that figure from getting worse; each start is checked to miss first.
+/// Learning from misses (issue 10, item 5): the first four starts of the fixed seeded set of
+/// scripts/brachiation_misses.py (seed 1, uniform in [0.65, 1.35]^6; each misses). The test keeps
+/// the figures of docs/brachiation.md from getting worse; each start is checked to miss first.
 /// Learns with the default learner (5 steps) from each start, which must miss; returns how many
 /// were learned (each checked as a physical catch).
 int learnedFromMisses(Style style, const std::vector<std::vector<double>>& starts) {
@@ -543,15 +551,34 @@ int learnedFromMisses(Style style, const std::vector<std::vector<double>>& start
   return learned;
 }
 
-// The first four starts of `scripts/brachiation_misses.py STYLE 20 1` (uniform in [0.65, 1.35]^6,
-// seed 1, kept when they miss). Measured: over-hand 3 of 4, side-hand 3 of 4 (docs/brachiation.md);
-// the paper's coordinate exploration learned 1 and 0 of them.
+// The twenty starts of `scripts/brachiation_misses.py overhand 20 1` (uniform in [0.65, 1.35]^6,
+// seed 1, kept when they miss), the issue's statistic on its fixed seed set: since the reach servo
+// takes the elbow from the reach the default learner catches from 18 of them within 5 steps
+// (median 7 trials; the ES 19; docs/brachiation.md, "Learning from a miss"). Issue 10's target is
+// 18 of 20. (Before, the first four of that set's misses were run, 1-3 of 4 learned.)
 TEST(Brachiation, LearnsToCatchFromOverhandStartsThatMiss) {
-  EXPECT_GE(learnedFromMisses(Style::Overhand, {{0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
-                                                {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
-                                                {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
-                                                {1.2810, 0.6714, 0.6678, 1.0290, 1.3074, 0.9168}}),
-            2);
+  const std::vector<std::vector<double>> starts = {
+      {0.7441, 1.2432, 1.1846, 0.8285, 0.9968, 0.9646},
+      {1.1061, 1.2021, 0.7157, 0.6698, 1.2350, 0.9529},
+      {1.1836, 0.6515, 0.9618, 1.1551, 0.8101, 1.3117},
+      {0.8132, 0.8116, 0.8031, 0.9717, 0.8528, 0.6650},
+      {1.2363, 1.0395, 1.0996, 0.7801, 1.3448, 1.2520},
+      {1.2310, 1.1192, 0.8624, 1.0613, 1.2677, 1.2423},
+      {1.0059, 1.1949, 1.0147, 0.9253, 0.9928, 0.6707},
+      {0.6804, 1.1424, 1.3382, 1.0652, 0.9255, 0.7692},
+      {1.0016, 1.3375, 1.1894, 1.0277, 1.2522, 0.8125},
+      {1.3200, 0.6540, 1.1986, 1.2243, 1.2703, 1.1684},
+      {1.2164, 1.0131, 1.0430, 0.9483, 0.6893, 1.2590},
+      {1.0269, 1.0864, 1.0787, 0.9707, 0.6696, 0.8107},
+      {0.8287, 1.2392, 1.1212, 0.7083, 0.6617, 0.6602},
+      {1.1789, 0.8247, 0.7266, 1.0874, 0.8911, 0.6987},
+      {0.8754, 0.9816, 0.6665, 0.9206, 0.9446, 0.7816},
+      {0.7261, 1.2799, 1.0071, 0.7964, 1.0740, 1.2219},
+      {1.1247, 1.0313, 0.8044, 1.3329, 1.2085, 1.0116},
+      {0.6911, 0.8590, 1.3275, 1.2629, 0.8645, 1.2510},
+      {0.8673, 1.3075, 1.1707, 0.9413, 0.8267, 0.6559},
+      {0.7940, 1.1219, 0.9531, 0.7859, 0.7231, 1.1162}};
+  EXPECT_GE(learnedFromMisses(Style::Overhand, starts), 18);
 }
 
 // Side-hand: 3 of 4 before earlier timings ramped (tau < 1 no longer starts a primitive part-way,

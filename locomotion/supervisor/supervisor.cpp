@@ -74,6 +74,8 @@ class Traverse {
   /// After a failed leg: get up (after a fall) or settle (after a blocked leg) and replan when that
   /// can help; true when the traverse goes on.
   bool recover(const LegReport& failed);
+  /// `failed` is a change from a branch to a ground mode that timed out with no hook holding.
+  bool offTheBranchUnsettled(const LegReport& failed) const;
   /// Slows the ground modes around the COM in the plans that follow (a blocked leg or a fall).
   void penalise();
   /// Plans again from the COM (with every penalty so far); true when there is a route.
@@ -519,8 +521,22 @@ void Traverse::penalise() {
   event("penalised", text);
 }
 
+bool Traverse::offTheBranchUnsettled(const LegReport& failed) const {
+  if (failed.kind != "transition" || failed.from != "brachiation" || !isGround(failed.to)) return false;
+  if (failed.message.rfind("timeout", 0) != 0) return false;
+  for (const auto& h : loop_->state().hooks)
+    if (h.holding()) return false;
+  return true;
+}
+
 bool Traverse::recover(const LegReport& failed) {
   if (r_.diverged || now() >= setup_.time_limit) return false;
+  if (offTheBranchUnsettled(failed) && r_.replans < setup_.max_replans) {
+    // The way down let go and the robot is on the ground, but it did not come to rest within the
+    // change's time: the ground mode takes over if its precondition holds (the loop checks it).
+    mode_ = failed.to;
+    return replan("the way down did not settle; the " + failed.to + " takes over from there");
+  }
   const bool fell = failed.message.rfind("fell", 0) == 0;
   const bool blocked = failed.message.rfind("blocked", 0) == 0;
   if (!blocked && (!fell || !registry_->has("get_up"))) return false;

@@ -382,6 +382,27 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
 }
 
+// Default-world seed 6 (`mloco traverse --from -7,0 --to 7,0 --seed 6 --mass-scale 0.9283 --friction
+// 1.0485`): its way down off low6 lets go and lands, but does not come to rest within the change's
+// time ("timeout: not stable after 3.5 s", main at c80f5f3 ends there). The quadruped takes over
+// from where the robot stands, through the loop's precondition, and the goal is reached.
+TEST(Supervisor, AWayDownThatDoesNotSettleHandsOverToTheGroundMode) {
+  TraverseSetup s;
+  s.world = world::defaultWorld();
+  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(0.9283));
+  s.friction_scale = 1.0485;
+  s.seed = 6;
+  s.from = {-7.0, 0.0};
+  s.to = {7.0, 0.0};
+  const TraverseResult r = traverse(s);
+  const auto note = std::find_if(r.events.begin(), r.events.end(), [](const TraverseEvent& e) {
+    return e.what == "replan" && e.text.find("the way down did not settle") != std::string::npos;
+  });
+  ASSERT_NE(note, r.events.end()) << r.message;
+  EXPECT_TRUE(r.reached) << r.message;
+  EXPECT_EQ(r.falls, 0);
+}
+
 TEST(Supervisor, RehearsesTheOtherStyleWhenTheFirstDoesNotLearn) {
   // Ditch seed 7 (as `mloco traverse --seed 7` with the gate-course variation), over-hand first:
   // over-hand does not learn both gaps, side-hand learns them from the same snapshot and the leg

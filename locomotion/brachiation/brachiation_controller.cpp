@@ -8,6 +8,7 @@
 #include "core/cubic_spline.hpp"
 #include "core/errors.hpp"
 #include "locomotion/brachiation/leg_clearance.hpp"
+#include "locomotion/common/finger_preload.hpp"
 #include "locomotion/common/marker_cog.hpp"
 
 namespace mloco::locomotion::brachiation {
@@ -823,17 +824,6 @@ void BrachiationController::applyKneeFloor(double dt, ControlOutput& out) {
   }
 }
 
-void BrachiationController::pressFingersOpen(ControlOutput& out) const {
-  // A finger commanded to its open stop is pressed against it (ODE's stop constraint holds it
-  // there), so an impact on the palm carries the finger along instead of swinging it on its joint.
-  for (Side side : {Side::Left, Side::Right}) {
-    const int j = semantics_->q(side, JointRole::Gripper);
-    if (j < 0) continue;
-    const robots::Joint& finger = model_->joints()[model_->movableJoints()[j]];
-    if (out.q_des[j] <= finger.lower) out.tau_ff[j] -= params_.grasp.finger_preload * finger.effort;
-  }
-}
-
 ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput& out) {
   Tick tick{in, out, false, {false, false}};
   ModeResult result = ModeResult::running();
@@ -856,7 +846,7 @@ ModeResult BrachiationController::onUpdate(const ControlInput& in, ControlOutput
     out.qd_des.setZero();
   }
   applyKneeFloor(in.dt, out);
-  pressFingersOpen(out);
+  locomotion::pressFingersOpen(*model_, params_.grasp.finger_preload, out);
   if (phase_ == Phase::Done) return ModeResult::succeeded("caught the last branch");
   return result;
 }

@@ -105,8 +105,6 @@ class BrachiationController : public ModeController {
   std::vector<double> kneeFloors(const RobotState& state, std::string* why) const;
   Eigen::Vector3d gripOn(int branch, const Eigen::Vector3d& grip, int held) const;
   void applyKneeFloor(double dt, ControlOutput& out);
-  /// Feed-forward that presses each finger commanded open against its open stop (finger_preload).
-  void pressFingersOpen(ControlOutput& out) const;
   void buildLocomotion(int gap);
   /// Behaviour "open_hook" of coordinator `c`: gap `gap`'s free finger from its desired position
   /// to its open stop, when it is not there (grasp.finger_open_rate).

@@ -1,8 +1,8 @@
 #pragma once
 // The hooks' fingers commanded open are pressed against their open stop (ODE's stop constraint
 // holds them there), so an impact on the palm or the finger (the hand meeting a branch, a fall)
-// carries the finger along with the hand instead of swinging it on its light joint. The modes
-// share this; brachiation's grasp.finger_preload is the same rule.
+// carries the finger along with the hand instead of swinging it on its light joint. Brachiation
+// (grasp.finger_preload) and ground_to_hang's back-out (finger_preload) both call this.
 #include "locomotion/mode_controller.hpp"
 #include "robots/robot_model.hpp"
 

@@ -242,6 +242,10 @@ void prependChange(const std::string& mode, std::vector<Leg>& legs, const Eigen:
   legs.insert(legs.begin(), leg);
 }
 
+std::string timeLimitReached(double limit) {
+  return "the time limit of " + std::to_string(limit) + " s was reached";
+}
+
 LegReport reportOf(const Leg& leg, int plan) {
   LegReport rep;
   rep.kind = leg.kind == Leg::Kind::Segment ? "segment" : leg.hold_for > 0.0 ? "settle" : "transition";
@@ -259,7 +263,7 @@ bool Traverse::runLeg(const Leg& leg) {
   last_failure_ = FailureReason::None;
   const double t0 = now();
   if (t0 >= setup_.time_limit) {  // no leg starts (nor is rehearsed) after the time limit
-    rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
+    rep.message = timeLimitReached(setup_.time_limit);
     r_.legs.push_back(rep);
     return false;
   }
@@ -346,7 +350,7 @@ bool Traverse::runLeg(const Leg& leg) {
     last_failure_ = FailureReason::PreconditionLost;
     rep.message = end.message;
   } else if (!rep.succeeded) {
-    rep.message = "the time limit of " + std::to_string(setup_.time_limit) + " s was reached";
+    rep.message = timeLimitReached(setup_.time_limit);
   } else {
     rep.message = result.message;  // the controller's own account of how it went
   }

@@ -287,12 +287,7 @@ TEST(Supervisor, ReplansRoundAWallTheMapDidNotShow) {
 // A leg that makes no progress ends as blocked; the robot settles into its stance and the supervisor
 // replans, at most max_replans times. (Here every leg counts as blocked: 1 m of progress per 1.5 s.)
 TEST(Supervisor, ABlockedLegSettlesAndReplansWithinItsBudget) {
-  TraverseSetup s;
-  s.world = world::parseWorld("name: flat\nbounds: {min: [-2, -4], max: [9, 4]}\nground: {enabled: true}\n",
-                              "<test>");
-  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
-  s.from = {0.0, 0.0};
-  s.to = {6.0, 0.0};
+  TraverseSetup s = testing::onFlatGround(-2, 9);
   s.blocked.stall_time = 1.5;
   s.blocked.progress = 1.0;
   s.max_replans = 2;
@@ -314,14 +309,7 @@ TEST(Supervisor, ABlockedLegSettlesAndReplansWithinItsBudget) {
 // reaches the goal.
 TEST(Supervisor, RecoversFromASidePushAndStillReachesTheGoal) {
   for (double angle : {0.5 * M_PI, 1.5 * M_PI}) {
-    TraverseSetup s;
-    s.world = world::parseWorld(
-        "name: flat\nbounds: {min: [-4, -4], max: [10, 4]}\nground: {enabled: true}\n", "<test>");
-    s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
-    s.from = {0.0, 0.0};
-    s.to = {6.0, 0.0};
-    s.time_limit = 90.0;
-    s.push = walking::Push{300.0, 0.1, 4.0};
+    TraverseSetup s = testing::pushedOnFlatGround();
     s.push_angle = angle;
     const TraverseResult r = traverse(s);
     EXPECT_TRUE(r.reached) << "push at " << angle << " rad: " << r.message;

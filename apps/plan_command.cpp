@@ -145,9 +145,6 @@ std::vector<Query> scenarioQueries(const PlanOptions& o, const world::Environmen
                              "scenario for a " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                                  " map, the map is " + std::to_string(map.sizeX()) + "x" +
                                  std::to_string(map.sizeY()));
-    for (const Eigen::Vector2i& c : {s.start, s.goal})
-      if (c.x() < 0 || c.y() < 0 || c.x() >= s.width || c.y() >= s.height)
-        throw core::InputError(o.scen, "bucket " + std::to_string(s.bucket), "cell outside the map");
     out.push_back({world::movingAiCellCenter(map, s.start.x(), s.start.y()),
                    world::movingAiCellCenter(map, s.goal.x(), s.goal.y()), s});
   }

@@ -198,6 +198,12 @@ MovingAiScenario parseScenarioLine(const std::string& line, const std::string& p
                              "'" + printable(f[std::size_t(i)]) + "' is not " +
                                  (integer ? "a whole number >= 0" : "a finite length >= 0"));
   }
+  for (int i = 4; i < 8; ++i) {
+    const double size = v[i % 2 == 0 ? 2 : 3];
+    if (v[i] >= size)
+      throw core::InputError(path, where + " " + kNames[i],
+                             f[std::size_t(i)] + " lies outside the map's " + f[2] + " x " + f[3] + " cells");
+  }
   MovingAiScenario s;
   s.bucket = int(v[0]);
   s.map = f[1];

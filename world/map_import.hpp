@@ -39,7 +39,8 @@ struct MovingAiScenario {
   Eigen::Vector2i goal{0, 0};
   double optimal_length = 0.0;  ///< in cells, 8-connected, no corner cutting
 };
-/// Reads a `.scen` file (version 1 or 1.0; tab- or space-separated).
+/// Reads a `.scen` file (version 1 or 1.0; tab- or space-separated). Every field is checked, and every
+/// start and goal cell lies inside the line's width x height.
 std::vector<MovingAiScenario> loadMovingAiScenarios(const std::string& path);
 
 /// Reads a raster map: a YAML header (resolution, origin, layers: name -> image + value mapping) with

@@ -304,6 +304,7 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["locomotion_time"] = outcome.final_trial.locomotion_time;
   report["continuous_gaps_crossed"] = continuous.gaps_done;
   report["continuous_locomotion_times"] = continuous.locomotion_times;
+  report["continuous_catch_to_catch"] = continuous.catch_to_catch;
   report["continuous_ok"] = continuous.caught && continuous.held_at_end;
   report["max_torque_ratio"] = std::max(outcome.final_trial.max_effort_ratio, continuous.max_effort_ratio);
   report["max_speed_ratio"] = std::max(outcome.final_trial.max_speed_ratio, continuous.max_speed_ratio);
@@ -379,6 +380,9 @@ void printTable(const BrachiateOptions& o, const Learned& l, const br::TrialResu
   std::printf("%-28s %d of %d\n", "gaps crossed (continuous)", continuous.gaps_done, gaps);
   std::printf("%-28s", "continuous locomotion times");
   for (double t : continuous.locomotion_times) std::printf(" %.3f", t);
+  std::printf(" s\n");
+  std::printf("%-28s", "catch to catch (continuous)");
+  for (double t : continuous.catch_to_catch) std::printf(" %.3f", t);
   std::printf(" s\n");
   std::printf("%-28s %.3f\n", "max torque / effort limit", report["max_torque_ratio"].get<double>());
   std::printf("%-28s %.3f (%s)\n", "max joint rate / limit", report["max_speed_ratio"].get<double>(),

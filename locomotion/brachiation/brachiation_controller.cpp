@@ -429,6 +429,7 @@ double BrachiationController::restingAt(int gap, Side side, JointRole role, doub
   // the straight hanging posture, the start of the first gap's reach.
   const SwingParams& sp = params_.swing;
   if (gap == 0 || side != gaps_[gap].free || params_.design(style_).free_hook_clearance < 0.0) return start;
+  if (ready_.at_catch && ready_gap_ == gap) return start;  // it never folded
   if (role == JointRole::ShoulderPitch) return sp.return_shoulder_pitch;
   if (role == JointRole::Elbow) return sp.return_elbow;
   return start;
@@ -622,6 +623,7 @@ ModeResult BrachiationController::updateSwing(Tick& tick) {
       // before the step) precedes everything locomotion does.
       ready_gap_ = gap_;
       ready_.q_des = hc_->desiredPositions();
+      ready_.at_catch = false;
       ready_.knee_floors = knee_floor_;
       ready_.floor_now = floor_now_;
       tick.ready_tick = true;
@@ -695,6 +697,38 @@ void BrachiationController::beginNextGap(double t) {
   phase_ = Phase::Swing;
 }
 
+double BrachiationController::swingAngleAbout(const RobotState& state, Side hand) const {
+  const auto& frames = state.tracker->frames();
+  if (frames.empty()) return 0.0;
+  const auto& f = frames.back();
+  const Eigen::Vector3d d = markerCog(*semantics_, f) - f.positions[hand_marker_[robots::sideIndex(hand)]];
+  return std::atan2(d.x(), -d.z());
+}
+
+void BrachiationController::continueAtCatch(Tick& tick) {
+  // As a trial restored at this point starts (onActivate): the behaviours restart from the
+  // desired positions in force, the reach correction folded into them.
+  const double t = tick.in.t;
+  ++gap_;
+  theta_.clear();
+  cycles_ = 0;
+  last_extreme_ = t;
+  swing_cycle_ = 0;
+  swing_name_.clear();
+  returning_ = false;
+  ready_gap_ = gap_;
+  ready_.q_des = hc_->desiredPositions() + servo_offset_;
+  ready_.knee_floors = knee_floor_;
+  ready_.floor_now = floor_now_;
+  ready_.at_catch = true;
+  tick.ready_tick = true;
+  hc_ = std::make_unique<core::HierarchicalController>(ready_.q_des);
+  servo_offset_.setZero();
+  servo_rate_.setZero();
+  fade_start_ = -1.0;
+  beginLocomotion(t + tick.in.dt);
+}
+
 ModeResult BrachiationController::updateCaught(Tick& tick) {
   const double t = tick.in.t;
   const Gap& g = gaps_[gap_];
@@ -706,7 +740,11 @@ ModeResult BrachiationController::updateCaught(Tick& tick) {
       tick.open(g.support);
       events_.confirmed[gap_] = t;
       ++gaps_done_;
-      if (gap_ + 1 < static_cast<int>(gaps_.size()))
+      const double behind = -swingAngleAbout(tick.state(), g.free);
+      const double go_on = params_.design(style_).continue_at_catch;
+      if (gap_ + 1 < static_cast<int>(gaps_.size()) && go_on > 0.0 && behind >= go_on)
+        continueAtCatch(tick);
+      else if (gap_ + 1 < static_cast<int>(gaps_.size()))
         beginNextGap(t);
       else
         phase_ = Phase::Done;

@@ -59,6 +59,7 @@ class BrachiationController : public ModeController {
     Eigen::VectorXd q_des;
     std::vector<double> knee_floors;
     double floor_now = 0.0;
+    bool at_catch = false;  ///< the locomotion starts at a catch's confirmation (no secondary swing)
   };
   /// Skips the swing: locomotion of gap `gap` starts at time t from `at` (used after restoring a
   /// snapshot taken when readyGap() == gap, with the readyPoint() of that run), so that the trial
@@ -127,6 +128,11 @@ class BrachiationController : public ModeController {
   ModeResult updateLocomotion(Tick& tick);
   ModeResult updateCaught(Tick& tick);
   void beginNextGap(double t);
+  /// Swing angle of the body about the hand that has just caught [rad] (< 0: behind the branch).
+  double swingAngleAbout(const RobotState& state, robots::Side hand) const;
+  /// The next gap's locomotion from the confirmation of this catch on (swing.continue_at_catch):
+  /// the tick becomes the next gap's ready point, as after a secondary swing.
+  void continueAtCatch(Tick& tick);
   /// The free arm's inverse-kinematics correction of the reach (ReachServo), or its fade-out.
   void updateServo(const Tick& tick);
   /// Joint correction [rad] that moves the target branch toward the middle of the free hook.

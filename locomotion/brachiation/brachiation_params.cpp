@@ -64,9 +64,10 @@ void readServo(const core::YamlNode& n, ReachServo& s) {
 }
 
 void readDesign(const core::YamlNode& n, LocomotionDesign& d) {
-  n.allowKeys({"duration", "behaviours", "reach_servo", "free_hook_clearance"});
+  n.allowKeys({"duration", "behaviours", "reach_servo", "free_hook_clearance", "continue_at_catch"});
   d.duration = n.positive("duration", d.duration);
   d.free_hook_clearance = n.number("free_hook_clearance", d.free_hook_clearance);
+  d.continue_at_catch = n.nonNegative("continue_at_catch", d.continue_at_catch);
   if (auto r = n.find("reach_servo")) readServo(*r, d.reach_servo);
   if (auto list = n.find("behaviours")) {
     d.behaviours.clear();

@@ -109,6 +109,11 @@ struct LocomotionDesign {
   /// straight below the branch the other hand holds, the hook's enclosure this far below the
   /// branch [m] (in the hanging posture's base frame); negative: straight, like the holding arm.
   double free_hook_clearance = -1.0;
+  /// A later gap's locomotion starts at the confirmation of the catch before it, without a
+  /// secondary swing, when the body then hangs at least this far behind the new branch (swing
+  /// angle [rad]); 0: never (the secondary swing pumps until its back extreme reaches
+  /// swing.secondary_required).
+  double continue_at_catch = 0.0;
 };
 
 struct CoefficientSpec {

@@ -54,6 +54,7 @@ grasp:
 overhand:
   duration: 1.2
   free_hook_clearance: -1.0 # straight (folded at 0.06 the ditch's gap 2 was not learned, seed 1)
+  continue_at_catch: 0.0    # off (0.22-0.31 rad behind at the catches; gap 2 not learned in 88 trials)
   behaviours:
     - name: leg_stretch     # legs swing forward and straighten: the COG moves toward the target
       primitives:
@@ -89,6 +90,12 @@ sidehand:
   # other hand holds, this far below it; straight overhead it hung on that branch by contact
   # (-1: straight; docs/brachiation.md, "The free hand after a catch").
   free_hook_clearance: 0.06 # [m]
+  # Continuous locomotion (issue 10 item 6): > 0 starts the next gap's locomotion at the catch's
+  # confirmation when the body hangs at least this far behind the new branch [rad] (no secondary
+  # swing). Off: at 0.3 (the default world's catches leave the body 0.41-0.47 behind side-hand)
+  # the default world's gap 2 is learned (2 + 14 trials, 1.38 / 1.66 s catch to catch), but the
+  # first seeded 10-branch ladder fell at gap 3 (82 trials; docs/brachiation.md, "Ten branches").
+  continue_at_catch: 0.0
   behaviours:
     - name: leg_stretch
       primitives:

@@ -311,7 +311,10 @@ TrialResult BrachiationRun::trial(const std::vector<Eigen::VectorXd>& coefficien
   const Gap& last = c->gaps()[end - 1];
   res.held_at_end =
       res.caught && sim_->world().heldBranch(sim_->robot().gripper(last.free)) == last.to_branch;
-  for (int g = first_gap; g < end; ++g) res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
+  for (int g = first_gap; g < end; ++g) {
+    res.locomotion_times.push_back(ev.catch_time[g] - ev.release[g]);
+    res.catch_to_catch.push_back(ev.catch_time[g] - (g == first_gap ? ev.release[g] : ev.catch_time[g - 1]));
+  }
   res.locomotion_time = res.locomotion_times.front();
   res.max_effort_ratio = effort;
   if (res.message.empty() && !res.caught) res.message = "did not catch every branch in time";

@@ -56,6 +56,9 @@ struct TrialResult {
   int gaps_done = 0;
   double locomotion_time = 0.0;          ///< release to catch of the first gap [s] (NaN: no catch)
   std::vector<double> locomotion_times;  ///< per gap [s]
+  /// Per gap, from the previous gap's catch to this one's [s] (the first gap: release to catch;
+  /// NaN: not caught). Includes the secondary swing before a later gap's locomotion.
+  std::vector<double> catch_to_catch;
   double max_effort_ratio = 0.0;
   double max_speed_ratio = 0.0;  ///< largest |qd| / velocity limit over joints and steps
   std::string max_speed_joint;   ///< where it happened

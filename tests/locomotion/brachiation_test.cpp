@@ -361,7 +361,7 @@ TEST(Brachiation, LearnsEachGapAndCrossesTwoGapsWithoutStopping) {
   EXPECT_GT(all.locomotion_times[0], 1.0);
   for (double t : all.locomotion_times) {
     EXPECT_GT(t, 0.5);
-    EXPECT_LT(t, 2.5);  // the issue's bound from catch to catch
+    EXPECT_LT(t, 2.5);  // the window only: from catch to catch the secondary swing adds 7-14 s
   }
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
 }
@@ -387,7 +387,7 @@ TEST(Brachiation, OverhandLearnsEachGapAndCrossesTwoGapsWithoutStopping) {
   EXPECT_GT(all.locomotion_times[0], 1.0);
   for (double t : all.locomotion_times) {
     EXPECT_GT(t, 0.5);
-    EXPECT_LT(t, 2.5);  // the issue's bound from catch to catch
+    EXPECT_LT(t, 2.5);  // the window only: from catch to catch the secondary swing adds 7-14 s
   }
   EXPECT_LE(all.max_effort_ratio, 1.0 + 1e-9);
 }
@@ -462,6 +462,74 @@ TEST(Brachiation, SidehandDesignedMotionCrossesSeededLadders) {
     crossed += run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 3).gaps_done;
   }
   EXPECT_GE(crossed, 10);  // of 12 gaps
+}
+
+/// Issue 10 item 6: ten branches 0.5-0.7 m apart at 2.0 m +- 5 cm, crossed in one episode.
+/// The ladder of `scripts/brachiation_ladders.py sidehand 1 1 --branches 10` (seed 1, mass x1.080):
+/// side-hand's designed motion (no learning) crosses its nine gaps in one run. Each later gap then
+/// takes 7.5-11.9 s from catch to catch (the secondary swing pumps after every catch; the issue
+/// asks <= 2.5 s, not met: docs/brachiation.md, "Ten branches"), so only that it is reported is
+/// checked here.
+TEST(Brachiation, SidehandDesignedMotionCrossesTenSeededBranchesInOneRun) {
+  const std::vector<double> x = {0.000, 0.527, 1.180, 1.779, 2.409, 2.928, 3.595, 4.247, 4.836, 5.382};
+  const std::vector<double> z = {2.000, 2.035, 1.976, 1.995, 2.029, 1.953, 1.993, 1.950, 2.022, 2.045};
+  std::string text =
+      "name: ladder\nbounds: {min: [-3, -3], max: [8.4, 3]}\ngravity: 9.81\ntimestep: 0.001\n"
+      "ground: {enabled: true, height: 0.0, friction: 1.0}\nbranches:\n";
+  for (std::size_t k = 0; k < x.size(); ++k)
+    text += "  - {name: bar" + std::to_string(k + 1) + ", center: [" + std::to_string(x[k]) + ", 0, " +
+            std::to_string(z[k]) + "], direction: [0, 1, 0], length: 1.0, radius: 0.02}\n";
+  text += "start: {mode: hang, branch: bar1, hands: [left, right]}\n";
+  RunSetup s;
+  s.style = Style::Sidehand;
+  s.world = world::parseWorld(text, "<ten-branch ladder>");
+  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(1.080));
+  s.branches = 10;
+  BrachiationRun run(s);
+  run.prepare();
+  const TrialResult r = run.trial({Eigen::VectorXd::Ones(kCoefficientCount)}, 9);
+  EXPECT_EQ(r.gaps_done, 9) << r.message;
+  EXPECT_TRUE(r.held_at_end);
+  ASSERT_EQ(r.catch_to_catch.size(), 9u);
+  EXPECT_DOUBLE_EQ(r.catch_to_catch[0], r.locomotion_times[0]);  // gap 1: release to catch
+  for (std::size_t g = 1; g < r.catch_to_catch.size(); ++g)      // a later gap: its swing and its locomotion
+    EXPECT_GT(r.catch_to_catch[g], r.locomotion_times[g]) << "gap " << g + 1;
+  EXPECT_LE(r.max_desired_rate_ratio, 1.15) << r.max_desired_rate_joint;
+}
+
+/// swing.continue_at_catch (a style's option, off by default): the next gap's locomotion starts
+/// at the confirmation of the catch, without a secondary swing. Its snapshot is taken there, and a
+/// trial from it is the motion of the run that passes through (as for the secondary swing).
+TEST(Brachiation, ContinuingAtTheCatchStartsTheNextGapThereAndItsSnapshotMatchesTheRun) {
+  RunSetup s = defaultSetup();
+  s.style = Style::Sidehand;
+  s.branches = 3;
+  s.params.sidehand.continue_at_catch = 0.3;  // the default world's catch leaves the body 0.41 rad behind
+  BrachiationRun run(s);
+  run.prepare();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kCoefficientCount);
+  run.prepareGap(1, {ones});
+  const TrialResult first = run.trial({ones}, 1);
+  ASSERT_TRUE(first.caught) << first.message;
+  // Gap 2 is ready at the confirmation (20 ms of grasp force after the catch), not a swing later.
+  EXPECT_LT(run.readyTime(1) - (run.readyTime(0) + first.locomotion_time), 0.1);
+  // The designed motion misses gap 2 from there; gap 2 as `mloco brachiate --style sidehand
+  // --branches 3` learns it with this option (step 1, 14 trials) catches it.
+  Eigen::VectorXd learned(kCoefficientCount);
+  learned << 1.1286424957454837, 1.1936670454511291, 0.9926280853798206, 1.1682728709969101, 0.9182343722748555,
+      1.0758325133875104;
+  for (const Eigen::VectorXd& r : {ones, learned}) {
+    const TrialResult from_snapshot = run.trial({r}, 1, {}, nullptr, 1);
+    const TrialResult continuous = run.trial({ones, r}, 2);
+    ASSERT_EQ(continuous.catch_to_catch.size(), 2u);
+    EXPECT_EQ(from_snapshot.caught, continuous.gaps_done == 2) << "r = " << r.transpose();
+    if (from_snapshot.caught) {
+      EXPECT_DOUBLE_EQ(from_snapshot.locomotion_time, continuous.locomotion_times[1]);
+      EXPECT_LT(continuous.catch_to_catch[1], 2.5);  // 1.663 s measured
+    }
+    EXPECT_LE(continuous.max_desired_rate_ratio, 1.15) << continuous.max_desired_rate_joint;
+  }
+  EXPECT_TRUE(run.trial({learned}, 1, {}, nullptr, 1).caught);
 }
 
 /// Statistical robustness: spacing +-15 %, next branch +-5 cm, mass +-10 %: at least 5 of the 6

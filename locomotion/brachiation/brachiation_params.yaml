@@ -94,7 +94,7 @@ sidehand:
   # confirmation when the body hangs at least this far behind the new branch [rad] (no secondary
   # swing). Off: at 0.3 (the default world's catches leave the body 0.41-0.47 behind side-hand)
   # the default world's gap 2 is learned (2 + 14 trials, 1.38 / 1.66 s catch to catch), but the
-  # first seeded 10-branch ladder fell at gap 3 (82 trials; docs/brachiation.md, "Ten branches").
+  # first seeded 10-branch ladder fell at gap 3 (82 trials; docs/brachiation.md, "Ten seeded branches").
   continue_at_catch: 0.0
   behaviours:
     - name: leg_stretch

@@ -69,6 +69,7 @@ TEST(BrachiationParams, BadValuesNameTheFileAndTheField) {
       {"overhand: {reach_servo: {max_rate: 1.5}}", "overhand.reach_servo.max_rate"},
       {"overhand: {reach_servo: {start: 1.2}}", "overhand.reach_servo.start"},
       {"sidehand: {reach_servo: {gian: 3}}", "sidehand.reach_servo.gian"},
+      {"sidehand: {continue_at_catch: -0.1}", "sidehand.continue_at_catch"},
   };
   for (const auto& c : cases) {
     try {

@@ -130,7 +130,7 @@ class BrachiationController : public ModeController {
   void beginNextGap(double t);
   /// Swing angle of the body about the hand that has just caught [rad] (< 0: behind the branch).
   double swingAngleAbout(const RobotState& state, robots::Side hand) const;
-  /// The next gap's locomotion from the confirmation of this catch on (swing.continue_at_catch):
+  /// The next gap's locomotion from the confirmation of this catch on (the style's continue_at_catch):
   /// the tick becomes the next gap's ready point, as after a secondary swing.
   void continueAtCatch(Tick& tick);
   /// The free arm's inverse-kinematics correction of the reach (ReachServo), or its fade-out.

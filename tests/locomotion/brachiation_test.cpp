@@ -497,7 +497,7 @@ TEST(Brachiation, SidehandDesignedMotionCrossesTenSeededBranchesInOneRun) {
   EXPECT_LE(r.max_desired_rate_ratio, 1.15) << r.max_desired_rate_joint;
 }
 
-/// swing.continue_at_catch (a style's option, off by default): the next gap's locomotion starts
+/// continue_at_catch (a style's option, off by default): the next gap's locomotion starts
 /// at the confirmation of the catch, without a secondary swing. Its snapshot is taken there, and a
 /// trial from it is the motion of the run that passes through (as for the secondary swing).
 TEST(Brachiation, ContinuingAtTheCatchStartsTheNextGapThereAndItsSnapshotMatchesTheRun) {

@@ -99,6 +99,37 @@ void StandingBody::balance(const RobotState& s, const Balance& b, double share, 
   }
 }
 
+void StandingBody::balanceSideways(const RobotState& s, const SideBalance& b, double share,
+                                   ControlOutput& out) const {
+  const auto& sem = model_.semantics();
+  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
+  fwd.z() = 0.0;
+  fwd.normalize();
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(fwd);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int loaded = 0;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
+    if (!sole || !sole->contact.in_contact) continue;
+    centre += sole->X_WE.translation();
+    ++loaded;
+  }
+  if (loaded == 0 || share <= 0.0) return;
+  centre /= loaded;
+  const double e = (s.com - centre).dot(left), v = s.com_velocity.dot(left);
+  const Eigen::Vector3d z = s.X_WBase.linear().col(2);
+  // The trunk's roll: its top towards its left positive; its rate about the forward axis.
+  const double roll = std::atan2(z.dot(left), z.z()), roll_rate = -s.w_WBase.dot(fwd);
+  // The roll axes point forward: an ankle roll up (positive) tips the shank, and the body over
+  // the planted foot, towards the left; a hip roll up tips the trunk over the legs to the left.
+  const double ankle = -share * (b.com_gain * e + b.com_damping * v);
+  const double hip = -share * (b.trunk_gain * roll + b.trunk_damping * roll_rate);
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    out.q_des[sem.q(side, robots::JointRole::AnkleRoll)] += ankle;
+    out.q_des[sem.q(side, robots::JointRole::HipRoll)] += hip;
+  }
+}
+
 void StandingBody::easeShoulderGimbal(const RobotState& s, double zone, double gain,
                                       ControlOutput& out) const {
   const auto& sem = model_.semantics();

@@ -48,6 +48,15 @@ class StandingBody {
     double com_gain = 0.0, com_damping = 0.0, trunk_gain = 0.0, trunk_damping = 0.0;
     double hip_com_gain = 0.0;  ///< [rad/m] hip pitch per metre of COM offset (hip strategy)
   };
+  /// The same in the frontal plane (across the trunk): the ankle strategy moves both ankles'
+  /// desired roll by `com_gain` [rad/m] times the COM's offset to the trunk's left of the loaded
+  /// soles' centre (plus `com_damping` [rad s/m] times its rate), tipping the shanks back over the
+  /// feet; the hips' roll by `trunk_gain` [1] times the trunk's roll (plus `trunk_damping` [s] times
+  /// its rate), which keeps the trunk upright over the legs. Scaled by `share` as balance().
+  struct SideBalance {
+    double com_gain = 0.0, com_damping = 0.0, trunk_gain = 0.0, trunk_damping = 0.0;
+  };
+  void balanceSideways(const RobotState& s, const SideBalance& b, double share, ControlOutput& out) const;
   void balance(const RobotState& s, const Balance& b, double share, ControlOutput& out) const;
   /// Near shoulder pitch -90 deg the shoulder yaw and roll axes line up on the light shoulder
   /// link and their stiff PD loops drive it into a chatter (each motor saturating against the

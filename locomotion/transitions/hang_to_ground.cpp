@@ -167,6 +167,22 @@ bool HangToGround::swingTurnsBack(const RobotState& s) const {
   return e < 0.0 && v >= 0.0 && v < params_.turn_speed;
 }
 
+void HangToGround::faceLanding(const RobotState& s) {
+  // The holding arm points up along the trunk's z axis, about which its shoulder yaw turns: with
+  // the hand held by the hook, turning the yaw by d turns the trunk by -d about the arm.
+  if (params_.face_landing <= 0.0) return;
+  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
+  fwd.z() = 0.0;
+  if (fwd.norm() < 1e-6) return;
+  fwd.normalize();
+  const double turn = std::atan2(fwd.cross(landing_).z(), fwd.dot(landing_));
+  for (int k = 0; k < 2; ++k) {
+    if (!held_[k]) continue;
+    const int yaw = model_->semantics().q(kSides[k], JointRole::ShoulderYaw);
+    target_[yaw] = s.q[yaw] - params_.face_landing * turn;
+  }
+}
+
 bool HangToGround::braced(const RobotState& s) const {
   if (!phases_->phaseFinished()) return false;
   if (phases_->elapsed(s.t) >= params_.brace_time) return true;
@@ -313,6 +329,7 @@ void HangToGround::startPhase(const std::string& name, double t, const RobotStat
       target_[sem.q(kSides[k], JointRole::ShoulderRoll)] = 0.0;
       target_[sem.q(kSides[k], JointRole::Elbow)] = fold_[k];
     }
+    faceLanding(s);
     duration = p.forward_time;
   } else if (name == "reach") {
     // The legs hang plumb below the hips whatever the trunk's pitch in the hang, the soles level,
@@ -458,7 +475,13 @@ ModeResult HangToGround::land(const ControlInput& in, ControlOutput& out) {
     body_->holdAnkles(s, params_.ankle_feedforward, params_.ankle_damping, out);
     const StandingBody::Balance b{params_.com_gain, params_.com_damping, params_.trunk_gain,
                                   params_.trunk_damping, params_.hip_com_gain};
-    body_->balance(s, b, std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0), out);
+    const double share = std::clamp((in.t - standing_since_) / params_.balance_ramp, 0.0, 1.0);
+    body_->balance(s, b, share, out);
+    if (one_hand) {
+      const StandingBody::SideBalance side{params_.side_com_gain, params_.side_com_damping,
+                                           params_.side_trunk_gain, params_.side_trunk_damping};
+      body_->balanceSideways(s, side, share, out);
+    }
   }
 
   if (phases_->phase() == "recover" && phases_->phaseFinished() &&

@@ -89,6 +89,9 @@ class HangToGround : public ModeController {
   Eigen::Vector3d landingDirection(const RobotState& s) const;
   /// A one-hand hang: whether the reach may start (the swing turns behind the hook, or is still).
   bool swingTurnsBack(const RobotState& s) const;
+  /// The one-hand wait: the holding shoulder's yaw target that turns the trunk to face the landing
+  /// direction (`face_landing` of the turn).
+  void faceLanding(const RobotState& s);
   /// The elbow flexion [rad] that folds the arm of `side` to half its length (model links).
   double foldedElbow(robots::Side side, int hook, int shoulder) const;
   /// The one-hand touchdown: the legs' hip pitch, knee and ankle pitch PD gains scaled down to

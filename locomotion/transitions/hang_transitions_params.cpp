@@ -77,7 +77,8 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
                "steady_time", "place_after",    "ankle_feedforward", "ankle_damping", "gimbal_zone",
                "gimbal_gain", "still_speed",    "still_rate",        "still_time",    "support_margin",
                "timeout",     "brace_min_time", "brace_time",        "brace_speed",   "brace_rate",
-               "wait_time",   "turn_speed",     "still_amplitude",   "brace_leg_gain", "brace_leg_ramp"});
+               "wait_time",   "turn_speed",     "still_amplitude",   "brace_leg_gain", "brace_leg_ramp",
+               "side_com_gain", "side_com_damping", "side_trunk_gain", "side_trunk_damping", "face_landing"});
   p.reach_time = n.positive("reach_time", p.reach_time);
   p.land_flex = n.nonNegative("land_flex", p.land_flex);
   p.absorb_flex = n.nonNegative("absorb_flex", p.absorb_flex);
@@ -122,6 +123,13 @@ void readHangToGround(const core::YamlNode& n, HangToGroundParams& p) {
   p.wait_time = n.positive("wait_time", p.wait_time);
   p.brace_leg_gain = n.positive("brace_leg_gain", p.brace_leg_gain);
   p.brace_leg_ramp = n.positive("brace_leg_ramp", p.brace_leg_ramp);
+  p.side_com_gain = n.nonNegative("side_com_gain", p.side_com_gain);
+  p.side_com_damping = n.nonNegative("side_com_damping", p.side_com_damping);
+  p.side_trunk_gain = n.nonNegative("side_trunk_gain", p.side_trunk_gain);
+  p.side_trunk_damping = n.nonNegative("side_trunk_damping", p.side_trunk_damping);
+  p.face_landing = n.nonNegative("face_landing", p.face_landing);
+  if (p.face_landing > 1.0)
+    throw core::InputError(n.source(), n.path() + ".face_landing", "is a share of the turn, at most 1");
   if (p.brace_leg_gain > 1.0)
     throw core::InputError(n.source(), n.path() + ".brace_leg_gain", "is a share of the legs' gains, at most 1");
   if (p.brace_time < p.brace_min_time)

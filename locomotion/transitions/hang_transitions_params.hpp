@@ -42,6 +42,12 @@ struct HangToGroundParams {
   double brace_min_time = 0.0, brace_time = 0.0, brace_speed = 0.0, brace_rate = 0.0;
   double wait_time = 0.0, turn_speed = 0.0, still_amplitude = 0.0;
   double brace_leg_gain = 1.0, brace_leg_ramp = 0.0;  ///< the legs' gains at a one-hand touchdown
+  /// The one-hand way down (a side-hand swing is across the trunk): the standing balance in the
+  /// frontal plane too (StandingBody::SideBalance).
+  double side_com_gain = 0.0, side_com_damping = 0.0, side_trunk_gain = 0.0, side_trunk_damping = 0.0;
+  /// The one-hand wait: share [0, 1] of the turn that faces the trunk along the landing direction
+  /// (the holding shoulder's yaw turns the body about the arm), so the swing becomes sagittal.
+  double face_landing = 0.0;
 };
 
 struct HangTransitionsParams {

@@ -96,3 +96,9 @@ hang_to_ground:
                         #   long for the swing to turn behind the holding hook:
   turn_speed: 0.2       #   the COM behind it, moving towards the landing side slower than this [m/s]
   still_amplitude: 0.03 #   or at once when the swing's amplitude about the hook is below this [m]
+  side_com_gain: 3.0    # the one-hand way down, standing (brace and after): the balance across the
+  side_com_damping: 0.5 #   trunk too (a side-hand swing lands sideways): ankle roll [rad] per metre
+  side_trunk_gain: 1.0  #   of COM offset to the side of the soles' centre and per m/s of its rate;
+  side_trunk_damping: 0.1 # hip roll [rad] per rad of trunk roll and per rad/s of its rate
+  face_landing: 1.0     # the one-hand wait: share of the turn (the holding shoulder's yaw) that faces
+                        #   the trunk along the landing direction (the swing then sagittal)

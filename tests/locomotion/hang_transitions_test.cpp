@@ -16,6 +16,7 @@
 #include "locomotion/mode_registry.hpp"
 #include "locomotion/transitions/ground_to_hang.hpp"
 #include "locomotion/transitions/hang_episode.hpp"
+#include "locomotion/transitions/hang_phases.hpp"
 #include "locomotion/transitions/hang_to_ground.hpp"
 #include "locomotion/transitions/hang_transitions_params.hpp"
 #include "planner/mode_models.hpp"
@@ -217,6 +218,48 @@ TEST(HangTransitions, ParametersAreStrictlyValidated) {
   EXPECT_THROW(parse("hang_to_ground: {brace_leg_gain: 1.5}\n"), core::InputError);  // a share
   EXPECT_THROW(parse("hang_to_ground: {brace_leg_ramp: 0}\n"), core::InputError);
   EXPECT_DOUBLE_EQ(parse("hang_to_ground: {brace_leg_gain: 1}\n").hang_to_ground.brace_leg_gain, 1.0);
+  EXPECT_THROW(parse("hang_to_ground: {face_landing: 1.5}\n"), core::InputError);  // a share
+  EXPECT_THROW(parse("hang_to_ground: {side_com_gain: -1}\n"), core::InputError);
+  EXPECT_DOUBLE_EQ(parse("hang_to_ground: {face_landing: 0}\n").hang_to_ground.face_landing, 0.0);
+}
+
+// The standing balance across the trunk (the one-hand way down): a COM to the left of the soles
+// rolls both ankles so that the shanks tip the body to the right (negative roll about the forward
+// axis), a trunk rolled with its top to the left rolls both hips back to the right; the signs
+// from the URDF's roll axes (x, forward).
+TEST(HangTransitions, TheSidewaysBalanceRollsTheAnklesAndHipsBackOverTheFeet) {
+  const robots::RobotModel model = robots::defaultRobot();
+  const auto& sem = model.semantics();
+  StandingBody body(model, 9.81);
+  RobotState s;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    EndEffectorState e;
+    e.effector = sem.find(robots::EndEffectorKind::Sole, side);
+    ASSERT_NE(e.effector, nullptr);
+    e.X_WE.translation() = Eigen::Vector3d(0.0, side == robots::Side::Left ? 0.1 : -0.1, 0.0);
+    e.contact.in_contact = true;
+    s.end_effectors.push_back(e);
+  }
+  const StandingBody::SideBalance gains{3.0, 0.0, 1.0, 0.0};
+  auto run = [&](const RobotState& st) {
+    ControlOutput out;
+    out.q_des = Eigen::VectorXd::Zero(model.dof());
+    body.balanceSideways(st, gains, 1.0, out);
+    return out.q_des;
+  };
+  s.com = Eigen::Vector3d(0.0, 0.05, 0.6);  // 5 cm to the left, trunk upright
+  Eigen::VectorXd q = run(s);
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    EXPECT_NEAR(q[sem.q(side, robots::JointRole::AnkleRoll)], -0.15, 1e-9);
+    EXPECT_NEAR(q[sem.q(side, robots::JointRole::HipRoll)], 0.0, 1e-9);
+  }
+  s.com = Eigen::Vector3d(0.0, 0.0, 0.6);
+  s.X_WBase.linear() = Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();  // top left
+  q = run(s);
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    EXPECT_NEAR(q[sem.q(side, robots::JointRole::HipRoll)], -0.1, 1e-9);
+    EXPECT_NEAR(q[sem.q(side, robots::JointRole::AnkleRoll)], 0.0, 1e-9);
+  }
 }
 
 TEST(HangTransitions, TheRegistryMakesTheThreeModesAndRefusesBadGoals) {

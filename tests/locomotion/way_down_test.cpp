@@ -262,6 +262,30 @@ TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
   EXPECT_GE(landed, 4) << landed << " of " << runs;
 }
 
+// The way down off the default world's last branch `low6` after the side-hand crossing, replayed
+// from each seed's traverse snapshot, seeds 1-6 of the ten-seed table (`mloco traverse --from -7,0
+// --to 7,0 --seed N --mass-scale M --friction F`, seed 1 plain). The side-hand hang faces along
+// the branch and swings across the trunk: on main (ead53e6) it landed in none of the six (five
+// tipped over sideways, towards the river behind the swing, one did not settle). With the trunk
+// turned to face the landing direction in the wait and the standing balance across the trunk as
+// well, 3 of 6 land (2, 3, 6; docs/supervisor.md).
+TEST(WayDown, TheDefaultWorldsWayDownOffLow6LandsInHalfTheSeeds) {
+  int landed = 0, fell = 0, runs = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    const TraverseSetup s = variedTraverse(world::defaultWorld(), seed);
+    ChangeStart c;
+    if (!changeStart(s, "hang_to_", c)) continue;
+    ++runs;
+    const Replay r = replayChange(c, s.model, false);
+    landed += r.succeeded;
+    fell += r.fell;
+    std::printf("seed %d: %s (%.2f s) %s\n", seed, r.succeeded ? "landed" : "not", r.duration, r.message.c_str());
+  }
+  EXPECT_EQ(runs, 6) << "every seed's crossing reaches the way down";
+  EXPECT_GE(landed, 3) << landed << " of " << runs;
+  EXPECT_LE(fell, 3) << fell << " of " << runs << " tipped over";
+}
+
 /// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE
 /// (every CHANGE_TRACE_DT s, 0.1 default: the trunk, the hooks with the branch's place in the grip
 /// and the pull out through the mouth, the fingers, the soles; and each grasp change),

@@ -245,7 +245,9 @@ TEST(WayDown, TheGetUpReplayedFromTheTraversesSnapshotRunsAsInTheEpisode) {
 // touchdown the stiff legs stopped the body and pushed the holding hand up out of its hook's mouth
 // (the slip) in 8 of 8, and the robot then stood on one sole until the brace's time ran out: the
 // way down landed in 0 of 8. With the legs giving at the touchdown and the brace ending once the
-// hook has lost the branch, 5 of 8 (docs/supervisor.md, "The way down after the honest crossing").
+// hook has lost the branch, 5 of 8 (docs/supervisor.md, "The way down after the honest crossing");
+// with the trunk turned to face the landing direction in the wait and the balance across the trunk,
+// 7 of 8.
 TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
   const world::WorldSpec ditch = world::loadWorldFile(MLOCO_SOURCE_DIR "/worlds/ditch.yaml");
   int landed = 0, runs = 0;
@@ -259,7 +261,7 @@ TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
     std::printf("seed %d: %s (%.2f s) %s\n", seed, r.succeeded ? "landed" : "not", r.duration, r.message.c_str());
   }
   EXPECT_EQ(runs, 8) << "every seed's crossing reaches the way down";
-  EXPECT_GE(landed, 4) << landed << " of " << runs;
+  EXPECT_GE(landed, 6) << landed << " of " << runs;
 }
 
 // The way down off the default world's last branch `low6` after the side-hand crossing, replayed

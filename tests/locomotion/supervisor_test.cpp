@@ -370,16 +370,16 @@ TEST(Supervisor, CrossesADitchByBrachiationRehearsedFromASnapshot) {
   EXPECT_GT(r.final_position.x(), 1.0) << "beyond the ditch";
 }
 
-// Default-world seed 6 (`mloco traverse --from -7,0 --to 7,0 --seed 6 --mass-scale 0.9283 --friction
-// 1.0485`): its way down off low6 lets go and lands, but does not come to rest within the change's
-// time ("timeout: not stable after 3.5 s", main at c80f5f3 ends there). The quadruped takes over
-// from where the robot stands, through the loop's precondition, and the goal is reached.
+// Default-world seed 1 (`mloco traverse --from -7,0 --to 7,0 --seed 1`, nominal): its way down off
+// low6 lets go and lands, but its knuckle placing does not settle within the change's time
+// ("timeout: placing the knuckles: ... the right sole is not on the ground"). The quadruped takes
+// over from where the robot stands, through the loop's precondition, and the goal is reached.
+// (Until the way down turned the trunk to face the landing, seed 6 was this case; it now lands.)
 TEST(Supervisor, AWayDownThatDoesNotSettleHandsOverToTheGroundMode) {
   TraverseSetup s;
   s.world = world::defaultWorld();
-  s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(0.9283));
-  s.friction_scale = 1.0485;
-  s.seed = 6;
+  s.model = std::make_shared<robots::RobotModel>(robots::defaultRobot());
+  s.seed = 1;
   s.from = {-7.0, 0.0};
   s.to = {7.0, 0.0};
   const TraverseResult r = traverse(s);

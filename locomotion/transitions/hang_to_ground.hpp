@@ -5,7 +5,8 @@
 //
 //   wait    one hand on the branch to come down from (the hang a brachiation's last catch
 //           leaves, still swinging; a hook on another branch lets go at the start): the free arm
-//           folds and turns down to horizontal in front, clear of the branch; the reach starts
+//           folds and turns down to horizontal in front, clear of the branch, and the holding
+//           shoulder's yaw turns the trunk to face the landing direction; the reach starts
 //           where the swing turns behind the holding hook (or at once when it is still)
 //   reach   still holding: the legs unfold into the landing posture (crouch family hip -c,
 //           knee 2c, ankle -c, slightly flexed), plumb below the hips whatever the trunk's pitch
@@ -25,7 +26,7 @@
 //   forward arms down to horizontal in front (the only way past the shoulders' limits)
 //   recover arms down and legs up into the stand
 // After the release the COM is balanced on the measured state (StandingBody: ankle feed-forward
-// and damping, ankle and hip strategy). hang_to_quadruped then hands the still stand to an
+// and damping, ankle and hip strategy; from a one-hand hang across the trunk too). hang_to_quadruped then hands the still stand to an
 // embedded biped_to_quadruped, which places the knuckles (its phases, its end test).
 //
 // hang_to_biped succeeds when the stand is statically stable for `still_time`: both soles on the

@@ -245,7 +245,9 @@ TEST(WayDown, TheGetUpReplayedFromTheTraversesSnapshotRunsAsInTheEpisode) {
 // touchdown the stiff legs stopped the body and pushed the holding hand up out of its hook's mouth
 // (the slip) in 8 of 8, and the robot then stood on one sole until the brace's time ran out: the
 // way down landed in 0 of 8. With the legs giving at the touchdown and the brace ending once the
-// hook has lost the branch, 5 of 8 (docs/supervisor.md, "The way down after the honest crossing").
+// hook has lost the branch, 5 of 8 (docs/supervisor.md, "The way down after the honest crossing");
+// with the trunk turned to face the landing direction in the wait and the balance across the trunk,
+// 7 of 8.
 TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
   const world::WorldSpec ditch = world::loadWorldFile(MLOCO_SOURCE_DIR "/worlds/ditch.yaml");
   int landed = 0, runs = 0;
@@ -259,7 +261,31 @@ TEST(WayDown, TheSideHandDitchCrossingsOneHandHangComesDownInMostSeeds) {
     std::printf("seed %d: %s (%.2f s) %s\n", seed, r.succeeded ? "landed" : "not", r.duration, r.message.c_str());
   }
   EXPECT_EQ(runs, 8) << "every seed's crossing reaches the way down";
-  EXPECT_GE(landed, 4) << landed << " of " << runs;
+  EXPECT_GE(landed, 6) << landed << " of " << runs;
+}
+
+// The way down off the default world's last branch `low6` after the side-hand crossing, replayed
+// from each seed's traverse snapshot, seeds 1-6 of the ten-seed table (`mloco traverse --from -7,0
+// --to 7,0 --seed N --mass-scale M --friction F`, seed 1 plain). The side-hand hang faces along
+// the branch and swings across the trunk: on main (ead53e6) it landed in none of the six (five
+// tipped over sideways, towards the river behind the swing, one did not settle). With the trunk
+// turned to face the landing direction in the wait and the standing balance across the trunk as
+// well, 3 of 6 land (2, 3, 6; docs/supervisor.md).
+TEST(WayDown, TheDefaultWorldsWayDownOffLow6LandsInHalfTheSeeds) {
+  int landed = 0, fell = 0, runs = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    const TraverseSetup s = variedTraverse(world::defaultWorld(), seed);
+    ChangeStart c;
+    if (!changeStart(s, "hang_to_", c)) continue;
+    ++runs;
+    const Replay r = replayChange(c, s.model, false);
+    landed += r.succeeded;
+    fell += r.fell;
+    std::printf("seed %d: %s (%.2f s) %s\n", seed, r.succeeded ? "landed" : "not", r.duration, r.message.c_str());
+  }
+  EXPECT_EQ(runs, 6) << "every seed's crossing reaches the way down";
+  EXPECT_GE(landed, 3) << landed << " of " << runs;
+  EXPECT_LE(fell, 3) << fell << " of " << runs << " tipped over";
 }
 
 /// CHANGE_CONTROLLER (a prefix: hang_to_ default, get_up), CHANGE_SEEDS (1,2,..), CHANGE_TRACE

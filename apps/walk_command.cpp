@@ -32,7 +32,7 @@ struct WalkOptions {
   std::string world;
   std::vector<double> start;  ///< X,Y[,HEADING]
   std::vector<double> to;     ///< X,Y
-  double distance = -1.0;     ///< < 0: not given
+  double distance = std::nan("");  ///< NaN: not given; negative: backward
   double heading = std::nan("");
   double final_heading = std::nan("");
   double speed = 0.0;
@@ -56,10 +56,12 @@ std::string startPosture(const std::string& mode) {
 }
 
 wk::WalkSetup makeSetup(const WalkOptions& o) {
-  if (o.to.empty() && o.distance < 0.0)
+  if (o.to.empty() && std::isnan(o.distance))
     throw core::Error(core::ExitCode::Usage, "walk needs a goal: --to X,Y or --distance D");
-  if (!o.to.empty() && (o.distance >= 0.0 || std::isfinite(o.heading)))
+  if (!o.to.empty() && (!std::isnan(o.distance) || std::isfinite(o.heading)))
     throw core::Error(core::ExitCode::Usage, "--to excludes --distance and --heading");
+  if (o.distance < 0.0 && o.mode != "quadruped")
+    throw core::Error(core::ExitCode::Usage, "backward (--distance < 0) is implemented for --mode quadruped only");
   if (o.start.size() == 1 || o.start.size() > 3)
     throw core::Error(core::ExitCode::Usage, "--start expects X,Y or X,Y,HEADING");
   if (!o.push.empty() && (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0)))
@@ -80,7 +82,7 @@ wk::WalkSetup makeSetup(const WalkOptions& o) {
   s.goal.has_target = !o.to.empty();
   if (s.goal.has_target) s.goal.target = Eigen::Vector2d(o.to[0], o.to[1]);
   s.goal.heading = std::isfinite(o.heading) ? o.heading : s.start_yaw;
-  s.goal.distance = std::max(o.distance, 0.0);
+  s.goal.distance = std::isnan(o.distance) ? 0.0 : o.distance;
   s.goal.final_heading = o.final_heading;
   s.goal.speed = o.speed;
   s.duration = o.duration;
@@ -112,6 +114,7 @@ nlohmann::json makeReport(const WalkOptions& o, const wk::WalkSetup& s, const wk
   j["path_length"] = r.path_length;
   j["duration"] = r.duration;
   j["mean_speed"] = r.mean_speed;
+  j["direction"] = s.goal.distance < 0.0 ? "backward" : "forward";
   j["turn_rate"] = r.turn_rate;
   j["heading_change"] = r.heading_change;
   j["cost_of_transport"] = number(r.cost_of_transport);
@@ -149,6 +152,7 @@ void printTable(const nlohmann::json& j) {
   row("distance", num(j["distance"], " m"));
   row("duration", num(j["duration"], " s"));
   row("mean speed", num(j["mean_speed"], " m/s"));
+  row("direction", j["direction"].get<std::string>());
   row("turn rate", num(j["turn_rate"], " rad/s"));
   row("cost of transport", j["cost_of_transport"].is_null() ? "-" : num(j["cost_of_transport"], ""));
   row("max torque / effort",
@@ -312,9 +316,10 @@ void addWalkCommand(CLI::App& app, CommandList& commands) {
       ->delimiter(',')
       ->expected(2, 3);
   sub->add_option("--to", o->to, "goal point X,Y [m]")->delimiter(',')->expected(2);
-  sub->add_option("--distance", o->distance, "walk this far along --heading [m] (0 = until --duration)")
-      ->check(CLI::Range(0.0, 1000.0));
-  sub->add_option("--heading", o->heading, "direction of travel [rad]; default: the start heading")
+  sub->add_option("--distance", o->distance,
+                  "walk this far along --heading [m] (0 = until --duration; negative = backward, facing --heading)")
+      ->check(CLI::Range(-1000.0, 1000.0));
+  sub->add_option("--heading", o->heading, "direction faced and walked [rad]; default: the start heading")
       ->check(CLI::Range(-7.0, 7.0));
   sub->add_option("--final-heading", o->final_heading, "turn to this heading at the goal [rad]")
       ->check(CLI::Range(-7.0, 7.0));

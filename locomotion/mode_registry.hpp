@@ -36,7 +36,9 @@ struct ModeGoal {
   std::vector<Eigen::Vector2d> via;
   double via_radius = 0.3;              ///< [m]
   double heading = 0.0;                 ///< [rad] direction of travel when there is no target
-  double distance = 0.0;                ///< [m] how far along `heading` (no target); 0 = no end
+  /// [m] how far along `heading` (no target); 0 = no end. Negative: backward, facing `heading`
+  /// and travelling the other way (modes that cannot walk backward refuse it).
+  double distance = 0.0;
   double final_heading = std::nan("");  ///< [rad] heading to turn to at the goal; NaN = any
   double speed = 0.0;                   ///< [m/s] desired speed; 0 = the mode's default
 };

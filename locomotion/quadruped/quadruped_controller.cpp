@@ -220,6 +220,7 @@ void QuadrupedController::onActivate(const RobotState& state, const Handover& ha
   origin_ = state.com.head<2>();
   arrived_ = done_ = false;
   next_via_ = 0;
+  sense_ = goal_.distance < 0.0 || goalJustBehind(state) ? -1.0 : 1.0;
   q_gait_ = stance_.q;
   on_rough_ = roughAhead(state);
   attitude_gain_ = on_rough_ ? params_.terrain.rough_attitude_gain : params_.balance.attitude_gain;
@@ -265,10 +266,24 @@ bool QuadrupedController::walkOutOfSweep(const Eigen::Vector2d& com, const Eigen
   return true;
 }
 
+bool QuadrupedController::goalJustBehind(const RobotState& state) const {
+  const SteeringParams& p = params_.steering;
+  // Only where the heading at the goal is free: with a final heading the turn is made anyway.
+  if (!goal_.has_target || !goal_.via.empty() || std::isfinite(goal_.final_heading)) return false;
+  const Eigen::Vector2d e = goal_.target - state.com.head<2>();
+  const double d = e.norm();
+  if (!(d >= p.goal_tolerance && d <= p.backward_reach)) return false;
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const double error = wrap(std::atan2(e.y(), e.x()) - std::atan2(R(1, 0), R(0, 0)));
+  return std::abs(error) > M_PI - p.walk_heading_error;
+}
+
 void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
   const SteeringParams& p = params_.steering;
   const Eigen::Matrix3d& R = state.X_WBase.linear();
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  // Backward the robot travels towards its back: every bearing is taken from the back's heading.
+  const double back = sense_ < 0.0 ? M_PI : 0.0;
+  const double yaw = std::atan2(R(1, 0), R(0, 0)), travel = yaw + back;
   const Eigen::Vector2d pos = state.com.head<2>();
   double error = 0.0, remaining = std::numeric_limits<double>::infinity();
   if (goal_.has_target) {
@@ -278,26 +293,29 @@ void QuadrupedController::steer(const RobotState& state, double& v, double& w) {
     const Eigen::Vector2d e = (last ? goal_.target : goal_.via[next_via_]) - pos;
     if (last) remaining = e.norm();
     if (last && remaining < p.goal_tolerance) arrived_ = true;
-    error = wrap(std::atan2(e.y(), e.x()) - yaw);
+    error = wrap(std::atan2(e.y(), e.x()) - travel);
   } else {
-    const Eigen::Vector2d dir(std::cos(goal_.heading), std::sin(goal_.heading));
+    // The line to follow, in the direction of travel (`heading` + pi backward); the cross-track
+    // offset measured to the left of that direction.
+    const double line = goal_.heading + back;
+    const Eigen::Vector2d dir(std::cos(line), std::sin(line));
     const Eigen::Vector2d rel = pos - origin_;
     const double cross = rel.dot(Eigen::Vector2d(-dir.y(), dir.x()));
-    if (goal_.distance > 0.0) {
-      remaining = goal_.distance - rel.dot(dir);
+    if (goal_.distance != 0.0) {
+      remaining = std::abs(goal_.distance) - rel.dot(dir);
       if (remaining <= 0.0) arrived_ = true;
     }
-    error = wrap(goal_.heading - std::atan(p.cross_track_gain * cross) - yaw);
+    error = wrap(line - std::atan(p.cross_track_gain * cross) - travel);
   }
   v = w = 0.0;
   if (!arrived_) {
     if (std::abs(error) >= p.clear_heading_error &&
-        walkOutOfSweep(pos, Eigen::Vector2d(std::cos(yaw), std::sin(yaw)))) {
-      v = p.clear_speed;  // just through a gate: out of the wall's way before the turn
+        walkOutOfSweep(pos, Eigen::Vector2d(std::cos(travel), std::sin(travel)))) {
+      v = sense_ * p.clear_speed;  // just through a gate: out of the wall's way before the turn
       return;
     }
     if (std::abs(error) < p.walk_heading_error)
-      v = speed_ * std::cos(error) * std::clamp(remaining / p.slow_radius, 0.3, 1.0);
+      v = sense_ * speed_ * std::cos(error) * std::clamp(remaining / p.slow_radius, 0.3, 1.0);
     w = std::clamp(p.heading_gain * error, -params_.gait.turn_rate, params_.gait.turn_rate);
     return;
   }

@@ -10,7 +10,8 @@
 // measured tilt levels it by lengthening the limbs on the low side; the stance puts the COM on the
 // support diagonals), and solves each limb's inverse kinematics. Steering: to a goal point (turn
 // on the spot when it lies far off the heading, then along an arc), or along a heading for a
-// distance, then an optional final heading. Fails with Fell when the trunk tilts too far.
+// distance (backward for a negative distance: facing the heading, the same trot with the strides
+// reversed; also to a goal point close behind), then an optional final heading. Fails with Fell when the trunk tilts too far.
 #include <array>
 #include <memory>
 #include <optional>
@@ -62,6 +63,8 @@ class QuadrupedController : public ModeController {
   bool roughAhead(const RobotState& state) const;
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
+  /// Whether the goal point lies close behind (steering.backward_reach): walked to backward.
+  bool goalJustBehind(const RobotState& state) const;
   /// The distance [m] from p to the nearest wall's face (infinite without walls).
   double wallDistance(const Eigen::Vector2d& p) const;
   /// Whether a turn on the spot at the COM would sweep into a wall while the way ahead (along
@@ -119,6 +122,7 @@ class QuadrupedController : public ModeController {
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping
   std::size_t next_via_ = 0;          ///< the goal's first via point not passed yet
+  double sense_ = 1.0;  ///< 1 walking forward, -1 backward (a negative goal distance, a goal just behind)
   bool done_ = false;
 };
 

@@ -31,6 +31,7 @@ TEST(WalkCommand, ReachesAShortDistanceAndReportsEveryField) {
         "max_torque_ratio", "max_speed_ratio", "footsteps", "final_position", "final_heading", "wall_time"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["mode"], "quadruped");
+  EXPECT_EQ(j["direction"], "forward");
   EXPECT_TRUE(j["reached"].get<bool>());
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_GT(j["final_position"][0].get<double>(), 0.35);
@@ -42,6 +43,18 @@ TEST(WalkCommand, AMissedGoalExitsOneWithTheReason) {
   const auto run = runMloco("walk --mode quadruped --world " + kFlat + " --distance 5 --duration 1");
   EXPECT_EQ(run.code, 1) << run.output;
   EXPECT_NE(run.output.find("did not reach the goal"), std::string::npos) << run.output;
+}
+
+TEST(WalkCommand, ANegativeDistanceWalksBackward) {
+  const auto run =
+      runMloco("walk --mode quadruped --world " + kFlat + " --distance -0.4 --duration 8 --json", false);
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto j = jsonOf(run.output);
+  EXPECT_EQ(j["direction"], "backward");
+  EXPECT_LT(j["final_position"][0].get<double>(), -0.3);
+  EXPECT_LT(std::abs(j["final_heading"].get<double>()), 0.2);
+  // Only the quadruped walks backward.
+  EXPECT_EQ(runMloco("walk --mode biped --world " + kFlat + " --distance -1").code, 2);
 }
 
 TEST(WalkCommand, BadUsageExitsTwo) {

@@ -14,6 +14,7 @@
 #include "locomotion/quadruped/quadruped_learning.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_simulation.hpp"
+#include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
 
 namespace mloco::locomotion::quadruped {
@@ -160,6 +161,49 @@ TEST(QuadrupedWalk, WalksForwardWithoutFallingOverFourSeeds) {
     EXPECT_LE(r.max_torque_ratio, 1.0);
     // The swing is timed within the joint rate limits (swing_timing.hpp); the motors hold them.
     EXPECT_LT(r.over_speed_share, 0.02) << r.max_speed_joint;
+  }
+}
+
+// Backward (a negative distance): the same trot with the strides reversed, facing the heading, the
+// cross-track feedback with the sign backward travel needs. Statistical over a fixed seed set:
+// 3 seeds x 3 m, mass, friction and tracker noise varied per seed.
+TEST(QuadrupedWalk, WalksBackwardThreeMetresWithoutFallingOverThreeSeeds) {
+  const double mass[3] = {0.9, 1.1, 1.0}, friction[3] = {0.6, 1.2, 0.9};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    walking::WalkSetup s = walkSetup(seed, 30.0);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(mass[seed - 1]));
+    s.friction_scale = friction[seed - 1];
+    s.tracker_noise = 0.002;
+    s.goal.distance = -3.0;
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_TRUE(r.reached) << "seed " << seed << ": " << r.message;
+    EXPECT_LT(r.final_position.x(), -2.7) << "seed " << seed;  // the COM walked 3 m back
+    EXPECT_LT(std::abs(r.final_position.y()), 0.1) << "seed " << seed;
+    EXPECT_LT(std::abs(r.heading_change), 0.15) << "seed " << seed;  // facing the heading throughout
+    EXPECT_GT(r.mean_speed, 0.15) << "seed " << seed;
+    EXPECT_LE(r.max_torque_ratio, 1.0);
+    EXPECT_LT(r.over_speed_share, 0.02) << r.max_speed_joint;
+  }
+}
+
+// A goal point close behind (within steering.backward_reach, no final heading) is walked to
+// backward instead of turned to; with backward_reach 0 the robot turns about first.
+TEST(QuadrupedWalk, WalksBackToAGoalJustBehind) {
+  for (const double reach : {0.6, 0.0}) {
+    walking::WalkSetup s = walkSetup(1, 30.0);
+    s.goal.has_target = true;
+    s.goal.target = Eigen::Vector2d(-0.45, 0.05);
+    QuadrupedParams p = QuadrupedParams::defaults();
+    p.steering.backward_reach = reach;
+    s.factory = [p](const ModeGoal& goal) { return std::make_unique<QuadrupedController>(goal, p); };
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << r.message;
+    EXPECT_TRUE(r.reached) << r.message;
+    if (reach > 0.0)
+      EXPECT_LT(std::abs(r.heading_change), 0.3) << "walked backward";
+    else
+      EXPECT_GT(std::abs(r.heading_change), 2.0) << "turned about";
   }
 }
 

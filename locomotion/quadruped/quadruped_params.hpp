@@ -61,7 +61,7 @@ struct SteeringParams {
   double clear_heading_error = 0.4;  ///< [rad] for a turn at least this large (smaller ones steer on)
   /// [m] a goal point (without via points or a final heading) at most this far and behind the robot (more than
   /// pi - walk_heading_error off its heading) is walked to backward instead of turned to; 0 = never
-  double backward_reach = 0.6;
+  double backward_reach = 1.0;
 };
 
 /// On rough ground (the world map's rough areas, ahead by `look_ahead`) the gait steps higher and

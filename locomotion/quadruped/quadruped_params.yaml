@@ -46,7 +46,7 @@ quadruped:
                           #   at this speed until the circle is clear (no turning, as a turn while
     clear_heading_error: 0.4  # walking sweeps too), for a heading error at least this large (smaller
                               #   corrections steer on, e.g. along a passage)
-    backward_reach: 0.6   # a goal point at most this far behind (more than pi - walk_heading_error off the
+    backward_reach: 1.0   # a goal point at most this far behind (more than pi - walk_heading_error off the
                           #   heading; no via points, no final heading) is walked to backward, not turned to (0 = never)
   terrain:                # on the world map's rough areas (looking `look_ahead` ahead):
     rough_step_height: 0.07   # step higher (the default world's rocks stand 6 cm)

@@ -190,7 +190,7 @@ TEST(QuadrupedWalk, WalksBackwardThreeMetresWithoutFallingOverThreeSeeds) {
 // A goal point close behind (within steering.backward_reach, no final heading) is walked to
 // backward instead of turned to; with backward_reach 0 the robot turns about first.
 TEST(QuadrupedWalk, WalksBackToAGoalJustBehind) {
-  for (const double reach : {0.6, 0.0}) {
+  for (const double reach : {1.0, 0.0}) {
     walking::WalkSetup s = walkSetup(1, 30.0);
     s.goal.has_target = true;
     s.goal.target = Eigen::Vector2d(-0.45, 0.05);

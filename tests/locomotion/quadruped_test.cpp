@@ -122,7 +122,7 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   const auto renamed = core::YamlNode::parse("terrain: {rough_gain_scale: 0.7}", "<test>");
   EXPECT_THROW(QuadrupedParams::read(renamed, QuadrupedParams::defaults()), core::InputError);
   for (const char* bad : {"steering: {clear_speed: 0}", "steering: {turn_clearance: -0.1}",
-                          "steering: {clear_heading_error: 0}"})
+                          "steering: {clear_heading_error: 0}", "steering: {backward_reach: -0.5}"})
     EXPECT_THROW(QuadrupedParams::read(core::YamlNode::parse(bad, "<test>"), QuadrupedParams::defaults()),
                  core::InputError)
         << bad;

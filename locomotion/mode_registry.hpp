@@ -37,7 +37,7 @@ struct ModeGoal {
   double via_radius = 0.3;              ///< [m]
   double heading = 0.0;                 ///< [rad] direction of travel when there is no target
   /// [m] how far along `heading` (no target); 0 = no end. Negative: backward, facing `heading`
-  /// and travelling the other way (modes that cannot walk backward refuse it).
+  /// and travelling the other way (the quadruped only; `mloco walk` refuses it for the biped).
   double distance = 0.0;
   double final_heading = std::nan("");  ///< [rad] heading to turn to at the goal; NaN = any
   double speed = 0.0;                   ///< [m/s] desired speed; 0 = the mode's default

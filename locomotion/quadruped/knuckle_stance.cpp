@@ -36,6 +36,28 @@ double lowestZ(const robots::RobotModel& model, const std::vector<Eigen::Isometr
   return low;
 }
 
+/// The half extents (x, y) [m] about `point` of the bottom face (the corners within 1 mm of the
+/// lowest) of the box collision shapes of `links` at `poses`.
+Eigen::Vector2d bottomFootprint(const robots::RobotModel& model, const std::vector<Eigen::Isometry3d>& poses,
+                                const std::vector<int>& links, const Eigen::Vector3d& point) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int link : links)
+    for (const robots::Shape& shape : model.links()[link].collisions) {
+      if (shape.kind != robots::Shape::Box) continue;
+      const Eigen::Isometry3d X = poses[link] * shape.pose;
+      const Eigen::Vector3d half = 0.5 * shape.size;
+      for (int c = 0; c < 8; ++c)
+        corners.push_back(X * Eigen::Vector3d((c & 1 ? 1 : -1) * half.x(), (c & 2 ? 1 : -1) * half.y(),
+                                              (c & 4 ? 1 : -1) * half.z()));
+    }
+  double low = std::numeric_limits<double>::infinity();
+  for (const auto& c : corners) low = std::min(low, c.z());
+  Eigen::Vector2d half = Eigen::Vector2d::Zero();
+  for (const auto& c : corners)
+    if (c.z() < low + 1e-3) half = half.cwiseMax((c - point).head<2>().cwiseAbs());
+  return half;
+}
+
 int childLink(const robots::RobotModel& model, int q_index) {
   return model.joints()[model.movableJoints()[q_index]].child_link;
 }
@@ -100,6 +122,7 @@ QuadrupedKinematics::QuadrupedKinematics(const robots::RobotModel& model) : mode
       g.upper = (knee - g.root).norm();
       g.lower = (ankle - knee).norm();
       g.foot_offset = poses[sole->link].translation() - ankle;
+      g.footprint = bottomFootprint(model, poses, sole->contact_links, poses[sole->link].translation());
     }
   }
 }

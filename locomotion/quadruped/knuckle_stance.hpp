@@ -34,6 +34,9 @@ struct LimbGeometry {
   double lower = 0.0;                                     ///< elbow-knuckle pad or knee-ankle [m]
   Eigen::Vector3d foot_offset = Eigen::Vector3d::Zero();  ///< legs: ankle to sole point, foot frame
   double gripper_closed = 0.0;                            ///< arms: the closed finger (folded under the hand)
+  /// Legs: the sole's half length and half width [m] about the sole point (the bottom face of the
+  /// contact links' boxes at q = 0, where the sole is flat); arms: zero (the pad is a point).
+  Eigen::Vector2d footprint = Eigen::Vector2d::Zero();
 };
 
 /// The knuckle stance: joint positions and where the trunk and the contacts are.
@@ -57,8 +60,8 @@ class QuadrupedKinematics {
   const robots::RobotModel& model() const { return model_; }
 
   /// Writes into q the joints of limb `l` that put its contact point at `target` [m] in the trunk
-  /// frame (legs: the sole flat for a trunk pitched by `pitch`). Out-of-reach targets are clamped
-  /// to the reach.
+  /// frame (legs: the sole flat for a trunk pitched by `pitch`; a sole pitched toe-up by a on a
+  /// grade: `pitch` + a). Out-of-reach targets are clamped to the reach.
   void solve(int l, const Eigen::Vector3d& target, double pitch, Eigen::VectorXd& q) const;
   /// The knuckle stance for `params`.
   Stance stance(const StanceParams& params) const;

@@ -357,6 +357,20 @@ std::array<double, kLimbs> QuadrupedController::groundOffsets(const RobotState& 
   return dz;
 }
 
+double QuadrupedController::solePitch(const RobotState& state, int l, const Eigen::Vector3d& target) const {
+  const double half = kin_->limb(l).footprint.x();
+  if (!(half > 0.0) || (ramps_.empty() && patches_.empty())) return 0.0;
+  // The grade along the heading under the sole where it is headed, over the sole's length (so it
+  // changes smoothly where the ground's grade changes).
+  const Eigen::Matrix3d& R = state.X_WBase.linear();
+  const Eigen::Rotation2Dd turn(std::atan2(R(1, 0), R(0, 0)));
+  const Eigen::Vector2d at = state.X_WBase.translation().head<2>() + turn * target.head<2>();
+  const Eigen::Vector2d u = turn * Eigen::Vector2d(half, 0.0);
+  const double front = groundHeight(at + u).value_or(ground_.height);
+  const double back = groundHeight(at - u).value_or(ground_.height);
+  return std::atan((front - back) / (2.0 * half));
+}
+
 void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen::VectorXd& q) {
   const BalanceParams& b = params_.balance;
   const Eigen::Matrix3d& R = state.X_WBase.linear();
@@ -380,7 +394,7 @@ void QuadrupedController::limbTargets(const RobotState& state, double dt, Eigen:
     const double level =
         attitude_gain_ * (roll_ * p0.y() - (pitch_ - stance_.pitch) * (p0.x() - stance_.com.x()));
     target.z() += std::clamp(level, -0.05, 0.05) + ground[l];
-    kin_->solve(l, R_des_T * target, stance_.pitch, q);
+    kin_->solve(l, R_des_T * target, stance_.pitch + solePitch(state, l, target), q);
   }
 }
 

@@ -77,6 +77,9 @@ class QuadrupedController : public ModeController {
   /// Per limb, how much higher [m] the ground under it lies than the mean under the four (the
   /// limbs reach it: slopes and steps of the world).
   std::array<double, kLimbs> groundOffsets(const RobotState& state) const;
+  /// The toe-up pitch [rad] a sole takes to lie on the world's ground at its target (the level
+  /// frame's `target`): the grade under its length along the heading; 0 for the knuckles.
+  double solePitch(const RobotState& state, int l, const Eigen::Vector3d& target) const;
   /// The gain scales: compliance among the four contacts, softer ankles and shoulder rolls.
   void gains(ControlOutput& out) const;
 

@@ -76,6 +76,17 @@ TEST(KnuckleStance, IsDerivedFromTheLimbLengths) {
   EXPECT_NEAR(s.com.y(), 0.0, 0.01);
 }
 
+// The sole's footprint from the foot's collision box (gorilla2: 0.18 x 0.09 m, centred 0.025 m
+// ahead of the ankle like the sole point): half length and width about the sole point.
+TEST(KnuckleStance, TheSoleFootprintIsTheFootsBottomFace) {
+  const QuadrupedKinematics kin(model());
+  for (int l : {LeftHind, RightHind}) {
+    EXPECT_NEAR(kin.limb(l).footprint.x(), 0.09, 1e-6);
+    EXPECT_NEAR(kin.limb(l).footprint.y(), 0.045, 1e-6);
+  }
+  EXPECT_EQ(kin.limb(LeftFore).footprint.x(), 0.0);
+}
+
 TEST(KnuckleStance, TheSemanticsPostureIsTheComputedStance) {
   const Stance s = QuadrupedController::defaultStance(model());
   std::string yaml;  // what the posture should say, for the message
@@ -233,7 +244,7 @@ TEST(SwingTiming, KeepsThePlannedJointRatesWithinTheBudget) {
 // Slopes: 10 degrees up to a 0.15 m landing and 10 degrees down (tests/data/ramp10_world.yaml);
 // the limbs reach the ground the world holds under each of them.
 TEST(QuadrupedWalk, WalksUpAndDownTenDegreeRamps) {
-  walking::WalkSetup s = walkSetup(1, 30.0);
+  walking::WalkSetup s = walkSetup(1, 45.0);
   s.world = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/ramp10_world.yaml");
   s.start = Eigen::Vector2d(-0.8, 0.0);
   s.goal.has_target = true;
@@ -242,6 +253,28 @@ TEST(QuadrupedWalk, WalksUpAndDownTenDegreeRamps) {
   EXPECT_FALSE(r.fell) << r.message;
   EXPECT_TRUE(r.reached) << r.message;
   EXPECT_LT(std::abs(r.final_position.y()), 0.3);
+}
+
+// The long 10 degree ramps (worlds/ramps.yaml: 0.3 m up, a landing, down), statistical over three
+// seeded variations of mass, friction and tracker noise: the soles pitched to the grade under them
+// keep the COM on the support diagonals, so the robot does not drift off the 1.2 m wide ramp
+// (with the soles flat in the level frame it reached 1 of these 3).
+TEST(QuadrupedWalk, WalksTheLongRampsOverThreeSeededVariations) {
+  const double mass[3] = {0.974, 1.047, 0.911}, friction[3] = {1.011, 0.789, 1.2};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    walking::WalkSetup s = walkSetup(seed, 80.0);
+    s.world = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/worlds/ramps.yaml");
+    s.start = Eigen::Vector2d(-1.0, 0.0);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(mass[seed - 1]));
+    s.friction_scale = friction[seed - 1];
+    s.tracker_noise = 0.002;
+    s.goal.has_target = true;
+    s.goal.target = Eigen::Vector2d(5.2, 0.0);
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_TRUE(r.reached) << "seed " << seed << ": " << r.message;
+    EXPECT_LT(std::abs(r.final_position.y()), 0.2) << "seed " << seed;
+  }
 }
 
 TEST(QuadrupedWalk, TurnsOnTheSpot) {

@@ -61,7 +61,8 @@ wk::WalkSetup makeSetup(const WalkOptions& o) {
   if (!o.to.empty() && (!std::isnan(o.distance) || std::isfinite(o.heading)))
     throw core::Error(core::ExitCode::Usage, "--to excludes --distance and --heading");
   if (o.distance < 0.0 && o.mode != "quadruped")
-    throw core::Error(core::ExitCode::Usage, "backward (--distance < 0) is implemented for --mode quadruped only");
+    throw core::Error(core::ExitCode::Usage,
+                      "backward (--distance < 0) is implemented for --mode quadruped only");
   if (o.start.size() == 1 || o.start.size() > 3)
     throw core::Error(core::ExitCode::Usage, "--start expects X,Y or X,Y,HEADING");
   if (!o.push.empty() && (!(o.push[1] > 0.0) || !(o.push[2] >= 0.0)))
@@ -317,7 +318,8 @@ void addWalkCommand(CLI::App& app, CommandList& commands) {
       ->expected(2, 3);
   sub->add_option("--to", o->to, "goal point X,Y [m]")->delimiter(',')->expected(2);
   sub->add_option("--distance", o->distance,
-                  "walk this far along --heading [m] (0 = until --duration; negative = backward, facing --heading)")
+                  "walk this far along --heading [m] (0 = until --duration; negative: backward, "
+                  "facing --heading)")
       ->check(CLI::Range(-1000.0, 1000.0));
   sub->add_option("--heading", o->heading, "direction faced and walked [rad]; default: the start heading")
       ->check(CLI::Range(-7.0, 7.0));

@@ -11,7 +11,8 @@
 // support diagonals), and solves each limb's inverse kinematics. Steering: to a goal point (turn
 // on the spot when it lies far off the heading, then along an arc), or along a heading for a
 // distance (backward for a negative distance: facing the heading, the same trot with the strides
-// reversed; also to a goal point close behind), then an optional final heading. Fails with Fell when the trunk tilts too far.
+// reversed; also to a goal point close behind), then an optional final heading. Fails with Fell
+// when the trunk tilts too far.
 #include <array>
 #include <memory>
 #include <optional>

@@ -69,7 +69,8 @@ BalanceParams readBalance(const core::YamlNode& n, BalanceParams p) {
 
 SteeringParams readSteering(const core::YamlNode& n, SteeringParams p) {
   n.allowKeys({"heading_gain", "walk_heading_error", "slow_radius", "cross_track_gain", "goal_tolerance",
-               "heading_tolerance", "turn_clearance", "clear_speed", "clear_heading_error", "backward_reach"});
+               "heading_tolerance", "turn_clearance", "clear_speed", "clear_heading_error",
+               "backward_reach"});
   p.backward_reach = n.nonNegative("backward_reach", p.backward_reach);
   p.clear_heading_error = n.positive("clear_heading_error", p.clear_heading_error);
   p.turn_clearance = n.nonNegative("turn_clearance", p.turn_clearance);

@@ -59,8 +59,9 @@ struct SteeringParams {
   double turn_clearance = 0.12;
   double clear_speed = 0.1;          ///< [m/s] walking on out of that circle
   double clear_heading_error = 0.4;  ///< [rad] for a turn at least this large (smaller ones steer on)
-  /// [m] a goal point (without via points or a final heading) at most this far and behind the robot (more than
-  /// pi - walk_heading_error off its heading) is walked to backward instead of turned to; 0 = never
+  /// [m] a goal point (without via points or a final heading) at most this far and behind the
+  /// robot (more than pi - walk_heading_error off its heading) is walked to backward instead of
+  /// turned to; 0 = never
   double backward_reach = 1.0;
 };
 

@@ -10,7 +10,9 @@
 // measured tilt levels it by lengthening the limbs on the low side; the stance puts the COM on the
 // support diagonals), and solves each limb's inverse kinematics. Steering: to a goal point (turn
 // on the spot when it lies far off the heading, then along an arc), or along a heading for a
-// distance, then an optional final heading. Fails with Fell when the trunk tilts too far.
+// distance (backward for a negative distance: facing the heading, the same trot with the strides
+// reversed; also to a goal point close behind), then an optional final heading. Fails with Fell
+// when the trunk tilts too far.
 #include <array>
 #include <memory>
 #include <optional>
@@ -62,6 +64,8 @@ class QuadrupedController : public ModeController {
   bool roughAhead(const RobotState& state) const;
   /// Target speed and yaw rate from the goal; sets done_ when the goal is reached.
   void steer(const RobotState& state, double& v, double& w);
+  /// Whether the goal point lies close behind (steering.backward_reach): walked to backward.
+  bool goalJustBehind(const RobotState& state) const;
   /// The distance [m] from p to the nearest wall's face (infinite without walls).
   double wallDistance(const Eigen::Vector2d& p) const;
   /// Whether a turn on the spot at the COM would sweep into a wall while the way ahead (along
@@ -74,6 +78,9 @@ class QuadrupedController : public ModeController {
   /// Per limb, how much higher [m] the ground under it lies than the mean under the four (the
   /// limbs reach it: slopes and steps of the world).
   std::array<double, kLimbs> groundOffsets(const RobotState& state) const;
+  /// The toe-up pitch [rad] a sole takes to lie on the world's ground at its target (the level
+  /// frame's `target`): the grade under its length along the heading; 0 for the knuckles.
+  double solePitch(const RobotState& state, int l, const Eigen::Vector3d& target) const;
   /// The gain scales: compliance among the four contacts, softer ankles and shoulder rolls.
   void gains(ControlOutput& out) const;
 
@@ -119,6 +126,7 @@ class QuadrupedController : public ModeController {
   Eigen::Vector2d origin_{0.0, 0.0};  ///< where a heading goal's line starts [m]
   bool arrived_ = false;              ///< at the goal point or distance: turning or stopping
   std::size_t next_via_ = 0;          ///< the goal's first via point not passed yet
+  double sense_ = 1.0;  ///< 1 walking forward, -1 backward (a negative goal distance, a goal just behind)
   bool done_ = false;
 };
 

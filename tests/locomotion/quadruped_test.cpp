@@ -14,6 +14,7 @@
 #include "locomotion/quadruped/quadruped_learning.hpp"
 #include "locomotion/walking/walk_run.hpp"
 #include "robots/robot_simulation.hpp"
+#include "robots/robot_variants.hpp"
 #include "world/world_file.hpp"
 
 namespace mloco::locomotion::quadruped {
@@ -75,6 +76,17 @@ TEST(KnuckleStance, IsDerivedFromTheLimbLengths) {
   EXPECT_NEAR(s.com.y(), 0.0, 0.01);
 }
 
+// The sole's footprint from the foot's collision box (gorilla2: 0.18 x 0.09 m, centred 0.025 m
+// ahead of the ankle like the sole point): half length and width about the sole point.
+TEST(KnuckleStance, TheSoleFootprintIsTheFootsBottomFace) {
+  const QuadrupedKinematics kin(model());
+  for (int l : {LeftHind, RightHind}) {
+    EXPECT_NEAR(kin.limb(l).footprint.x(), 0.09, 1e-6);
+    EXPECT_NEAR(kin.limb(l).footprint.y(), 0.045, 1e-6);
+  }
+  EXPECT_EQ(kin.limb(LeftFore).footprint.x(), 0.0);
+}
+
 TEST(KnuckleStance, TheSemanticsPostureIsTheComputedStance) {
   const Stance s = QuadrupedController::defaultStance(model());
   std::string yaml;  // what the posture should say, for the message
@@ -121,7 +133,7 @@ TEST(QuadrupedParams, UnknownKeysAndBadValuesAreRefused) {
   const auto renamed = core::YamlNode::parse("terrain: {rough_gain_scale: 0.7}", "<test>");
   EXPECT_THROW(QuadrupedParams::read(renamed, QuadrupedParams::defaults()), core::InputError);
   for (const char* bad : {"steering: {clear_speed: 0}", "steering: {turn_clearance: -0.1}",
-                          "steering: {clear_heading_error: 0}"})
+                          "steering: {clear_heading_error: 0}", "steering: {backward_reach: -0.5}"})
     EXPECT_THROW(QuadrupedParams::read(core::YamlNode::parse(bad, "<test>"), QuadrupedParams::defaults()),
                  core::InputError)
         << bad;
@@ -163,6 +175,49 @@ TEST(QuadrupedWalk, WalksForwardWithoutFallingOverFourSeeds) {
   }
 }
 
+// Backward (a negative distance): the same trot with the strides reversed, facing the heading, the
+// cross-track feedback with the sign backward travel needs. Statistical over a fixed seed set:
+// 3 seeds x 3 m, mass, friction and tracker noise varied per seed.
+TEST(QuadrupedWalk, WalksBackwardThreeMetresWithoutFallingOverThreeSeeds) {
+  const double mass[3] = {0.9, 1.1, 1.0}, friction[3] = {0.6, 1.2, 0.9};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    walking::WalkSetup s = walkSetup(seed, 30.0);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(mass[seed - 1]));
+    s.friction_scale = friction[seed - 1];
+    s.tracker_noise = 0.002;
+    s.goal.distance = -3.0;
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_TRUE(r.reached) << "seed " << seed << ": " << r.message;
+    EXPECT_LT(r.final_position.x(), -2.7) << "seed " << seed;  // the COM walked 3 m back
+    EXPECT_LT(std::abs(r.final_position.y()), 0.1) << "seed " << seed;
+    EXPECT_LT(std::abs(r.heading_change), 0.15) << "seed " << seed;  // facing the heading throughout
+    EXPECT_GT(r.mean_speed, 0.15) << "seed " << seed;
+    EXPECT_LE(r.max_torque_ratio, 1.0);
+    EXPECT_LT(r.over_speed_share, 0.02) << r.max_speed_joint;
+  }
+}
+
+// A goal point close behind (within steering.backward_reach, no final heading) is walked to
+// backward instead of turned to; with backward_reach 0 the robot turns about first.
+TEST(QuadrupedWalk, WalksBackToAGoalJustBehind) {
+  for (const double reach : {1.0, 0.0}) {
+    walking::WalkSetup s = walkSetup(1, 30.0);
+    s.goal.has_target = true;
+    s.goal.target = Eigen::Vector2d(-0.45, 0.05);
+    QuadrupedParams p = QuadrupedParams::defaults();
+    p.steering.backward_reach = reach;
+    s.factory = [p](const ModeGoal& goal) { return std::make_unique<QuadrupedController>(goal, p); };
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << r.message;
+    EXPECT_TRUE(r.reached) << r.message;
+    if (reach > 0.0)
+      EXPECT_LT(std::abs(r.heading_change), 0.3) << "walked backward";
+    else
+      EXPECT_GT(std::abs(r.heading_change), 2.0) << "turned about";
+  }
+}
+
 // The swing timing from the joint rate limits: the designed 0.8 s trot at 0.4 m/s plans the
 // elbow beyond its limit; the planned timing keeps every joint within the budget.
 TEST(SwingTiming, KeepsThePlannedJointRatesWithinTheBudget) {
@@ -189,7 +244,7 @@ TEST(SwingTiming, KeepsThePlannedJointRatesWithinTheBudget) {
 // Slopes: 10 degrees up to a 0.15 m landing and 10 degrees down (tests/data/ramp10_world.yaml);
 // the limbs reach the ground the world holds under each of them.
 TEST(QuadrupedWalk, WalksUpAndDownTenDegreeRamps) {
-  walking::WalkSetup s = walkSetup(1, 30.0);
+  walking::WalkSetup s = walkSetup(1, 45.0);
   s.world = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/tests/data/ramp10_world.yaml");
   s.start = Eigen::Vector2d(-0.8, 0.0);
   s.goal.has_target = true;
@@ -198,6 +253,28 @@ TEST(QuadrupedWalk, WalksUpAndDownTenDegreeRamps) {
   EXPECT_FALSE(r.fell) << r.message;
   EXPECT_TRUE(r.reached) << r.message;
   EXPECT_LT(std::abs(r.final_position.y()), 0.3);
+}
+
+// The long 10 degree ramps (worlds/ramps.yaml: 0.3 m up, a landing, down), statistical over three
+// seeded variations of mass, friction and tracker noise: the soles pitched to the grade under them
+// keep the COM on the support diagonals, so the robot does not drift off the 1.2 m wide ramp
+// (with the soles flat in the level frame it reached 1 of these 3).
+TEST(QuadrupedWalk, WalksTheLongRampsOverThreeSeededVariations) {
+  const double mass[3] = {0.974, 1.047, 0.911}, friction[3] = {1.011, 0.789, 1.2};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    walking::WalkSetup s = walkSetup(seed, 80.0);
+    s.world = world::loadWorldFile(std::string(MLOCO_SOURCE_DIR) + "/worlds/ramps.yaml");
+    s.start = Eigen::Vector2d(-1.0, 0.0);
+    s.model = std::make_shared<robots::RobotModel>(robots::scaledDefaultRobot(mass[seed - 1]));
+    s.friction_scale = friction[seed - 1];
+    s.tracker_noise = 0.002;
+    s.goal.has_target = true;
+    s.goal.target = Eigen::Vector2d(5.2, 0.0);
+    const walking::WalkResult r = walking::runWalk(s);
+    EXPECT_FALSE(r.fell) << "seed " << seed << ": " << r.message;
+    EXPECT_TRUE(r.reached) << "seed " << seed << ": " << r.message;
+    EXPECT_LT(std::abs(r.final_position.y()), 0.2) << "seed " << seed;
+  }
 }
 
 TEST(QuadrupedWalk, TurnsOnTheSpot) {

@@ -20,8 +20,8 @@ modes:
     # footprint: planned at width 0.44 its arms touched wall ends in turns (docs/calibration.md)
     margin: 0.05
     speed: {ground: 0.2735, rough: 0.1634}  # flat: median between x = 1 and 5.8 m, 5/5 reached; rough: median between x = 1.6 and 4.4 m, 5/5 reached
-    max_slope: 0.1745  # 5 deg 4/5, 10 deg 4/5, 15 deg 0/5
-    max_step: 0.02  # 2 cm 5/5, 4 cm 0/5
+    max_slope: 0.1745  # 5 deg 5/5, 10 deg 5/5, 15 deg 0/5 (soles to the grade, docs/walking.md; before 4/5, 4/5)
+    max_step: 0.02  # 2 cm 5/5, 4 cm 3/5 (before 0/5)
     # turn rate 0.1971 rad/s (half a turn on the spot, 5/5 turned; the planner does not charge turns)
   - name: brachiation
     kind: branch

@@ -40,6 +40,8 @@ struct BrachiateOptions {
   // Learner settings: defaults from brachiation_params.yaml (after --params), the flags override.
   bool broyden = false;
   bool step_from_best = false;
+  bool trust_damping = false;
+  bool return_to_best = false;
   bool backtrack = false;
   std::string method;
   int max_trials = 0;
@@ -79,6 +81,8 @@ br::BrachiationParams resolveParams(const BrachiateOptions& o) {
   br::LearningOptions& l = p.learning;
   if (o.gave("--broyden")) l.broyden = o.broyden;
   if (o.gave("--step-from-best")) l.step_from_best = o.step_from_best;
+  if (o.gave("--trust-damping")) l.trust_damping = o.trust_damping;
+  if (o.gave("--return-to-best")) l.return_to_best = o.return_to_best;
   if (o.gave("--backtrack")) l.backtrack = o.backtrack;
   if (o.gave("--method"))
     l.method = o.method == "fd"   ? br::LearningMethod::FiniteDifference
@@ -340,6 +344,8 @@ nlohmann::json makeReport(const BrachiateOptions& o, br::BrachiationRun& run, co
   report["model"] = lo.model == core::GradientModel::Affine ? "affine" : "paper";
   report["exploration"] = lo.exploration == core::Exploration::Rotated ? "rotated" : "coordinate";
   report["step_from_best"] = lo.step_from_best;
+  report["trust_damping"] = lo.trust_damping;
+  report["return_to_best"] = lo.return_to_best;
   if (!l.later_message.empty()) report["later_gap_message"] = l.later_message;
   return report;
 }
@@ -538,6 +544,16 @@ void addBrachiateCommand(CLI::App& app, CommandList& commands) {
                       std::string("step from the exploration trial with the smallest error when it beats "
                                   "the base trial (default ") +
                           (d.step_from_best ? "on)" : "off)")));
+  given("--trust-damping",
+        sub->add_flag("--trust-damping,!--no-trust-damping", o->trust_damping,
+                      std::string("fit a step longer than the trust region into it by Levenberg-Marquardt "
+                                  "damping instead of scaling it (default ") +
+                          (d.trust_damping ? "on)" : "off)")));
+  given("--return-to-best",
+        sub->add_flag("--return-to-best,!--no-return-to-best", o->return_to_best,
+                      std::string("after a step that did not lower the error, explore afresh at the point "
+                                  "it left (default ") +
+                          (d.return_to_best ? "on)" : "off)")));
   given("--method",
         sub->add_option("--method", o->method,
                         "who proposes the coefficients: newton (the paper's learner, default), or the "

@@ -93,6 +93,8 @@ class Run {
   /// LearnerOptions::step_from_best: the record (and the model's anchor) moves to the exploration
   /// trial with the smallest error when it beats the base; returns the coefficients to step from.
   Eigen::VectorXd moveToBestTrial(StepRecord& rec, LearningResult& result);
+  /// LearnerOptions::return_to_best: the record moves back to the point (r, p) measured before.
+  void returnTo(StepRecord& rec, LearningResult& result, const Eigen::VectorXd& r, const Eigen::VectorXd& p);
   /// Delta r from the (scaled) gradient; false with a status if there is no usable direction.
   bool solveStep(StepRecord& rec, LearningResult& result, double radius);
   void finish(LearningResult& result, LearningStatus status, std::string message);
@@ -310,6 +312,38 @@ Eigen::VectorXd Run::moveToBestTrial(StepRecord& rec, LearningResult& result) {
   return rec.r;
 }
 
+/// The Levenberg-Marquardt damping lambda whose step V diag(s / (s^2 + lambda)) ue has its largest
+/// component at the radius (bisection in log lambda; the step shrinks as lambda grows).
+double trustDamping(const Eigen::VectorXd& sigma, const Eigen::VectorXd& ue, const Eigen::MatrixXd& v,
+                    double radius) {
+  const auto largest = [&](double lambda) {
+    Eigen::VectorXd gain(sigma.size());
+    for (int i = 0; i < sigma.size(); ++i) gain[i] = sigma[i] / (sigma[i] * sigma[i] + lambda);
+    return (v * (gain.asDiagonal() * ue)).cwiseAbs().maxCoeff();
+  };
+  double hi = sigma[0] * sigma[0];
+  for (int i = 0; i < 60 && largest(hi) > radius; ++i) hi *= 4.0;
+  double lo = hi * 1e-12;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (largest(mid) > radius ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+void Run::returnTo(StepRecord& rec, LearningResult& result, const Eigen::VectorXd& r,
+                   const Eigen::VectorXd& p) {
+  rec.r = r;
+  rec.p = p;
+  rec.e = target_ - p;
+  rec.scaled_error = rec.e.cwiseQuotient(scales_);
+  rec.messages.push_back(format("back to the point it left (error %.3g)", rec.scaled_error.norm()));
+  rec.error_norm = rec.scaled_error.norm();
+  result.r = r;
+  result.p = p;
+  result.error_norm = rec.error_norm;
+}
+
 bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
   // Work in scaled indices (e_i / scale_i) so m and rad weigh alike in the SVD and the damping.
   const Eigen::MatrixXd Ws = scales_.cwiseInverse().asDiagonal() * model_;
@@ -335,7 +369,15 @@ bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
   } else {
     gain = sigma.cwiseInverse();  // eq. (10): Delta r = W^-1 e
   }
-  Eigen::VectorXd dr = svd.matrixV() * (gain.asDiagonal() * (svd.matrixU().transpose() * rec.scaled_error));
+  const Eigen::VectorXd ue = svd.matrixU().transpose() * rec.scaled_error;
+  Eigen::VectorXd dr = svd.matrixV() * (gain.asDiagonal() * ue);
+  if (o_.trust_damping && radius > 0.0 && dr.cwiseAbs().maxCoeff() > radius) {
+    const double lambda = trustDamping(sigma, ue, svd.matrixV(), radius);
+    for (int i = 0; i < sigma.size(); ++i) gain[i] = sigma[i] / (sigma[i] * sigma[i] + lambda);
+    dr = svd.matrixV() * (gain.asDiagonal() * ue);
+    rec.damped = true;
+    rec.messages.push_back(format("step damped into the trust region (lambda %.3g, sigma max %.3g)", lambda, smax));
+  }
   const double largest = dr.cwiseAbs().maxCoeff();
   if (radius > 0.0 && largest > radius) {
     dr *= radius / largest;
@@ -367,7 +409,7 @@ void Run::finish(LearningResult& result, LearningStatus status, std::string mess
 LearningResult Run::learn(const Eigen::VectorXd& r0) {
   LearningResult result;
   Eigen::VectorXd r = r0;
-  Eigen::VectorXd last_r, last_dr;
+  Eigen::VectorXd last_r, last_p, last_dr;
   double last_error = std::numeric_limits<double>::infinity();
   int backtracks = 0, retreats = 0;
   bool retreat_pending = false;
@@ -513,10 +555,18 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       break;
     }
     bool ok = true;
+    double step_radius = radius;
     if (explore_now || rec.error_norm >= last_error) {
       if (!explore_now)
         rec.messages.push_back(
             format("error did not decrease (%.3g -> %.3g): re-exploring", last_error, rec.error_norm));
+      if (!explore_now && o_.return_to_best) {
+        // Within half the rejected step, so a smooth map does not repeat it.
+        step_radius = 0.5 * last_dr.cwiseAbs().maxCoeff();
+        if (radius > 0.0) step_radius = std::min(step_radius, radius);
+        r = last_r;
+        returnTo(rec, result, last_r, last_p);
+      }
       std::vector<TrialRecord> pert = perturbations(step, r);  // independent: in parallel
       runTrials(pert);
       rec.trials.insert(rec.trials.end(), pert.begin(), pert.end());
@@ -526,10 +576,11 @@ LearningResult Run::learn(const Eigen::VectorXd& r0) {
       broydenUpdate(r, base.p);
       rec.broyden_update = true;
     }
-    ok = ok && solveStep(rec, result, radius);
+    ok = ok && solveStep(rec, result, step_radius);
     close();
     if (!ok) break;
     last_r = r;
+    last_p = rec.p;
     last_dr = rec.delta_r;
     last_error = rec.error_norm;
     r = r + rec.delta_r;

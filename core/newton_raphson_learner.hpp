@@ -116,6 +116,15 @@ struct LearnerOptions {
   /// Beyond the paper: after an exploration, step from its trial with the smallest error when that
   /// beats the base trial (the affine model is re-anchored there), not from the base.
   bool step_from_best = false;
+  /// Beyond the paper: a step longer than the trust region is fitted into it by Levenberg-Marquardt
+  /// damping (the damping that makes its largest component the radius), not by scaling the
+  /// Gauss-Newton step down: near-flat directions of the model (small singular values, often
+  /// noise) no longer set the direction of a shortened step.
+  bool trust_damping = false;
+  /// Beyond the paper (with broyden): a step whose base trial did not lower the error is not
+  /// explored from; the learner goes back to the point it left (the best so far, its trial not run
+  /// again), explores afresh there (along a new rotation) and steps within half the rejected step.
+  bool return_to_best = false;
   int max_steps = 10;            ///< most Newton updates
   double tolerance = 1.0;        ///< converged when |e_i / scale_i| has norm below this
   Eigen::VectorXd error_scales;  ///< per performance index, in its unit; empty = all 1

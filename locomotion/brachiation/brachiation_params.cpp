@@ -153,7 +153,8 @@ void readCoefficients(const core::YamlNode& n, std::vector<CoefficientSpec>& out
 }
 
 void readLearning(const core::YamlNode& n, LearningOptions& l) {
-  n.allowKeys({"method", "model", "exploration", "step_from_best", "broyden", "backtrack", "max_steps",
+  n.allowKeys({"method", "model", "exploration", "step_from_best", "trust_damping", "return_to_best",
+               "broyden", "backtrack", "max_steps",
                "max_step", "alpha", "max_trials", "lower", "upper", "tolerance"});
   if (auto m = n.find("method")) {
     const std::string s = m->asString();
@@ -191,6 +192,8 @@ void readLearning(const core::YamlNode& n, LearningOptions& l) {
     n.fail(
         "exploration 'rotated' needs model 'affine' (the paper's model explores one coefficient at a time)");
   l.step_from_best = n.flag("step_from_best", l.step_from_best);
+  l.trust_damping = n.flag("trust_damping", l.trust_damping);
+  l.return_to_best = n.flag("return_to_best", l.return_to_best);
   l.broyden = n.flag("broyden", l.broyden);
   l.backtrack = n.flag("backtrack", l.backtrack);
   l.max_steps = static_cast<int>(n.integer("max_steps", l.max_steps));

@@ -149,6 +149,8 @@ learning:
   exploration: rotated      # coordinate (one coefficient per trial, the paper's) or rotated
   alpha: 0.2                # exploration step per trial (the paper's 0.05 explores coordinates)
   step_from_best: true      # step from the exploration's best trial when it beats the base
+  trust_damping: false      # fit a long step into the trust region by damping, not by scaling
+  return_to_best: false     # after a step that did not lower the error, explore at the point it left
   max_trials: 100           # trial budget of fd and es per gap
   lower: 0.2                # coefficient bounds
   upper: 2.5

@@ -34,6 +34,8 @@ core::LearnerOptions learnerOptions(const LearningOptions& o, const Eigen::Vecto
   lo.exploration = o.exploration;
   lo.exploration_seed = seed;
   lo.step_from_best = o.step_from_best;
+  lo.trust_damping = o.trust_damping;
+  lo.return_to_best = o.return_to_best;
   lo.max_steps = o.max_steps;
   lo.tolerance = o.tolerance;
   lo.error_scales = scales;

@@ -30,6 +30,8 @@ struct LearningOptions {
   double alpha = 0.0;
   core::Exploration exploration = core::Exploration::Coordinate;
   bool step_from_best = false;      ///< step from the exploration's best trial (core::LearnerOptions)
+  bool trust_damping = false;       ///< damp a step into the trust region (core::LearnerOptions)
+  bool return_to_best = false;      ///< re-explore at the best point after a worse step (core)
   int max_trials = 0;               ///< trial budget of the reference optimisers
   double lower = 0.0, upper = 0.0;  ///< coefficient bounds
   /// The learner's own guard; learning ends at the first successful trial, so a small error

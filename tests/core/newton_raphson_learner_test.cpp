@@ -493,5 +493,60 @@ TEST(NewtonRaphsonLearnerTest, BacktrackingRejectsStepsThatRaiseTheError) {
   }
 }
 
+
+// Step 0 on atan from 1.5 overshoots to -1.69 (the error rises). With return_to_best the learner
+// goes back to 1.5, explores there again and steps within half the rejected step; without it, it
+// explores at -1.69 and diverges (BacktrackingRejectsStepsThatRaiseTheError).
+TEST(NewtonRaphsonLearnerTest, ReturnToBestExploresAgainWhereTheWorseStepLeft) {
+  const TrialFunction atan1 = [](const Eigen::VectorXd& r, const TrialContext&) -> Eigen::VectorXd {
+    return Eigen::VectorXd::Constant(1, std::atan(r[0]));
+  };
+  LearnerOptions o = options(GradientModel::Affine, 1e-6);
+  o.alpha = 1e-4;
+  o.max_steps = 12;
+  o.broyden = true;
+  const auto plain =
+      NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5), Eigen::VectorXd::Zero(1), atan1);
+  EXPECT_NE(plain.status, LearningStatus::Converged);
+  o.return_to_best = true;
+  const auto back =
+      NewtonRaphsonLearner(o).learn(Eigen::VectorXd::Constant(1, 1.5), Eigen::VectorXd::Zero(1), atan1);
+  ASSERT_EQ(back.status, LearningStatus::Converged) << back.message;
+  EXPECT_NEAR(back.r[0], 0.0, 1e-5);
+  ASSERT_GE(back.history.size(), 3u);
+  const auto& returned = back.history[1];
+  EXPECT_DOUBLE_EQ(returned.r[0], 1.5);                 // the point step 0 left
+  EXPECT_LT(returned.trials.front().r[0], -1.0);        // the rejected trial
+  EXPECT_EQ(returned.trials[1].context.kind, TrialKind::Perturbation);
+  EXPECT_NEAR(returned.trials[1].r[0], 1.5 + o.alpha, 1e-12);  // explored at 1.5 again
+  EXPECT_LE(std::abs(returned.delta_r[0]), 0.5 * std::abs(back.history[0].delta_r[0]) + 1e-12);
+  for (std::size_t k = 1; k < back.history.size(); ++k)
+    EXPECT_LE(back.history[k].error_norm, back.history[k - 1].error_norm);
+}
+
+// A flat direction (singular value 0.01) sets the direction of a scaled-down Gauss-Newton step
+// (1, 100) -> (0.0025, 0.25); damping it into the trust region moves the index that responds.
+TEST(NewtonRaphsonLearnerTest, TrustDampingFitsTheStepIntoTheRegionByDamping) {
+  Eigen::Matrix2d w;
+  w << 1.0, 0.0, 0.0, 0.01;
+  auto o = options(GradientModel::Affine, 1e-9);
+  o.max_step = 0.25;
+  o.max_steps = 1;
+  const Eigen::Vector2d target(1.0, 1.01);  // e = (1, 1) at r = (0, 1)
+  const auto trial = linearTrial(w, Eigen::Vector2d::Zero());
+  const Eigen::Vector2d r0(0.0, 1.0);
+  const auto scaled = NewtonRaphsonLearner(o).learn(r0, target, trial);
+  o.trust_damping = true;
+  const auto damped = NewtonRaphsonLearner(o).learn(r0, target, trial);
+  ASSERT_EQ(damped.history.size(), 2u);
+  const auto& first = damped.history[0];
+  EXPECT_TRUE(first.damped);
+  EXPECT_NEAR(first.delta_r.cwiseAbs().maxCoeff(), 0.25, 1e-6);
+  EXPECT_NEAR(first.delta_r[0], 0.25, 1e-6);  // lambda = 3: (1 / (1 + 3), 0.01 / 3.0001)
+  EXPECT_NEAR(first.delta_r[1], 0.01 / 3.0001, 1e-5);
+  EXPECT_NEAR(scaled.history[0].delta_r[1], 0.25, 1e-9);
+  EXPECT_LT(damped.history[1].error_norm, scaled.history[1].error_norm);
+}
+
 }  // namespace
 }  // namespace mloco::core

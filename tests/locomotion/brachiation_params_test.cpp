@@ -37,6 +37,14 @@ TEST(BrachiationParams, AFileOverridesOnlyTheKeysItGives) {
   EXPECT_EQ(p.swing.hip_amplitude, BrachiationParams::defaults().swing.hip_amplitude);
   EXPECT_EQ(p.learning.model, core::GradientModel::Paper);
   EXPECT_EQ(p.overhand.duration, 1.1);
+  // The learner's return_to_best / trust_damping are off in the embedded file, on when a file says so.
+  EXPECT_FALSE(BrachiationParams::defaults().learning.return_to_best);
+  EXPECT_FALSE(BrachiationParams::defaults().learning.trust_damping);
+  const BrachiationParams q =
+      BrachiationParams::parse("learning: {return_to_best: true, trust_damping: true}\n", "mine.yaml");
+  EXPECT_TRUE(q.learning.return_to_best);
+  EXPECT_TRUE(q.learning.trust_damping);
+  EXPECT_EQ(q.learning.broyden, BrachiationParams::defaults().learning.broyden);
   EXPECT_EQ(p.overhand.behaviours.size(), 4u);  // the primitives are kept
 }
 
@@ -50,6 +58,7 @@ TEST(BrachiationParams, BadValuesNameTheFileAndTheField) {
       {"swing: {perod: 2}", "swing.perod"},
       {"grasp: {catch_force: .nan}", "grasp.catch_force"},
       {"learning: {method: sgd}", "learning.method"},
+      {"learning: {return_to_best: maybe}", "learning.return_to_best"},
       {"learning: {max_steps: 0}", "learning.max_steps"},
       {"learning: {lower: 3, upper: 2}", "learning"},
       {"overhand: {behaviours: [{name: b, primitives: [{side: up, joint: elbow, at: [0, 1], value: [0, "

@@ -376,7 +376,8 @@ bool Run::solveStep(StepRecord& rec, LearningResult& result, double radius) {
     for (int i = 0; i < sigma.size(); ++i) gain[i] = sigma[i] / (sigma[i] * sigma[i] + lambda);
     dr = svd.matrixV() * (gain.asDiagonal() * ue);
     rec.damped = true;
-    rec.messages.push_back(format("step damped into the trust region (lambda %.3g, sigma max %.3g)", lambda, smax));
+    rec.messages.push_back(
+        format("step damped into the trust region (lambda %.3g, sigma max %.3g)", lambda, smax));
   }
   const double largest = dr.cwiseAbs().maxCoeff();
   if (radius > 0.0 && largest > radius) {

@@ -154,8 +154,8 @@ void readCoefficients(const core::YamlNode& n, std::vector<CoefficientSpec>& out
 
 void readLearning(const core::YamlNode& n, LearningOptions& l) {
   n.allowKeys({"method", "model", "exploration", "step_from_best", "trust_damping", "return_to_best",
-               "broyden", "backtrack", "max_steps",
-               "max_step", "alpha", "max_trials", "lower", "upper", "tolerance"});
+               "broyden", "backtrack", "max_steps", "max_step", "alpha", "max_trials", "lower", "upper",
+               "tolerance"});
   if (auto m = n.find("method")) {
     const std::string s = m->asString();
     if (s == "newton")

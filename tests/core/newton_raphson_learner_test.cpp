@@ -493,7 +493,6 @@ TEST(NewtonRaphsonLearnerTest, BacktrackingRejectsStepsThatRaiseTheError) {
   }
 }
 
-
 // Step 0 on atan from 1.5 overshoots to -1.69 (the error rises). With return_to_best the learner
 // goes back to 1.5, explores there again and steps within half the rejected step; without it, it
 // explores at -1.69 and diverges (BacktrackingRejectsStepsThatRaiseTheError).
@@ -515,8 +514,8 @@ TEST(NewtonRaphsonLearnerTest, ReturnToBestExploresAgainWhereTheWorseStepLeft) {
   EXPECT_NEAR(back.r[0], 0.0, 1e-5);
   ASSERT_GE(back.history.size(), 3u);
   const auto& returned = back.history[1];
-  EXPECT_DOUBLE_EQ(returned.r[0], 1.5);                 // the point step 0 left
-  EXPECT_LT(returned.trials.front().r[0], -1.0);        // the rejected trial
+  EXPECT_DOUBLE_EQ(returned.r[0], 1.5);           // the point step 0 left
+  EXPECT_LT(returned.trials.front().r[0], -1.0);  // the rejected trial
   EXPECT_EQ(returned.trials[1].context.kind, TrialKind::Perturbation);
   EXPECT_NEAR(returned.trials[1].r[0], 1.5 + o.alpha, 1e-12);  // explored at 1.5 again
   EXPECT_LE(std::abs(returned.delta_r[0]), 0.5 * std::abs(back.history[0].delta_r[0]) + 1e-12);

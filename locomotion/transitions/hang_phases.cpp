@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "core/errors.hpp"
 
@@ -9,6 +10,33 @@
 #include "robots/robot_semantics.hpp"
 
 namespace mloco::locomotion::transitions {
+
+namespace {
+
+/// The trunk's x axis on the ground plane, unit length.
+Eigen::Vector3d levelForward(const RobotState& s) {
+  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
+  fwd.z() = 0.0;
+  fwd.normalize();
+  return fwd;
+}
+
+/// The mean position of the soles touching the ground; none when neither does.
+std::optional<Eigen::Vector3d> loadedSoleCentre(const RobotState& s) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int loaded = 0;
+  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
+    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
+    if (!sole || !sole->contact.in_contact) continue;
+    centre += sole->X_WE.translation();
+    ++loaded;
+  }
+  if (loaded == 0) return std::nullopt;
+  centre /= loaded;
+  return centre;
+}
+
+}  // namespace
 
 std::vector<LimbGroup> limbGroups(const robots::RobotModel& model, const std::string& who) {
   using robots::JointRole;
@@ -57,9 +85,7 @@ Eigen::VectorXd StandingBody::leanedBack(Eigen::VectorXd q) const {
 
 void StandingBody::holdAnkles(const RobotState& s, double share, double damping, ControlOutput& out) const {
   const auto& sem = model_.semantics();
-  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
-  fwd.z() = 0.0;
-  fwd.normalize();
+  const Eigen::Vector3d fwd = levelForward(s);
   const Eigen::Vector3d side_axis = Eigen::Vector3d::UnitZ().cross(fwd);
   for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
     const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
@@ -72,20 +98,11 @@ void StandingBody::holdAnkles(const RobotState& s, double share, double damping,
 
 void StandingBody::balance(const RobotState& s, const Balance& b, double share, ControlOutput& out) const {
   const auto& sem = model_.semantics();
-  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
-  fwd.z() = 0.0;
-  fwd.normalize();
+  const Eigen::Vector3d fwd = levelForward(s);
   const Eigen::Vector3d side_axis = Eigen::Vector3d::UnitZ().cross(fwd);
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int loaded = 0;
-  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
-    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
-    if (!sole || !sole->contact.in_contact) continue;
-    centre += sole->X_WE.translation();
-    ++loaded;
-  }
-  if (loaded == 0 || share <= 0.0) return;
-  centre /= loaded;
+  const std::optional<Eigen::Vector3d> soles = loadedSoleCentre(s);
+  if (!soles || share <= 0.0) return;
+  const Eigen::Vector3d& centre = *soles;
   const double e = (s.com - centre).dot(fwd), v = s.com_velocity.dot(fwd);
   const Eigen::Vector3d z = s.X_WBase.linear().col(2);
   const double pitch = std::atan2(z.dot(fwd), z.z()), pitch_rate = s.w_WBase.dot(side_axis);
@@ -102,20 +119,11 @@ void StandingBody::balance(const RobotState& s, const Balance& b, double share, 
 void StandingBody::balanceSideways(const RobotState& s, const SideBalance& b, double share,
                                    ControlOutput& out) const {
   const auto& sem = model_.semantics();
-  Eigen::Vector3d fwd = s.X_WBase.linear().col(0);
-  fwd.z() = 0.0;
-  fwd.normalize();
+  const Eigen::Vector3d fwd = levelForward(s);
   const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(fwd);
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int loaded = 0;
-  for (robots::Side side : {robots::Side::Left, robots::Side::Right}) {
-    const EndEffectorState* sole = s.endEffector(robots::EndEffectorKind::Sole, side);
-    if (!sole || !sole->contact.in_contact) continue;
-    centre += sole->X_WE.translation();
-    ++loaded;
-  }
-  if (loaded == 0 || share <= 0.0) return;
-  centre /= loaded;
+  const std::optional<Eigen::Vector3d> soles = loadedSoleCentre(s);
+  if (!soles || share <= 0.0) return;
+  const Eigen::Vector3d& centre = *soles;
   const double e = (s.com - centre).dot(left), v = s.com_velocity.dot(left);
   const Eigen::Vector3d z = s.X_WBase.linear().col(2);
   // The trunk's roll: its top towards its left positive; its rate about the forward axis.
